@@ -1,0 +1,13 @@
+# app: wiring. Configuration, the command-line tools and the runtime threads.
+find_package(yaml-cpp REQUIRED)
+find_package(ZLIB REQUIRED)
+file(GLOB_RECURSE RAMP_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
+list(REMOVE_ITEM RAMP_APP_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/main.cc)
+add_library(ramp_app STATIC ${RAMP_APP_SOURCES})
+target_include_directories(ramp_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
+target_link_libraries(ramp_app PUBLIC ramp_core ramp_hal ramp_rt yaml-cpp ZLIB::ZLIB Threads::Threads
+                      PRIVATE ramp_options)
+target_compile_definitions(ramp_app PUBLIC RAMP_VERSION="${PROJECT_VERSION}")
+
+add_executable(ramp main.cc)
+target_link_libraries(ramp PRIVATE ramp_app ramp_options)

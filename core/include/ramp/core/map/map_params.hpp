@@ -1,0 +1,57 @@
+// Mapping parameters (section II of the paper). Visited by the config loader.
+#pragma once
+
+#include "ramp/core/param_schema.hpp"
+
+namespace ramp::core {
+
+enum class MapMethod { kInflation, kRaytrace };
+inline constexpr ChoiceNames<MapMethod, 2> kMapMethodNames{
+    {{"inflation", MapMethod::kInflation}, {"raytrace", MapMethod::kRaytrace}}};
+
+struct GroundClassifierParams {
+  double max_ground_slope_deg = 20.0;      // steepest terrain still called ground
+  double max_step_height_m = 0.15;         // local jump above neighbours that breaks ground
+  double obstacle_min_height_m = 0.25;     // above local ground: below this is not an obstacle
+  double obstacle_max_height_m = 2.0;      // above this (overhangs, branches) it does not matter
+
+  template <class V>
+  void visit(V& v) {
+    v.value("max_ground_slope_deg", max_ground_slope_deg, 1.0, 60.0, "deg",
+            "steepest local terrain still classified ground");
+    v.value("max_step_height_m", max_step_height_m, 0.01, 1.0, "m",
+            "height jump over neighbouring ground that makes a point non-ground");
+    v.value("obstacle_min_height_m", obstacle_min_height_m, 0.0, 2.0, "m",
+            "obstacle band: lowest height above local ground that blocks the robot");
+    v.value("obstacle_max_height_m", obstacle_max_height_m, 0.1, 10.0, "m",
+            "obstacle band: highest height above local ground that matters");
+  }
+};
+
+struct MapParams {
+  MapMethod method = MapMethod::kInflation;  // set by the pipeline preset
+  double size_m = 100.0;
+  double resolution_m = 0.2;
+  double inflation_radius_m = 0.4;
+  double memory_window_s = 2.0;
+  double raytrace_range_m = 40.0;
+  double normal_radius_m = 0.6;
+  GroundClassifierParams ground;
+
+  template <class V>
+  void visit(V& v) {
+    v.value("size_m", size_m, 10.0, 400.0, "m", "side of the square robot-centred map");
+    v.value("resolution_m", resolution_m, 0.05, 1.0, "m", "cell size");
+    v.value("inflation_radius_m", inflation_radius_m, 0.05, 3.0, "m",
+            "radius of the known-free disc around each ground point");
+    v.value("memory_window_s", memory_window_s, 0.0, 60.0, "s",
+            "raw maps of the last t seconds are aggregated (persistent memory)");
+    v.value("raytrace_range_m", raytrace_range_m, 1.0, 200.0, "m",
+            "raytracing baseline: rays longer than this clear only this far");
+    v.value("normal_radius_m", normal_radius_m, 0.1, 5.0, "m",
+            "radius of the neighbourhood whose covariance gives the surface normal");
+    v.section("ground", ground);
+  }
+};
+
+}  // namespace ramp::core

@@ -1,0 +1,92 @@
+// Planner, vehicle and risk parameters (sections III-IV of the paper).
+#pragma once
+
+#include <cstdint>
+
+#include "ramp/core/param_schema.hpp"
+
+namespace ramp::core {
+
+// Table I of the paper.
+enum class Pipeline { kP1, kP2, kP3, kRamp };
+inline constexpr ChoiceNames<Pipeline, 4> kPipelineNames{{{"p1", Pipeline::kP1},
+                                                          {"p2", Pipeline::kP2},
+                                                          {"p3", Pipeline::kP3},
+                                                          {"ramp", Pipeline::kRamp}}};
+
+struct VehicleParams {
+  double length_m = 1.52;
+  double width_m = 1.38;
+  double track_width_m = 1.1;      // wheel centre to wheel centre, W in the tip constraint
+  double track_slip_factor = 1.5;  // B_eff = factor * track width (skid-steer slip)
+  double cog_height_m = 0.5;       // h in the tip constraint
+  double max_wheel_speed_mps = 5.0;
+  double max_wheel_accel_mps2 = 4.0;
+
+  template <class V>
+  void visit(V& v) {
+    v.value("length_m", length_m, 0.1, 10.0, "m", "footprint length");
+    v.value("width_m", width_m, 0.1, 10.0, "m", "footprint width");
+    v.value("track_width_m", track_width_m, 0.1, 5.0, "m", "left-right wheel distance W");
+    v.value("track_slip_factor", track_slip_factor, 1.0, 5.0, "",
+            "effective track width / geometric track width (skid-steer slip)");
+    v.value("cog_height_m", cog_height_m, 0.05, 5.0, "m", "centre of gravity height h");
+    v.value("max_wheel_speed_mps", max_wheel_speed_mps, 0.1, 20.0, "m/s", "wheel speed limit");
+    v.value("max_wheel_accel_mps2", max_wheel_accel_mps2, 0.1, 50.0, "m/s^2",
+            "wheel acceleration limit");
+  }
+};
+
+struct RiskParams {
+  double max_slope_deg = 45.0;          // lambda1
+  double turn_slope_min_deg = 15.0;     // xi_min
+  double max_heading_dev_deg = 30.0;    // lambda2
+  double tip_safety_factor = 1.0;       // lambda3
+
+  template <class V>
+  void visit(V& v) {
+    v.value("max_slope_deg", max_slope_deg, 1.0, 89.0, "deg", "lambda1: steepest slope driven");
+    v.value("turn_slope_min_deg", turn_slope_min_deg, 0.0, 89.0, "deg",
+            "xi_min: slope from which the heading constraint applies");
+    v.value("max_heading_dev_deg", max_heading_dev_deg, 0.0, 90.0, "deg",
+            "lambda2: largest heading deviation from steepest ascent/descent on slopes");
+    v.value("tip_safety_factor", tip_safety_factor, 0.01, 10.0, "",
+            "lambda3 in v^2/R <= lambda3 W g / (2h)");
+  }
+};
+
+struct PlannerParams {
+  Pipeline pipeline = Pipeline::kRamp;
+  double horizon_s = 10.0;
+  double rate_hz = 20.0;
+  int samples = 8192;
+  int threads = 2;
+  double noise_std_mps = 0.8;
+  double temperature = 1.0;
+  double alpha = 60.0;
+  double beta = 0.99;
+  double gamma = 50.0;
+  double s_default_mps = 0.1;
+  double goal_radius_m = 1.0;
+  std::uint64_t seed = 1;
+
+  template <class V>
+  void visit(V& v) {
+    v.choice("pipeline", pipeline, kPipelineNames,
+             "mapping + cost + unknown-space preset of Table I");
+    v.value("horizon_s", horizon_s, 0.5, 30.0, "s", "planning horizon T");
+    v.value("rate_hz", rate_hz, 1.0, 100.0, "Hz", "planner frequency f; rollout step 1/f");
+    v.value("samples", samples, 16, 65536, "", "MPPI rollouts K per iteration");
+    v.value("threads", threads, 1, 64, "", "TBB arena concurrency for the planner");
+    v.value("noise_std_mps", noise_std_mps, 0.0, 10.0, "m/s", "wheel velocity noise std");
+    v.value("temperature", temperature, 1e-6, 1e6, "", "MPPI temperature lambda");
+    v.value("alpha", alpha, 0.0, 1e4, "", "weight of the unknown-space speed term");
+    v.value("beta", beta, 0.5, 1.0, "", "weight of the TTR term vs the transition term");
+    v.value("gamma", gamma, 0.0, 1e4, "", "weight of squared times");
+    v.value("s_default_mps", s_default_mps, 0.01, 10.0, "m/s", "post-rollout speed heuristic");
+    v.value("goal_radius_m", goal_radius_m, 0.1, 20.0, "m", "goal region radius");
+    v.value("seed", seed, std::uint64_t{0}, ~std::uint64_t{0}, "", "noise generator seed");
+  }
+};
+
+}  // namespace ramp::core

@@ -1,0 +1,7 @@
+# rt: the generic real-time runtime (cyclic threads, lock-free hand-off,
+# thread and memory set-up). Knows nothing about robots: links only pthreads.
+file(GLOB_RECURSE RAMP_RT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cc)
+add_library(ramp_rt STATIC ${RAMP_RT_SOURCES})
+target_include_directories(ramp_rt PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(ramp_rt PUBLIC Threads::Threads PRIVATE ramp_options)
+target_compile_features(ramp_rt PUBLIC cxx_std_20)

@@ -1,0 +1,81 @@
+# Test, benchmark and fuzzer registration. Labels:
+#   unit   plain unit tests (every build)
+#   tsan   tests that share data across threads: also run in the TSan build
+#   cross  core/rt tests that run under qemu-aarch64 in the cross build
+#   fuzz   bounded libFuzzer runs (RAMP_FUZZ builds)
+#   e2e    whole-binary runs
+#   kernel real Linux CAN stack under qemu-system-x86_64
+find_package(GTest REQUIRED)
+if(RAMP_BUILD_BENCH AND NOT CMAKE_CROSSCOMPILING)
+  find_package(benchmark QUIET)
+endif()
+
+# Tests reach the shared captures as ../shared from the repository root; they
+# skip with a message when it is absent (a user's clone).
+get_filename_component(RAMP_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared" ABSOLUTE)
+set(RAMP_TEST_SUPPORT_DIR ${CMAKE_CURRENT_SOURCE_DIR}/support)
+
+# ramp_add_test(NAME n SOURCES ... [LIBS ...] [LABELS ...] [TIMEOUT s])
+function(ramp_add_test)
+  cmake_parse_arguments(T "" "NAME;TIMEOUT" "SOURCES;LIBS;LABELS" ${ARGN})
+  add_executable(${T_NAME} ${T_SOURCES})
+  target_link_libraries(${T_NAME} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main ramp_options)
+  target_include_directories(${T_NAME} PRIVATE ${RAMP_TEST_SUPPORT_DIR})
+  target_compile_definitions(${T_NAME} PRIVATE RAMP_SHARED_DIR="${RAMP_SHARED_DIR}"
+                                               RAMP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  set_target_properties(${T_NAME} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+  add_test(NAME ${T_NAME} COMMAND ${T_NAME})
+  if(NOT T_TIMEOUT)
+    set(T_TIMEOUT 300)
+  endif()
+  set_tests_properties(${T_NAME} PROPERTIES LABELS "unit;${T_LABELS}" TIMEOUT ${T_TIMEOUT}
+    ENVIRONMENT "CYCLONEDDS_URI=file://${PROJECT_SOURCE_DIR}/config/cyclonedds-loopback.xml")
+endfunction()
+
+# ramp_add_bench(NAME n SOURCES ... [LIBS ...]): Google Benchmark, into build/bin.
+function(ramp_add_bench)
+  cmake_parse_arguments(B "" "NAME" "SOURCES;LIBS" ${ARGN})
+  if(NOT benchmark_FOUND)
+    return()
+  endif()
+  add_executable(${B_NAME} ${B_SOURCES})
+  target_link_libraries(${B_NAME} PRIVATE ${B_LIBS} benchmark::benchmark ramp_options)
+  target_include_directories(${B_NAME} PRIVATE ${RAMP_TEST_SUPPORT_DIR})
+  target_compile_definitions(${B_NAME} PRIVATE RAMP_SHARED_DIR="${RAMP_SHARED_DIR}"
+                                               RAMP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endfunction()
+
+# ramp_add_fuzzer(NAME n SOURCES ... [LIBS ...] [CORPUS dir...] [SECONDS s])
+# Builds a libFuzzer target (RAMP_FUZZ=ON, clang) and a ctest that runs it for
+# a bounded time over a corpus seeded from the given directories.
+function(ramp_add_fuzzer)
+  cmake_parse_arguments(F "" "NAME;SECONDS" "SOURCES;LIBS;CORPUS" ${ARGN})
+  if(NOT RAMP_FUZZ)
+    return()
+  endif()
+  if(NOT F_SECONDS)
+    set(F_SECONDS 30)
+  endif()
+  add_executable(${F_NAME} ${F_SOURCES})
+  target_compile_options(${F_NAME} PRIVATE -fsanitize=fuzzer)
+  target_link_options(${F_NAME} PRIVATE -fsanitize=fuzzer)
+  target_link_libraries(${F_NAME} PRIVATE ${F_LIBS} ramp_options)
+  target_include_directories(${F_NAME} PRIVATE ${RAMP_TEST_SUPPORT_DIR})
+  set_target_properties(${F_NAME} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/fuzz)
+  set(work ${CMAKE_BINARY_DIR}/fuzz/${F_NAME}.corpus)
+  add_test(NAME ${F_NAME}
+    COMMAND ${CMAKE_COMMAND} -E env ASAN_OPTIONS=detect_leaks=1
+            ${PROJECT_SOURCE_DIR}/tests/support/run_fuzzer.sh $<TARGET_FILE:${F_NAME}> ${work}
+            ${F_SECONDS} ${F_CORPUS})
+  set_tests_properties(${F_NAME} PROPERTIES LABELS "fuzz" TIMEOUT 600)
+endfunction()
+
+foreach(dir rt core hal app e2e)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
+    if((dir STREQUAL "hal" AND NOT RAMP_BUILD_HAL) OR
+       ((dir STREQUAL "app" OR dir STREQUAL "e2e") AND NOT RAMP_BUILD_APP))
+      continue()
+    endif()
+    add_subdirectory(${dir})
+  endif()
+endforeach()

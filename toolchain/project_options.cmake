@@ -1,0 +1,19 @@
+# Compiler flags shared by every target: warnings, sanitizers, fuzzing.
+option(RAMP_WERROR "Treat warnings as errors (CI)" OFF)
+set(RAMP_SANITIZE "" CACHE STRING "Sanitizers: '', 'address,undefined' or 'thread'")
+option(RAMP_FUZZ "Build libFuzzer targets (clang only)" OFF)
+option(RAMP_NATIVE_ARCH "Tune for the build machine (-march=native)" ON)
+
+add_library(ramp_options INTERFACE)
+target_compile_features(ramp_options INTERFACE cxx_std_20)
+target_compile_options(ramp_options INTERFACE -Wall -Wextra -Wpedantic -Wshadow
+  -Wno-missing-field-initializers $<$<BOOL:${RAMP_WERROR}>:-Werror>)
+if(RAMP_NATIVE_ARCH AND NOT CMAKE_CROSSCOMPILING)
+  target_compile_options(ramp_options INTERFACE -march=native)
+endif()
+if(RAMP_SANITIZE)
+  target_compile_options(ramp_options INTERFACE -fsanitize=${RAMP_SANITIZE} -fno-omit-frame-pointer
+    -fno-sanitize-recover=all)
+  target_link_options(ramp_options INTERFACE -fsanitize=${RAMP_SANITIZE})
+  # ASan intercepts mlockall badly and the real-time set-up is best-effort anyway.
+endif()
