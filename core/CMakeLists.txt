@@ -1,7 +1,12 @@
 # core: pure algorithms (mapping, planning). Eigen and TBB only: no I/O, no
 # clocks, no threads of its own beyond TBB's arena. Never include hal/, rt/ or DDS.
-file(GLOB_RECURSE RAMP_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cc)
-add_library(ramp_core STATIC ${RAMP_CORE_SOURCES})
-target_include_directories(ramp_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(ramp_core PUBLIC Eigen3::Eigen TBB::tbb PRIVATE ramp_options)
-target_compile_features(ramp_core PUBLIC cxx_std_20)
+# One library per stage of the data flow (slices -> map -> plan); ramp_core is both.
+foreach(stage map plan)
+  file(GLOB_RECURSE srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/${stage}/*.cc)
+  add_library(ramp_core_${stage} STATIC ${srcs})
+  target_include_directories(ramp_core_${stage} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+  target_link_libraries(ramp_core_${stage} PUBLIC Eigen3::Eigen TBB::tbb PRIVATE ramp_options)
+  target_compile_features(ramp_core_${stage} PUBLIC cxx_std_20)
+endforeach()
+add_library(ramp_core INTERFACE)
+target_link_libraries(ramp_core INTERFACE ramp_core_map ramp_core_plan)

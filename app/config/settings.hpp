@@ -1,0 +1,64 @@
+// The effective settings of one ramp process: every section of a config file,
+// typed, validated before any thread starts, then const.
+#pragma once
+
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "ramp/core/map/map_params.hpp"
+#include "ramp/core/plan/planner_params.hpp"
+#include "ramp/hal/can/can_params.hpp"
+#include "ramp/hal/lidar/lidar_params.hpp"
+#include "app/config/runtime_params.hpp"
+
+namespace ramp::app {
+
+struct Settings {
+  std::string platform = "warthog";
+  core::MapParams map;
+  core::PlannerParams planner;
+  core::VehicleParams vehicle;
+  core::RiskParams risk;
+  hal::LidarParams lidar;
+  hal::CanParams can;
+  DdsParams dds;
+  WatchdogParams watchdog;
+  RuntimeParams runtime;
+
+  template <class V>
+  void visit(V& v) {
+    v.text("platform", platform, "platform name (informational)");
+    v.section("map", map);
+    v.section("planner", planner);
+    v.section("vehicle", vehicle);
+    v.section("risk", risk);
+    v.section("lidar", lidar);
+    v.section("can", can);
+    v.section("dds", dds);
+    v.section("watchdog", watchdog);
+    v.section("runtime", runtime);
+  }
+};
+
+// Every problem found in a file, one line each: "key.path: found 'X', allowed ...".
+class ConfigError : public std::runtime_error {
+ public:
+  explicit ConfigError(std::vector<std::string> problems);
+  const std::vector<std::string>& problems() const noexcept { return problems_; }
+
+ private:
+  std::vector<std::string> problems_;
+};
+
+// Struct defaults (the simulated Warthog), with the pipeline preset applied.
+Settings default_settings();
+// Parses and validates a YAML file. Keys missing from the file keep their
+// defaults; unknown keys, wrong types and out-of-range values are errors.
+// Throws ConfigError listing every problem.
+Settings load_settings_file(const std::string& path);
+Settings load_settings_text(const std::string& yaml_text, const std::string& origin = "<text>");
+// Human-readable "key: value  # unit, description" listing of all settings.
+std::string describe_settings(const Settings& settings);
+
+}  // namespace ramp::app
