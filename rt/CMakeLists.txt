@@ -5,3 +5,9 @@ add_library(ramp_rt STATIC ${RAMP_RT_SOURCES})
 target_include_directories(ramp_rt PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(ramp_rt PUBLIC Threads::Threads PRIVATE ramp_options)
 target_compile_features(ramp_rt PUBLIC cxx_std_20)
+
+# Test support: counting global operator new (see allocation_counter.hpp).
+# An OBJECT library so the replacement always wins at link time.
+add_library(ramp_rt_allocation_counter OBJECT counting_new/counting_new.cc)
+target_include_directories(ramp_rt_allocation_counter PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(ramp_rt_allocation_counter PRIVATE ramp_options)

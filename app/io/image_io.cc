@@ -1,0 +1,205 @@
+#include "app/io/image_io.hpp"
+
+#include <zlib.h>
+
+#include <array>
+#include <cctype>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+namespace ramp::app {
+namespace {
+
+[[noreturn]] void fail(const std::string& path, const std::string& why) {
+  throw std::runtime_error(path + ": " + why);
+}
+
+std::ofstream open_out(const std::string& path) {
+  std::ofstream out(path, std::ios::binary);
+  if (!out) fail(path, "cannot open for writing");
+  return out;
+}
+
+void put_be32(std::string& s, std::uint32_t v) {
+  for (int shift = 24; shift >= 0; shift -= 8) s.push_back(static_cast<char>((v >> shift) & 0xFF));
+}
+
+void put_chunk(std::ofstream& out, const char* type, const std::string& data) {
+  std::string chunk;
+  put_be32(chunk, static_cast<std::uint32_t>(data.size()));
+  chunk.append(type, 4);
+  chunk += data;
+  // The CRC covers the type and the data, not the length.
+  const auto crc = crc32(0L, reinterpret_cast<const Bytef*>(chunk.data() + 4),
+                         static_cast<uInt>(chunk.size() - 4));
+  put_be32(chunk, static_cast<std::uint32_t>(crc));
+  out.write(chunk.data(), static_cast<std::streamsize>(chunk.size()));
+}
+
+// The .npy v1.0 header: magic, version, header length, a Python dict padded
+// with spaces so the data starts on a 64-byte boundary.
+std::string npy_header(const char* descr, int rows, int cols) {
+  std::ostringstream dict;
+  dict << "{'descr': '" << descr << "', 'fortran_order': False, 'shape': (" << rows << ", " << cols
+       << "), }";
+  std::string h = dict.str();
+  const std::size_t preamble = 10;
+  std::size_t total = preamble + h.size() + 1;
+  h.append((64 - total % 64) % 64, ' ');
+  h.push_back('\n');
+  std::string out("\x93NUMPY\x01\x00", 8);
+  out.push_back(static_cast<char>(h.size() & 0xFF));
+  out.push_back(static_cast<char>((h.size() >> 8) & 0xFF));
+  return out + h;
+}
+
+template <class T>
+void write_npy_impl(const std::string& path, const char* descr, int rows, int cols,
+                    const std::vector<T>& data) {
+  if (rows < 0 || cols < 0 || data.size() != static_cast<std::size_t>(rows) * cols) {
+    fail(path, "npy shape does not match the data size");
+  }
+  auto out = open_out(path);
+  const auto header = npy_header(descr, rows, cols);
+  out.write(header.data(), static_cast<std::streamsize>(header.size()));
+  out.write(reinterpret_cast<const char*>(data.data()),
+            static_cast<std::streamsize>(data.size() * sizeof(T)));
+  if (!out) fail(path, "write failed");
+}
+
+}  // namespace
+
+void write_png(const std::string& path, int width, int height, const std::vector<Rgb>& pixels) {
+  if (width <= 0 || height <= 0 || pixels.size() != static_cast<std::size_t>(width) * height) {
+    fail(path, "png size does not match the pixel count");
+  }
+  // Each scanline starts with filter type 0 (none).
+  std::string raw;
+  raw.reserve(static_cast<std::size_t>(height) * (1 + 3 * static_cast<std::size_t>(width)));
+  for (int y = 0; y < height; ++y) {
+    raw.push_back('\0');
+    for (int x = 0; x < width; ++x) {
+      const Rgb& p = pixels[static_cast<std::size_t>(y) * width + x];
+      raw.push_back(static_cast<char>(p.r));
+      raw.push_back(static_cast<char>(p.g));
+      raw.push_back(static_cast<char>(p.b));
+    }
+  }
+  uLongf packed_size = compressBound(static_cast<uLong>(raw.size()));
+  std::string packed(packed_size, '\0');
+  if (compress2(reinterpret_cast<Bytef*>(packed.data()), &packed_size,
+                reinterpret_cast<const Bytef*>(raw.data()), static_cast<uLong>(raw.size()),
+                6) != Z_OK) {
+    fail(path, "zlib compression failed");
+  }
+  packed.resize(packed_size);
+
+  std::string ihdr;
+  put_be32(ihdr, static_cast<std::uint32_t>(width));
+  put_be32(ihdr, static_cast<std::uint32_t>(height));
+  ihdr += std::string("\x08\x02\x00\x00\x00", 5);  // 8-bit RGB, deflate, no filter, no interlace
+  auto out = open_out(path);
+  out.write("\x89PNG\r\n\x1a\n", 8);
+  put_chunk(out, "IHDR", ihdr);
+  put_chunk(out, "IDAT", packed);
+  put_chunk(out, "IEND", "");
+  if (!out) fail(path, "write failed");
+}
+
+void write_pgm(const std::string& path, int width, int height,
+               const std::vector<std::uint8_t>& pixels) {
+  if (width <= 0 || height <= 0 || pixels.size() != static_cast<std::size_t>(width) * height) {
+    fail(path, "pgm size does not match the pixel count");
+  }
+  auto out = open_out(path);
+  out << "P5\n" << width << ' ' << height << "\n255\n";
+  out.write(reinterpret_cast<const char*>(pixels.data()),
+            static_cast<std::streamsize>(pixels.size()));
+  if (!out) fail(path, "write failed");
+}
+
+std::vector<std::uint8_t> read_pgm(const std::string& path, int& width, int& height) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) fail(path, "cannot open");
+  // Header tokens may be separated by whitespace and '#' comments.
+  auto token = [&]() {
+    std::string t;
+    char c;
+    while (in.get(c)) {
+      if (c == '#') {
+        std::string skip;
+        std::getline(in, skip);
+        continue;
+      }
+      if (std::isspace(static_cast<unsigned char>(c))) {
+        if (!t.empty()) break;
+        continue;
+      }
+      t.push_back(c);
+    }
+    return t;
+  };
+  if (token() != "P5") fail(path, "not a binary PGM (P5)");
+  try {
+    width = std::stoi(token());
+    height = std::stoi(token());
+    if (std::stoi(token()) != 255) fail(path, "only maxval 255 is supported");
+  } catch (const std::logic_error&) {
+    fail(path, "malformed PGM header");
+  }
+  if (width <= 0 || height <= 0 || width > 100000 || height > 100000) fail(path, "bad PGM size");
+  std::vector<std::uint8_t> pixels(static_cast<std::size_t>(width) * height);
+  in.read(reinterpret_cast<char*>(pixels.data()), static_cast<std::streamsize>(pixels.size()));
+  if (in.gcount() != static_cast<std::streamsize>(pixels.size())) fail(path, "PGM data truncated");
+  return pixels;
+}
+
+void write_npy(const std::string& path, int rows, int cols, const std::vector<float>& data) {
+  write_npy_impl(path, "<f4", rows, cols, data);
+}
+
+void write_npy(const std::string& path, int rows, int cols, const std::vector<std::uint8_t>& data) {
+  write_npy_impl(path, "|u1", rows, cols, data);
+}
+
+std::vector<float> read_npy_f32(const std::string& path, int& rows, int& cols) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) fail(path, "cannot open");
+  std::array<char, 10> pre{};
+  in.read(pre.data(), pre.size());
+  if (!in || std::memcmp(pre.data(), "\x93NUMPY", 6) != 0) fail(path, "not a .npy file");
+  std::size_t header_len = 0;
+  if (pre[6] == 1) {
+    header_len = static_cast<unsigned char>(pre[8]) | (static_cast<unsigned char>(pre[9]) << 8);
+  } else {
+    std::array<char, 2> more{};
+    in.read(more.data(), 2);
+    header_len = static_cast<unsigned char>(pre[8]) | (static_cast<unsigned char>(pre[9]) << 8) |
+                 (static_cast<unsigned char>(more[0]) << 16) |
+                 (static_cast<std::size_t>(static_cast<unsigned char>(more[1])) << 24);
+  }
+  std::string header(header_len, '\0');
+  in.read(header.data(), static_cast<std::streamsize>(header_len));
+  if (!in) fail(path, "truncated .npy header");
+  if (header.find("'<f4'") == std::string::npos) fail(path, "dtype must be little-endian float32");
+  if (header.find("'fortran_order': False") == std::string::npos) fail(path, "must be C order");
+  const auto open = header.find('(');
+  const auto close = header.find(')', open);
+  if (open == std::string::npos || close == std::string::npos) fail(path, "no shape in header");
+  std::istringstream shape(header.substr(open + 1, close - open - 1));
+  char comma = 0;
+  if (!(shape >> rows >> comma >> cols) || comma != ',' || rows < 0 || cols < 0) {
+    fail(path, "shape must be 2-D");
+  }
+  std::vector<float> data(static_cast<std::size_t>(rows) * cols);
+  in.read(reinterpret_cast<char*>(data.data()),
+          static_cast<std::streamsize>(data.size() * sizeof(float)));
+  if (in.gcount() != static_cast<std::streamsize>(data.size() * sizeof(float))) {
+    fail(path, "npy data truncated");
+  }
+  return data;
+}
+
+}  // namespace ramp::app

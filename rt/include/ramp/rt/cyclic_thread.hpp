@@ -1,0 +1,78 @@
+// A thread that runs a task on a fixed time grid with absolute deadlines.
+//
+// Wake-ups use clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME), so periods do
+// not drift. Every cycle records the wake-up latency (wake time - deadline)
+// and the loop time (task duration) into lock-free histograms. A cycle that
+// ends after the next deadline is an overrun: the whole missed periods are
+// skipped and the loop stays on the original grid (no catch-up bursts).
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <memory>
+
+#include "ramp/rt/latency_histogram.hpp"
+#include "ramp/rt/thread_setup.hpp"
+
+namespace ramp::rt {
+
+struct CycleInfo {
+  std::uint64_t cycle = 0;         // cycles run so far (0 first)
+  std::int64_t deadline_ns = 0;    // this cycle's grid point (CLOCK_MONOTONIC)
+  std::int64_t wake_ns = 0;        // when the thread actually woke
+  std::int64_t period_ns = 0;
+};
+
+// The work of one cycle. Called on the cyclic thread: must be real-time safe
+// (no allocation, locks, logging or blocking I/O).
+class CyclicTask {
+ public:
+  virtual ~CyclicTask() = default;
+  virtual void on_cycle(const CycleInfo& info) noexcept = 0;
+};
+
+// Counters any thread may read while the loop runs.
+struct CyclicStats {
+  LatencyHistogram wakeup_latency_ns;
+  LatencyHistogram loop_time_ns;
+  std::atomic<std::uint64_t> cycles{0};
+  std::atomic<std::uint64_t> overruns{0};
+  std::atomic<std::uint64_t> skipped_periods{0};
+};
+
+// The loop itself, on the calling thread, until `stop` becomes true. The
+// first deadline is start_ns (<= 0: one period from now).
+void run_cyclic_loop(std::int64_t period_ns, CyclicTask& task, CyclicStats& stats,
+                     const std::atomic<bool>& stop, std::int64_t start_ns = 0) noexcept;
+
+class CyclicThread {
+ public:
+  // Configuration time. period_ns > 0, else std::invalid_argument.
+  CyclicThread(ThreadAttrs attrs, SetupMode mode, std::int64_t period_ns, CyclicTask& task);
+  ~CyclicThread();
+  CyclicThread(const CyclicThread&) = delete;
+  CyclicThread& operator=(const CyclicThread&) = delete;
+
+  // Starts the thread (throws SetupError in strict mode if set-up fails).
+  void start(std::int64_t first_deadline_ns = 0);
+  // Any thread; the loop ends after its current cycle.
+  void request_stop() noexcept { stop_.store(true, std::memory_order_release); }
+  void join();
+
+  [[nodiscard]] const CyclicStats& stats() const noexcept { return stats_; }
+  [[nodiscard]] std::int64_t period_ns() const noexcept { return period_ns_; }
+  [[nodiscard]] const SetupReport* setup_report() const noexcept {
+    return thread_ ? &thread_->report() : nullptr;
+  }
+
+ private:
+  ThreadAttrs attrs_;
+  SetupMode mode_;
+  std::int64_t period_ns_;
+  CyclicTask& task_;
+  CyclicStats stats_;
+  std::atomic<bool> stop_{false};
+  std::unique_ptr<RtThread> thread_;
+};
+
+}  // namespace ramp::rt

@@ -1,0 +1,66 @@
+#include "ramp/rt/cyclic_thread.hpp"
+
+#include <stdexcept>
+
+#include "ramp/rt/monotonic_clock.hpp"
+
+namespace ramp::rt {
+namespace {
+
+void add(std::atomic<std::uint64_t>& a, std::uint64_t n) noexcept {
+  a.store(a.load(std::memory_order_relaxed) + n, std::memory_order_relaxed);
+}
+
+}  // namespace
+
+void run_cyclic_loop(std::int64_t period_ns, CyclicTask& task, CyclicStats& stats,
+                     const std::atomic<bool>& stop, std::int64_t start_ns) noexcept {
+  std::int64_t deadline = start_ns > 0 ? start_ns : monotonic_now_ns() + period_ns;
+  CycleInfo info;
+  info.period_ns = period_ns;
+  while (!stop.load(std::memory_order_acquire)) {
+    sleep_until_ns(deadline);
+    const std::int64_t wake = monotonic_now_ns();
+    info.deadline_ns = deadline;
+    info.wake_ns = wake;
+    task.on_cycle(info);
+    const std::int64_t end = monotonic_now_ns();
+    stats.wakeup_latency_ns.record(wake - deadline);
+    stats.loop_time_ns.record(end - wake);
+    add(stats.cycles, 1);
+    ++info.cycle;
+
+    deadline += period_ns;
+    if (end > deadline) {
+      // Overrun: skip every grid point already in the past, stay on the grid.
+      const std::int64_t missed = (end - deadline) / period_ns + 1;
+      deadline += missed * period_ns;
+      add(stats.overruns, 1);
+      add(stats.skipped_periods, static_cast<std::uint64_t>(missed));
+    }
+  }
+}
+
+CyclicThread::CyclicThread(ThreadAttrs attrs, SetupMode mode, std::int64_t period_ns,
+                           CyclicTask& task)
+    : attrs_(std::move(attrs)), mode_(mode), period_ns_(period_ns), task_(task) {
+  if (period_ns <= 0) throw std::invalid_argument("CyclicThread period must be > 0 ns");
+}
+
+CyclicThread::~CyclicThread() {
+  request_stop();
+  join();
+}
+
+void CyclicThread::start(std::int64_t first_deadline_ns) {
+  stop_.store(false, std::memory_order_release);
+  thread_ = std::make_unique<RtThread>(attrs_, mode_, [this, first_deadline_ns] {
+    run_cyclic_loop(period_ns_, task_, stats_, stop_, first_deadline_ns);
+  });
+}
+
+void CyclicThread::join() {
+  if (thread_) thread_->join();
+}
+
+}  // namespace ramp::rt

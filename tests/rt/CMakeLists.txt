@@ -1,0 +1,11 @@
+set(rt_libs ramp_rt)
+ramp_add_test(NAME test_spsc_ring SOURCES test_spsc_ring.cc LIBS ${rt_libs} LABELS "tsan;cross")
+ramp_add_test(NAME test_mailbox SOURCES test_mailbox.cc LIBS ${rt_libs} LABELS "tsan;cross")
+ramp_add_test(NAME test_latency_histogram SOURCES test_latency_histogram.cc LIBS ${rt_libs}
+              LABELS "tsan;cross")
+ramp_add_test(NAME test_cyclic_thread SOURCES test_cyclic_thread.cc LIBS ${rt_libs}
+              LABELS "tsan;cross")
+ramp_add_test(NAME test_thread_setup SOURCES test_thread_setup.cc LIBS ${rt_libs} LABELS "tsan;cross")
+ramp_add_test(NAME test_allocation_counter SOURCES test_allocation_counter.cc
+              LIBS ${rt_libs} ramp_rt_allocation_counter LABELS "cross")
+ramp_add_bench(NAME bench_rt SOURCES bench_rt.cc LIBS ${rt_libs})
