@@ -37,6 +37,7 @@ struct LidarParams {
   std::vector<std::string> allowed_sources;  // empty: any source
   std::string calibration_file;              // Velodyne; empty: built-in table
   std::string metadata_file;                 // Ouster metadata JSON
+  bool check_product_byte = true;            // false: decode a mislabelled sensor (counted)
   double cut_angle_deg = 0.0;
   double slice_deg = 90.0;
   double min_range_m = 0.5;
@@ -53,6 +54,8 @@ struct LidarParams {
     v.text_list("allowed_sources", allowed_sources, "source IPv4 addresses accepted (empty: any)");
     v.text("calibration_file", calibration_file, "Velodyne calibration YAML (empty: built-in)");
     v.text("metadata_file", metadata_file, "Ouster metadata JSON");
+    v.value("check_product_byte", check_product_byte, 0, 1, "",
+            "drop packets whose product byte / profile is not the model's (false: count only)");
     v.value("cut_angle_deg", cut_angle_deg, 0.0, 360.0, "deg", "azimuth where a scan ends");
     v.value("slice_deg", slice_deg, 10.0, 360.0, "deg", "azimuth width of a partial scan");
     v.value("min_range_m", min_range_m, 0.0, 10.0, "m", "returns closer than this are dropped");

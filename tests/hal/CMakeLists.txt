@@ -1,0 +1,3 @@
+# hal tests: decoders against the real captures, pcap, UDP, CAN, fuzzers, the
+# real-kernel SocketCAN run and the benchmarks.
+ramp_add_test(NAME test_hal_velodyne SOURCES test_velodyne.cc LIBS ramp_hal LABELS "cross")
