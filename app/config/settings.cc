@@ -42,9 +42,11 @@ class YamlReader {
   YamlReader(YAML::Node node, std::string path, std::vector<std::string>& problems)
       : node_(std::move(node)), path_(std::move(path)), problems_(problems) {}
 
-  template <class T>
-  void value(std::string_view key, T& field, T min, T max, std::string_view unit,
+  template <class T, class L>
+  void value(std::string_view key, T& field, L min_limit, L max_limit, std::string_view unit,
              std::string_view /*doc*/) {
+    const T min = static_cast<T>(min_limit);
+    const T max = static_cast<T>(max_limit);
     const YAML::Node n = child(key);
     if (!n) return;
     const std::string where = join(path_, key);
@@ -169,8 +171,8 @@ class Describer {
  public:
   explicit Describer(std::ostringstream& out, std::string path = "") : out_(out), path_(path) {}
 
-  template <class T>
-  void value(std::string_view key, T& field, T, T, std::string_view unit, std::string_view doc) {
+  template <class T, class L>
+  void value(std::string_view key, T& field, L, L, std::string_view unit, std::string_view doc) {
     line(key, show(field), unit, doc);
   }
   template <class Enum, std::size_t N>
@@ -200,6 +202,35 @@ class Describer {
     out_ << doc << "\n";
   }
   std::ostringstream& out_;
+  std::string path_;
+};
+
+// Lists every key path.
+class KeyLister {
+ public:
+  KeyLister(std::vector<std::string>& keys, std::string path = "") : keys_(keys), path_(path) {}
+  template <class T, class L>
+  void value(std::string_view key, T&, L, L, std::string_view, std::string_view) {
+    keys_.push_back(join(path_, key));
+  }
+  template <class Enum, std::size_t N>
+  void choice(std::string_view key, Enum&, const core::ChoiceNames<Enum, N>&, std::string_view) {
+    keys_.push_back(join(path_, key));
+  }
+  void text(std::string_view key, std::string&, std::string_view) {
+    keys_.push_back(join(path_, key));
+  }
+  void text_list(std::string_view key, std::vector<std::string>&, std::string_view) {
+    keys_.push_back(join(path_, key));
+  }
+  template <class S>
+  void section(std::string_view key, S& sub) {
+    KeyLister inner(keys_, join(path_, key));
+    sub.visit(inner);
+  }
+
+ private:
+  std::vector<std::string>& keys_;
   std::string path_;
 };
 
@@ -282,6 +313,14 @@ Settings load_settings_file(const std::string& path) {
   std::stringstream text;
   text << in.rdbuf();
   return load_settings_text(text.str(), path);
+}
+
+std::vector<std::string> settings_keys() {
+  std::vector<std::string> keys;
+  KeyLister lister(keys);
+  Settings s;
+  s.visit(lister);
+  return keys;
 }
 
 std::string describe_settings(const Settings& settings) {

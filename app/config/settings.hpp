@@ -58,6 +58,8 @@ Settings default_settings();
 // Throws ConfigError listing every problem.
 Settings load_settings_file(const std::string& path);
 Settings load_settings_text(const std::string& yaml_text, const std::string& origin = "<text>");
+// Every key path of the schema ("map.resolution_m", ...), in schema order.
+std::vector<std::string> settings_keys();
 // Human-readable "key: value  # unit, description" listing of all settings.
 std::string describe_settings(const Settings& settings);
 

@@ -54,7 +54,12 @@ class LatencyHistogram {
     std::uint64_t seen = 0;
     for (int i = 0; i < kBuckets; ++i) {
       seen += snap[i];
-      if (static_cast<double>(seen) >= target) return (lower_bound(i) + upper_bound(i)) / 2;
+      if (static_cast<double>(seen) >= target) {
+        // The bucket midpoint, kept within the observed extremes.
+        const std::uint64_t mid = (lower_bound(i) + upper_bound(i)) / 2;
+        const std::uint64_t hi = max_ns(), lo = min_ns();
+        return mid > hi ? hi : mid < lo ? lo : mid;
+      }
     }
     return max_ns();
   }

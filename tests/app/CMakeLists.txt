@@ -1,0 +1,20 @@
+ramp_add_test(NAME test_settings SOURCES test_settings.cc LIBS ramp_app)
+ramp_add_test(NAME test_image_io SOURCES test_image_io.cc LIBS ramp_app)
+
+# The binary's own surface: help, version, check-config on good and bad files.
+add_test(NAME cli_help COMMAND ramp --help)
+set_tests_properties(cli_help PROPERTIES LABELS "unit;e2e" PASS_REGULAR_EXPRESSION "check-config")
+add_test(NAME cli_version COMMAND ramp --version)
+set_tests_properties(cli_version PROPERTIES LABELS "unit;e2e" PASS_REGULAR_EXPRESSION "ramp [0-9]+\\.[0-9]+")
+foreach(cfg warthog husky sim)
+  add_test(NAME cli_check_config_${cfg} COMMAND ramp check-config ${PROJECT_SOURCE_DIR}/config/${cfg}.yaml)
+  set_tests_properties(cli_check_config_${cfg} PROPERTIES LABELS "unit;e2e"
+                       PASS_REGULAR_EXPRESSION "valid")
+endforeach()
+add_test(NAME cli_check_config_bad
+         COMMAND ramp check-config ${CMAKE_CURRENT_SOURCE_DIR}/data/bad.yaml)
+set_tests_properties(cli_check_config_bad PROPERTIES LABELS "unit;e2e" WILL_FAIL TRUE)
+add_test(NAME cli_check_config_bad_names_key
+         COMMAND ramp check-config ${CMAKE_CURRENT_SOURCE_DIR}/data/bad.yaml)
+set_tests_properties(cli_check_config_bad_names_key PROPERTIES LABELS "unit;e2e"
+                     PASS_REGULAR_EXPRESSION "map\\.resolutoin_m: unknown key")

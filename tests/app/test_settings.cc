@@ -1,0 +1,135 @@
+#include "app/config/settings.hpp"
+
+#include <gtest/gtest.h>
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+
+namespace ramp::app {
+namespace {
+
+std::string config_path(const std::string& name) {
+  return std::string(RAMP_SOURCE_DIR) + "/config/" + name + ".yaml";
+}
+
+std::vector<std::string> problems_of(const std::string& yaml) {
+  try {
+    (void)load_settings_text(yaml, "test.yaml");
+  } catch (const ConfigError& e) {
+    return e.problems();
+  }
+  return {};
+}
+
+bool any_contains(const std::vector<std::string>& lines, const std::string& needle) {
+  return std::any_of(lines.begin(), lines.end(),
+                     [&](const std::string& l) { return l.find(needle) != std::string::npos; });
+}
+
+class ShippedConfig : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(ShippedConfig, LoadsAndValidates) {
+  EXPECT_NO_THROW((void)load_settings_file(config_path(GetParam())));
+}
+
+// Every parameter is written down in every shipped file (with its unit in the
+// key name), so a reader never has to guess a default.
+bool has_key_path(const YAML::Node& node, const std::string& path) {
+  const auto dot = path.find('.');
+  const std::string head = path.substr(0, dot);
+  if (!node.IsMap()) return false;
+  const YAML::Node child = node[head];
+  if (!child.IsDefined()) return false;
+  return dot == std::string::npos || has_key_path(child, path.substr(dot + 1));
+}
+
+TEST_P(ShippedConfig, ListsEveryKey) {
+  const YAML::Node root = YAML::LoadFile(config_path(GetParam()));
+  for (const auto& key : settings_keys()) {
+    EXPECT_TRUE(has_key_path(root, key)) << GetParam() << ".yaml does not set " << key;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(All, ShippedConfig, ::testing::Values("warthog", "husky", "sim"));
+
+TEST(Settings, PlatformsDifferWhereThePaperSaysSo) {
+  const auto warthog = load_settings_file(config_path("warthog"));
+  const auto husky = load_settings_file(config_path("husky"));
+  const auto sim = load_settings_file(config_path("sim"));
+  EXPECT_DOUBLE_EQ(warthog.vehicle.max_wheel_speed_mps, 3.0);
+  EXPECT_DOUBLE_EQ(sim.vehicle.max_wheel_speed_mps, 5.0);
+  EXPECT_DOUBLE_EQ(husky.vehicle.max_wheel_speed_mps, 1.0);
+  EXPECT_NEAR(husky.vehicle.length_m, 0.99, 1e-9);
+  EXPECT_DOUBLE_EQ(warthog.planner.horizon_s, 10.0);
+  EXPECT_DOUBLE_EQ(warthog.planner.rate_hz, 20.0);
+}
+
+TEST(Settings, EmptyFileIsAllDefaults) {
+  const auto s = load_settings_text("", "empty.yaml");
+  EXPECT_DOUBLE_EQ(s.map.resolution_m, core::MapParams{}.resolution_m);
+}
+
+TEST(Settings, OutOfRangeValueNamesKeyValueAndRange) {
+  const auto p = problems_of("map:\n  resolution_m: -1\n");
+  ASSERT_EQ(p.size(), 1u);
+  EXPECT_NE(p[0].find("test.yaml: map.resolution_m: found '-1'"), std::string::npos) << p[0];
+  EXPECT_NE(p[0].find("[0.05, 1] m"), std::string::npos) << p[0];
+}
+
+TEST(Settings, UnknownKeyIsAnError) {
+  const auto p = problems_of("map:\n  resolutoin_m: 0.2\n");
+  ASSERT_EQ(p.size(), 1u);
+  EXPECT_NE(p[0].find("map.resolutoin_m: unknown key"), std::string::npos) << p[0];
+  EXPECT_NE(p[0].find("resolution_m"), std::string::npos) << "lists the known keys: " << p[0];
+  EXPECT_TRUE(any_contains(problems_of("mapp: {}\n"), "mapp: unknown key"));
+}
+
+TEST(Settings, WrongTypesAndChoices) {
+  EXPECT_TRUE(any_contains(problems_of("planner:\n  samples: many\n"),
+                           "planner.samples: found 'many', allowed: an integer in [16, 65536]"));
+  EXPECT_TRUE(any_contains(problems_of("planner:\n  samples: 100.5\n"), "planner.samples"));
+  EXPECT_TRUE(any_contains(problems_of("planner:\n  pipeline: p9\n"),
+                           "planner.pipeline: found 'p9', allowed: one of 'p1' 'p2' 'p3' 'ramp'"));
+  EXPECT_TRUE(any_contains(problems_of("dds:\n  enabled: maybe\n"), "dds.enabled"));
+  EXPECT_TRUE(any_contains(problems_of("map: 3\n"), "map: found '3', allowed: a mapping"));
+  EXPECT_TRUE(any_contains(problems_of("planner:\n  alpha: .nan\n"), "planner.alpha"));
+  EXPECT_TRUE(any_contains(problems_of("lidar:\n  allowed_sources: 1.2.3.4\n"),
+                           "lidar.allowed_sources"));
+}
+
+TEST(Settings, ReportsEveryProblemAtOnce) {
+  const auto p = problems_of("map:\n  size_m: 0\n  resolution_m: 9\nplanner:\n  beta: 2\n");
+  EXPECT_EQ(p.size(), 3u);
+}
+
+TEST(Settings, CrossKeyRules) {
+  EXPECT_TRUE(any_contains(
+      problems_of("map:\n  ground:\n    obstacle_min_height_m: 2.0\n    obstacle_max_height_m: 1.0\n"),
+      "map.ground.obstacle_min_height_m"));
+  EXPECT_TRUE(any_contains(problems_of("planner:\n  horizon_s: 10.01\n"), "planner.horizon_s"));
+  EXPECT_TRUE(any_contains(problems_of("lidar:\n  min_range_m: 5\n  max_range_m: 2\n"),
+                           "lidar.min_range_m"));
+}
+
+TEST(Settings, SyntaxErrorIsAConfigError) {
+  EXPECT_TRUE(any_contains(problems_of("map: [1, 2\n"), "YAML syntax error"));
+}
+
+TEST(Settings, PipelinePresetPicksTheMappingMethod) {
+  EXPECT_EQ(load_settings_text("planner:\n  pipeline: p1\n").map.method, core::MapMethod::kRaytrace);
+  EXPECT_EQ(load_settings_text("planner:\n  pipeline: p2\n").map.method, core::MapMethod::kRaytrace);
+  EXPECT_EQ(load_settings_text("planner:\n  pipeline: p3\n").map.method, core::MapMethod::kInflation);
+  EXPECT_EQ(load_settings_text("planner:\n  pipeline: ramp\n").map.method,
+            core::MapMethod::kInflation);
+}
+
+TEST(Settings, DescribeListsEveryKeyWithItsUnit) {
+  const std::string text = describe_settings(default_settings());
+  for (const auto& key : settings_keys()) {
+    EXPECT_NE(text.find(key + ": "), std::string::npos) << key;
+  }
+  EXPECT_NE(text.find("map.resolution_m: 0.2  # [m]"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace ramp::app
