@@ -1,0 +1,169 @@
+// Ouster decoder against the SDK's own test captures and field digests.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include "capture_util.hpp"
+#include "md5.hpp"
+#include "ramp/hal/lidar/json_value.hpp"
+#include "ramp/hal/lidar/ouster_decoder.hpp"
+#include "shared_data.hpp"
+
+namespace ramp::hal {
+namespace {
+
+using test::shared_path;
+
+std::string slurp(const std::filesystem::path& p) {
+  std::ifstream f(p);
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return ss.str();
+}
+
+LidarParams ouster_params() {
+  LidarParams p;
+  p.model = LidarModel::kOuster;
+  p.min_range_m = 0.0;
+  p.max_range_m = 500.0;
+  return p;
+}
+
+struct Case {
+  const char* pcap;
+  const char* json;
+  const char* digest;
+  int beams;
+};
+
+// Per field, every packet's array in the SDK's shape and width
+// (pixel fields (H, columns_per_packet) row-major; column fields (columns)).
+std::map<std::string, std::string> digests(const std::string& pcap, const ouster::Layout& l) {
+  std::map<std::string, test::Md5> md5;
+  PcapReader reader(pcap);
+  Datagram d;
+  auto put = [&](const char* k, auto v) { md5[k].update(&v, sizeof v); };
+  while (reader.next(d) == PcapReader::Next::kDatagram) {
+    if (d.dst_port != 7502 || d.size != l.packet_bytes()) continue;
+    const ouster::PacketView v(l, d.payload);
+    const int C = l.columns_per_packet, H = l.pixels_per_column;
+    for (int c = 0; c < C; ++c) put("TIMESTAMP", v.timestamp_ns(c));
+    for (int c = 0; c < C; ++c) put("MEASUREMENT_ID", v.measurement_id(c));
+    for (int c = 0; c < C; ++c) put("STATUS", v.status(c));
+    for (int c = 0; c < C; ++c) put("ENCODER_COUNT", v.encoder_count(c));
+    for (int c = 0; c < C; ++c) put("FRAME_ID", v.frame_id(c));
+    for (int r = 0; r < H; ++r) {
+      for (int c = 0; c < C; ++c) {
+        put("RANGE", v.range_mm(c, r));
+        put("SIGNAL", v.signal(c, r));
+        put("NEAR_IR", v.near_ir(c, r));
+        put("FLAGS", v.flags(c, r));
+        if (l.profile == ouster::Profile::kLegacy) {
+          put("REFLECTIVITY", v.reflectivity(c, r));
+        } else {
+          put("REFLECTIVITY", static_cast<std::uint8_t>(v.reflectivity(c, r)));
+          for (int w = 0; w < 3; ++w) {
+            const std::string key = "RAW32_WORD" + std::to_string(w + 1);
+            const std::uint32_t x = v.raw32(c, r, w);
+            md5[key].update(&x, 4);
+          }
+        }
+      }
+    }
+  }
+  std::map<std::string, std::string> out;
+  for (auto& [k, m] : md5) out[k] = m.hex();
+  return out;
+}
+
+class OusterCapture : public ::testing::TestWithParam<Case> {};
+
+TEST_P(OusterCapture, OneFullFrameAndDigests) {
+  const Case c = GetParam();
+  RAMP_REQUIRE_SHARED(std::string("data/lidar/") + c.pcap);
+  const auto meta = load_ouster_metadata(shared_path(std::string("data/lidar/") + c.json));
+  ASSERT_EQ(meta.pixels_per_column, c.beams);
+  OusterDecoder dec(ouster_params(), meta);
+  const auto pcap = shared_path(std::string("data/lidar/") + c.pcap).string();
+  auto scans = test::decode_capture(pcap, dec, 7502, true);
+  ASSERT_EQ(scans.size(), 1u);
+  EXPECT_TRUE(scans[0].info.complete);
+  EXPECT_EQ(dec.last_frame_columns(), 1024);
+  EXPECT_EQ(dec.counters().decoded, 64u);
+  EXPECT_EQ(dec.counters().wrong_size, 0u);
+  EXPECT_EQ(dec.counters().azimuth_gaps, 0u);
+  EXPECT_EQ(dec.counters().bad_column, 0u);
+  EXPECT_GT(scans[0].points.size(), 1024u * c.beams / 4);
+  for (const auto& p : scans[0].points) {
+    ASSERT_TRUE(std::isfinite(p.x_m) && std::isfinite(p.y_m) && std::isfinite(p.z_m));
+    ASSERT_LT(p.ring, c.beams);
+    ASSERT_GE(p.time_s, 0.0f);
+    ASSERT_LT(p.time_s, 0.11f);  // one 10 Hz turn
+  }
+
+  const JsonValue ref = JsonValue::parse(slurp(shared_path(std::string("data/lidar/ref/") + c.digest)));
+  const auto ours = digests(pcap, dec.layout());
+  int checked = 0;
+  for (const auto& [field, hash] : ref.at("packet_hash").object) {
+    // LEGACY has no FLAGS channel: the SDK's FLAGS array for a LEGACY packet
+    // is not a function of the packet bytes we could reproduce (all zeros,
+    // the range word's top bits and every other byte/width were tried), so
+    // that single digest is left out.
+    if (field == "FLAGS" && dec.layout().profile == ouster::Profile::kLegacy) continue;
+    ASSERT_TRUE(ours.count(field)) << field;
+    EXPECT_EQ(ours.at(field), hash.as_string()) << field;
+    ++checked;
+  }
+  EXPECT_GE(checked, 9);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Captures, OusterCapture,
+    ::testing::Values(Case{"ouster_OS-1-32-G_v2.1.1_1024x10_legacy.pcap",
+                           "ouster_OS-1-32-G_v2.1.1_1024x10_legacy.json",
+                           "ouster_OS-1-32-G_v2.1.1_1024x10_digest.json", 32},
+                      Case{"ouster_OS-2-128-U1_v2.3.0_1024x10_RNG19.pcap",
+                           "ouster_OS-2-128-U1_v2.3.0_1024x10_RNG19.json",
+                           "ouster_OS-2-128-U1_v2.3.0_1024x10_digest.json", 128}));
+
+TEST(Ouster, LatePacketsAndWrongSizeAreCounted) {
+  RAMP_REQUIRE_SHARED("data/lidar/ouster_OS-1-32-G_v2.1.1_1024x10_legacy.pcap");
+  const auto meta = load_ouster_metadata(
+      shared_path("data/lidar/ouster_OS-1-32-G_v2.1.1_1024x10_legacy.json"));
+  OusterDecoder dec(ouster_params(), meta);
+  PcapReader reader(shared_path("data/lidar/ouster_OS-1-32-G_v2.1.1_1024x10_legacy.pcap").string());
+  Datagram d;
+  std::vector<std::vector<std::uint8_t>> pkts;
+  while (reader.next(d) == PcapReader::Next::kDatagram) {
+    pkts.emplace_back(d.payload, d.payload + d.size);
+  }
+  ASSERT_EQ(pkts.size(), 64u);
+  // Skip packet 10: a gap of 16 measurement ids.
+  for (std::size_t i = 0; i < pkts.size(); ++i) {
+    if (i != 10) dec.decode(pkts[i].data(), pkts[i].size(), 0.0);
+  }
+  EXPECT_EQ(dec.counters().azimuth_gaps, 1u);
+  dec.flush();
+  EXPECT_TRUE(dec.assembler().scan_ready());
+  EXPECT_FALSE(dec.assembler().completed_info().complete);
+  // Packet 10 arrives after its frame was handed out: late.
+  EXPECT_EQ(dec.decode(pkts[10].data(), pkts[10].size(), 0.0), DecodeStatus::kLate);
+  EXPECT_EQ(dec.counters().late_packets, 1u);
+  EXPECT_EQ(dec.decode(pkts[10].data(), 1212, 0.0), DecodeStatus::kWrongSize);
+  // A 128-beam RNG19 packet fed to the 32-beam LEGACY decoder: wrong size.
+  std::vector<std::uint8_t> big(24832, 0);
+  EXPECT_EQ(dec.decode(big.data(), big.size(), 0.0), DecodeStatus::kWrongSize);
+  EXPECT_EQ(dec.counters().wrong_size, 2u);
+}
+
+TEST(Ouster, MetadataErrorsAreClear) {
+  EXPECT_THROW(parse_ouster_metadata("{"), std::runtime_error);
+  EXPECT_THROW(parse_ouster_metadata("{\"data_format\": {}}"), std::runtime_error);
+  EXPECT_THROW(load_ouster_metadata("/nonexistent.json"), std::runtime_error);
+}
+
+}  // namespace
+}  // namespace ramp::hal
