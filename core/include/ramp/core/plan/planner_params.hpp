@@ -14,6 +14,19 @@ inline constexpr ChoiceNames<Pipeline, 4> kPipelineNames{{{"p1", Pipeline::kP1},
                                                           {"p3", Pipeline::kP3},
                                                           {"ramp", Pipeline::kRamp}}};
 
+// Which objective ranks the rollouts (docs/planner.md gives both exactly).
+enum class CostKind { kRamp, kMinTime };
+inline constexpr ChoiceNames<CostKind, 2> kCostKindNames{
+    {{"ramp", CostKind::kRamp}, {"min_time", CostKind::kMinTime}}};
+
+// How rollouts treat unknown cells: as free space (pipeline 1), as obstacles
+// (pipelines 2, 3) or as traversable space the cost function prices (RAMP).
+enum class UnknownSpace { kFree, kImpenetrable, kCosted };
+inline constexpr ChoiceNames<UnknownSpace, 3> kUnknownSpaceNames{
+    {{"free", UnknownSpace::kFree},
+     {"impenetrable", UnknownSpace::kImpenetrable},
+     {"costed", UnknownSpace::kCosted}}};
+
 struct VehicleParams {
   double length_m = 1.52;
   double width_m = 1.38;
@@ -57,12 +70,18 @@ struct RiskParams {
 
 struct PlannerParams {
   Pipeline pipeline = Pipeline::kRamp;
+  // Set by apply_pipeline_preset() from `pipeline`; the struct defaults are RAMP's.
+  CostKind cost = CostKind::kRamp;
+  UnknownSpace unknown_space = UnknownSpace::kCosted;
+  bool risk_constraints = true;
   double horizon_s = 10.0;
   double rate_hz = 20.0;
   int samples = 8192;
+  int iterations = 1;  // MPPI iterations per plan() call (one call per cycle)
   int threads = 2;
   double noise_std_mps = 0.8;
-  double temperature = 1.0;
+  double temperature = 0.1;
+  int smoothing_half_window = 4;  // Savitzky-Golay window 2n+1 on the mean controls; 0 = off
   double alpha = 60.0;
   double beta = 0.99;
   double gamma = 50.0;
@@ -74,12 +93,25 @@ struct PlannerParams {
   void visit(V& v) {
     v.choice("pipeline", pipeline, kPipelineNames,
              "mapping + cost + unknown-space preset of Table I");
+    v.choice("cost", cost, kCostKindNames,
+             "rollout objective: ramp = equation (1), min_time = fixed-horizon baseline "
+             "(set by the pipeline preset)");
+    v.choice("unknown_space", unknown_space, kUnknownSpaceNames,
+             "unknown cells: free, impenetrable, or costed by the objective "
+             "(set by the pipeline preset)");
+    v.value("risk_constraints", risk_constraints, false, true, "",
+            "enforce slope, heading-on-slope and tip limits (set by the pipeline preset)");
     v.value("horizon_s", horizon_s, 0.5, 30.0, "s", "planning horizon T");
     v.value("rate_hz", rate_hz, 1.0, 100.0, "Hz", "planner frequency f; rollout step 1/f");
-    v.value("samples", samples, 16, 65536, "", "MPPI rollouts K per iteration");
+    v.value("samples", samples, 16, 65536, "",
+            "MPPI rollouts K per iteration (rounded up to a multiple of 64)");
+    v.value("iterations", iterations, 1, 1000, "", "MPPI iterations per planning cycle");
     v.value("threads", threads, 1, 64, "", "TBB arena concurrency for the planner");
     v.value("noise_std_mps", noise_std_mps, 0.0, 10.0, "m/s", "wheel velocity noise std");
-    v.value("temperature", temperature, 1e-6, 1e6, "", "MPPI temperature lambda");
+    v.value("temperature", temperature, 1e-6, 1e6, "",
+            "MPPI temperature, relative to the mean minus the minimum feasible cost");
+    v.value("smoothing_half_window", smoothing_half_window, 0, 20, "steps",
+            "Savitzky-Golay half window n (window 2n+1) on the controls; 0 = off");
     v.value("alpha", alpha, 0.0, 1e4, "", "weight of the unknown-space speed term");
     v.value("beta", beta, 0.5, 1.0, "", "weight of the TTR term vs the transition term");
     v.value("gamma", gamma, 0.0, 1e4, "", "weight of squared times");

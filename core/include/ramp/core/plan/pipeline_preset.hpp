@@ -1,0 +1,17 @@
+// The pipelines of Table I of the paper as named presets.
+#pragma once
+
+#include "ramp/core/map/map_params.hpp"
+#include "ramp/core/plan/planner_params.hpp"
+
+namespace ramp::core {
+
+// Sets map.method and planner.{pipeline, cost, unknown_space, risk_constraints}:
+//   p1:   raytracing, min-time MPPI, unknown free
+//   p2:   raytracing, min-time MPPI, unknown impenetrable
+//   p3:   ground point inflation, min-time MPPI, unknown impenetrable
+//   ramp: ground point inflation, equation (1), unknown costed, risk constraints
+// Leaves every other field alone. Configuration time; any thread.
+void apply_pipeline_preset(Pipeline pipeline, MapParams& map, PlannerParams& planner) noexcept;
+
+}  // namespace ramp::core

@@ -1,0 +1,61 @@
+// Variable-horizon MPPI with 3D risk constraints (sections III-IV of the paper).
+//
+// Threading: construct and configure on any thread; plan() and evaluate() from
+// one thread at a time. plan() runs its rollouts in its own tbb::task_arena of
+// PlannerParams::threads slots, so it never competes for more cores than that.
+// Real-time: after the first plan() (or reserve_map() with the largest map),
+// plan() and evaluate() allocate nothing, take no lock, log nothing and throw nothing.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+
+#include "ramp/core/plan/planner_params.hpp"
+#include "ramp/core/plan/trajectory.hpp"
+#include "ramp/core/terrain_map.hpp"
+
+namespace ramp::core {
+
+class Planner {
+ public:
+  // Sizes every buffer. Throws std::invalid_argument on parameters it cannot use.
+  Planner(const PlannerParams& planner, const VehicleParams& vehicle, const RiskParams& risk);
+  ~Planner();
+  Planner(const Planner&) = delete;
+  Planner& operator=(const Planner&) = delete;
+
+  // Optional: pre-sizes the packed map so even the first plan() does not allocate.
+  void reserve_map(int width, int height);
+
+  // One planning cycle: warm start (the last sequence shifted by one step),
+  // PlannerParams::iterations MPPI iterations, then the returned trajectory.
+  // Call once per period 1 / rate_hz with the latest map snapshot and state.
+  // Never returns a non-finite command: on kAllInfeasible or kBadInput the
+  // trajectory is a controlled stop (wheels ramped to zero at the wheel
+  // acceleration limit).
+  PlanStatus plan(const TerrainMap& map, const VehicleState& state, const GoalPoint& goal) noexcept;
+
+  [[nodiscard]] const Trajectory& trajectory() const noexcept;
+  // The wheel speeds to command now (points[1] of trajectory()).
+  [[nodiscard]] float command_left_mps() const noexcept;
+  [[nodiscard]] float command_right_mps() const noexcept;
+
+  // Forgets the warm start (new goal far away, after a stop by the operator...).
+  void reset() noexcept;
+
+  // Cost of one given control sequence (steps() values per wheel), exactly as
+  // the rollouts compute it. For tests and tools.
+  RolloutCost evaluate(const TerrainMap& map, const VehicleState& state, const GoalPoint& goal,
+                       const float* v_left_mps, const float* v_right_mps) noexcept;
+
+  [[nodiscard]] int steps() const noexcept;    // rollout steps N = horizon * rate
+  [[nodiscard]] int samples() const noexcept;  // K, rounded up to the lane block
+  // Sample-steps per iteration, for throughput figures.
+  [[nodiscard]] std::int64_t sample_steps() const noexcept;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace ramp::core

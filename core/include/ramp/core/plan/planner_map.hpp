@@ -1,0 +1,62 @@
+// The planner's own copy of the terrain: one packed 32-bit record per cell,
+// with a one-cell border so that a rollout clamps its cell coordinates into
+// the padded grid instead of testing bounds (the border reads as "outside").
+//
+// Record layout (everything a rollout step needs in one gather):
+//   bits 0-1   CellKind, already resolved for the unknown-space mode and the
+//              slope limit lambda1
+//   bit 2      heading constrained: xi_min <= slope <= lambda1 and the ascent
+//              direction is known
+//   bits 16-31 ascent yaw modulo pi, in units of pi / 65536 (the heading
+//              constraint does not tell ascent from descent)
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "ramp/core/plan/planner_params.hpp"
+#include "ramp/core/terrain_map.hpp"
+
+namespace ramp::core {
+
+enum class CellKind : std::uint32_t {
+  kKnown = 0,    // free (or unknown when unknown space counts as free)
+  kUnknown = 1,  // unknown and costed by the objective
+  kBlocked = 2,  // occupied, or unknown when unknown space is impenetrable
+  kTooSteep = 3  // slope above lambda1 (risk constraints on)
+};
+
+inline constexpr std::uint32_t kCellKindMask = 0x3u;
+inline constexpr std::uint32_t kCellHeadingBit = 0x4u;
+inline constexpr int kCellYawShift = 16;
+inline constexpr float kCellYawUnitRad = 3.14159265358979f / 65536.0f;
+
+class PlannerMap {
+ public:
+  // Sizes the storage for maps up to width x height cells. Allocates.
+  void reserve(int width, int height);
+
+  // Packs the snapshot. Allocates only when the map has more cells than any
+  // before (so not at all after reserve() or the first cycle); returns false
+  // when that allocation fails or the snapshot is malformed.
+  [[nodiscard]] bool build(const TerrainMap& map, const PlannerParams& planner,
+                           const RiskParams& risk) noexcept;
+
+  // Padded grid: (width + 2) x (height + 2); padded cell (c + 1, r + 1) is map cell (c, r).
+  [[nodiscard]] const std::uint32_t* cells() const noexcept { return cells_.data(); }
+  [[nodiscard]] int padded_width() const noexcept { return padded_width_; }
+  [[nodiscard]] int padded_height() const noexcept { return padded_height_; }
+  [[nodiscard]] double origin_x_m() const noexcept { return origin_x_m_; }
+  [[nodiscard]] double origin_y_m() const noexcept { return origin_y_m_; }
+  [[nodiscard]] double resolution_m() const noexcept { return resolution_m_; }
+
+ private:
+  std::vector<std::uint32_t> cells_;
+  int padded_width_ = 0;
+  int padded_height_ = 0;
+  double origin_x_m_ = 0.0;
+  double origin_y_m_ = 0.0;
+  double resolution_m_ = 1.0;
+};
+
+}  // namespace ramp::core

@@ -1,0 +1,415 @@
+// MPPI driver: buffers, the TBB arena, weights, update, warm start and the
+// returned trajectory. The per-step work is in rollout_kernel.hpp.
+#include "ramp/core/plan/planner.hpp"
+
+#include <oneapi/tbb/blocked_range.h>
+#include <oneapi/tbb/parallel_for.h>
+#include <oneapi/tbb/partitioner.h>
+#include <oneapi/tbb/task_arena.h>
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <vector>
+
+#include "ramp/core/plan/planner_map.hpp"
+#include "rollout_kernel.hpp"
+#include "savitzky_golay.hpp"
+
+namespace ramp::core {
+namespace {
+
+using plan_detail::KernelInput;
+using plan_detail::Recorder;
+using plan_detail::rollout_block;
+
+constexpr int kLanes = 64;          // samples per rollout block
+constexpr int kStepsPerTask = 8;    // steps per task of the weighted update
+constexpr double kGravity = 9.80665;
+constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
+
+bool finite_state(const VehicleState& s) noexcept {
+  return std::isfinite(s.x_m) && std::isfinite(s.y_m) && std::isfinite(s.yaw_rad) &&
+         std::isfinite(s.v_left_mps) && std::isfinite(s.v_right_mps);
+}
+
+float wrap_pi(float a) noexcept {
+  const double w = std::remainder(static_cast<double>(a), 2.0 * 3.14159265358979323846);
+  return static_cast<float>(w);
+}
+
+}  // namespace
+
+struct Planner::Impl {
+  PlannerParams params;
+  VehicleParams vehicle;
+  RiskParams risk;
+  int steps = 0;
+  int samples = 0;
+  float dt_s = 0.05f;
+  float track_eff_m = 1.0f;
+  PlannerMap map;
+  std::vector<float> mean_left, mean_right;    // the control sequence, steps
+  std::vector<float> applied_left, applied_right;  // [t * samples + k]
+  std::vector<float> cost, weight;             // samples
+  std::vector<float> rec_x, rec_y, rec_yaw, rec_vl, rec_vr;  // steps + 1
+  plan_detail::SavitzkyGolay smoother;
+  Trajectory trajectory;
+  tbb::task_arena arena;
+  std::uint32_t iteration = 0;
+  bool warm = false;
+
+  Impl(const PlannerParams& p, const VehicleParams& v, const RiskParams& r)
+      : params(p),
+        vehicle(v),
+        risk(r),
+        steps(static_cast<int>(std::lround(p.horizon_s * p.rate_hz))),
+        samples((std::max(p.samples, 2) + kLanes - 1) / kLanes * kLanes),
+        dt_s(static_cast<float>(1.0 / p.rate_hz)),
+        track_eff_m(static_cast<float>(v.track_width_m * v.track_slip_factor)),
+        smoother(p.smoothing_half_window, std::max(steps, 1)),
+        arena(std::max(p.threads, 1)) {
+    if (steps < 1 || steps > 100000) throw std::invalid_argument("planner: horizon_s * rate_hz");
+    if (!(track_eff_m > 0.0f)) throw std::invalid_argument("planner: effective track width");
+    const auto n = static_cast<std::size_t>(steps);
+    const auto nk = n * static_cast<std::size_t>(samples);
+    mean_left.assign(n, 0.0f);
+    mean_right.assign(n, 0.0f);
+    applied_left.assign(nk, 0.0f);
+    applied_right.assign(nk, 0.0f);
+    cost.assign(static_cast<std::size_t>(samples), 0.0f);
+    weight.assign(static_cast<std::size_t>(samples), 0.0f);
+    for (auto* b : {&rec_x, &rec_y, &rec_yaw, &rec_vl, &rec_vr}) b->assign(n + 1, 0.0f);
+    trajectory.points.assign(n + 1, TrajectoryPoint{});
+    trajectory.dt_s = dt_s;
+  }
+
+  KernelInput input(const VehicleState& st, const GoalPoint& goal) const noexcept {
+    KernelInput in;
+    in.steps = steps;
+    in.samples = samples;
+    in.dt_s = dt_s;
+    in.max_wheel_mps = static_cast<float>(vehicle.max_wheel_speed_mps);
+    in.max_dv_mps = static_cast<float>(vehicle.max_wheel_accel_mps2) * dt_s;
+    in.inv_track_m = 1.0f / track_eff_m;
+    in.noise_std_mps = static_cast<float>(params.noise_std_mps);
+    in.cells = map.cells();
+    in.stride = map.padded_width();
+    const double inv_res = 1.0 / map.resolution_m();
+    in.inv_res = static_cast<float>(inv_res);
+    in.col0 = static_cast<float>((st.x_m - map.origin_x_m()) * inv_res + 1.0);
+    in.row0 = static_cast<float>((st.y_m - map.origin_y_m()) * inv_res + 1.0);
+    in.col_max = static_cast<float>(map.padded_width() - 1);
+    in.row_max = static_cast<float>(map.padded_height() - 1);
+    in.goal_x = static_cast<float>(goal.x_m - st.x_m);
+    in.goal_y = static_cast<float>(goal.y_m - st.y_m);
+    in.goal_r2 = static_cast<float>(params.goal_radius_m * params.goal_radius_m);
+    in.inv_s2 = static_cast<float>(1.0 / (params.s_default_mps * params.s_default_mps));
+    in.alpha = static_cast<float>(params.alpha);
+    in.beta = static_cast<float>(params.beta);
+    in.gamma = static_cast<float>(params.gamma);
+    if (params.risk_constraints) {
+      in.tip_limit = static_cast<float>(risk.tip_safety_factor * vehicle.track_width_m *
+                                        kGravity / (2.0 * vehicle.cog_height_m));
+      in.heading_limit_rad = static_cast<float>(risk.max_heading_dev_deg * kDegToRad);
+    }
+    in.yaw0 = static_cast<float>(st.yaw_rad);
+    in.cos0 = static_cast<float>(std::cos(st.yaw_rad));
+    in.sin0 = static_cast<float>(std::sin(st.yaw_rad));
+    in.v_left0 = static_cast<float>(st.v_left_mps);
+    in.v_right0 = static_cast<float>(st.v_right_mps);
+    in.key0 = static_cast<std::uint32_t>(params.seed);
+    in.key1 = static_cast<std::uint32_t>(params.seed >> 32);
+    in.mean_left = mean_left.data();
+    in.mean_right = mean_right.data();
+    return in;
+  }
+
+  // Runs one sequence (no noise) through the kernel.
+  template <bool kRecord>
+  RolloutCost run_one(const KernelInput& base, const float* left, const float* right) noexcept {
+    KernelInput in = base;
+    in.mean_left = left;
+    in.mean_right = right;
+    RolloutCost out;
+    float c = 0.0f;
+    Recorder rec{rec_x.data(), rec_y.data(), rec_yaw.data(), rec_vl.data(), rec_vr.data()};
+    const Recorder* r = kRecord ? &rec : nullptr;
+    if (params.cost == CostKind::kRamp) {
+      rollout_block<CostKind::kRamp, 1, false, false>(in, 0, &c, nullptr, nullptr, &out, r);
+    } else {
+      rollout_block<CostKind::kMinTime, 1, false, false>(in, 0, &c, nullptr, nullptr, &out, r);
+    }
+    return out;
+  }
+
+  void rollouts(const KernelInput& in) noexcept {
+    const int blocks = samples / kLanes;
+    const bool ramp = params.cost == CostKind::kRamp;
+    arena.execute([&] {
+      tbb::parallel_for(
+          tbb::blocked_range<int>(0, blocks, 1),
+          [&](const tbb::blocked_range<int>& r) {
+            for (int b = r.begin(); b < r.end(); ++b) {
+              const int k0 = b * kLanes;
+              if (ramp) {
+                rollout_block<CostKind::kRamp, kLanes, true, true>(
+                    in, k0, cost.data() + k0, applied_left.data(), applied_right.data(), nullptr,
+                    nullptr);
+              } else {
+                rollout_block<CostKind::kMinTime, kLanes, true, true>(
+                    in, k0, cost.data() + k0, applied_left.data(), applied_right.data(), nullptr,
+                    nullptr);
+              }
+            }
+          },
+          tbb::simple_partitioner());
+    });
+  }
+
+  // Importance weights. Serial and in sample order, so the result does not
+  // depend on the thread count. Returns the number of feasible samples.
+  int weights(int& best) noexcept {
+    float cmin = plan_detail::kInfCost;
+    double sum = 0.0;
+    int feasible = 0;
+    best = -1;
+    for (int k = 0; k < samples; ++k) {
+      const float c = cost[k];
+      if (!(c < plan_detail::kInfCost)) continue;  // infeasible (or NaN): weight 0
+      ++feasible;
+      sum += c;
+      if (c < cmin) {
+        cmin = c;
+        best = k;
+      }
+    }
+    if (feasible == 0) return 0;
+    // Temperature relative to the spread of feasible costs: the objective's
+    // scale changes by orders of magnitude with the distance to the goal.
+    const double spread = sum / feasible - cmin;
+    const double inv_scale = spread > 0.0 ? 1.0 / (params.temperature * spread) : 0.0;
+    double wsum = 0.0;
+    for (int k = 0; k < samples; ++k) {
+      const float c = cost[k];
+      const double w = c < plan_detail::kInfCost ? std::exp(-(c - cmin) * inv_scale) : 0.0;
+      weight[k] = static_cast<float>(w);
+      wsum += w;
+    }
+    const auto inv = static_cast<float>(1.0 / wsum);
+    for (int k = 0; k < samples; ++k) weight[k] *= inv;
+    return feasible;
+  }
+
+  // mean[t] = sum_k w_k u_k[t], over applied (limited) wheel speeds. Each step
+  // is summed by one task in a fixed order.
+  void update() noexcept {
+    const int tasks = (steps + kStepsPerTask - 1) / kStepsPerTask;
+    arena.execute([&] {
+      tbb::parallel_for(
+          tbb::blocked_range<int>(0, tasks, 1),
+          [&](const tbb::blocked_range<int>& r) {
+            for (int task = r.begin(); task < r.end(); ++task) {
+              const int t_end = std::min(steps, (task + 1) * kStepsPerTask);
+              for (int t = task * kStepsPerTask; t < t_end; ++t) {
+                mean_left[t] = weighted_sum(applied_left.data() + std::size_t(t) * samples);
+                mean_right[t] = weighted_sum(applied_right.data() + std::size_t(t) * samples);
+              }
+            }
+          },
+          tbb::simple_partitioner());
+    });
+  }
+
+  float weighted_sum(const float* __restrict u) const noexcept {
+    const float* __restrict w = weight.data();
+    constexpr int kAcc = 16;
+    float acc[kAcc] = {};
+    for (int k = 0; k < samples; k += kAcc) {
+      for (int j = 0; j < kAcc; ++j) acc[j] += w[k + j] * u[k + j];
+    }
+    float total = 0.0f;
+    for (float a : acc) total += a;
+    return total;
+  }
+
+  void copy_sample(int k) noexcept {
+    for (int t = 0; t < steps; ++t) {
+      mean_left[t] = applied_left[std::size_t(t) * samples + k];
+      mean_right[t] = applied_right[std::size_t(t) * samples + k];
+    }
+  }
+
+  // One MPPI iteration; false when every rollout was infeasible.
+  bool iterate(KernelInput in, float v_left0, float v_right0, int& feasible) noexcept {
+    in.iteration = iteration++;
+    rollouts(in);
+    int best = -1;
+    feasible = weights(best);
+    if (feasible == 0) return false;
+    update();
+    smoother.apply(mean_left.data(), v_left0);
+    smoother.apply(mean_right.data(), v_right0);
+    // The average of feasible rollouts can cut a corner: fall back to the best one.
+    if (!run_one<false>(in, mean_left.data(), mean_right.data()).feasible()) copy_sample(best);
+    return true;
+  }
+
+  void shift() noexcept {
+    std::copy(mean_left.begin() + 1, mean_left.end(), mean_left.begin());
+    std::copy(mean_right.begin() + 1, mean_right.end(), mean_right.begin());
+  }
+
+  // Fills the trajectory from the recorder (after run_one<true>).
+  void fill(const VehicleState& st, const TerrainMap& terrain) noexcept {
+    const float inv_track = 1.0f / track_eff_m;
+    for (int i = 0; i <= steps; ++i) {
+      TrajectoryPoint& p = trajectory.points[i];
+      p.t_s = static_cast<float>(i) * dt_s;
+      p.x_m = st.x_m + rec_x[i];
+      p.y_m = st.y_m + rec_y[i];
+      p.yaw_rad = wrap_pi(rec_yaw[i]);
+      p.v_left_mps = rec_vl[i];
+      p.v_right_mps = rec_vr[i];
+      p.v_mps = 0.5f * (rec_vl[i] + rec_vr[i]);
+      p.omega_radps = (rec_vr[i] - rec_vl[i]) * inv_track;
+      p.cell = CellState::kUnknown;
+      p.slope_rad = NAN;
+      const double fc = std::floor((p.x_m - terrain.origin_x_m) / terrain.resolution_m);
+      const double fr = std::floor((p.y_m - terrain.origin_y_m) / terrain.resolution_m);
+      if (fc >= 0.0 && fr >= 0.0 && fc < terrain.width && fr < terrain.height) {
+        const std::size_t idx = terrain.index(static_cast<int>(fc), static_cast<int>(fr));
+        if (idx < terrain.state.size()) p.cell = terrain.state[idx];
+        if (idx < terrain.slope_rad.size()) p.slope_rad = terrain.slope_rad[idx];
+      }
+    }
+  }
+
+  bool finite_trajectory() const noexcept {
+    for (const auto& p : trajectory.points) {
+      if (!std::isfinite(p.x_m) || !std::isfinite(p.y_m) || !std::isfinite(p.v_left_mps) ||
+          !std::isfinite(p.v_right_mps) || !std::isfinite(p.yaw_rad)) {
+        return false;
+      }
+    }
+    return true;
+  }
+
+  // Bad input: no map or state to simulate in. Ramp the wheels down from the
+  // current speeds where they are finite, and stay where we are.
+  void blind_stop(const VehicleState& st) noexcept {
+    const float dv = static_cast<float>(vehicle.max_wheel_accel_mps2) * dt_s;
+    float vl = std::isfinite(st.v_left_mps) ? static_cast<float>(st.v_left_mps) : 0.0f;
+    float vr = std::isfinite(st.v_right_mps) ? static_cast<float>(st.v_right_mps) : 0.0f;
+    const double x = std::isfinite(st.x_m) ? st.x_m : 0.0;
+    const double y = std::isfinite(st.y_m) ? st.y_m : 0.0;
+    const float yaw = std::isfinite(st.yaw_rad) ? wrap_pi(static_cast<float>(st.yaw_rad)) : 0.0f;
+    for (int i = 0; i <= steps; ++i) {
+      TrajectoryPoint& p = trajectory.points[i];
+      p = TrajectoryPoint{};
+      p.t_s = static_cast<float>(i) * dt_s;
+      p.x_m = x;
+      p.y_m = y;
+      p.yaw_rad = yaw;
+      p.v_left_mps = vl;
+      p.v_right_mps = vr;
+      p.v_mps = 0.5f * (vl + vr);
+      p.omega_radps = (vr - vl) / track_eff_m;
+      vl = std::clamp(0.0f, vl - dv, vl + dv);
+      vr = std::clamp(0.0f, vr - dv, vr + dv);
+    }
+    trajectory.cost = plan_detail::kInfCost;
+    trajectory.reaches_goal = false;
+    trajectory.time_to_reach_s = 0.0f;
+    std::fill(mean_left.begin(), mean_left.end(), 0.0f);
+    std::fill(mean_right.begin(), mean_right.end(), 0.0f);
+  }
+
+  PlanStatus plan(const TerrainMap& terrain, const VehicleState& st, const GoalPoint& goal) noexcept {
+    trajectory.feasible_samples = 0;
+    if (!finite_state(st) || !std::isfinite(goal.x_m) || !std::isfinite(goal.y_m) ||
+        !map.build(terrain, params, risk)) {
+      blind_stop(st);
+      warm = false;
+      return trajectory.status = PlanStatus::kBadInput;
+    }
+    const KernelInput in = input(st, goal);
+    if (warm) {
+      shift();
+    } else {
+      // Cold start: hold the current wheel speeds.
+      std::fill(mean_left.begin(), mean_left.end(), in.v_left0);
+      std::fill(mean_right.begin(), mean_right.end(), in.v_right0);
+    }
+    bool any = false;
+    int feasible = 0;
+    for (int it = 0; it < params.iterations; ++it) {
+      any = iterate(in, in.v_left0, in.v_right0, feasible);
+    }
+    trajectory.feasible_samples = feasible;
+    PlanStatus status = PlanStatus::kOk;
+    if (!any) {
+      // Controlled stop: the kernel turns a zero target into braking at the limit.
+      std::fill(mean_left.begin(), mean_left.end(), 0.0f);
+      std::fill(mean_right.begin(), mean_right.end(), 0.0f);
+      status = PlanStatus::kAllInfeasible;
+    }
+    const RolloutCost c = run_one<true>(in, mean_left.data(), mean_right.data());
+    fill(st, terrain);
+    if (!finite_trajectory()) {
+      blind_stop(st);
+      warm = false;
+      return trajectory.status = PlanStatus::kBadInput;
+    }
+    trajectory.cost = c.total;
+    trajectory.reaches_goal = c.reaches_goal;
+    trajectory.time_to_reach_s = c.time_to_reach_s;
+    warm = true;
+    return trajectory.status = status;
+  }
+};
+
+Planner::Planner(const PlannerParams& planner, const VehicleParams& vehicle,
+                 const RiskParams& risk)
+    : impl_(std::make_unique<Impl>(planner, vehicle, risk)) {}
+
+Planner::~Planner() = default;
+
+void Planner::reserve_map(int width, int height) { impl_->map.reserve(width, height); }
+
+PlanStatus Planner::plan(const TerrainMap& map, const VehicleState& state,
+                         const GoalPoint& goal) noexcept {
+  return impl_->plan(map, state, goal);
+}
+
+const Trajectory& Planner::trajectory() const noexcept { return impl_->trajectory; }
+
+float Planner::command_left_mps() const noexcept {
+  return impl_->trajectory.points[1].v_left_mps;
+}
+
+float Planner::command_right_mps() const noexcept {
+  return impl_->trajectory.points[1].v_right_mps;
+}
+
+void Planner::reset() noexcept { impl_->warm = false; }
+
+RolloutCost Planner::evaluate(const TerrainMap& map, const VehicleState& state,
+                              const GoalPoint& goal, const float* v_left_mps,
+                              const float* v_right_mps) noexcept {
+  RolloutCost out;
+  if (!finite_state(state) || !impl_->map.build(map, impl_->params, impl_->risk)) {
+    out.total = plan_detail::kInfCost;
+    out.violations = kViolationBlocked;
+    return out;
+  }
+  return impl_->run_one<false>(impl_->input(state, goal), v_left_mps, v_right_mps);
+}
+
+int Planner::steps() const noexcept { return impl_->steps; }
+int Planner::samples() const noexcept { return impl_->samples; }
+std::int64_t Planner::sample_steps() const noexcept {
+  return static_cast<std::int64_t>(impl_->steps) * impl_->samples;
+}
+
+}  // namespace ramp::core

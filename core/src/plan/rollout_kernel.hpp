@@ -1,0 +1,310 @@
+// The fused rollout: noise, skid-steer dynamics, one packed map read, the risk
+// constraints and the cost, one step at a time for a block of L samples.
+// The state of the block lives in small lane arrays (structure of arrays), so
+// each statement of the step is one loop over lanes that clang turns into
+// AVX-512 / NEON code, the map read into a gather. Nothing is stored per step
+// except the applied wheel speeds, which the MPPI update needs.
+//
+// One template serves the K-sample rollouts (L = 64, with noise) and the
+// evaluation of a single sequence (L = 1, no noise), so the returned
+// trajectory is costed by exactly the code that ranked the samples.
+#pragma once
+
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+
+#include "philox.hpp"
+#include "ramp/core/plan/planner_map.hpp"
+#include "ramp/core/plan/planner_params.hpp"
+#include "ramp/core/plan/trajectory.hpp"
+
+namespace ramp::core::plan_detail {
+
+// The lane loops touch only lane arrays, the read-only map and the per-step
+// slices of the stored controls, which never overlap: tell the vectoriser so
+// (otherwise clang gives up on "cannot identify array bounds" for the gather).
+#if defined(__clang__)
+#define RAMP_LANE_LOOP _Pragma("clang loop vectorize(assume_safety)")
+#elif defined(__GNUC__)
+#define RAMP_LANE_LOOP _Pragma("GCC ivdep")
+#else
+#define RAMP_LANE_LOOP
+#endif
+
+inline constexpr float kPif = 3.14159265358979f;
+inline constexpr float kInfCost = INFINITY;
+inline constexpr std::uint32_t kNoiseStream = 0x52414D50u;  // "RAMP": fourth counter word
+
+// Everything one iteration's rollouts read. Positions are relative to the
+// start state, in float; map coordinates are padded-grid cell units.
+struct KernelInput {
+  int steps = 0;
+  int samples = 0;  // K: stride of the stored controls
+  float dt_s = 0.05f;
+  float max_wheel_mps = 5.0f;
+  float max_dv_mps = 0.2f;  // wheel acceleration limit * dt
+  float inv_track_m = 1.0f;  // 1 / B_eff
+  float noise_std_mps = 0.0f;
+  const std::uint32_t* cells = nullptr;
+  int stride = 0;
+  float col0 = 0.0f, row0 = 0.0f;  // padded cell coordinates of the start
+  float inv_res = 1.0f;
+  float col_max = 0.0f, row_max = 0.0f;
+  float goal_x = 0.0f, goal_y = 0.0f;  // relative to the start
+  float goal_r2 = 1.0f;
+  float inv_s2 = 1.0f;  // 1 / s_default^2
+  float alpha = 0.0f, beta = 1.0f, gamma = 0.0f;
+  float tip_limit = INFINITY;  // |v omega| bound, +inf when risk constraints are off
+  float heading_limit_rad = 0.0f;
+  float yaw0 = 0.0f, cos0 = 1.0f, sin0 = 0.0f;
+  float v_left0 = 0.0f, v_right0 = 0.0f;
+  std::uint32_t key0 = 0, key1 = 0, iteration = 0;
+  const float* mean_left = nullptr;  // steps values
+  const float* mean_right = nullptr;
+};
+
+// Optional per-state output of an L = 1 run (steps + 1 values each).
+struct Recorder {
+  float* x = nullptr;
+  float* y = nullptr;
+  float* yaw = nullptr;
+  float* v_left = nullptr;
+  float* v_right = nullptr;
+};
+
+inline float clampf(float v, float lo, float hi) noexcept { return fminf(fmaxf(v, lo), hi); }
+
+// Packed cell under a relative position (clamped into the padded grid).
+inline std::uint32_t cell_at(const KernelInput& in, float x, float y) noexcept {
+  const float fc = clampf(x * in.inv_res + in.col0, 0.0f, in.col_max);
+  const float fr = clampf(y * in.inv_res + in.row0, 0.0f, in.row_max);
+  return in.cells[static_cast<std::ptrdiff_t>(static_cast<int>(fr)) * in.stride +
+                  static_cast<int>(fc)];
+}
+
+// Per-lane bookkeeping of equation (1) and of the min-time baseline.
+template <int L>
+struct CostLanes {
+  std::int32_t in_unknown[L];
+  std::int32_t reached[L];
+  std::int32_t enter_step[L];    // t_i of the open unknown stretch, in steps
+  std::int32_t transitions[L];   // m
+  std::int32_t unknown_steps[L]; // sum f (t'_i - t_i)
+  float last_exit_s[L];          // t'_{i-1}; t'_0 = 0
+  float transition_sum[L];       // sum [gamma (t_i - t'_{i-1})^2 + phi(x_{t_i})], t_i <= TTR
+  float unknown_speed_sum[L];    // sum |v_t| over unknown states, t <= TTR
+  float ttr_s[L];
+  float phi_ttr[L];
+  std::uint32_t violations[L];
+};
+
+// State t of lane i is observed: unknown-space transitions, speed, goal.
+template <int L>
+inline void observe(CostLanes<L>& c, int i, std::int32_t t, float t_s, std::int32_t unknown,
+                    float speed, float d2, float phi, float goal_r2, float gamma) noexcept {
+  const std::int32_t before = 1 - c.reached[i];  // t <= TTR
+  const std::int32_t enter = unknown & (1 - c.in_unknown[i]);
+  const std::int32_t leave = c.in_unknown[i] & (1 - unknown);
+  const float since_exit_s = t_s - c.last_exit_s[i];
+  c.transitions[i] += enter;
+  c.transition_sum[i] += (enter & before) ? gamma * since_exit_s * since_exit_s + phi : 0.0f;
+  c.unknown_steps[i] += leave ? t - c.enter_step[i] : 0;
+  c.enter_step[i] = enter ? t : c.enter_step[i];
+  c.last_exit_s[i] = leave ? t_s : c.last_exit_s[i];
+  c.unknown_speed_sum[i] += (unknown & before) ? speed : 0.0f;
+  c.in_unknown[i] = unknown;
+  const std::int32_t arrive = before & (d2 <= goal_r2 ? 1 : 0);
+  c.ttr_s[i] = arrive ? t_s : c.ttr_s[i];
+  c.phi_ttr[i] = arrive ? phi : c.phi_ttr[i];
+  c.reached[i] |= arrive;
+}
+
+// Runs lanes k0 .. k0 + L - 1. kNoise: draw noise (lane k = 0 is the mean
+// itself, k = 1 a full stop); otherwise follow the mean exactly. kStore: write
+// the applied wheel speeds to store_*[t * samples + k].
+template <CostKind kCost, int L, bool kNoise, bool kStore>
+void rollout_block(const KernelInput& in, int k0, float* __restrict cost_out,
+                   float* __restrict store_left, float* __restrict store_right,
+                   RolloutCost* detail, const Recorder* rec) noexcept {
+  float x[L], y[L], c[L], s[L], yaw[L], vl[L], vr[L], sigma[L], mean_scale[L];
+  CostLanes<L> cl;
+  const std::uint32_t start_cell = cell_at(in, 0.0f, 0.0f);
+  const std::int32_t start_unknown =
+      (start_cell & kCellKindMask) == static_cast<std::uint32_t>(CellKind::kUnknown) ? 1 : 0;
+  const float start_d2 = in.goal_x * in.goal_x + in.goal_y * in.goal_y;
+  const float start_speed = fabsf(0.5f * (in.v_left0 + in.v_right0));
+  for (int i = 0; i < L; ++i) {
+    x[i] = 0.0f;
+    y[i] = 0.0f;
+    c[i] = in.cos0;
+    s[i] = in.sin0;
+    yaw[i] = in.yaw0;
+    vl[i] = in.v_left0;
+    vr[i] = in.v_right0;
+    const int k = k0 + i;
+    sigma[i] = (kNoise && k > 1) ? in.noise_std_mps : 0.0f;
+    mean_scale[i] = (kNoise && k == 1) ? 0.0f : 1.0f;
+    cl.in_unknown[i] = 0;  // the robot comes from known space: starting in unknown is t_1 = 0
+    cl.reached[i] = 0;
+    cl.enter_step[i] = 0;
+    cl.transitions[i] = 0;
+    cl.unknown_steps[i] = 0;
+    cl.last_exit_s[i] = 0.0f;
+    cl.transition_sum[i] = 0.0f;
+    cl.unknown_speed_sum[i] = 0.0f;
+    cl.ttr_s[i] = 0.0f;
+    cl.phi_ttr[i] = 0.0f;
+    cl.violations[i] = 0;  // the current state is not judged: nothing can change it
+    if constexpr (kCost == CostKind::kRamp) {
+      observe(cl, i, 0, 0.0f, start_unknown, start_speed, start_d2, start_d2 * in.inv_s2,
+              in.goal_r2, in.gamma);
+    } else {
+      cl.reached[i] = start_d2 <= in.goal_r2 ? 1 : 0;
+    }
+  }
+  if constexpr (L == 1) {
+    if (rec != nullptr) {
+      rec->x[0] = 0.0f;
+      rec->y[0] = 0.0f;
+      rec->yaw[0] = in.yaw0;
+      rec->v_left[0] = in.v_left0;
+      rec->v_right[0] = in.v_right0;
+    }
+  }
+
+  const float dt = in.dt_s;
+  const float half_dt = 0.5f * dt;
+  for (int t = 0; t < in.steps; ++t) {
+    const float mean_l = in.mean_left[t];
+    const float mean_r = in.mean_right[t];
+    const std::int32_t state_t = t + 1;
+    const float t_s = static_cast<float>(state_t) * dt;
+    [[maybe_unused]] float* const out_l =
+        kStore ? store_left + static_cast<std::ptrdiff_t>(t) * in.samples + k0 : nullptr;
+    [[maybe_unused]] float* const out_r =
+        kStore ? store_right + static_cast<std::ptrdiff_t>(t) * in.samples + k0 : nullptr;
+    RAMP_LANE_LOOP
+    for (int i = 0; i < L; ++i) {
+      float noise_l = 0.0f, noise_r = 0.0f;
+      if constexpr (kNoise) {
+        std::uint32_t r0 = static_cast<std::uint32_t>(k0 + i), r1 = static_cast<std::uint32_t>(t);
+        std::uint32_t r2 = in.iteration, r3 = kNoiseStream;
+        philox4x32_10(r0, r1, r2, r3, in.key0, in.key1);
+        noise_l = irwin_hall4(r0, r1);
+        noise_r = irwin_hall4(r2, r3);
+      }
+      // Wheel commands: mean + noise, then the acceleration and speed limits.
+      float ul = mean_scale[i] * mean_l + sigma[i] * noise_l;
+      float ur = mean_scale[i] * mean_r + sigma[i] * noise_r;
+      ul = clampf(clampf(ul, vl[i] - in.max_dv_mps, vl[i] + in.max_dv_mps), -in.max_wheel_mps,
+                  in.max_wheel_mps);
+      ur = clampf(clampf(ur, vr[i] - in.max_dv_mps, vr[i] + in.max_dv_mps), -in.max_wheel_mps,
+                  in.max_wheel_mps);
+      if constexpr (kStore) {
+        out_l[i] = ul;
+        out_r[i] = ur;
+      }
+      vl[i] = ul;
+      vr[i] = ur;
+      const float v = 0.5f * (ul + ur);
+      const float w = (ur - ul) * in.inv_track_m;
+      // Tip: v^2 / R = |v omega|.
+      std::uint32_t viol = fabsf(v * w) > in.tip_limit ? kViolationTip : 0u;
+
+      // Heading: rotate the unit vector by half a step, move, rotate by the other
+      // half (midpoint rule). The rotation is small (|omega dt| < 0.4), so short
+      // Taylor series replace sin and cos; yaw itself is only summed.
+      const float h = w * half_dt;
+      const float h2 = h * h;
+      const float sh = h * (1.0f - h2 * (1.0f / 6.0f) * (1.0f - h2 * (1.0f / 20.0f)));
+      const float ch = 1.0f - h2 * 0.5f * (1.0f - h2 * (1.0f / 12.0f) * (1.0f - h2 * (1.0f / 30.0f)));
+      const float cm = c[i] * ch - s[i] * sh;
+      const float sm = s[i] * ch + c[i] * sh;
+      x[i] += v * dt * cm;
+      y[i] += v * dt * sm;
+      c[i] = cm * ch - sm * sh;
+      s[i] = sm * ch + cm * sh;
+      yaw[i] += w * dt;
+
+      // One packed map read.
+      const std::uint32_t cell = cell_at(in, x[i], y[i]);
+      const std::uint32_t kind = cell & kCellKindMask;
+      viol |= kind == static_cast<std::uint32_t>(CellKind::kBlocked) ? kViolationBlocked : 0u;
+      viol |= kind == static_cast<std::uint32_t>(CellKind::kTooSteep) ? kViolationTooSteep : 0u;
+      // theta = min(|yaw - a|, |yaw - pi - a|) folded: distance to the nearest multiple of pi.
+      const float ascent =
+          static_cast<float>(static_cast<std::int32_t>(cell >> kCellYawShift)) * kCellYawUnitRad;
+      float dev = yaw[i] - ascent;
+      dev -= kPif * floorf(dev * (1.0f / kPif) + 0.5f);
+      viol |= ((cell & kCellHeadingBit) != 0u && fabsf(dev) > in.heading_limit_rad)
+                  ? kViolationHeading
+                  : 0u;
+      cl.violations[i] |= viol;
+
+      const float dx = in.goal_x - x[i];
+      const float dy = in.goal_y - y[i];
+      const float d2 = dx * dx + dy * dy;
+      if constexpr (kCost == CostKind::kRamp) {
+        const std::int32_t unknown =
+            kind == static_cast<std::uint32_t>(CellKind::kUnknown) ? 1 : 0;
+        observe(cl, i, state_t, t_s, unknown, fabsf(v), d2, d2 * in.inv_s2, in.goal_r2,
+                in.gamma);
+      } else {
+        const std::int32_t arrive = (1 - cl.reached[i]) & (d2 <= in.goal_r2 ? 1 : 0);
+        cl.ttr_s[i] = arrive ? t_s : cl.ttr_s[i];
+        cl.reached[i] |= arrive;
+      }
+    }
+    if constexpr (L == 1) {
+      if (rec != nullptr) {
+        rec->x[state_t] = x[0];
+        rec->y[state_t] = y[0];
+        rec->yaw[state_t] = yaw[0];
+        rec->v_left[state_t] = vl[0];
+        rec->v_right[state_t] = vr[0];
+      }
+    }
+  }
+
+  const float horizon_s = static_cast<float>(in.steps) * dt;
+  for (int i = 0; i < L; ++i) {
+    const float dx = in.goal_x - x[i];
+    const float dy = in.goal_y - y[i];
+    const float phi_end = (dx * dx + dy * dy) * in.inv_s2;
+    const float ttr = cl.reached[i] ? cl.ttr_s[i] : horizon_s;
+    float first = 0.0f, second = 0.0f, third = 0.0f;
+    if constexpr (kCost == CostKind::kRamp) {
+      // An unknown stretch still open at T closes at t'_m = T.
+      const std::int32_t unknown_steps =
+          cl.unknown_steps[i] + (cl.in_unknown[i] ? in.steps - cl.enter_step[i] : 0);
+      const float phi_ttr = cl.reached[i] ? cl.phi_ttr[i] : phi_end;
+      first = cl.transitions[i] > 0 ? (1.0f - in.beta) * cl.transition_sum[i] /
+                                          static_cast<float>(cl.transitions[i])
+                                    : 0.0f;
+      second = in.beta * (in.gamma * ttr * ttr + phi_ttr);
+      third = unknown_steps > 0
+                  ? in.alpha * cl.unknown_speed_sum[i] / static_cast<float>(unknown_steps)
+                  : 0.0f;
+    } else {
+      // Fixed horizon: time to reach plus the cost-to-go from the end of the horizon.
+      second = in.gamma * ttr * ttr + phi_end;
+    }
+    const float total = first + second + third;
+    cost_out[i] = cl.violations[i] == 0u ? total : kInfCost;
+    if constexpr (L == 1) {
+      if (detail != nullptr) {
+        detail->total = cost_out[i];
+        detail->transition_term = first;
+        detail->time_to_reach_term = second;
+        detail->unknown_speed_term = third;
+        detail->transitions = cl.transitions[i];
+        detail->time_to_reach_s = ttr;
+        detail->reaches_goal = cl.reached[i] != 0;
+        detail->violations = cl.violations[i];
+      }
+    }
+  }
+}
+
+}  // namespace ramp::core::plan_detail

@@ -1,0 +1,6 @@
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/map/CMakeLists.txt)
+  add_subdirectory(map)
+endif()
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/plan/CMakeLists.txt)
+  add_subdirectory(plan)
+endif()

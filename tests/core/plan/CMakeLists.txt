@@ -1,0 +1,17 @@
+# Planner tests: pure core (cross label: they also run under qemu-aarch64).
+ramp_add_test(NAME test_plan_cost_terms SOURCES test_cost_terms.cc LIBS ramp_core_plan
+              LABELS "cross")
+ramp_add_test(NAME test_plan_behaviour SOURCES test_behaviour.cc LIBS ramp_core_plan
+              LABELS "cross")
+ramp_add_test(NAME test_plan_determinism SOURCES test_determinism.cc LIBS ramp_core_plan
+              LABELS "cross;tsan")
+ramp_add_test(NAME test_plan_no_alloc SOURCES test_no_alloc.cc LIBS ramp_core_plan
+              LABELS "cross")
+ramp_add_test(NAME test_plan_params SOURCES test_params.cc LIBS ramp_core_plan ramp_core_map
+              LABELS "cross")
+ramp_add_bench(NAME bench_planner SOURCES bench_planner.cc LIBS ramp_core_plan)
+
+# The `ramp plan` command end to end (needs the app; not in the cross build).
+if(TARGET ramp_app)
+  ramp_add_test(NAME test_cmd_plan SOURCES test_cmd_plan.cc LIBS ramp_app)
+endif()

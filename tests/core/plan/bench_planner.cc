@@ -1,0 +1,58 @@
+// Planner throughput: one plan() cycle with one MPPI iteration (noise,
+// rollouts, RAMP cost with every risk constraint, weights, update, smoothing,
+// plus packing the map and extracting the trajectory), 200 steps, on a 100 m
+// map at 0.2 m with known, unknown, sloped and occupied terrain.
+#include <benchmark/benchmark.h>
+
+#include "plan_test_maps.hpp"
+#include "ramp/core/plan/planner_map.hpp"
+
+namespace {
+
+using namespace ramp::core;
+
+TerrainMap bench_map() {
+  TerrainMap m = test::flat_map(500, 500, 0.2, CellState::kFree);
+  test::paint(m, [](double x, double) { return x > 70.0; }, CellState::kUnknown);
+  test::paint(m, [](double x, double y) { return std::hypot(x - 80.0, y - 60.0) < 3.0; },
+              CellState::kOccupied);
+  test::paint_slope(m, [](double x, double) { return x > 55.0 && x < 75.0; }, 20.0 * test::kDeg,
+                    0.1);
+  return m;
+}
+
+void BM_PlannerIteration(benchmark::State& state) {
+  PlannerParams p;
+  p.samples = static_cast<int>(state.range(0));
+  p.threads = static_cast<int>(state.range(1));
+  p.iterations = 1;
+  Planner planner(p, VehicleParams{}, RiskParams{});
+  const TerrainMap map = bench_map();
+  const VehicleState start{50.0, 50.0, 0.2, 3.0, 3.0};
+  const GoalPoint goal{90.0, 60.0};
+  for (int i = 0; i < 3; ++i) planner.plan(map, start, goal);  // warm up, settle the mean
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(planner.plan(map, start, goal));
+  }
+  state.counters["sample_steps_per_s"] = benchmark::Counter(
+      static_cast<double>(planner.sample_steps()) * static_cast<double>(state.iterations()),
+      benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_PlannerIteration)
+    ->ArgNames({"K", "threads"})
+    ->ArgsProduct({{1024, 4096, 8192, 16384}, {1, 2}})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
+void BM_PlannerMapPack(benchmark::State& state) {
+  const TerrainMap map = bench_map();
+  PlannerMap packed;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(packed.build(map, PlannerParams{}, RiskParams{}));
+  }
+}
+BENCHMARK(BM_PlannerMapPack)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+}  // namespace
+
+BENCHMARK_MAIN();

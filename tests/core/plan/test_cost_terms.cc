@@ -1,0 +1,221 @@
+// Equation (1), the min-time baseline and the risk constraints against
+// hand-computed values on constructed straight-line and turning trajectories.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "plan_test_maps.hpp"
+
+namespace ramp::core {
+namespace {
+
+using test::kDeg;
+
+// A 40 m x 2 m corridor at 0.1 m, the robot at x = x0 in the middle row,
+// driving along +x at a constant speed: state t sits in column floor(x_t / 0.1).
+struct Corridor {
+  PlannerParams params = test::test_params(64);
+  VehicleParams vehicle;
+  RiskParams risk;
+  TerrainMap map = test::flat_map(400, 20, 0.1, CellState::kFree);
+  double y0 = 1.05;
+
+  Corridor() { params.horizon_s = 2.0; }  // 40 steps
+
+  RolloutCost run(double speed, double x0 = 0.05, double yaw = 0.0, GoalPoint goal = {30.0, 1.05},
+                  double v_left = NAN, double v_right = NAN) {
+    Planner planner(params, vehicle, risk);
+    const double vl = std::isnan(v_left) ? speed : v_left;
+    const double vr = std::isnan(v_right) ? speed : v_right;
+    std::vector<float> left(planner.steps(), static_cast<float>(vl));
+    std::vector<float> right(planner.steps(), static_cast<float>(vr));
+    return planner.evaluate(map, VehicleState{x0, y0, yaw, vl, vr}, goal, left.data(),
+                            right.data());
+  }
+  void unknown_columns(int first, int last) {
+    for (int r = 0; r < map.height; ++r) {
+      for (int c = first; c <= last; ++c) map.state[map.index(c, r)] = CellState::kUnknown;
+    }
+  }
+};
+
+double rel(double expected) { return 1e-4 * std::abs(expected) + 1e-3; }
+
+TEST(RampCost, NoTransitionLeavesOnlyTheTimeToReachTerm) {
+  Corridor c;
+  const RolloutCost r = c.run(2.0);
+  ASSERT_TRUE(r.feasible());
+  EXPECT_EQ(r.transitions, 0);
+  EXPECT_FLOAT_EQ(r.transition_term, 0.0f);
+  EXPECT_FLOAT_EQ(r.unknown_speed_term, 0.0f);
+  // TTR = T = 2 s; x_T = 4.05, phi = (25.95 / 0.1)^2 = 67340.25.
+  const double expected = 0.99 * (50.0 * 4.0 + 67340.25);
+  EXPECT_NEAR(r.time_to_reach_term, expected, rel(expected));
+  EXPECT_NEAR(r.total, expected, rel(expected));
+  EXPECT_FALSE(r.reaches_goal);
+  EXPECT_FLOAT_EQ(r.time_to_reach_s, 2.0f);
+}
+
+TEST(RampCost, OneTransition) {
+  Corridor c;
+  c.unknown_columns(10, 14);  // states 10..14 unknown: t_1 = 0.5 s, t'_1 = 0.75 s
+  const RolloutCost r = c.run(2.0);
+  ASSERT_TRUE(r.feasible());
+  EXPECT_EQ(r.transitions, 1);
+  // (1 - beta) / 1 * [gamma (0.5 - 0)^2 + phi(x_10)], phi(x_10) = (28.95 / 0.1)^2.
+  EXPECT_NEAR(r.transition_term, 0.01 * (50.0 * 0.25 + 83810.25), rel(838.2275));
+  EXPECT_NEAR(r.time_to_reach_term, 0.99 * (200.0 + 67340.25), rel(66864.8475));
+  // alpha * (5 states x 2 m/s) / (f (t'_1 - t_1) = 5 steps).
+  EXPECT_NEAR(r.unknown_speed_term, 60.0 * 2.0, 1e-3);
+  EXPECT_NEAR(r.total, 838.2275 + 66864.8475 + 120.0, rel(67823.075));
+}
+
+TEST(RampCost, TwoTransitions) {
+  Corridor c;
+  c.unknown_columns(10, 14);
+  c.unknown_columns(20, 24);  // t_2 = 1.0 s after t'_1 = 0.75 s
+  const RolloutCost r = c.run(2.0);
+  ASSERT_TRUE(r.feasible());
+  EXPECT_EQ(r.transitions, 2);
+  const double sum = 50.0 * 0.25 + 83810.25 + 50.0 * 0.25 * 0.25 + 78120.25;
+  EXPECT_NEAR(r.transition_term, 0.01 / 2.0 * sum, rel(0.005 * sum));
+  EXPECT_NEAR(r.unknown_speed_term, 60.0 * 20.0 / 10.0, 1e-3);
+}
+
+TEST(RampCost, UnknownStretchOpenAtTheHorizonClosesAtT) {
+  Corridor c;
+  c.unknown_columns(30, 399);  // states 30..40 unknown: t'_1 = T, 10 steps
+  const RolloutCost r = c.run(2.0);
+  EXPECT_EQ(r.transitions, 1);
+  EXPECT_NEAR(r.unknown_speed_term, 60.0 * (11 * 2.0) / 10.0, 1e-3);
+}
+
+TEST(RampCost, StartingInUnknownIsATransitionAtZero) {
+  Corridor c;
+  c.unknown_columns(0, 4);  // states 0..4 unknown
+  const RolloutCost r = c.run(2.0);
+  EXPECT_EQ(r.transitions, 1);
+  // gamma (0 - 0)^2 + phi(x_0), phi(x_0) = (29.95 / 0.1)^2.
+  EXPECT_NEAR(r.transition_term, 0.01 * 89700.25, rel(897.0025));
+  EXPECT_NEAR(r.unknown_speed_term, 60.0 * 2.0, 1e-3);
+}
+
+TEST(RampCost, GoalReachedBeforeTheHorizon) {
+  Corridor c;
+  c.params.goal_radius_m = 0.25;
+  c.unknown_columns(10, 14);  // before TTR
+  c.unknown_columns(20, 24);  // after TTR: counts in m, not in the sums
+  const RolloutCost r = c.run(2.0, 0.05, 0.0, GoalPoint{2.05, 1.05});
+  ASSERT_TRUE(r.feasible());
+  EXPECT_TRUE(r.reaches_goal);
+  // First state within 0.25 m: t = 18 (x = 1.85, d = 0.2): TTR = 0.9 s, phi = 4.
+  EXPECT_NEAR(r.time_to_reach_s, 0.9, 1e-5);
+  EXPECT_NEAR(r.time_to_reach_term, 0.99 * (50.0 * 0.81 + 4.0), 1e-3);
+  EXPECT_EQ(r.transitions, 2);
+  // Only t_1 = 0.5 <= TTR contributes: phi(x_10) = (1.0 / 0.1)^2 = 100.
+  EXPECT_NEAR(r.transition_term, 0.01 / 2.0 * (12.5 + 100.0), 1e-4);
+  // Speeds of states 10..14 only, over both stretches' 10 steps.
+  EXPECT_NEAR(r.unknown_speed_term, 60.0 * 10.0 / 10.0, 1e-3);
+}
+
+TEST(RampCost, SlowerInUnknownCostsLess) {
+  Corridor c;
+  c.unknown_columns(10, 14);  // x in [1.0, 1.5)
+  // 1 m/s from x0 = 0.025: states 20..29 are unknown, 10 states of 1 m/s over 10 steps.
+  const RolloutCost slow = c.run(1.0, 0.025);
+  EXPECT_NEAR(slow.unknown_speed_term, 60.0 * 1.0, 1e-3);
+  const RolloutCost fast = c.run(2.0);
+  EXPECT_NEAR(fast.unknown_speed_term, 60.0 * 2.0, 1e-3);
+}
+
+TEST(MinTimeCost, FixedHorizonTimeToReachPlusCostToGoFromTheEnd) {
+  Corridor c;
+  c.params.cost = CostKind::kMinTime;
+  c.params.unknown_space = UnknownSpace::kFree;
+  c.unknown_columns(10, 14);
+  const RolloutCost r = c.run(2.0);
+  ASSERT_TRUE(r.feasible());
+  EXPECT_EQ(r.transitions, 0);
+  EXPECT_NEAR(r.total, 50.0 * 4.0 + 67340.25, rel(67540.25));
+  c.params.goal_radius_m = 0.25;
+  // Reaches at 0.9 s, then drives on to x_T = 4.05: phi(x_T) = (2.0 / 0.1)^2 = 400.
+  const RolloutCost g = c.run(2.0, 0.05, 0.0, GoalPoint{2.05, 1.05});
+  EXPECT_NEAR(g.total, 50.0 * 0.81 + 400.0, 1e-2);
+}
+
+TEST(MinTimeCost, ImpenetrableUnknownIsInfeasible) {
+  Corridor c;
+  c.params.cost = CostKind::kMinTime;
+  c.params.unknown_space = UnknownSpace::kImpenetrable;
+  c.unknown_columns(10, 14);
+  const RolloutCost r = c.run(2.0);
+  EXPECT_FALSE(r.feasible());
+  EXPECT_EQ(r.violations, kViolationBlocked);
+  EXPECT_TRUE(std::isinf(r.total));
+}
+
+TEST(HardConstraints, OccupiedCellIsInfeasibleButTheStartCellIsNotJudged) {
+  Corridor c;
+  c.map.state[c.map.index(20, 10)] = CellState::kOccupied;
+  EXPECT_EQ(c.run(2.0).violations, kViolationBlocked);
+  Corridor s;
+  s.map.state[s.map.index(0, 10)] = CellState::kOccupied;  // under the robot now
+  EXPECT_TRUE(s.run(2.0).feasible());
+}
+
+TEST(RiskConstraints, SteepSlope) {
+  Corridor c;
+  test::paint_slope(c.map, [](double, double) { return true; }, 44.5 * kDeg, 0.0);
+  EXPECT_TRUE(c.run(2.0).feasible());
+  test::paint_slope(c.map, [](double, double) { return true; }, 45.5 * kDeg, 0.0);
+  EXPECT_EQ(c.run(2.0).violations, kViolationTooSteep);
+  c.params.risk_constraints = false;
+  EXPECT_TRUE(c.run(2.0).feasible());
+}
+
+TEST(RiskConstraints, HeadingOnSlope) {
+  Corridor c;
+  c.map = test::flat_map(400, 400, 0.1, CellState::kFree);  // room to drive any way from (20, 20)
+  c.y0 = 20.0;
+  // 20 deg slope ascending along +x. Drive straight at yaw 29.5 / 30.5 deg.
+  test::paint_slope(c.map, [](double, double) { return true; }, 20.0 * kDeg, 0.0);
+  EXPECT_TRUE(c.run(2.0, 20.0, 29.5 * kDeg).feasible());
+  EXPECT_EQ(c.run(2.0, 20.0, 30.5 * kDeg).violations, kViolationHeading);
+  EXPECT_TRUE(c.run(2.0, 20.0, -29.5 * kDeg).feasible());
+  // Descent counts like ascent: theta = |yaw - pi - Yaw(grad)|.
+  EXPECT_TRUE(c.run(2.0, 20.0, (180.0 - 29.5) * kDeg).feasible());
+  EXPECT_EQ(c.run(2.0, 20.0, (180.0 - 30.5) * kDeg).violations, kViolationHeading);
+  // Ascent stored as -170 deg: the same line as +10 deg.
+  test::paint_slope(c.map, [](double, double) { return true; }, 20.0 * kDeg, -170.0 * kDeg);
+  EXPECT_TRUE(c.run(2.0, 20.0, 39.5 * kDeg).feasible());
+  EXPECT_EQ(c.run(2.0, 20.0, 40.5 * kDeg).violations, kViolationHeading);
+}
+
+TEST(RiskConstraints, HeadingOnlyFromXiMin) {
+  Corridor c;
+  test::paint_slope(c.map, [](double, double) { return true; }, 14.5 * kDeg, 0.0);
+  EXPECT_TRUE(c.run(2.0, 20.0, 60.0 * kDeg).feasible());
+  test::paint_slope(c.map, [](double, double) { return true; }, 15.5 * kDeg, 0.0);
+  EXPECT_EQ(c.run(2.0, 20.0, 60.0 * kDeg).violations, kViolationHeading);
+}
+
+TEST(RiskConstraints, TipOver) {
+  Corridor c;
+  c.map = test::flat_map(400, 400, 0.1, CellState::kFree);
+  c.vehicle.cog_height_m = 1.0;  // limit W g / (2 h) = 1.1 * 9.80665 / 2 = 5.3937 m/s^2
+  const double limit = 1.1 * 9.80665 / 2.0;
+  const double b_eff = 1.5 * 1.1;
+  // Right wheel 5 m/s, left x: v omega = (25 - x^2) / (2 B_eff).
+  const auto left_for = [&](double a) { return std::sqrt(25.0 - 2.0 * b_eff * a); };
+  const RolloutCost inside = c.run(0.0, 20.0, 0.0, GoalPoint{30.0, 20.0}, left_for(0.99 * limit), 5.0);
+  EXPECT_TRUE(inside.feasible());
+  const RolloutCost outside =
+      c.run(0.0, 20.0, 0.0, GoalPoint{30.0, 20.0}, left_for(1.01 * limit), 5.0);
+  EXPECT_EQ(outside.violations, kViolationTip);
+  c.risk.tip_safety_factor = 1.05;
+  EXPECT_TRUE(c.run(0.0, 20.0, 0.0, GoalPoint{30.0, 20.0}, left_for(1.01 * limit), 5.0).feasible());
+}
+
+}  // namespace
+}  // namespace ramp::core

@@ -1,0 +1,79 @@
+// Parameter schema and the pipeline presets of Table I.
+#include <gtest/gtest.h>
+
+#include <set>
+#include <string>
+
+#include "ramp/core/plan/pipeline_preset.hpp"
+#include "ramp/core/plan/planner_params.hpp"
+
+namespace ramp::core {
+namespace {
+
+// Collects the visited keys and checks each default lies within its limits.
+struct KeyCollector {
+  std::set<std::string> keys;
+  int out_of_range = 0;
+  template <class T>
+  void value(const char* name, T& v, T lo, T hi, const char*, const char*) {
+    keys.insert(name);
+    if constexpr (!std::is_same_v<T, bool>) {
+      if (v < lo || v > hi) ++out_of_range;
+    }
+  }
+  template <class E, std::size_t N>
+  void choice(const char* name, E&, const ChoiceNames<E, N>&, const char*) {
+    keys.insert(name);
+  }
+};
+
+TEST(PlannerParams, SchemaListsEveryFieldWithinItsLimits) {
+  PlannerParams p;
+  KeyCollector c;
+  p.visit(c);
+  EXPECT_EQ(c.out_of_range, 0);
+  for (const char* key :
+       {"pipeline", "cost", "unknown_space", "risk_constraints", "horizon_s", "rate_hz",
+        "samples", "iterations", "threads", "noise_std_mps", "temperature",
+        "smoothing_half_window", "alpha", "beta", "gamma", "s_default_mps", "goal_radius_m",
+        "seed"}) {
+    EXPECT_EQ(c.keys.count(key), 1u) << key;
+  }
+  EXPECT_EQ(c.keys.size(), 18u);  // a new field needs its visit() line and this list
+}
+
+TEST(PipelinePreset, TableOne) {
+  MapParams map;
+  PlannerParams p;
+  apply_pipeline_preset(Pipeline::kP1, map, p);
+  EXPECT_EQ(map.method, MapMethod::kRaytrace);
+  EXPECT_EQ(p.cost, CostKind::kMinTime);
+  EXPECT_EQ(p.unknown_space, UnknownSpace::kFree);
+  EXPECT_FALSE(p.risk_constraints);
+  apply_pipeline_preset(Pipeline::kP2, map, p);
+  EXPECT_EQ(map.method, MapMethod::kRaytrace);
+  EXPECT_EQ(p.unknown_space, UnknownSpace::kImpenetrable);
+  apply_pipeline_preset(Pipeline::kP3, map, p);
+  EXPECT_EQ(map.method, MapMethod::kInflation);
+  EXPECT_EQ(p.cost, CostKind::kMinTime);
+  EXPECT_EQ(p.unknown_space, UnknownSpace::kImpenetrable);
+  apply_pipeline_preset(Pipeline::kRamp, map, p);
+  EXPECT_EQ(map.method, MapMethod::kInflation);
+  EXPECT_EQ(p.pipeline, Pipeline::kRamp);
+  EXPECT_EQ(p.cost, CostKind::kRamp);
+  EXPECT_EQ(p.unknown_space, UnknownSpace::kCosted);
+  EXPECT_TRUE(p.risk_constraints);
+}
+
+TEST(PipelinePreset, StructDefaultsAreRamp) {
+  MapParams map;
+  PlannerParams defaults;
+  PlannerParams p;
+  apply_pipeline_preset(Pipeline::kRamp, map, p);
+  EXPECT_EQ(p.cost, defaults.cost);
+  EXPECT_EQ(p.unknown_space, defaults.unknown_space);
+  EXPECT_EQ(p.risk_constraints, defaults.risk_constraints);
+}
+
+}  // namespace
+}  // namespace ramp::core
