@@ -18,6 +18,8 @@ constexpr Command kCommands[] = {
      ramp::app::cmd_run},
     {"check-config", "check-config FILE        validate a config and print the effective settings",
      ramp::app::cmd_check_config},
+    {"decode", "decode --pcap FILE --sensor vlp16|vlp32c|hdl32e|ouster [--calib F|--metadata F] --out DIR  capture to PCD scans",
+     ramp::app::cmd_decode},
     // commands: add above this line
 };
 

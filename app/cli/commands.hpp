@@ -7,6 +7,7 @@ namespace ramp::app {
 // Returns the process exit status: 0 ok, 1 failure, 2 usage error.
 int cmd_check_config(int argc, char** argv);
 int cmd_run(int argc, char** argv);
+int cmd_decode(int argc, char** argv);
 // commands: declare new ones above this line
 
 }  // namespace ramp::app

@@ -2,3 +2,7 @@
 # real-kernel SocketCAN run and the benchmarks.
 ramp_add_test(NAME test_hal_velodyne SOURCES test_velodyne.cc LIBS ramp_hal LABELS "cross")
 ramp_add_test(NAME test_hal_ouster SOURCES test_ouster.cc LIBS ramp_hal LABELS "cross")
+ramp_add_test(NAME test_hal_pcap SOURCES test_pcap.cc LIBS ramp_hal LABELS "cross")
+if(TARGET ramp_app)
+  ramp_add_test(NAME test_hal_driver SOURCES test_driver.cc LIBS ramp_hal ramp_app)
+endif()

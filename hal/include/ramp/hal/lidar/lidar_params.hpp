@@ -14,6 +14,10 @@ inline constexpr core::ChoiceNames<LidarModel, 4> kLidarModelNames{{{"vlp16", Li
                                                                     {"hdl32e", LidarModel::kHdl32e},
                                                                     {"ouster", LidarModel::kOuster}}};
 
+enum class LidarSourceKind { kUdp, kPcap };
+inline constexpr core::ChoiceNames<LidarSourceKind, 2> kLidarSourceNames{
+    {{"udp", LidarSourceKind::kUdp}, {"pcap", LidarSourceKind::kPcap}}};
+
 // Sensor mounting: sensor frame in base_link (REP-103).
 struct Extrinsics {
   double x_m = 0.0, y_m = 0.0, z_m = 0.0;
@@ -31,6 +35,11 @@ struct Extrinsics {
 
 struct LidarParams {
   LidarModel model = LidarModel::kVlp16;
+  LidarSourceKind source = LidarSourceKind::kUdp;
+  std::string pcap_file;     // source pcap
+  double replay_rate = 1.0;  // source pcap: 1 = recorded pace, 2 = twice as fast, 0 = no pacing
+  int recv_batch = 64;       // datagrams per recvmmsg
+  int poll_timeout_ms = 100; // how long a UDP poll waits before reporting idle
   std::string bind_address = "0.0.0.0";
   int data_port = 2368;
   int position_port = 8308;
@@ -48,6 +57,13 @@ struct LidarParams {
   template <class V>
   void visit(V& v) {
     v.choice("model", model, kLidarModelNames, "sensor model; checked against the packets");
+    v.choice("source", source, kLidarSourceNames, "where packets come from: live UDP or a pcap");
+    v.text("pcap_file", pcap_file, "capture to replay (source pcap)");
+    v.value("replay_rate", replay_rate, 0.0, 1000.0, "",
+            "pcap pace: 1 recorded rate, 0 as fast as possible");
+    v.value("recv_batch", recv_batch, 1, 1024, "", "datagrams per recvmmsg call");
+    v.value("poll_timeout_ms", poll_timeout_ms, 1, 10000, "ms",
+            "a UDP poll returns idle after this long without packets");
     v.text("bind_address", bind_address, "local address the UDP sockets bind to");
     v.value("data_port", data_port, 1, 65535, "", "UDP port of data packets");
     v.value("position_port", position_port, 0, 65535, "", "UDP port of position packets (0 off)");

@@ -47,7 +47,9 @@ class ScanAssembler {
   // Partial scans: the points pushed since the previous mark_slice().
   void mark_slice() noexcept;
   bool slice_ready() const noexcept { return slice_ready_; }
-  // The latest slice (valid until the scan closes). Clears slice_ready().
+  // The points since the slice last taken (valid until the next scan
+  // closes; the final slice of a scan is still handed out after close()).
+  // Clears slice_ready().
   core::ScanSlice take_slice() noexcept;
 
   // Closes the open scan: it becomes completed(); a new empty scan opens.
@@ -72,6 +74,8 @@ class ScanAssembler {
   bool slice_ready_ = false, scan_ready_ = false;
   double open_start_s_ = 0.0;
   ScanInfo done_info_;
+  core::ScanSlice slice_;
+  std::uint64_t slice_seq_ = 0;
   std::uint64_t sequence_ = 0, dropped_full_ = 0;
 };
 
