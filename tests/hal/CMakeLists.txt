@@ -6,3 +6,4 @@ ramp_add_test(NAME test_hal_pcap SOURCES test_pcap.cc LIBS ramp_hal LABELS "cros
 if(TARGET ramp_app)
   ramp_add_test(NAME test_hal_driver SOURCES test_driver.cc LIBS ramp_hal ramp_app)
 endif()
+ramp_add_test(NAME test_hal_udp SOURCES test_udp.cc LIBS ramp_hal Threads::Threads LABELS "tsan")

@@ -25,8 +25,9 @@ UdpReceiver::UdpReceiver(const UdpReceiverConfig& c)
     const int fd = ::socket(AF_INET, SOCK_DGRAM | SOCK_NONBLOCK | SOCK_CLOEXEC, 0);
     if (fd < 0) throw std::system_error(errno, std::generic_category(), "udp: socket");
     fds_.push_back(fd);
+    // No SO_REUSEADDR: on Linux it lets a second UDP socket bind the same
+    // port and silently take part of the stream; UDP has no TIME_WAIT to skip.
     const int one = 1;
-    setsockopt(fd, SOL_SOCKET, SO_REUSEADDR, &one, sizeof one);
     // The anchors' users lose packets at the default ~200 kB; FORCE needs
     // CAP_NET_ADMIN, the plain option is capped by net.core.rmem_max.
     int want = c.receive_buffer_bytes;
