@@ -48,6 +48,7 @@ struct Planner::Impl {
   int samples = 0;
   float dt_s = 0.05f;
   float track_eff_m = 1.0f;
+  int noise_knot_steps = 1;
   PlannerMap map;
   std::vector<float> mean_left, mean_right;    // the control sequence, steps
   std::vector<float> applied_left, applied_right;  // [t * samples + k]
@@ -67,6 +68,7 @@ struct Planner::Impl {
         samples((std::max(p.samples, 2) + kLanes - 1) / kLanes * kLanes),
         dt_s(static_cast<float>(1.0 / p.rate_hz)),
         track_eff_m(static_cast<float>(v.track_width_m * v.track_slip_factor)),
+        noise_knot_steps(std::max(1, static_cast<int>(std::lround(p.noise_knot_s * p.rate_hz)))),
         smoother(p.smoothing_half_window, std::max(steps, 1)),
         arena(std::max(p.threads, 1)) {
     if (steps < 1 || steps > 100000) throw std::invalid_argument("planner: horizon_s * rate_hz");
@@ -92,7 +94,9 @@ struct Planner::Impl {
     in.max_wheel_mps = static_cast<float>(vehicle.max_wheel_speed_mps);
     in.max_dv_mps = static_cast<float>(vehicle.max_wheel_accel_mps2) * dt_s;
     in.inv_track_m = 1.0f / track_eff_m;
+    in.inv_two_decel = static_cast<float>(0.5 / vehicle.max_wheel_accel_mps2);
     in.noise_std_mps = static_cast<float>(params.noise_std_mps);
+    in.noise_knot_steps = noise_knot_steps;
     in.cells = map.cells();
     in.stride = map.padded_width();
     const double inv_res = 1.0 / map.resolution_m();

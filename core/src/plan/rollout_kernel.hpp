@@ -44,8 +44,10 @@ struct KernelInput {
   float dt_s = 0.05f;
   float max_wheel_mps = 5.0f;
   float max_dv_mps = 0.2f;  // wheel acceleration limit * dt
+  float inv_two_decel = 0.125f;  // 1 / (2 * wheel acceleration limit)
   float inv_track_m = 1.0f;  // 1 / B_eff
   float noise_std_mps = 0.0f;
+  int noise_knot_steps = 1;  // noise drawn every this many steps, linear in between
   const std::uint32_t* cells = nullptr;
   int stride = 0;
   float col0 = 0.0f, row0 = 0.0f;  // padded cell coordinates of the start
@@ -120,14 +122,32 @@ inline void observe(CostLanes<L>& c, int i, std::int32_t t, float t_s, std::int3
   c.reached[i] |= arrive;
 }
 
-// Runs lanes k0 .. k0 + L - 1. kNoise: draw noise (lane k = 0 is the mean
-// itself, k = 1 a full stop); otherwise follow the mean exactly. kStore: write
-// the applied wheel speeds to store_*[t * samples + k].
+// Draws the noise of knot j for lanes k0 .. k0 + L - 1.
+template <int L>
+inline void draw_knot(const KernelInput& in, int k0, int j, const float* sigma, float* left,
+                      float* right) noexcept {
+  RAMP_LANE_LOOP
+  for (int i = 0; i < L; ++i) {
+    std::uint32_t r0 = static_cast<std::uint32_t>(k0 + i), r1 = static_cast<std::uint32_t>(j);
+    std::uint32_t r2 = in.iteration, r3 = kNoiseStream;
+    philox4x32_10(r0, r1, r2, r3, in.key0, in.key1);
+    left[i] = sigma[i] * irwin_hall4(r0, r1);
+    right[i] = sigma[i] * irwin_hall4(r2, r3);
+  }
+}
+
+// Runs lanes k0 .. k0 + L - 1. kNoise: add noise (lane k = 0 is the mean
+// itself, k = 1 a full stop); otherwise follow the mean exactly. The noise is
+// drawn at knots every noise_knot_steps and interpolated linearly: smooth
+// perturbations explore speeds the acceleration limit would flatten out of
+// white noise, and cost a generator call per knot instead of per step.
+// kStore: write the applied wheel speeds to store_*[t * samples + k].
 template <CostKind kCost, int L, bool kNoise, bool kStore>
 void rollout_block(const KernelInput& in, int k0, float* __restrict cost_out,
                    float* __restrict store_left, float* __restrict store_right,
                    RolloutCost* detail, const Recorder* rec) noexcept {
   float x[L], y[L], c[L], s[L], yaw[L], vl[L], vr[L], sigma[L], mean_scale[L];
+  [[maybe_unused]] float knot_l0[L], knot_l1[L], knot_r0[L], knot_r1[L];
   CostLanes<L> cl;
   const std::uint32_t start_cell = cell_at(in, 0.0f, 0.0f);
   const std::int32_t start_unknown =
@@ -173,11 +193,29 @@ void rollout_block(const KernelInput& in, int k0, float* __restrict cost_out,
     }
   }
 
+  const int knot = in.noise_knot_steps;
+  const float inv_knot = 1.0f / static_cast<float>(knot);
+  if constexpr (kNoise) {
+    draw_knot<L>(in, k0, 0, sigma, knot_l0, knot_r0);
+    draw_knot<L>(in, k0, 1, sigma, knot_l1, knot_r1);
+  }
   const float dt = in.dt_s;
   const float half_dt = 0.5f * dt;
   for (int t = 0; t < in.steps; ++t) {
     const float mean_l = in.mean_left[t];
     const float mean_r = in.mean_right[t];
+    [[maybe_unused]] float frac = 0.0f;
+    if constexpr (kNoise) {
+      const int phase = t % knot;
+      if (phase == 0 && t > 0) {
+        for (int i = 0; i < L; ++i) {
+          knot_l0[i] = knot_l1[i];
+          knot_r0[i] = knot_r1[i];
+        }
+        draw_knot<L>(in, k0, t / knot + 1, sigma, knot_l1, knot_r1);
+      }
+      frac = static_cast<float>(phase) * inv_knot;
+    }
     const std::int32_t state_t = t + 1;
     const float t_s = static_cast<float>(state_t) * dt;
     [[maybe_unused]] float* const out_l =
@@ -188,15 +226,12 @@ void rollout_block(const KernelInput& in, int k0, float* __restrict cost_out,
     for (int i = 0; i < L; ++i) {
       float noise_l = 0.0f, noise_r = 0.0f;
       if constexpr (kNoise) {
-        std::uint32_t r0 = static_cast<std::uint32_t>(k0 + i), r1 = static_cast<std::uint32_t>(t);
-        std::uint32_t r2 = in.iteration, r3 = kNoiseStream;
-        philox4x32_10(r0, r1, r2, r3, in.key0, in.key1);
-        noise_l = irwin_hall4(r0, r1);
-        noise_r = irwin_hall4(r2, r3);
+        noise_l = knot_l0[i] + frac * (knot_l1[i] - knot_l0[i]);
+        noise_r = knot_r0[i] + frac * (knot_r1[i] - knot_r0[i]);
       }
       // Wheel commands: mean + noise, then the acceleration and speed limits.
-      float ul = mean_scale[i] * mean_l + sigma[i] * noise_l;
-      float ur = mean_scale[i] * mean_r + sigma[i] * noise_r;
+      float ul = mean_scale[i] * mean_l + noise_l;
+      float ur = mean_scale[i] * mean_r + noise_r;
       ul = clampf(clampf(ul, vl[i] - in.max_dv_mps, vl[i] + in.max_dv_mps), -in.max_wheel_mps,
                   in.max_wheel_mps);
       ur = clampf(clampf(ur, vr[i] - in.max_dv_mps, vr[i] + in.max_dv_mps), -in.max_wheel_mps,
@@ -265,6 +300,23 @@ void rollout_block(const KernelInput& in, int k0, float* __restrict cost_out,
         rec->v_right[state_t] = vr[0];
       }
     }
+  }
+
+  // The horizon ends somewhere: require that the robot could still stop from
+  // there. The straight braking path (v^2 / 2a at the wheel acceleration
+  // limit) is probed at four points; a blocked or too steep cell on it makes
+  // the rollout infeasible, so no plan ends at speed in front of a wall.
+  RAMP_LANE_LOOP
+  for (int i = 0; i < L; ++i) {
+    const float v = 0.5f * (vl[i] + vr[i]);
+    const float quarter = v * fabsf(v) * in.inv_two_decel * 0.25f;
+    std::uint32_t viol = 0u;
+    for (int q = 1; q <= 4; ++q) {
+      const float d = quarter * static_cast<float>(q);
+      const std::uint32_t kind = cell_at(in, x[i] + d * c[i], y[i] + d * s[i]) & kCellKindMask;
+      viol |= kind >= static_cast<std::uint32_t>(CellKind::kBlocked) ? kViolationNoStop : 0u;
+    }
+    cl.violations[i] |= viol;
   }
 
   const float horizon_s = static_cast<float>(in.steps) * dt;

@@ -1,2 +1,271 @@
+// Planner behaviour on constructed maps (the scenarios of the paper's Fig. 7
+// and the safety cases): K and iteration counts kept small for ASan and qemu.
 #include <gtest/gtest.h>
-TEST(Placeholder, Nothing) {}
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "plan_test_maps.hpp"
+#include "ramp/core/map/map_params.hpp"
+#include "ramp/core/plan/pipeline_preset.hpp"
+
+namespace ramp::core {
+namespace {
+
+using test::kDeg;
+
+constexpr int kSamples = 1024;
+constexpr int kIterations = 40;
+
+PlannerParams preset(Pipeline pipeline) {
+  PlannerParams p = test::test_params(kSamples, kIterations);
+  MapParams map;
+  apply_pipeline_preset(pipeline, map, p);
+  return p;
+}
+
+struct Stats {
+  float max_speed = 0.0f;
+  float mean_known_speed = 0.0f;    // over states in free cells (after the first second)
+  float mean_unknown_speed = 0.0f;  // over states in unknown cells
+  int known = 0, unknown = 0, occupied = 0;
+  double final_x = 0.0, final_y = 0.0;
+  float max_abs_yaw_change = 0.0f;
+};
+
+// Over the states up to the time to reach (the rest is after the goal).
+Stats stats(const Trajectory& tr) {
+  Stats s;
+  double known_sum = 0.0, unknown_sum = 0.0;
+  for (std::size_t i = 1; i < tr.points.size(); ++i) {
+    const TrajectoryPoint& p = tr.points[i];
+    if (tr.reaches_goal && p.t_s > tr.time_to_reach_s) break;
+    s.max_speed = std::max(s.max_speed, std::abs(p.v_mps));
+    if (p.cell == CellState::kFree && p.t_s > 1.0f) {
+      known_sum += std::abs(p.v_mps);
+      ++s.known;
+    } else if (p.cell == CellState::kUnknown) {
+      unknown_sum += std::abs(p.v_mps);
+      ++s.unknown;
+    } else if (p.cell == CellState::kOccupied) {
+      ++s.occupied;
+    }
+  }
+  s.mean_known_speed = s.known ? static_cast<float>(known_sum / s.known) : 0.0f;
+  s.mean_unknown_speed = s.unknown ? static_cast<float>(unknown_sum / s.unknown) : 0.0f;
+  s.final_x = tr.points.back().x_m;  // final: of the whole horizon
+  s.final_y = tr.points.back().y_m;
+  return s;
+}
+
+float mean_speed(const Trajectory& tr) {
+  double sum = 0.0;
+  for (const auto& p : tr.points) sum += std::abs(p.v_mps);
+  return static_cast<float>(sum / tr.points.size());
+}
+
+void print(const char* name, const Trajectory& tr) {
+  const Stats s = stats(tr);
+  std::printf(
+      "%-22s status %d cost %.1f max v %.2f known v %.2f (%d) unknown v %.2f (%d) occ %d "
+      "end (%.1f, %.1f)\n",
+      name, static_cast<int>(tr.status), tr.cost, s.max_speed, s.mean_known_speed, s.known,
+      s.mean_unknown_speed, s.unknown, s.occupied, s.final_x, s.final_y);
+}
+
+const Trajectory& plan_once(Planner& planner, const TerrainMap& map, const VehicleState& start,
+                            const GoalPoint& goal, const char* name) {
+  planner.plan(map, start, goal);
+  print(name, planner.trajectory());
+  return planner.trajectory();
+}
+
+TEST(PlannerBehaviour, OpenKnownFieldStraightToTheGoalNearTopSpeed) {
+  const TerrainMap map = test::flat_map(300, 300, 0.2, CellState::kFree);
+  for (Pipeline pl : {Pipeline::kRamp, Pipeline::kP3}) {
+    Planner planner(preset(pl), VehicleParams{}, RiskParams{});
+    const auto& tr = plan_once(planner, map, VehicleState{5.0, 30.0, 0.0, 0.0, 0.0},
+                               GoalPoint{58.0, 30.0}, "open field");
+    ASSERT_EQ(tr.status, PlanStatus::kOk);
+    const Stats s = stats(tr);
+    EXPECT_GT(s.max_speed, 4.5f);
+    EXPECT_GT(s.mean_known_speed, 4.0f);
+    for (const auto& p : tr.points) EXPECT_NEAR(p.y_m, 30.0, 1.5);
+    EXPECT_GT(s.final_x, 45.0);
+  }
+}
+
+// Known field for x < 25 m, unknown beyond, the goal far beyond the horizon.
+// P1 keeps top speed into the unknown. RAMP slows down more with larger
+// alpha, but with equation (1) taken literally in metres and s_default =
+// 0.1 m/s the cost-to-go phi outweighs alpha * (mean unknown speed) unless
+// alpha is ~1e4 or more (docs/planner.md, "Scales"); at 1e5 it stops short
+// of the unknown rather than enter it.
+TEST(PlannerBehaviour, KnownFieldEndingInUnknown) {
+  TerrainMap map = test::flat_map(300, 300, 0.2, CellState::kFree);
+  test::paint(map, [](double x, double) { return x >= 25.0; }, CellState::kUnknown);
+  const VehicleState start{10.0, 30.0, 0.0, 5.0, 5.0};
+  const GoalPoint goal{80.0, 30.0};
+  const double alphas[3] = {60.0, 3e4, 1e5};
+  Stats s[3];
+  float mean_v[3] = {};
+  for (int i = 0; i < 3; ++i) {
+    PlannerParams p = preset(Pipeline::kRamp);
+    p.alpha = alphas[i];
+    Planner planner(p, VehicleParams{}, RiskParams{});
+    char name[32];
+    std::snprintf(name, sizeof name, "ramp alpha %.0f", alphas[i]);
+    s[i] = stats(plan_once(planner, map, start, goal, name));
+    mean_v[i] = mean_speed(planner.trajectory());
+  }
+  EXPECT_GT(s[0].mean_unknown_speed, 4.5f);  // alpha = 60: no measurable slowdown
+  EXPECT_LT(s[1].mean_unknown_speed, s[0].mean_unknown_speed);
+  EXPECT_LT(s[1].mean_unknown_speed, s[1].mean_known_speed);
+  EXPECT_LT(mean_v[1], mean_v[0]);
+  EXPECT_LT(mean_v[2], mean_v[1]);
+  EXPECT_LT(mean_v[2], 3.5f);
+  EXPECT_LT(s[2].final_x, 27.0);  // stops at the boundary
+  Planner p1(preset(Pipeline::kP1), VehicleParams{}, RiskParams{});
+  const Stats s1 = stats(plan_once(p1, map, start, goal, "p1"));
+  EXPECT_GT(s1.mean_unknown_speed, 4.5f);
+}
+
+// Known space is a 15 m disc around the robot: with unknown impenetrable the
+// fixed 10 s horizon must fit inside it, so P3 plans slow and curving (Fig. 7c).
+TEST(PlannerBehaviour, ImpenetrableUnknownGivesSlowCurvingPlansInKnownSpace) {
+  TerrainMap map = test::flat_map(300, 300, 0.2, CellState::kUnknown);
+  test::paint(map, [](double x, double y) { return std::hypot(x - 10.0, y - 30.0) < 15.0; },
+              CellState::kFree);
+  const VehicleState start{10.0, 30.0, 0.0, 0.0, 0.0};
+  const GoalPoint goal{58.0, 30.0};
+  Planner p3(preset(Pipeline::kP3), VehicleParams{}, RiskParams{});
+  const Trajectory& tr = plan_once(p3, map, start, goal, "p3 known disc");
+  ASSERT_EQ(tr.status, PlanStatus::kOk);
+  const Stats s3 = stats(tr);
+  EXPECT_EQ(s3.unknown, 0);
+  EXPECT_EQ(s3.occupied, 0);
+  EXPECT_LT(s3.mean_known_speed, 2.5f);
+  float path_m = 0.0f;
+  for (std::size_t i = 1; i < tr.points.size(); ++i) {
+    path_m += static_cast<float>(std::hypot(tr.points[i].x_m - tr.points[i - 1].x_m,
+                                            tr.points[i].y_m - tr.points[i - 1].y_m));
+  }
+  const double chord = std::hypot(s3.final_x - start.x_m, s3.final_y - start.y_m);
+  std::printf("p3 path %.1f m, chord %.1f m\n", path_m, chord);
+  EXPECT_GT(path_m, 1.2 * chord);  // it curves
+  Planner ramp(preset(Pipeline::kRamp), VehicleParams{}, RiskParams{});
+  const Stats sr = stats(plan_once(ramp, map, start, goal, "ramp known disc"));
+  EXPECT_GT(mean_speed(ramp.trajectory()), mean_speed(tr) + 1.0f);
+}
+
+// A 30 deg hill ascending along +x for 20 <= x <= 40, the goal up and to the
+// side: RAMP's plan keeps theta <= lambda2 wherever xi >= xi_min.
+TEST(PlannerBehaviour, SlopeIsClimbedStraightUp) {
+  TerrainMap map = test::flat_map(300, 300, 0.2, CellState::kFree);
+  test::paint_slope(map, [](double x, double) { return x >= 20.0 && x <= 40.0; }, 30.0 * kDeg,
+                    0.0);
+  const VehicleState start{12.0, 20.0, 0.4, 2.0, 2.0};
+  const GoalPoint goal{48.0, 45.0};
+  for (Pipeline pl : {Pipeline::kRamp, Pipeline::kP3}) {
+    Planner planner(preset(pl), VehicleParams{}, RiskParams{});
+    const Trajectory& tr = plan_once(planner, map, start, goal, "slope");
+    ASSERT_EQ(tr.status, PlanStatus::kOk);
+    float worst_deg = 0.0f;
+    int on_slope = 0;
+    for (const TrajectoryPoint& p : tr.points) {
+      if (!(p.slope_rad >= 15.0 * kDeg)) continue;
+      ++on_slope;
+      double dev = std::remainder(static_cast<double>(p.yaw_rad), 3.14159265358979323846);
+      worst_deg = std::max(worst_deg, static_cast<float>(std::abs(dev) / kDeg));
+    }
+    std::printf("  %s: %d states on the slope, worst heading deviation %.1f deg\n",
+                pl == Pipeline::kRamp ? "ramp" : "p3", on_slope, worst_deg);
+    if (pl == Pipeline::kRamp) {
+      EXPECT_GT(on_slope, 20);
+      EXPECT_LE(worst_deg, 30.0f);
+    }
+  }
+}
+
+// Rocks scattered between the robot and the goal: no state in an occupied cell.
+TEST(PlannerBehaviour, ObstacleFieldIsAvoided) {
+  TerrainMap map = test::flat_map(300, 300, 0.2, CellState::kFree);
+  std::uint32_t lcg = 12345u;
+  const auto next = [&lcg] {
+    lcg = lcg * 1664525u + 1013904223u;
+    return static_cast<double>(lcg >> 8) / 16777216.0;
+  };
+  for (int i = 0; i < 40; ++i) {
+    const double cx = 15.0 + 30.0 * next(), cy = 18.0 + 24.0 * next();
+    test::paint(map, [&](double x, double y) { return std::hypot(x - cx, y - cy) < 1.0; },
+                CellState::kOccupied);
+  }
+  const VehicleState start{5.0, 30.0, 0.0, 0.0, 0.0};
+  const GoalPoint goal{55.0, 30.0};
+  for (Pipeline pl : {Pipeline::kRamp, Pipeline::kP1}) {
+    Planner planner(preset(pl), VehicleParams{}, RiskParams{});
+    VehicleState s = start;
+    // A few receding-horizon cycles through the field.
+    for (int cycle = 0; cycle < 10; ++cycle) {
+      planner.plan(map, s, goal);
+      const Trajectory& tr = planner.trajectory();
+      ASSERT_NE(tr.status, PlanStatus::kBadInput);
+      EXPECT_EQ(stats(tr).occupied, 0) << "cycle " << cycle;
+      const TrajectoryPoint& next_state = tr.points[10];  // advance 0.5 s
+      s = VehicleState{next_state.x_m, next_state.y_m, next_state.yaw_rad,
+                       next_state.v_left_mps, next_state.v_right_mps};
+      planner.reset();
+    }
+    print("obstacle field end", planner.trajectory());
+  }
+}
+
+// A wall across the whole map between the robot and the goal: the plan stops
+// before it. Too close to stop: every rollout is infeasible, a controlled stop.
+TEST(PlannerBehaviour, GoalBehindAWallGivesAStop) {
+  TerrainMap map = test::flat_map(300, 300, 0.2, CellState::kFree);
+  test::paint(map, [](double x, double) { return x >= 20.0 && x < 21.0; }, CellState::kOccupied);
+  const GoalPoint goal{40.0, 30.0};
+  {
+    Planner planner(preset(Pipeline::kRamp), VehicleParams{}, RiskParams{});
+    const Trajectory& tr =
+        plan_once(planner, map, VehicleState{8.0, 30.0, 0.0, 4.0, 4.0}, goal, "wall ahead");
+    EXPECT_EQ(tr.status, PlanStatus::kOk);
+    EXPECT_EQ(stats(tr).occupied, 0);
+    // It ends where it can still brake to a stop short of the wall.
+    const TrajectoryPoint& end = tr.points.back();
+    EXPECT_LT(end.x_m + end.v_mps * std::abs(end.v_mps) / (2.0 * 4.0), 20.0);
+    EXPECT_LT(std::abs(end.v_mps), 1.0f);
+  }
+  {
+    Planner planner(preset(Pipeline::kRamp), VehicleParams{}, RiskParams{});
+    const Trajectory& tr =
+        plan_once(planner, map, VehicleState{18.8, 30.0, 0.0, 5.0, 5.0}, goal, "wall too close");
+    EXPECT_EQ(tr.status, PlanStatus::kAllInfeasible);
+    // Braking at the wheel acceleration limit from 5 m/s: 4 m/s^2 * 0.05 s per step.
+    EXPECT_NEAR(planner.command_left_mps(), 4.8f, 1e-4f);
+    EXPECT_NEAR(planner.command_right_mps(), 4.8f, 1e-4f);
+    EXPECT_FLOAT_EQ(tr.points.back().v_mps, 0.0f);
+  }
+}
+
+TEST(PlannerBehaviour, BadInputIsAStopWithFiniteCommands) {
+  const TerrainMap map = test::flat_map(100, 100, 0.2, CellState::kFree);
+  Planner planner(preset(Pipeline::kRamp), VehicleParams{}, RiskParams{});
+  EXPECT_EQ(planner.plan(map, VehicleState{NAN, 5.0, 0.0, 2.0, 2.0}, GoalPoint{15.0, 10.0}),
+            PlanStatus::kBadInput);
+  EXPECT_NEAR(planner.command_left_mps(), 1.8f, 1e-4f);
+  EXPECT_EQ(planner.plan(map, VehicleState{5.0, 5.0, 0.0, NAN, 2.0}, GoalPoint{15.0, 10.0}),
+            PlanStatus::kBadInput);
+  EXPECT_FLOAT_EQ(planner.command_left_mps(), 0.0f);
+  EXPECT_TRUE(std::isfinite(planner.command_right_mps()));
+  EXPECT_EQ(planner.plan(map, VehicleState{5.0, 5.0, 0.0, 0.0, 0.0}, GoalPoint{INFINITY, 10.0}),
+            PlanStatus::kBadInput);
+  TerrainMap empty;
+  EXPECT_EQ(planner.plan(empty, VehicleState{}, GoalPoint{}), PlanStatus::kBadInput);
+  for (const auto& p : planner.trajectory().points) EXPECT_TRUE(std::isfinite(p.v_left_mps));
+}
+
+}  // namespace
+}  // namespace ramp::core

@@ -169,7 +169,8 @@ TEST(RiskConstraints, SteepSlope) {
   test::paint_slope(c.map, [](double, double) { return true; }, 44.5 * kDeg, 0.0);
   EXPECT_TRUE(c.run(2.0).feasible());
   test::paint_slope(c.map, [](double, double) { return true; }, 45.5 * kDeg, 0.0);
-  EXPECT_EQ(c.run(2.0).violations, kViolationTooSteep);
+  // Too steep everywhere: also nowhere to brake (kViolationNoStop).
+  EXPECT_EQ(c.run(2.0).violations, kViolationTooSteep | kViolationNoStop);
   c.params.risk_constraints = false;
   EXPECT_TRUE(c.run(2.0).feasible());
 }
@@ -190,6 +191,16 @@ TEST(RiskConstraints, HeadingOnSlope) {
   test::paint_slope(c.map, [](double, double) { return true; }, 20.0 * kDeg, -170.0 * kDeg);
   EXPECT_TRUE(c.run(2.0, 20.0, 39.5 * kDeg).feasible());
   EXPECT_EQ(c.run(2.0, 20.0, 40.5 * kDeg).violations, kViolationHeading);
+}
+
+TEST(HardConstraints, HorizonMustEndWhereTheRobotCanStop) {
+  Corridor c;
+  // 2 m/s at x_T = 4.05: braking takes 4 / (2 * 4) = 0.5 m, to x = 4.55.
+  for (int r = 0; r < c.map.height; ++r) c.map.state[c.map.index(46, r)] = CellState::kOccupied;
+  EXPECT_EQ(c.run(2.0).violations, kViolationNoStop);
+  Corridor far;
+  for (int r = 0; r < far.map.height; ++r) far.map.state[far.map.index(47, r)] = CellState::kOccupied;
+  EXPECT_TRUE(far.run(2.0).feasible());
 }
 
 TEST(RiskConstraints, HeadingOnlyFromXiMin) {

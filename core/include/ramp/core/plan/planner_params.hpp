@@ -80,7 +80,8 @@ struct PlannerParams {
   int iterations = 1;  // MPPI iterations per plan() call (one call per cycle)
   int threads = 2;
   double noise_std_mps = 0.8;
-  double temperature = 0.1;
+  double noise_knot_s = 1.0;  // noise knots this far apart, linear in between
+  double temperature = 0.02;
   int smoothing_half_window = 4;  // Savitzky-Golay window 2n+1 on the mean controls; 0 = off
   double alpha = 60.0;
   double beta = 0.99;
@@ -108,11 +109,13 @@ struct PlannerParams {
     v.value("iterations", iterations, 1, 1000, "", "MPPI iterations per planning cycle");
     v.value("threads", threads, 1, 64, "", "TBB arena concurrency for the planner");
     v.value("noise_std_mps", noise_std_mps, 0.0, 10.0, "m/s", "wheel velocity noise std");
+    v.value("noise_knot_s", noise_knot_s, 0.0, 10.0, "s",
+            "noise is drawn at knots this far apart and interpolated (0 = every step)");
     v.value("temperature", temperature, 1e-6, 1e6, "",
             "MPPI temperature, relative to the mean minus the minimum feasible cost");
     v.value("smoothing_half_window", smoothing_half_window, 0, 20, "steps",
             "Savitzky-Golay half window n (window 2n+1) on the controls; 0 = off");
-    v.value("alpha", alpha, 0.0, 1e4, "", "weight of the unknown-space speed term");
+    v.value("alpha", alpha, 0.0, 1e6, "", "weight of the unknown-space speed term");
     v.value("beta", beta, 0.5, 1.0, "", "weight of the TTR term vs the transition term");
     v.value("gamma", gamma, 0.0, 1e4, "", "weight of squared times");
     v.value("s_default_mps", s_default_mps, 0.01, 10.0, "m/s", "post-rollout speed heuristic");

@@ -35,6 +35,7 @@ enum RolloutViolation : std::uint32_t {
   kViolationTooSteep = 2u,   // xi > lambda1
   kViolationHeading = 4u,    // theta > lambda2 where xi >= xi_min
   kViolationTip = 8u,        // v^2 / R > lambda3 W g / (2 h)
+  kViolationNoStop = 16u,    // braking from the last state would hit a blocked cell
 };
 
 struct TrajectoryPoint {
