@@ -195,11 +195,11 @@ TEST(RiskConstraints, HeadingOnSlope) {
 
 TEST(HardConstraints, HorizonMustEndWhereTheRobotCanStop) {
   Corridor c;
-  // 2 m/s at x_T = 4.05: braking takes 4 / (2 * 4) = 0.5 m, to x = 4.55.
-  for (int r = 0; r < c.map.height; ++r) c.map.state[c.map.index(46, r)] = CellState::kOccupied;
+  // 2 m/s at x_T = 4.05: braking takes 4 / (2 * 4) = 0.5 m, to x = 4.55 (column 45).
+  for (int r = 0; r < c.map.height; ++r) c.map.state[c.map.index(45, r)] = CellState::kOccupied;
   EXPECT_EQ(c.run(2.0).violations, kViolationNoStop);
   Corridor far;
-  for (int r = 0; r < far.map.height; ++r) far.map.state[far.map.index(47, r)] = CellState::kOccupied;
+  for (int r = 0; r < far.map.height; ++r) far.map.state[far.map.index(46, r)] = CellState::kOccupied;
   EXPECT_TRUE(far.run(2.0).feasible());
 }
 
