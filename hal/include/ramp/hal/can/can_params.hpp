@@ -15,6 +15,44 @@ enum class CanProtocol { kCia402, kSignals };
 inline constexpr core::ChoiceNames<CanProtocol, 2> kCanProtocolNames{
     {{"cia402", CanProtocol::kCia402}, {"signals", CanProtocol::kSignals}}};
 
+// CiA 402 modes of operation (object 0x6060).
+enum class Cia402Mode { kProfileVelocity = 3, kCyclicSyncVelocity = 9 };
+inline constexpr core::ChoiceNames<Cia402Mode, 2> kCia402ModeNames{
+    {{"profile_velocity", Cia402Mode::kProfileVelocity},
+     {"cyclic_sync_velocity", Cia402Mode::kCyclicSyncVelocity}}};
+
+// How the target velocity (0x60FF) reaches the drive.
+enum class Cia402Channel { kRpdo, kSdo };
+inline constexpr core::ChoiceNames<Cia402Channel, 2> kCia402ChannelNames{
+    {{"rpdo", Cia402Channel::kRpdo}, {"sdo", Cia402Channel::kSdo}}};
+
+// One wheel's speed as a DBC-style signal: raw = (speed_units - offset) / scale,
+// speed_units = wheel m/s * counts_per_mps.
+struct CanSignal {
+  int can_id = 0x100;
+  bool extended = false;      // 29-bit identifier
+  int start_bit = 0;          // DBC start bit (Intel: LSB; Motorola: MSB, DBC numbering)
+  int length_bits = 16;
+  bool big_endian = false;    // Motorola byte order
+  bool is_signed = true;
+  double scale = 1.0;
+  double offset = 0.0;
+  int dlc = 8;                // frame length in bytes
+
+  template <class V>
+  void visit(V& v) {
+    v.value("can_id", can_id, 0, 0x1FFFFFFF, "", "frame identifier");
+    v.value("extended", extended, 0, 1, "", "29-bit identifier");
+    v.value("start_bit", start_bit, 0, 63, "bit", "DBC start bit");
+    v.value("length_bits", length_bits, 1, 32, "bit", "signal length");
+    v.value("big_endian", big_endian, 0, 1, "", "Motorola byte order (DBC @0)");
+    v.value("is_signed", is_signed, 0, 1, "", "two's complement raw value");
+    v.value("scale", scale, -1e9, 1e9, "", "physical = raw * scale + offset");
+    v.value("offset", offset, -1e9, 1e9, "", "physical = raw * scale + offset");
+    v.value("dlc", dlc, 1, 8, "B", "frame length");
+  }
+};
+
 struct CanParams {
   CanTransportKind transport = CanTransportKind::kSocketCan;
   std::string interface = "can0";       // SocketCAN
@@ -24,6 +62,18 @@ struct CanParams {
   int right_node_id = 2;
   double counts_per_mps = 1000.0;  // drive velocity units per wheel m/s
   double command_timeout_s = 0.25;
+  double max_wheel_mps = 5.0;      // commands beyond are clamped (counted)
+  bool invert_left = false;        // mirrored motor mounting
+  bool invert_right = false;
+  // CiA 402
+  Cia402Mode cia402_mode = Cia402Mode::kProfileVelocity;
+  Cia402Channel velocity_channel = Cia402Channel::kRpdo;
+  double heartbeat_timeout_s = 0.5;  // drive heartbeat (0x700+node) missing this long: fault
+  double sdo_timeout_s = 0.1;        // SDO answer missing this long: retry
+  double state_retry_s = 0.1;        // resend the controlword if the state does not change
+  // Generic signal layout
+  CanSignal left_signal;
+  CanSignal right_signal{0x101};
 
   template <class V>
   void visit(V& v) {
@@ -36,6 +86,19 @@ struct CanParams {
     v.value("counts_per_mps", counts_per_mps, 1e-6, 1e9, "1/(m/s)", "drive units per wheel m/s");
     v.value("command_timeout_s", command_timeout_s, 0.01, 5.0, "s",
             "drives stop if no command arrives for this long");
+    v.value("max_wheel_mps", max_wheel_mps, 0.0, 50.0, "m/s", "commands beyond are clamped");
+    v.value("invert_left", invert_left, 0, 1, "", "negate the left wheel command");
+    v.value("invert_right", invert_right, 0, 1, "", "negate the right wheel command");
+    v.choice("cia402_mode", cia402_mode, kCia402ModeNames, "CiA 402 mode of operation (0x6060)");
+    v.choice("velocity_channel", velocity_channel, kCia402ChannelNames,
+             "target velocity 0x60FF by RPDO (0x200+node) or expedited SDO");
+    v.value("heartbeat_timeout_s", heartbeat_timeout_s, 0.0, 10.0, "s",
+            "drive heartbeat missing this long: fault (0 off)");
+    v.value("sdo_timeout_s", sdo_timeout_s, 0.001, 5.0, "s", "SDO answer missing: retry");
+    v.value("state_retry_s", state_retry_s, 0.001, 5.0, "s",
+            "resend NMT / controlword if the drive state does not change");
+    v.section("left_signal", left_signal);
+    v.section("right_signal", right_signal);
   }
 };
 

@@ -1,0 +1,55 @@
+// CANopen CiA 402 constants shared by the driver and the fake drive.
+#pragma once
+
+#include <cstdint>
+
+namespace ramp::hal::cia402 {
+
+inline constexpr std::uint32_t kNmtId = 0x000;
+inline constexpr std::uint8_t kNmtStart = 0x01;
+inline constexpr std::uint32_t kTpdo1Base = 0x180;  // statusword from the drive
+inline constexpr std::uint32_t kRpdo1Base = 0x200;  // controlword + target velocity to the drive
+inline constexpr std::uint32_t kSdoTxBase = 0x580;  // drive -> host
+inline constexpr std::uint32_t kSdoRxBase = 0x600;  // host -> drive
+inline constexpr std::uint32_t kHeartbeatBase = 0x700;
+
+inline constexpr std::uint16_t kControlword = 0x6040;
+inline constexpr std::uint16_t kStatusword = 0x6041;
+inline constexpr std::uint16_t kModesOfOperation = 0x6060;
+inline constexpr std::uint16_t kTargetVelocity = 0x60FF;
+
+// Expedited SDO download command specifiers (1, 2, 4 data bytes) and answers.
+inline constexpr std::uint8_t kSdoWrite1 = 0x2F, kSdoWrite2 = 0x2B, kSdoWrite4 = 0x23;
+inline constexpr std::uint8_t kSdoWriteAck = 0x60, kSdoAbort = 0x80;
+
+inline constexpr std::uint16_t kCwShutdown = 0x0006, kCwSwitchOn = 0x0007,
+                               kCwEnableOperation = 0x000F, kCwFaultReset = 0x0080;
+
+// Statusword decoding (CiA 402 table 30).
+enum class DriveState : std::uint8_t {
+  kNotReady, kSwitchOnDisabled, kReadyToSwitchOn, kSwitchedOn, kOperationEnabled, kQuickStop,
+  kFaultReaction, kFault, kUnknown
+};
+inline DriveState decode_statusword(std::uint16_t sw) {
+  if ((sw & 0x4F) == 0x00) return DriveState::kNotReady;
+  if ((sw & 0x4F) == 0x40) return DriveState::kSwitchOnDisabled;
+  if ((sw & 0x6F) == 0x21) return DriveState::kReadyToSwitchOn;
+  if ((sw & 0x6F) == 0x23) return DriveState::kSwitchedOn;
+  if ((sw & 0x6F) == 0x27) return DriveState::kOperationEnabled;
+  if ((sw & 0x6F) == 0x07) return DriveState::kQuickStop;
+  if ((sw & 0x4F) == 0x0F) return DriveState::kFaultReaction;
+  if ((sw & 0x4F) == 0x08) return DriveState::kFault;
+  return DriveState::kUnknown;
+}
+inline std::uint16_t statusword_of(DriveState s) {
+  switch (s) {
+    case DriveState::kSwitchOnDisabled: return 0x0240;
+    case DriveState::kReadyToSwitchOn: return 0x0221;
+    case DriveState::kSwitchedOn: return 0x0223;
+    case DriveState::kOperationEnabled: return 0x0227;
+    case DriveState::kFault: return 0x0208;
+    default: return 0x0200;
+  }
+}
+
+}  // namespace ramp::hal::cia402

@@ -1,0 +1,82 @@
+// Fake motor controllers on the far side of a CAN transport, for tests, the
+// simulator and benches: two CiA 402 drives, or a signal-layout controller.
+// step() is called by the test (or the simulator's thread) to process the
+// frames that arrived and to send statuswords / heartbeats. Fault injection:
+// silence (no answers), drive fault, dropped frames, error frames.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <memory>
+
+#include "ramp/hal/can/can_params.hpp"
+#include "ramp/hal/can/can_transport.hpp"
+#include "ramp/hal/can/cia402.hpp"
+
+namespace ramp::hal {
+
+struct FakeFaults {
+  bool silent = false;       // receive, but never answer (no SDO acks, TPDOs, heartbeats)
+  int drop_every = 0;        // drop every n-th received frame (0: none)
+  bool reject_sdo = false;   // answer every SDO with an abort
+};
+
+class FakeCia402Drives {
+ public:
+  FakeCia402Drives(const CanParams& params, std::unique_ptr<CanTransport> transport);
+  // Handles received frames, then sends TPDO1 / heartbeats due at now_s.
+  void step(double now_s) noexcept;
+  void inject_fault(int wheel) noexcept;  // drive goes to Fault
+  void reboot(int wheel) noexcept;        // boot-up message, back to pre-operational
+  void send_error_frame(bool bus_off) noexcept;
+  FakeFaults& faults() noexcept { return faults_; }
+
+  struct Drive {
+    std::uint8_t id = 0;
+    bool nmt_operational = false;
+    cia402::DriveState state = cia402::DriveState::kSwitchOnDisabled;
+    std::uint16_t last_controlword = 0;
+    int mode = 0;
+    std::int32_t target_velocity = 0;    // as applied (0 unless Operation Enabled)
+    double last_command_s = -1.0;
+    std::uint64_t velocity_frames = 0;
+    bool boot_pending = false;
+  };
+  const Drive& drive(int wheel) const noexcept { return drives_[wheel]; }
+  std::uint64_t frames_received() const noexcept { return received_; }
+  std::uint64_t frames_dropped() const noexcept { return dropped_; }
+  std::uint64_t watchdog_stops() const noexcept { return watchdog_stops_; }
+
+ private:
+  void handle(const CanFrame& f, double now_s) noexcept;
+  void controlword(Drive& d, std::uint16_t cw) noexcept;
+  void send_status(const Drive& d) noexcept;
+
+  CanParams params_;
+  std::unique_ptr<CanTransport> transport_;
+  std::array<Drive, 2> drives_;
+  FakeFaults faults_;
+  std::uint64_t received_ = 0, dropped_ = 0, watchdog_stops_ = 0;
+  double last_heartbeat_s_ = -1e9, last_tpdo_s_ = -1e9;
+};
+
+class FakeSignalController {
+ public:
+  FakeSignalController(const CanParams& params, std::unique_ptr<CanTransport> transport);
+  void step(double now_s) noexcept;
+  FakeFaults& faults() noexcept { return faults_; }
+  void send_error_frame(bool bus_off) noexcept;
+  // Last decoded wheel speeds in drive units (raw * scale + offset).
+  double left_units() const noexcept { return left_; }
+  double right_units() const noexcept { return right_; }
+  std::uint64_t frames() const noexcept { return frames_; }
+
+ private:
+  CanParams params_;
+  std::unique_ptr<CanTransport> transport_;
+  FakeFaults faults_;
+  double left_ = 0, right_ = 0;
+  std::uint64_t frames_ = 0, received_ = 0;
+};
+
+}  // namespace ramp::hal
