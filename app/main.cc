@@ -20,6 +20,8 @@ constexpr Command kCommands[] = {
      ramp::app::cmd_check_config},
     {"decode", "decode --pcap FILE --sensor vlp16|vlp32c|hdl32e|ouster [--calib F|--metadata F] --out DIR  capture to PCD scans",
      ramp::app::cmd_decode},
+    {"plan", "plan --map DIR --start X,Y,YAW --goal X,Y --out PLAN.csv [--pipeline P] ...  plan on a saved map",
+     ramp::app::cmd_plan},
     // commands: add above this line
 };
 
