@@ -1,0 +1,54 @@
+// Geometric ground classifier, gravity-aligned (points already in odom axes).
+//
+// 1. A coarse grid (cell_size_m) keeps the two lowest returns of each cell; the
+//    cell's reference height is the lowest, or the second lowest when the lowest
+//    sits more than a step below it (a lone multipath return under the ground).
+// 2. A lower envelope g = min over cells c' of ref(c') + tan(max_slope) * d(c, c')
+//    (two chamfer passes) is the highest ground the slope limit allows. A cell
+//    whose reference is more than a step above g has no visible ground (car roof,
+//    canopy, wall top): its points are measured from g, never called ground. This
+//    is what the paper's "sharp increase in height" rule and a plain per-cell
+//    jump miss.
+// 3. A point is ground if it is within max_step_height_m plus the local terrain
+//    rise across one cell (from the neighbours' references, capped by the slope
+//    limit) above its supported cell's reference; otherwise it is an obstacle if
+//    its height above the local ground is inside the obstacle band.
+// Preallocated at construction; classify() is real-time safe.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "ramp/core/map/map_params.hpp"
+#include "ramp/core/map/point_class.hpp"
+
+namespace ramp::core {
+
+class GroundClassifier {
+ public:
+  // extent_m: side of the square grid centred on the sensor. Throws std::invalid_argument.
+  GroundClassifier(const GroundClassifierParams& params, double extent_m, std::size_t max_points);
+
+  // Points (n <= max_points) in a gravity-aligned frame, z up; the grid is
+  // centred on (centre_x_m, centre_y_m). Points whose cls is kInvalid on entry
+  // are skipped. Writes cls and height_m (above the local ground; NaN if none).
+  void classify(const float* x_m, const float* y_m, const float* z_m, std::size_t n,
+                float centre_x_m, float centre_y_m, PointClass* cls,
+                float* height_m) noexcept;
+
+ private:
+  GroundClassifierParams params_;
+  int side_;
+  float cell_m_;
+  float inv_cell_m_;
+  float slope_tan_;
+  std::vector<float> low1_, low2_;  // two lowest returns per cell
+  std::vector<float> high_;         // highest return per cell
+  std::vector<float> ref_;          // reference height (+inf: empty)
+  std::vector<float> envelope_;     // slope-limited lower envelope
+  std::vector<float> allowance_;    // ground tolerance above ref; < 0: unsupported
+  std::vector<std::int32_t> point_cell_;
+};
+
+}  // namespace ramp::core

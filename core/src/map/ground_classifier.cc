@@ -1,0 +1,213 @@
+#include "ramp/core/map/ground_classifier.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+namespace ramp::core {
+namespace {
+constexpr float kInf = std::numeric_limits<float>::infinity();
+constexpr double kPi = 3.14159265358979323846;
+// Ground band in a cell that also holds a tall object: range noise of the
+// floor returns (HDL-64 / OS1: ~2 cm), not the object's base.
+constexpr float kTallFloorBand = 0.05f;
+}  // namespace
+
+GroundClassifier::GroundClassifier(const GroundClassifierParams& params, double extent_m,
+                                   std::size_t max_points)
+    : params_(params) {
+  if (!(params.cell_size_m > 0.0) || !(extent_m > params.cell_size_m)) {
+    throw std::invalid_argument("GroundClassifier: cell_size_m must be positive and < extent");
+  }
+  if (params.obstacle_max_height_m <= params.obstacle_min_height_m) {
+    throw std::invalid_argument("GroundClassifier: obstacle band is empty (max <= min)");
+  }
+  side_ = static_cast<int>(std::ceil(extent_m / params.cell_size_m));
+  cell_m_ = static_cast<float>(params.cell_size_m);
+  inv_cell_m_ = 1.0f / cell_m_;
+  slope_tan_ = static_cast<float>(std::tan(params.max_ground_slope_deg * kPi / 180.0));
+  const auto cells = static_cast<std::size_t>(side_) * static_cast<std::size_t>(side_);
+  low1_.assign(cells, kInf);
+  low2_.assign(cells, kInf);
+  high_.assign(cells, -kInf);
+  ref_.assign(cells, kInf);
+  envelope_.assign(cells, kInf);
+  allowance_.assign(cells, -1.0f);
+  point_cell_.assign(max_points, -1);
+}
+
+void GroundClassifier::classify(const float* x_m, const float* y_m, const float* z_m,
+                                std::size_t n, float centre_x_m, float centre_y_m,
+                                PointClass* cls, float* height_m) noexcept {
+  n = std::min(n, point_cell_.size());
+  std::fill(low1_.begin(), low1_.end(), kInf);
+  std::fill(low2_.begin(), low2_.end(), kInf);
+  std::fill(high_.begin(), high_.end(), -kInf);
+  const float half = 0.5f * static_cast<float>(side_) * cell_m_;
+  const float x0 = centre_x_m - half;
+  const float y0 = centre_y_m - half;
+  const auto side_u = static_cast<unsigned>(side_);
+
+  // 1. Two lowest returns per cell.
+  for (std::size_t i = 0; i < n; ++i) {
+    point_cell_[i] = -1;
+    if (cls[i] == PointClass::kInvalid) continue;
+    const float fc = (x_m[i] - x0) * inv_cell_m_;
+    const float fr = (y_m[i] - y0) * inv_cell_m_;
+    const int c = static_cast<int>(std::floor(fc));
+    const int r = static_cast<int>(std::floor(fr));
+    if (static_cast<unsigned>(c) >= side_u || static_cast<unsigned>(r) >= side_u) {
+      cls[i] = PointClass::kOther;
+      height_m[i] = NAN;
+      continue;
+    }
+    const int cell = r * side_ + c;
+    point_cell_[i] = cell;
+    const float z = z_m[i];
+    high_[cell] = std::max(high_[cell], z);
+    if (z < low1_[cell]) {
+      low2_[cell] = low1_[cell];
+      low1_[cell] = z;
+    } else if (z < low2_[cell]) {
+      low2_[cell] = z;
+    }
+  }
+
+  // Reference height: ignore a lone return far under the rest of its cell.
+  const float step = static_cast<float>(params_.max_step_height_m);
+  const std::size_t cells = ref_.size();
+  for (std::size_t k = 0; k < cells; ++k) {
+    const float l1 = low1_[k];
+    const float l2 = low2_[k];
+    ref_[k] = (l2 != kInf && l2 - l1 > step) ? l2 : l1;
+  }
+
+  // Pits: a cell far below the second lowest of its neighbours holds only
+  // multipath ghosts; left in, it would drag the envelope down for metres.
+  const float d1 = slope_tan_ * cell_m_;
+  const float d2 = d1 * 1.41421356f;
+  std::copy(ref_.begin(), ref_.end(), envelope_.begin());
+  for (int r = 1; r + 1 < side_; ++r) {
+    for (int c = 1; c + 1 < side_; ++c) {
+      const int k = r * side_ + c;
+      const float v = ref_[k];
+      if (v == kInf) continue;
+      float m1 = kInf, m2 = kInf;
+      for (int dr = -1; dr <= 1; ++dr) {
+        for (int dc = -1; dc <= 1; ++dc) {
+          if (dr == 0 && dc == 0) continue;
+          const float u = ref_[k + dr * side_ + dc];
+          if (u < m1) {
+            m2 = m1;
+            m1 = u;
+          } else if (u < m2) {
+            m2 = u;
+          }
+        }
+      }
+      const float m = m2 != kInf ? m2 : m1;
+      if (m != kInf && v < m - step - d2) envelope_[k] = kInf;
+    }
+  }
+  for (std::size_t k = 0; k < cells; ++k) {
+    if (envelope_[k] == kInf) ref_[k] = kInf;
+  }
+
+  // 2. Slope-limited lower envelope by two chamfer passes (8-neighbourhood).
+  float* g = envelope_.data();
+  for (int r = 0; r < side_; ++r) {
+    float* row = g + static_cast<std::ptrdiff_t>(r) * side_;
+    const float* below = r > 0 ? row - side_ : nullptr;
+    for (int c = 0; c < side_; ++c) {
+      float v = row[c];
+      if (c > 0) v = std::min(v, row[c - 1] + d1);
+      if (below) {
+        v = std::min(v, below[c] + d1);
+        if (c > 0) v = std::min(v, below[c - 1] + d2);
+        if (c + 1 < side_) v = std::min(v, below[c + 1] + d2);
+      }
+      row[c] = v;
+    }
+  }
+  for (int r = side_ - 1; r >= 0; --r) {
+    float* row = g + static_cast<std::ptrdiff_t>(r) * side_;
+    const float* above = r + 1 < side_ ? row + side_ : nullptr;
+    for (int c = side_ - 1; c >= 0; --c) {
+      float v = row[c];
+      if (c + 1 < side_) v = std::min(v, row[c + 1] + d1);
+      if (above) {
+        v = std::min(v, above[c] + d1);
+        if (c + 1 < side_) v = std::min(v, above[c + 1] + d2);
+        if (c > 0) v = std::min(v, above[c - 1] + d2);
+      }
+      row[c] = v;
+    }
+  }
+
+  const float band_lo = static_cast<float>(params_.obstacle_min_height_m);
+  // Supported cells and their tolerance: a step plus the terrain's rise across a cell.
+  auto supported = [&](int k) { return ref_[k] != kInf && ref_[k] <= envelope_[k] + step; };
+  for (int r = 0; r < side_; ++r) {
+    for (int c = 0; c < side_; ++c) {
+      const int k = r * side_ + c;
+      if (!supported(k)) {
+        allowance_[k] = -1.0f;
+        continue;
+      }
+      if (r > 0 && c > 0 && r + 1 < side_ && c + 1 < side_) {
+        // A rise with nothing higher behind it is the flank of an object, not a slope.
+        float lo = kInf;
+        bool higher = false;
+        for (int dr = -1; dr <= 1; ++dr) {
+          for (int dc = -1; dc <= 1; ++dc) {
+            const int j = k + dr * side_ + dc;
+            if (j == k || !supported(j)) continue;
+            lo = std::min(lo, ref_[j]);
+            higher = higher || ref_[j] > ref_[k] + 0.5f * step;
+          }
+        }
+        if (lo != kInf && ref_[k] - lo > step && !higher) {
+          allowance_[k] = -1.0f;
+          continue;
+        }
+      }
+      // Terrain rise across one cell, counted only where the cell sits on a slope
+      // (a lower and a higher neighbour): the far side of a ramp cell is ground, the
+      // top of a curb or an object flank is not.
+      float up = 0.0f, down = 0.0f;
+      const int nb[4] = {c > 0 ? k - 1 : -1, c + 1 < side_ ? k + 1 : -1,
+                         r > 0 ? k - side_ : -1, r + 1 < side_ ? k + side_ : -1};
+      for (int j : nb) {
+        if (j < 0 || !supported(j)) continue;
+        up = std::max(up, ref_[j] - ref_[k]);
+        down = std::max(down, ref_[k] - ref_[j]);
+      }
+      const float rise = std::min({up, down, d1});
+      // A cell that also holds something tall (wall, trunk, car side): only the
+      // returns hugging its floor are ground; the base of the object is not.
+      const bool tall = high_[k] - ref_[k] > band_lo + rise;
+      allowance_[k] = tall ? kTallFloorBand : step + rise;
+    }
+  }
+
+  // 3. Per-point decision.
+  const float band_hi = static_cast<float>(params_.obstacle_max_height_m);
+  for (std::size_t i = 0; i < n; ++i) {
+    const int cell = point_cell_[i];
+    if (cell < 0) continue;
+    const float allow = allowance_[cell];
+    const bool has_ground = allow >= 0.0f;
+    const float h = z_m[i] - (has_ground ? ref_[cell] : envelope_[cell]);
+    height_m[i] = h;
+    if (has_ground && h <= allow && h >= -step) {
+      cls[i] = PointClass::kGround;
+    } else if (h >= band_lo && h <= band_hi) {
+      cls[i] = PointClass::kObstacle;
+    } else {
+      cls[i] = PointClass::kOther;
+    }
+  }
+}
+
+}  // namespace ramp::core
