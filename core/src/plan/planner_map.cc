@@ -1,5 +1,6 @@
 #include "ramp/core/plan/planner_map.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <new>
 
@@ -32,7 +33,10 @@ std::uint32_t yaw_code(float ascent_yaw_rad) noexcept {
 }  // namespace
 
 void PlannerMap::reserve(int width, int height) {
-  cells_.reserve(static_cast<std::size_t>(width + 2) * static_cast<std::size_t>(height + 2));
+  const std::size_t n = static_cast<std::size_t>(width + 2) * static_cast<std::size_t>(height + 2);
+  cells_.reserve(n);
+  row_distance_.reserve(n);
+  best_.reserve(static_cast<std::size_t>(width + 2));
 }
 
 bool PlannerMap::build(const TerrainMap& map, const PlannerParams& planner,
@@ -55,6 +59,8 @@ bool PlannerMap::build(const TerrainMap& map, const PlannerParams& planner,
   const std::uint32_t outside = unknown_code(planner.unknown_space);
   try {
     cells_.assign(padded, outside);  // no allocation while padded <= capacity
+    row_distance_.resize(padded);
+    best_.resize(static_cast<std::size_t>(padded_width_));
   } catch (const std::bad_alloc&) {
     return false;
   }
@@ -91,7 +97,48 @@ bool PlannerMap::build(const TerrainMap& map, const PlannerParams& planner,
       out[col] = code;
     }
   }
+  const int radius_cells = static_cast<int>(
+      std::floor(planner.footprint_radius_m / map.resolution_m + 1e-6));  // 0.3 / 0.1 is 2.999...
+  if (radius_cells > 0) grow_blocked(radius_cells);
   return true;
+}
+
+// Exact Euclidean dilation of the blocked cells by r cells: first the
+// horizontal distance to the nearest blocked cell in each row (two scans),
+// then per cell the minimum over rows within r of dx^2 + dy^2. The inner
+// loops run along a row, so they vectorise.
+void PlannerMap::grow_blocked(int r) noexcept {
+  const int w = padded_width_, h = padded_height_;
+  const std::int32_t far = (r + 1) * (r + 1) + 1;
+  const auto blocked = static_cast<std::uint32_t>(CellKind::kBlocked);
+  for (int row = 0; row < h; ++row) {
+    const std::uint32_t* c = cells_.data() + static_cast<std::size_t>(row) * w;
+    std::int32_t* d = row_distance_.data() + static_cast<std::size_t>(row) * w;
+    std::int32_t run = r + 1;  // columns since the last blocked cell, capped
+    for (int col = 0; col < w; ++col) {
+      run = (c[col] & kCellKindMask) == blocked ? 0 : std::min(run + 1, r + 1);
+      d[col] = run;
+    }
+    run = r + 1;
+    for (int col = w - 1; col >= 0; --col) {
+      run = (c[col] & kCellKindMask) == blocked ? 0 : std::min(run + 1, r + 1);
+      d[col] = std::min(d[col], run);
+    }
+    for (int col = 0; col < w; ++col) d[col] = d[col] > r ? far : d[col] * d[col];
+  }
+  const std::int32_t r2 = r * r;
+  for (int row = 0; row < h; ++row) {
+    std::int32_t* best = best_.data();
+    for (int col = 0; col < w; ++col) best[col] = far;
+    const int lo = std::max(0, row - r), hi = std::min(h - 1, row + r);
+    for (int other = lo; other <= hi; ++other) {
+      const std::int32_t dy2 = (other - row) * (other - row);
+      const std::int32_t* d = row_distance_.data() + static_cast<std::size_t>(other) * w;
+      for (int col = 0; col < w; ++col) best[col] = std::min(best[col], d[col] + dy2);
+    }
+    std::uint32_t* c = cells_.data() + static_cast<std::size_t>(row) * w;
+    for (int col = 0; col < w; ++col) c[col] = best[col] <= r2 ? blocked : c[col];
+  }
 }
 
 }  // namespace ramp::core

@@ -21,7 +21,10 @@ struct Corridor {
   TerrainMap map = test::flat_map(400, 20, 0.1, CellState::kFree);
   double y0 = 1.05;
 
-  Corridor() { params.horizon_s = 2.0; }  // 40 steps
+  Corridor() {
+    params.horizon_s = 2.0;           // 40 steps
+    params.footprint_radius_m = 0.0;  // point robot: cells are exactly where they are painted
+  }
 
   RolloutCost run(double speed, double x0 = 0.05, double yaw = 0.0, GoalPoint goal = {30.0, 1.05},
                   double v_left = NAN, double v_right = NAN) {
@@ -191,6 +194,16 @@ TEST(RiskConstraints, HeadingOnSlope) {
   test::paint_slope(c.map, [](double, double) { return true; }, 20.0 * kDeg, -170.0 * kDeg);
   EXPECT_TRUE(c.run(2.0, 20.0, 39.5 * kDeg).feasible());
   EXPECT_EQ(c.run(2.0, 20.0, 40.5 * kDeg).violations, kViolationHeading);
+}
+
+TEST(HardConstraints, BlockedCellsGrowByTheFootprintRadius) {
+  Corridor c;
+  c.map.state[c.map.index(30, 13)] = CellState::kOccupied;  // 3 cells beside the path
+  EXPECT_TRUE(c.run(2.0).feasible());
+  c.params.footprint_radius_m = 0.25;  // 2 cells
+  EXPECT_TRUE(c.run(2.0).feasible());
+  c.params.footprint_radius_m = 0.3;  // 3 cells
+  EXPECT_EQ(c.run(2.0).violations, kViolationBlocked);
 }
 
 TEST(HardConstraints, HorizonMustEndWhereTheRobotCanStop) {

@@ -36,10 +36,11 @@ TEST(PlannerParams, SchemaListsEveryFieldWithinItsLimits) {
        {"pipeline", "cost", "unknown_space", "risk_constraints", "horizon_s", "rate_hz",
         "samples", "iterations", "threads", "noise_std_mps", "noise_knot_s", "temperature",
         "smoothing_half_window", "alpha", "beta", "gamma", "s_default_mps", "goal_radius_m",
+        "footprint_radius_m",
         "seed"}) {
     EXPECT_EQ(c.keys.count(key), 1u) << key;
   }
-  EXPECT_EQ(c.keys.size(), 19u);  // a new field needs its visit() line and this list
+  EXPECT_EQ(c.keys.size(), 20u);  // a new field needs its visit() line and this list
 }
 
 TEST(PipelinePreset, TableOne) {

@@ -36,9 +36,10 @@ class PlannerMap {
   // Sizes the storage for maps up to width x height cells. Allocates.
   void reserve(int width, int height);
 
-  // Packs the snapshot. Allocates only when the map has more cells than any
-  // before (so not at all after reserve() or the first cycle); returns false
-  // when that allocation fails or the snapshot is malformed.
+  // Packs the snapshot and grows blocked cells by PlannerParams::footprint_radius_m
+  // (the rollouts check the robot's centre only). Allocates only when the map
+  // has more cells than any before (so not at all after reserve() or the first
+  // cycle); returns false when that allocation fails or the snapshot is malformed.
   [[nodiscard]] bool build(const TerrainMap& map, const PlannerParams& planner,
                            const RiskParams& risk) noexcept;
 
@@ -51,7 +52,11 @@ class PlannerMap {
   [[nodiscard]] double resolution_m() const noexcept { return resolution_m_; }
 
  private:
+  void grow_blocked(int radius_cells) noexcept;
+
   std::vector<std::uint32_t> cells_;
+  std::vector<std::int32_t> row_distance_;  // scratch: squared distance to a blocked cell in the row
+  std::vector<std::int32_t> best_;          // scratch: one row
   int padded_width_ = 0;
   int padded_height_ = 0;
   double origin_x_m_ = 0.0;

@@ -88,6 +88,7 @@ struct PlannerParams {
   double gamma = 50.0;
   double s_default_mps = 0.1;
   double goal_radius_m = 1.0;
+  double footprint_radius_m = 0.8;  // blocked cells grown by this much (>= half the width)
   std::uint64_t seed = 1;
 
   template <class V>
@@ -120,6 +121,8 @@ struct PlannerParams {
     v.value("gamma", gamma, 0.0, 1e4, "", "weight of squared times");
     v.value("s_default_mps", s_default_mps, 0.01, 10.0, "m/s", "post-rollout speed heuristic");
     v.value("goal_radius_m", goal_radius_m, 0.1, 20.0, "m", "goal region radius");
+    v.value("footprint_radius_m", footprint_radius_m, 0.0, 5.0, "m",
+            "blocked cells are grown by this radius: the rollouts check the robot centre");
     v.value("seed", seed, std::uint64_t{0}, ~std::uint64_t{0}, "", "noise generator seed");
   }
 };
