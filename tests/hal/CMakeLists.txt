@@ -8,3 +8,20 @@ if(TARGET ramp_app)
 endif()
 ramp_add_test(NAME test_hal_udp SOURCES test_udp.cc LIBS ramp_hal Threads::Threads LABELS "tsan")
 ramp_add_test(NAME test_hal_can SOURCES test_can.cc LIBS ramp_hal Threads::Threads LABELS "cross")
+
+# libFuzzer targets (RAMP_FUZZ=ON): bounded runs seeded from the real
+# captures; 5 x 30 s keeps CI's fuzz stage under 3 minutes on 2 cores.
+set(LIDAR ${RAMP_SHARED_DIR}/data/lidar)
+ramp_add_fuzzer(NAME fuzz_hal_velodyne SOURCES fuzz/fuzz_velodyne.cc LIBS ramp_hal SECONDS 30
+                CORPUS ${LIDAR}/extra ${LIDAR}/nebula_vlp16_from_db3.pcap
+                       ${LIDAR}/mrpt_sample_velodyne_hdl32.pcap)
+ramp_add_fuzzer(NAME fuzz_hal_ouster SOURCES fuzz/fuzz_ouster.cc LIBS ramp_hal SECONDS 30
+                CORPUS ${LIDAR}/ouster_OS-1-32-G_v2.1.1_1024x10_legacy.pcap
+                       ${LIDAR}/ouster_OS-2-128-U1_v2.3.0_1024x10_RNG19.pcap)
+ramp_add_fuzzer(NAME fuzz_hal_pcap SOURCES fuzz/fuzz_pcap.cc LIBS ramp_hal SECONDS 30
+                CORPUS ${LIDAR}/extra ${LIDAR}/mrpt_sample_velodyne_vlp16_gps.pcap
+                       ${LIDAR}/ouster_OS-1-32-G_v2.1.1_1024x10_legacy.pcap)
+ramp_add_fuzzer(NAME fuzz_hal_can SOURCES fuzz/fuzz_can.cc LIBS ramp_hal SECONDS 30
+                CORPUS ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/seeds/can)
+ramp_add_fuzzer(NAME fuzz_hal_config SOURCES fuzz/fuzz_config.cc LIBS ramp_hal SECONDS 30
+                CORPUS ${LIDAR}/ouster_OS-1-32-G_v2.1.1_1024x10_legacy.json ${LIDAR}/ref/calib)
