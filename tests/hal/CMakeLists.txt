@@ -25,3 +25,23 @@ ramp_add_fuzzer(NAME fuzz_hal_can SOURCES fuzz/fuzz_can.cc LIBS ramp_hal SECONDS
                 CORPUS ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/seeds/can)
 ramp_add_fuzzer(NAME fuzz_hal_config SOURCES fuzz/fuzz_config.cc LIBS ramp_hal SECONDS 30
                 CORPUS ${LIDAR}/ouster_OS-1-32-G_v2.1.1_1024x10_legacy.json ${LIDAR}/ref/calib)
+
+# The real-kernel SocketCAN test (label kernel): a static check binary built
+# from the CAN sources, run in Debian's kernel under qemu-system-x86_64. It
+# skips (77) where the kernel image, modules or qemu are missing.
+if(NOT CMAKE_CROSSCOMPILING AND NOT RAMP_SANITIZE AND NOT RAMP_FUZZ)
+  file(GLOB RAMP_HAL_CAN_SOURCES ${PROJECT_SOURCE_DIR}/hal/src/can/*.cc)
+  add_executable(socketcan_check kernel/socketcan_check.cc ${RAMP_HAL_CAN_SOURCES})
+  target_include_directories(socketcan_check PRIVATE ${PROJECT_SOURCE_DIR}/hal/include
+                                                     ${PROJECT_SOURCE_DIR}/core/include)
+  # Generic x86-64, not ramp_options' -march=native: qemu's TCG CPU has no AVX-512.
+  target_compile_features(socketcan_check PRIVATE cxx_std_20)
+  target_compile_options(socketcan_check PRIVATE -Wall -Wextra -march=x86-64)
+  target_link_options(socketcan_check PRIVATE -static)
+  set_target_properties(socketcan_check PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+  add_test(NAME test_hal_socketcan_kernel
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/kernel/run_socketcan_qemu.sh
+                   $<TARGET_FILE:socketcan_check> ${CMAKE_CURRENT_BINARY_DIR}/qemu-socketcan)
+  set_tests_properties(test_hal_socketcan_kernel PROPERTIES LABELS "kernel" SKIP_RETURN_CODE 77
+                       TIMEOUT 300)
+endif()

@@ -1,0 +1,124 @@
+// Runs inside the qemu guest (real Linux CAN stack, vcan0): the SocketCAN
+// transport under both wheel protocols against the fake controllers on a
+// second CAN_RAW socket of the same interface. Prints one line per check and
+// exits 0 when all pass. Static binary: no gtest in the initramfs.
+#include <linux/can/error.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <exception>
+#include <limits>
+#include <string>
+#include <system_error>
+
+#include "ramp/hal/can/cia402_driver.hpp"
+#include "ramp/hal/can/fake_motor_controller.hpp"
+#include "ramp/hal/can/signal_driver.hpp"
+
+using namespace ramp::hal;
+
+namespace {
+
+int failures = 0;
+void check(bool ok, const char* what) {
+  std::printf("%s %s\n", ok ? "PASS" : "FAIL", what);
+  if (!ok) ++failures;
+}
+
+void raw_round_trip(const std::string& ifname) {
+  auto a = open_socketcan(ifname);
+  auto b = open_socketcan(ifname);
+  const std::uint8_t d[8] = {1, 2, 3, 4, 5, 6, 7, 8};
+  check(a->send(make_frame(0x123, d, 8)) == CanIo::kOk, "raw: send standard frame");
+  check(a->send(make_frame(0x1ABCDEF0, d, 4, true)) == CanIo::kOk, "raw: send extended frame");
+  CanFrame f{};
+  int got = 0;
+  bool std_ok = false, ext_ok = false;
+  for (int i = 0; i < 1000 && got < 2; ++i) {
+    if (b->receive(f) == CanIo::kOk) {
+      ++got;
+      std_ok |= frame_id(f) == 0x123 && f.can_dlc == 8 && f.data[7] == 8;
+      ext_ok |= frame_id(f) == 0x1ABCDEF0 && (f.can_id & CAN_EFF_FLAG) && f.can_dlc == 4;
+    }
+  }
+  check(std_ok && ext_ok, "raw: other socket receives both (ids, dlc, payload)");
+  // Non-blocking writes: flood until the queue refuses; it must be counted,
+  // never block (ENOBUFS on a real controller, vcan may accept all).
+  int refused = 0;
+  for (int i = 0; i < 5000; ++i) refused += a->send(make_frame(0x7FF, d, 8)) != CanIo::kOk;
+  check(a->counters().tx_dropped + a->counters().sent >= 5000 - a->counters().tx_errors,
+        "raw: flood of 5000 frames never blocks; refusals counted");
+  std::printf("     flood: sent %llu dropped %llu errors %llu\n",
+              (unsigned long long)a->counters().sent, (unsigned long long)a->counters().tx_dropped,
+              (unsigned long long)a->counters().tx_errors);
+  (void)refused;
+}
+
+void cia402_over_vcan(const std::string& ifname) {
+  CanParams p;
+  p.transport = CanTransportKind::kSocketCan;
+  p.interface = ifname;
+  p.counts_per_mps = 1000.0;
+  Cia402WheelDriver drv(p, open_socketcan(ifname));
+  FakeCia402Drives fake(p, open_socketcan(ifname));
+  double t = 0;
+  int operational_at = -1;
+  for (int i = 0; i < 100 && operational_at < 0; ++i) {
+    fake.step(t);
+    if (drv.command(0.5, -0.5, t).state == WheelState::kOperational) operational_at = i;
+    fake.step(t);
+    t += 0.02;
+  }
+  check(operational_at >= 0, "cia402 over vcan: both drives reach Operation Enabled");
+  for (int i = 0; i < 5; ++i) {
+    fake.step(t);
+    drv.command(0.75, -0.25, t);
+    fake.step(t);
+    t += 0.02;
+  }
+  check(fake.drive(0).target_velocity == 750 && fake.drive(1).target_velocity == -250,
+        "cia402 over vcan: target velocities arrive (RPDO)");
+  drv.command(std::numeric_limits<double>::quiet_NaN(), 1e6, t);
+  fake.step(t);
+  check(fake.drive(0).target_velocity == 0 && fake.drive(1).target_velocity == 5000 &&
+            drv.counters().non_finite == 1 && drv.counters().clamped == 1,
+        "cia402 over vcan: NaN -> 0 and out-of-limit clamped, counted");
+}
+
+void signals(const std::string& ifname) {
+  CanParams p;
+  p.protocol = CanProtocol::kSignals;
+  p.counts_per_mps = 100.0;
+  p.left_signal = {0x02020481, true, 0, 32, false, true, 1.0 / 65536.0, 0.0, 4};
+  p.right_signal = {0x02020482, true, 0, 32, false, true, 1.0 / 65536.0, 0.0, 4};
+  SignalWheelDriver drv(p, open_socketcan(ifname));
+  FakeSignalController fake(p, open_socketcan(ifname));
+  drv.command(1.5, -2.0, 0.0);
+  for (int i = 0; i < 100 && fake.frames() < 2; ++i) fake.step(0.0);
+  check(std::fabs(fake.left_units() - 150.0) < 1e-3 && std::fabs(fake.right_units() + 200.0) < 1e-3,
+        "signals over vcan: 29-bit 16.16 fixed-point speeds arrive");
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const std::string ifname = argc > 1 ? argv[1] : "vcan0";
+  try {
+    open_socketcan("nosuchcan9");
+    check(false, "missing interface is an error");
+  } catch (const std::system_error& e) {
+    check(true, "missing interface is a clear error");
+    std::printf("     (%s)\n", e.what());
+  }
+  try {
+    raw_round_trip(ifname);
+    cia402_over_vcan(ifname);
+    signals(ifname);
+  } catch (const std::exception& e) {
+    std::printf("FAIL exception: %s\n", e.what());
+    ++failures;
+  }
+  std::printf("socketcan_check: %d failure(s)\n", failures);
+  return failures == 0 ? 0 : 1;
+}
