@@ -1,7 +1,10 @@
 # Cross build for aarch64 robot computers (Jetson-class) from an x86-64 host.
 # Uses Debian's g++-aarch64-linux-gnu and arm64 multiarch -dev packages
 # (dpkg --add-architecture arm64; scripts/setup installs them).
-# Tests run under qemu-aarch64-static -L /usr/aarch64-linux-gnu (no binfmt needed).
+# Tests run under qemu-aarch64-static -L / (no binfmt needed). The prefix is /,
+# where the arm64 multiarch libc6 lives, not /usr/aarch64-linux-gnu: mixing
+# that loader with the multiarch libc.so.6 the tests also load (through
+# libtbb/libgtest :arm64) hangs in pthread_create.
 set(CMAKE_SYSTEM_NAME Linux)
 set(CMAKE_SYSTEM_PROCESSOR aarch64)
 set(CMAKE_C_COMPILER aarch64-linux-gnu-gcc)
@@ -12,6 +15,6 @@ set(CMAKE_FIND_ROOT_PATH_MODE_PROGRAM NEVER)
 set(CMAKE_FIND_ROOT_PATH_MODE_LIBRARY ONLY)
 set(CMAKE_FIND_ROOT_PATH_MODE_INCLUDE BOTH)
 set(CMAKE_FIND_ROOT_PATH_MODE_PACKAGE BOTH)
-set(CMAKE_CROSSCOMPILING_EMULATOR qemu-aarch64-static;-L;/usr/aarch64-linux-gnu)
+set(CMAKE_CROSSCOMPILING_EMULATOR qemu-aarch64-static;-L;/)
 # Jetson Orin / Xavier: ARMv8.2-A.
 set(CMAKE_CXX_FLAGS_INIT "-march=armv8.2-a")

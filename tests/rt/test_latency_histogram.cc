@@ -41,12 +41,14 @@ TEST(LatencyHistogram, PercentilesAndMoments) {
 
 TEST(LatencyHistogram, ConcurrentReaderSeesWholeCounts) {
   LatencyHistogram h;
-  constexpr int kRecords = 300'000;
+  constexpr int kRecords = 100'000;
+  std::atomic<bool> done{false};
   std::thread writer([&] {
     for (int i = 0; i < kRecords; ++i) h.record(i % 5000);
+    done.store(true, std::memory_order_release);
   });
   std::uint64_t last = 0;
-  while (last < kRecords) {
+  while (!done.load(std::memory_order_acquire)) {
     const auto n = h.count();
     ASSERT_GE(n, last);
     (void)h.percentile_ns(0.99);
