@@ -28,9 +28,7 @@ GroundClassifier::GroundClassifier(const GroundClassifierParams& params, double 
   inv_cell_m_ = 1.0f / cell_m_;
   slope_tan_ = static_cast<float>(std::tan(params.max_ground_slope_deg * kPi / 180.0));
   const auto cells = static_cast<std::size_t>(side_) * static_cast<std::size_t>(side_);
-  low1_.assign(cells, kInf);
-  low2_.assign(cells, kInf);
-  high_.assign(cells, -kInf);
+  stats_.assign(cells, CellStats{kInf, kInf, -kInf});
   ref_.assign(cells, kInf);
   envelope_.assign(cells, kInf);
   allowance_.assign(cells, -1.0f);
@@ -41,9 +39,7 @@ void GroundClassifier::classify(const float* x_m, const float* y_m, const float*
                                 std::size_t n, float centre_x_m, float centre_y_m,
                                 PointClass* cls, float* height_m) noexcept {
   n = std::min(n, point_cell_.size());
-  std::fill(low1_.begin(), low1_.end(), kInf);
-  std::fill(low2_.begin(), low2_.end(), kInf);
-  std::fill(high_.begin(), high_.end(), -kInf);
+  std::fill(stats_.begin(), stats_.end(), CellStats{kInf, kInf, -kInf});
   const float half = 0.5f * static_cast<float>(side_) * cell_m_;
   const float x0 = centre_x_m - half;
   const float y0 = centre_y_m - half;
@@ -65,21 +61,19 @@ void GroundClassifier::classify(const float* x_m, const float* y_m, const float*
     const int cell = r * side_ + c;
     point_cell_[i] = cell;
     const float z = z_m[i];
-    high_[cell] = std::max(high_[cell], z);
-    if (z < low1_[cell]) {
-      low2_[cell] = low1_[cell];
-      low1_[cell] = z;
-    } else if (z < low2_[cell]) {
-      low2_[cell] = z;
-    }
+    CellStats& st = stats_[static_cast<std::size_t>(cell)];
+    st.high = std::max(st.high, z);
+    const float lo = std::min(st.low1, z);
+    st.low2 = std::min(st.low2, std::max(st.low1, z));
+    st.low1 = lo;
   }
 
   // Reference height: ignore a lone return far under the rest of its cell.
   const float step = static_cast<float>(params_.max_step_height_m);
   const std::size_t cells = ref_.size();
   for (std::size_t k = 0; k < cells; ++k) {
-    const float l1 = low1_[k];
-    const float l2 = low2_[k];
+    const float l1 = stats_[k].low1;
+    const float l2 = stats_[k].low2;
     ref_[k] = (l2 != kInf && l2 - l1 > step) ? l2 : l1;
   }
 
@@ -186,7 +180,7 @@ void GroundClassifier::classify(const float* x_m, const float* y_m, const float*
       const float rise = std::min({up, down, d1});
       // A cell that also holds something tall (wall, trunk, car side): only the
       // returns hugging its floor are ground; the base of the object is not.
-      const bool tall = high_[k] - ref_[k] > band_lo + rise;
+      const bool tall = stats_[static_cast<std::size_t>(k)].high - ref_[k] > band_lo + rise;
       allowance_[k] = tall ? kTallFloorBand : step + rise;
     }
   }

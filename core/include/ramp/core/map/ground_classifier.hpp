@@ -43,8 +43,11 @@ class GroundClassifier {
   float cell_m_;
   float inv_cell_m_;
   float slope_tan_;
-  std::vector<float> low1_, low2_;  // two lowest returns per cell
-  std::vector<float> high_;         // highest return per cell
+  struct CellStats {
+    float low1, low2;  // two lowest returns
+    float high;        // highest return
+  };
+  std::vector<CellStats> stats_;  // one cache access per point
   std::vector<float> ref_;          // reference height (+inf: empty)
   std::vector<float> envelope_;     // slope-limited lower envelope
   std::vector<float> allowance_;    // ground tolerance above ref; < 0: unsupported

@@ -1,0 +1,91 @@
+// Ground point inflation (the paper's free space) and obstacle marking.
+#include <algorithm>
+#include <cmath>
+
+#include "ramp/core/map/rolling_terrain_map.hpp"
+
+namespace ramp::core {
+
+// Bins every valid return into its global cell and gathers the ground ones per
+// cell (first touch this update resets the sums, so nothing is cleared up front).
+void RollingTerrainMap::accumulate_ground(std::size_t n) noexcept {
+  const float inv_res = static_cast<float>(1.0 / params_.resolution_m);
+  const float res = static_cast<float>(params_.resolution_m);
+  std::uint64_t out = 0, ground = 0, obstacle = 0, other = 0;
+  ground_cells_ = 0;
+  // Window bounds and slots relative to the base cell: no modulo per point.
+  const int lc_lo = window_.origin_col() - base_col_;
+  const int lr_lo = window_.origin_row() - base_row_;
+  const auto side_u = static_cast<unsigned>(window_.side());
+  const int base_sc = window_.wrap(base_col_);
+  const int base_sr = window_.wrap(base_row_);
+  for (std::size_t i = 0; i < n; ++i) {
+    pslot_[i] = kOutside;
+    const PointClass c = cls_[i];
+    if (c == PointClass::kInvalid) continue;
+    ground += c == PointClass::kGround;
+    obstacle += c == PointClass::kObstacle;
+    other += c == PointClass::kOther;
+    const int lc = static_cast<int>(std::floor(px_[i] * inv_res));
+    const int lr = static_cast<int>(std::floor(py_[i] * inv_res));
+    if (static_cast<unsigned>(lc - lc_lo) >= side_u || static_cast<unsigned>(lr - lr_lo) >= side_u) {
+      ++out;
+      continue;
+    }
+    const std::size_t s =
+        window_.slot_index(window_.wrap_near(base_sc + lc), window_.wrap_near(base_sr + lr));
+    pslot_[i] = static_cast<std::uint32_t>(s);
+    if (c != PointClass::kGround) continue;
+    GroundSum& g = sum_[s];
+    if (g.seq != seq_) {
+      g = GroundSum{seq_, 0, 0.0f, 0.0f, 0.0f};
+      ground_col_[ground_cells_] = base_col_ + lc;
+      ground_row_[ground_cells_] = base_row_ + lr;
+      ++ground_cells_;
+    }
+    g.dx_m += px_[i] - (static_cast<float>(lc) + 0.5f) * res;
+    g.dy_m += py_[i] - (static_cast<float>(lr) + 0.5f) * res;
+    g.z_m += pz_[i];
+    ++g.n;
+  }
+  counters_.points_out_of_map += out;
+  counters_.points_ground += ground;
+  counters_.points_obstacle += obstacle;
+  counters_.points_other += other;
+}
+
+// Known free = union of discs around ground cells. Each distinct cell is
+// stamped once however many returns it holds: that is what makes inflation
+// cheap next to raytracing (work ~ ground cells x disc, not rays x length).
+void RollingTerrainMap::inflate_ground() noexcept {
+  const int R = inflate_radius_cells_;
+  const int col0 = window_.origin_col();
+  const int row0 = window_.origin_row();
+  const int last = window_.side() - 1;
+  std::uint32_t* free_seq = free_seq_.data();
+  for (std::size_t j = 0; j < ground_cells_; ++j) {
+    const int col = ground_col_[j];
+    const int row = ground_row_[j];
+    const int sc = window_.wrap(col);
+    const int sr = window_.wrap(row);
+    const int dy_lo = std::max(-R, row0 - row);
+    const int dy_hi = std::min(R, row0 + last - row);
+    for (int dy = dy_lo; dy <= dy_hi; ++dy) {
+      const int w = inflate_half_width_[static_cast<std::size_t>(dy + R)];
+      const int dx_lo = std::max(-w, col0 - col);
+      const int dx_hi = std::min(w, col0 + last - col);
+      std::uint32_t* slot_row = free_seq + window_.slot_index(0, window_.wrap_near(sr + dy));
+      for (int dx = dx_lo; dx <= dx_hi; ++dx) slot_row[window_.wrap_near(sc + dx)] = seq_;
+    }
+  }
+}
+
+// Occupied = cells holding an obstacle-band return (wins over free in memory).
+void RollingTerrainMap::mark_obstacles(std::size_t n) noexcept {
+  for (std::size_t i = 0; i < n; ++i) {
+    if (cls_[i] != PointClass::kObstacle || pslot_[i] == kOutside) continue;
+    occ_seq_[pslot_[i]] = seq_;
+  }
+}
+
+}  // namespace ramp::core

@@ -1,0 +1,9 @@
+# Mapping core tests (cross: also under qemu-aarch64), the CLI test and the benchmark.
+ramp_add_test(NAME test_map_core
+  SOURCES test_grid_window.cc test_map_scenes.cc test_map_robustness.cc test_map_alloc.cc
+          test_ground_real.cc
+  LIBS ramp_core_map LABELS "cross")
+if(TARGET ramp_app)
+  ramp_add_test(NAME test_cmd_map SOURCES test_cmd_map.cc LIBS ramp_app)
+endif()
+ramp_add_bench(NAME bench_map SOURCES bench_map.cc LIBS ramp_core_map)
