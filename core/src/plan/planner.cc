@@ -86,6 +86,12 @@ struct Planner::Impl {
     trajectory.dt_s = dt_s;
   }
 
+  bool build_map(const TerrainMap& terrain) noexcept {
+    bool ok = false;
+    arena.execute([&] { ok = map.build(terrain, params, risk); });
+    return ok;
+  }
+
   KernelInput input(const VehicleState& st, const GoalPoint& goal) const noexcept {
     KernelInput in;
     in.steps = steps;
@@ -332,7 +338,7 @@ struct Planner::Impl {
   PlanStatus plan(const TerrainMap& terrain, const VehicleState& st, const GoalPoint& goal) noexcept {
     trajectory.feasible_samples = 0;
     if (!finite_state(st) || !std::isfinite(goal.x_m) || !std::isfinite(goal.y_m) ||
-        !map.build(terrain, params, risk)) {
+        !build_map(terrain)) {
       blind_stop(st);
       warm = false;
       return trajectory.status = PlanStatus::kBadInput;
@@ -402,7 +408,7 @@ RolloutCost Planner::evaluate(const TerrainMap& map, const VehicleState& state,
                               const GoalPoint& goal, const float* v_left_mps,
                               const float* v_right_mps) noexcept {
   RolloutCost out;
-  if (!finite_state(state) || !impl_->map.build(map, impl_->params, impl_->risk)) {
+  if (!finite_state(state) || !impl_->build_map(map)) {
     out.total = plan_detail::kInfCost;
     out.violations = kViolationBlocked;
     return out;

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <oneapi/tbb/blocked_range.h>
+#include <oneapi/tbb/parallel_for.h>
 #include <new>
 
 namespace ramp::core {
@@ -36,7 +38,7 @@ void PlannerMap::reserve(int width, int height) {
   const std::size_t n = static_cast<std::size_t>(width + 2) * static_cast<std::size_t>(height + 2);
   cells_.reserve(n);
   row_distance_.reserve(n);
-  best_.reserve(static_cast<std::size_t>(width + 2));
+  row_blocked_.reserve(static_cast<std::size_t>(height + 2));
 }
 
 bool PlannerMap::build(const TerrainMap& map, const PlannerParams& planner,
@@ -47,8 +49,6 @@ bool PlannerMap::build(const TerrainMap& map, const PlannerParams& planner,
       map.state.size() != n) {
     return false;
   }
-  const bool has_slope = map.slope_rad.size() == n;
-  const bool has_yaw = map.ascent_yaw_rad.size() == n;
   padded_width_ = map.width + 2;
   padded_height_ = map.height + 2;
   origin_x_m_ = map.origin_x_m;
@@ -56,88 +56,127 @@ bool PlannerMap::build(const TerrainMap& map, const PlannerParams& planner,
   resolution_m_ = map.resolution_m;
   const std::size_t padded =
       static_cast<std::size_t>(padded_width_) * static_cast<std::size_t>(padded_height_);
-  const std::uint32_t outside = unknown_code(planner.unknown_space);
   try {
-    cells_.assign(padded, outside);  // no allocation while padded <= capacity
+    cells_.resize(padded);  // no allocation while padded <= capacity
     row_distance_.resize(padded);
-    best_.resize(static_cast<std::size_t>(padded_width_));
+    row_blocked_.resize(static_cast<std::size_t>(padded_height_));
   } catch (const std::bad_alloc&) {
     return false;
   }
-
-  const bool risk_on = planner.risk_constraints;
-  const float max_slope = static_cast<float>(risk.max_slope_deg * kDegToRad);
-  const float turn_slope = static_cast<float>(risk.turn_slope_min_deg * kDegToRad);
-  for (int row = 0; row < map.height; ++row) {
-    std::uint32_t* out = cells_.data() + static_cast<std::size_t>(row + 1) * padded_width_ + 1;
-    for (int col = 0; col < map.width; ++col) {
-      const std::size_t i = map.index(col, row);
-      std::uint32_t code = 0;
-      switch (map.state[i]) {
-        case CellState::kFree:
-          code = static_cast<std::uint32_t>(CellKind::kKnown);
-          break;
-        case CellState::kOccupied:
-          code = static_cast<std::uint32_t>(CellKind::kBlocked);
-          break;
-        default:
-          code = outside;
-          break;
-      }
-      // NaN slope = no ground support: the slope constraints have nothing to test.
-      const float slope = has_slope ? map.slope_rad[i] : NAN;
-      if (risk_on && code != static_cast<std::uint32_t>(CellKind::kBlocked) &&
-          std::isfinite(slope)) {
-        if (slope > max_slope) {
-          code = static_cast<std::uint32_t>(CellKind::kTooSteep);
-        } else if (slope >= turn_slope && has_yaw && std::isfinite(map.ascent_yaw_rad[i])) {
-          code |= kCellHeadingBit | yaw_code(map.ascent_yaw_rad[i]);
-        }
-      }
-      out[col] = code;
-    }
-  }
-  const int radius_cells = static_cast<int>(
+  const int radius = static_cast<int>(
       std::floor(planner.footprint_radius_m / map.resolution_m + 1e-6));  // 0.3 / 0.1 is 2.999...
-  if (radius_cells > 0) grow_blocked(radius_cells);
+  // Rows are independent in each phase: run them on the caller's TBB arena.
+  tbb::parallel_for(tbb::blocked_range<int>(0, padded_height_, 16),
+                    [&](const tbb::blocked_range<int>& rows) {
+                      for (int r = rows.begin(); r < rows.end(); ++r) {
+                        pack_row(map, planner, risk, r);
+                        if (radius > 0) row_distances(r, radius);
+                      }
+                    });
+  if (radius > 0) {
+    tbb::parallel_for(tbb::blocked_range<int>(0, padded_height_, 16),
+                      [&](const tbb::blocked_range<int>& rows) {
+                        for (int r = rows.begin(); r < rows.end(); ++r) grow_row(r, radius);
+                      });
+  }
   return true;
 }
 
-// Exact Euclidean dilation of the blocked cells by r cells: first the
-// horizontal distance to the nearest blocked cell in each row (two scans),
-// then per cell the minimum over rows within r of dx^2 + dy^2. The inner
-// loops run along a row, so they vectorise.
-void PlannerMap::grow_blocked(int r) noexcept {
-  const int w = padded_width_, h = padded_height_;
-  const std::int32_t far = (r + 1) * (r + 1) + 1;
-  const auto blocked = static_cast<std::uint32_t>(CellKind::kBlocked);
-  for (int row = 0; row < h; ++row) {
-    const std::uint32_t* c = cells_.data() + static_cast<std::size_t>(row) * w;
-    std::int32_t* d = row_distance_.data() + static_cast<std::size_t>(row) * w;
-    std::int32_t run = r + 1;  // columns since the last blocked cell, capped
-    for (int col = 0; col < w; ++col) {
-      run = (c[col] & kCellKindMask) == blocked ? 0 : std::min(run + 1, r + 1);
-      d[col] = run;
-    }
-    run = r + 1;
-    for (int col = w - 1; col >= 0; --col) {
-      run = (c[col] & kCellKindMask) == blocked ? 0 : std::min(run + 1, r + 1);
-      d[col] = std::min(d[col], run);
-    }
-    for (int col = 0; col < w; ++col) d[col] = d[col] > r ? far : d[col] * d[col];
+void PlannerMap::pack_row(const TerrainMap& map, const PlannerParams& planner,
+                          const RiskParams& risk, int padded_row) noexcept {
+  const std::uint32_t outside = unknown_code(planner.unknown_space);
+  std::uint32_t* out = cells_.data() + static_cast<std::size_t>(padded_row) * padded_width_;
+  if (padded_row == 0 || padded_row == padded_height_ - 1) {
+    for (int c = 0; c < padded_width_; ++c) out[c] = outside;
+    return;
   }
+  const int row = padded_row - 1;
+  const std::size_t n = map.state.size();
+  const bool has_slope = map.slope_rad.size() == n;
+  const bool has_yaw = map.ascent_yaw_rad.size() == n;
+  const bool risk_on = planner.risk_constraints;
+  const float max_slope = static_cast<float>(risk.max_slope_deg * kDegToRad);
+  const float turn_slope = static_cast<float>(risk.turn_slope_min_deg * kDegToRad);
+  out[0] = outside;
+  out[padded_width_ - 1] = outside;
+  ++out;
+  for (int col = 0; col < map.width; ++col) {
+    const std::size_t i = map.index(col, row);
+    std::uint32_t code = 0;
+    switch (map.state[i]) {
+      case CellState::kFree:
+        code = static_cast<std::uint32_t>(CellKind::kKnown);
+        break;
+      case CellState::kOccupied:
+        code = static_cast<std::uint32_t>(CellKind::kBlocked);
+        break;
+      default:
+        code = outside;
+        break;
+    }
+    // NaN slope = no ground support: the slope constraints have nothing to test.
+    const float slope = has_slope ? map.slope_rad[i] : NAN;
+    if (risk_on && code != static_cast<std::uint32_t>(CellKind::kBlocked) &&
+        std::isfinite(slope)) {
+      if (slope > max_slope) {
+        code = static_cast<std::uint32_t>(CellKind::kTooSteep);
+      } else if (slope >= turn_slope && has_yaw && std::isfinite(map.ascent_yaw_rad[i])) {
+        code |= kCellHeadingBit | yaw_code(map.ascent_yaw_rad[i]);
+      }
+    }
+    out[col] = code;
+  }
+}
+
+// Exact Euclidean dilation of the blocked cells by r cells, in two separable
+// phases: the squared distance to the nearest blocked cell within r in the
+// same row, then per cell the minimum over rows within r of dx^2 + dy^2.
+// Every inner loop runs along a row without dependencies, so it vectorises.
+void PlannerMap::row_distances(int row, int r) noexcept {
+  const int w = padded_width_;
+  const std::int32_t far = 2 * (r + 1) * (r + 1);
+  const auto blocked = static_cast<std::uint32_t>(CellKind::kBlocked);
+  const std::uint32_t* c = cells_.data() + static_cast<std::size_t>(row) * w;
+  std::int32_t* d = row_distance_.data() + static_cast<std::size_t>(row) * w;
+  std::int32_t any = 0;
+  for (int col = 0; col < w; ++col) {
+    const bool b = (c[col] & kCellKindMask) == blocked;
+    d[col] = b ? 0 : far;
+    any |= b ? 1 : 0;
+  }
+  row_blocked_[row] = static_cast<std::uint8_t>(any);
+  if (any == 0) return;  // most rows of a sparse obstacle map
+  for (int dx = 1; dx <= r; ++dx) {
+    const std::int32_t dx2 = dx * dx;
+    for (int col = dx; col < w; ++col) {  // a blocked cell dx to the left
+      d[col] = (c[col - dx] & kCellKindMask) == blocked ? std::min(d[col], dx2) : d[col];
+    }
+    for (int col = 0; col + dx < w; ++col) {  // a blocked cell dx to the right
+      d[col] = (c[col + dx] & kCellKindMask) == blocked ? std::min(d[col], dx2) : d[col];
+    }
+  }
+}
+
+void PlannerMap::grow_row(int row, int r) noexcept {
+  const int w = padded_width_, h = padded_height_;
   const std::int32_t r2 = r * r;
-  for (int row = 0; row < h; ++row) {
-    std::int32_t* best = best_.data();
-    for (int col = 0; col < w; ++col) best[col] = far;
-    const int lo = std::max(0, row - r), hi = std::min(h - 1, row + r);
+  const auto blocked = static_cast<std::uint32_t>(CellKind::kBlocked);
+  const int lo = std::max(0, row - r), hi = std::min(h - 1, row + r);
+  bool near = false;
+  for (int other = lo; other <= hi; ++other) near = near || row_blocked_[other] != 0;
+  if (!near) return;
+  std::uint32_t* c = cells_.data() + static_cast<std::size_t>(row) * w;
+  constexpr int kChunk = 256;
+  std::int32_t best[kChunk];
+  for (int c0 = 0; c0 < w; c0 += kChunk) {
+    const int len = std::min(kChunk, w - c0);
+    for (int i = 0; i < len; ++i) best[i] = r2 + 1;
     for (int other = lo; other <= hi; ++other) {
       const std::int32_t dy2 = (other - row) * (other - row);
-      const std::int32_t* d = row_distance_.data() + static_cast<std::size_t>(other) * w;
-      for (int col = 0; col < w; ++col) best[col] = std::min(best[col], d[col] + dy2);
+      const std::int32_t* d = row_distance_.data() + static_cast<std::size_t>(other) * w + c0;
+      for (int i = 0; i < len; ++i) best[i] = std::min(best[i], d[i] + dy2);
     }
-    std::uint32_t* c = cells_.data() + static_cast<std::size_t>(row) * w;
-    for (int col = 0; col < w; ++col) c[col] = best[col] <= r2 ? blocked : c[col];
+    for (int i = 0; i < len; ++i) c[c0 + i] = best[i] <= r2 ? blocked : c[c0 + i];
   }
 }
 

@@ -40,6 +40,7 @@ class PlannerMap {
   // (the rollouts check the robot's centre only). Allocates only when the map
   // has more cells than any before (so not at all after reserve() or the first
   // cycle); returns false when that allocation fails or the snapshot is malformed.
+  // Runs its rows with tbb::parallel_for: call it inside the planner's arena.
   [[nodiscard]] bool build(const TerrainMap& map, const PlannerParams& planner,
                            const RiskParams& risk) noexcept;
 
@@ -52,11 +53,14 @@ class PlannerMap {
   [[nodiscard]] double resolution_m() const noexcept { return resolution_m_; }
 
  private:
-  void grow_blocked(int radius_cells) noexcept;
+  void pack_row(const TerrainMap& map, const PlannerParams& planner, const RiskParams& risk,
+                int padded_row) noexcept;
+  void row_distances(int padded_row, int radius_cells) noexcept;
+  void grow_row(int padded_row, int radius_cells) noexcept;
 
   std::vector<std::uint32_t> cells_;
   std::vector<std::int32_t> row_distance_;  // scratch: squared distance to a blocked cell in the row
-  std::vector<std::int32_t> best_;          // scratch: one row
+  std::vector<std::uint8_t> row_blocked_;   // scratch: the row has a blocked cell
   int padded_width_ = 0;
   int padded_height_ = 0;
   double origin_x_m_ = 0.0;
