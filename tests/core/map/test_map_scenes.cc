@@ -1,0 +1,216 @@
+// Synthetic scenes from a simulated LiDAR: what the map must get right (issue 3).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include "ramp/core/map/rolling_terrain_map.hpp"
+#include "sim_lidar.hpp"
+
+namespace ramp::core {
+namespace {
+
+using test::pose_xyz;
+
+MapParams small_params(MapMethod method = MapMethod::kInflation) {
+  MapParams p;
+  p.size_m = 60.0;
+  p.method = method;
+  return p;
+}
+
+// One static scan at `pose` into `map`, stamped t.
+void scan_into(RollingTerrainMap& map, const test::Scene& scene, const Pose3& pose, double t,
+               const test::LidarModel& model = {}) {
+  const auto pts = test::simulate_scan(scene, model, [&](double) { return pose; });
+  const StampedPose sp{t, pose};
+  const ScanSlice slice{pts.data(), pts.size(), t};
+  ASSERT_EQ(map.update(slice, {&sp, 1}), MapUpdateStatus::kOk);
+}
+
+TEST(MapScenes, FlatGroundIsKnownFreeWithinRangeAndHasNoObstacles) {
+  RollingTerrainMap map(small_params());
+  scan_into(map, test::Scene{}, pose_xyz(0, 0, 1.7), 0.0);
+  TerrainMap tm;
+  map.prepare(tm);
+  ASSERT_TRUE(map.export_to(tm));
+  int free_in_ring = 0, ring = 0, occupied = 0;
+  for (int r = 0; r < tm.height; ++r) {
+    for (int c = 0; c < tm.width; ++c) {
+      const double x = tm.origin_x_m + (c + 0.5) * tm.resolution_m;
+      const double y = tm.origin_y_m + (r + 0.5) * tm.resolution_m;
+      const double d = std::hypot(x, y);
+      const CellState s = tm.state[tm.index(c, r)];
+      occupied += s == CellState::kOccupied;
+      // The lowest beam (-25 deg) reaches the ground at 3.65 m: the shadow ring.
+      if (d > 4.2 && d < 10.0) {
+        ++ring;
+        free_in_ring += s == CellState::kFree;
+      }
+      if (d < 3.0) EXPECT_EQ(s, CellState::kUnknown) << "LiDAR shadow at " << x << "," << y;
+    }
+  }
+  EXPECT_EQ(occupied, 0);
+  EXPECT_EQ(free_in_ring, ring);
+  EXPECT_EQ(map.counters().points_obstacle, 0u);
+}
+
+test::Scene hill_scene() {
+  // Flat to x = 10 m, a 30 deg ramp to x = 15 m (2.89 m up), a plateau, a
+  // 0.4 m rock 4 m past the crest and tall structures at 30 m that the LiDAR
+  // sees from the foot of the hill (the paper's Fig. 2 scenario).
+  test::Scene s;
+  const double k = std::tan(30.0 * M_PI / 180.0);
+  s.ground_z = [k](double x, double) { return std::clamp(x - 10.0, 0.0, 5.0) * k; };
+  const double top = 5.0 * k;
+  s.boxes.push_back({19.0, 20.0, -0.5, 0.5, top - 0.1, top + 0.4});   // the rock
+  s.boxes.push_back({30.0, 31.0, -30.0, 30.0, top - 0.1, top + 12.0});  // structures
+  return s;
+}
+
+TEST(MapScenes, InflationLeavesThePlateauBeyondTheCrestUnknownRaytracingClearsIt) {
+  MapParams pi = small_params(MapMethod::kInflation);
+  MapParams pr = small_params(MapMethod::kRaytrace);
+  pi.size_m = pr.size_m = 80.0;
+  RollingTerrainMap inflation(pi);
+  RollingTerrainMap raytrace(pr);
+  const auto scene = hill_scene();
+  test::LidarModel wide;  // sees up the hill and the structures
+  wide.highest_deg = 15.0;
+  scan_into(inflation, scene, pose_xyz(0, 0, 1.0), 0.0, wide);
+  scan_into(raytrace, scene, pose_xyz(0, 0, 1.0), 0.0, wide);
+  int cells = 0, unknown_inflation = 0, free_raytrace = 0;
+  for (double x = 17.0; x < 28.0; x += 0.2) {
+    for (double y = -3.0; y < 3.0; y += 0.2) {
+      ++cells;
+      unknown_inflation += inflation.state_at(x + 0.1, y + 0.1) == CellState::kUnknown;
+      free_raytrace += raytrace.state_at(x + 0.1, y + 0.1) == CellState::kFree;
+    }
+  }
+  EXPECT_EQ(unknown_inflation, cells);
+  // Not every cell: 2-D rays leave gaps between azimuth columns at range.
+  EXPECT_GT(free_raytrace, cells * 3 / 4);
+  // The hidden rock: raytracing calls it free, inflation does not know.
+  EXPECT_EQ(raytrace.state_at(19.5, 0.1), CellState::kFree);
+  EXPECT_EQ(inflation.state_at(19.5, 0.1), CellState::kUnknown);
+  // The structures are seen by both.
+  EXPECT_EQ(inflation.state_at(30.1, 0.1), CellState::kOccupied);
+  EXPECT_EQ(raytrace.state_at(30.1, 0.1), CellState::kOccupied);
+  // The ramp itself is ground, hence free, in both.
+  EXPECT_EQ(inflation.state_at(12.5, 0.1), CellState::kFree);
+}
+
+TEST(MapScenes, SlopeAndAscentYawOnTheRamp) {
+  RollingTerrainMap map(small_params());
+  // Ramp rising towards +x, seen from the side-ish so the yaw is not trivial:
+  // rotate the whole scene by 40 deg about z.
+  const double yaw = 40.0 * M_PI / 180.0;
+  test::Scene s;
+  const double k = std::tan(30.0 * M_PI / 180.0);
+  s.ground_z = [k, yaw](double x, double y) {
+    const double u = std::cos(yaw) * x + std::sin(yaw) * y;  // along the ascent
+    return std::clamp(u - 6.0, 0.0, 5.0) * k;
+  };
+  scan_into(map, s, pose_xyz(0, 0, 1.5), 0.0);
+  TerrainMap tm;
+  map.prepare(tm);
+  ASSERT_TRUE(map.export_to(tm));
+  int checked = 0, slope_ok = 0, yaw_ok = 0;
+  for (int r = 0; r < tm.height; ++r) {
+    for (int c = 0; c < tm.width; ++c) {
+      const double x = tm.origin_x_m + (c + 0.5) * tm.resolution_m;
+      const double y = tm.origin_y_m + (r + 0.5) * tm.resolution_m;
+      const double u = std::cos(yaw) * x + std::sin(yaw) * y;
+      const double v = -std::sin(yaw) * x + std::cos(yaw) * y;
+      if (u < 7.0 || u > 10.0 || std::fabs(v) > 3.0) continue;  // well inside the ramp
+      const float sl = tm.slope_rad[tm.index(c, r)];
+      if (std::isnan(sl)) continue;
+      ++checked;
+      slope_ok += std::fabs(sl * 180.0 / M_PI - 30.0) <= 1.5;
+      const double dyaw =
+          std::remainder(tm.ascent_yaw_rad[tm.index(c, r)] - yaw, 2.0 * M_PI) * 180.0 / M_PI;
+      yaw_ok += std::fabs(dyaw) <= 3.0;
+    }
+  }
+  ASSERT_GT(checked, 100);
+  EXPECT_EQ(slope_ok, checked);
+  EXPECT_EQ(yaw_ok, checked);
+}
+
+TEST(MapScenes, BoxObstacleIsOccupied) {
+  RollingTerrainMap map(small_params());
+  test::Scene s;
+  s.boxes.push_back({8.0, 9.0, -1.0, 1.0, -0.1, 1.0});
+  scan_into(map, s, pose_xyz(0, 0, 1.7), 0.0);
+  EXPECT_EQ(map.state_at(8.1, 0.1), CellState::kOccupied);
+  EXPECT_EQ(map.state_at(8.1, -0.9), CellState::kOccupied);
+  EXPECT_EQ(map.state_at(6.0, 0.1), CellState::kFree);
+  EXPECT_GT(map.counters().points_obstacle, 100u);
+}
+
+TEST(MapScenes, ShadowRingIsFilledFromMemoryAfterTheRobotMoves) {
+  MapParams p = small_params();
+  p.memory_window_s = 0.0;  // only the current raw map: the rest is memory
+  RollingTerrainMap map(p);
+  RollingTerrainMap fresh(p);
+  scan_into(map, test::Scene{}, pose_xyz(0, 0, 1.7), 0.0);
+  scan_into(map, test::Scene{}, pose_xyz(3, 0, 1.7), 1.0);
+  scan_into(fresh, test::Scene{}, pose_xyz(3, 0, 1.7), 1.0);
+  // (5, 0) is 2 m from the robot now: in its shadow, seen free from (0, 0).
+  EXPECT_EQ(fresh.state_at(5.1, 0.1), CellState::kUnknown);
+  EXPECT_EQ(map.state_at(5.1, 0.1), CellState::kFree);
+  EXPECT_EQ(map.state_at(3.1, 2.1), CellState::kFree);
+}
+
+TEST(MapScenes, TiltedScanDoesNotForgetWhatWasKnown) {
+  MapParams p = small_params();
+  p.memory_window_s = 0.0;
+  RollingTerrainMap map(p);
+  RollingTerrainMap fresh(p);
+  scan_into(map, test::Scene{}, pose_xyz(0, 0, 1.7), 0.0);
+  // Nose up 20 deg (REP-103: negative pitch): the lowest beam now looks 5 deg
+  // up in front, so the scan alone knows nothing ahead.
+  const Pose3 tilted = pose_xyz(0.5, 0, 1.7, -20.0 * M_PI / 180.0);
+  scan_into(map, test::Scene{}, tilted, 0.5);
+  scan_into(fresh, test::Scene{}, tilted, 0.5);
+  EXPECT_EQ(fresh.state_at(7.1, 0.1), CellState::kUnknown);
+  EXPECT_EQ(map.state_at(7.1, 0.1), CellState::kFree);
+}
+
+TEST(MapScenes, DeskewPutsAMovingScanWhereTheWorldIs) {
+  // 5 m/s forward during a 0.1 s turn: without deskew the box smears by 0.5 m.
+  test::Scene s;
+  s.boxes.push_back({8.0, 9.0, -4.0, 4.0, -0.1, 1.0});
+  auto moving = [](double t) { return pose_xyz(5.0 * t, 0, 1.7); };
+  const auto pts = test::simulate_scan(s, {}, moving);
+  const std::vector<StampedPose> history = {{10.0, moving(0.0)}, {10.1, moving(0.1)}};
+  RollingTerrainMap map(small_params());
+  const ScanSlice slice{pts.data(), pts.size(), 10.0};
+  ASSERT_EQ(map.update(slice, history), MapUpdateStatus::kOk);
+  // No obstacle return may land in front of the box's face (x < 8 m).
+  for (double y = -3.9; y < 4.0; y += 0.2) {
+    EXPECT_NE(map.state_at(7.7, y), CellState::kOccupied) << y;
+  }
+  EXPECT_EQ(map.state_at(8.1, 0.1), CellState::kOccupied);
+  EXPECT_EQ(map.counters().points_pose_clamped, 0u);
+}
+
+TEST(MapScenes, MemoryWindowAggregatesAndOccupiedClearsOnlyWhenSeenFree) {
+  MapParams p = small_params();
+  p.memory_window_s = 1.0;
+  RollingTerrainMap map(p);
+  test::Scene with_box;
+  with_box.boxes.push_back({8.0, 9.0, -1.0, 1.0, -0.1, 1.0});
+  scan_into(map, with_box, pose_xyz(0, 0, 1.7), 0.0);
+  ASSERT_EQ(map.state_at(8.1, 0.1), CellState::kOccupied);
+  // The box leaves; inside the window the occupied observation still wins.
+  scan_into(map, test::Scene{}, pose_xyz(0, 0, 1.7), 0.5);
+  EXPECT_EQ(map.state_at(8.1, 0.1), CellState::kOccupied);
+  // Past the window, fresh ground there clears it.
+  scan_into(map, test::Scene{}, pose_xyz(0, 0, 1.7), 1.6);
+  EXPECT_EQ(map.state_at(8.1, 0.1), CellState::kFree);
+}
+
+}  // namespace
+}  // namespace ramp::core
