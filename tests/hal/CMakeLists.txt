@@ -45,3 +45,5 @@ if(NOT CMAKE_CROSSCOMPILING AND NOT RAMP_SANITIZE AND NOT RAMP_FUZZ)
   set_tests_properties(test_hal_socketcan_kernel PROPERTIES LABELS "kernel" SKIP_RETURN_CODE 77
                        TIMEOUT 300)
 endif()
+
+ramp_add_bench(NAME bench_hal SOURCES bench_hal.cc LIBS ramp_hal Threads::Threads)

@@ -136,6 +136,7 @@ DecodeStatus OusterDecoder::decode(const std::uint8_t* data, std::size_t size,
       p.reserved = 0;
     }
   }
+  counters_.points += n - assembler_.open_count();
   assembler_.set_open_count(n);
   ++counters_.decoded;
   // Hand the frame out as soon as its window is full: no need to wait for

@@ -165,7 +165,7 @@ DecodeStatus VelodyneDecoder::decode(const std::uint8_t* data, std::size_t size,
   core::LidarPoint* out = assembler_.open_data();
   std::size_t n = assembler_.open_count();
   const std::size_t cap = assembler_.capacity();
-  std::uint64_t dropped = 0;
+  std::uint64_t dropped = 0, produced = 0;
   const float unit = distance_unit_m_;
 
   for (int g = 0; g < groups; ++g) {
@@ -238,6 +238,7 @@ DecodeStatus VelodyneDecoder::decode(const std::uint8_t* data, std::size_t size,
             continue;
           }
           core::LidarPoint& p = out[n++];
+          ++produced;
           p.x_m = yd;
           p.y_m = -xd;
           p.z_m = d * L.sin_vert + L.vert_off_m * L.cos_vert;
@@ -253,6 +254,7 @@ DecodeStatus VelodyneDecoder::decode(const std::uint8_t* data, std::size_t size,
   }
   assembler_.set_open_count(n);
   counters_.points_dropped_full += dropped;
+  counters_.points += produced;
   ++counters_.decoded;
   return DecodeStatus::kOk;
 }

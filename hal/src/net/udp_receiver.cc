@@ -106,7 +106,8 @@ bool UdpReceiver::fill(std::size_t s) noexcept {
 }
 
 PacketSource::Status UdpReceiver::next(Datagram& out) noexcept {
-  for (int attempt = 0; attempt < 2; ++attempt) {
+  bool polled = false;
+  for (;;) {
     while (cursor_ < filled_) {
       const mmsghdr& m = msgs_[cursor_];
       const int i = cursor_++;
@@ -157,7 +158,8 @@ PacketSource::Status UdpReceiver::next(Datagram& out) noexcept {
       }
     }
     if (filled_ > 0) continue;
-    if (attempt == 1) break;
+    if (polled) break;  // woke up but nothing to read (spurious / raced): idle
+    polled = true;
     pollfd pfds[4];
     const std::size_t nf = fds_.size() < 4 ? fds_.size() : 4;
     for (std::size_t k = 0; k < nf; ++k) pfds[k] = {fds_[k], POLLIN, 0};

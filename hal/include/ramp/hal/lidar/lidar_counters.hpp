@@ -20,6 +20,7 @@ struct LidarCounters {
   std::uint64_t bad_column = 0;       // Ouster column with invalid status / id out of range
   std::uint64_t points_dropped_full = 0;  // scan buffer full (should stay 0)
   std::uint64_t scans = 0;            // scans handed out
+  std::uint64_t points = 0;           // points produced
   std::uint64_t position_packets = 0; // Velodyne 8308 / Ouster IMU packets seen
   std::uint64_t position_bad = 0;     // position packets of a wrong size
 };
