@@ -22,6 +22,8 @@ constexpr Command kCommands[] = {
      ramp::app::cmd_decode},
     {"plan", "plan --map DIR --start X,Y,YAW --goal X,Y --out PLAN.csv [--pipeline P] ...  plan on a saved map",
      ramp::app::cmd_plan},
+    {"map", "map --cloud FILE [--labels FILE] [--pose x,y,z,r,p,y] [--method M] --out DIR  map one scan",
+     ramp::app::cmd_map},
     // commands: add above this line
 };
 

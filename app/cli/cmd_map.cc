@@ -1,0 +1,173 @@
+// `ramp map`: one scan through the mapping core (the same code as the robot),
+// written as a map directory; with --labels, the ground classifier's score.
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <exception>
+#include <string>
+#include <string_view>
+
+#include "app/cli/commands.hpp"
+#include "app/config/settings.hpp"
+#include "app/io/cloud_reader.hpp"
+#include "app/io/map_writer.hpp"
+#include "ramp/core/map/ground_score.hpp"
+#include "ramp/core/map/rolling_terrain_map.hpp"
+
+namespace ramp::app {
+namespace {
+
+constexpr const char* kUsage =
+    "usage: ramp map --cloud FILE [--labels FILE] [--pose x,y,z,roll,pitch,yaw]\n"
+    "                [--method inflation|raytrace] [--config FILE] --out DIR\n"
+    "  FILE: KITTI .bin (float32 x y z intensity) or .pcd. --pose: the sensor in odom\n"
+    "  (m, rad; default 0,0,0,0,0,0). Writes DIR/map.pgm, map.yaml, elevation.npy,\n"
+    "  slope.npy, ascent_yaw.npy, ground_mask.npy and map.png. With --labels\n"
+    "  (SemanticKITTI .label), prints ground precision, recall and F1.\n";
+
+bool parse_list(const char* text, double* out, int n) {
+  const char* p = text;
+  for (int i = 0; i < n; ++i) {
+    char* end = nullptr;
+    out[i] = std::strtod(p, &end);
+    if (end == p || !std::isfinite(out[i])) return false;
+    p = end;
+    if (i + 1 < n) {
+      if (*p != ',') return false;
+      ++p;
+    }
+  }
+  return *p == '\0';
+}
+
+int usage_error(const char* why) {
+  std::fprintf(stderr, "ramp map: %s\n%s", why, kUsage);
+  return 2;
+}
+
+// Ground cells and the height of the tallest obstacle return per exported cell.
+MapOverlay make_overlay(const core::RollingTerrainMap& map, const core::TerrainMap& tm) {
+  MapOverlay o;
+  const auto cells = static_cast<std::size_t>(tm.width) * static_cast<std::size_t>(tm.height);
+  o.ground_mask.assign(cells, 0);
+  o.obstacle_height_m.assign(cells, NAN);
+  o.band_low_m = map.params().ground.obstacle_min_height_m;
+  o.band_high_m = map.params().ground.obstacle_max_height_m;
+  const core::MapPointsView v = map.last_points();
+  for (std::size_t i = 0; i < v.cls.size(); ++i) {
+    const bool ground = v.cls[i] == core::PointClass::kGround;
+    if (!ground && v.cls[i] != core::PointClass::kObstacle) continue;
+    const int c = static_cast<int>(
+        std::floor((v.origin_x_m + v.x_m[i] - tm.origin_x_m) / tm.resolution_m));
+    const int r = static_cast<int>(
+        std::floor((v.origin_y_m + v.y_m[i] - tm.origin_y_m) / tm.resolution_m));
+    if (!tm.contains(c, r)) continue;
+    const std::size_t k = tm.index(c, r);
+    if (ground) {
+      o.ground_mask[k] = 1;
+    } else {
+      const float h = v.height_above_ground_m[i];
+      if (std::isnan(o.obstacle_height_m[k]) || h > o.obstacle_height_m[k]) {
+        o.obstacle_height_m[k] = h;
+      }
+    }
+  }
+  return o;
+}
+
+}  // namespace
+
+int cmd_map(int argc, char** argv) {
+  std::string cloud, labels, config, out, method;
+  double pose[6] = {0, 0, 0, 0, 0, 0};
+  for (int i = 1; i < argc; ++i) {
+    const std::string_view a = argv[i];
+    if (a == "--help" || a == "-h") {
+      std::printf("%s", kUsage);
+      return 0;
+    }
+    if (i + 1 >= argc) return usage_error("every option takes a value");
+    const char* value = argv[++i];
+    if (a == "--cloud") {
+      cloud = value;
+    } else if (a == "--labels") {
+      labels = value;
+    } else if (a == "--config") {
+      config = value;
+    } else if (a == "--out") {
+      out = value;
+    } else if (a == "--method") {
+      method = value;
+    } else if (a == "--pose") {
+      if (!parse_list(value, pose, 6)) return usage_error("--pose wants x,y,z,roll,pitch,yaw");
+    } else {
+      return usage_error("unknown option");
+    }
+  }
+  if (cloud.empty() || out.empty()) return usage_error("--cloud and --out are required");
+  try {
+    core::MapParams params = config.empty() ? default_settings().map : load_settings_file(config).map;
+    if (method == "inflation") {
+      params.method = core::MapMethod::kInflation;
+    } else if (method == "raytrace") {
+      params.method = core::MapMethod::kRaytrace;
+    } else if (!method.empty()) {
+      return usage_error("--method is inflation or raytrace");
+    }
+    const auto points = read_cloud(cloud);
+    core::RollingTerrainMap map(params);
+    core::StampedPose sp;
+    sp.pose.translation_m = Eigen::Vector3d(pose[0], pose[1], pose[2]);
+    sp.pose.rotation = Eigen::AngleAxisd(pose[5], Eigen::Vector3d::UnitZ()) *
+                       Eigen::AngleAxisd(pose[4], Eigen::Vector3d::UnitY()) *
+                       Eigen::AngleAxisd(pose[3], Eigen::Vector3d::UnitX());
+    const core::ScanSlice slice{points.data(), points.size(), 0.0};
+    if (map.update(slice, {&sp, 1}) != core::MapUpdateStatus::kOk) {
+      std::fprintf(stderr, "ramp map: update failed\n");
+      return 1;
+    }
+    core::TerrainMap tm;
+    map.prepare(tm);
+    if (!map.export_to(tm)) {
+      std::fprintf(stderr, "ramp map: export failed\n");
+      return 1;
+    }
+    write_map_dir(out, tm, make_overlay(map, tm));
+    const core::MapCounters& c = map.counters();
+    std::printf(
+        "points %llu: ground %llu, obstacle %llu, other %llu; rejected: non-finite %llu, "
+        "self-hit %llu, out of map %llu, over capacity %llu\n",
+        static_cast<unsigned long long>(c.points_in),
+        static_cast<unsigned long long>(c.points_ground),
+        static_cast<unsigned long long>(c.points_obstacle),
+        static_cast<unsigned long long>(c.points_other),
+        static_cast<unsigned long long>(c.points_nonfinite),
+        static_cast<unsigned long long>(c.points_too_close),
+        static_cast<unsigned long long>(c.points_out_of_map),
+        static_cast<unsigned long long>(c.points_over_capacity));
+    if (!labels.empty()) {
+      const auto lab = read_labels(labels);
+      if (lab.size() != points.size()) {
+        std::fprintf(stderr, "ramp map: %zu labels for %zu points\n", lab.size(), points.size());
+        return 1;
+      }
+      const core::LabelSet set = core::guess_label_set(lab);
+      const core::GroundScore s = core::score_ground(points, lab, map.last_points().cls, set);
+      std::printf("ground (%s protocol): precision %.2f recall %.2f F1 %.2f  (tp %llu fp %llu fn %llu)\n",
+                  set == core::LabelSet::kSemanticKitti ? "SemanticKITTI" : "RELLIS-3D",
+                  s.precision(), s.recall(), s.f1(),
+                  static_cast<unsigned long long>(s.true_ground),
+                  static_cast<unsigned long long>(s.false_ground),
+                  static_cast<unsigned long long>(s.missed_ground));
+    }
+    std::printf("wrote %s/map.pgm map.yaml elevation.npy slope.npy ascent_yaw.npy ground_mask.npy map.png\n",
+                out.c_str());
+    return 0;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "ramp map: %s\n", e.what());
+    return 1;
+  }
+}
+
+}  // namespace ramp::app
