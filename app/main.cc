@@ -14,7 +14,7 @@ struct Command {
 };
 
 constexpr Command kCommands[] = {
-    {"run", "run --config FILE [--rt best-effort|strict|off] [--duration-s S]  start the robot stack",
+    {"run", "run --config FILE [--rt off|best-effort|strict] [...]  start the robot stack",
      ramp::app::cmd_run},
     {"check-config", "check-config FILE        validate a config and print the effective settings",
      ramp::app::cmd_check_config},
@@ -22,6 +22,8 @@ constexpr Command kCommands[] = {
      ramp::app::cmd_decode},
     {"plan", "plan --map DIR --start X,Y,YAW --goal X,Y --out PLAN.csv [--pipeline P] ...  plan on a saved map",
      ramp::app::cmd_plan},
+    {"replay", "replay --config FILE --pcap FILE [...]  the whole stack on a LiDAR recording",
+     ramp::app::cmd_replay},
     {"map", "map --cloud FILE [--labels FILE] [--pose x,y,z,r,p,y] [--method M] --out DIR  map one scan",
      ramp::app::cmd_map},
     // commands: add above this line

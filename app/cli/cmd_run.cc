@@ -2,13 +2,11 @@
 // runtime, start the threads, and run until SIGINT/SIGTERM (or --duration-s).
 #include <cstdio>
 #include <cstdlib>
-#include <cstring>
 #include <string>
 
 #include "app/cli/commands.hpp"
+#include "app/cli/run_options.hpp"
 #include "app/config/settings.hpp"
-#include "app/runtime/stack.hpp"
-#include "ramp/rt/shutdown_signal.hpp"
 
 namespace ramp::app {
 namespace {
@@ -16,64 +14,68 @@ namespace {
 int usage() {
   std::fprintf(stderr,
                "usage: ramp run --config FILE [--rt off|best-effort|strict] [--duration-s S]\n"
-               "                [--status-period-s S]\n");
+               "                [--status-period-s S] [--goal X,Y] [--static-pose X,Y,YAW]\n"
+               "                [--no-can]\n");
   return 2;
 }
 
 }  // namespace
 
-int cmd_run(int argc, char** argv) {
-  std::string config_path;
-  std::string rt_override;
-  double duration_s = 0.0;
-  double status_period_s = 1.0;
+// Parses the options common to run and replay; unknown ones go to `extra`.
+bool parse_run_args(int argc, char** argv, RunArgs& args,
+                    bool (*extra)(const std::string&, const char*, void*), void* ctx) {
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
-    auto next = [&]() -> const char* { return i + 1 < argc ? argv[++i] : nullptr; };
-    const char* v = nullptr;
-    if (a == "--config" && (v = next())) {
-      config_path = v;
-    } else if (a == "--rt" && (v = next())) {
-      rt_override = v;
-    } else if (a == "--duration-s" && (v = next())) {
-      duration_s = std::atof(v);
-    } else if (a == "--status-period-s" && (v = next())) {
-      status_period_s = std::atof(v);
-    } else {
-      return usage();
+    const char* v = i + 1 < argc ? argv[i + 1] : nullptr;
+    double n[3];
+    if (a == "--no-can") {
+      args.stack.use_can = false;
+      continue;
+    }
+    if (v == nullptr) return false;
+    ++i;
+    if (a == "--config") {
+      args.config_path = v;
+    } else if (a == "--rt") {
+      args.rt_override = v;
+    } else if (a == "--duration-s") {
+      args.duration_s = std::atof(v);
+    } else if (a == "--status-period-s") {
+      args.status_period_s = std::atof(v);
+    } else if (a == "--goal" && parse_numbers(v, n, 2)) {
+      args.stack.goal = Goal{n[0], n[1]};
+    } else if (a == "--static-pose" && parse_numbers(v, n, 3)) {
+      args.stack.static_pose = PlanarPose{n[0], n[1], n[2]};
+    } else if (extra == nullptr || !extra(a, v, ctx)) {
+      return false;
     }
   }
-  if (config_path.empty()) return usage();
+  return !args.config_path.empty();
+}
 
-  // Everything is validated before any thread starts.
-  Settings settings;
+// Loads the config, applying --rt, and reports problems. nullopt on error.
+std::optional<Settings> load_for_run(const RunArgs& args) {
   try {
-    std::string overrides;
-    if (!rt_override.empty()) overrides = "runtime:\n  rt_mode: " + rt_override + "\n";
-    settings = load_settings_file(config_path);
-    if (!overrides.empty()) {
-      const Settings with_rt = load_settings_text(overrides, "--rt");
-      settings.runtime.rt_mode = with_rt.runtime.rt_mode;
+    Settings s = load_settings_file(args.config_path);
+    if (!args.rt_override.empty()) {
+      s.runtime.rt_mode =
+          load_settings_text("runtime:\n  rt_mode: " + args.rt_override + "\n", "--rt")
+              .runtime.rt_mode;
     }
+    return s;
   } catch (const ConfigError& e) {
     std::fprintf(stderr, "%s\n", e.what());
-    return 1;
+    return std::nullopt;
   }
+}
 
-  rt::install_shutdown_handlers();
-  try {
-    Stack stack(settings);
-    stack.start();
-    std::fprintf(stderr, "ramp: running %s (platform %s); Ctrl-C stops\n", config_path.c_str(),
-                 settings.platform.c_str());
-    const int rc = stack.run_until_shutdown(duration_s, status_period_s);
-    stack.stop();
-    std::fprintf(stderr, "ramp: stopped cleanly\n%s", stack.final_report().c_str());
-    return rc;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "ramp: start-up failed: %s\n", e.what());
-    return 1;
-  }
+int cmd_run(int argc, char** argv) {
+  RunArgs args;
+  args.stack.stop_at_end_of_recording = false;
+  if (!parse_run_args(argc, argv, args, nullptr, nullptr)) return usage();
+  const auto settings = load_for_run(args);
+  if (!settings) return 1;
+  return run_stack(*settings, args);
 }
 
 }  // namespace ramp::app

@@ -9,6 +9,7 @@ int cmd_check_config(int argc, char** argv);
 int cmd_run(int argc, char** argv);
 int cmd_decode(int argc, char** argv);
 int cmd_plan(int argc, char** argv);
+int cmd_replay(int argc, char** argv);
 int cmd_map(int argc, char** argv);
 // commands: declare new ones above this line
 

@@ -1,0 +1,45 @@
+#include "app/cli/run_options.hpp"
+
+#include <cstdio>
+#include <cstdlib>
+#include <sstream>
+
+#include "ramp/rt/shutdown_signal.hpp"
+
+namespace ramp::app {
+
+bool parse_numbers(const std::string& text, double* out, int count) {
+  std::stringstream in(text);
+  std::string part;
+  int i = 0;
+  while (std::getline(in, part, ',')) {
+    if (i >= count) return false;
+    char* end = nullptr;
+    out[i] = std::strtod(part.c_str(), &end);
+    if (end == part.c_str() || *end != '\0') return false;
+    ++i;
+  }
+  return i == count;
+}
+
+int run_stack(const Settings& settings, const RunArgs& args) {
+  rt::install_shutdown_handlers();
+  try {
+    Stack stack(settings, args.stack);
+    stack.start();
+    std::fprintf(stderr, "ramp: running (platform %s, pipeline %s); Ctrl-C stops\n",
+                 settings.platform.c_str(),
+                 std::string(core::choice_name(core::kPipelineNames, settings.planner.pipeline))
+                     .c_str());
+    const int rc = stack.run_until_shutdown(args.duration_s, args.status_period_s);
+    stack.stop();
+    std::printf("%s", stack.final_report().c_str());
+    std::fprintf(stderr, "ramp: stopped cleanly\n");
+    return rc;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "ramp: start-up failed: %s\n", e.what());
+    return 1;
+  }
+}
+
+}  // namespace ramp::app
