@@ -70,7 +70,6 @@ MatchStats match(const test::PcdCloud& ref, const std::vector<core::LidarPoint>&
     ++s.matched;
     const auto& q = o[bi];
     if (std::fabs(q.r - r) <= 1e-3 && std::fabs(q.z - z) <= 1e-3) ++s.range_z_ok;
-    else if (getenv("RAMP_DEBUG_MATCH")) std::printf("miss r %.3f dr %.4f dz %.4f az %.2f daz %.3f el %.2f\n", r, q.r - r, q.z - z, az, q.az - az, el);
     double daz = std::fabs(q.az - az);
     daz = std::min(daz, 360.0 - daz);
     if (daz <= 0.15) ++s.az_ok;
@@ -114,7 +113,11 @@ TEST(Velodyne, Vlp32cMatchesNebula) {
 }
 
 // VLP-16 dual return against nebula's scan (cut 0 deg, 0.3-300 m). The file
-// name's stamp is the capture's last full turn; identical returns appear once.
+// name's stamp is the capture's last full turn; identical returns appear once
+// (nebula's IDENTICAL type). The ~3% residual: nebula places some firings at
+// packet edges at a different azimuth than the manual's interpolation (e.g.
+// two consecutive firings of one laser at the same azimuth), so a few points
+// pair up with a neighbouring firing whose range differs by a few mm.
 TEST(Velodyne, Vlp16DualMatchesNebula) {
   RAMP_REQUIRE_SHARED("data/lidar/nebula_vlp16_from_db3.pcap");
   VelodyneDecoder dec(params(LidarModel::kVlp16, 0.0, 0.3, 300.0),
@@ -133,6 +136,16 @@ TEST(Velodyne, Vlp16DualMatchesNebula) {
   for (const auto& p : scan.points) second += p.return_index;
   EXPECT_GT(second, 0u);
   EXPECT_TRUE(scan.info.complete);
+  // Points come in firing order: time never goes back inside a scan, and a
+  // scan closed mid-packet keeps its own first points (regression: the rest
+  // of that packet once overwrote them).
+  for (const auto& sc : scans) {
+    ASSERT_FALSE(sc.points.empty());
+    EXPECT_FLOAT_EQ(sc.points.front().time_s, sc.points.front().time_s < 1e-4f ? sc.points.front().time_s : 0.0f);
+    for (std::size_t i = 1; i < sc.points.size(); ++i) {
+      ASSERT_GE(sc.points[i].time_s, sc.points[i - 1].time_s) << "point " << i;
+    }
+  }
   for (const auto& p : scan.points) {
     ASSERT_GE(p.time_s, 0.0f);
     ASSERT_LT(p.time_s, 0.2f);

@@ -189,6 +189,8 @@ DecodeStatus VelodyneDecoder::decode(const std::uint8_t* data, std::size_t size,
         if (rel < prev_rel_cdeg_ && prev_rel_cdeg_ - rel > kFullTurnCdeg / 2) {
           assembler_.set_open_count(n);
           close_scan();
+          // close() swapped the buffers: write the rest into the new scan.
+          out = assembler_.open_data();
           n = 0;
         } else if (rel > prev_rel_cdeg_) {
           coverage_cdeg_ += rel - prev_rel_cdeg_;
