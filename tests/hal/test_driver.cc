@@ -1,6 +1,8 @@
 // LidarDriver end to end on a recording, and the PCD writer of `ramp decode`.
 #include <gtest/gtest.h>
 
+#include <filesystem>
+
 #include "app/io/pcd_writer.hpp"
 #include "pcd_ref.hpp"
 #include "ramp/hal/lidar/lidar_driver.hpp"
@@ -85,6 +87,58 @@ TEST(PcdWriter, WritesXyzirtBinary) {
   EXPECT_FLOAT_EQ(c.get(1, "y"), -2.0f);
   EXPECT_EQ(c.get(2, "ring"), 2.0);
   EXPECT_FLOAT_EQ(c.get(1, "time"), 0.01f);
+}
+
+}  // namespace
+}  // namespace ramp::hal
+
+namespace ramp::app {
+int cmd_decode(int argc, char** argv);
+}
+
+namespace ramp::hal {
+namespace {
+
+int run_decode(std::vector<std::string> args) {
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  return app::cmd_decode(static_cast<int>(argv.size()), argv.data());
+}
+
+TEST(DecodeCli, WritesOnePcdPerScan) {
+  RAMP_REQUIRE_SHARED("data/lidar/mrpt_sample_velodyne_hdl32.pcap");
+  const std::string out = ::testing::TempDir() + "/decode_hdl";
+  std::filesystem::remove_all(out);
+  ASSERT_EQ(run_decode({"decode", "--pcap", shared_path("data/lidar/mrpt_sample_velodyne_hdl32.pcap").string(),
+                        "--sensor", "hdl32e", "--out", out}),
+            0);
+  // 3 wraps through 0 deg plus the trailing partial turn.
+  for (int i = 0; i < 4; ++i) {
+    char name[32];
+    std::snprintf(name, sizeof name, "/scan_%04d.pcd", i);
+    ASSERT_TRUE(std::filesystem::exists(out + name)) << name;
+    EXPECT_GT(test::read_pcd(out + name).points, 1000u);
+  }
+  EXPECT_FALSE(std::filesystem::exists(out + "/scan_0004.pcd"));
+}
+
+TEST(DecodeCli, OusterWithMetadataAndErrors) {
+  RAMP_REQUIRE_SHARED("data/lidar/ouster_OS-1-32-G_v2.1.1_1024x10_legacy.pcap");
+  const std::string out = ::testing::TempDir() + "/decode_os1";
+  ASSERT_EQ(run_decode({"decode", "--pcap",
+                        shared_path("data/lidar/ouster_OS-1-32-G_v2.1.1_1024x10_legacy.pcap").string(),
+                        "--sensor", "ouster", "--metadata",
+                        shared_path("data/lidar/ouster_OS-1-32-G_v2.1.1_1024x10_legacy.json").string(),
+                        "--out", out}),
+            0);
+  EXPECT_TRUE(std::filesystem::exists(out + "/scan_0000.pcd"));
+  // Wrong model for the capture: a clear failure, not a crash.
+  EXPECT_EQ(run_decode({"decode", "--pcap",
+                        shared_path("data/lidar/extra/lidarutils_velodyne_vlp16.pcap").string(),
+                        "--sensor", "vlp16", "--out", out + "_x"}),
+            1);
+  EXPECT_EQ(run_decode({"decode", "--sensor", "nope", "--out", out}), 2);
+  EXPECT_EQ(run_decode({"decode", "--pcap", "/nonexistent.pcap", "--sensor", "vlp16", "--out", out}), 1);
 }
 
 }  // namespace

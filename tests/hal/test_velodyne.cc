@@ -141,7 +141,7 @@ TEST(Velodyne, Vlp16DualMatchesNebula) {
   // of that packet once overwrote them).
   for (const auto& sc : scans) {
     ASSERT_FALSE(sc.points.empty());
-    EXPECT_FLOAT_EQ(sc.points.front().time_s, sc.points.front().time_s < 1e-4f ? sc.points.front().time_s : 0.0f);
+    EXPECT_LT(sc.points.front().time_s, 1e-4f);  // the scan's first firing
     for (std::size_t i = 1; i < sc.points.size(); ++i) {
       ASSERT_GE(sc.points[i].time_s, sc.points[i - 1].time_s) << "point " << i;
     }
@@ -286,6 +286,40 @@ TEST(Velodyne, CorruptPacketsAreCountedNotFatal) {
   EXPECT_EQ(dec.decode(nullptr, 0, 0.0), DecodeStatus::kWrongSize);
   EXPECT_EQ(dec.counters().bad_block_flag, 1u);
   EXPECT_EQ(dec.counters().wrong_size, 2u);
+}
+
+TEST(Velodyne, GapsOutOfOrderAndLatePacketsAreCounted) {
+  RAMP_REQUIRE_SHARED("data/lidar/mrpt_sample_velodyne_vlp16_gps.pcap");
+  PcapReader r(shared_path("data/lidar/mrpt_sample_velodyne_vlp16_gps.pcap").string());
+  Datagram d;
+  std::vector<std::vector<std::uint8_t>> pkts;
+  while (r.next(d) == PcapReader::Next::kDatagram) {
+    if (d.dst_port == 2368) pkts.emplace_back(d.payload, d.payload + d.size);
+  }
+  ASSERT_EQ(pkts.size(), 293u);
+  VelodyneDecoder dec(params(LidarModel::kVlp16, 0.0, 0.5, 120.0), builtin_calibration(LidarModel::kVlp16));
+  int late_idx = -1;
+  for (std::size_t i = 0; i < pkts.size(); ++i) {
+    if (i == 20 || i == 21) continue;  // two lost packets: one gap
+    if (i == 40) {                     // 40 and 41 swapped: out of order
+      dec.decode(pkts[41].data(), pkts[41].size(), 0.0);
+      dec.decode(pkts[40].data(), pkts[40].size(), 0.0);
+      ++i;
+      continue;
+    }
+    dec.decode(pkts[i].data(), pkts[i].size(), 0.0);
+    if (dec.assembler().scan_ready() && late_idx < 0) {
+      dec.assembler().take_scan();
+      late_idx = static_cast<int>(i);
+      // The packet before the cut arrives again after it: late.
+      EXPECT_EQ(dec.decode(pkts[i - 1].data(), pkts[i - 1].size(), 0.0), DecodeStatus::kLate);
+    }
+  }
+  EXPECT_GE(late_idx, 0);
+  // The lost pair; 39 -> 41 and 40 -> 42 around the swap.
+  EXPECT_EQ(dec.counters().azimuth_gaps, 3u);
+  EXPECT_EQ(dec.counters().out_of_order, 1u);
+  EXPECT_EQ(dec.counters().late_packets, 1u);
 }
 
 TEST(VelodyneCalibration, BuiltinMatchesPublishedTables) {
