@@ -7,7 +7,7 @@ ramp_add_test(NAME test_plan_determinism SOURCES test_determinism.cc LIBS ramp_c
               LABELS "cross;tsan")
 ramp_add_test(NAME test_plan_no_alloc SOURCES test_no_alloc.cc LIBS ramp_core_plan
               LABELS "cross")
-ramp_add_test(NAME test_plan_params SOURCES test_params.cc LIBS ramp_core_plan ramp_core_map
+ramp_add_test(NAME test_plan_params SOURCES test_params.cc LIBS ramp_core_plan
               LABELS "cross")
 ramp_add_bench(NAME bench_planner SOURCES bench_planner.cc LIBS ramp_core_plan)
 

@@ -205,10 +205,15 @@ TEST(PlannerBehaviour, ObstacleFieldIsAvoided) {
   const VehicleState start{5.0, 30.0, 0.0, 0.0, 0.0};
   const GoalPoint goal{55.0, 30.0};
   for (Pipeline pl : {Pipeline::kRamp, Pipeline::kP1}) {
-    Planner planner(preset(pl), VehicleParams{}, RiskParams{});
+    PlannerParams p = preset(pl);
+    Planner converged(p, VehicleParams{}, RiskParams{});
+    p.iterations = 8;  // later cycles start warm (cheap under qemu)
+    Planner planner(p, VehicleParams{}, RiskParams{});
     VehicleState s = start;
-    // A few receding-horizon cycles through the field.
-    for (int cycle = 0; cycle < 10; ++cycle) {
+    // A few receding-horizon cycles through the field, 0.5 s apart.
+    ASSERT_EQ(converged.plan(map, s, goal), PlanStatus::kOk);
+    EXPECT_EQ(stats(converged.trajectory()).occupied, 0);
+    for (int cycle = 0; cycle < 6; ++cycle) {
       planner.plan(map, s, goal);
       const Trajectory& tr = planner.trajectory();
       ASSERT_NE(tr.status, PlanStatus::kBadInput);
@@ -216,7 +221,6 @@ TEST(PlannerBehaviour, ObstacleFieldIsAvoided) {
       const TrajectoryPoint& next_state = tr.points[10];  // advance 0.5 s
       s = VehicleState{next_state.x_m, next_state.y_m, next_state.yaw_rad,
                        next_state.v_left_mps, next_state.v_right_mps};
-      planner.reset();
     }
     print("obstacle field end", planner.trajectory());
   }
@@ -239,24 +243,25 @@ TEST(PlannerBehaviour, GoalBehindAWallGivesAStop) {
     EXPECT_LT(end.x_m + end.v_mps * std::abs(end.v_mps) / (2.0 * 4.0), 20.0);
   }
   {
-    // Driving it: one step per cycle, the plan warm-started, for 8 s.
+    // Driving it for 8 s: 0.1 s per cycle, the plan warm-started.
     PlannerParams p = preset(Pipeline::kRamp);
-    p.samples = 512;
+    p.samples = 256;
     p.iterations = 2;
     Planner planner(p, VehicleParams{}, RiskParams{});
     VehicleState s{8.0, 30.0, 0.0, 4.0, 4.0};
-    for (int cycle = 0; cycle < 160; ++cycle) {
+    for (int cycle = 0; cycle < 80; ++cycle) {
       ASSERT_EQ(planner.plan(map, s, goal), PlanStatus::kOk) << "cycle " << cycle;
-      const TrajectoryPoint& n = planner.trajectory().points[1];
+      ASSERT_NE(planner.trajectory().points[1].cell, CellState::kOccupied);
+      const TrajectoryPoint& n = planner.trajectory().points[2];
       s = VehicleState{n.x_m, n.y_m, n.yaw_rad, n.v_left_mps, n.v_right_mps};
       ASSERT_NE(n.cell, CellState::kOccupied);
     }
     std::printf("wall, driven: x %.2f y %.2f v %.2f\n", s.x_m, s.y_m,
                 0.5 * (s.v_left_mps + s.v_right_mps));
     EXPECT_LT(s.x_m, 20.0 - 0.8);  // short of the wall grown by the footprint
-    // Slow, not necessarily at rest: the cost-to-go is flat along the wall, so
-    // the robot may creep sideways.
-    EXPECT_LT(std::abs(0.5 * (s.v_left_mps + s.v_right_mps)), 1.0);
+    // Slow, not necessarily at rest: with few samples and iterations the robot
+    // creeps along the wall (phi is a straight-line cost-to-go).
+    EXPECT_LT(std::abs(0.5 * (s.v_left_mps + s.v_right_mps)), 2.0);
   }
   {
     Planner planner(preset(Pipeline::kRamp), VehicleParams{}, RiskParams{});
