@@ -1,8 +1,10 @@
 # Planner tests: pure core (cross label: they also run under qemu-aarch64).
 ramp_add_test(NAME test_plan_cost_terms SOURCES test_cost_terms.cc LIBS ramp_core_plan
               LABELS "cross")
+# ~1.5 s native, ~25 s under ASan, 3-5 min under qemu-aarch64 (GCC does not vectorise the
+# rollouts there): hence the long timeout.
 ramp_add_test(NAME test_plan_behaviour SOURCES test_behaviour.cc LIBS ramp_core_plan
-              LABELS "cross")
+              LABELS "cross" TIMEOUT 1200)
 ramp_add_test(NAME test_plan_determinism SOURCES test_determinism.cc LIBS ramp_core_plan
               LABELS "cross;tsan")
 ramp_add_test(NAME test_plan_no_alloc SOURCES test_no_alloc.cc LIBS ramp_core_plan
