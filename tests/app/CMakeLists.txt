@@ -18,3 +18,6 @@ add_test(NAME cli_check_config_bad_names_key
          COMMAND ramp check-config ${CMAKE_CURRENT_SOURCE_DIR}/data/bad.yaml)
 set_tests_properties(cli_check_config_bad_names_key PROPERTIES LABELS "unit;e2e"
                      PASS_REGULAR_EXPRESSION "map\\.resolutoin_m: unknown key")
+ramp_add_test(NAME test_control_task SOURCES test_control_task.cc LIBS ramp_app LABELS "tsan")
+ramp_add_test(NAME test_stack_replay SOURCES test_stack_replay.cc LIBS ramp_app LABELS "tsan;e2e"
+              TIMEOUT 120)

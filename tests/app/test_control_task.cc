@@ -1,0 +1,171 @@
+// The control cycle's decisions: plan when every input is fresh, otherwise a
+// controlled stop with the reason; bad inputs counted and rejected.
+#include "app/runtime/control_task.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "app/runtime/pose_provider.hpp"
+#include "ramp/rt/monotonic_clock.hpp"
+
+namespace ramp::app {
+namespace {
+
+class FakeWheels final : public hal::WheelCommandSink {
+ public:
+  hal::WheelStatus command(double l, double r, double) noexcept override {
+    last_left = l;
+    last_right = r;
+    ++calls;
+    return {state_, l, r, true};
+  }
+  void stop(double) noexcept override {}
+  const hal::WheelCounters& counters() const noexcept override { return counters_; }
+  hal::WheelState state() const noexcept override { return state_; }
+
+  hal::WheelState state_ = hal::WheelState::kOperational;
+  double last_left = 0, last_right = 0;
+  int calls = 0;
+  hal::WheelCounters counters_;
+};
+
+class ControlTaskTest : public ::testing::Test {
+ protected:
+  ControlTaskTest() {
+    settings_ = default_settings();
+    settings_.planner.samples = 64;
+    settings_.planner.threads = 1;
+    planner_ = std::make_unique<core::Planner>(settings_.planner, settings_.vehicle, settings_.risk);
+    inputs_.map.init([](core::TerrainMap& m) {
+      m.resize(200, 200);
+      m.origin_x_m = -20.0;
+      m.origin_y_m = -20.0;
+      m.resolution_m = 0.2;
+      std::fill(m.state.begin(), m.state.end(), core::CellState::kFree);
+      std::fill(m.slope_rad.begin(), m.slope_rad.end(), 0.0f);
+      std::fill(m.ascent_yaw_rad.begin(), m.ascent_yaw_rad.end(), 0.0f);
+      std::fill(m.elevation_m.begin(), m.elevation_m.end(), 0.0f);
+    });
+    task_ = std::make_unique<ControlTask>(settings_, inputs_, *planner_, &wheels_);
+  }
+
+  void publish_pose(double x, double y, double yaw) {
+    inputs_.pose.back() = {0.0, planar_pose(x, y, yaw)};
+    inputs_.pose.publish();
+  }
+  void publish_goal(double x, double y) {
+    inputs_.goal.back() = {x, y};
+    inputs_.goal.publish();
+  }
+  void publish_map() { inputs_.map.publish(); }
+  void cycle(std::int64_t now_ns) {
+    rt::CycleInfo info;
+    info.wake_ns = now_ns;
+    info.deadline_ns = now_ns;
+    task_->on_cycle(info);
+  }
+  DriveState state() const { return task_->status().state.load(); }
+
+  Settings settings_;
+  std::unique_ptr<core::Planner> planner_;
+  ControlInputs inputs_;
+  FakeWheels wheels_;
+  std::unique_ptr<ControlTask> task_;
+};
+
+TEST_F(ControlTaskTest, IdleWithoutGoal) {
+  cycle(rt::monotonic_now_ns());
+  EXPECT_EQ(state(), DriveState::kNoGoal);
+  EXPECT_EQ(wheels_.calls, 1) << "the wheels hear zero every cycle, not silence";
+  EXPECT_EQ(wheels_.last_left, 0.0);
+}
+
+TEST_F(ControlTaskTest, PlansWhenEveryInputIsFreshThenStopsWhenLidarGoesStale) {
+  const std::int64_t t0 = rt::monotonic_now_ns();
+  inputs_.static_pose = true;  // a parked robot: only the LiDAR can go stale here
+  publish_pose(0, 0, 0);
+  publish_goal(15, 0);
+  publish_map();
+  inputs_.last_scan_ns = t0;
+  for (int i = 0; i < 20; ++i) cycle(t0 + i * 50'000'000);
+  // 20 cycles of 50 ms, but the last scan is 1 s old > lidar_timeout_s (0.5 s).
+  EXPECT_EQ(state(), DriveState::kNoLidar);
+  EXPECT_GT(task_->status().plans.load(), 0u);
+  EXPECT_GE(task_->status().stops_commanded.load(), 1u);
+
+  // Driving again with a fresh scan: the planner accelerates towards the goal.
+  inputs_.last_scan_ns = t0 + 20 * 50'000'000;
+  publish_pose(0, 0, 0);
+  cycle(t0 + 20 * 50'000'000);
+  EXPECT_EQ(state(), DriveState::kDriving);
+  const double v = 0.5 * (wheels_.last_left + wheels_.last_right);
+  EXPECT_TRUE(std::isfinite(v));
+}
+
+TEST_F(ControlTaskTest, StaleOdometryBringsAControlledStop) {
+  const std::int64_t t0 = rt::monotonic_now_ns();
+  publish_pose(0, 0, 0);
+  publish_goal(15, 0);
+  publish_map();
+  inputs_.last_scan_ns = t0;
+  cycle(t0);
+  ASSERT_EQ(state(), DriveState::kDriving);
+  // No new pose for longer than pose_timeout_s: stop, decelerating at the limit.
+  const std::int64_t later = t0 + static_cast<std::int64_t>(
+                                      (settings_.watchdog.pose_timeout_s + 0.05) * 1e9);
+  inputs_.last_scan_ns = later;
+  const double before = std::abs(wheels_.last_left) + std::abs(wheels_.last_right);
+  cycle(later);
+  EXPECT_EQ(state(), DriveState::kNoPose);
+  const double after = std::abs(wheels_.last_left) + std::abs(wheels_.last_right);
+  EXPECT_LE(after, before);
+  EXPECT_STREQ(drive_state_name(state()), "stopping: odometry stale");
+}
+
+TEST_F(ControlTaskTest, NonFinitePoseIsRejectedAndCounted) {
+  publish_goal(15, 0);
+  publish_map();
+  inputs_.last_scan_ns = rt::monotonic_now_ns();
+  publish_pose(NAN, 0, 0);
+  cycle(rt::monotonic_now_ns());
+  EXPECT_EQ(state(), DriveState::kBadInput);
+  EXPECT_EQ(task_->status().rejected_inputs.load(), 1u);
+  EXPECT_TRUE(std::isfinite(wheels_.last_left));
+}
+
+TEST_F(ControlTaskTest, DeadCanStopsPlanning) {
+  publish_pose(0, 0, 0);
+  publish_goal(15, 0);
+  publish_map();
+  inputs_.last_scan_ns = rt::monotonic_now_ns();
+  wheels_.state_ = hal::WheelState::kFault;
+  cycle(rt::monotonic_now_ns());
+  EXPECT_EQ(state(), DriveState::kCanDown);
+  EXPECT_EQ(task_->status().plans.load(), 0u);
+}
+
+TEST_F(ControlTaskTest, GoalReachedStops) {
+  publish_pose(10, 0, 0);
+  publish_goal(10.2, 0);
+  publish_map();
+  inputs_.last_scan_ns = rt::monotonic_now_ns();
+  cycle(rt::monotonic_now_ns());
+  EXPECT_EQ(state(), DriveState::kGoalReached);
+}
+
+TEST(ControlledStop, RampsToZeroAtTheDecelerationLimit) {
+  WheelSpeeds w{2.0, -1.0};
+  w = controlled_stop_step(w, 2.0, 0.05);
+  EXPECT_DOUBLE_EQ(w.left_mps, 1.9);
+  EXPECT_DOUBLE_EQ(w.right_mps, -0.9);
+  for (int i = 0; i < 100; ++i) w = controlled_stop_step(w, 2.0, 0.05);
+  EXPECT_EQ(w.left_mps, 0.0);
+  EXPECT_EQ(w.right_mps, 0.0);
+  w = controlled_stop_step({NAN, INFINITY}, 2.0, 0.05);
+  EXPECT_EQ(w.left_mps, 0.0);
+  EXPECT_EQ(w.right_mps, 0.0);
+}
+
+}  // namespace
+}  // namespace ramp::app

@@ -1,0 +1,50 @@
+// The whole stack on a real recording: every thread, every hand-off (run
+// under TSan in the suite). The robot is parked; the replay ends, the LiDAR
+// watchdog fires and the control cycle stops the robot.
+#include "app/runtime/stack.hpp"
+
+#include <gtest/gtest.h>
+
+#include <thread>
+
+#include "ramp/rt/monotonic_clock.hpp"
+#include "shared_data.hpp"
+
+namespace ramp::app {
+namespace {
+
+TEST(StackReplay, Vlp16CaptureFlowsFromPacketsToWheelCommands) {
+  RAMP_REQUIRE_SHARED("data/lidar/mrpt_sample_velodyne_vlp16_gps.pcap");
+  Settings s = load_settings_file(std::string(RAMP_SOURCE_DIR) + "/config/sim.yaml");
+  s.lidar.source = hal::LidarSourceKind::kPcap;
+  s.lidar.pcap_file = test::shared_path("data/lidar/mrpt_sample_velodyne_vlp16_gps.pcap");
+  s.lidar.model = hal::LidarModel::kVlp16;
+  s.lidar.allowed_sources.clear();
+  s.lidar.replay_rate = 1.0;
+  s.runtime.rt_mode = RtMode::kOff;
+  s.planner.samples = 256;  // small: this also runs under sanitizers
+  s.planner.threads = 1;
+  StackOptions o;
+  o.use_can = false;
+  o.static_pose = PlanarPose{};
+  o.goal = Goal{15.0, 0.0};
+  Stack stack(s, o);
+  stack.start();
+  ASSERT_EQ(stack.run_until_shutdown(/*duration_s=*/20.0, /*status_period_s=*/0.0), 0);
+  // The lidar watchdog fires after the recording ends.
+  const std::int64_t until = rt::monotonic_now_ns() +
+                             static_cast<std::int64_t>((s.watchdog.lidar_timeout_s + 0.3) * 1e9);
+  while (rt::monotonic_now_ns() < until) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  stack.stop();
+
+  EXPECT_TRUE(stack.lidar_counters().ended.load());
+  EXPECT_GE(stack.lidar_counters().scans.load(), 4u) << "MRPT's capture holds 4 complete scans";
+  EXPECT_EQ(stack.lidar_counters().slices_dropped.load(), 0u);
+  EXPECT_GT(stack.mapper_counters().updates.load(), 0u);
+  EXPECT_GT(stack.mapper_counters().free_cells.load(), 0u);
+  EXPECT_GT(stack.control_status().plans.load(), 0u) << stack.final_report();
+  EXPECT_EQ(stack.control_status().state.load(), DriveState::kNoLidar) << stack.final_report();
+}
+
+}  // namespace
+}  // namespace ramp::app
