@@ -59,16 +59,26 @@ int cmd_decode(int argc, char** argv) {
       }
       return argv[++i];
     };
-    if (a == "--pcap") p.pcap_file = value();
-    else if (a == "--sensor") sensor = value();
-    else if (a == "--calib") p.calibration_file = value();
-    else if (a == "--metadata") p.metadata_file = value();
-    else if (a == "--cut-deg") p.cut_angle_deg = std::atof(value());
-    else if (a == "--min-range") p.min_range_m = std::atof(value());
-    else if (a == "--max-range") p.max_range_m = std::atof(value());
-    else if (a == "--port") port = std::atoi(value());
-    else if (a == "--no-product-check") p.check_product_byte = false;
-    else if (a == "--out") out = value();
+    if (a == "--pcap")
+      p.pcap_file = value();
+    else if (a == "--sensor")
+      sensor = value();
+    else if (a == "--calib")
+      p.calibration_file = value();
+    else if (a == "--metadata")
+      p.metadata_file = value();
+    else if (a == "--cut-deg")
+      p.cut_angle_deg = std::atof(value());
+    else if (a == "--min-range")
+      p.min_range_m = std::atof(value());
+    else if (a == "--max-range")
+      p.max_range_m = std::atof(value());
+    else if (a == "--port")
+      port = std::atoi(value());
+    else if (a == "--no-product-check")
+      p.check_product_byte = false;
+    else if (a == "--out")
+      out = value();
     else if (a == "--help" || a == "-h") {
       std::printf("%s", kUsage);
       return 0;
@@ -113,10 +123,11 @@ int cmd_decode(int argc, char** argv) {
         (unsigned long long)c.out_of_order, (unsigned long long)c.late_packets,
         (unsigned long long)c.bad_column, (unsigned long long)c.position_packets);
     if (c.product_mismatch > 0 && p.check_product_byte) {
-      std::fprintf(stderr,
-                   "ramp decode: %llu packets say another model than --sensor %s (product byte / "
-                   "profile); dropped. Check --sensor, or --no-product-check for a mislabelled unit\n",
-                   (unsigned long long)c.product_mismatch, sensor.c_str());
+      std::fprintf(
+          stderr,
+          "ramp decode: %llu packets say another model than --sensor %s (product byte / "
+          "profile); dropped. Check --sensor, or --no-product-check for a mislabelled unit\n",
+          (unsigned long long)c.product_mismatch, sensor.c_str());
     }
     if (c.packets > 0 && c.decoded == 0) {
       std::fprintf(stderr, "ramp decode: no packet could be decoded as %s\n", sensor.c_str());

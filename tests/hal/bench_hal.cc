@@ -1,9 +1,8 @@
 // hal benchmarks: decode throughput (points/s, single thread) per model on
 // the real captures, and UDP loopback receive of a VLP-32C stream at 10x
 // the sensor's packet rate (counts lost packets).
-#include <benchmark/benchmark.h>
-
 #include <arpa/inet.h>
+#include <benchmark/benchmark.h>
 #include <netinet/in.h>
 #include <sys/socket.h>
 #include <time.h>
@@ -57,7 +56,8 @@ void run_decode(benchmark::State& state, Decoder& dec,
   }
   const double points = static_cast<double>(dec.counters().points - points0);
   state.counters["points_per_s"] = benchmark::Counter(points, benchmark::Counter::kIsRate);
-  state.counters["packets_per_s"] = benchmark::Counter(static_cast<double>(packets), benchmark::Counter::kIsRate);
+  state.counters["packets_per_s"] =
+      benchmark::Counter(static_cast<double>(packets), benchmark::Counter::kIsRate);
 }
 
 void velodyne(benchmark::State& state, LidarModel model, const char* file, double min_m) {
@@ -69,10 +69,18 @@ void velodyne(benchmark::State& state, LidarModel model, const char* file, doubl
   run_decode(state, dec, load(lidar(file), 2368));
 }
 
-void BM_DecodeVlp16Dual(benchmark::State& s) { velodyne(s, LidarModel::kVlp16, "nebula_vlp16_from_db3.pcap", 0.3); }
-void BM_DecodeVlp16Strongest(benchmark::State& s) { velodyne(s, LidarModel::kVlp16, "mrpt_sample_velodyne_vlp16_gps.pcap", 0.3); }
-void BM_DecodeVlp32c(benchmark::State& s) { velodyne(s, LidarModel::kVlp32c, "nebula_vlp32_from_db3.pcap", 0.4); }
-void BM_DecodeHdl32e(benchmark::State& s) { velodyne(s, LidarModel::kHdl32e, "mrpt_sample_velodyne_hdl32.pcap", 0.3); }
+void BM_DecodeVlp16Dual(benchmark::State& s) {
+  velodyne(s, LidarModel::kVlp16, "nebula_vlp16_from_db3.pcap", 0.3);
+}
+void BM_DecodeVlp16Strongest(benchmark::State& s) {
+  velodyne(s, LidarModel::kVlp16, "mrpt_sample_velodyne_vlp16_gps.pcap", 0.3);
+}
+void BM_DecodeVlp32c(benchmark::State& s) {
+  velodyne(s, LidarModel::kVlp32c, "nebula_vlp32_from_db3.pcap", 0.4);
+}
+void BM_DecodeHdl32e(benchmark::State& s) {
+  velodyne(s, LidarModel::kHdl32e, "mrpt_sample_velodyne_hdl32.pcap", 0.3);
+}
 
 void ouster(benchmark::State& state, const char* pcap, const char* json) {
   if (!std::filesystem::exists(lidar(json))) {
@@ -94,7 +102,8 @@ void ouster(benchmark::State& state, const char* pcap, const char* json) {
     state.PauseTiming();
     for (auto& pk : pkts) {
       if (legacy) {
-        for (int c = 0; c < 16; ++c) std::memcpy(pk.data() + c * dec.layout().column_bytes() + 10, &fid, 2);
+        for (int c = 0; c < 16; ++c)
+          std::memcpy(pk.data() + c * dec.layout().column_bytes() + 10, &fid, 2);
       } else {
         std::memcpy(pk.data() + 2, &fid, 2);
       }
@@ -107,10 +116,12 @@ void ouster(benchmark::State& state, const char* pcap, const char* json) {
       static_cast<double>(dec.counters().points - points0), benchmark::Counter::kIsRate);
 }
 void BM_DecodeOusterLegacy32(benchmark::State& s) {
-  ouster(s, "ouster_OS-1-32-G_v2.1.1_1024x10_legacy.pcap", "ouster_OS-1-32-G_v2.1.1_1024x10_legacy.json");
+  ouster(s, "ouster_OS-1-32-G_v2.1.1_1024x10_legacy.pcap",
+         "ouster_OS-1-32-G_v2.1.1_1024x10_legacy.json");
 }
 void BM_DecodeOusterRng19_128(benchmark::State& s) {
-  ouster(s, "ouster_OS-2-128-U1_v2.3.0_1024x10_RNG19.pcap", "ouster_OS-2-128-U1_v2.3.0_1024x10_RNG19.json");
+  ouster(s, "ouster_OS-2-128-U1_v2.3.0_1024x10_RNG19.pcap",
+         "ouster_OS-2-128-U1_v2.3.0_1024x10_RNG19.json");
 }
 
 // VLP-32C: one packet per 12 x 55.296 us = 663.552 us (1507 packets/s);
@@ -147,7 +158,8 @@ void BM_UdpLoopbackVlp32c10x(benchmark::State& state) {
       clock_gettime(CLOCK_MONOTONIC, &next);
       for (int i = 0; i < total; ++i) {
         const auto& pk = pkts[i % pkts.size()];
-        if (::sendto(fd, pk.data(), pk.size(), 0, reinterpret_cast<sockaddr*>(&a), sizeof a) > 0) ++sent;
+        if (::sendto(fd, pk.data(), pk.size(), 0, reinterpret_cast<sockaddr*>(&a), sizeof a) > 0)
+          ++sent;
         next.tv_nsec += period_ns;
         if (next.tv_nsec >= 1000000000L) {
           next.tv_nsec -= 1000000000L;
@@ -157,7 +169,8 @@ void BM_UdpLoopbackVlp32c10x(benchmark::State& state) {
       }
       ::close(fd);
     });
-    struct : LidarConsumer {} sink;
+    struct : LidarConsumer {
+    } sink;
     int idle = 0;
     while (idle < 1) {
       if (driver.poll(sink, 64) == LidarDriver::Poll::kIdle) ++idle;

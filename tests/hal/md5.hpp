@@ -64,17 +64,29 @@ class Md5 {
     for (int i = 0; i < 64; ++i) {
       std::uint32_t f;
       int g;
-      if (i < 16) { f = (bb & c) | (~bb & d); g = i; }
-      else if (i < 32) { f = (d & bb) | (~d & c); g = (5 * i + 1) % 16; }
-      else if (i < 48) { f = bb ^ c ^ d; g = (3 * i + 5) % 16; }
-      else { f = c ^ (bb | ~d); g = (7 * i) % 16; }
+      if (i < 16) {
+        f = (bb & c) | (~bb & d);
+        g = i;
+      } else if (i < 32) {
+        f = (d & bb) | (~d & c);
+        g = (5 * i + 1) % 16;
+      } else if (i < 48) {
+        f = bb ^ c ^ d;
+        g = (3 * i + 5) % 16;
+      } else {
+        f = c ^ (bb | ~d);
+        g = (7 * i) % 16;
+      }
       const std::uint32_t tmp = d;
       d = c;
       c = bb;
       bb = bb + rol(a + f + K[i] + M[g], S[i]);
       a = tmp;
     }
-    h_[0] += a; h_[1] += bb; h_[2] += c; h_[3] += d;
+    h_[0] += a;
+    h_[1] += bb;
+    h_[2] += c;
+    h_[3] += d;
   }
   std::uint32_t h_[4] = {0x67452301, 0xefcdab89, 0x98badcfe, 0x10325476};
   std::uint8_t buf_[64] = {};

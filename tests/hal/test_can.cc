@@ -2,7 +2,6 @@
 // fake controllers, with fault injection. No AF_CAN here: a socketpair
 // carries struct can_frame records (the qemu test covers SocketCAN).
 #include <gtest/gtest.h>
-
 #include <linux/can/error.h>
 #include <unistd.h>
 
@@ -97,7 +96,8 @@ TEST(CanTransport, SeqpacketKeepsRecordBoundaries) {
   EXPECT_TRUE(b->bus_off());
   // A full queue drops (counted) instead of blocking the control loop.
   int dropped = 0;
-  for (int i = 0; i < 100000 && dropped == 0; ++i) dropped += a->send(make_frame(1, nullptr, 0)) == CanIo::kWouldBlock;
+  for (int i = 0; i < 100000 && dropped == 0; ++i)
+    dropped += a->send(make_frame(1, nullptr, 0)) == CanIo::kWouldBlock;
   EXPECT_EQ(dropped, 1);
   EXPECT_EQ(a->counters().tx_dropped, 1u);
   b.reset();

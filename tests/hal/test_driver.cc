@@ -109,7 +109,8 @@ TEST(DecodeCli, WritesOnePcdPerScan) {
   RAMP_REQUIRE_SHARED("data/lidar/mrpt_sample_velodyne_hdl32.pcap");
   const std::string out = ::testing::TempDir() + "/decode_hdl";
   std::filesystem::remove_all(out);
-  ASSERT_EQ(run_decode({"decode", "--pcap", shared_path("data/lidar/mrpt_sample_velodyne_hdl32.pcap").string(),
+  ASSERT_EQ(run_decode({"decode", "--pcap",
+                        shared_path("data/lidar/mrpt_sample_velodyne_hdl32.pcap").string(),
                         "--sensor", "hdl32e", "--out", out}),
             0);
   // 3 wraps through 0 deg plus the trailing partial turn.
@@ -125,12 +126,13 @@ TEST(DecodeCli, WritesOnePcdPerScan) {
 TEST(DecodeCli, OusterWithMetadataAndErrors) {
   RAMP_REQUIRE_SHARED("data/lidar/ouster_OS-1-32-G_v2.1.1_1024x10_legacy.pcap");
   const std::string out = ::testing::TempDir() + "/decode_os1";
-  ASSERT_EQ(run_decode({"decode", "--pcap",
-                        shared_path("data/lidar/ouster_OS-1-32-G_v2.1.1_1024x10_legacy.pcap").string(),
-                        "--sensor", "ouster", "--metadata",
-                        shared_path("data/lidar/ouster_OS-1-32-G_v2.1.1_1024x10_legacy.json").string(),
-                        "--out", out}),
-            0);
+  ASSERT_EQ(
+      run_decode({"decode", "--pcap",
+                  shared_path("data/lidar/ouster_OS-1-32-G_v2.1.1_1024x10_legacy.pcap").string(),
+                  "--sensor", "ouster", "--metadata",
+                  shared_path("data/lidar/ouster_OS-1-32-G_v2.1.1_1024x10_legacy.json").string(),
+                  "--out", out}),
+      0);
   EXPECT_TRUE(std::filesystem::exists(out + "/scan_0000.pcd"));
   // Wrong model for the capture: a clear failure, not a crash.
   EXPECT_EQ(run_decode({"decode", "--pcap",
@@ -138,7 +140,8 @@ TEST(DecodeCli, OusterWithMetadataAndErrors) {
                         "--sensor", "vlp16", "--out", out + "_x"}),
             1);
   EXPECT_EQ(run_decode({"decode", "--sensor", "nope", "--out", out}), 2);
-  EXPECT_EQ(run_decode({"decode", "--pcap", "/nonexistent.pcap", "--sensor", "vlp16", "--out", out}), 1);
+  EXPECT_EQ(
+      run_decode({"decode", "--pcap", "/nonexistent.pcap", "--sensor", "vlp16", "--out", out}), 1);
 }
 
 }  // namespace

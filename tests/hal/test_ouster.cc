@@ -104,7 +104,8 @@ TEST_P(OusterCapture, OneFullFrameAndDigests) {
     ASSERT_LT(p.time_s, 0.11f);  // one 10 Hz turn
   }
 
-  const JsonValue ref = JsonValue::parse(slurp(shared_path(std::string("data/lidar/ref/") + c.digest)));
+  const JsonValue ref =
+      JsonValue::parse(slurp(shared_path(std::string("data/lidar/ref/") + c.digest)));
   const auto ours = digests(pcap, dec.layout());
   int checked = 0;
   for (const auto& [field, hash] : ref.at("packet_hash").object) {
@@ -120,19 +121,19 @@ TEST_P(OusterCapture, OneFullFrameAndDigests) {
   EXPECT_GE(checked, 9);
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    Captures, OusterCapture,
-    ::testing::Values(Case{"ouster_OS-1-32-G_v2.1.1_1024x10_legacy.pcap",
-                           "ouster_OS-1-32-G_v2.1.1_1024x10_legacy.json",
-                           "ouster_OS-1-32-G_v2.1.1_1024x10_digest.json", 32},
-                      Case{"ouster_OS-2-128-U1_v2.3.0_1024x10_RNG19.pcap",
-                           "ouster_OS-2-128-U1_v2.3.0_1024x10_RNG19.json",
-                           "ouster_OS-2-128-U1_v2.3.0_1024x10_digest.json", 128}));
+INSTANTIATE_TEST_SUITE_P(Captures, OusterCapture,
+                         ::testing::Values(Case{"ouster_OS-1-32-G_v2.1.1_1024x10_legacy.pcap",
+                                                "ouster_OS-1-32-G_v2.1.1_1024x10_legacy.json",
+                                                "ouster_OS-1-32-G_v2.1.1_1024x10_digest.json", 32},
+                                           Case{"ouster_OS-2-128-U1_v2.3.0_1024x10_RNG19.pcap",
+                                                "ouster_OS-2-128-U1_v2.3.0_1024x10_RNG19.json",
+                                                "ouster_OS-2-128-U1_v2.3.0_1024x10_digest.json",
+                                                128}));
 
 TEST(Ouster, LatePacketsAndWrongSizeAreCounted) {
   RAMP_REQUIRE_SHARED("data/lidar/ouster_OS-1-32-G_v2.1.1_1024x10_legacy.pcap");
-  const auto meta = load_ouster_metadata(
-      shared_path("data/lidar/ouster_OS-1-32-G_v2.1.1_1024x10_legacy.json"));
+  const auto meta =
+      load_ouster_metadata(shared_path("data/lidar/ouster_OS-1-32-G_v2.1.1_1024x10_legacy.json"));
   OusterDecoder dec(ouster_params(), meta);
   PcapReader reader(shared_path("data/lidar/ouster_OS-1-32-G_v2.1.1_1024x10_legacy.pcap").string());
   Datagram d;

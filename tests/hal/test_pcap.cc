@@ -1,8 +1,7 @@
 // pcap reader: link types, IP fragment reassembly (Ouster 128-beam packets
 // arrive in ~17 fragments on a 1500 B MTU), replay pacing.
-#include <gtest/gtest.h>
-
 #include <arpa/inet.h>
+#include <gtest/gtest.h>
 
 #include <chrono>
 #include <cstdio>
@@ -54,17 +53,24 @@ class PcapWriter {
       put32(ip + 12, d.src_ip);
       put32(ip + 16, d.dst_ip);
       std::memcpy(ip + 20, udp.data() + off, len);
-      const std::uint32_t rec[4] = {static_cast<std::uint32_t>(d.stamp_s),
-                                    static_cast<std::uint32_t>((d.stamp_s - std::uint32_t(d.stamp_s)) * 1e6),
-                                    static_cast<std::uint32_t>(f.size()), static_cast<std::uint32_t>(f.size())};
+      const std::uint32_t rec[4] = {
+          static_cast<std::uint32_t>(d.stamp_s),
+          static_cast<std::uint32_t>((d.stamp_s - std::uint32_t(d.stamp_s)) * 1e6),
+          static_cast<std::uint32_t>(f.size()), static_cast<std::uint32_t>(f.size())};
       std::fwrite(rec, 4, 4, f_);
       std::fwrite(f.data(), 1, f.size(), f_);
     }
   }
 
  private:
-  static void put16(std::uint8_t* p, std::uint16_t v) { p[0] = v >> 8; p[1] = v & 0xFF; }
-  static void put32(std::uint8_t* p, std::uint32_t v) { put16(p, v >> 16); put16(p + 2, v & 0xFFFF); }
+  static void put16(std::uint8_t* p, std::uint16_t v) {
+    p[0] = v >> 8;
+    p[1] = v & 0xFF;
+  }
+  static void put32(std::uint8_t* p, std::uint32_t v) {
+    put16(p, v >> 16);
+    put16(p + 2, v & 0xFFFF);
+  }
   std::FILE* f_;
 };
 

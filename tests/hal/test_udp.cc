@@ -1,7 +1,6 @@
 // UDP receiver on loopback: a sender thread replays a VLP-32C capture.
-#include <gtest/gtest.h>
-
 #include <arpa/inet.h>
+#include <gtest/gtest.h>
 #include <netinet/in.h>
 #include <sys/socket.h>
 #include <unistd.h>
@@ -39,7 +38,8 @@ void send_all(const std::vector<std::vector<std::uint8_t>>& pkts, int port, int 
   int i = 0;
   for (const auto& p : pkts) {
     ::sendto(fd, p.data(), p.size(), 0, reinterpret_cast<sockaddr*>(&a), sizeof a);
-    if (pause_every > 0 && ++i % pause_every == 0) std::this_thread::sleep_for(std::chrono::microseconds(200));
+    if (pause_every > 0 && ++i % pause_every == 0)
+      std::this_thread::sleep_for(std::chrono::microseconds(200));
   }
   ::close(fd);
 }

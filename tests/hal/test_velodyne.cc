@@ -38,10 +38,13 @@ struct MatchStats {
 // For each reference point: the point of ours on the same beam (elevation)
 // with the nearest azimuth; then compare range, z and azimuth.
 MatchStats match(const test::PcdCloud& ref, const std::vector<core::LidarPoint>& ours) {
-  struct P { double az, r, z, el; };
+  struct P {
+    double az, r, z, el;
+  };
   std::vector<P> o;
   for (const auto& p : ours) {
-    const double r = std::sqrt(double(p.x_m) * p.x_m + double(p.y_m) * p.y_m + double(p.z_m) * p.z_m);
+    const double r =
+        std::sqrt(double(p.x_m) * p.x_m + double(p.y_m) * p.y_m + double(p.z_m) * p.z_m);
     o.push_back({azimuth_deg(p.x_m, p.y_m), r, p.z_m, std::asin(p.z_m / r) * 180 / M_PI});
   }
   std::vector<std::size_t> idx(o.size());
@@ -63,7 +66,10 @@ MatchStats match(const test::PcdCloud& ref, const std::vector<core::LidarPoint>&
         const auto& q = o[*it];
         if (std::fabs(q.el - el) > 0.1) continue;
         const double cost = std::fabs(q.r - r) + 0.01 * std::fabs(q.az - az - shift);
-        if (cost < best) { best = cost; bi = *it; }
+        if (cost < best) {
+          best = cost;
+          bi = *it;
+        }
       }
     }
     if (best > 1e8) continue;
@@ -89,11 +95,13 @@ MatchStats match(const test::PcdCloud& ref, const std::vector<core::LidarPoint>&
 // agree to 1 mm; azimuth within 0.15 deg.
 TEST(Velodyne, Vlp32cMatchesNebula) {
   RAMP_REQUIRE_SHARED("data/lidar/nebula_vlp32_from_db3.pcap");
-  const auto calib = load_velodyne_calibration(shared_path("data/lidar/ref/calib/cal_nebula_VLP32.yaml"));
+  const auto calib =
+      load_velodyne_calibration(shared_path("data/lidar/ref/calib/cal_nebula_VLP32.yaml"));
   std::vector<double> rot_deg_by_ring(32);
   for (const auto& l : calib.lasers) rot_deg_by_ring[l.ring] = l.rot_correction_rad * 180 / M_PI;
   VelodyneDecoder dec(params(LidarModel::kVlp32c, 180.0, 0.4, 50.0), calib);
-  auto scans = test::decode_capture(shared_path("data/lidar/nebula_vlp32_from_db3.pcap"), dec, 2368);
+  auto scans =
+      test::decode_capture(shared_path("data/lidar/nebula_vlp32_from_db3.pcap"), dec, 2368);
   ASSERT_GE(scans.size(), 1u);
   std::vector<core::LidarPoint> window;
   for (const auto& p : scans[0].points) {
@@ -101,10 +109,12 @@ TEST(Velodyne, Vlp32cMatchesNebula) {
     a = std::fmod(a + 360.0, 360.0);
     if (a >= 270.0 || a <= 90.0) window.push_back(p);
   }
-  const auto ref = test::read_pcd(shared_path("data/lidar/ref/nebula/vlp32_1713492677464078412.pcd"));
+  const auto ref =
+      test::read_pcd(shared_path("data/lidar/ref/nebula/vlp32_1713492677464078412.pcd"));
   const auto s = match(ref, window);
-  std::printf("vlp32c: scans %zu, ref %zu ours %zu matched %zu range/z ok %zu az ok %zu max az %.3f\n",
-              scans.size(), s.ref, s.ours, s.matched, s.range_z_ok, s.az_ok, s.max_az_deg);
+  std::printf(
+      "vlp32c: scans %zu, ref %zu ours %zu matched %zu range/z ok %zu az ok %zu max az %.3f\n",
+      scans.size(), s.ref, s.ours, s.matched, s.range_z_ok, s.az_ok, s.max_az_deg);
   EXPECT_NEAR(double(s.ours), double(s.ref), 0.01 * s.ref);
   EXPECT_GE(s.range_z_ok, 0.98 * s.ref);
   EXPECT_GE(s.az_ok, 0.98 * s.ref);
@@ -120,12 +130,15 @@ TEST(Velodyne, Vlp32cMatchesNebula) {
 // pair up with a neighbouring firing whose range differs by a few mm.
 TEST(Velodyne, Vlp16DualMatchesNebula) {
   RAMP_REQUIRE_SHARED("data/lidar/nebula_vlp16_from_db3.pcap");
-  VelodyneDecoder dec(params(LidarModel::kVlp16, 0.0, 0.3, 300.0),
-                      load_velodyne_calibration(shared_path("data/lidar/ref/calib/cal_nebula_VLP16.yaml")));
-  auto scans = test::decode_capture(shared_path("data/lidar/nebula_vlp16_from_db3.pcap"), dec, 2368);
+  VelodyneDecoder dec(
+      params(LidarModel::kVlp16, 0.0, 0.3, 300.0),
+      load_velodyne_calibration(shared_path("data/lidar/ref/calib/cal_nebula_VLP16.yaml")));
+  auto scans =
+      test::decode_capture(shared_path("data/lidar/nebula_vlp16_from_db3.pcap"), dec, 2368);
   ASSERT_EQ(scans.size(), 4u);
   EXPECT_EQ(dec.return_mode(), velodyne::kReturnDual);
-  const auto ref = test::read_pcd(shared_path("data/lidar/ref/nebula/vlp16_1673400472138016708.pcd"));
+  const auto ref =
+      test::read_pcd(shared_path("data/lidar/ref/nebula/vlp16_1673400472138016708.pcd"));
   const auto& scan = scans.back();
   const auto s = match(ref, scan.points);
   std::printf("vlp16: ref %zu ours %zu matched %zu range/z ok %zu az ok %zu\n", s.ref, s.ours,
@@ -157,7 +170,8 @@ TEST(Velodyne, MrptHdl32eThreeScans) {
   RAMP_REQUIRE_SHARED("data/lidar/mrpt_sample_velodyne_hdl32.pcap");
   VelodyneDecoder dec(params(LidarModel::kHdl32e, 0.0, 0.5, 120.0),
                       builtin_calibration(LidarModel::kHdl32e));
-  auto scans = test::decode_capture(shared_path("data/lidar/mrpt_sample_velodyne_hdl32.pcap"), dec, 2368);
+  auto scans =
+      test::decode_capture(shared_path("data/lidar/mrpt_sample_velodyne_hdl32.pcap"), dec, 2368);
   EXPECT_EQ(scans.size(), 3u);
   EXPECT_EQ(dec.counters().decoded, 500u);
   std::size_t complete = 0;
@@ -169,7 +183,8 @@ TEST(Velodyne, MrptVlp16FourScansAndGps) {
   RAMP_REQUIRE_SHARED("data/lidar/mrpt_sample_velodyne_vlp16_gps.pcap");
   VelodyneDecoder dec(params(LidarModel::kVlp16, 0.0, 0.5, 120.0),
                       builtin_calibration(LidarModel::kVlp16));
-  auto scans = test::decode_capture(shared_path("data/lidar/mrpt_sample_velodyne_vlp16_gps.pcap"), dec, 2368);
+  auto scans = test::decode_capture(shared_path("data/lidar/mrpt_sample_velodyne_vlp16_gps.pcap"),
+                                    dec, 2368);
   EXPECT_EQ(scans.size(), 4u);
   PcapReader reader(shared_path("data/lidar/mrpt_sample_velodyne_vlp16_gps.pcap").string());
   Datagram d;
@@ -224,7 +239,8 @@ TEST(Velodyne, Rejects1212BytePacket) {
   RAMP_REQUIRE_SHARED("data/lidar/extra/VLI-16-one-packet.pcap");
   VelodyneDecoder dec(params(LidarModel::kVlp16, 0.0, 0.5, 120.0),
                       builtin_calibration(LidarModel::kVlp16));
-  auto scans = test::decode_capture(shared_path("data/lidar/extra/VLI-16-one-packet.pcap"), dec, 0, true);
+  auto scans =
+      test::decode_capture(shared_path("data/lidar/extra/VLI-16-one-packet.pcap"), dec, 0, true);
   EXPECT_TRUE(scans.empty());
   EXPECT_EQ(dec.counters().packets, 1u);
   EXPECT_EQ(dec.counters().wrong_size, 1u);
@@ -262,16 +278,19 @@ TEST(Velodyne, HdlCaptureNamedVlp32) {
   RAMP_REQUIRE_SHARED("data/lidar/extra/lidarutils_velodyne_vlp32.pcap");
   auto p = params(LidarModel::kVlp32c, 0.0, 0.5, 120.0);
   VelodyneDecoder wrong(p, builtin_calibration(LidarModel::kVlp32c));
-  test::decode_capture(shared_path("data/lidar/extra/lidarutils_velodyne_vlp32.pcap").string(), wrong, 2368);
+  test::decode_capture(shared_path("data/lidar/extra/lidarutils_velodyne_vlp32.pcap").string(),
+                       wrong, 2368);
   EXPECT_EQ(wrong.counters().product_mismatch, 91u);
   p.model = LidarModel::kHdl32e;
   VelodyneDecoder right(p, builtin_calibration(LidarModel::kHdl32e));
-  test::decode_capture(shared_path("data/lidar/extra/lidarutils_velodyne_vlp32.pcap").string(), right, 2368);
+  test::decode_capture(shared_path("data/lidar/extra/lidarutils_velodyne_vlp32.pcap").string(),
+                       right, 2368);
   EXPECT_EQ(right.counters().decoded, 91u);
 }
 
 TEST(Velodyne, CorruptPacketsAreCountedNotFatal) {
-  VelodyneDecoder dec(params(LidarModel::kVlp16, 0.0, 0.5, 120.0), builtin_calibration(LidarModel::kVlp16));
+  VelodyneDecoder dec(params(LidarModel::kVlp16, 0.0, 0.5, 120.0),
+                      builtin_calibration(LidarModel::kVlp16));
   std::vector<std::uint8_t> pkt(velodyne::kDataPacketBytes, 0);
   for (int b = 0; b < 12; ++b) {
     pkt[b * 100] = 0xFF;
@@ -297,7 +316,8 @@ TEST(Velodyne, GapsOutOfOrderAndLatePacketsAreCounted) {
     if (d.dst_port == 2368) pkts.emplace_back(d.payload, d.payload + d.size);
   }
   ASSERT_EQ(pkts.size(), 293u);
-  VelodyneDecoder dec(params(LidarModel::kVlp16, 0.0, 0.5, 120.0), builtin_calibration(LidarModel::kVlp16));
+  VelodyneDecoder dec(params(LidarModel::kVlp16, 0.0, 0.5, 120.0),
+                      builtin_calibration(LidarModel::kVlp16));
   int late_idx = -1;
   for (std::size_t i = 0; i < pkts.size(); ++i) {
     if (i == 20 || i == 21) continue;  // two lost packets: one gap
@@ -333,8 +353,10 @@ TEST(VelodyneCalibration, BuiltinMatchesPublishedTables) {
     const auto f = load_velodyne_calibration(shared_path(file));
     ASSERT_EQ(b.lasers.size(), f.lasers.size()) << file;
     for (std::size_t i = 0; i < b.lasers.size(); ++i) {
-      EXPECT_NEAR(b.lasers[i].vert_correction_rad, f.lasers[i].vert_correction_rad, 2e-4) << file << i;
-      EXPECT_NEAR(b.lasers[i].rot_correction_rad, f.lasers[i].rot_correction_rad, 2e-4) << file << i;
+      EXPECT_NEAR(b.lasers[i].vert_correction_rad, f.lasers[i].vert_correction_rad, 2e-4)
+          << file << i;
+      EXPECT_NEAR(b.lasers[i].rot_correction_rad, f.lasers[i].rot_correction_rad, 2e-4)
+          << file << i;
       EXPECT_EQ(b.lasers[i].ring, f.lasers[i].ring) << file << i;
     }
   }

@@ -46,8 +46,10 @@ void pack_signal(const CanSignal& s, std::int64_t raw, std::uint8_t* data) noexc
     const int p = bit_position(s, i);
     if (p < 0 || p >= 64) continue;
     const std::uint8_t mask = static_cast<std::uint8_t>(1u << (p % 8));
-    if ((u >> i) & 1u) data[p / 8] |= mask;
-    else data[p / 8] &= static_cast<std::uint8_t>(~mask);
+    if ((u >> i) & 1u)
+      data[p / 8] |= mask;
+    else
+      data[p / 8] &= static_cast<std::uint8_t>(~mask);
   }
 }
 
@@ -67,7 +69,8 @@ std::int64_t unpack_signal(const CanSignal& s, const std::uint8_t* data) noexcep
 std::int64_t signal_raw_from_physical(const CanSignal& s, double physical, bool& clamped) noexcept {
   clamped = false;
   const double raw_f = std::nearbyint((physical - s.offset) / s.scale);
-  const double hi = static_cast<double>(signal_raw_max(s)), lo = static_cast<double>(signal_raw_min(s));
+  const double hi = static_cast<double>(signal_raw_max(s)),
+               lo = static_cast<double>(signal_raw_min(s));
   if (!(raw_f <= hi)) {  // also catches NaN
     clamped = true;
     return std::isnan(raw_f) ? 0 : signal_raw_max(s);

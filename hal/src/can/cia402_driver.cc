@@ -75,7 +75,8 @@ void Cia402WheelDriver::on_frame(const CanFrame& f, double now_s) noexcept {
   for (Node& n : nodes_) {
     if (id == cia402::kHeartbeatBase + n.id && f.can_dlc >= 1) {
       n.last_heartbeat_s = now_s;
-      if (f.data[0] == 0x00 && n.phase != Phase::kNmtStart) enter(n, Phase::kNmtStart, now_s);  // rebooted
+      if (f.data[0] == 0x00 && n.phase != Phase::kNmtStart)
+        enter(n, Phase::kNmtStart, now_s);  // rebooted
       return;
     }
     if (id == cia402::kTpdo1Base + n.id && f.can_dlc >= 2) {
@@ -171,13 +172,19 @@ void Cia402WheelDriver::step(Node& n, std::int32_t velocity, double now_s, bool&
         case cia402::DriveState::kQuickStop:
           cw = cia402::kCwShutdown;
           break;
-        case cia402::DriveState::kReadyToSwitchOn: cw = cia402::kCwSwitchOn; break;
-        case cia402::DriveState::kSwitchedOn: cw = cia402::kCwEnableOperation; break;
+        case cia402::DriveState::kReadyToSwitchOn:
+          cw = cia402::kCwSwitchOn;
+          break;
+        case cia402::DriveState::kSwitchedOn:
+          cw = cia402::kCwEnableOperation;
+          break;
         case cia402::DriveState::kOperationEnabled:
           n.faulted = false;
           enter(n, Phase::kRun, now_s);
           break;
-        default: cw = cia402::kCwShutdown; break;
+        default:
+          cw = cia402::kCwShutdown;
+          break;
       }
       if (n.phase == Phase::kEnable &&
           (cw != n.last_cw || now_s - n.last_cw_sent_s >= params_.state_retry_s)) {
@@ -196,8 +203,8 @@ void Cia402WheelDriver::step(Node& n, std::int32_t velocity, double now_s, bool&
       if (params_.velocity_channel == Cia402Channel::kRpdo) {
         ok = send_controlword(n, cia402::kCwEnableOperation, velocity, now_s);
       } else {
-        ok = !n.sdo_pending &&
-             send_sdo(n, cia402::kTargetVelocity, 0, static_cast<std::uint32_t>(velocity), 4, now_s);
+        ok = !n.sdo_pending && send_sdo(n, cia402::kTargetVelocity, 0,
+                                        static_cast<std::uint32_t>(velocity), 4, now_s);
       }
       if (ok) {
         ++counters_.commands_sent;
@@ -224,8 +231,8 @@ WheelStatus Cia402WheelDriver::command(double left_mps, double right_mps, double
   }
   st.sent = sent[0] && sent[1];
   const bool running = nodes_[0].phase == Phase::kRun && nodes_[1].phase == Phase::kRun;
-  const bool fault = closed_ || nodes_[0].faulted || nodes_[1].faulted || transport_->bus_off() ||
-                     bus_off_now_;
+  const bool fault =
+      closed_ || nodes_[0].faulted || nodes_[1].faulted || transport_->bus_off() || bus_off_now_;
   state_ = fault ? WheelState::kFault : running ? WheelState::kOperational : WheelState::kStarting;
   st.state = state_;
   if (!st.sent) st.left_sent_mps = st.right_sent_mps = 0.0;

@@ -163,12 +163,16 @@ void FakeSignalController::step(double /*now_s*/) noexcept {
     const std::uint32_t id = frame_id(f);
     const bool ext = (f.can_id & CAN_EFF_FLAG) != 0;
     bool used = false;
-    if (id == static_cast<std::uint32_t>(params_.left_signal.can_id) && ext == params_.left_signal.extended) {
-      left_ = signal_physical_from_raw(params_.left_signal, unpack_signal(params_.left_signal, f.data));
+    if (id == static_cast<std::uint32_t>(params_.left_signal.can_id) &&
+        ext == params_.left_signal.extended) {
+      left_ =
+          signal_physical_from_raw(params_.left_signal, unpack_signal(params_.left_signal, f.data));
       used = true;
     }
-    if (id == static_cast<std::uint32_t>(params_.right_signal.can_id) && ext == params_.right_signal.extended) {
-      right_ = signal_physical_from_raw(params_.right_signal, unpack_signal(params_.right_signal, f.data));
+    if (id == static_cast<std::uint32_t>(params_.right_signal.can_id) &&
+        ext == params_.right_signal.extended) {
+      right_ = signal_physical_from_raw(params_.right_signal,
+                                        unpack_signal(params_.right_signal, f.data));
       used = true;
     }
     frames_ += used;

@@ -42,11 +42,10 @@ bool SignalWheelDriver::send_speeds(double left_mps, double right_mps) noexcept 
   }
   bool ok = true;
   for (int w = 0; w < (shared_frame_ ? 1 : 2); ++w) {
-    const CanFrame f = make_frame(static_cast<std::uint32_t>(sig[w]->can_id), data[w],
-                                  static_cast<std::uint8_t>(shared_frame_
-                                                                ? std::max(sig[0]->dlc, sig[1]->dlc)
-                                                                : sig[w]->dlc),
-                                  sig[w]->extended);
+    const CanFrame f = make_frame(
+        static_cast<std::uint32_t>(sig[w]->can_id), data[w],
+        static_cast<std::uint8_t>(shared_frame_ ? std::max(sig[0]->dlc, sig[1]->dlc) : sig[w]->dlc),
+        sig[w]->extended);
     const CanIo r = transport_->send(f);
     if (r == CanIo::kClosed) closed_ = true;
     if (r != CanIo::kOk) {
@@ -80,8 +79,8 @@ WheelStatus SignalWheelDriver::command(double left_mps, double right_mps, double
   st.sent = !closed_ && send_speeds(st.left_sent_mps, st.right_sent_mps);
   if (!st.sent) st.left_sent_mps = st.right_sent_mps = 0.0;
   state_ = (closed_ || transport_->bus_off() || bus_off_now) ? WheelState::kFault
-           : st.sent                          ? WheelState::kOperational
-                                              : state_;
+           : st.sent                                         ? WheelState::kOperational
+                                                             : state_;
   st.state = state_;
   return st;
 }

@@ -10,9 +10,12 @@ namespace ramp::hal {
 
 const char* to_string(WheelState s) noexcept {
   switch (s) {
-    case WheelState::kStarting: return "starting";
-    case WheelState::kOperational: return "operational";
-    case WheelState::kFault: return "fault";
+    case WheelState::kStarting:
+      return "starting";
+    case WheelState::kOperational:
+      return "operational";
+    case WheelState::kFault:
+      return "fault";
   }
   return "?";
 }

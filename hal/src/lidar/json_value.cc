@@ -21,7 +21,8 @@ class Parser {
     throw std::runtime_error(std::string("json: ") + what + " at offset " + std::to_string(i_));
   }
   void ws() {
-    while (i_ < t_.size() && (t_[i_] == ' ' || t_[i_] == '\n' || t_[i_] == '\r' || t_[i_] == '\t')) ++i_;
+    while (i_ < t_.size() && (t_[i_] == ' ' || t_[i_] == '\n' || t_[i_] == '\r' || t_[i_] == '\t'))
+      ++i_;
   }
   bool eat(char c) {
     ws();
@@ -52,17 +53,29 @@ class Parser {
         if (i_ >= t_.size()) fail("bad escape");
         const char e = t_[i_++];
         switch (e) {
-          case 'n': out += '\n'; break;
-          case 't': out += '\t'; break;
-          case 'r': out += '\r'; break;
-          case 'b': out += '\b'; break;
-          case 'f': out += '\f'; break;
+          case 'n':
+            out += '\n';
+            break;
+          case 't':
+            out += '\t';
+            break;
+          case 'r':
+            out += '\r';
+            break;
+          case 'b':
+            out += '\b';
+            break;
+          case 'f':
+            out += '\f';
+            break;
           case 'u':
             if (i_ + 4 > t_.size()) fail("bad \\u escape");
             i_ += 4;  // metadata is ASCII; keep a placeholder
             out += '?';
             break;
-          default: out += e; break;
+          default:
+            out += e;
+            break;
         }
       } else {
         out += c;

@@ -88,8 +88,10 @@ LidarDriver::Poll LidarDriver::poll(LidarConsumer& consumer, int max_packets) no
       }
     }
     if (d.dst_port == params_.data_port) {
-      if (velodyne_) velodyne_->decode(d.payload, d.size, d.stamp_s);
-      else ouster_->decode(d.payload, d.size, d.stamp_s);
+      if (velodyne_)
+        velodyne_->decode(d.payload, d.size, d.stamp_s);
+      else
+        ouster_->decode(d.payload, d.size, d.stamp_s);
       deliver(consumer);
     } else if (params_.position_port != 0 && d.dst_port == params_.position_port && velodyne_) {
       VelodynePosition pos;

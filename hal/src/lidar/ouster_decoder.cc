@@ -9,8 +9,8 @@ namespace ramp::hal {
 
 OusterDecoder::OusterDecoder(const LidarParams& params, OusterMetadata metadata)
     : meta_(std::move(metadata)),
-      layout_(ouster::Layout::make(meta_.profile, meta_.pixels_per_column,
-                                   meta_.columns_per_packet)),
+      layout_(
+          ouster::Layout::make(meta_.profile, meta_.pixels_per_column, meta_.columns_per_packet)),
       width_(meta_.columns_per_frame),
       height_(meta_.pixels_per_column),
       window_columns_(meta_.column_last - meta_.column_first + 1),
@@ -40,9 +40,11 @@ OusterDecoder::OusterDecoder(const LidarParams& params, OusterMetadata metadata)
                            -d[2] * n_mm};
       const std::size_t k = (static_cast<std::size_t>(m) * height_ + r) * 3;
       for (int a = 0; a < 3; ++a) {
-        dir_[k + a] = static_cast<float>(T[a * 4 + 0] * d[0] + T[a * 4 + 1] * d[1] + T[a * 4 + 2] * d[2]);
+        dir_[k + a] =
+            static_cast<float>(T[a * 4 + 0] * d[0] + T[a * 4 + 1] * d[1] + T[a * 4 + 2] * d[2]);
         off_[k + a] = static_cast<float>(
-            (T[a * 4 + 0] * o[0] + T[a * 4 + 1] * o[1] + T[a * 4 + 2] * o[2] + T[a * 4 + 3]) * 1e-3);
+            (T[a * 4 + 0] * o[0] + T[a * 4 + 1] * o[1] + T[a * 4 + 2] * o[2] + T[a * 4 + 3]) *
+            1e-3);
       }
     }
   }

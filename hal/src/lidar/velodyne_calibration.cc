@@ -20,13 +20,13 @@ constexpr double kHdl32Elev[32] = {-30.67, -9.33, -29.33, -8.00, -28.00, -6.67, 
                                    -25.33, -4.00, -24.00, -2.67, -22.67, -1.33, -21.33, 0.00,
                                    -20.00, 1.33,  -18.67, 2.67,  -17.33, 4.00,  -16.00, 5.33,
                                    -14.67, 6.67,  -13.33, 8.00,  -12.00, 9.33,  -10.67, 10.67};
-constexpr double kVlp32Elev[32] = {-25,    -1,     -1.667, -15.639, -11.31, 0,      -0.667, -8.843,
-                                   -7.254, 0.333,  -0.333, -6.148,  -5.333, 1.333,  0.667,  -4,
-                                   -4.667, 1.667,  1,      -3.667,  -3.333, 3.333,  2.333,  -2.667,
-                                   -3,     7,      4.667,  -2.333,  -2,     15,     10.333, -1.333};
-constexpr double kVlp32Azim[32] = {1.4, -4.2, 1.4, -1.4, 1.4, -1.4, 4.2, -1.4, 1.4, -4.2, 1.4,
-                                   -1.4, 4.2, -1.4, 4.2, -1.4, 1.4, -4.2, 1.4, -4.2, 4.2, -1.4,
-                                   1.4, -1.4, 1.4, -1.4, 1.4, -4.2, 4.2, -1.4, 1.4, -1.4};
+constexpr double kVlp32Elev[32] = {-25,    -1,    -1.667, -15.639, -11.31, 0,     -0.667, -8.843,
+                                   -7.254, 0.333, -0.333, -6.148,  -5.333, 1.333, 0.667,  -4,
+                                   -4.667, 1.667, 1,      -3.667,  -3.333, 3.333, 2.333,  -2.667,
+                                   -3,     7,     4.667,  -2.333,  -2,     15,    10.333, -1.333};
+constexpr double kVlp32Azim[32] = {1.4,  -4.2, 1.4,  -1.4, 1.4,  -1.4, 4.2,  -1.4, 1.4,  -4.2, 1.4,
+                                   -1.4, 4.2,  -1.4, 4.2,  -1.4, 1.4,  -4.2, 1.4,  -4.2, 4.2,  -1.4,
+                                   1.4,  -1.4, 1.4,  -1.4, 1.4,  -4.2, 4.2,  -1.4, 1.4,  -1.4};
 
 // Reads "key: value" pairs out of each {...} or "- key: value" record that
 // follows "lasers:". That covers both styles the drivers publish without a
@@ -41,8 +41,8 @@ std::vector<std::vector<std::pair<std::string, std::string>>> laser_records(
   bool in_lasers = true;
   while (in_lasers && std::getline(in, line)) {
     // A non-indented key other than a list item ends the lasers list.
-    if (!line.empty() && line[0] != ' ' && line[0] != '-' && line[0] != '\t' &&
-        line[0] != '#' && line.find(':') != std::string::npos) {
+    if (!line.empty() && line[0] != ' ' && line[0] != '-' && line[0] != '\t' && line[0] != '#' &&
+        line.find(':') != std::string::npos) {
       in_lasers = false;
       break;
     }
@@ -96,10 +96,13 @@ void VelodyneCalibration::finalize() {
 
 int velodyne_laser_count(LidarModel model) {
   switch (model) {
-    case LidarModel::kVlp16: return 16;
+    case LidarModel::kVlp16:
+      return 16;
     case LidarModel::kVlp32c:
-    case LidarModel::kHdl32e: return 32;
-    default: throw std::runtime_error("not a Velodyne model");
+    case LidarModel::kHdl32e:
+      return 32;
+    default:
+      throw std::runtime_error("not a Velodyne model");
   }
 }
 
@@ -110,8 +113,12 @@ VelodyneCalibration builtin_calibration(LidarModel model) {
   for (int i = 0; i < n; ++i) {
     auto& l = c.lasers[i];
     switch (model) {
-      case LidarModel::kVlp16: l.vert_correction_rad = kVlp16Elev[i] * kDegToRad; break;
-      case LidarModel::kHdl32e: l.vert_correction_rad = kHdl32Elev[i] * kDegToRad; break;
+      case LidarModel::kVlp16:
+        l.vert_correction_rad = kVlp16Elev[i] * kDegToRad;
+        break;
+      case LidarModel::kHdl32e:
+        l.vert_correction_rad = kHdl32Elev[i] * kDegToRad;
+        break;
       default:
         l.vert_correction_rad = kVlp32Elev[i] * kDegToRad;
         // The drivers' rot_correction is minus the manual's azimuth offset.

@@ -35,10 +35,14 @@ const TrigTable& trig() {
 
 std::uint8_t product_of(LidarModel m) {
   switch (m) {
-    case LidarModel::kVlp16: return velodyne::kProductVlp16;
-    case LidarModel::kVlp32c: return velodyne::kProductVlp32c;
-    case LidarModel::kHdl32e: return velodyne::kProductHdl32e;
-    default: throw std::invalid_argument("VelodyneDecoder: model is not a Velodyne");
+    case LidarModel::kVlp16:
+      return velodyne::kProductVlp16;
+    case LidarModel::kVlp32c:
+      return velodyne::kProductVlp32c;
+    case LidarModel::kHdl32e:
+      return velodyne::kProductHdl32e;
+    default:
+      throw std::invalid_argument("VelodyneDecoder: model is not a Velodyne");
   }
 }
 
@@ -72,9 +76,9 @@ VelodyneDecoder::VelodyneDecoder(const LidarParams& params, VelodyneCalibration 
       check_product_(params.check_product_byte),
       assembler_(scan_capacity(params.model)) {
   if (static_cast<int>(calibration.lasers.size()) != velodyne_laser_count(model_)) {
-    throw std::invalid_argument("VelodyneDecoder: calibration has " +
-                                std::to_string(calibration.lasers.size()) + " lasers, model needs " +
-                                std::to_string(velodyne_laser_count(model_)));
+    throw std::invalid_argument(
+        "VelodyneDecoder: calibration has " + std::to_string(calibration.lasers.size()) +
+        " lasers, model needs " + std::to_string(velodyne_laser_count(model_)));
   }
   if (slice_cdeg_ <= 0) slice_cdeg_ = kFullTurnCdeg;
   for (std::size_t i = 0; i < calibration.lasers.size(); ++i) {
@@ -220,8 +224,8 @@ DecodeStatus VelodyneDecoder::decode(const std::uint8_t* data, std::size_t size,
         // cos/sin of (azimuth - rot_correction)
         const float cr = ca * L.cos_rot + sa * L.sin_rot;
         const float sr = sa * L.cos_rot - ca * L.sin_rot;
-        const float time_s = static_cast<float>(base_s + (group_start_us + laser_us +
-                                                          f * firing_period_us_) * 1e-6);
+        const float time_s =
+            static_cast<float>(base_s + (group_start_us + laser_us + f * firing_period_us_) * 1e-6);
         const int ch = f * 16 + l;
         for (int r = 0; r < stride; ++r) {
           const auto& c = pkt.blocks[b + r].channels[ch];

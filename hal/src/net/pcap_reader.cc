@@ -9,10 +9,10 @@
 namespace ramp::hal {
 namespace {
 
-constexpr int kLinkNull = 0;         // DLT_NULL: 4-byte family
-constexpr int kLinkEthernet = 1;     // DLT_EN10MB
-constexpr int kLinkRaw = 101;        // LINKTYPE_RAW
-constexpr int kLinkRawAlt1 = 12;     // DLT_RAW on some systems
+constexpr int kLinkNull = 0;      // DLT_NULL: 4-byte family
+constexpr int kLinkEthernet = 1;  // DLT_EN10MB
+constexpr int kLinkRaw = 101;     // LINKTYPE_RAW
+constexpr int kLinkRawAlt1 = 12;  // DLT_RAW on some systems
 constexpr int kLinkRawAlt2 = 14;
 constexpr int kLinkLinuxSll = 113;   // Linux cooked v1
 constexpr int kLinkLinuxSll2 = 276;  // Linux cooked v2

@@ -16,9 +16,13 @@ PcapSource::PcapSource(const std::string& path, double rate) : reader_(path), ra
 
 PacketSource::Status PcapSource::next(Datagram& out) noexcept {
   switch (reader_.next(out)) {
-    case PcapReader::Next::kEnd: return Status::kEnd;
-    case PcapReader::Next::kError: ++counters_.errors; return Status::kError;
-    case PcapReader::Next::kDatagram: break;
+    case PcapReader::Next::kEnd:
+      return Status::kEnd;
+    case PcapReader::Next::kError:
+      ++counters_.errors;
+      return Status::kError;
+    case PcapReader::Next::kDatagram:
+      break;
   }
   ++counters_.datagrams;
   if (rate_ > 0.0) {

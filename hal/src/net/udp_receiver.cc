@@ -91,8 +91,8 @@ bool UdpReceiver::fill(std::size_t s) noexcept {
     h.msg_flags = 0;
     msgs_[i].msg_len = 0;
   }
-  const int n = ::recvmmsg(fds_[s], msgs_.data(), static_cast<unsigned>(batch_), MSG_DONTWAIT,
-                           nullptr);
+  const int n =
+      ::recvmmsg(fds_[s], msgs_.data(), static_cast<unsigned>(batch_), MSG_DONTWAIT, nullptr);
   if (n < 0) {
     if (errno != EAGAIN && errno != EWOULDBLOCK && errno != EINTR) ++counters_.errors;
     return false;

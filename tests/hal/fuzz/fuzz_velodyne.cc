@@ -4,15 +4,16 @@
 #include <cstdint>
 #include <vector>
 
+#include "pcap_feed.hpp"
 #include "ramp/hal/lidar/velodyne_decoder.hpp"
 #include "ramp/hal/lidar/velodyne_wire.hpp"
-#include "pcap_feed.hpp"
 
 using namespace ramp::hal;
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   if (size < 1) return 0;
-  static const LidarModel kModels[3] = {LidarModel::kVlp16, LidarModel::kVlp32c, LidarModel::kHdl32e};
+  static const LidarModel kModels[3] = {LidarModel::kVlp16, LidarModel::kVlp32c,
+                                        LidarModel::kHdl32e};
   LidarParams p;
   p.model = kModels[data[0] % 3];
   p.cut_angle_deg = (data[0] >> 2) * 6.0;
@@ -24,8 +25,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   // A capture: every model decodes every datagram (mismatches are counted).
   if (feed_pcap(data, size, [&](const Datagram& d) {
         VelodynePosition pos;
-        if (d.size == velodyne::kPositionPacketBytes) dec.decode_position(d.payload, d.size, pos);
-        else dec.decode(d.payload, d.size, d.stamp_s);
+        if (d.size == velodyne::kPositionPacketBytes)
+          dec.decode_position(d.payload, d.size, pos);
+        else
+          dec.decode(d.payload, d.size, d.stamp_s);
         if (dec.assembler().scan_ready()) dec.assembler().take_scan();
       })) {
     return 0;

@@ -30,14 +30,14 @@ inline constexpr core::ChoiceNames<Cia402Channel, 2> kCia402ChannelNames{
 // speed_units = wheel m/s * counts_per_mps.
 struct CanSignal {
   int can_id = 0x100;
-  bool extended = false;      // 29-bit identifier
-  int start_bit = 0;          // DBC start bit (Intel: LSB; Motorola: MSB, DBC numbering)
+  bool extended = false;  // 29-bit identifier
+  int start_bit = 0;      // DBC start bit (Intel: LSB; Motorola: MSB, DBC numbering)
   int length_bits = 16;
-  bool big_endian = false;    // Motorola byte order
+  bool big_endian = false;  // Motorola byte order
   bool is_signed = true;
   double scale = 1.0;
   double offset = 0.0;
-  int dlc = 8;                // frame length in bytes
+  int dlc = 8;  // frame length in bytes
 
   template <class V>
   void visit(V& v) {
@@ -55,15 +55,15 @@ struct CanSignal {
 
 struct CanParams {
   CanTransportKind transport = CanTransportKind::kSocketCan;
-  std::string interface = "can0";       // SocketCAN
+  std::string interface = "can0";                  // SocketCAN
   std::string socket_path = "/tmp/ramp-can.sock";  // seqpacket
   CanProtocol protocol = CanProtocol::kCia402;
   int left_node_id = 1;
   int right_node_id = 2;
   double counts_per_mps = 1000.0;  // drive velocity units per wheel m/s
   double command_timeout_s = 0.25;
-  double max_wheel_mps = 5.0;      // commands beyond are clamped (counted)
-  bool invert_left = false;        // mirrored motor mounting
+  double max_wheel_mps = 5.0;  // commands beyond are clamped (counted)
+  bool invert_left = false;    // mirrored motor mounting
   bool invert_right = false;
   // CiA 402
   Cia402Mode cia402_mode = Cia402Mode::kProfileVelocity;

@@ -27,8 +27,15 @@ inline constexpr std::uint16_t kCwShutdown = 0x0006, kCwSwitchOn = 0x0007,
 
 // Statusword decoding (CiA 402 table 30).
 enum class DriveState : std::uint8_t {
-  kNotReady, kSwitchOnDisabled, kReadyToSwitchOn, kSwitchedOn, kOperationEnabled, kQuickStop,
-  kFaultReaction, kFault, kUnknown
+  kNotReady,
+  kSwitchOnDisabled,
+  kReadyToSwitchOn,
+  kSwitchedOn,
+  kOperationEnabled,
+  kQuickStop,
+  kFaultReaction,
+  kFault,
+  kUnknown
 };
 inline DriveState decode_statusword(std::uint16_t sw) {
   if ((sw & 0x4F) == 0x00) return DriveState::kNotReady;
@@ -43,12 +50,18 @@ inline DriveState decode_statusword(std::uint16_t sw) {
 }
 inline std::uint16_t statusword_of(DriveState s) {
   switch (s) {
-    case DriveState::kSwitchOnDisabled: return 0x0240;
-    case DriveState::kReadyToSwitchOn: return 0x0221;
-    case DriveState::kSwitchedOn: return 0x0223;
-    case DriveState::kOperationEnabled: return 0x0227;
-    case DriveState::kFault: return 0x0208;
-    default: return 0x0200;
+    case DriveState::kSwitchOnDisabled:
+      return 0x0240;
+    case DriveState::kReadyToSwitchOn:
+      return 0x0221;
+    case DriveState::kSwitchedOn:
+      return 0x0223;
+    case DriveState::kOperationEnabled:
+      return 0x0227;
+    case DriveState::kFault:
+      return 0x0208;
+    default:
+      return 0x0200;
   }
 }
 

@@ -39,7 +39,7 @@ class Cia402WheelDriver final : public WheelCommandSink {
     double last_heartbeat_s = -1.0;
     double last_cw_sent_s = -1e9;
     std::uint16_t last_cw = 0;
-    bool faulted = false;      // heartbeat lost / drive fault episode (counted once)
+    bool faulted = false;  // heartbeat lost / drive fault episode (counted once)
     // One outstanding SDO at a time.
     bool sdo_pending = false;
     std::uint16_t sdo_index = 0;

@@ -16,9 +16,9 @@
 namespace ramp::hal {
 
 struct FakeFaults {
-  bool silent = false;       // receive, but never answer (no SDO acks, TPDOs, heartbeats)
-  int drop_every = 0;        // drop every n-th received frame (0: none)
-  bool reject_sdo = false;   // answer every SDO with an abort
+  bool silent = false;      // receive, but never answer (no SDO acks, TPDOs, heartbeats)
+  int drop_every = 0;       // drop every n-th received frame (0: none)
+  bool reject_sdo = false;  // answer every SDO with an abort
 };
 
 class FakeCia402Drives {
@@ -37,7 +37,7 @@ class FakeCia402Drives {
     cia402::DriveState state = cia402::DriveState::kSwitchOnDisabled;
     std::uint16_t last_controlword = 0;
     int mode = 0;
-    std::int32_t target_velocity = 0;    // as applied (0 unless Operation Enabled)
+    std::int32_t target_velocity = 0;  // as applied (0 unless Operation Enabled)
     double last_command_s = -1.0;
     std::uint64_t velocity_frames = 0;
     bool boot_pending = false;

@@ -29,16 +29,16 @@ const char* to_string(WheelState s) noexcept;
 
 struct WheelCounters {
   std::uint64_t cycles = 0;
-  std::uint64_t commands_sent = 0;     // velocity frames sent (per wheel)
-  std::uint64_t clamped = 0;           // out-of-limit commands clamped
-  std::uint64_t non_finite = 0;        // NaN / inf commands replaced by 0
-  std::uint64_t send_failures = 0;     // transport refused a frame
-  std::uint64_t drive_faults = 0;      // CiA 402 fault state seen
+  std::uint64_t commands_sent = 0;  // velocity frames sent (per wheel)
+  std::uint64_t clamped = 0;        // out-of-limit commands clamped
+  std::uint64_t non_finite = 0;     // NaN / inf commands replaced by 0
+  std::uint64_t send_failures = 0;  // transport refused a frame
+  std::uint64_t drive_faults = 0;   // CiA 402 fault state seen
   std::uint64_t heartbeat_timeouts = 0;
   std::uint64_t sdo_timeouts = 0;
   std::uint64_t sdo_aborts = 0;
-  std::uint64_t unexpected_frames = 0; // frames nobody expected (ignored)
-  std::uint64_t bus_errors = 0;        // error frames / bus-off seen by the transport
+  std::uint64_t unexpected_frames = 0;  // frames nobody expected (ignored)
+  std::uint64_t bus_errors = 0;         // error frames / bus-off seen by the transport
 };
 
 struct WheelStatus {

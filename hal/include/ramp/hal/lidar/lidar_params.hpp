@@ -9,10 +9,11 @@
 namespace ramp::hal {
 
 enum class LidarModel { kVlp16, kVlp32c, kHdl32e, kOuster };
-inline constexpr core::ChoiceNames<LidarModel, 4> kLidarModelNames{{{"vlp16", LidarModel::kVlp16},
-                                                                    {"vlp32c", LidarModel::kVlp32c},
-                                                                    {"hdl32e", LidarModel::kHdl32e},
-                                                                    {"ouster", LidarModel::kOuster}}};
+inline constexpr core::ChoiceNames<LidarModel, 4> kLidarModelNames{
+    {{"vlp16", LidarModel::kVlp16},
+     {"vlp32c", LidarModel::kVlp32c},
+     {"hdl32e", LidarModel::kHdl32e},
+     {"ouster", LidarModel::kOuster}}};
 
 enum class LidarSourceKind { kUdp, kPcap };
 inline constexpr core::ChoiceNames<LidarSourceKind, 2> kLidarSourceNames{
@@ -36,10 +37,10 @@ struct Extrinsics {
 struct LidarParams {
   LidarModel model = LidarModel::kVlp16;
   LidarSourceKind source = LidarSourceKind::kUdp;
-  std::string pcap_file;     // source pcap
-  double replay_rate = 1.0;  // source pcap: 1 = recorded pace, 2 = twice as fast, 0 = no pacing
-  int recv_batch = 64;       // datagrams per recvmmsg
-  int poll_timeout_ms = 100; // how long a UDP poll waits before reporting idle
+  std::string pcap_file;      // source pcap
+  double replay_rate = 1.0;   // source pcap: 1 = recorded pace, 2 = twice as fast, 0 = no pacing
+  int recv_batch = 64;        // datagrams per recvmmsg
+  int poll_timeout_ms = 100;  // how long a UDP poll waits before reporting idle
   std::string bind_address = "0.0.0.0";
   int data_port = 2368;
   int position_port = 8308;

@@ -38,8 +38,7 @@ class VelodyneDecoder {
   // One UDP payload from the data port. stamp_s: host receive time of the packet.
   DecodeStatus decode(const std::uint8_t* data, std::size_t size, double stamp_s) noexcept;
   // One UDP payload from the position port; false (counted) if malformed.
-  bool decode_position(const std::uint8_t* data, std::size_t size,
-                       VelodynePosition& out) noexcept;
+  bool decode_position(const std::uint8_t* data, std::size_t size, VelodynePosition& out) noexcept;
   // Closes the open scan as incomplete (end of a recording).
   void flush() noexcept;
 
@@ -60,11 +59,11 @@ class VelodyneDecoder {
 
   LidarModel model_;
   std::uint8_t product_;
-  int lasers_per_firing_;   // 16 VLP-16 (two firings a block), else 32
+  int lasers_per_firing_;  // 16 VLP-16 (two firings a block), else 32
   float distance_unit_m_;
-  double firing_period_us_;   // one firing sequence of all lasers
-  double laser_spacing_us_;   // between consecutive lasers (pairs on VLP-32C)
-  bool paired_firing_;        // VLP-32C fires lasers 2k and 2k+1 together
+  double firing_period_us_;  // one firing sequence of all lasers
+  double laser_spacing_us_;  // between consecutive lasers (pairs on VLP-32C)
+  bool paired_firing_;       // VLP-32C fires lasers 2k and 2k+1 together
   std::array<Laser, 32> lasers_{};
   int cut_cdeg_;
   int slice_cdeg_;
@@ -80,11 +79,11 @@ class VelodyneDecoder {
   std::uint32_t scan_toh_us_ = 0;
   double scan_offset_us_ = 0.0;
   double scan_start_s_ = 0.0;
-  int prev_rel_cdeg_ = -1;     // azimuth relative to the cut of the last firing
+  int prev_rel_cdeg_ = -1;  // azimuth relative to the cut of the last firing
   int prev_slice_ = -1;
   double coverage_cdeg_ = 0.0;
-  int last_block_az_ = -1;     // azimuth of the previous packet's last block
-  int last_diff_cdeg_ = 0;     // last plausible azimuth step between block groups
+  int last_block_az_ = -1;  // azimuth of the previous packet's last block
+  int last_diff_cdeg_ = 0;  // last plausible azimuth step between block groups
 };
 
 }  // namespace ramp::hal

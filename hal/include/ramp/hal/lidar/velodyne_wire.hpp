@@ -27,8 +27,8 @@ struct Channel {
   std::uint8_t reflectivity;
 };
 struct Block {
-  std::uint16_t flag;         // kBlockFlag
-  std::uint16_t azimuth_cdeg; // 0..35999
+  std::uint16_t flag;          // kBlockFlag
+  std::uint16_t azimuth_cdeg;  // 0..35999
   Channel channels[kChannelsPerBlock];
 };
 struct DataPacket {

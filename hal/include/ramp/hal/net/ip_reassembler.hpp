@@ -21,7 +21,8 @@ class IpReassembler {
   // else nullptr. The pointer is valid until the next add().
   const std::uint8_t* add(std::uint32_t src, std::uint32_t dst, std::uint16_t id,
                           std::uint8_t proto, std::size_t offset_bytes, bool more_fragments,
-                          const std::uint8_t* data, std::size_t size, std::size_t& out_size) noexcept;
+                          const std::uint8_t* data, std::size_t size,
+                          std::size_t& out_size) noexcept;
 
   std::uint64_t evicted() const noexcept { return evicted_; }
   std::uint64_t bad() const noexcept { return bad_; }

@@ -15,12 +15,12 @@
 namespace ramp::hal {
 
 struct PcapCounters {
-  std::uint64_t frames = 0;       // records read
-  std::uint64_t datagrams = 0;    // UDP datagrams handed out
-  std::uint64_t not_udp = 0;      // other link / network / transport protocols
-  std::uint64_t truncated = 0;    // header or length past the captured bytes
-  std::uint64_t fragments = 0;    // IP fragments fed to the reassembler
-  std::uint64_t reassembled = 0;  // datagrams rebuilt from fragments
+  std::uint64_t frames = 0;           // records read
+  std::uint64_t datagrams = 0;        // UDP datagrams handed out
+  std::uint64_t not_udp = 0;          // other link / network / transport protocols
+  std::uint64_t truncated = 0;        // header or length past the captured bytes
+  std::uint64_t fragments = 0;        // IP fragments fed to the reassembler
+  std::uint64_t reassembled = 0;      // datagrams rebuilt from fragments
   std::uint64_t length_mismatch = 0;  // IP total length disagrees with the UDP length (kept)
 };
 
