@@ -101,11 +101,13 @@ int cmd_plan(int argc, char** argv) {
       if (!parse_list(value, a.goal, 2)) return usage_error("--goal wants X,Y");
       a.has_goal = true;
     } else if (flag == "--alpha") {
-      if (!parse_number(value, a.alpha) || a.alpha < 0.0) return usage_error("--alpha wants A >= 0");
+      if (!parse_number(value, a.alpha) || a.alpha < 0.0)
+        return usage_error("--alpha wants A >= 0");
     } else if (flag == "--speed") {
       if (!parse_number(value, a.speed)) return usage_error("--speed wants a number (m/s)");
     } else if (flag == "--iterations") {
-      if (!parse_int(value, 1, 100000, a.iterations)) return usage_error("--iterations wants 1..100000");
+      if (!parse_int(value, 1, 100000, a.iterations))
+        return usage_error("--iterations wants 1..100000");
     } else if (flag == "--samples") {
       if (!parse_int(value, 16, 65536, a.samples)) return usage_error("--samples wants 16..65536");
     } else if (flag == "--threads") {
@@ -161,9 +163,10 @@ int cmd_plan(int argc, char** argv) {
 
     double sum_v = 0.0;
     for (const auto& p : tr.points) sum_v += std::abs(p.v_mps);
-    const char* status_name = status == core::PlanStatus::kOk              ? "ok"
-                              : status == core::PlanStatus::kAllInfeasible ? "all rollouts infeasible: controlled stop"
-                                                                           : "bad input: controlled stop";
+    const char* status_name = status == core::PlanStatus::kOk ? "ok"
+                              : status == core::PlanStatus::kAllInfeasible
+                                  ? "all rollouts infeasible: controlled stop"
+                                  : "bad input: controlled stop";
     std::printf(
         "pipeline %s, %d samples x %d steps x %d iterations on %d threads: %.1f ms\n"
         "status: %s; cost %.1f; goal %s (TTR %.2f s); mean speed %.2f m/s; "

@@ -109,9 +109,8 @@ core::TerrainMap read_map_dir(const std::string& dir, MapDirInfo* info) {
   for (int r = 0; r < height; ++r) {
     const int image_row = height - 1 - r;  // image row 0 is the top (highest y)
     for (int c = 0; c < width; ++c) {
-      map.state[map.index(c, r)] =
-          classify(pixels[static_cast<std::size_t>(image_row) * width + c], negate,
-                   occupied_thresh, free_thresh);
+      map.state[map.index(c, r)] = classify(pixels[static_cast<std::size_t>(image_row) * width + c],
+                                            negate, occupied_thresh, free_thresh);
     }
   }
 

@@ -55,8 +55,7 @@ void write_plan_csv(const std::string& path, const core::Trajectory& trajectory)
   std::fprintf(f.get(), "t,x,y,yaw,v,omega,v_left,v_right,cell,slope\n");
   for (const core::TrajectoryPoint& p : trajectory.points) {
     std::fprintf(f.get(), "%.3f,%.4f,%.4f,%.5f,%.4f,%.5f,%.4f,%.4f,%s,", p.t_s, p.x_m, p.y_m,
-                 p.yaw_rad, p.v_mps, p.omega_radps, p.v_left_mps, p.v_right_mps,
-                 cell_name(p.cell));
+                 p.yaw_rad, p.v_mps, p.omega_radps, p.v_left_mps, p.v_right_mps, cell_name(p.cell));
     if (std::isfinite(p.slope_rad)) {
       std::fprintf(f.get(), "%.5f\n", p.slope_rad);
     } else {

@@ -23,8 +23,8 @@ using plan_detail::KernelInput;
 using plan_detail::Recorder;
 using plan_detail::rollout_block;
 
-constexpr int kLanes = 64;          // samples per rollout block
-constexpr int kStepsPerTask = 8;    // steps per task of the weighted update
+constexpr int kLanes = 64;        // samples per rollout block
+constexpr int kStepsPerTask = 8;  // steps per task of the weighted update
 constexpr double kGravity = 9.80665;
 constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
 
@@ -50,9 +50,9 @@ struct Planner::Impl {
   float track_eff_m = 1.0f;
   int noise_knot_steps = 1;
   PlannerMap map;
-  std::vector<float> mean_left, mean_right;    // the control sequence, steps
-  std::vector<float> applied_left, applied_right;  // [t * samples + k]
-  std::vector<float> cost, weight;             // samples
+  std::vector<float> mean_left, mean_right;                  // the control sequence, steps
+  std::vector<float> applied_left, applied_right;            // [t * samples + k]
+  std::vector<float> cost, weight;                           // samples
   std::vector<float> rec_x, rec_y, rec_yaw, rec_vl, rec_vr;  // steps + 1
   plan_detail::SavitzkyGolay smoother;
   Trajectory trajectory;
@@ -119,8 +119,8 @@ struct Planner::Impl {
     in.beta = static_cast<float>(params.beta);
     in.gamma = static_cast<float>(params.gamma);
     if (params.risk_constraints) {
-      in.tip_limit = static_cast<float>(risk.tip_safety_factor * vehicle.track_width_m *
-                                        kGravity / (2.0 * vehicle.cog_height_m));
+      in.tip_limit = static_cast<float>(risk.tip_safety_factor * vehicle.track_width_m * kGravity /
+                                        (2.0 * vehicle.cog_height_m));
       in.heading_limit_rad = static_cast<float>(risk.max_heading_dev_deg * kDegToRad);
     }
     in.yaw0 = static_cast<float>(st.yaw_rad);
@@ -335,7 +335,8 @@ struct Planner::Impl {
     std::fill(mean_right.begin(), mean_right.end(), 0.0f);
   }
 
-  PlanStatus plan(const TerrainMap& terrain, const VehicleState& st, const GoalPoint& goal) noexcept {
+  PlanStatus plan(const TerrainMap& terrain, const VehicleState& st,
+                  const GoalPoint& goal) noexcept {
     trajectory.feasible_samples = 0;
     if (!finite_state(st) || !std::isfinite(goal.x_m) || !std::isfinite(goal.y_m) ||
         !build_map(terrain)) {
@@ -379,8 +380,7 @@ struct Planner::Impl {
   }
 };
 
-Planner::Planner(const PlannerParams& planner, const VehicleParams& vehicle,
-                 const RiskParams& risk)
+Planner::Planner(const PlannerParams& planner, const VehicleParams& vehicle, const RiskParams& risk)
     : impl_(std::make_unique<Impl>(planner, vehicle, risk)) {}
 
 Planner::~Planner() = default;
@@ -394,9 +394,7 @@ PlanStatus Planner::plan(const TerrainMap& map, const VehicleState& state,
 
 const Trajectory& Planner::trajectory() const noexcept { return impl_->trajectory; }
 
-float Planner::command_left_mps() const noexcept {
-  return impl_->trajectory.points[1].v_left_mps;
-}
+float Planner::command_left_mps() const noexcept { return impl_->trajectory.points[1].v_left_mps; }
 
 float Planner::command_right_mps() const noexcept {
   return impl_->trajectory.points[1].v_right_mps;

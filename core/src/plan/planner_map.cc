@@ -1,9 +1,10 @@
 #include "ramp/core/plan/planner_map.hpp"
 
-#include <algorithm>
-#include <cmath>
 #include <oneapi/tbb/blocked_range.h>
 #include <oneapi/tbb/parallel_for.h>
+
+#include <algorithm>
+#include <cmath>
 #include <new>
 
 namespace ramp::core {
@@ -45,8 +46,7 @@ bool PlannerMap::build(const TerrainMap& map, const PlannerParams& planner,
                        const RiskParams& risk) noexcept {
   const std::size_t n = static_cast<std::size_t>(map.width) * static_cast<std::size_t>(map.height);
   if (map.width <= 0 || map.height <= 0 || !(map.resolution_m > 0.0) ||
-      !std::isfinite(map.origin_x_m) || !std::isfinite(map.origin_y_m) ||
-      map.state.size() != n) {
+      !std::isfinite(map.origin_x_m) || !std::isfinite(map.origin_y_m) || map.state.size() != n) {
     return false;
   }
   padded_width_ = map.width + 2;
@@ -116,8 +116,7 @@ void PlannerMap::pack_row(const TerrainMap& map, const PlannerParams& planner,
     }
     // NaN slope = no ground support: the slope constraints have nothing to test.
     const float slope = has_slope ? map.slope_rad[i] : NAN;
-    if (risk_on && code != static_cast<std::uint32_t>(CellKind::kBlocked) &&
-        std::isfinite(slope)) {
+    if (risk_on && code != static_cast<std::uint32_t>(CellKind::kBlocked) && std::isfinite(slope)) {
       if (slope > max_slope) {
         code = static_cast<std::uint32_t>(CellKind::kTooSteep);
       } else if (slope >= turn_slope && has_yaw && std::isfinite(map.ascent_yaw_rad[i])) {

@@ -43,9 +43,9 @@ struct KernelInput {
   int samples = 0;  // K: stride of the stored controls
   float dt_s = 0.05f;
   float max_wheel_mps = 5.0f;
-  float max_dv_mps = 0.2f;  // wheel acceleration limit * dt
+  float max_dv_mps = 0.2f;       // wheel acceleration limit * dt
   float inv_two_decel = 0.125f;  // 1 / (2 * wheel acceleration limit)
-  float inv_track_m = 1.0f;  // 1 / B_eff
+  float inv_track_m = 1.0f;      // 1 / B_eff
   float noise_std_mps = 0.0f;
   int noise_knot_steps = 1;  // noise drawn every this many steps, linear in between
   const std::uint32_t* cells = nullptr;
@@ -81,8 +81,8 @@ inline float clampf(float v, float lo, float hi) noexcept { return fminf(fmaxf(v
 inline std::uint32_t cell_at(const KernelInput& in, float x, float y) noexcept {
   const float fc = clampf(x * in.inv_res + in.col0, 0.0f, in.col_max);
   const float fr = clampf(y * in.inv_res + in.row0, 0.0f, in.row_max);
-  return in.cells[static_cast<std::ptrdiff_t>(static_cast<int>(fr)) * in.stride +
-                  static_cast<int>(fc)];
+  return in
+      .cells[static_cast<std::ptrdiff_t>(static_cast<int>(fr)) * in.stride + static_cast<int>(fc)];
 }
 
 // Per-lane bookkeeping of equation (1) and of the min-time baseline.
@@ -90,12 +90,12 @@ template <int L>
 struct CostLanes {
   std::int32_t in_unknown[L];
   std::int32_t reached[L];
-  std::int32_t enter_step[L];    // t_i of the open unknown stretch, in steps
-  std::int32_t transitions[L];   // m
-  std::int32_t unknown_steps[L]; // sum f (t'_i - t_i)
-  float last_exit_s[L];          // t'_{i-1}; t'_0 = 0
-  float transition_sum[L];       // sum [gamma (t_i - t'_{i-1})^2 + phi(x_{t_i})], t_i <= TTR
-  float unknown_speed_sum[L];    // sum |v_t| over unknown states, t <= TTR
+  std::int32_t enter_step[L];     // t_i of the open unknown stretch, in steps
+  std::int32_t transitions[L];    // m
+  std::int32_t unknown_steps[L];  // sum f (t'_i - t_i)
+  float last_exit_s[L];           // t'_{i-1}; t'_0 = 0
+  float transition_sum[L];        // sum [gamma (t_i - t'_{i-1})^2 + phi(x_{t_i})], t_i <= TTR
+  float unknown_speed_sum[L];     // sum |v_t| over unknown states, t <= TTR
   float ttr_s[L];
   float phi_ttr[L];
   std::uint32_t violations[L];
@@ -144,8 +144,8 @@ inline void draw_knot(const KernelInput& in, int k0, int j, const float* sigma, 
 // kStore: write the applied wheel speeds to store_*[t * samples + k].
 template <CostKind kCost, int L, bool kNoise, bool kStore>
 void rollout_block(const KernelInput& in, int k0, float* __restrict cost_out,
-                   float* __restrict store_left, float* __restrict store_right,
-                   RolloutCost* detail, const Recorder* rec) noexcept {
+                   float* __restrict store_left, float* __restrict store_right, RolloutCost* detail,
+                   const Recorder* rec) noexcept {
   float x[L], y[L], c[L], s[L], yaw[L], vl[L], vr[L], sigma[L], mean_scale[L];
   [[maybe_unused]] float knot_l0[L], knot_l1[L], knot_r0[L], knot_r1[L];
   CostLanes<L> cl;
@@ -253,7 +253,8 @@ void rollout_block(const KernelInput& in, int k0, float* __restrict cost_out,
       const float h = w * half_dt;
       const float h2 = h * h;
       const float sh = h * (1.0f - h2 * (1.0f / 6.0f) * (1.0f - h2 * (1.0f / 20.0f)));
-      const float ch = 1.0f - h2 * 0.5f * (1.0f - h2 * (1.0f / 12.0f) * (1.0f - h2 * (1.0f / 30.0f)));
+      const float ch =
+          1.0f - h2 * 0.5f * (1.0f - h2 * (1.0f / 12.0f) * (1.0f - h2 * (1.0f / 30.0f)));
       const float cm = c[i] * ch - s[i] * sh;
       const float sm = s[i] * ch + c[i] * sh;
       x[i] += v * dt * cm;
@@ -281,10 +282,8 @@ void rollout_block(const KernelInput& in, int k0, float* __restrict cost_out,
       const float dy = in.goal_y - y[i];
       const float d2 = dx * dx + dy * dy;
       if constexpr (kCost == CostKind::kRamp) {
-        const std::int32_t unknown =
-            kind == static_cast<std::uint32_t>(CellKind::kUnknown) ? 1 : 0;
-        observe(cl, i, state_t, t_s, unknown, fabsf(v), d2, d2 * in.inv_s2, in.goal_r2,
-                in.gamma);
+        const std::int32_t unknown = kind == static_cast<std::uint32_t>(CellKind::kUnknown) ? 1 : 0;
+        observe(cl, i, state_t, t_s, unknown, fabsf(v), d2, d2 * in.inv_s2, in.goal_r2, in.gamma);
       } else {
         const std::int32_t arrive = (1 - cl.reached[i]) & (d2 <= in.goal_r2 ? 1 : 0);
         cl.ttr_s[i] = arrive ? t_s : cl.ttr_s[i];
@@ -331,9 +330,9 @@ void rollout_block(const KernelInput& in, int k0, float* __restrict cost_out,
       const std::int32_t unknown_steps =
           cl.unknown_steps[i] + (cl.in_unknown[i] ? in.steps - cl.enter_step[i] : 0);
       const float phi_ttr = cl.reached[i] ? cl.phi_ttr[i] : phi_end;
-      first = cl.transitions[i] > 0 ? (1.0f - in.beta) * cl.transition_sum[i] /
-                                          static_cast<float>(cl.transitions[i])
-                                    : 0.0f;
+      first = cl.transitions[i] > 0
+                  ? (1.0f - in.beta) * cl.transition_sum[i] / static_cast<float>(cl.transitions[i])
+                  : 0.0f;
       second = in.beta * (in.gamma * ttr * ttr + phi_ttr);
       third = unknown_steps > 0
                   ? in.alpha * cl.unknown_speed_sum[i] / static_cast<float>(unknown_steps)

@@ -9,7 +9,8 @@ SavitzkyGolay::SavitzkyGolay(int half_window, int length)
   const double n = half_window_;
   const double den = (2.0 * n + 1.0) * (4.0 * n * n + 4.0 * n - 3.0);
   for (int j = -half_window_; j <= half_window_; ++j) {
-    coeffs_.push_back(static_cast<float>((3.0 * (3.0 * n * n + 3.0 * n - 1.0) - 15.0 * j * j) / den));
+    coeffs_.push_back(
+        static_cast<float>((3.0 * (3.0 * n * n + 3.0 * n - 1.0) - 15.0 * j * j) / den));
   }
   padded_.resize(static_cast<std::size_t>(length_ + 2 * half_window_));
 }

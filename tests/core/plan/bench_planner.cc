@@ -13,11 +13,13 @@ using namespace ramp::core;
 
 TerrainMap bench_map() {
   TerrainMap m = test::flat_map(500, 500, 0.2, CellState::kFree);
-  test::paint(m, [](double x, double) { return x > 70.0; }, CellState::kUnknown);
-  test::paint(m, [](double x, double y) { return std::hypot(x - 80.0, y - 60.0) < 3.0; },
-              CellState::kOccupied);
-  test::paint_slope(m, [](double x, double) { return x > 55.0 && x < 75.0; }, 20.0 * test::kDeg,
-                    0.1);
+  test::paint(
+      m, [](double x, double) { return x > 70.0; }, CellState::kUnknown);
+  test::paint(
+      m, [](double x, double y) { return std::hypot(x - 80.0, y - 60.0) < 3.0; },
+      CellState::kOccupied);
+  test::paint_slope(
+      m, [](double x, double) { return x > 55.0 && x < 75.0; }, 20.0 * test::kDeg, 0.1);
   return m;
 }
 

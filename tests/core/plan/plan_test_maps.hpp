@@ -23,8 +23,7 @@ inline TerrainMap flat_map(int width, int height, double res, CellState fill) {
 }
 
 // Sets every cell whose centre satisfies pred(x, y).
-inline void paint(TerrainMap& m, const std::function<bool(double, double)>& pred,
-                  CellState state) {
+inline void paint(TerrainMap& m, const std::function<bool(double, double)>& pred, CellState state) {
   for (int r = 0; r < m.height; ++r) {
     for (int c = 0; c < m.width; ++c) {
       const double x = m.origin_x_m + (c + 0.5) * m.resolution_m;

@@ -104,7 +104,8 @@ TEST(PlannerBehaviour, OpenKnownFieldStraightToTheGoalNearTopSpeed) {
 // of the unknown rather than enter it.
 TEST(PlannerBehaviour, KnownFieldEndingInUnknown) {
   TerrainMap map = test::flat_map(300, 300, 0.2, CellState::kFree);
-  test::paint(map, [](double x, double) { return x >= 25.0; }, CellState::kUnknown);
+  test::paint(
+      map, [](double x, double) { return x >= 25.0; }, CellState::kUnknown);
   const VehicleState start{10.0, 30.0, 0.0, 5.0, 5.0};
   const GoalPoint goal{80.0, 30.0};
   const double alphas[3] = {60.0, 3e4, 1e5};
@@ -135,8 +136,9 @@ TEST(PlannerBehaviour, KnownFieldEndingInUnknown) {
 // fixed 10 s horizon must fit inside it, so P3 plans slow and curving (Fig. 7c).
 TEST(PlannerBehaviour, ImpenetrableUnknownGivesSlowCurvingPlansInKnownSpace) {
   TerrainMap map = test::flat_map(300, 300, 0.2, CellState::kUnknown);
-  test::paint(map, [](double x, double y) { return std::hypot(x - 10.0, y - 30.0) < 15.0; },
-              CellState::kFree);
+  test::paint(
+      map, [](double x, double y) { return std::hypot(x - 10.0, y - 30.0) < 15.0; },
+      CellState::kFree);
   const VehicleState start{10.0, 30.0, 0.0, 0.0, 0.0};
   const GoalPoint goal{58.0, 30.0};
   Planner p3(preset(Pipeline::kP3), VehicleParams{}, RiskParams{});
@@ -164,8 +166,8 @@ TEST(PlannerBehaviour, ImpenetrableUnknownGivesSlowCurvingPlansInKnownSpace) {
 // side: RAMP's plan keeps theta <= lambda2 wherever xi >= xi_min.
 TEST(PlannerBehaviour, SlopeIsClimbedStraightUp) {
   TerrainMap map = test::flat_map(300, 300, 0.2, CellState::kFree);
-  test::paint_slope(map, [](double x, double) { return x >= 20.0 && x <= 40.0; }, 30.0 * kDeg,
-                    0.0);
+  test::paint_slope(
+      map, [](double x, double) { return x >= 20.0 && x <= 40.0; }, 30.0 * kDeg, 0.0);
   const VehicleState start{12.0, 20.0, 0.4, 2.0, 2.0};
   const GoalPoint goal{48.0, 45.0};
   for (Pipeline pl : {Pipeline::kRamp, Pipeline::kP3}) {
@@ -199,8 +201,9 @@ TEST(PlannerBehaviour, ObstacleFieldIsAvoided) {
   };
   for (int i = 0; i < 40; ++i) {
     const double cx = 15.0 + 30.0 * next(), cy = 18.0 + 24.0 * next();
-    test::paint(map, [&](double x, double y) { return std::hypot(x - cx, y - cy) < 1.0; },
-                CellState::kOccupied);
+    test::paint(
+        map, [&](double x, double y) { return std::hypot(x - cx, y - cy) < 1.0; },
+        CellState::kOccupied);
   }
   const VehicleState start{5.0, 30.0, 0.0, 0.0, 0.0};
   const GoalPoint goal{55.0, 30.0};
@@ -219,8 +222,8 @@ TEST(PlannerBehaviour, ObstacleFieldIsAvoided) {
       ASSERT_NE(tr.status, PlanStatus::kBadInput);
       EXPECT_EQ(stats(tr).occupied, 0) << "cycle " << cycle;
       const TrajectoryPoint& next_state = tr.points[10];  // advance 0.5 s
-      s = VehicleState{next_state.x_m, next_state.y_m, next_state.yaw_rad,
-                       next_state.v_left_mps, next_state.v_right_mps};
+      s = VehicleState{next_state.x_m, next_state.y_m, next_state.yaw_rad, next_state.v_left_mps,
+                       next_state.v_right_mps};
     }
     print("obstacle field end", planner.trajectory());
   }
@@ -230,7 +233,8 @@ TEST(PlannerBehaviour, ObstacleFieldIsAvoided) {
 // before it. Too close to stop: every rollout is infeasible, a controlled stop.
 TEST(PlannerBehaviour, GoalBehindAWallGivesAStop) {
   TerrainMap map = test::flat_map(300, 300, 0.2, CellState::kFree);
-  test::paint(map, [](double x, double) { return x >= 20.0 && x < 21.0; }, CellState::kOccupied);
+  test::paint(
+      map, [](double x, double) { return x >= 20.0 && x < 21.0; }, CellState::kOccupied);
   const GoalPoint goal{40.0, 30.0};
   {
     Planner planner(preset(Pipeline::kRamp), VehicleParams{}, RiskParams{});

@@ -26,7 +26,7 @@ fs::path make_map_dir(const std::string& name) {
   const int w = 200, h = 100;
   std::vector<std::uint8_t> pgm(std::size_t(w) * h, 254);
   std::vector<float> slope(std::size_t(w) * h, 0.0f);
-  for (int r = 0; r < h; ++r) {      // r = 0 is the lowest y
+  for (int r = 0; r < h; ++r) {  // r = 0 is the lowest y
     for (int c = 0; c < w; ++c) {
       const double x = -5.0 + (c + 0.5) * 0.2, y = -10.0 + (r + 0.5) * 0.2;
       const std::size_t top_down = std::size_t(h - 1 - r) * w + c;

@@ -169,9 +169,11 @@ TEST(HardConstraints, OccupiedCellIsInfeasibleButTheStartCellIsNotJudged) {
 
 TEST(RiskConstraints, SteepSlope) {
   Corridor c;
-  test::paint_slope(c.map, [](double, double) { return true; }, 44.5 * kDeg, 0.0);
+  test::paint_slope(
+      c.map, [](double, double) { return true; }, 44.5 * kDeg, 0.0);
   EXPECT_TRUE(c.run(2.0).feasible());
-  test::paint_slope(c.map, [](double, double) { return true; }, 45.5 * kDeg, 0.0);
+  test::paint_slope(
+      c.map, [](double, double) { return true; }, 45.5 * kDeg, 0.0);
   // Too steep everywhere: also nowhere to brake (kViolationNoStop).
   EXPECT_EQ(c.run(2.0).violations, kViolationTooSteep | kViolationNoStop);
   c.params.risk_constraints = false;
@@ -183,7 +185,8 @@ TEST(RiskConstraints, HeadingOnSlope) {
   c.map = test::flat_map(400, 400, 0.1, CellState::kFree);  // room to drive any way from (20, 20)
   c.y0 = 20.0;
   // 20 deg slope ascending along +x. Drive straight at yaw 29.5 / 30.5 deg.
-  test::paint_slope(c.map, [](double, double) { return true; }, 20.0 * kDeg, 0.0);
+  test::paint_slope(
+      c.map, [](double, double) { return true; }, 20.0 * kDeg, 0.0);
   EXPECT_TRUE(c.run(2.0, 20.0, 29.5 * kDeg).feasible());
   EXPECT_EQ(c.run(2.0, 20.0, 30.5 * kDeg).violations, kViolationHeading);
   EXPECT_TRUE(c.run(2.0, 20.0, -29.5 * kDeg).feasible());
@@ -191,7 +194,8 @@ TEST(RiskConstraints, HeadingOnSlope) {
   EXPECT_TRUE(c.run(2.0, 20.0, (180.0 - 29.5) * kDeg).feasible());
   EXPECT_EQ(c.run(2.0, 20.0, (180.0 - 30.5) * kDeg).violations, kViolationHeading);
   // Ascent stored as -170 deg: the same line as +10 deg.
-  test::paint_slope(c.map, [](double, double) { return true; }, 20.0 * kDeg, -170.0 * kDeg);
+  test::paint_slope(
+      c.map, [](double, double) { return true; }, 20.0 * kDeg, -170.0 * kDeg);
   EXPECT_TRUE(c.run(2.0, 20.0, 39.5 * kDeg).feasible());
   EXPECT_EQ(c.run(2.0, 20.0, 40.5 * kDeg).violations, kViolationHeading);
 }
@@ -212,15 +216,18 @@ TEST(HardConstraints, HorizonMustEndWhereTheRobotCanStop) {
   for (int r = 0; r < c.map.height; ++r) c.map.state[c.map.index(45, r)] = CellState::kOccupied;
   EXPECT_EQ(c.run(2.0).violations, kViolationNoStop);
   Corridor far;
-  for (int r = 0; r < far.map.height; ++r) far.map.state[far.map.index(46, r)] = CellState::kOccupied;
+  for (int r = 0; r < far.map.height; ++r)
+    far.map.state[far.map.index(46, r)] = CellState::kOccupied;
   EXPECT_TRUE(far.run(2.0).feasible());
 }
 
 TEST(RiskConstraints, HeadingOnlyFromXiMin) {
   Corridor c;
-  test::paint_slope(c.map, [](double, double) { return true; }, 14.5 * kDeg, 0.0);
+  test::paint_slope(
+      c.map, [](double, double) { return true; }, 14.5 * kDeg, 0.0);
   EXPECT_TRUE(c.run(2.0, 20.0, 60.0 * kDeg).feasible());
-  test::paint_slope(c.map, [](double, double) { return true; }, 15.5 * kDeg, 0.0);
+  test::paint_slope(
+      c.map, [](double, double) { return true; }, 15.5 * kDeg, 0.0);
   EXPECT_EQ(c.run(2.0, 20.0, 60.0 * kDeg).violations, kViolationHeading);
 }
 
@@ -232,7 +239,8 @@ TEST(RiskConstraints, TipOver) {
   const double b_eff = 1.5 * 1.1;
   // Right wheel 5 m/s, left x: v omega = (25 - x^2) / (2 B_eff).
   const auto left_for = [&](double a) { return std::sqrt(25.0 - 2.0 * b_eff * a); };
-  const RolloutCost inside = c.run(0.0, 20.0, 0.0, GoalPoint{30.0, 20.0}, left_for(0.99 * limit), 5.0);
+  const RolloutCost inside =
+      c.run(0.0, 20.0, 0.0, GoalPoint{30.0, 20.0}, left_for(0.99 * limit), 5.0);
   EXPECT_TRUE(inside.feasible());
   const RolloutCost outside =
       c.run(0.0, 20.0, 0.0, GoalPoint{30.0, 20.0}, left_for(1.01 * limit), 5.0);

@@ -31,7 +31,8 @@ TEST(PlannerNoAlloc, PlanAllocatesNothingAfterTheFirstCycle) {
   PlannerParams p = test::test_params(256, 2);
   Planner planner(p, VehicleParams{}, RiskParams{});
   TerrainMap map = test::flat_map(200, 200, 0.2, CellState::kFree);
-  test::paint(map, [](double x, double) { return x > 25.0; }, CellState::kUnknown);
+  test::paint(
+      map, [](double x, double) { return x > 25.0; }, CellState::kUnknown);
   const VehicleState s{5.0, 20.0, 0.0, 1.0, 1.0};
   const GoalPoint goal{35.0, 22.0};
   ASSERT_EQ(planner.plan(map, s, goal), PlanStatus::kOk);

@@ -32,12 +32,26 @@ TEST(PlannerParams, SchemaListsEveryFieldWithinItsLimits) {
   KeyCollector c;
   p.visit(c);
   EXPECT_EQ(c.out_of_range, 0);
-  for (const char* key :
-       {"pipeline", "cost", "unknown_space", "risk_constraints", "horizon_s", "rate_hz",
-        "samples", "iterations", "threads", "noise_std_mps", "noise_knot_s", "temperature",
-        "smoothing_half_window", "alpha", "beta", "gamma", "s_default_mps", "goal_radius_m",
-        "footprint_radius_m",
-        "seed"}) {
+  for (const char* key : {"pipeline",
+                          "cost",
+                          "unknown_space",
+                          "risk_constraints",
+                          "horizon_s",
+                          "rate_hz",
+                          "samples",
+                          "iterations",
+                          "threads",
+                          "noise_std_mps",
+                          "noise_knot_s",
+                          "temperature",
+                          "smoothing_half_window",
+                          "alpha",
+                          "beta",
+                          "gamma",
+                          "s_default_mps",
+                          "goal_radius_m",
+                          "footprint_radius_m",
+                          "seed"}) {
     EXPECT_EQ(c.keys.count(key), 1u) << key;
   }
   EXPECT_EQ(c.keys.size(), 20u);  // a new field needs its visit() line and this list

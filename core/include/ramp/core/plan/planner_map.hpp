@@ -59,8 +59,9 @@ class PlannerMap {
   void grow_row(int padded_row, int radius_cells) noexcept;
 
   std::vector<std::uint32_t> cells_;
-  std::vector<std::int32_t> row_distance_;  // scratch: squared distance to a blocked cell in the row
-  std::vector<std::uint8_t> row_blocked_;   // scratch: the row has a blocked cell
+  std::vector<std::int32_t>
+      row_distance_;                       // scratch: squared distance to a blocked cell in the row
+  std::vector<std::uint8_t> row_blocked_;  // scratch: the row has a blocked cell
   int padded_width_ = 0;
   int padded_height_ = 0;
   double origin_x_m_ = 0.0;

@@ -51,10 +51,10 @@ struct VehicleParams {
 };
 
 struct RiskParams {
-  double max_slope_deg = 45.0;          // lambda1
-  double turn_slope_min_deg = 15.0;     // xi_min
-  double max_heading_dev_deg = 30.0;    // lambda2
-  double tip_safety_factor = 1.0;       // lambda3
+  double max_slope_deg = 45.0;        // lambda1
+  double turn_slope_min_deg = 15.0;   // xi_min
+  double max_heading_dev_deg = 30.0;  // lambda2
+  double tip_safety_factor = 1.0;     // lambda3
 
   template <class V>
   void visit(V& v) {

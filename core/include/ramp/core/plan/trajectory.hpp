@@ -31,11 +31,11 @@ enum class PlanStatus : std::uint8_t {
 
 // Why a rollout is infeasible (bit set).
 enum RolloutViolation : std::uint32_t {
-  kViolationBlocked = 1u,    // occupied cell (or unknown, where impenetrable)
-  kViolationTooSteep = 2u,   // xi > lambda1
-  kViolationHeading = 4u,    // theta > lambda2 where xi >= xi_min
-  kViolationTip = 8u,        // v^2 / R > lambda3 W g / (2 h)
-  kViolationNoStop = 16u,    // braking from the last state would hit a blocked cell
+  kViolationBlocked = 1u,   // occupied cell (or unknown, where impenetrable)
+  kViolationTooSteep = 2u,  // xi > lambda1
+  kViolationHeading = 4u,   // theta > lambda2 where xi >= xi_min
+  kViolationTip = 8u,       // v^2 / R > lambda3 W g / (2 h)
+  kViolationNoStop = 16u,   // braking from the last state would hit a blocked cell
 };
 
 struct TrajectoryPoint {
@@ -55,7 +55,7 @@ struct TrajectoryPoint {
 // The command to send now is points[1]'s wheel speeds.
 struct Trajectory {
   PlanStatus status = PlanStatus::kBadInput;
-  float cost = 0.0f;         // of the returned trajectory (+inf for a stop)
+  float cost = 0.0f;  // of the returned trajectory (+inf for a stop)
   bool reaches_goal = false;
   float time_to_reach_s = 0.0f;
   int feasible_samples = 0;  // in the last iteration
@@ -65,14 +65,14 @@ struct Trajectory {
 
 // The objective of one rollout, term by term (equation (1) for kRamp).
 struct RolloutCost {
-  float total = 0.0f;              // +inf when infeasible
-  float transition_term = 0.0f;    // (1 - beta) / m * sum [...]
-  float time_to_reach_term = 0.0f; // beta (gamma TTR^2 + phi(x_TTR)), or the min-time cost
-  float unknown_speed_term = 0.0f; // alpha * mean speed in unknown space
-  int transitions = 0;             // m
-  float time_to_reach_s = 0.0f;    // TTR
+  float total = 0.0f;               // +inf when infeasible
+  float transition_term = 0.0f;     // (1 - beta) / m * sum [...]
+  float time_to_reach_term = 0.0f;  // beta (gamma TTR^2 + phi(x_TTR)), or the min-time cost
+  float unknown_speed_term = 0.0f;  // alpha * mean speed in unknown space
+  int transitions = 0;              // m
+  float time_to_reach_s = 0.0f;     // TTR
   bool reaches_goal = false;
-  std::uint32_t violations = 0;    // RolloutViolation bits
+  std::uint32_t violations = 0;  // RolloutViolation bits
   [[nodiscard]] bool feasible() const noexcept { return violations == 0; }
 };
 
