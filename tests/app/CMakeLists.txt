@@ -21,3 +21,6 @@ set_tests_properties(cli_check_config_bad_names_key PROPERTIES LABELS "unit;e2e"
 ramp_add_test(NAME test_control_task SOURCES test_control_task.cc LIBS ramp_app LABELS "tsan")
 ramp_add_test(NAME test_stack_replay SOURCES test_stack_replay.cc LIBS ramp_app LABELS "tsan;e2e"
               TIMEOUT 120)
+add_test(NAME cli_signal_shutdown
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_signal_shutdown.sh $<TARGET_FILE:ramp> ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli_signal_shutdown PROPERTIES LABELS "unit;e2e" TIMEOUT 60)
