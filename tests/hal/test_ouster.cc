@@ -109,16 +109,11 @@ TEST_P(OusterCapture, OneFullFrameAndDigests) {
   const auto ours = digests(pcap, dec.layout());
   int checked = 0;
   for (const auto& [field, hash] : ref.at("packet_hash").object) {
-    // LEGACY has no FLAGS channel: the SDK's FLAGS array for a LEGACY packet
-    // is not a function of the packet bytes we could reproduce (all zeros,
-    // the range word's top bits and every other byte/width were tried), so
-    // that single digest is left out.
-    if (field == "FLAGS" && dec.layout().profile == ouster::Profile::kLegacy) continue;
     ASSERT_TRUE(ours.count(field)) << field;
     EXPECT_EQ(ours.at(field), hash.as_string()) << field;
     ++checked;
   }
-  EXPECT_GE(checked, 9);
+  EXPECT_GE(checked, 10);
 }
 
 INSTANTIATE_TEST_SUITE_P(Captures, OusterCapture,

@@ -69,7 +69,11 @@ class PacketView {
   }
   std::uint16_t signal(int c, int r) const { return u16(px(c, r) + 6); }
   std::uint16_t near_ir(int c, int r) const { return u16(px(c, r) + 8); }
-  std::uint8_t flags(int /*c*/, int /*r*/) const { return 0; }
+  // LEGACY: the range word's top 4 bits; RNG19: its bits 19..23.
+  std::uint8_t flags(int c, int r) const {
+    return static_cast<std::uint8_t>(legacy() ? (u32(px(c, r)) >> 28) & 0x0F
+                                              : (u32(px(c, r)) >> 19) & 0x1F);
+  }
   std::uint32_t raw32(int c, int r, int word) const { return u32(px(c, r) + 4 * word); }
 
  private:
