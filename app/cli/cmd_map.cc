@@ -58,10 +58,10 @@ MapOverlay make_overlay(const core::RollingTerrainMap& map, const core::TerrainM
   for (std::size_t i = 0; i < v.cls.size(); ++i) {
     const bool ground = v.cls[i] == core::PointClass::kGround;
     if (!ground && v.cls[i] != core::PointClass::kObstacle) continue;
-    const int c = static_cast<int>(
-        std::floor((v.origin_x_m + v.x_m[i] - tm.origin_x_m) / tm.resolution_m));
-    const int r = static_cast<int>(
-        std::floor((v.origin_y_m + v.y_m[i] - tm.origin_y_m) / tm.resolution_m));
+    const int c =
+        static_cast<int>(std::floor((v.origin_x_m + v.x_m[i] - tm.origin_x_m) / tm.resolution_m));
+    const int r =
+        static_cast<int>(std::floor((v.origin_y_m + v.y_m[i] - tm.origin_y_m) / tm.resolution_m));
     if (!tm.contains(c, r)) continue;
     const std::size_t k = tm.index(c, r);
     if (ground) {
@@ -107,7 +107,8 @@ int cmd_map(int argc, char** argv) {
   }
   if (cloud.empty() || out.empty()) return usage_error("--cloud and --out are required");
   try {
-    core::MapParams params = config.empty() ? default_settings().map : load_settings_file(config).map;
+    core::MapParams params =
+        config.empty() ? default_settings().map : load_settings_file(config).map;
     if (method == "inflation") {
       params.method = core::MapMethod::kInflation;
     } else if (method == "raytrace") {
@@ -154,15 +155,17 @@ int cmd_map(int argc, char** argv) {
       }
       const core::LabelSet set = core::guess_label_set(lab);
       const core::GroundScore s = core::score_ground(points, lab, map.last_points().cls, set);
-      std::printf("ground (%s protocol): precision %.2f recall %.2f F1 %.2f  (tp %llu fp %llu fn %llu)\n",
-                  set == core::LabelSet::kSemanticKitti ? "SemanticKITTI" : "RELLIS-3D",
-                  s.precision(), s.recall(), s.f1(),
-                  static_cast<unsigned long long>(s.true_ground),
-                  static_cast<unsigned long long>(s.false_ground),
-                  static_cast<unsigned long long>(s.missed_ground));
+      std::printf(
+          "ground (%s protocol): precision %.2f recall %.2f F1 %.2f  (tp %llu fp %llu fn %llu)\n",
+          set == core::LabelSet::kSemanticKitti ? "SemanticKITTI" : "RELLIS-3D", s.precision(),
+          s.recall(), s.f1(), static_cast<unsigned long long>(s.true_ground),
+          static_cast<unsigned long long>(s.false_ground),
+          static_cast<unsigned long long>(s.missed_ground));
     }
-    std::printf("wrote %s/map.pgm map.yaml elevation.npy slope.npy ascent_yaw.npy ground_mask.npy map.png\n",
-                out.c_str());
+    std::printf(
+        "wrote %s/map.pgm map.yaml elevation.npy slope.npy ascent_yaw.npy ground_mask.npy "
+        "map.png\n",
+        out.c_str());
     return 0;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "ramp map: %s\n", e.what());

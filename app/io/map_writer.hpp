@@ -18,9 +18,9 @@ namespace ramp::app {
 
 // Per cell of the TerrainMap (same order), from the scan's classified returns.
 struct MapOverlay {
-  std::vector<std::uint8_t> ground_mask;   // 1: a ground return fell in the cell
-  std::vector<float> obstacle_height_m;    // highest obstacle return above ground; NaN: none
-  double band_low_m = 0.25;                // colour scale of the obstacles
+  std::vector<std::uint8_t> ground_mask;  // 1: a ground return fell in the cell
+  std::vector<float> obstacle_height_m;   // highest obstacle return above ground; NaN: none
+  double band_low_m = 0.25;               // colour scale of the obstacles
   double band_high_m = 2.0;
 };
 

@@ -14,6 +14,39 @@ constexpr double kPi = 3.14159265358979323846;
 constexpr float kTallFloorBand = 0.05f;
 }  // namespace
 
+// Slope-limited lower envelope in place by two chamfer passes (8-neighbourhood):
+// g(c) = min over c' of g0(c') + slope * d(c, c').
+void lower_envelope(float* g, int side, float d1, float d2) noexcept {
+  for (int r = 0; r < side; ++r) {
+    float* row = g + static_cast<std::ptrdiff_t>(r) * side;
+    const float* below = r > 0 ? row - side : nullptr;
+    for (int c = 0; c < side; ++c) {
+      float v = row[c];
+      if (c > 0) v = std::min(v, row[c - 1] + d1);
+      if (below) {
+        v = std::min(v, below[c] + d1);
+        if (c > 0) v = std::min(v, below[c - 1] + d2);
+        if (c + 1 < side) v = std::min(v, below[c + 1] + d2);
+      }
+      row[c] = v;
+    }
+  }
+  for (int r = side - 1; r >= 0; --r) {
+    float* row = g + static_cast<std::ptrdiff_t>(r) * side;
+    const float* above = r + 1 < side ? row + side : nullptr;
+    for (int c = side - 1; c >= 0; --c) {
+      float v = row[c];
+      if (c + 1 < side) v = std::min(v, row[c + 1] + d1);
+      if (above) {
+        v = std::min(v, above[c] + d1);
+        if (c + 1 < side) v = std::min(v, above[c + 1] + d2);
+        if (c > 0) v = std::min(v, above[c - 1] + d2);
+      }
+      row[c] = v;
+    }
+  }
+}
+
 GroundClassifier::GroundClassifier(const GroundClassifierParams& params, double extent_m,
                                    std::size_t max_points)
     : params_(params) {
@@ -27,17 +60,20 @@ GroundClassifier::GroundClassifier(const GroundClassifierParams& params, double 
   cell_m_ = static_cast<float>(params.cell_size_m);
   inv_cell_m_ = 1.0f / cell_m_;
   slope_tan_ = static_cast<float>(std::tan(params.max_ground_slope_deg * kPi / 180.0));
+  flat_tan_ = static_cast<float>(std::tan(params.flat_slope_deg * kPi / 180.0));
   const auto cells = static_cast<std::size_t>(side_) * static_cast<std::size_t>(side_);
   stats_.assign(cells, CellStats{kInf, kInf, -kInf});
   ref_.assign(cells, kInf);
   envelope_.assign(cells, kInf);
+  gentle_.assign(cells, kInf);
+  support_.assign(cells, 0);
   allowance_.assign(cells, -1.0f);
   point_cell_.assign(max_points, -1);
 }
 
-void GroundClassifier::classify(const float* x_m, const float* y_m, const float* z_m,
-                                std::size_t n, float centre_x_m, float centre_y_m,
-                                PointClass* cls, float* height_m) noexcept {
+void GroundClassifier::classify(const float* x_m, const float* y_m, const float* z_m, std::size_t n,
+                                float centre_x_m, float centre_y_m, PointClass* cls,
+                                float* height_m) noexcept {
   n = std::min(n, point_cell_.size());
   std::fill(stats_.begin(), stats_.end(), CellStats{kInf, kInf, -kInf});
   const float half = 0.5f * static_cast<float>(side_) * cell_m_;
@@ -108,40 +144,43 @@ void GroundClassifier::classify(const float* x_m, const float* y_m, const float*
     if (envelope_[k] == kInf) ref_[k] = kInf;
   }
 
-  // 2. Slope-limited lower envelope by two chamfer passes (8-neighbourhood).
-  float* g = envelope_.data();
+  // 2. Two lower envelopes: the steep one (max_ground_slope_deg) and a gentle one
+  // (flat_slope_deg). An object top far from visible ground passes the steep
+  // cone (it grows 0.35 m a cell at 35 deg) but not the gentle one.
+  std::copy(envelope_.begin(), envelope_.end(), gentle_.begin());
+  lower_envelope(envelope_.data(), side_, d1, d2);
+  const float g1 = flat_tan_ * cell_m_;
+  lower_envelope(gentle_.data(), side_, g1, g1 * 1.41421356f);
+
+  // Support: under the steep envelope, and either under the gentle one or on a
+  // genuine slope (a steeply supported neighbour above and one below it, as on
+  // a ramp; an object top is flat and an object flank has nothing above).
+  auto steep = [&](int k) { return ref_[k] != kInf && ref_[k] <= envelope_[k] + step; };
   for (int r = 0; r < side_; ++r) {
-    float* row = g + static_cast<std::ptrdiff_t>(r) * side_;
-    const float* below = r > 0 ? row - side_ : nullptr;
     for (int c = 0; c < side_; ++c) {
-      float v = row[c];
-      if (c > 0) v = std::min(v, row[c - 1] + d1);
-      if (below) {
-        v = std::min(v, below[c] + d1);
-        if (c > 0) v = std::min(v, below[c - 1] + d2);
-        if (c + 1 < side_) v = std::min(v, below[c + 1] + d2);
+      const int k = r * side_ + c;
+      bool ok = steep(k);
+      if (ok && ref_[k] > gentle_[k] + step) {
+        bool above = false, below = false;
+        if (r > 0 && c > 0 && r + 1 < side_ && c + 1 < side_) {
+          for (int dr = -1; dr <= 1; ++dr) {
+            for (int dc = -1; dc <= 1; ++dc) {
+              const int j = k + dr * side_ + dc;
+              if (j == k || !steep(j)) continue;
+              above = above || ref_[j] > ref_[k] + 0.5f * step;
+              below = below || ref_[j] < ref_[k] - 0.5f * step;
+            }
+          }
+        }
+        ok = above && below;
       }
-      row[c] = v;
-    }
-  }
-  for (int r = side_ - 1; r >= 0; --r) {
-    float* row = g + static_cast<std::ptrdiff_t>(r) * side_;
-    const float* above = r + 1 < side_ ? row + side_ : nullptr;
-    for (int c = side_ - 1; c >= 0; --c) {
-      float v = row[c];
-      if (c + 1 < side_) v = std::min(v, row[c + 1] + d1);
-      if (above) {
-        v = std::min(v, above[c] + d1);
-        if (c + 1 < side_) v = std::min(v, above[c + 1] + d2);
-        if (c > 0) v = std::min(v, above[c - 1] + d2);
-      }
-      row[c] = v;
+      support_[static_cast<std::size_t>(k)] = ok ? 1 : 0;
     }
   }
 
   const float band_lo = static_cast<float>(params_.obstacle_min_height_m);
   // Supported cells and their tolerance: a step plus the terrain's rise across a cell.
-  auto supported = [&](int k) { return ref_[k] != kInf && ref_[k] <= envelope_[k] + step; };
+  auto supported = [&](int k) { return support_[static_cast<std::size_t>(k)] != 0; };
   for (int r = 0; r < side_; ++r) {
     for (int c = 0; c < side_; ++c) {
       const int k = r * side_ + c;
@@ -170,8 +209,8 @@ void GroundClassifier::classify(const float* x_m, const float* y_m, const float*
       // (a lower and a higher neighbour): the far side of a ramp cell is ground, the
       // top of a curb or an object flank is not.
       float up = 0.0f, down = 0.0f;
-      const int nb[4] = {c > 0 ? k - 1 : -1, c + 1 < side_ ? k + 1 : -1,
-                         r > 0 ? k - side_ : -1, r + 1 < side_ ? k + side_ : -1};
+      const int nb[4] = {c > 0 ? k - 1 : -1, c + 1 < side_ ? k + 1 : -1, r > 0 ? k - side_ : -1,
+                         r + 1 < side_ ? k + side_ : -1};
       for (int j : nb) {
         if (j < 0 || !supported(j)) continue;
         up = std::max(up, ref_[j] - ref_[k]);

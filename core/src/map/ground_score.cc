@@ -11,15 +11,33 @@ Truth truth_of(std::uint32_t raw, LabelSet set) noexcept {
   const std::uint32_t c = raw & 0xFFFFu;
   if (set == LabelSet::kSemanticKitti) {
     switch (c) {
-      case 40: case 44: case 48: case 49: case 60: case 72: return Truth::kGround;
-      case 0: case 1: case 70: return Truth::kLeftOut;
-      default: return Truth::kOther;
+      case 40:
+      case 44:
+      case 48:
+      case 49:
+      case 60:
+      case 72:
+        return Truth::kGround;
+      case 0:
+      case 1:
+      case 70:
+        return Truth::kLeftOut;
+      default:
+        return Truth::kOther;
     }
   }
   switch (c) {
-    case 1: case 3: case 10: case 23: case 31: case 33: return Truth::kGround;
-    case 0: return Truth::kLeftOut;
-    default: return Truth::kOther;
+    case 1:
+    case 3:
+    case 10:
+    case 23:
+    case 31:
+    case 33:
+      return Truth::kGround;
+    case 0:
+      return Truth::kLeftOut;
+    default:
+      return Truth::kOther;
   }
 }
 
@@ -47,8 +65,7 @@ LabelSet guess_label_set(std::span<const std::uint32_t> labels) noexcept {
   return kitti ? LabelSet::kSemanticKitti : LabelSet::kRellis3d;
 }
 
-GroundScore score_ground(std::span<const LidarPoint> points,
-                         std::span<const std::uint32_t> labels,
+GroundScore score_ground(std::span<const LidarPoint> points, std::span<const std::uint32_t> labels,
                          std::span<const PointClass> predicted, LabelSet set) noexcept {
   GroundScore s;
   const std::size_t n = std::min({points.size(), labels.size(), predicted.size()});

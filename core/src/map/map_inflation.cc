@@ -28,7 +28,8 @@ void RollingTerrainMap::accumulate_ground(std::size_t n) noexcept {
     other += c == PointClass::kOther;
     const int lc = static_cast<int>(std::floor(px_[i] * inv_res));
     const int lr = static_cast<int>(std::floor(py_[i] * inv_res));
-    if (static_cast<unsigned>(lc - lc_lo) >= side_u || static_cast<unsigned>(lr - lr_lo) >= side_u) {
+    if (static_cast<unsigned>(lc - lc_lo) >= side_u ||
+        static_cast<unsigned>(lr - lr_lo) >= side_u) {
       ++out;
       continue;
     }
@@ -36,13 +37,15 @@ void RollingTerrainMap::accumulate_ground(std::size_t n) noexcept {
         window_.slot_index(window_.wrap_near(base_sc + lc), window_.wrap_near(base_sr + lr));
     pslot_[i] = static_cast<std::uint32_t>(s);
     if (c != PointClass::kGround) continue;
-    GroundSum& g = sum_[s];
-    if (g.seq != seq_) {
-      g = GroundSum{seq_, 0, 0.0f, 0.0f, 0.0f};
+    std::uint64_t& tag = cell_tag_[s];
+    if (static_cast<std::uint32_t>(tag >> 32) != seq_) {
+      tag = (static_cast<std::uint64_t>(seq_) << 32) | ground_cells_;
+      sum_[ground_cells_] = GroundSum{0, 0.0f, 0.0f, 0.0f};
       ground_col_[ground_cells_] = base_col_ + lc;
       ground_row_[ground_cells_] = base_row_ + lr;
       ++ground_cells_;
     }
+    GroundSum& g = sum_[static_cast<std::uint32_t>(tag)];
     g.dx_m += px_[i] - (static_cast<float>(lc) + 0.5f) * res;
     g.dy_m += py_[i] - (static_cast<float>(lr) + 0.5f) * res;
     g.z_m += pz_[i];

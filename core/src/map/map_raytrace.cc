@@ -20,9 +20,11 @@ void RollingTerrainMap::raytrace(std::size_t n) noexcept {
   // cell of a clipped ray is inside.
   const float eps = static_cast<float>(1e-3 * res);
   const float x_lo = static_cast<float>((window_.origin_col() - base_col_) * res) + eps;
-  const float x_hi = static_cast<float>((window_.origin_col() + window_.side() - base_col_) * res) - eps;
+  const float x_hi =
+      static_cast<float>((window_.origin_col() + window_.side() - base_col_) * res) - eps;
   const float y_lo = static_cast<float>((window_.origin_row() - base_row_) * res) + eps;
-  const float y_hi = static_cast<float>((window_.origin_row() + window_.side() - base_row_) * res) - eps;
+  const float y_hi =
+      static_cast<float>((window_.origin_row() + window_.side() - base_row_) * res) - eps;
   std::uint32_t* free_seq = free_seq_.data();
   std::uint64_t rays = 0;
   for (std::size_t i = 0; i < n; ++i) {

@@ -25,12 +25,13 @@ RollingTerrainMap::RollingTerrainMap(const MapParams& params)
   free_seq_.assign(cells, 0);
   occ_seq_.assign(cells, 0);
   state_.assign(cells, CellState::kUnknown);
-  for (auto* layer : {&elevation_m_, &normal_x_, &normal_y_, &normal_z_, &slope_rad_,
-                      &ascent_yaw_rad_}) {
+  for (auto* layer :
+       {&elevation_m_, &normal_x_, &normal_y_, &normal_z_, &slope_rad_, &ascent_yaw_rad_}) {
     layer->assign(cells, NAN);
   }
   mean_.assign(cells, MeanReturn{NAN, NAN, NAN});
-  sum_.assign(cells, GroundSum{0, 0, 0.0f, 0.0f, 0.0f});
+  cell_tag_.assign(cells, 0);
+  sum_.assign(cells, GroundSum{0, 0.0f, 0.0f, 0.0f});
   ground_col_.assign(cells, 0);
   ground_row_.assign(cells, 0);
 

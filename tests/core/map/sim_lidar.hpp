@@ -59,7 +59,8 @@ inline std::vector<core::LidarPoint> simulate_scan(
     const double az = 2.0 * M_PI * c / m.columns;
     for (int b = 0; b < m.beams; ++b) {
       const double el =
-          (m.lowest_deg + (m.highest_deg - m.lowest_deg) * b / std::max(1, m.beams - 1)) * M_PI / 180.0;
+          (m.lowest_deg + (m.highest_deg - m.lowest_deg) * b / std::max(1, m.beams - 1)) * M_PI /
+          180.0;
       const Eigen::Vector3d dir_s(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az),
                                   std::sin(el));
       const Eigen::Vector3d o = pose.translation_m;

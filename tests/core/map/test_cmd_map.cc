@@ -65,11 +65,11 @@ class CmdMap : public ::testing::Test {
 
 TEST_F(CmdMap, WritesAMapDirectoryTheRosWay) {
   const std::string out = (dir_ / "out").string();
-  ASSERT_EQ(run_map({"--cloud", (dir_ / "scan.bin").string(), "--pose", "0,0,1.7,0,0,0",
-                     "--config", (dir_ / "map.yaml").string(), "--out", out}),
+  ASSERT_EQ(run_map({"--cloud", (dir_ / "scan.bin").string(), "--pose", "0,0,1.7,0,0,0", "--config",
+                     (dir_ / "map.yaml").string(), "--out", out}),
             0);
-  for (const char* f : {"map.pgm", "map.yaml", "elevation.npy", "slope.npy", "ground_mask.npy",
-                        "map.png"}) {
+  for (const char* f :
+       {"map.pgm", "map.yaml", "elevation.npy", "slope.npy", "ground_mask.npy", "map.png"}) {
     EXPECT_TRUE(fs::exists(fs::path(out) / f)) << f;
   }
   int w = 0, h = 0;
@@ -122,8 +122,7 @@ TEST_F(CmdMap, UsageErrorsExitTwo) {
   EXPECT_EQ(run_map({"--cloud", "x.bin"}), 2);
   EXPECT_EQ(run_map({"--cloud", "x.bin", "--out", "o", "--method", "magic"}), 2);
   EXPECT_EQ(run_map({"--cloud", "x.bin", "--out", "o", "--pose", "1,2"}), 2);
-  EXPECT_EQ(run_map({"--cloud", (dir_ / "missing.bin").string(), "--out",
-                     (dir_ / "o").string()}),
+  EXPECT_EQ(run_map({"--cloud", (dir_ / "missing.bin").string(), "--out", (dir_ / "o").string()}),
             1);
 }
 

@@ -1,6 +1,6 @@
 // The classifier's figures on the labelled real frames (shared data/ground;
-// skipped when absent). The thresholds are regression guards at the measured
-// level; the targets are F1 >= 96 mean and precision >= 95 per frame.
+// skipped when absent): the targets, F1 >= 96 averaged over the four
+// frames and ground precision >= 95 on every one.
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -14,8 +14,8 @@
 namespace ramp::core {
 namespace {
 
-constexpr double kPrecisionFloor = 94.5;
-constexpr double kMeanF1Floor = 95.5;
+constexpr double kPrecisionFloor = 95.0;
+constexpr double kMeanF1Floor = 96.0;
 
 TEST(GroundReal, LabelledFramesScoreUnderTheProtocol) {
   for (const char* frame : test::kGroundFrames) {

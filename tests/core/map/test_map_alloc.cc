@@ -38,7 +38,8 @@ void expect_no_allocation_after_first(MapMethod method) {
   test::LidarModel model;
   model.beams = 16;
   model.columns = 360;
-  const auto pts = test::simulate_scan(scene, model, [](double) { return test::pose_xyz(0, 0, 1.7); });
+  const auto pts =
+      test::simulate_scan(scene, model, [](double) { return test::pose_xyz(0, 0, 1.7); });
   std::vector<StampedPose> history = {{0.0, test::pose_xyz(0, 0, 1.7)},
                                       {10.0, test::pose_xyz(30, 4, 1.7)}};
   TerrainMap tm;

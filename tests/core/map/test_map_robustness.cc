@@ -17,9 +17,9 @@ TEST(MapRobustness, NonFiniteAndSelfHitPointsAreCountedAndRejected) {
   const float nan = std::numeric_limits<float>::quiet_NaN();
   const float inf = std::numeric_limits<float>::infinity();
   std::vector<LidarPoint> pts = {
-      {nan, 0, 0, 0, 0, 0, 0, 0},     {1, inf, 0, 0, 0, 0, 0, 0},  {1, 1, -inf, 0, 0, 0, 0, 0},
-      {5, 0, -1, 0, nan, 0, 0, 0},    {0.1f, 0, 0, 0, 0, 0, 0, 0},  // self-hit
-      {5, 0, -1, 0, 0, 0, 0, 0},      {500, 0, -1, 0, 0, 0, 0, 0},  // out of map
+      {nan, 0, 0, 0, 0, 0, 0, 0},  {1, inf, 0, 0, 0, 0, 0, 0},  {1, 1, -inf, 0, 0, 0, 0, 0},
+      {5, 0, -1, 0, nan, 0, 0, 0}, {0.1f, 0, 0, 0, 0, 0, 0, 0},  // self-hit
+      {5, 0, -1, 0, 0, 0, 0, 0},   {500, 0, -1, 0, 0, 0, 0, 0},  // out of map
   };
   StampedPose pose;
   pose.pose.translation_m = Eigen::Vector3d(0, 0, 1);

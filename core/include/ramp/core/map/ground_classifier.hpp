@@ -3,16 +3,21 @@
 // 1. A coarse grid (cell_size_m) keeps the two lowest returns of each cell; the
 //    cell's reference height is the lowest, or the second lowest when the lowest
 //    sits more than a step below it (a lone multipath return under the ground).
-// 2. A lower envelope g = min over cells c' of ref(c') + tan(max_slope) * d(c, c')
-//    (two chamfer passes) is the highest ground the slope limit allows. A cell
-//    whose reference is more than a step above g has no visible ground (car roof,
-//    canopy, wall top): its points are measured from g, never called ground. This
-//    is what the paper's "sharp increase in height" rule and a plain per-cell
-//    jump miss.
-// 3. A point is ground if it is within max_step_height_m plus the local terrain
-//    rise across one cell (from the neighbours' references, capped by the slope
-//    limit) above its supported cell's reference; otherwise it is an obstacle if
-//    its height above the local ground is inside the obstacle band.
+// 2. Pits (a cell far below the second lowest of its neighbours: multipath
+//    ghosts) are dropped, then a lower envelope g = min over cells c' of
+//    ref(c') + tan(slope) * d(c, c') (two chamfer passes) is the highest ground
+//    the slope limit allows, once at max_ground_slope_deg and once at
+//    flat_slope_deg. A cell has ground support if its reference is within a step
+//    of the steep envelope AND either within a step of the gentle one or on a
+//    genuine slope (steeply supported neighbours both above and below it, as on
+//    a ramp). Car roofs, truck tops and wall tops are flat and far above the
+//    gentle cone; object flanks have nothing supported above them. This is what
+//    the paper's "sharp increase in height" rule and a plain per-cell jump miss.
+// 3. A point is ground if it is within max_step_height_m plus the cell's rise
+//    on a slope above its supported cell's reference (only 5 cm when the cell
+//    also holds something tall: the base of a wall is not ground); otherwise it
+//    is an obstacle if its height above the local ground (the reference, or the
+//    steep envelope where there is no support) is inside the obstacle band.
 // Preallocated at construction; classify() is real-time safe.
 #pragma once
 
@@ -34,8 +39,7 @@ class GroundClassifier {
   // centred on (centre_x_m, centre_y_m). Points whose cls is kInvalid on entry
   // are skipped. Writes cls and height_m (above the local ground; NaN if none).
   void classify(const float* x_m, const float* y_m, const float* z_m, std::size_t n,
-                float centre_x_m, float centre_y_m, PointClass* cls,
-                float* height_m) noexcept;
+                float centre_x_m, float centre_y_m, PointClass* cls, float* height_m) noexcept;
 
  private:
   GroundClassifierParams params_;
@@ -43,14 +47,17 @@ class GroundClassifier {
   float cell_m_;
   float inv_cell_m_;
   float slope_tan_;
+  float flat_tan_;
   struct CellStats {
     float low1, low2;  // two lowest returns
     float high;        // highest return
   };
   std::vector<CellStats> stats_;  // one cache access per point
-  std::vector<float> ref_;          // reference height (+inf: empty)
-  std::vector<float> envelope_;     // slope-limited lower envelope
-  std::vector<float> allowance_;    // ground tolerance above ref; < 0: unsupported
+  std::vector<float> ref_;        // reference height (+inf: empty)
+  std::vector<float> envelope_;   // lower envelope at max_ground_slope_deg
+  std::vector<float> gentle_;     // lower envelope at flat_slope_deg
+  std::vector<std::uint8_t> support_;
+  std::vector<float> allowance_;  // ground tolerance above ref; < 0: unsupported
   std::vector<std::int32_t> point_cell_;
 };
 

@@ -16,9 +16,9 @@ namespace ramp::core {
 enum class LabelSet { kSemanticKitti, kRellis3d };
 
 struct GroundScore {
-  std::uint64_t true_ground = 0;   // labelled ground, predicted ground
-  std::uint64_t false_ground = 0;  // labelled non-ground, predicted ground
-  std::uint64_t missed_ground = 0; // labelled ground, predicted non-ground
+  std::uint64_t true_ground = 0;    // labelled ground, predicted ground
+  std::uint64_t false_ground = 0;   // labelled non-ground, predicted ground
+  std::uint64_t missed_ground = 0;  // labelled ground, predicted non-ground
   std::uint64_t true_other = 0;
   std::uint64_t left_out = 0;
   // Percent; 0 when undefined.
@@ -32,8 +32,7 @@ struct GroundScore {
 LabelSet guess_label_set(std::span<const std::uint32_t> labels) noexcept;
 
 // The three spans have the same length (the points in file order).
-GroundScore score_ground(std::span<const LidarPoint> points,
-                         std::span<const std::uint32_t> labels,
+GroundScore score_ground(std::span<const LidarPoint> points, std::span<const std::uint32_t> labels,
                          std::span<const PointClass> predicted, LabelSet set) noexcept;
 
 }  // namespace ramp::core

@@ -12,11 +12,12 @@ inline constexpr ChoiceNames<MapMethod, 2> kMapMethodNames{
 struct GroundClassifierParams {
   // 35 deg: the paper's hill is 30 deg and must stay ground (its slope is what the risk
   // constraints need); lambda1 = 45 deg is where the planner refuses it.
-  double max_ground_slope_deg = 35.0;      // steepest terrain still called ground
-  double max_step_height_m = 0.15;         // local jump above neighbours that breaks ground
-  double obstacle_min_height_m = 0.25;     // above local ground: below this is not an obstacle
-  double obstacle_max_height_m = 2.0;      // above this (overhangs, branches) it does not matter
-  double cell_size_m = 0.5;                // classifier grid (coarser than the map: sparse scans)
+  double max_ground_slope_deg = 35.0;   // steepest terrain still called ground
+  double max_step_height_m = 0.15;      // local jump above neighbours that breaks ground
+  double obstacle_min_height_m = 0.25;  // above local ground: below this is not an obstacle
+  double obstacle_max_height_m = 2.0;   // above this (overhangs, branches) it does not matter
+  double cell_size_m = 0.5;             // classifier grid (coarser than the map: sparse scans)
+  double flat_slope_deg = 15.0;         // steeper only where the cell is on a genuine slope
 
   template <class V>
   void visit(V& v) {
@@ -30,6 +31,9 @@ struct GroundClassifierParams {
             "obstacle band: highest height above local ground that matters");
     v.value("cell_size_m", cell_size_m, 0.1, 2.0, "m",
             "cell of the classifier's ground-height grid");
+    v.value("flat_slope_deg", flat_slope_deg, 1.0, 60.0, "deg",
+            "ground rising faster than this from visible ground needs slope neighbours above "
+            "and below (an object top has none)");
   }
 };
 
@@ -41,11 +45,11 @@ struct MapParams {
   double memory_window_s = 2.0;
   double raytrace_range_m = 40.0;
   double normal_radius_m = 0.6;
-  int normal_min_cells = 6;        // fewer supported cells in the radius: no normal (NaN)
-  double min_range_m = 1.0;        // self-hits of the robot and the sensor mount
-  int max_points = 262144;         // per update; preallocated, the rest is counted and dropped
-  double deskew_step_s = 0.0005;   // poses are interpolated on this time grid
-  int threads = 1;                 // 1: serial; >1: a TBB arena of this many threads
+  int normal_min_cells = 6;       // fewer supported cells in the radius: no normal (NaN)
+  double min_range_m = 1.0;       // self-hits of the robot and the sensor mount
+  int max_points = 262144;        // per update; preallocated, the rest is counted and dropped
+  double deskew_step_s = 0.0005;  // poses are interpolated on this time grid
+  int threads = 1;                // 1: serial; >1: a TBB arena of this many threads
   GroundClassifierParams ground;
 
   template <class V>
@@ -68,8 +72,7 @@ struct MapParams {
             "most points one update takes (buffers are sized for it at start)");
     v.value("deskew_step_s", deskew_step_s, 1e-5, 0.05, "s",
             "time grid on which the pose is interpolated for deskewing");
-    v.value("threads", threads, 1, 64, "",
-            "threads of the map update (1: serial, no TBB)");
+    v.value("threads", threads, 1, 64, "", "threads of the map update (1: serial, no TBB)");
     v.section("ground", ground);
   }
 };

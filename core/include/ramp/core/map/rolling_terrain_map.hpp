@@ -10,15 +10,15 @@
 // allocate nothing and never throw.
 #pragma once
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
 #include <cstddef>
 #include <cstdint>
 #include <memory>
 #include <span>
 #include <vector>
-
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
-#include <tbb/task_arena.h>
 
 #include "ramp/core/map/grid_window.hpp"
 #include "ramp/core/map/ground_classifier.hpp"
@@ -110,14 +110,20 @@ class RollingTerrainMap {
     float dx_m, dy_m, z_m;
   };
   std::vector<MeanReturn> mean_;
-  // Per-update scratch: ground returns of the cell (valid when seq == seq_).
+  // Per-update scratch. A cell that got ground this update carries the tag
+  // (seq_ << 32 | id); id indexes compact per-update arrays. 8 bytes a cell
+  // keeps the per-point scatter in cache, and nothing is cleared per update.
   struct GroundSum {
-    std::uint32_t seq, n;
+    std::uint32_t n;
     float dx_m, dy_m, z_m;
   };
-  std::vector<GroundSum> sum_;
-  std::vector<std::int32_t> ground_col_, ground_row_;  // cells with ground this update
+  std::vector<std::uint64_t> cell_tag_;
+  std::vector<GroundSum> sum_;                         // by id
+  std::vector<std::int32_t> ground_col_, ground_row_;  // by id: global cell
   std::size_t ground_cells_ = 0;
+  [[nodiscard]] bool has_ground_now(std::size_t slot) const noexcept {
+    return static_cast<std::uint32_t>(cell_tag_[slot] >> 32) == seq_;
+  }
 
   // Per-point scratch (max_points).
   std::vector<float> px_, py_, pz_;  // odom, relative to base_ (cell-grid aligned)
