@@ -45,6 +45,15 @@ BENCHMARK(BM_PlannerIteration)
     ->ArgsProduct({{1024, 4096, 8192, 16384}, {1, 2}})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
+// The same with the CPU time of the whole process (all planner threads): on a
+// box shared with other jobs, wall time includes preemption, this does not.
+BENCHMARK(BM_PlannerIteration)
+    ->Name("BM_PlannerIterationProcessCpu")
+    ->ArgNames({"K", "threads"})
+    ->ArgsProduct({{8192}, {1, 2}})
+    ->Unit(benchmark::kMillisecond)
+    ->MeasureProcessCPUTime()
+    ->UseRealTime();
 
 void BM_PlannerMapPack(benchmark::State& state) {
   const TerrainMap map = bench_map();
