@@ -1,6 +1,6 @@
 // A simulated spinning LiDAR over an analytic scene, for the map tests: a
-// height field of bounded slope (sphere-traced: a step of half the height
-// above it never tunnels through a slope under 60 deg) plus boxes (slab test).
+// height field of bounded slope (marched with steps that cannot tunnel through
+// it, then bisected) plus boxes (slab test).
 #pragma once
 
 #include <Eigen/Geometry>
@@ -18,6 +18,7 @@ struct Box {
 
 struct Scene {
   std::function<double(double, double)> ground_z = [](double, double) { return 0.0; };
+  double max_slope_tan = 0.0;  // bound on the ground's slope: sets the march step
   std::vector<Box> boxes;
 };
 
@@ -70,17 +71,33 @@ inline std::vector<core::LidarPoint> simulate_scan(
         const double tb = hit_box(bx, o, d);
         if (tb > 0.0 && tb < best) best = tb;
       }
-      // Sphere-trace the height field.
-      double s = 0.0;
-      while (s < best) {
-        const Eigen::Vector3d p = o + s * d;
-        const double h = p.z() - scene.ground_z(p.x(), p.y());
-        if (h < 1e-3) {
-          best = s;
-          break;
+      // March the height field with the largest step its slope bound allows
+      // (one step on flat ground), then bisect the crossing.
+      const double dxy = std::hypot(d.x(), d.y());
+      const double closing = -d.z() + scene.max_slope_tan * dxy;
+      if (closing > 1e-9) {
+        double s = 0.0;
+        double h = o.z() - scene.ground_z(o.x(), o.y());
+        while (s < best && h > 1e-4) {
+          const double step = std::max(h / closing, 0.02);
+          const Eigen::Vector3d p = o + (s + step) * d;
+          const double h_next = p.z() - scene.ground_z(p.x(), p.y());
+          if (h_next <= 0.0) {
+            double a = s, b = s + step;
+            for (int it = 0; it < 30; ++it) {
+              const double mid = 0.5 * (a + b);
+              const Eigen::Vector3d q = o + mid * d;
+              (q.z() - scene.ground_z(q.x(), q.y()) > 0.0 ? a : b) = mid;
+            }
+            s = b;
+            h = 0.0;
+            break;
+          }
+          s += step;
+          h = h_next;
+          if (s > m.max_range_m) break;
         }
-        if (p.z() > 30.0 && d.z() > 0.0) break;
-        s += std::max(0.5 * h, 0.01);
+        if (h <= 1e-4 && s < best) best = s;
       }
       if (best > m.max_range_m) continue;
       const Eigen::Vector3d p_s = dir_s * best;

@@ -63,6 +63,7 @@ test::Scene hill_scene() {
   test::Scene s;
   const double k = std::tan(30.0 * M_PI / 180.0);
   s.ground_z = [k](double x, double) { return std::clamp(x - 10.0, 0.0, 5.0) * k; };
+  s.max_slope_tan = k;
   const double top = 5.0 * k;
   s.boxes.push_back({19.0, 20.0, -0.5, 0.5, top - 0.1, top + 0.4});     // the rock
   s.boxes.push_back({30.0, 31.0, -30.0, 30.0, top - 0.1, top + 12.0});  // structures
@@ -112,6 +113,7 @@ TEST(MapScenes, SlopeAndAscentYawOnTheRamp) {
     const double u = std::cos(yaw) * x + std::sin(yaw) * y;  // along the ascent
     return std::clamp(u - 6.0, 0.0, 5.0) * k;
   };
+  s.max_slope_tan = k;
   scan_into(map, s, pose_xyz(0, 0, 1.5), 0.0);
   TerrainMap tm;
   map.prepare(tm);
