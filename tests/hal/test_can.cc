@@ -173,6 +173,7 @@ TEST_P(Cia402Channels, BringsUpBothDrivesAndSendsVelocities) {
   ASSERT_GE(n, 0) << "never operational";
   EXPECT_LT(n, 15);
   EXPECT_EQ(b.fake->drive(0).mode, 3);
+  EXPECT_DOUBLE_EQ(b.fake->heartbeat_period_s(), 0.125);  // 0x1017 = heartbeat_timeout_s / 4
   for (int i = 0; i < 5; ++i) b.cycle(1.25, 1.25);
   EXPECT_EQ(b.fake->drive(0).target_velocity, 1250);
   EXPECT_EQ(b.fake->drive(1).target_velocity, -1250);  // invert_right

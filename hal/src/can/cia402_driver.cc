@@ -1,5 +1,6 @@
 #include "ramp/hal/can/cia402_driver.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -91,7 +92,11 @@ void Cia402WheelDriver::on_frame(const CanFrame& f, double now_s) noexcept {
         return;
       }
       n.sdo_pending = false;
-      if (f.data[0] == cia402::kSdoAbort) {
+      if (index == cia402::kProducerHeartbeatTime) {
+        // A drive without 0x1017 (abort) may still send heartbeats: go on.
+        if (f.data[0] == cia402::kSdoAbort) ++counters_.sdo_aborts;
+        n.heartbeat_configured = true;
+      } else if (f.data[0] == cia402::kSdoAbort) {
         ++counters_.sdo_aborts;
       } else if (f.data[0] == cia402::kSdoWriteAck && index == cia402::kModesOfOperation &&
                  n.phase == Phase::kSetMode) {
@@ -141,12 +146,19 @@ void Cia402WheelDriver::step(Node& n, std::int32_t velocity, double now_s, bool&
   }
   switch (n.phase) {
     case Phase::kNmtStart: {
+      n.heartbeat_configured = false;
       const std::uint8_t d[2] = {cia402::kNmtStart, n.id};
       if (send(make_frame(cia402::kNmtId, d, 2))) enter(n, Phase::kSetMode, now_s);
       break;
     }
     case Phase::kSetMode:
-      if (!n.sdo_pending) {
+      if (!n.sdo_pending && !n.heartbeat_configured && params_.heartbeat_timeout_s > 0.0) {
+        // Ask for a heartbeat 4x faster than our timeout.
+        const auto ms =
+            static_cast<std::uint32_t>(std::max(1.0, params_.heartbeat_timeout_s * 250.0));
+        send_sdo(n, cia402::kProducerHeartbeatTime, 0, ms, 2, now_s);
+      } else if (!n.sdo_pending && (n.heartbeat_configured || params_.heartbeat_timeout_s <= 0.0) &&
+                 now_s - n.sdo_sent_s >= (counters_.sdo_aborts > 0 ? params_.state_retry_s : 0.0)) {
         send_sdo(n, cia402::kModesOfOperation, 0, static_cast<std::uint8_t>(params_.cia402_mode), 1,
                  now_s);
       }

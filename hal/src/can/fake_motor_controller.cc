@@ -70,7 +70,9 @@ void FakeCia402Drives::handle(const CanFrame& f, double now_s) noexcept {
       const std::uint16_t index = static_cast<std::uint16_t>(get_le(f.data + 1, 2));
       std::uint8_t a[8] = {cia402::kSdoWriteAck, f.data[1], f.data[2], f.data[3], 0, 0, 0, 0};
       bool ok = !faults_.reject_sdo;
-      if (ok && index == cia402::kModesOfOperation) {
+      if (ok && index == cia402::kProducerHeartbeatTime) {
+        heartbeat_period_s_ = static_cast<double>(get_le(f.data + 4, 2)) * 1e-3;
+      } else if (ok && index == cia402::kModesOfOperation) {
         d.mode = f.data[4];
       } else if (ok && index == cia402::kControlword) {
         controlword(d, static_cast<std::uint16_t>(get_le(f.data + 4, 2)));
@@ -113,7 +115,8 @@ void FakeCia402Drives::step(double now_s) noexcept {
     }
   }
   if (faults_.silent) return;
-  const double hb_period = params_.heartbeat_timeout_s > 0 ? params_.heartbeat_timeout_s / 4 : 0.1;
+  // Until the host sets 0x1017 the drive beats at its factory 100 ms.
+  const double hb_period = heartbeat_period_s_ > 0 ? heartbeat_period_s_ : 0.1;
   if (now_s - last_heartbeat_s_ >= hb_period) {
     last_heartbeat_s_ = now_s;
     for (Drive& d : drives_) {

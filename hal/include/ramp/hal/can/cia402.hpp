@@ -13,6 +13,7 @@ inline constexpr std::uint32_t kSdoTxBase = 0x580;  // drive -> host
 inline constexpr std::uint32_t kSdoRxBase = 0x600;  // host -> drive
 inline constexpr std::uint32_t kHeartbeatBase = 0x700;
 
+inline constexpr std::uint16_t kProducerHeartbeatTime = 0x1017;  // u16 ms
 inline constexpr std::uint16_t kControlword = 0x6040;
 inline constexpr std::uint16_t kStatusword = 0x6041;
 inline constexpr std::uint16_t kModesOfOperation = 0x6060;

@@ -1,8 +1,8 @@
 // CiA 402 wheel drives (two nodes, left and right) as an explicit state
 // machine per node:
-//   kNmtStart -> kSetMode (SDO 0x6060) -> kEnable (controlword 0x06, 0x07,
-//   0x0F following the statusword in TPDO1) -> kRun (target velocity 0x60FF
-//   by RPDO1 or SDO every cycle)
+//   kNmtStart -> kSetMode (SDO 0x1017 heartbeat period, SDO 0x6060 mode) -> kEnable (controlword
+//   0x06, 0x07, 0x0F following the statusword in TPDO1) -> kRun (target velocity 0x60FF by RPDO1 or
+//   SDO every cycle)
 // A fault statusword sends a fault reset (0x80) and goes back to kEnable; a
 // missing heartbeat or a boot-up message restarts from kNmtStart.
 // Assumes the drives' default PDO mapping: TPDO1 = statusword,
@@ -39,7 +39,8 @@ class Cia402WheelDriver final : public WheelCommandSink {
     double last_heartbeat_s = -1.0;
     double last_cw_sent_s = -1e9;
     std::uint16_t last_cw = 0;
-    bool faulted = false;  // heartbeat lost / drive fault episode (counted once)
+    bool heartbeat_configured = false;  // 0x1017 written (or refused)
+    bool faulted = false;               // heartbeat lost / drive fault episode (counted once)
     // One outstanding SDO at a time.
     bool sdo_pending = false;
     std::uint16_t sdo_index = 0;

@@ -46,6 +46,7 @@ class FakeCia402Drives {
   std::uint64_t frames_received() const noexcept { return received_; }
   std::uint64_t frames_dropped() const noexcept { return dropped_; }
   std::uint64_t watchdog_stops() const noexcept { return watchdog_stops_; }
+  double heartbeat_period_s() const noexcept { return heartbeat_period_s_; }
 
  private:
   void handle(const CanFrame& f, double now_s) noexcept;
@@ -58,6 +59,7 @@ class FakeCia402Drives {
   FakeFaults faults_;
   std::uint64_t received_ = 0, dropped_ = 0, watchdog_stops_ = 0;
   double last_heartbeat_s_ = -1e9, last_tpdo_s_ = -1e9;
+  double heartbeat_period_s_ = 0.0;  // 0x1017 as written by the host
 };
 
 class FakeSignalController {
