@@ -9,6 +9,7 @@
 #include "capture_util.hpp"
 #include "md5.hpp"
 #include "ramp/hal/lidar/json_value.hpp"
+#include "ramp/hal/lidar/lidar_driver.hpp"
 #include "ramp/hal/lidar/ouster_decoder.hpp"
 #include "shared_data.hpp"
 
@@ -153,6 +154,38 @@ TEST(Ouster, LatePacketsAndWrongSizeAreCounted) {
   std::vector<std::uint8_t> big(24832, 0);
   EXPECT_EQ(dec.decode(big.data(), big.size(), 0.0), DecodeStatus::kWrongSize);
   EXPECT_EQ(dec.counters().wrong_size, 2u);
+}
+
+TEST(Ouster, SlicesEveryQuarterTurnThroughTheDriver) {
+  RAMP_REQUIRE_SHARED("data/lidar/ouster_OS-2-128-U1_v2.3.0_1024x10_RNG19.pcap");
+  LidarParams p = ouster_params();
+  p.source = LidarSourceKind::kPcap;
+  p.pcap_file = shared_path("data/lidar/ouster_OS-2-128-U1_v2.3.0_1024x10_RNG19.pcap").string();
+  p.metadata_file = shared_path("data/lidar/ouster_OS-2-128-U1_v2.3.0_1024x10_RNG19.json").string();
+  p.replay_rate = 0.0;
+  p.data_port = 7502;
+  p.position_port = 7503;
+  p.slice_deg = 90.0;
+  auto driver = LidarDriver::create(p);
+  struct : LidarConsumer {
+    std::size_t slices = 0, slice_points = 0, scans = 0, scan_points = 0;
+    void on_slice(const core::ScanSlice& s) noexcept override {
+      ++slices;
+      slice_points += s.count;
+    }
+    void on_scan(const core::ScanSlice& s, const ScanInfo& info) noexcept override {
+      ++scans;
+      scan_points += s.count;
+      complete = info.complete;
+    }
+    bool complete = false;
+  } sink;
+  while (driver->poll(sink, 16) == LidarDriver::Poll::kPackets) {
+  }
+  EXPECT_EQ(sink.scans, 1u);
+  EXPECT_TRUE(sink.complete);
+  EXPECT_EQ(sink.slices, 4u);
+  EXPECT_EQ(sink.slice_points, sink.scan_points);
 }
 
 TEST(Ouster, MetadataErrorsAreClear) {

@@ -17,6 +17,7 @@ OusterDecoder::OusterDecoder(const LidarParams& params, OusterMetadata metadata)
       min_range_m_(static_cast<float>(params.min_range_m)),
       max_range_m_(static_cast<float>(params.max_range_m)),
       check_product_(params.check_product_byte),
+      slice_deg_(params.slice_deg > 0 ? params.slice_deg : 360.0),
       dir_(static_cast<std::size_t>(width_) * height_ * 3),
       off_(static_cast<std::size_t>(width_) * height_ * 3),
       seen_(static_cast<std::size_t>(width_)),
@@ -59,6 +60,7 @@ void OusterDecoder::close_frame(bool complete) noexcept {
   frame_id_ = -1;
   columns_ = 0;
   last_mid_ = -1;
+  last_slice_ = 0;
   std::fill(seen_.begin(), seen_.end(), 0);
 }
 
@@ -141,6 +143,14 @@ DecodeStatus OusterDecoder::decode(const std::uint8_t* data, std::size_t size,
   counters_.points += n - assembler_.open_count();
   assembler_.set_open_count(n);
   ++counters_.decoded;
+  // Partial scans every slice_deg of columns (by measurement_id).
+  if (last_mid_ >= 0) {
+    const int slice = static_cast<int>((last_mid_ + 1) * 360.0 / width_ / slice_deg_);
+    if (slice != last_slice_) {
+      assembler_.mark_slice();
+      last_slice_ = slice;
+    }
+  }
   // Hand the frame out as soon as its window is full: no need to wait for
   // the next frame's first packet.
   if (columns_ == window_columns_) close_frame(true);

@@ -5,6 +5,7 @@
 // and allocation-free. Columns are placed by measurement_id; a frame closes
 // when its column window is full or when frame_id changes (then marked
 // incomplete); packets of a frame already handed out are late and dropped.
+// Slices are marked every slice_deg of columns.
 // Points: the SDK's xyz model (beam angles, lidar_origin_to_beam_origin,
 // lidar_to_sensor_transform) in the sensor frame; time from column stamps.
 #pragma once
@@ -45,13 +46,14 @@ class OusterDecoder {
   int width_, height_, window_columns_;
   float min_range_m_, max_range_m_;
   bool check_product_;
+  double slice_deg_;
   // Per column m and row r: unit direction and offset (sensor frame, m).
   std::vector<float> dir_, off_;
   std::vector<std::uint8_t> seen_;  // column seen in the open frame
   ScanAssembler assembler_;
   LidarCounters counters_;
   int frame_id_ = -1, last_closed_frame_ = -1, last_closed_columns_ = 0;
-  int columns_ = 0, last_mid_ = -1;
+  int columns_ = 0, last_mid_ = -1, last_slice_ = 0;
   std::uint64_t frame_t0_ns_ = 0;
   double frame_start_s_ = 0.0;
 };
