@@ -83,13 +83,13 @@ inline std::vector<core::LidarPoint> simulate_scan(
           const Eigen::Vector3d p = o + (s + step) * d;
           const double h_next = p.z() - scene.ground_z(p.x(), p.y());
           if (h_next <= 0.0) {
-            double a = s, b = s + step;
+            double above = s, below = s + step;
             for (int it = 0; it < 30; ++it) {
-              const double mid = 0.5 * (a + b);
+              const double mid = 0.5 * (above + below);
               const Eigen::Vector3d q = o + mid * d;
-              (q.z() - scene.ground_z(q.x(), q.y()) > 0.0 ? a : b) = mid;
+              (q.z() - scene.ground_z(q.x(), q.y()) > 0.0 ? above : below) = mid;
             }
-            s = b;
+            s = below;
             h = 0.0;
             break;
           }
