@@ -145,9 +145,12 @@ TEST(Velodyne, Vlp16DualMatchesNebula) {
               s.matched, s.range_z_ok, s.az_ok);
   EXPECT_NEAR(double(s.ours), double(s.ref), 0.01 * s.ref);
   EXPECT_GE(s.range_z_ok, 0.97 * s.ref);
+  // nebula: 14,455 IDENTICAL points and 376 points of distinct last/strongest pairs.
   std::size_t second = 0;
   for (const auto& p : scan.points) second += p.return_index;
-  EXPECT_GT(second, 0u);
+  EXPECT_GT(second, 150u);
+  EXPECT_LT(second,
+            400u);  // more than nebula: ours also counts lasts whose strongest is 0 / out of range
   EXPECT_TRUE(scan.info.complete);
   // Points come in firing order: time never goes back inside a scan, and a
   // scan closed mid-packet keeps its own first points (regression: the rest

@@ -251,8 +251,10 @@ DecodeStatus VelodyneDecoder::decode(const std::uint8_t* data, std::size_t size,
           p.intensity = c.reflectivity;
           p.time_s = time_s;
           p.ring = L.ring;
-          // Dual: even block = last return, odd block = strongest.
-          p.return_index = dual ? static_cast<std::uint8_t>(r == 0 ? 1 : 0) : 0;
+          // Dual: even block = last return (1), odd block = strongest (0); a
+          // last return that is also the strongest is kept once, as 0.
+          p.return_index =
+              (dual && r == 0 && c.distance != pkt.blocks[b + 1].channels[ch].distance) ? 1 : 0;
           p.reserved = 0;
         }
       }
