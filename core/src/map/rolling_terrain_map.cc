@@ -29,7 +29,7 @@ RollingTerrainMap::RollingTerrainMap(const MapParams& params)
        {&elevation_m_, &normal_x_, &normal_y_, &normal_z_, &slope_rad_, &ascent_yaw_rad_}) {
     layer->assign(cells, NAN);
   }
-  mean_.assign(cells, MeanReturn{NAN, NAN, NAN});
+  for (auto* layer : {&mean_w_, &mean_dx_m_, &mean_dy_m_, &mean_z_m_}) layer->assign(cells, 0.0f);
   cell_tag_.assign(cells, 0);
   sum_.assign(cells, GroundSum{0, 0.0f, 0.0f, 0.0f});
   ground_col_.assign(cells, 0);
@@ -59,6 +59,9 @@ RollingTerrainMap::RollingTerrainMap(const MapParams& params)
     const double w = std::sqrt(std::max(0.0, n_cells * n_cells - dy * dy) + 1e-6);
     normal_half_width_.push_back(static_cast<std::int16_t>(std::floor(w)));
   }
+  normal_blocks_ = (side + kNormalBlock - 1) / kNormalBlock;
+  normal_dirty_.assign(static_cast<std::size_t>(side) * static_cast<std::size_t>(normal_blocks_),
+                       0);
   if (params.threads > 1) arena_ = std::make_unique<tbb::task_arena>(params.threads);
 }
 
@@ -70,7 +73,7 @@ void RollingTerrainMap::clear_slot(std::size_t s) noexcept {
   state_[s] = CellState::kUnknown;
   elevation_m_[s] = normal_x_[s] = normal_y_[s] = normal_z_[s] = NAN;
   slope_rad_[s] = ascent_yaw_rad_[s] = NAN;
-  mean_[s] = MeanReturn{NAN, NAN, NAN};
+  mean_w_[s] = mean_dx_m_[s] = mean_dy_m_[s] = mean_z_m_[s] = 0.0f;
 }
 
 void RollingTerrainMap::recentre(double x_m, double y_m) noexcept {

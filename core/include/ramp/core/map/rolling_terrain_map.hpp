@@ -104,12 +104,20 @@ class RollingTerrainMap {
   std::vector<float> elevation_m_;       // NaN: no ground support
   std::vector<float> normal_x_, normal_y_, normal_z_;  // NaN: no normal
   std::vector<float> slope_rad_, ascent_yaw_rad_;
-  // Mean ground return of the cell (offsets from the cell centre, z in odom;
-  // z NaN: never had ground support).
-  struct MeanReturn {
-    float dx_m, dy_m, z_m;
-  };
-  std::vector<MeanReturn> mean_;
+  // Mean ground return of the cell, structure of arrays: weight 1 where the
+  // cell ever had ground support (0: never; then the offsets and z are 0, so the
+  // normal's sums need no test), offsets from the cell centre, z in odom.
+  std::vector<float> mean_w_, mean_dx_m_, mean_dy_m_, mean_z_m_;
+  // Normals are recomputed for the supported cells of the 16-cell column blocks
+  // within normal_radius of a cell that got ground this update (stamp == seq_):
+  // a cell's normal follows its neighbours' changes.
+  static constexpr int kNormalBlock = 16;
+  std::vector<std::uint32_t> normal_dirty_;  // per storage row x column block
+  int normal_blocks_ = 0;                    // column blocks per row
+  void update_normals_block(int sr, int row, int b0, int first_col) noexcept;
+  void update_normal_cell(int sr, int row, int sc, int first_col) noexcept;
+  void set_normal(std::size_t s, float cnt, float sx, float sy, float sz, float sxx, float sxy,
+                  float sxz, float syy, float syz, float szz) noexcept;
   // Per-update scratch. A cell that got ground this update carries the tag
   // (seq_ << 32 | id); id indexes compact per-update arrays. 8 bytes a cell
   // keeps the per-point scatter in cache, and nothing is cleared per update.
