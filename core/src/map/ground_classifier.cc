@@ -14,35 +14,52 @@ constexpr double kPi = 3.14159265358979323846;
 constexpr float kTallFloorBand = 0.05f;
 }  // namespace
 
-// Slope-limited lower envelope in place by two chamfer passes (8-neighbourhood):
-// g(c) = min over c' of g0(c') + slope * d(c, c').
-void lower_envelope(float* g, int side, float d1, float d2) noexcept {
-  for (int r = 0; r < side; ++r) {
-    float* row = g + static_cast<std::ptrdiff_t>(r) * side;
-    const float* below = r > 0 ? row - side : nullptr;
-    for (int c = 0; c < side; ++c) {
-      float v = row[c];
-      if (c > 0) v = std::min(v, row[c - 1] + d1);
-      if (below) {
-        v = std::min(v, below[c] + d1);
-        if (c > 0) v = std::min(v, below[c - 1] + d2);
-        if (c + 1 < side) v = std::min(v, below[c + 1] + d2);
-      }
-      row[c] = v;
+// Slope-limited lower envelopes in place by two chamfer passes (8-neighbourhood):
+// g(c) = min over c' of g0(c') + slope * d(c, c'), for two grids at once (a at
+// steps a1 / a2, b at b1 / b2). Each row first takes the finished neighbouring
+// row (independent per cell: vectorised), then the serial sweep along the row;
+// the two grids' sweeps interleave so their dependency chains overlap. Same
+// minima of the same sums as the textbook one-loop pass, so bit-identical.
+void lower_envelopes(float* a, float* b, int side, float a1, float a2, float b1,
+                     float b2) noexcept {
+  const auto n = static_cast<std::ptrdiff_t>(side);
+  auto from_row = [n](float* __restrict row, const float* __restrict other, float d1, float d2) {
+    row[0] = std::min(row[0], other[0] + d1);
+    if (n > 1) row[0] = std::min(row[0], other[1] + d2);
+    for (std::ptrdiff_t c = 1; c + 1 < n; ++c) {
+      row[c] = std::min(std::min(row[c], other[c] + d1),
+                        std::min(other[c - 1] + d2, other[c + 1] + d2));
+    }
+    if (n > 1) row[n - 1] = std::min(std::min(row[n - 1], other[n - 1] + d1), other[n - 2] + d2);
+  };
+  for (std::ptrdiff_t r = 0; r < n; ++r) {
+    float* ra = a + r * n;
+    float* rb = b + r * n;
+    if (r > 0) {
+      from_row(ra, ra - n, a1, a2);
+      from_row(rb, rb - n, b1, b2);
+    }
+    float va = ra[0], vb = rb[0];
+    for (std::ptrdiff_t c = 1; c < n; ++c) {
+      va = std::min(ra[c], va + a1);
+      vb = std::min(rb[c], vb + b1);
+      ra[c] = va;
+      rb[c] = vb;
     }
   }
-  for (int r = side - 1; r >= 0; --r) {
-    float* row = g + static_cast<std::ptrdiff_t>(r) * side;
-    const float* above = r + 1 < side ? row + side : nullptr;
-    for (int c = side - 1; c >= 0; --c) {
-      float v = row[c];
-      if (c + 1 < side) v = std::min(v, row[c + 1] + d1);
-      if (above) {
-        v = std::min(v, above[c] + d1);
-        if (c + 1 < side) v = std::min(v, above[c + 1] + d2);
-        if (c > 0) v = std::min(v, above[c - 1] + d2);
-      }
-      row[c] = v;
+  for (std::ptrdiff_t r = n - 1; r >= 0; --r) {
+    float* ra = a + r * n;
+    float* rb = b + r * n;
+    if (r + 1 < n) {
+      from_row(ra, ra + n, a1, a2);
+      from_row(rb, rb + n, b1, b2);
+    }
+    float va = ra[n - 1], vb = rb[n - 1];
+    for (std::ptrdiff_t c = n - 2; c >= 0; --c) {
+      va = std::min(ra[c], va + a1);
+      vb = std::min(rb[c], vb + b1);
+      ra[c] = va;
+      rb[c] = vb;
     }
   }
 }
@@ -148,9 +165,8 @@ void GroundClassifier::classify(const float* x_m, const float* y_m, const float*
   // (flat_slope_deg). An object top far from visible ground passes the steep
   // cone (it grows 0.35 m a cell at 35 deg) but not the gentle one.
   std::copy(envelope_.begin(), envelope_.end(), gentle_.begin());
-  lower_envelope(envelope_.data(), side_, d1, d2);
   const float g1 = flat_tan_ * cell_m_;
-  lower_envelope(gentle_.data(), side_, g1, g1 * 1.41421356f);
+  lower_envelopes(envelope_.data(), gentle_.data(), side_, d1, d2, g1, g1 * 1.41421356f);
 
   // Support: under the steep envelope, and either under the gentle one or on a
   // genuine slope (a steeply supported neighbour above and one below it, as on
