@@ -12,10 +12,17 @@ map:
   raytrace_range_m: 40.0     # raytracing baseline (pipelines 1 and 2)
   normal_radius_m: 0.6       # neighbourhood of the surface-normal fit
   ground:
-    max_ground_slope_deg: 20.0
+    max_ground_slope_deg: 35.0
     max_step_height_m: 0.15
     obstacle_min_height_m: 0.25
     obstacle_max_height_m: 2.0
+    cell_size_m: 0.5  # [m] cell of the classifier's ground-height grid
+    flat_slope_deg: 15  # [deg] ground rising faster than this from visible ground needs slope neighbours above and below (an object top has none)
+  normal_min_cells: 6  # supported cells needed within normal_radius_m for a normal (else NaN)
+  min_range_m: 1  # [m] returns closer to the sensor than this are dropped (self-hits)
+  max_points: 262144  # most points one update takes (buffers are sized for it at start)
+  deskew_step_s: 0.0005  # [s] time grid on which the pose is interpolated for deskewing
+  threads: 1  # threads of the map update (1: serial, no TBB)
 
 planner:
   pipeline: ramp             # p1 | p2 | p3 | ramp (Table I of the paper)
@@ -24,13 +31,18 @@ planner:
   samples: 8192
   threads: 2
   noise_std_mps: 0.8
-  temperature: 1.0
-  alpha: 60.0
+  temperature: 0.02         # relative to the cost spread (docs/planner.md)
+  alpha: 30000.0             # the paper says ~60, but with (1) in metres and s_default 0.1 that
+                             # gives no slowdown in unknown space; see docs/planner.md "Scales"
   beta: 0.99
   gamma: 50.0
   s_default_mps: 0.1
   goal_radius_m: 1.0
   seed: 1
+  iterations: 1  # MPPI iterations per planning cycle
+  noise_knot_s: 1  # [s] noise is drawn at knots this far apart and interpolated (0 = every step)
+  smoothing_half_window: 4  # [steps] Savitzky-Golay half window n (window 2n+1) on the controls; 0 = off
+  footprint_radius_m: 0.8  # [m] blocked cells are grown by this radius: the rollouts check the robot centre
 
 vehicle:
   length_m: 1.52
@@ -67,6 +79,12 @@ lidar:
     roll_deg: 0.0
     pitch_deg: 0.0
     yaw_deg: 0.0
+  source: udp  # where packets come from: live UDP or a pcap
+  pcap_file: ""  # capture to replay (source pcap)
+  replay_rate: 1  # pcap pace: 1 recorded rate, 0 as fast as possible
+  recv_batch: 64  # datagrams per recvmmsg call
+  poll_timeout_ms: 100  # [ms] a UDP poll returns idle after this long without packets
+  check_product_byte: true  # drop packets whose product byte / profile is not the model's (false: count only)
 
 can:
   transport: socketcan
@@ -77,6 +95,34 @@ can:
   right_node_id: 2
   counts_per_mps: 1000.0
   command_timeout_s: 0.25
+  max_wheel_mps: 3.0  # [m/s] commands beyond are clamped
+  invert_left: false  # negate the left wheel command
+  invert_right: false  # negate the right wheel command
+  cia402_mode: profile_velocity  # CiA 402 mode of operation (0x6060)
+  velocity_channel: rpdo  # target velocity 0x60FF by RPDO (0x200+node) or expedited SDO
+  heartbeat_timeout_s: 0.5  # [s] drive heartbeat missing this long: fault (0 off)
+  sdo_timeout_s: 0.1  # [s] SDO answer missing: retry
+  state_retry_s: 0.1  # [s] resend NMT / controlword if the drive state does not change
+  left_signal:
+    can_id: 256  # frame identifier
+    extended: false  # 29-bit identifier
+    start_bit: 0  # [bit] DBC start bit
+    length_bits: 16  # [bit] signal length
+    big_endian: false  # Motorola byte order (DBC @0)
+    is_signed: true  # two's complement raw value
+    scale: 1  # physical = raw * scale + offset
+    offset: 0  # physical = raw * scale + offset
+    dlc: 8  # [B] frame length
+  right_signal:
+    can_id: 257  # frame identifier
+    extended: false  # 29-bit identifier
+    start_bit: 0  # [bit] DBC start bit
+    length_bits: 16  # [bit] signal length
+    big_endian: false  # Motorola byte order (DBC @0)
+    is_signed: true  # two's complement raw value
+    scale: 1  # physical = raw * scale + offset
+    offset: 0  # physical = raw * scale + offset
+    dlc: 8  # [B] frame length
 
 dds:
   enabled: true

@@ -1,20 +1,12 @@
-// Applies the pipeline preset (Table I of the paper) after loading: the
-// pipeline decides the mapping method, so map.method is not a key of its own.
+// Applies the pipeline preset (Table I of the paper): the pipeline decides
+// the mapping method, the cost, how unknown space counts and whether the risk
+// constraints hold. Keys given explicitly in a file override the preset (the
+// loader applies the preset first, then reads the file over it).
 #include "app/config/settings.hpp"
+#include "ramp/core/plan/pipeline_preset.hpp"
 
 namespace ramp::app {
 
-void apply_presets(Settings& s) {
-  switch (s.planner.pipeline) {
-    case core::Pipeline::kP1:
-    case core::Pipeline::kP2:
-      s.map.method = core::MapMethod::kRaytrace;
-      break;
-    case core::Pipeline::kP3:
-    case core::Pipeline::kRamp:
-      s.map.method = core::MapMethod::kInflation;
-      break;
-  }
-}
+void apply_presets(Settings& s) { core::apply_pipeline_preset(s.planner.pipeline, s.map, s.planner); }
 
 }  // namespace ramp::app

@@ -289,21 +289,31 @@ Settings load_settings_text(const std::string& yaml_text, const std::string& ori
   }
   Settings s;
   std::vector<std::string> problems;
-  if (root.IsNull() || !root.IsDefined()) {
-    // An empty file is all defaults.
-  } else if (!root.IsMap()) {
+  const bool empty = root.IsNull() || !root.IsDefined();
+  if (!empty && !root.IsMap()) {
     problems.push_back(origin + ": the top level must be a mapping of sections");
-  } else {
+  } else if (!empty) {
     YamlReader reader(root, "", problems);
     s.visit(reader);
     reader.report_unknown_keys();
   }
-  if (problems.empty()) cross_check(s, problems);
+  if (problems.empty()) {
+    // The preset of the file's pipeline first, then the file over it, so an
+    // explicit key (planner.cost, ...) wins over the preset.
+    Settings preset;
+    preset.planner.pipeline = s.planner.pipeline;
+    apply_presets(preset);
+    if (!empty) {
+      YamlReader again(root, "", problems);
+      preset.visit(again);
+    }
+    s = preset;
+    cross_check(s, problems);
+  }
   if (!problems.empty()) {
     for (auto& p : problems) p = origin + ": " + p;
     throw ConfigError(std::move(problems));
   }
-  apply_presets(s);
   return s;
 }
 

@@ -43,9 +43,17 @@ bool has_key_path(const YAML::Node& node, const std::string& path) {
   return dot == std::string::npos || has_key_path(child, path.substr(dot + 1));
 }
 
+// The keys the pipeline preset sets: a file may override them, the shipped
+// files leave them to the preset so that changing planner.pipeline is enough.
+bool set_by_preset(const std::string& key) {
+  return key == "planner.cost" || key == "planner.unknown_space" ||
+         key == "planner.risk_constraints";
+}
+
 TEST_P(ShippedConfig, ListsEveryKey) {
   const YAML::Node root = YAML::LoadFile(config_path(GetParam()));
   for (const auto& key : settings_keys()) {
+    if (set_by_preset(key)) continue;
     EXPECT_TRUE(has_key_path(root, key)) << GetParam() << ".yaml does not set " << key;
   }
 }
@@ -121,6 +129,16 @@ TEST(Settings, PipelinePresetPicksTheMappingMethod) {
   EXPECT_EQ(load_settings_text("planner:\n  pipeline: p3\n").map.method, core::MapMethod::kInflation);
   EXPECT_EQ(load_settings_text("planner:\n  pipeline: ramp\n").map.method,
             core::MapMethod::kInflation);
+}
+
+TEST(Settings, ExplicitKeysOverrideThePreset) {
+  const auto p3 = load_settings_text("planner:\n  pipeline: p3\n");
+  EXPECT_EQ(p3.planner.unknown_space, core::UnknownSpace::kImpenetrable);
+  EXPECT_FALSE(p3.planner.risk_constraints);
+  const auto p3_risk =
+      load_settings_text("planner:\n  pipeline: p3\n  risk_constraints: true\n");
+  EXPECT_TRUE(p3_risk.planner.risk_constraints);
+  EXPECT_EQ(p3_risk.map.method, core::MapMethod::kInflation);
 }
 
 TEST(Settings, DescribeListsEveryKeyWithItsUnit) {
