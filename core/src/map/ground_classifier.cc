@@ -242,6 +242,8 @@ void GroundClassifier::classify(const float* x_m, const float* y_m, const float*
 
   // 3. Per-point decision.
   const float band_hi = static_cast<float>(params_.obstacle_max_height_m);
+  // Branch-free: the classes of neighbouring returns are close to random for
+  // the branch predictor (ground, wall foot, grass).
   for (std::size_t i = 0; i < n; ++i) {
     const int cell = point_cell_[i];
     if (cell < 0) continue;
@@ -249,13 +251,9 @@ void GroundClassifier::classify(const float* x_m, const float* y_m, const float*
     const bool has_ground = allow >= 0.0f;
     const float h = z_m[i] - (has_ground ? ref_[cell] : envelope_[cell]);
     height_m[i] = h;
-    if (has_ground && h <= allow && h >= -step) {
-      cls[i] = PointClass::kGround;
-    } else if (h >= band_lo && h <= band_hi) {
-      cls[i] = PointClass::kObstacle;
-    } else {
-      cls[i] = PointClass::kOther;
-    }
+    const bool ground = has_ground & (h <= allow) & (h >= -step);
+    const bool obstacle = (h >= band_lo) & (h <= band_hi);
+    cls[i] = ground ? PointClass::kGround : (obstacle ? PointClass::kObstacle : PointClass::kOther);
   }
 }
 

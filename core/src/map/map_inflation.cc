@@ -19,24 +19,37 @@ void RollingTerrainMap::accumulate_ground(std::size_t n) noexcept {
   const auto side_u = static_cast<unsigned>(window_.side());
   const int base_sc = window_.wrap(base_col_);
   const int base_sr = window_.wrap(base_row_);
+  const int side = window_.side();
+  // Pass 1, branch-free (vectorised): every point's slot and the counts.
+  const PointClass* cls = cls_.data();
+  const float* px = px_.data();
+  const float* py = py_.data();
+  std::uint32_t* pslot = pslot_.data();
   for (std::size_t i = 0; i < n; ++i) {
-    pslot_[i] = kOutside;
-    const PointClass c = cls_[i];
-    if (c == PointClass::kInvalid) continue;
+    const PointClass c = cls[i];
+    const bool valid = c != PointClass::kInvalid;
     ground += c == PointClass::kGround;
     obstacle += c == PointClass::kObstacle;
     other += c == PointClass::kOther;
-    const int lc = static_cast<int>(std::floor(px_[i] * inv_res));
-    const int lr = static_cast<int>(std::floor(py_[i] * inv_res));
-    if (static_cast<unsigned>(lc - lc_lo) >= side_u ||
-        static_cast<unsigned>(lr - lr_lo) >= side_u) {
-      ++out;
-      continue;
-    }
-    const std::size_t s =
-        window_.slot_index(window_.wrap_near(base_sc + lc), window_.wrap_near(base_sr + lr));
-    pslot_[i] = static_cast<std::uint32_t>(s);
-    if (c != PointClass::kGround) continue;
+    const int lc = static_cast<int>(std::floor(px[i] * inv_res));
+    const int lr = static_cast<int>(std::floor(py[i] * inv_res));
+    const bool inside = (static_cast<unsigned>(lc - lc_lo) < side_u) &
+                        (static_cast<unsigned>(lr - lr_lo) < side_u);
+    out += valid & !inside;
+    int sc = base_sc + lc;
+    sc = sc < 0 ? sc + side : (sc >= side ? sc - side : sc);
+    int sr = base_sr + lr;
+    sr = sr < 0 ? sr + side : (sr >= side ? sr - side : sr);
+    const auto slot = static_cast<std::uint32_t>(sr) * static_cast<std::uint32_t>(side) +
+                      static_cast<std::uint32_t>(sc);
+    pslot[i] = (valid && inside) ? slot : kOutside;
+  }
+  // Pass 2: the ground returns into their cells' sums.
+  for (std::size_t i = 0; i < n; ++i) {
+    if (cls[i] != PointClass::kGround || pslot[i] == kOutside) continue;
+    const std::size_t s = pslot[i];
+    const int lc = static_cast<int>(std::floor(px[i] * inv_res));
+    const int lr = static_cast<int>(std::floor(py[i] * inv_res));
     std::uint64_t& tag = cell_tag_[s];
     if (static_cast<std::uint32_t>(tag >> 32) != seq_) {
       tag = (static_cast<std::uint64_t>(seq_) << 32) | ground_cells_;
@@ -46,8 +59,8 @@ void RollingTerrainMap::accumulate_ground(std::size_t n) noexcept {
       ++ground_cells_;
     }
     GroundSum& g = sum_[static_cast<std::uint32_t>(tag)];
-    g.dx_m += px_[i] - (static_cast<float>(lc) + 0.5f) * res;
-    g.dy_m += py_[i] - (static_cast<float>(lr) + 0.5f) * res;
+    g.dx_m += px[i] - (static_cast<float>(lc) + 0.5f) * res;
+    g.dy_m += py[i] - (static_cast<float>(lr) + 0.5f) * res;
     g.z_m += pz_[i];
     ++g.n;
   }
