@@ -8,6 +8,7 @@
 #include <string>
 #include <string_view>
 
+#include "app/cli/arg_parse.hpp"
 #include "app/cli/commands.hpp"
 #include "app/config/settings.hpp"
 #include "app/io/cloud_reader.hpp"
@@ -25,21 +26,6 @@ constexpr const char* kUsage =
     "  (m, rad; default 0,0,0,0,0,0). Writes DIR/map.pgm, map.yaml, elevation.npy,\n"
     "  slope.npy, ascent_yaw.npy, ground_mask.npy and map.png. With --labels\n"
     "  (SemanticKITTI .label), prints ground precision, recall and F1.\n";
-
-bool parse_list(const char* text, double* out, int n) {
-  const char* p = text;
-  for (int i = 0; i < n; ++i) {
-    char* end = nullptr;
-    out[i] = std::strtod(p, &end);
-    if (end == p || !std::isfinite(out[i])) return false;
-    p = end;
-    if (i + 1 < n) {
-      if (*p != ',') return false;
-      ++p;
-    }
-  }
-  return *p == '\0';
-}
 
 int usage_error(const char* why) {
   std::fprintf(stderr, "ramp map: %s\n%s", why, kUsage);
@@ -100,7 +86,7 @@ int cmd_map(int argc, char** argv) {
     } else if (a == "--method") {
       method = value;
     } else if (a == "--pose") {
-      if (!parse_list(value, pose, 6)) return usage_error("--pose wants x,y,z,roll,pitch,yaw");
+      if (!parse_number_list(value, pose, 6)) return usage_error("--pose wants x,y,z,roll,pitch,yaw");
     } else {
       return usage_error("unknown option");
     }

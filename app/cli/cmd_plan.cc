@@ -11,6 +11,7 @@
 #include <string>
 #include <string_view>
 
+#include "app/cli/arg_parse.hpp"
 #include "app/cli/commands.hpp"
 #include "app/config/settings.hpp"
 #include "app/io/map_reader.hpp"
@@ -32,23 +33,7 @@ constexpr const char* kUsage =
     "  (default: PLAN.png next to the CSV). Exit 0: a feasible plan; 1: no feasible\n"
     "  plan (a controlled stop is written) or an error; 2: usage.\n";
 
-// Parses exactly n comma-separated finite numbers.
-bool parse_list(const char* text, double* out, int n) {
-  const char* p = text;
-  for (int i = 0; i < n; ++i) {
-    char* end = nullptr;
-    out[i] = std::strtod(p, &end);
-    if (end == p || !std::isfinite(out[i])) return false;
-    p = end;
-    if (i + 1 < n) {
-      if (*p != ',') return false;
-      ++p;
-    }
-  }
-  return *p == '\0';
-}
-
-bool parse_number(const char* text, double& out) { return parse_list(text, &out, 1); }
+bool parse_number(const char* text, double& out) { return parse_number_list(text, &out, 1); }
 
 bool parse_int(const char* text, long lo, long hi, long& out) {
   char* end = nullptr;
@@ -95,10 +80,10 @@ int cmd_plan(int argc, char** argv) {
     } else if (flag == "--pipeline") {
       a.pipeline = value;
     } else if (flag == "--start") {
-      if (!parse_list(value, a.start, 3)) return usage_error("--start wants X,Y,YAW");
+      if (!parse_number_list(value, a.start, 3)) return usage_error("--start wants X,Y,YAW");
       a.has_start = true;
     } else if (flag == "--goal") {
-      if (!parse_list(value, a.goal, 2)) return usage_error("--goal wants X,Y");
+      if (!parse_number_list(value, a.goal, 2)) return usage_error("--goal wants X,Y");
       a.has_goal = true;
     } else if (flag == "--alpha") {
       if (!parse_number(value, a.alpha) || a.alpha < 0.0)

@@ -4,6 +4,7 @@
 #include <cstdlib>
 #include <string>
 
+#include "app/cli/arg_parse.hpp"
 #include "app/cli/commands.hpp"
 #include "app/cli/run_options.hpp"
 #include "app/config/settings.hpp"
@@ -42,9 +43,9 @@ bool parse_run_args(int argc, char** argv, RunArgs& args,
       args.duration_s = std::atof(v);
     } else if (a == "--status-period-s") {
       args.status_period_s = std::atof(v);
-    } else if (a == "--goal" && parse_numbers(v, n, 2)) {
+    } else if (a == "--goal" && parse_number_list(v, n, 2)) {
       args.stack.goal = Goal{n[0], n[1]};
-    } else if (a == "--static-pose" && parse_numbers(v, n, 3)) {
+    } else if (a == "--static-pose" && parse_number_list(v, n, 3)) {
       args.stack.static_pose = PlanarPose{n[0], n[1], n[2]};
     } else if (extra == nullptr || !extra(a, v, ctx)) {
       return false;

@@ -8,20 +8,6 @@
 
 namespace ramp::app {
 
-bool parse_numbers(const std::string& text, double* out, int count) {
-  std::stringstream in(text);
-  std::string part;
-  int i = 0;
-  while (std::getline(in, part, ',')) {
-    if (i >= count) return false;
-    char* end = nullptr;
-    out[i] = std::strtod(part.c_str(), &end);
-    if (end == part.c_str() || *end != '\0') return false;
-    ++i;
-  }
-  return i == count;
-}
-
 int run_stack(const Settings& settings, const RunArgs& args) {
   rt::install_shutdown_handlers();
   try {

@@ -8,9 +8,6 @@
 
 namespace ramp::app {
 
-// Parses "a,b" or "a,b,c" into doubles; false on anything else.
-bool parse_numbers(const std::string& text, double* out, int count);
-
 struct RunArgs {
   std::string config_path;
   std::string rt_override;

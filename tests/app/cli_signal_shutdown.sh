@@ -10,8 +10,15 @@ trap 'rm -rf "$work"' EXIT
 port=$((30000 + $$ % 20000))
 sed -e "s/data_port: 2368/data_port: $port/" -e "s/position_port: 8308/position_port: 0/" \
   "$src/config/sim.yaml" > "$work/sim.yaml"
+# SIGINT without odometry, SIGTERM with a parked robot but no LiDAR packets:
+# each run must say which input is missing.
 for sig in INT TERM; do
-  "$ramp" run --config "$work/sim.yaml" --no-can --goal 10,0 --status-period-s 0.2 \
+  if [ "$sig" = INT ]; then
+    extra=() why="stopping: odometry stale"
+  else
+    extra=(--static-pose 0,0,0) why="stopping: lidar stale"
+  fi
+  "$ramp" run --config "$work/sim.yaml" --no-can --goal 10,0 --status-period-s 0.2 "${extra[@]}" \
     > "$work/out.txt" 2>&1 &
   pid=$!
   sleep 1.5
@@ -21,7 +28,6 @@ for sig in INT TERM; do
   cat "$work/out.txt"
   [ "$rc" -eq 0 ] || { echo "FAIL: SIG$sig gave exit status $rc"; exit 1; }
   grep -q "stopped cleanly" "$work/out.txt" || { echo "FAIL: no clean stop on SIG$sig"; exit 1; }
-  grep -q "stopping: lidar stale" "$work/out.txt" ||
-    { echo "FAIL: without LiDAR packets the status must say why the robot is stopped"; exit 1; }
+  grep -q "$why" "$work/out.txt" || { echo "FAIL: the status must say '$why'"; exit 1; }
 done
 echo "PASS: clean shutdown on SIGINT and SIGTERM"

@@ -9,7 +9,7 @@ ramp_add_test(NAME test_plan_behaviour SOURCES test_behaviour.cc LIBS ramp_core_
 # inside TBB's partitioner (74 of them, none in planner code).
 ramp_add_test(NAME test_plan_determinism SOURCES test_determinism.cc LIBS ramp_core_plan
               LABELS "cross")
-ramp_add_test(NAME test_plan_no_alloc SOURCES test_no_alloc.cc LIBS ramp_core_plan
+ramp_add_test(NAME test_plan_no_alloc SOURCES test_no_alloc.cc LIBS ramp_core_plan ramp_rt_allocation_counter
               LABELS "cross")
 ramp_add_test(NAME test_plan_params SOURCES test_params.cc LIBS ramp_core_plan
               LABELS "cross")

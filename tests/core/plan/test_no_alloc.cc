@@ -1,28 +1,10 @@
-// After the first cycle, plan() allocates nothing: a global operator new
-// counter in this test binary must not move across later cycles. (TBB's own
+// After the first cycle, plan() allocates nothing: the counting operator new
+// (ramp_rt_allocation_counter, every thread) must not move across later cycles. (TBB's own
 // task memory comes from its pools, not from operator new.)
 #include <gtest/gtest.h>
 
-#include <atomic>
-#include <cstdlib>
-#include <new>
-
 #include "plan_test_maps.hpp"
-
-namespace {
-std::atomic<long> g_news{0};
-}  // namespace
-
-void* operator new(std::size_t n) {
-  g_news.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t n) { return operator new(n); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+#include "ramp/rt/allocation_counter.hpp"
 
 namespace ramp::core {
 namespace {
@@ -38,7 +20,7 @@ TEST(PlannerNoAlloc, PlanAllocatesNothingAfterTheFirstCycle) {
   ASSERT_EQ(planner.plan(map, s, goal), PlanStatus::kOk);
   std::vector<float> controls(planner.steps(), 1.0f);
   const TerrainMap walls = test::flat_map(200, 200, 0.2, CellState::kOccupied);
-  const long before = g_news.load();
+  const long before = static_cast<long>(rt::allocations_total());
   for (int i = 0; i < 5; ++i) {
     (void)planner.plan(map, s, goal);
     (void)planner.evaluate(map, s, goal, controls.data(), controls.data());
@@ -46,7 +28,7 @@ TEST(PlannerNoAlloc, PlanAllocatesNothingAfterTheFirstCycle) {
   // Bad input and an all-infeasible cycle take the stop paths: no allocation either.
   EXPECT_EQ(planner.plan(map, VehicleState{NAN, 0.0, 0.0, 0.0, 0.0}, goal), PlanStatus::kBadInput);
   EXPECT_EQ(planner.plan(walls, s, goal), PlanStatus::kAllInfeasible);
-  EXPECT_EQ(g_news.load() - before, 0);
+  EXPECT_EQ(static_cast<long>(rt::allocations_total()) - before, 0);
 }
 
 TEST(PlannerNoAlloc, ReserveMapMakesEvenTheFirstCycleAllocationFree) {
@@ -54,14 +36,14 @@ TEST(PlannerNoAlloc, ReserveMapMakesEvenTheFirstCycleAllocationFree) {
   Planner planner(p, VehicleParams{}, RiskParams{});
   planner.reserve_map(200, 200);
   const TerrainMap map = test::flat_map(200, 200, 0.2, CellState::kFree);
-  const long before = g_news.load();
+  const long before = static_cast<long>(rt::allocations_total());
   (void)planner.plan(map, VehicleState{5.0, 20.0, 0.0, 0.0, 0.0}, GoalPoint{35.0, 20.0});
   // TBB may set up its arena's worker on first use; count only our code by
   // planning a second, differently sized map that still fits.
   const TerrainMap small = test::flat_map(150, 150, 0.2, CellState::kFree);
-  const long mid = g_news.load();
+  const long mid = static_cast<long>(rt::allocations_total());
   (void)planner.plan(small, VehicleState{5.0, 20.0, 0.0, 0.0, 0.0}, GoalPoint{25.0, 20.0});
-  EXPECT_EQ(g_news.load() - mid, 0);
+  EXPECT_EQ(static_cast<long>(rt::allocations_total()) - mid, 0);
   (void)before;
 }
 
