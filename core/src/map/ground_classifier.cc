@@ -12,6 +12,30 @@ constexpr double kPi = 3.14159265358979323846;
 // Ground band in a cell that also holds a tall object: range noise of the
 // floor returns (HDL-64 / OS1: ~2 cm), not the object's base.
 constexpr float kTallFloorBand = 0.05f;
+
+// Per-point decision, branch-free and vectorised (gathers): the classes of
+// neighbouring returns are close to random for the branch predictor (ground,
+// wall foot, grass). Points with cell < 0 keep cls and height.
+void decide_points(const std::int32_t* __restrict point_cell, std::size_t n,
+                   const float* __restrict z_m, const float* __restrict allowance,
+                   const float* __restrict ref, const float* __restrict envelope, float step,
+                   float band_lo, float band_hi, PointClass* __restrict cls,
+                   float* __restrict height_m) noexcept {
+  for (std::size_t i = 0; i < n; ++i) {
+    const int cell = point_cell[i];
+    const bool in = cell >= 0;
+    const int k = in ? cell : 0;
+    const float allow = allowance[k];
+    const bool has_ground = allow >= 0.0f;
+    const float h = z_m[i] - (has_ground ? ref[k] : envelope[k]);
+    const bool ground = has_ground && h <= allow && h >= -step;
+    const bool obstacle = h >= band_lo && h <= band_hi;
+    const PointClass c =
+        ground ? PointClass::kGround : (obstacle ? PointClass::kObstacle : PointClass::kOther);
+    height_m[i] = in ? h : height_m[i];
+    cls[i] = in ? c : cls[i];
+  }
+}
 }  // namespace
 
 // Slope-limited lower envelopes in place by two chamfer passes (8-neighbourhood):
@@ -242,19 +266,8 @@ void GroundClassifier::classify(const float* x_m, const float* y_m, const float*
 
   // 3. Per-point decision.
   const float band_hi = static_cast<float>(params_.obstacle_max_height_m);
-  // Branch-free: the classes of neighbouring returns are close to random for
-  // the branch predictor (ground, wall foot, grass).
-  for (std::size_t i = 0; i < n; ++i) {
-    const int cell = point_cell_[i];
-    if (cell < 0) continue;
-    const float allow = allowance_[cell];
-    const bool has_ground = allow >= 0.0f;
-    const float h = z_m[i] - (has_ground ? ref_[cell] : envelope_[cell]);
-    height_m[i] = h;
-    const bool ground = has_ground & (h <= allow) & (h >= -step);
-    const bool obstacle = (h >= band_lo) & (h <= band_hi);
-    cls[i] = ground ? PointClass::kGround : (obstacle ? PointClass::kObstacle : PointClass::kOther);
-  }
+  decide_points(point_cell_.data(), n, z_m, allowance_.data(), ref_.data(), envelope_.data(), step,
+                band_lo, band_hi, cls, height_m);
 }
 
 }  // namespace ramp::core

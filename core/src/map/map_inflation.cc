@@ -56,6 +56,8 @@ void RollingTerrainMap::accumulate_ground(std::size_t n) noexcept {
       sum_[ground_cells_] = GroundSum{0, 0.0f, 0.0f, 0.0f};
       ground_col_[ground_cells_] = base_col_ + lc;
       ground_row_[ground_cells_] = base_row_ + lr;
+      ground_sc_[ground_cells_] = window_.wrap_near(base_sc + lc);
+      ground_sr_[ground_cells_] = window_.wrap_near(base_sr + lr);
       ++ground_cells_;
     }
     GroundSum& g = sum_[static_cast<std::uint32_t>(tag)];
@@ -82,8 +84,8 @@ void RollingTerrainMap::inflate_ground() noexcept {
   for (std::size_t j = 0; j < ground_cells_; ++j) {
     const int col = ground_col_[j];
     const int row = ground_row_[j];
-    const int sc = window_.wrap(col);
-    const int sr = window_.wrap(row);
+    const int sc = ground_sc_[j];
+    const int sr = ground_sr_[j];
     const int dy_lo = std::max(-R, row0 - row);
     const int dy_hi = std::min(R, row0 + last - row);
     for (int dy = dy_lo; dy <= dy_hi; ++dy) {

@@ -34,6 +34,8 @@ RollingTerrainMap::RollingTerrainMap(const MapParams& params)
   sum_.assign(cells, GroundSum{0, 0.0f, 0.0f, 0.0f});
   ground_col_.assign(cells, 0);
   ground_row_.assign(cells, 0);
+  ground_sc_.assign(cells, 0);
+  ground_sr_.assign(cells, 0);
 
   const auto np = static_cast<std::size_t>(params.max_points);
   px_.assign(np, 0.0f);

@@ -279,8 +279,8 @@ void RollingTerrainMap::update_terrain() noexcept {
   // the blocks whose cells have a changed cell within the radius.
   int prev_sr = -1, prev_lo = -1, prev_hi = -1;
   for (std::size_t j = 0; j < ground_cells_; ++j) {
-    const int sc = window_.wrap(ground_col_[j]);
-    const int sr = window_.wrap(ground_row_[j]);
+    const int sc = ground_sc_[j];
+    const int sr = ground_sr_[j];
     const std::size_t s = window_.slot_index(sc, sr);
     const GroundSum& g = sum_[j];
     const float inv = 1.0f / static_cast<float>(g.n);

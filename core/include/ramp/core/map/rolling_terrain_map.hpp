@@ -128,6 +128,7 @@ class RollingTerrainMap {
   std::vector<std::uint64_t> cell_tag_;
   std::vector<GroundSum> sum_;                         // by id
   std::vector<std::int32_t> ground_col_, ground_row_;  // by id: global cell
+  std::vector<std::int32_t> ground_sc_, ground_sr_;    // by id: its storage slot column / row
   std::size_t ground_cells_ = 0;
   [[nodiscard]] bool has_ground_now(std::size_t slot) const noexcept {
     return static_cast<std::uint32_t>(cell_tag_[slot] >> 32) == seq_;
