@@ -6,8 +6,9 @@
 
 namespace ramp::core {
 
-// Bins every valid return into its global cell and gathers the ground ones per
-// cell (first touch this update resets the sums, so nothing is cleared up front).
+// Bins every valid return into its global cell, marks the obstacle ones
+// occupied and gathers the ground ones per cell (first touch this update resets
+// the sums, so nothing is cleared up front).
 void RollingTerrainMap::accumulate_ground(std::size_t n) noexcept {
   const float inv_res = static_cast<float>(1.0 / params_.resolution_m);
   const float res = static_cast<float>(params_.resolution_m);
@@ -44,10 +45,17 @@ void RollingTerrainMap::accumulate_ground(std::size_t n) noexcept {
                       static_cast<std::uint32_t>(sc);
     pslot[i] = (valid && inside) ? slot : kOutside;
   }
-  // Pass 2: the ground returns into their cells' sums.
+  // Pass 2: obstacle returns mark their cell occupied (wins over free in
+  // memory; both methods), the ground returns go into their cells' sums.
+  std::uint32_t* occ_seq = occ_seq_.data();
   for (std::size_t i = 0; i < n; ++i) {
-    if (cls[i] != PointClass::kGround || pslot[i] == kOutside) continue;
+    if (pslot[i] == kOutside) continue;
     const std::size_t s = pslot[i];
+    if (cls[i] == PointClass::kObstacle) {
+      occ_seq[s] = seq_;
+      continue;
+    }
+    if (cls[i] != PointClass::kGround) continue;
     const int lc = static_cast<int>(std::floor(px[i] * inv_res));
     const int lr = static_cast<int>(std::floor(py[i] * inv_res));
     std::uint64_t& tag = cell_tag_[s];
@@ -95,14 +103,6 @@ void RollingTerrainMap::inflate_ground() noexcept {
       std::uint32_t* slot_row = free_seq + window_.slot_index(0, window_.wrap_near(sr + dy));
       for (int dx = dx_lo; dx <= dx_hi; ++dx) slot_row[window_.wrap_near(sc + dx)] = seq_;
     }
-  }
-}
-
-// Occupied = cells holding an obstacle-band return (wins over free in memory).
-void RollingTerrainMap::mark_obstacles(std::size_t n) noexcept {
-  for (std::size_t i = 0; i < n; ++i) {
-    if (cls_[i] != PointClass::kObstacle || pslot_[i] == kOutside) continue;
-    occ_seq_[pslot_[i]] = seq_;
   }
 }
 

@@ -2,7 +2,7 @@
 // a 2-D Bresenham line from the sensor's cell to every return clears cells to
 // free (rays longer than raytrace_range_m clear only that far; rays are clipped
 // at the window's edge), then returns in the obstacle band mark occupied
-// (mark_obstacles). The band is measured above the classifier's local ground,
+// (accumulate_ground). The band is measured above the classifier's local ground,
 // not as an absolute z as costmap_2d does: on a 30 deg hill an absolute band
 // would mark the hill itself, and the comparison is about free space.
 #include <algorithm>

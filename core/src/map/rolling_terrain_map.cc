@@ -168,7 +168,6 @@ MapUpdateStatus RollingTerrainMap::update(const ScanSlice& slice,
   } else {
     inflate_ground();
   }
-  mark_obstacles(n);
   update_terrain();
   apply_memory();
   ++counters_.updates;

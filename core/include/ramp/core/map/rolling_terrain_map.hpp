@@ -83,7 +83,6 @@ class RollingTerrainMap {
   void accumulate_ground(std::size_t n) noexcept;
   void inflate_ground() noexcept;
   void raytrace(std::size_t n) noexcept;
-  void mark_obstacles(std::size_t n) noexcept;
   void update_terrain() noexcept;
   void apply_memory() noexcept;
   void clear_slot(std::size_t slot) noexcept;
