@@ -15,7 +15,7 @@ constexpr float kTallFloorBand = 0.05f;
 
 // Per-point decision, branch-free and vectorised (gathers): the classes of
 // neighbouring returns are close to random for the branch predictor (ground,
-// wall foot, grass). Points with cell < 0 keep cls and height.
+// wall foot, grass). Points with cell < 0 keep cls and get a NaN height.
 void decide_points(const std::int32_t* __restrict point_cell, std::size_t n,
                    const float* __restrict z_m, const float* __restrict allowance,
                    const float* __restrict ref, const float* __restrict envelope, float step,
@@ -32,7 +32,7 @@ void decide_points(const std::int32_t* __restrict point_cell, std::size_t n,
     const bool obstacle = h >= band_lo && h <= band_hi;
     const PointClass c =
         ground ? PointClass::kGround : (obstacle ? PointClass::kObstacle : PointClass::kOther);
-    height_m[i] = in ? h : height_m[i];
+    height_m[i] = in ? h : NAN;  // no cell (dropped, or off the grid): no height
     cls[i] = in ? c : cls[i];
   }
 }

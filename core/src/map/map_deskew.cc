@@ -14,7 +14,7 @@ namespace {
 void transform_run(const LidarPoint* __restrict pts, std::size_t n, const Eigen::Matrix3f& R,
                    const Eigen::Vector3f& T, float min_r2, float t_lo_s, float t_hi_s,
                    float* __restrict px, float* __restrict py, float* __restrict pz,
-                   float* __restrict hm, PointClass* __restrict cls, std::uint64_t& bad_out,
+                   PointClass* __restrict cls, std::uint64_t& bad_out,
                    std::uint64_t& close_out, std::uint64_t& clamp_out) noexcept {
   const float r00 = R(0, 0), r01 = R(0, 1), r02 = R(0, 2), r10 = R(1, 0), r11 = R(1, 1),
               r12 = R(1, 2), r20 = R(2, 0), r21 = R(2, 1), r22 = R(2, 2);
@@ -30,7 +30,6 @@ void transform_run(const LidarPoint* __restrict pts, std::size_t n, const Eigen:
     bad += !finite;
     close += near;
     clamp += ok && (t < t_lo_s || t > t_hi_s);
-    hm[k] = NAN;
     px[k] = ok ? r00 * x + r01 * y + r02 * z + tx : 0.0f;
     py[k] = ok ? r10 * x + r11 * y + r12 * z + ty : 0.0f;
     pz[k] = ok ? r20 * x + r21 * y + r22 * z + tz : 0.0f;
@@ -53,7 +52,6 @@ void RollingTerrainMap::deskew(const ScanSlice& slice, std::size_t n, float t_lo
     float* __restrict px = px_.data();
     float* __restrict py = py_.data();
     float* __restrict pz = pz_.data();
-    float* __restrict hm = height_m_.data();
     PointClass* __restrict cls = cls_.data();
     // Pose bin of every point (its time; NaN gives bin 0, the point is dropped below).
     for (std::size_t i = begin; i < end; ++i) {
@@ -68,7 +66,7 @@ void RollingTerrainMap::deskew(const ScanSlice& slice, std::size_t n, float t_lo
       while (j < end && bin_[j] == b) ++j;
       const Eigen::Matrix3f& R = poses_.rotation(b);
       const Eigen::Vector3f& T = poses_.translation(b);
-      transform_run(pts + i, j - i, R, T, min_r2, t_lo_s, t_hi_s, px + i, py + i, pz + i, hm + i,
+      transform_run(pts + i, j - i, R, T, min_r2, t_lo_s, t_hi_s, px + i, py + i, pz + i,
                     cls + i, bad, close, clamp);
       i = j;
     }

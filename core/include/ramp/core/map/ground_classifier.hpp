@@ -37,7 +37,8 @@ class GroundClassifier {
 
   // Points (n <= max_points) in a gravity-aligned frame, z up; the grid is
   // centred on (centre_x_m, centre_y_m). Points whose cls is kInvalid on entry
-  // are skipped. Writes cls and height_m (above the local ground; NaN if none).
+  // are skipped (their height is set NaN). Writes cls and height_m (above the
+  // local ground; NaN if none).
   void classify(const float* x_m, const float* y_m, const float* z_m, std::size_t n,
                 float centre_x_m, float centre_y_m, PointClass* cls, float* height_m) noexcept;
 
