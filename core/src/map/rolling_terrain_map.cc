@@ -2,6 +2,7 @@
 #include "ramp/core/map/rolling_terrain_map.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstring>
 #include <stdexcept>
@@ -128,11 +129,15 @@ MapUpdateStatus RollingTerrainMap::update(const ScanSlice& slice,
   base_x_m_ = base_col_ * params_.resolution_m;
   base_y_m_ = base_row_ * params_.resolution_m;
   base_z_m_ = start.translation_m.z();
-  float span_s = 0.0f;
+  // Latest finite positive time stamp. Non-negative floats order like their
+  // bit patterns, and negatives, infinities and NaNs all compare above +inf's
+  // pattern: an integer max, which vectorises.
+  std::uint32_t span_bits = 0;
   for (std::size_t i = 0; i < n; ++i) {
-    const float t = slice.points[i].time_s;
-    if (std::isfinite(t) && t > span_s) span_s = t;
+    const auto u = std::bit_cast<std::uint32_t>(slice.points[i].time_s);
+    span_bits = std::max(span_bits, u < 0x7f800000u ? u : 0u);
   }
+  const float span_s = std::bit_cast<float>(span_bits);
   std::size_t clamped_bins = 0;  // counted per point in deskew()
   (void)poses_.build(sensor_poses, slice.scan_start_s, span_s,
                      Eigen::Vector3d(base_x_m_, base_y_m_, base_z_m_), clamped_bins);

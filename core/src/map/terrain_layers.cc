@@ -289,20 +289,19 @@ void RollingTerrainMap::update_terrain() noexcept {
     mean_dy_m_[s] = g.dy_m * inv;
     mean_z_m_[s] = g.z_m * inv + z0;
     if (all_dirty) continue;
+    // Mark the blocks of this row within the radius; the rows within it are
+    // looked up below (one store per cell instead of one per row of the disc).
     const int b_lo = window_.wrap_near(sc - nr) / kNormalBlock;
     const int b_hi = window_.wrap_near(sc + nr) / kNormalBlock;
     if (sr == prev_sr && b_lo == prev_lo && b_hi == prev_hi) continue;
     prev_sr = sr, prev_lo = b_lo, prev_hi = b_hi;
-    for (int dr = -nr; dr <= nr; ++dr) {
-      std::uint32_t* flags =
-          normal_dirty_.data() + static_cast<std::size_t>(window_.wrap_near(sr + dr)) *
-                                     static_cast<std::size_t>(nb);
-      if (b_lo <= b_hi) {
-        for (int b = b_lo; b <= b_hi; ++b) flags[b] = seq_;
-      } else {
-        for (int b = b_lo; b < nb; ++b) flags[b] = seq_;
-        for (int b = 0; b <= b_hi; ++b) flags[b] = seq_;
-      }
+    std::uint32_t* flags = normal_dirty_.data() + static_cast<std::size_t>(sr) *
+                                                      static_cast<std::size_t>(nb);
+    if (b_lo <= b_hi) {
+      for (int b = b_lo; b <= b_hi; ++b) flags[b] = seq_;
+    } else {
+      for (int b = b_lo; b < nb; ++b) flags[b] = seq_;
+      for (int b = 0; b <= b_hi; ++b) flags[b] = seq_;
     }
   }
   // Normals in storage order (row by row), not scan order: the neighbourhoods
@@ -314,9 +313,20 @@ void RollingTerrainMap::update_terrain() noexcept {
     for (std::size_t srow = begin; srow < end; ++srow) {
       const int sr = static_cast<int>(srow);
       const int row = window_.origin_row() + (sr - first_row + side) % side;
-      const std::uint32_t* flags = normal_dirty_.data() + srow * static_cast<std::size_t>(nb);
+      // A block needs its normals if a changed cell within the radius marked
+      // it in one of the rows within the radius.
+      bool dirty[kMaxBlocks];
+      for (int b = 0; b < nb; ++b) dirty[b] = all_dirty;
+      if (!all_dirty) {
+        for (int dr = -nr; dr <= nr; ++dr) {
+          const std::uint32_t* flags =
+              normal_dirty_.data() + static_cast<std::size_t>(window_.wrap_near(sr + dr)) *
+                                         static_cast<std::size_t>(nb);
+          for (int b = 0; b < nb; ++b) dirty[b] = dirty[b] || flags[b] == seq_;
+        }
+      }
       for (int b = 0; b < nb; ++b) {
-        if (!all_dirty && flags[b] != seq_) continue;
+        if (!dirty[b]) continue;
         const int b0 = b * kNormalBlock;
         const int b1 = std::min(b0 + kNormalBlock, side);
         // The 16-lane path needs every tap inside the storage row and no

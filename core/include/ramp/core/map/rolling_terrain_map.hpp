@@ -108,9 +108,11 @@ class RollingTerrainMap {
   // normal's sums need no test), offsets from the cell centre, z in odom.
   std::vector<float> mean_w_, mean_dx_m_, mean_dy_m_, mean_z_m_;
   // Normals are recomputed for the supported cells of the 16-cell column blocks
-  // within normal_radius of a cell that got ground this update (stamp == seq_):
-  // a cell's normal follows its neighbours' changes.
+  // within normal_radius of a cell that got ground this update: a cell's normal
+  // follows its neighbours' changes. A changed cell stamps (seq_) the blocks of
+  // its own row within the radius; the rows within the radius are read back.
   static constexpr int kNormalBlock = 16;
+  static constexpr int kMaxBlocks = 8192 / kNormalBlock;  // side <= 8192
   std::vector<std::uint32_t> normal_dirty_;  // per storage row x column block
   int normal_blocks_ = 0;                    // column blocks per row
   void update_normals_block(int sr, int row, int b0, int first_col) noexcept;
