@@ -1,4 +1,5 @@
 // Deskewing: every return into odom with the pose at its own timestamp.
+#include <algorithm>
 #include <atomic>
 #include <cfloat>
 #include <cmath>
@@ -53,9 +54,16 @@ void RollingTerrainMap::deskew(const ScanSlice& slice, std::size_t n, float t_lo
     float* __restrict py = py_.data();
     float* __restrict pz = pz_.data();
     PointClass* __restrict cls = cls_.data();
-    // Pose bin of every point (its time; NaN gives bin 0, the point is dropped below).
-    for (std::size_t i = begin; i < end; ++i) {
-      bin_[i] = static_cast<std::uint16_t>(poses_.bin_of(pts[i].time_s));
+    // Pose bin of every point (its time; NaN gives bin 0, the point is dropped
+    // below). update() binned them at the configured step already.
+    std::uint16_t* bin = bin_.data();
+    if (poses_.configured_step()) {
+      const auto last = static_cast<std::uint16_t>(poses_.bins() - 1);
+      for (std::size_t i = begin; i < end; ++i) bin[i] = std::min(bin[i], last);
+    } else {
+      for (std::size_t i = begin; i < end; ++i) {
+        bin[i] = static_cast<std::uint16_t>(poses_.bin_of(pts[i].time_s));
+      }
     }
     // Runs of points in one bin (a scan is in time order: runs of hundreds)
     // share the transform: branch-free, vectorised loop per run. A dropped

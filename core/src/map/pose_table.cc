@@ -46,6 +46,7 @@ bool PoseTable::build(std::span<const StampedPose> history, double start_s, doub
   double step = step_s_;
   const double span = std::isfinite(span_s) && span_s > 0.0 ? span_s : 0.0;
   std::size_t bins = static_cast<std::size_t>(span / step) + 1;
+  configured_step_ = bins <= capacity;
   if (bins > capacity) {
     bins = capacity;
     step = span / static_cast<double>(bins);

@@ -129,13 +129,24 @@ MapUpdateStatus RollingTerrainMap::update(const ScanSlice& slice,
   base_x_m_ = base_col_ * params_.resolution_m;
   base_y_m_ = base_row_ * params_.resolution_m;
   base_z_m_ = start.translation_m.z();
-  // Latest finite positive time stamp. Non-negative floats order like their
-  // bit patterns, and negatives, infinities and NaNs all compare above +inf's
-  // pattern: an integer max, which vectorises.
+  // One pass over the points' times: the scan's time span (latest finite
+  // positive stamp: non-negative floats order like their bit patterns, and
+  // negatives, infinities and NaNs all compare above +inf's pattern, so it is
+  // an integer max) and each point's pose bin at the configured step. deskew()
+  // clamps the bins to the table, or redoes them if the span needs a longer step.
   std::uint32_t span_bits = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    const auto u = std::bit_cast<std::uint32_t>(slice.points[i].time_s);
-    span_bits = std::max(span_bits, u < 0x7f800000u ? u : 0u);
+  {
+    const float inv_step = static_cast<float>(1.0 / params_.deskew_step_s);
+    const auto last_bin = static_cast<float>(poses_.capacity() - 1);
+    const LidarPoint* pts = slice.points;
+    std::uint16_t* bin = bin_.data();
+    for (std::size_t i = 0; i < n; ++i) {
+      const float t = pts[i].time_s;
+      const auto u = std::bit_cast<std::uint32_t>(t);
+      span_bits = std::max(span_bits, u < 0x7f800000u ? u : 0u);
+      const float b = t * inv_step;
+      bin[i] = static_cast<std::uint16_t>(b > 0.0f ? std::min(b, last_bin) : 0.0f);
+    }
   }
   const float span_s = std::bit_cast<float>(span_bits);
   std::size_t clamped_bins = 0;  // counted per point in deskew()

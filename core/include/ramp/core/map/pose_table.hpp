@@ -41,6 +41,9 @@ class PoseTable {
     return translation_[bin];
   }
   [[nodiscard]] std::size_t bins() const noexcept { return bins_; }
+  [[nodiscard]] std::size_t capacity() const noexcept { return rotation_.size(); }
+  // False when the last build() had to grow the step (span over capacity bins).
+  [[nodiscard]] bool configured_step() const noexcept { return configured_step_; }
 
   // Pose at absolute time t_s by interpolation of a sorted history; clamps at
   // the ends (sets `clamped`). Precondition: history non-empty.
@@ -53,6 +56,7 @@ class PoseTable {
   std::size_t bins_ = 1;
   double step_s_;
   float inv_step_ = 1.0f;
+  bool configured_step_ = true;
 };
 
 }  // namespace ramp::core
