@@ -66,5 +66,30 @@ TEST(MapRobustness, PointsOutsideThePoseHistoryUseTheNearestPoseAndAreCounted) {
   EXPECT_EQ(map.counters().points_pose_clamped, 1u);
 }
 
+// A slice longer than the pose table at the configured step (1 s > 1024 x
+// 0.5 ms: the step grows) with its points out of time order: every return is
+// still put where the world is, with the pose at its own time.
+TEST(MapRobustness, LongAndUnorderedSlicesAreDeskewedPerPoint) {
+  RollingTerrainMap map(MapParams{});
+  // Sensor moving at 1 m/s along x; every return is the same world point (8, 1, 0).
+  std::vector<LidarPoint> pts;
+  for (int k = 0; k < 200; ++k) {
+    const float t = static_cast<float>((k * 37) % 200) * 0.005f;  // scrambled, [0, 1) s
+    pts.push_back(LidarPoint{8.0f - t, 1.0f, -1.7f, 0, t, 0, 0, 0});
+  }
+  std::vector<StampedPose> history = {{0.0, {}}, {1.0, {}}};
+  history[0].pose.translation_m = Eigen::Vector3d(0, 0, 1.7);
+  history[1].pose.translation_m = Eigen::Vector3d(1, 0, 1.7);
+  ASSERT_EQ(map.update({pts.data(), pts.size(), 0.0}, history), MapUpdateStatus::kOk);
+  const auto v = map.last_points();
+  ASSERT_EQ(v.x_m.size(), pts.size());
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    EXPECT_NEAR(v.x_m[i] + v.origin_x_m, 8.0, 0.01) << i;
+    EXPECT_NEAR(v.y_m[i] + v.origin_y_m, 1.0, 0.01) << i;
+    EXPECT_NEAR(v.z_m[i] + v.origin_z_m, 0.0, 0.01) << i;
+  }
+  EXPECT_EQ(map.counters().points_pose_clamped, 0u);
+}
+
 }  // namespace
 }  // namespace ramp::core
