@@ -123,6 +123,8 @@ void GroundClassifier::classify(const float* x_m, const float* y_m, const float*
   const auto side_u = static_cast<unsigned>(side_);
 
   // 1. Two lowest returns per cell.
+  int run_cell = -1;
+  CellStats st{kInf, kInf, -kInf};
   for (std::size_t i = 0; i < n; ++i) {
     point_cell_[i] = -1;
     if (cls[i] == PointClass::kInvalid) continue;
@@ -137,13 +139,20 @@ void GroundClassifier::classify(const float* x_m, const float* y_m, const float*
     }
     const int cell = r * side_ + c;
     point_cell_[i] = cell;
+    // Consecutive returns mostly fall in the same cell: keep its statistics
+    // in registers for the run (no store-to-load chain through memory).
+    if (cell != run_cell) {
+      if (run_cell >= 0) stats_[static_cast<std::size_t>(run_cell)] = st;
+      run_cell = cell;
+      st = stats_[static_cast<std::size_t>(cell)];
+    }
     const float z = z_m[i];
-    CellStats& st = stats_[static_cast<std::size_t>(cell)];
     st.high = std::max(st.high, z);
     const float lo = std::min(st.low1, z);
     st.low2 = std::min(st.low2, std::max(st.low1, z));
     st.low1 = lo;
   }
+  if (run_cell >= 0) stats_[static_cast<std::size_t>(run_cell)] = st;
 
   // Reference height: ignore a lone return far under the rest of its cell.
   const float step = static_cast<float>(params_.max_step_height_m);

@@ -48,6 +48,19 @@ void RollingTerrainMap::accumulate_ground(std::size_t n) noexcept {
   // Pass 2: obstacle returns mark their cell occupied (wins over free in
   // memory; both methods), the ground returns go into their cells' sums.
   std::uint32_t* occ_seq = occ_seq_.data();
+  std::size_t run_slot = kOutside;
+  std::uint32_t run_id = 0;
+  float run_cx = 0.0f, run_cy = 0.0f;
+  GroundSum run{0, 0.0f, 0.0f, 0.0f};
+  auto flush = [&] {
+    if (run.n == 0) return;
+    GroundSum& g = sum_[run_id];
+    g.n += run.n;
+    g.dx_m += run.dx_m;
+    g.dy_m += run.dy_m;
+    g.z_m += run.z_m;
+    run = GroundSum{0, 0.0f, 0.0f, 0.0f};
+  };
   for (std::size_t i = 0; i < n; ++i) {
     if (pslot[i] == kOutside) continue;
     const std::size_t s = pslot[i];
@@ -56,24 +69,33 @@ void RollingTerrainMap::accumulate_ground(std::size_t n) noexcept {
       continue;
     }
     if (cls[i] != PointClass::kGround) continue;
-    const int lc = static_cast<int>(std::floor(px[i] * inv_res));
-    const int lr = static_cast<int>(std::floor(py[i] * inv_res));
-    std::uint64_t& tag = cell_tag_[s];
-    if (static_cast<std::uint32_t>(tag >> 32) != seq_) {
-      tag = (static_cast<std::uint64_t>(seq_) << 32) | ground_cells_;
-      sum_[ground_cells_] = GroundSum{0, 0.0f, 0.0f, 0.0f};
-      ground_col_[ground_cells_] = base_col_ + lc;
-      ground_row_[ground_cells_] = base_row_ + lr;
-      ground_sc_[ground_cells_] = window_.wrap_near(base_sc + lc);
-      ground_sr_[ground_cells_] = window_.wrap_near(base_sr + lr);
-      ++ground_cells_;
+    // Consecutive ground returns often share a cell: sum the run in
+    // registers and add it once.
+    if (s != run_slot) {
+      flush();
+      const int lc = static_cast<int>(std::floor(px[i] * inv_res));
+      const int lr = static_cast<int>(std::floor(py[i] * inv_res));
+      run_slot = s;
+      std::uint64_t& tag = cell_tag_[s];
+      if (static_cast<std::uint32_t>(tag >> 32) != seq_) {
+        tag = (static_cast<std::uint64_t>(seq_) << 32) | ground_cells_;
+        sum_[ground_cells_] = GroundSum{0, 0.0f, 0.0f, 0.0f};
+        ground_col_[ground_cells_] = base_col_ + lc;
+        ground_row_[ground_cells_] = base_row_ + lr;
+        ground_sc_[ground_cells_] = window_.wrap_near(base_sc + lc);
+        ground_sr_[ground_cells_] = window_.wrap_near(base_sr + lr);
+        ++ground_cells_;
+      }
+      run_id = static_cast<std::uint32_t>(tag);
+      run_cx = (static_cast<float>(lc) + 0.5f) * res;
+      run_cy = (static_cast<float>(lr) + 0.5f) * res;
     }
-    GroundSum& g = sum_[static_cast<std::uint32_t>(tag)];
-    g.dx_m += px[i] - (static_cast<float>(lc) + 0.5f) * res;
-    g.dy_m += py[i] - (static_cast<float>(lr) + 0.5f) * res;
-    g.z_m += pz_[i];
-    ++g.n;
+    run.dx_m += px[i] - run_cx;
+    run.dy_m += py[i] - run_cy;
+    run.z_m += pz_[i];
+    ++run.n;
   }
+  flush();
   counters_.points_out_of_map += out;
   counters_.points_ground += ground;
   counters_.points_obstacle += obstacle;
