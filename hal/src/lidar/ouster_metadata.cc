@@ -1,5 +1,6 @@
 #include "ramp/hal/lidar/ouster_metadata.hpp"
 
+#include <cmath>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
@@ -7,6 +8,18 @@
 #include "ramp/hal/lidar/json_value.hpp"
 
 namespace ramp::hal {
+namespace {
+
+// A metadata integer: finite, whole and within a sane range, or a clear error
+// (a double outside int's range is undefined behaviour to cast).
+int metadata_int(double v, const char* key) {
+  if (!std::isfinite(v) || v != std::floor(v) || v < -1e6 || v > 1e6) {
+    throw std::runtime_error(std::string("metadata: ") + key + " must be an integer in [-1e6, 1e6]");
+  }
+  return static_cast<int>(v);
+}
+
+}  // namespace
 
 OusterMetadata parse_ouster_metadata(const std::string& json_text) {
   const JsonValue root = JsonValue::parse(json_text);
@@ -14,19 +27,19 @@ OusterMetadata parse_ouster_metadata(const std::string& json_text) {
   // Firmware 2.x nests the layout in data_format; the profile key is absent
   // before 2.2 (LEGACY only).
   const JsonValue& df = root.at("data_format");
-  m.pixels_per_column = static_cast<int>(df.at("pixels_per_column").as_number());
-  m.columns_per_packet = static_cast<int>(df.at("columns_per_packet").as_number());
-  m.columns_per_frame = static_cast<int>(df.at("columns_per_frame").as_number());
+  m.pixels_per_column = metadata_int(df.at("pixels_per_column").as_number(), "pixels_per_column");
+  m.columns_per_packet = metadata_int(df.at("columns_per_packet").as_number(), "columns_per_packet");
+  m.columns_per_frame = metadata_int(df.at("columns_per_frame").as_number(), "columns_per_frame");
   if (const JsonValue* w = df.find("column_window")) {
     const auto v = w->as_numbers();
     if (v.size() != 2) throw std::runtime_error("metadata: column_window needs 2 numbers");
-    m.column_first = static_cast<int>(v[0]);
-    m.column_last = static_cast<int>(v[1]);
+    m.column_first = metadata_int(v[0], "column_window");
+    m.column_last = metadata_int(v[1], "column_window");
   } else {
     m.column_last = m.columns_per_frame - 1;
   }
   if (const JsonValue* s = df.find("pixel_shift_by_row")) {
-    for (double d : s->as_numbers()) m.pixel_shift_by_row.push_back(static_cast<int>(d));
+    for (double d : s->as_numbers()) m.pixel_shift_by_row.push_back(metadata_int(d, "pixel_shift_by_row"));
   }
   if (const JsonValue* p = df.find("udp_profile_lidar")) {
     const std::string& name = p->as_string();

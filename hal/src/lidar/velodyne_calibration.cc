@@ -140,7 +140,12 @@ VelodyneCalibration parse_velodyne_calibration(const std::string& text) {
     long id = static_cast<long>(r);
     for (const auto& [key, value] : records[r]) {
       if (key == "laser_id") {
-        id = static_cast<long>(to_double(key, value));
+        const double d = to_double(key, value);
+        // Range-check before the cast: a huge double does not fit a long.
+        if (d < 0.0 || d >= static_cast<double>(records.size()) || d != std::floor(d)) {
+          throw std::runtime_error("calibration: laser_id '" + value + "' is not a laser index");
+        }
+        id = static_cast<long>(d);
       } else if (key == "rot_correction") {
         l.rot_correction_rad = to_double(key, value);
       } else if (key == "vert_correction") {

@@ -28,9 +28,7 @@ class SpscRing {
   // Configuration time only: allocates capacity + 1 slots (one stays empty to
   // tell full from empty). Throws std::invalid_argument on capacity 0.
   explicit SpscRing(std::size_t capacity)
-      : slots_(capacity + 1), storage_(allocate(slots_)) {
-    if (capacity == 0) throw std::invalid_argument("SpscRing capacity must be > 0");
-  }
+      : slots_(checked(capacity) + 1), storage_(allocate(slots_)) {}
   ~SpscRing() {
     while (front() != nullptr) pop();
     ::operator delete(storage_, std::align_val_t{alignof(Slot)});
@@ -99,6 +97,10 @@ class SpscRing {
   struct alignas(T) Slot {
     unsigned char bytes[sizeof(T)];
   };
+  static std::size_t checked(std::size_t capacity) {
+    if (capacity == 0) throw std::invalid_argument("SpscRing capacity must be > 0");
+    return capacity;
+  }
   static Slot* allocate(std::size_t n) {
     return static_cast<Slot*>(::operator new(n * sizeof(Slot), std::align_val_t{alignof(Slot)}));
   }
