@@ -244,7 +244,9 @@ TEST(PlannerBehaviour, GoalBehindAWallGivesAStop) {
     EXPECT_EQ(stats(tr).occupied, 0);
     // It ends where it can still brake to a stop short of the wall.
     const TrajectoryPoint& end = tr.points.back();
-    EXPECT_LT(end.x_m + end.v_mps * std::abs(end.v_mps) / (2.0 * 4.0), 20.0);
+    // (The braking path follows the end heading, not the x axis.)
+    EXPECT_LT(end.x_m + std::cos(end.yaw_rad) * end.v_mps * std::abs(end.v_mps) / (2.0 * 4.0),
+              20.0);
   }
   {
     // Driving it for 8 s: 0.1 s per cycle, the plan warm-started.
