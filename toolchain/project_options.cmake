@@ -8,6 +8,11 @@ add_library(ramp_options INTERFACE)
 target_compile_features(ramp_options INTERFACE cxx_std_20)
 target_compile_options(ramp_options INTERFACE -Wall -Wextra -Wpedantic -Wshadow
   -Wno-missing-field-initializers $<$<BOOL:${RAMP_WERROR}>:-Werror>)
+# The planner asks clang to vectorise its rollout loops; at -O1 (sanitizer
+# builds) clang declines and says so. That is expected there, not an error.
+if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  target_compile_options(ramp_options INTERFACE -Wno-pass-failed)
+endif()
 if(RAMP_NATIVE_ARCH AND NOT CMAKE_CROSSCOMPILING)
   target_compile_options(ramp_options INTERFACE -march=native)
 endif()

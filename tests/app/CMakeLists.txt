@@ -24,3 +24,10 @@ ramp_add_test(NAME test_stack_replay SOURCES test_stack_replay.cc LIBS ramp_app 
 add_test(NAME cli_signal_shutdown
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_signal_shutdown.sh $<TARGET_FILE:ramp> ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli_signal_shutdown PROPERTIES LABELS "unit;e2e" TIMEOUT 60)
+
+# Fuzzers for the parsers of the app layer: the configuration loader and the
+# files the offline tools read. Seeds: the shipped configs and test files.
+ramp_add_fuzzer(NAME fuzz_app_settings SOURCES fuzz/fuzz_settings.cc LIBS ramp_app SECONDS 20
+                CORPUS ${PROJECT_SOURCE_DIR}/config ${CMAKE_CURRENT_SOURCE_DIR}/data)
+ramp_add_fuzzer(NAME fuzz_app_file_readers SOURCES fuzz/fuzz_file_readers.cc LIBS ramp_app
+                SECONDS 20 CORPUS ${CMAKE_CURRENT_SOURCE_DIR}/data)
