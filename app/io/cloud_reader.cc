@@ -147,7 +147,7 @@ std::vector<std::uint32_t> read_labels(const std::string& path) {
   const std::string bytes = slurp(path);
   if (bytes.size() % 4 != 0) fail(path, "size is not a multiple of 4 bytes (uint32 labels)");
   std::vector<std::uint32_t> labels(bytes.size() / 4);
-  std::memcpy(labels.data(), bytes.data(), bytes.size());
+  if (!bytes.empty()) std::memcpy(labels.data(), bytes.data(), bytes.size());  // empty: data() may be null
   return labels;
 }
 
