@@ -77,6 +77,14 @@ std::vector<core::LidarPoint> read_pcd(const std::string& path) {
       counts.size() != fields.size()) {
     fail(path, "FIELDS, SIZE, TYPE and COUNT disagree");
   }
+  for (std::size_t f = 0; f < fields.size(); ++f) {
+    if (sizes[f] <= 0 || sizes[f] > 8 || counts[f] <= 0 || counts[f] > 65536) {
+      fail(path, "field " + fields[f] + " has a bad SIZE or COUNT");
+    }
+  }
+  // Every point takes at least one byte of the file: a POINTS count beyond
+  // that is a corrupt header, refused before anything is allocated.
+  if (points > bytes.size()) fail(path, "POINTS exceeds what the file can hold");
   // Byte offset (binary) and token index (ascii) of each field we use.
   int want[4] = {-1, -1, -1, -1};
   std::vector<std::size_t> byte_at(fields.size()), token_at(fields.size());

@@ -16,6 +16,16 @@ namespace {
   throw std::runtime_error(path + ": " + why);
 }
 
+// Bytes left from the current read position to the end of the file: sizes
+// read from a header are checked against it before anything is allocated.
+std::size_t remaining_bytes(std::ifstream& in) {
+  const auto here = in.tellg();
+  in.seekg(0, std::ios::end);
+  const auto end = in.tellg();
+  in.seekg(here);
+  return here < 0 || end < here ? 0 : static_cast<std::size_t>(end - here);
+}
+
 std::ofstream open_out(const std::string& path) {
   std::ofstream out(path, std::ios::binary);
   if (!out) fail(path, "cannot open for writing");
@@ -150,6 +160,7 @@ std::vector<std::uint8_t> read_pgm(const std::string& path, int& width, int& hei
     fail(path, "malformed PGM header");
   }
   if (width <= 0 || height <= 0 || width > 100000 || height > 100000) fail(path, "bad PGM size");
+  if (static_cast<std::size_t>(width) * height > remaining_bytes(in)) fail(path, "PGM data truncated");
   std::vector<std::uint8_t> pixels(static_cast<std::size_t>(width) * height);
   in.read(reinterpret_cast<char*>(pixels.data()), static_cast<std::streamsize>(pixels.size()));
   if (in.gcount() != static_cast<std::streamsize>(pixels.size())) fail(path, "PGM data truncated");
@@ -180,6 +191,7 @@ std::vector<float> read_npy_f32(const std::string& path, int& rows, int& cols) {
                  (static_cast<unsigned char>(more[0]) << 16) |
                  (static_cast<std::size_t>(static_cast<unsigned char>(more[1])) << 24);
   }
+  if (header_len > 65536 || header_len > remaining_bytes(in)) fail(path, "bad .npy header length");
   std::string header(header_len, '\0');
   in.read(header.data(), static_cast<std::streamsize>(header_len));
   if (!in) fail(path, "truncated .npy header");
@@ -192,6 +204,9 @@ std::vector<float> read_npy_f32(const std::string& path, int& rows, int& cols) {
   char comma = 0;
   if (!(shape >> rows >> comma >> cols) || comma != ',' || rows < 0 || cols < 0) {
     fail(path, "shape must be 2-D");
+  }
+  if (static_cast<double>(rows) * cols * sizeof(float) > static_cast<double>(remaining_bytes(in))) {
+    fail(path, "npy data truncated");
   }
   std::vector<float> data(static_cast<std::size_t>(rows) * cols);
   in.read(reinterpret_cast<char*>(data.data()),
