@@ -24,3 +24,5 @@ set(CMAKE_FIND_ROOT_PATH_MODE_PACKAGE BOTH)
 set(CMAKE_CROSSCOMPILING_EMULATOR qemu-aarch64-static;-L;/)
 # Jetson Orin / Xavier: ARMv8.2-A.
 set(CMAKE_CXX_FLAGS_INIT "-march=armv8.2-a")
+# pkg-config (libpcap for hal) must describe the arm64 libraries, not the host's.
+set(ENV{PKG_CONFIG_LIBDIR} "/usr/lib/aarch64-linux-gnu/pkgconfig:/usr/share/pkgconfig")
