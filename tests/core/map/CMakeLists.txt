@@ -2,7 +2,7 @@
 ramp_add_test(NAME test_map_core
   SOURCES test_grid_window.cc test_map_scenes.cc test_map_robustness.cc test_map_alloc.cc
           test_ground_real.cc
-  LIBS ramp_core_map LABELS "cross")
+  LIBS ramp_core_map ramp_rt_allocation_counter LABELS "cross")
 if(TARGET ramp_app)
   ramp_add_test(NAME test_cmd_map SOURCES test_cmd_map.cc LIBS ramp_app)
 endif()

@@ -1,29 +1,12 @@
-// One map update allocates nothing after the first: a global operator new
-// counter over this test binary.
+// One map update allocates nothing after the first: the counting operator new
+// of ramp_rt_allocation_counter (every thread) over this test binary.
 #include <gtest/gtest.h>
 
-#include <atomic>
-#include <cstdlib>
-#include <new>
 #include <vector>
 
 #include "ramp/core/map/rolling_terrain_map.hpp"
+#include "ramp/rt/allocation_counter.hpp"
 #include "sim_lidar.hpp"
-
-namespace {
-std::atomic<long> g_allocations{0};
-}
-
-void* operator new(std::size_t n) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t n) { return operator new(n); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
 
 namespace ramp::core {
 namespace {
@@ -45,13 +28,13 @@ void expect_no_allocation_after_first(MapMethod method) {
   TerrainMap tm;
   map.prepare(tm);
   ASSERT_EQ(map.update({pts.data(), pts.size(), 0.0}, history), MapUpdateStatus::kOk);
-  const long before = g_allocations.load();
+  const long before = static_cast<long>(rt::allocations_total());
   for (int k = 1; k < 20; ++k) {  // moving: recentring included
     const double t = 0.5 * k;
     ASSERT_EQ(map.update({pts.data(), pts.size(), t}, history), MapUpdateStatus::kOk);
     ASSERT_TRUE(map.export_to(tm));
   }
-  EXPECT_EQ(g_allocations.load() - before, 0);
+  EXPECT_EQ(static_cast<long>(rt::allocations_total()) - before, 0);
 }
 
 TEST(MapAlloc, InflationUpdateAllocatesNothingAfterTheFirst) {
