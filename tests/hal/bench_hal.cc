@@ -13,6 +13,7 @@
 #include <thread>
 #include <vector>
 
+#include "loopback_driver.hpp"
 #include "ramp/hal/lidar/lidar_driver.hpp"
 #include "ramp/hal/lidar/ouster_decoder.hpp"
 #include "ramp/hal/lidar/velodyne_decoder.hpp"
@@ -136,17 +137,9 @@ void BM_UdpLoopbackVlp32c10x(benchmark::State& state) {
   const int total = static_cast<int>(2e9 / period_ns);
   std::uint64_t sent_all = 0, received_all = 0, drops_all = 0;
   for (auto _ : state) {
-    UdpReceiverConfig rc;
-    rc.bind_address = "127.0.0.1";
-    rc.ports = {0};
-    rc.poll_timeout_ms = 300;
-    auto rx = std::make_unique<UdpReceiver>(rc);
-    const int port = rx->bound_port(0);
-    LidarParams p;
-    p.model = LidarModel::kVlp32c;
-    p.data_port = port;
-    p.position_port = 0;
-    LidarDriver driver(p, std::move(rx));
+    auto loop = ramp::test::make_loopback_vlp32c_driver(/*poll_timeout_ms=*/300);
+    const int port = loop.port;
+    LidarDriver& driver = *loop.driver;
     std::atomic<int> sent{0};
     std::thread tx([&] {
       const int fd = ::socket(AF_INET, SOCK_DGRAM, 0);

@@ -12,6 +12,7 @@
 #include "ramp/hal/lidar/lidar_driver.hpp"
 #include "ramp/hal/net/pcap_reader.hpp"
 #include "ramp/hal/net/udp_receiver.hpp"
+#include "loopback_driver.hpp"
 #include "shared_data.hpp"
 
 namespace ramp::hal {
@@ -102,18 +103,9 @@ TEST(UdpReceiver, AllowlistDropsOtherSources) {
   RAMP_REQUIRE_SHARED("data/lidar/nebula_vlp32_from_db3.pcap");
   auto pkts = load(shared_path("data/lidar/nebula_vlp32_from_db3.pcap").string(), 2368);
   pkts.resize(50);
-  UdpReceiverConfig rc;
-  rc.bind_address = "127.0.0.1";
-  rc.ports = {0};
-  rc.poll_timeout_ms = 100;
-  auto rx = std::make_unique<UdpReceiver>(rc);
-  const int port = rx->bound_port(0);
-  LidarParams p;
-  p.model = LidarModel::kVlp32c;
-  p.data_port = port;
-  p.position_port = 0;
-  p.allowed_sources = {"192.168.1.201"};
-  LidarDriver driver(p, std::move(rx));
+  auto loop = test::make_loopback_vlp32c_driver(/*poll_timeout_ms=*/100, {"192.168.1.201"});
+  const int port = loop.port;
+  LidarDriver& driver = *loop.driver;
   std::thread tx([&] { send_all(pkts, port, 0); });
   Sink sink;
   int idle = 0;
