@@ -3,6 +3,9 @@ find_package(yaml-cpp REQUIRED)
 find_package(ZLIB REQUIRED)
 file(GLOB_RECURSE RAMP_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
 list(REMOVE_ITEM RAMP_APP_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/main.cc)
+# app/sim/ is the test bench (ramp-sim, MuJoCo): its own executable, never
+# linked into the onboard binary.
+list(FILTER RAMP_APP_SOURCES EXCLUDE REGEX "^${CMAKE_CURRENT_SOURCE_DIR}/sim/")
 add_library(ramp_app STATIC ${RAMP_APP_SOURCES})
 target_include_directories(ramp_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(ramp_app PUBLIC ramp_core ramp_hal ramp_rt yaml-cpp ZLIB::ZLIB Threads::Threads
@@ -11,3 +14,7 @@ target_compile_definitions(ramp_app PUBLIC RAMP_VERSION="${PROJECT_VERSION}")
 
 add_executable(ramp main.cc)
 target_link_libraries(ramp PRIVATE ramp_app ramp_options)
+
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/sim/CMakeLists.txt)
+  add_subdirectory(sim)
+endif()

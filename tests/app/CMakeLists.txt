@@ -1,4 +1,5 @@
 ramp_add_test(NAME test_settings SOURCES test_settings.cc LIBS ramp_app)
+ramp_add_test(NAME test_settings_malformed SOURCES test_settings_malformed.cc LIBS ramp_app)
 ramp_add_test(NAME test_image_io SOURCES test_image_io.cc LIBS ramp_app)
 
 # The binary's own surface: help, version, check-config on good and bad files.
@@ -18,6 +19,11 @@ add_test(NAME cli_check_config_bad_names_key
          COMMAND ramp check-config ${CMAKE_CURRENT_SOURCE_DIR}/data/bad.yaml)
 set_tests_properties(cli_check_config_bad_names_key PROPERTIES LABELS "unit;e2e"
                      PASS_REGULAR_EXPRESSION "map\\.resolutoin_m: unknown key")
+# A complex key (found by the fuzzer): a clean report with its place, not an abort.
+add_test(NAME cli_check_config_complex_key
+         COMMAND ramp check-config ${CMAKE_CURRENT_SOURCE_DIR}/data/complex_key.yaml)
+set_tests_properties(cli_check_config_complex_key PROPERTIES LABELS "unit;e2e"
+                     PASS_REGULAR_EXPRESSION "top level: found a key <a list> \\(line 1, column 3\\)")
 ramp_add_test(NAME test_control_task SOURCES test_control_task.cc LIBS ramp_app LABELS "tsan")
 ramp_add_test(NAME test_stack_replay SOURCES test_stack_replay.cc LIBS ramp_app LABELS "tsan;e2e"
               TIMEOUT 120)

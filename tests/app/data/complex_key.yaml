@@ -1,0 +1,4 @@
+? [a, b]
+: 1
+map:
+  resolution_m: 0.2
