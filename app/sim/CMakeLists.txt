@@ -1,0 +1,21 @@
+# ramp-sim: the MuJoCo test bench. Its own executable; the onboard binary
+# `ramp` never links MuJoCo. Only mujoco_vehicle.cc includes MuJoCo headers
+# (the adapter: 3.x changed the API), so the rest builds against any engine.
+# Debian libmujoco-dev 2.2.2 (its CMake package needs libqhull-dev too). Without
+# it the bench is skipped, and the robot's own build is unaffected.
+find_package(mujoco QUIET)
+if(NOT mujoco_FOUND)
+  message(STATUS "ramp-sim: MuJoCo not found (apt-get install libmujoco-dev libqhull-dev): skipped")
+  return()
+endif()
+
+file(GLOB RAMP_SIM_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
+list(REMOVE_ITEM RAMP_SIM_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/main.cc)
+add_library(ramp_sim STATIC ${RAMP_SIM_SOURCES})
+target_link_libraries(ramp_sim PUBLIC ramp_app PRIVATE mujoco::mujoco ramp_options)
+target_compile_definitions(ramp_sim PUBLIC
+  RAMP_SIM_FIGURES_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/figures.py")
+
+add_executable(ramp-sim main.cc)
+target_link_libraries(ramp-sim PRIVATE ramp_sim ramp_options)
+set_target_properties(ramp-sim PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)

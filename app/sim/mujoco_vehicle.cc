@@ -1,0 +1,204 @@
+// The MuJoCo 2.2.2 adapter: the only file that includes MuJoCo. MuJoCo 3.x
+// renamed the model-size options and the VFS calls; porting means this file.
+#include <mujoco/mujoco.h>
+
+#include <algorithm>
+#include <cmath>
+#include <memory>
+#include <numbers>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "app/sim/vehicle.hpp"
+
+namespace ramp::sim {
+namespace {
+
+constexpr double kStep_s = 0.001;  // fixed: 1 ms and 2 ms runs diverge in turns (FIELD-NOTES)
+constexpr double kDriveTimeConstant_s = 0.05;
+constexpr double kDriveIntegral_s = 0.2;
+const char* const kWheelNames[4] = {"fl", "fr", "rl", "rr"};
+
+std::string mjcf(const World& w, const Scenario& s, const PlatformSpec& p) {
+  const Heightfield& g = w.ground;
+  const double rx = (g.cols - 1) * g.resolution_m / 2, ry = (g.rows - 1) * g.resolution_m / 2;
+  const double relief = std::max(0.01, static_cast<double>(g.max_z_m - g.min_z_m));
+  std::ostringstream x;
+  x.precision(9);
+  x << "<mujoco model='ramp-sim'>\n"
+    << "<option timestep='" << kStep_s << "' cone='elliptic' impratio='10'/>\n"
+    << "<size njmax='3000' nconmax='600'/>\n"
+    << "<asset><hfield name='ground' nrow='" << g.rows << "' ncol='" << g.cols << "' size='" << rx
+    << " " << ry << " " << relief << " 1'/></asset>\n<worldbody>\n"
+    << "<geom name='ground' type='hfield' hfield='ground' pos='" << g.x0_m + rx << " "
+    << g.y0_m + ry << " " << g.min_z_m << "' friction='" << s.terrain.friction
+    << " 0.005 0.0001'/>\n";
+  for (std::size_t i = 0; i < w.obstacles.size(); ++i) {
+    const Obstacle& o = w.obstacles[i];
+    const char* type = o.shape == ObstacleShape::kSphere     ? "sphere"
+                       : o.shape == ObstacleShape::kCylinder ? "cylinder"
+                                                             : "box";
+    x << "<geom name='obstacle" << i << "' type='" << type << "' size='" << o.half_m.x() << " "
+      << (o.shape == ObstacleShape::kBox ? o.half_m.y() : o.half_m.z()) << " " << o.half_m.z()
+      << "' pos='" << o.center_m.x() << " " << o.center_m.y() << " " << o.center_m.z()
+      << "' friction='0.8 0.005 0.0001'/>\n";
+  }
+  // Start on the ground's local plane: a flat spawn on a slope would put the
+  // front wheels inside the hill and launch the vehicle.
+  const double yaw = s.start.yaw_deg * std::numbers::pi / 180.0;
+  const double x0 = s.start.x_m, y0 = s.start.y_m, half = p.wheelbase_m / 2;
+  const double fx = std::cos(yaw), fy = std::sin(yaw);
+  const double pitch = -std::atan2(
+      g.height_m(x0 + half * fx, y0 + half * fy) - g.height_m(x0 - half * fx, y0 - half * fy),
+      p.wheelbase_m);
+  const double roll = std::atan2(
+      g.height_m(x0 + fy * half, y0 - fx * half) - g.height_m(x0 - fy * half, y0 + fx * half),
+      p.wheelbase_m);
+  const Eigen::Quaterniond q = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) *
+                               Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()) *
+                               Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX());
+  const double z0 = g.height_m(x0, y0) + 0.02;
+  const double r = p.wheel_radius_m;
+  x << "<body name='base' pos='" << x0 << " " << y0 << " " << z0 << "' quat='" << q.w() << " "
+    << q.x() << " " << q.y() << " " << q.z() << "'>\n<freejoint/>\n"
+    << "<geom name='chassis' type='box' size='" << p.chassis_length_m / 2 << " "
+    << p.chassis_width_m / 2 << " " << p.chassis_height_m / 2 << "' pos='0 0 "
+    << r + p.chassis_height_m / 2 << "' mass='" << p.mass_kg << "' friction='0.5 0.005 0.0001'/>\n";
+  for (int i = 0; i < 4; ++i) {
+    const double wx = (i < 2 ? 0.5 : -0.5) * p.wheelbase_m;
+    const double wy = (i % 2 == 0 ? 0.5 : -0.5) * p.track_m;
+    x << "<body name='" << kWheelNames[i] << "' pos='" << wx << " " << wy << " " << r << "'>"
+      << "<joint name='" << kWheelNames[i] << "' type='hinge' axis='0 1 0' damping='0.5'/>"
+      << "<geom type='sphere' size='" << r << "' mass='" << p.wheel_mass_kg << "' friction='"
+      << s.terrain.friction << " 0.005 0.0001'/></body>\n";
+  }
+  x << "</body>\n</worldbody>\n<actuator>\n";
+  for (const char* n : kWheelNames) {
+    x << "<motor joint='" << n << "' ctrllimited='true' ctrlrange='" << -p.max_wheel_torque_Nm
+      << " " << p.max_wheel_torque_Nm << "'/>\n";
+  }
+  x << "</actuator>\n</mujoco>\n";
+  return x.str();
+}
+
+struct ModelDeleter {
+  void operator()(mjModel* m) const noexcept { mj_deleteModel(m); }
+};
+struct DataDeleter {
+  void operator()(mjData* d) const noexcept { mj_deleteData(d); }
+};
+
+class MujocoVehicle final : public VehicleSim {
+ public:
+  MujocoVehicle(const World& w, const Scenario& s, double max_wheel_mps)
+      : spec_(platform_spec(s.platform)), max_wheel_mps_(max_wheel_mps) {
+    const std::string xml = mjcf(w, s, spec_);
+    auto vfs = std::make_unique<mjVFS>();
+    mj_defaultVFS(vfs.get());
+    if (mj_makeEmptyFileVFS(vfs.get(), "world.xml", static_cast<int>(xml.size())) != 0) {
+      throw std::runtime_error("MuJoCo: cannot make the in-memory model file");
+    }
+    const int f = mj_findFileVFS(vfs.get(), "world.xml");
+    std::copy(xml.begin(), xml.end(), static_cast<char*>(vfs->filedata[f]));
+    char error[1000] = {};
+    model_.reset(mj_loadXML("world.xml", vfs.get(), error, sizeof error));
+    mj_deleteVFS(vfs.get());
+    if (!model_) throw std::runtime_error(std::string("MuJoCo refused the model: ") + error);
+    // Heights go in after compiling: the MJCF declares the grid, not the data.
+    const Heightfield& g = w.ground;
+    const float relief = std::max(0.01f, g.max_z_m - g.min_z_m);
+    for (std::size_t i = 0; i < g.z_m.size(); ++i) {
+      model_->hfield_data[i] = (g.z_m[i] - g.min_z_m) / relief;
+    }
+    data_.reset(mj_makeData(model_.get()));
+    ground_geom_ = mj_name2id(model_.get(), mjOBJ_GEOM, "ground");
+    chassis_geom_ = mj_name2id(model_.get(), mjOBJ_GEOM, "chassis");
+    first_obstacle_geom_ =
+        w.obstacles.empty() ? -1 : mj_name2id(model_.get(), mjOBJ_GEOM, "obstacle0");
+    obstacle_count_ = static_cast<int>(w.obstacles.size());
+    base_body_ = mj_name2id(model_.get(), mjOBJ_BODY, "base");
+    for (int i = 0; i < 4; ++i) {
+      const int j = mj_name2id(model_.get(), mjOBJ_JOINT, kWheelNames[i]);
+      wheel_dof_[i] = model_->jnt_dofadr[j];
+    }
+    // Velocity loop per wheel: gain from the wheel's share of the vehicle's
+    // inertia, so both platforms respond alike; the integral holds a slope.
+    const double share =
+        (spec_.mass_kg / 4 + spec_.wheel_mass_kg) * spec_.wheel_radius_m * spec_.wheel_radius_m;
+    kp_ = share / kDriveTimeConstant_s;
+    ki_ = kp_ / kDriveIntegral_s;
+    mj_forward(model_.get(), data_.get());
+  }
+
+  void set_wheel_targets(double left_mps, double right_mps) noexcept override {
+    const auto clamp = [this](double v) {
+      return std::isfinite(v) ? std::clamp(v, -max_wheel_mps_, max_wheel_mps_) : 0.0;
+    };
+    target_mps_[0] = target_mps_[2] = clamp(left_mps);
+    target_mps_[1] = target_mps_[3] = clamp(right_mps);
+  }
+
+  void step() noexcept override {
+    const double r = spec_.wheel_radius_m, limit = spec_.max_wheel_torque_Nm;
+    for (int i = 0; i < 4; ++i) {
+      const double err = target_mps_[i] / r - data_->qvel[wheel_dof_[i]];
+      integral_[i] = std::clamp(integral_[i] + ki_ * err * kStep_s, -limit, limit);
+      data_->ctrl[i] = std::clamp(kp_ * err + integral_[i], -limit, limit);
+    }
+    mj_step(model_.get(), data_.get());
+  }
+
+  double step_s() const noexcept override { return kStep_s; }
+
+  VehicleState state() const noexcept override {
+    VehicleState s;
+    s.t_s = data_->time;
+    const mjtNum* q = data_->qpos;  // free joint first: position, quaternion (w x y z)
+    s.position_m = {q[0], q[1], q[2]};
+    s.rotation = Eigen::Quaterniond(q[3], q[4], q[5], q[6]).normalized();
+    s.velocity_mps = {data_->qvel[0], data_->qvel[1], data_->qvel[2]};
+    for (int i = 0; i < 4; ++i) s.wheel_mps[i] = data_->qvel[wheel_dof_[i]] * spec_.wheel_radius_m;
+    return s;
+  }
+
+  ContactSummary contacts() const noexcept override {
+    ContactSummary c;
+    for (int i = 0; i < data_->ncon; ++i) {
+      const int a = data_->contact[i].geom1, b = data_->contact[i].geom2;
+      const bool vehicle_a = model_->geom_bodyid[a] != 0, vehicle_b = model_->geom_bodyid[b] != 0;
+      if ((a == chassis_geom_ && b == ground_geom_) || (b == chassis_geom_ && a == ground_geom_)) {
+        c.chassis_ground = true;
+      }
+      for (const auto& [g, other_is_vehicle] : {std::pair{a, vehicle_b}, std::pair{b, vehicle_a}}) {
+        const int k = g - first_obstacle_geom_;
+        if (first_obstacle_geom_ >= 0 && other_is_vehicle && k >= 0 && k < obstacle_count_) {
+          c.obstacle = k;
+        }
+      }
+    }
+    return c;
+  }
+
+ private:
+  PlatformSpec spec_;
+  double max_wheel_mps_;
+  std::unique_ptr<mjModel, ModelDeleter> model_;
+  std::unique_ptr<mjData, DataDeleter> data_;
+  int ground_geom_ = -1, chassis_geom_ = -1, first_obstacle_geom_ = -1, obstacle_count_ = 0;
+  int base_body_ = -1;
+  int wheel_dof_[4] = {};
+  double target_mps_[4] = {};
+  double integral_[4] = {};
+  double kp_ = 0.0, ki_ = 0.0;
+};
+
+}  // namespace
+
+std::unique_ptr<VehicleSim> make_mujoco_vehicle(const World& world, const Scenario& scenario,
+                                                double max_wheel_mps) {
+  return std::make_unique<MujocoVehicle>(world, scenario, max_wheel_mps);
+}
+
+}  // namespace ramp::sim

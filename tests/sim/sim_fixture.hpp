@@ -1,0 +1,24 @@
+// Scenarios for the bench tests: the shipped files, adjusted in code.
+#pragma once
+
+#include <string>
+
+#include "app/sim/scenario.hpp"
+
+namespace ramp::sim::test {
+
+inline std::string scenario_path(const std::string& name) {
+  return std::string(RAMP_SOURCE_DIR) + "/config/scenarios/" + name + ".yaml";
+}
+inline Scenario shipped(const std::string& name) { return load_scenario_file(scenario_path(name)); }
+
+// Flat ground, no hill, no structures: obstacles are placed by the test.
+inline Scenario flat_ground() {
+  Scenario s = shipped("hill30");
+  s.terrain.hill_height_m = 0.0;
+  s.rocks.count = 0;
+  s.structures.count = 0;
+  return s;
+}
+
+}  // namespace ramp::sim::test
