@@ -70,10 +70,10 @@ function(ramp_add_fuzzer)
   set_tests_properties(${F_NAME} PROPERTIES LABELS "fuzz" TIMEOUT 600)
 endfunction()
 
-foreach(dir rt core hal app e2e)
+foreach(dir rt core hal app e2e sim)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     if((dir STREQUAL "hal" AND NOT RAMP_BUILD_HAL) OR
-       ((dir STREQUAL "app" OR dir STREQUAL "e2e") AND NOT RAMP_BUILD_APP))
+       ((dir STREQUAL "app" OR dir STREQUAL "e2e" OR dir STREQUAL "sim") AND NOT RAMP_BUILD_APP))
       continue()
     endif()
     add_subdirectory(${dir})
