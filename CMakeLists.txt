@@ -26,6 +26,8 @@ option(RAMP_BUILD_BENCH "Build benchmarks" ON)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(TBB REQUIRED)
 find_package(Threads REQUIRED)
+# JSON (the Ouster metadata) through nlohmann-json, header-only.
+find_package(nlohmann_json 3.10 REQUIRED)
 
 # Data flow, bottom up: rt (generic runtime), core (pure algorithms),
 # hal (wire bytes <-> core types), app (wiring). Each library sees only the

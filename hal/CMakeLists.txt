@@ -4,4 +4,5 @@ pkg_check_modules(PCAP REQUIRED IMPORTED_TARGET libpcap)
 file(GLOB_RECURSE RAMP_HAL_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cc)
 add_library(ramp_hal STATIC ${RAMP_HAL_SOURCES})
 target_include_directories(ramp_hal PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(ramp_hal PUBLIC ramp_core PkgConfig::PCAP PRIVATE ramp_options)
+target_link_libraries(ramp_hal PUBLIC ramp_core PkgConfig::PCAP PRIVATE nlohmann_json::nlohmann_json
+                      ramp_options)

@@ -45,16 +45,25 @@ function(ramp_add_bench)
                                                RAMP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endfunction()
 
-# ramp_add_fuzzer(NAME n SOURCES ... [LIBS ...] [CORPUS dir...] [SECONDS s])
-# Builds a libFuzzer target (RAMP_FUZZ=ON, clang) and a ctest that runs it for
-# a bounded time over a corpus seeded from the given directories.
+# ramp_add_fuzzer(NAME n SOURCES ... [LIBS ...] [SEEDS path...] [RUNS n] [MAX_LEN bytes]
+#                 [CHECK_DETERMINISM])
+# Builds a libFuzzer target (RAMP_FUZZ=ON, clang) and a ctest that is the same
+# for the same commit: it replays the checked-in, minimised corpus
+# (fuzz/corpus/<n>/ next to the CMakeLists.txt), every input that ever
+# crashed (fuzz/regressions/<n>/) and the SEEDS that exist (the shared real
+# captures, read in place), then runs RUNS mutations from a fixed seed.
+# Random-seed campaigns that look for new bugs are scripts/fuzz, which reads
+# the list of targets this function writes to build/fuzz/targets.tsv.
 function(ramp_add_fuzzer)
-  cmake_parse_arguments(F "" "NAME;SECONDS" "SOURCES;LIBS;CORPUS" ${ARGN})
+  cmake_parse_arguments(F "CHECK_DETERMINISM" "NAME;RUNS;MAX_LEN" "SOURCES;LIBS;SEEDS" ${ARGN})
   if(NOT RAMP_FUZZ)
     return()
   endif()
-  if(NOT F_SECONDS)
-    set(F_SECONDS 30)
+  if(NOT F_RUNS)
+    set(F_RUNS 20000)
+  endif()
+  if(NOT F_MAX_LEN)
+    set(F_MAX_LEN 4096)
   endif()
   add_executable(${F_NAME} ${F_SOURCES})
   target_compile_options(${F_NAME} PRIVATE -fsanitize=fuzzer)
@@ -62,13 +71,32 @@ function(ramp_add_fuzzer)
   target_link_libraries(${F_NAME} PRIVATE ${F_LIBS} ramp_options)
   target_include_directories(${F_NAME} PRIVATE ${RAMP_TEST_SUPPORT_DIR})
   set_target_properties(${F_NAME} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/fuzz)
-  set(work ${CMAKE_BINARY_DIR}/fuzz/${F_NAME}.corpus)
+  set(corpus ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus/${F_NAME})
+  set(regressions ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/regressions/${F_NAME})
+  string(JOIN "," seeds ${F_SEEDS})
+  file(APPEND ${CMAKE_BINARY_DIR}/fuzz/targets.tsv
+       "${F_NAME}\t${CMAKE_BINARY_DIR}/fuzz/${F_NAME}\t${corpus}\t${regressions}\t${F_MAX_LEN}\t${seeds}\n")
   add_test(NAME ${F_NAME}
     COMMAND ${CMAKE_COMMAND} -E env ASAN_OPTIONS=detect_leaks=1
-            ${PROJECT_SOURCE_DIR}/tests/support/run_fuzzer.sh $<TARGET_FILE:${F_NAME}> ${work}
-            ${F_SECONDS} ${F_CORPUS})
-  set_tests_properties(${F_NAME} PROPERTIES LABELS "fuzz" TIMEOUT 600)
+            ${PROJECT_SOURCE_DIR}/tests/support/run_fuzzer.sh $<TARGET_FILE:${F_NAME}>
+            ${CMAKE_BINARY_DIR}/fuzz/${F_NAME}.work ${F_RUNS} ${F_MAX_LEN} ${corpus} ${regressions}
+            ${F_SEEDS})
+  set_tests_properties(${F_NAME} PROPERTIES LABELS "fuzz" TIMEOUT 900)
+  if(F_CHECK_DETERMINISM)
+    # The same fixed-seed run twice (a quarter of RUNS): identical or it fails.
+    math(EXPR quarter "${F_RUNS} / 4")
+    add_test(NAME ${F_NAME}_determinism
+      COMMAND ${CMAKE_COMMAND} -E env ASAN_OPTIONS=detect_leaks=1
+              ${PROJECT_SOURCE_DIR}/tests/support/check_fuzz_determinism.sh $<TARGET_FILE:${F_NAME}>
+              ${CMAKE_BINARY_DIR}/fuzz/${F_NAME}.twice ${quarter} ${F_MAX_LEN} ${corpus}
+              ${regressions})
+    set_tests_properties(${F_NAME}_determinism PROPERTIES LABELS "fuzz" TIMEOUT 900)
+  endif()
 endfunction()
+if(RAMP_FUZZ)
+  file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/fuzz)
+  file(WRITE ${CMAKE_BINARY_DIR}/fuzz/targets.tsv "")
+endif()
 
 foreach(dir rt core hal app e2e sim)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)

@@ -22,3 +22,8 @@ if(RAMP_SANITIZE)
   target_link_options(ramp_options INTERFACE -fsanitize=${RAMP_SANITIZE})
   # ASan intercepts mlockall badly and the real-time set-up is best-effort anyway.
 endif()
+if(RAMP_FUZZ)
+  # Coverage instrumentation in every library, not only in the fuzz target's
+  # own file: without it libFuzzer is blind to the parsers it fuzzes.
+  target_compile_options(ramp_options INTERFACE -fsanitize=fuzzer-no-link)
+endif()

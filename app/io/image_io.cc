@@ -1,6 +1,6 @@
 #include "app/io/image_io.hpp"
 
-#include <zlib.h>
+#include <png.h>
 
 #include <array>
 #include <cctype>
@@ -30,22 +30,6 @@ std::ofstream open_out(const std::string& path) {
   std::ofstream out(path, std::ios::binary);
   if (!out) fail(path, "cannot open for writing");
   return out;
-}
-
-void put_be32(std::string& s, std::uint32_t v) {
-  for (int shift = 24; shift >= 0; shift -= 8) s.push_back(static_cast<char>((v >> shift) & 0xFF));
-}
-
-void put_chunk(std::ofstream& out, const char* type, const std::string& data) {
-  std::string chunk;
-  put_be32(chunk, static_cast<std::uint32_t>(data.size()));
-  chunk.append(type, 4);
-  chunk += data;
-  // The CRC covers the type and the data, not the length.
-  const auto crc = crc32(0L, reinterpret_cast<const Bytef*>(chunk.data() + 4),
-                         static_cast<uInt>(chunk.size() - 4));
-  put_be32(chunk, static_cast<std::uint32_t>(crc));
-  out.write(chunk.data(), static_cast<std::streamsize>(chunk.size()));
 }
 
 // The .npy v1.0 header: magic, version, header length, a Python dict padded
@@ -82,40 +66,22 @@ void write_npy_impl(const std::string& path, const char* descr, int rows, int co
 }  // namespace
 
 void write_png(const std::string& path, int width, int height, const std::vector<Rgb>& pixels) {
+  static_assert(sizeof(Rgb) == 3, "Rgb is passed to libpng as packed 8-bit RGB");
   if (width <= 0 || height <= 0 || pixels.size() != static_cast<std::size_t>(width) * height) {
     fail(path, "png size does not match the pixel count");
   }
-  // Each scanline starts with filter type 0 (none).
-  std::string raw;
-  raw.reserve(static_cast<std::size_t>(height) * (1 + 3 * static_cast<std::size_t>(width)));
-  for (int y = 0; y < height; ++y) {
-    raw.push_back('\0');
-    for (int x = 0; x < width; ++x) {
-      const Rgb& p = pixels[static_cast<std::size_t>(y) * width + x];
-      raw.push_back(static_cast<char>(p.r));
-      raw.push_back(static_cast<char>(p.g));
-      raw.push_back(static_cast<char>(p.b));
-    }
+  // libpng's simplified API: one call, errors reported in image.message.
+  png_image image;
+  std::memset(&image, 0, sizeof image);
+  image.version = PNG_IMAGE_VERSION;
+  image.width = static_cast<png_uint_32>(width);
+  image.height = static_cast<png_uint_32>(height);
+  image.format = PNG_FORMAT_RGB;
+  if (png_image_write_to_file(&image, path.c_str(), 0, pixels.data(), 0, nullptr) == 0) {
+    const std::string why = image.message;
+    png_image_free(&image);
+    fail(path, "cannot write png: " + why);
   }
-  uLongf packed_size = compressBound(static_cast<uLong>(raw.size()));
-  std::string packed(packed_size, '\0');
-  if (compress2(reinterpret_cast<Bytef*>(packed.data()), &packed_size,
-                reinterpret_cast<const Bytef*>(raw.data()), static_cast<uLong>(raw.size()),
-                6) != Z_OK) {
-    fail(path, "zlib compression failed");
-  }
-  packed.resize(packed_size);
-
-  std::string ihdr;
-  put_be32(ihdr, static_cast<std::uint32_t>(width));
-  put_be32(ihdr, static_cast<std::uint32_t>(height));
-  ihdr += std::string("\x08\x02\x00\x00\x00", 5);  // 8-bit RGB, deflate, no filter, no interlace
-  auto out = open_out(path);
-  out.write("\x89PNG\r\n\x1a\n", 8);
-  put_chunk(out, "IHDR", ihdr);
-  put_chunk(out, "IDAT", packed);
-  put_chunk(out, "IEND", "");
-  if (!out) fail(path, "write failed");
 }
 
 void write_pgm(const std::string& path, int width, int height,

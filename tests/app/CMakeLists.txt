@@ -32,8 +32,9 @@ add_test(NAME cli_signal_shutdown
 set_tests_properties(cli_signal_shutdown PROPERTIES LABELS "unit;e2e" TIMEOUT 60)
 
 # Fuzzers for the parsers of the app layer: the configuration loader and the
-# files the offline tools read. Seeds: the shipped configs and test files.
-ramp_add_fuzzer(NAME fuzz_app_settings SOURCES fuzz/fuzz_settings.cc LIBS ramp_app SECONDS 20
-                CORPUS ${PROJECT_SOURCE_DIR}/config ${CMAKE_CURRENT_SOURCE_DIR}/data)
+# files the offline tools read (corpora in fuzz/corpus/, from the shipped
+# configs and test files).
+ramp_add_fuzzer(NAME fuzz_app_settings SOURCES fuzz/fuzz_settings.cc LIBS ramp_app RUNS 20000
+                MAX_LEN 8192 SEEDS ${PROJECT_SOURCE_DIR}/config CHECK_DETERMINISM)
 ramp_add_fuzzer(NAME fuzz_app_file_readers SOURCES fuzz/fuzz_file_readers.cc LIBS ramp_app
-                SECONDS 20 CORPUS ${CMAKE_CURRENT_SOURCE_DIR}/data)
+                RUNS 10000 MAX_LEN 4096)

@@ -1,8 +1,10 @@
 #include "app/io/image_io.hpp"
 
 #include <gtest/gtest.h>
+#include <png.h>
 
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 
@@ -49,6 +51,40 @@ TEST(ImageIo, PngHasSignatureAndChunks) {
   EXPECT_NE(bytes.find("IHDR"), std::string::npos);
   EXPECT_NE(bytes.find("IDAT"), std::string::npos);
   EXPECT_NE(bytes.find("IEND"), std::string::npos);
+}
+
+TEST(ImageIo, PngDecodesBackToTheSamePixels) {
+  const auto path = temp_file("c.png");
+  std::vector<Rgb> pixels(7 * 5);
+  for (std::size_t i = 0; i < pixels.size(); ++i) {
+    pixels[i] = {static_cast<std::uint8_t>(i * 7), static_cast<std::uint8_t>(255 - i),
+                 static_cast<std::uint8_t>(i * i)};
+  }
+  write_png(path, 7, 5, pixels);
+  png_image image;
+  std::memset(&image, 0, sizeof image);
+  image.version = PNG_IMAGE_VERSION;
+  ASSERT_NE(png_image_begin_read_from_file(&image, path.c_str()), 0) << image.message;
+  EXPECT_EQ(image.width, 7u);
+  EXPECT_EQ(image.height, 5u);
+  image.format = PNG_FORMAT_RGB;
+  std::vector<Rgb> back(pixels.size());
+  ASSERT_NE(png_image_finish_read(&image, nullptr, back.data(), 0, nullptr), 0) << image.message;
+  for (std::size_t i = 0; i < pixels.size(); ++i) {
+    EXPECT_EQ(back[i].r, pixels[i].r) << i;
+    EXPECT_EQ(back[i].g, pixels[i].g) << i;
+    EXPECT_EQ(back[i].b, pixels[i].b) << i;
+  }
+}
+
+TEST(ImageIo, PngWriteErrorsNameThePath) {
+  try {
+    write_png("/nonexistent/dir/x.png", 1, 1, {{1, 2, 3}});
+    FAIL();
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/dir/x.png"), std::string::npos);
+  }
+  EXPECT_THROW(write_png(temp_file("d.png"), 2, 2, std::vector<Rgb>(3)), std::runtime_error);
 }
 
 TEST(ImageIo, ErrorsNameThePath) {

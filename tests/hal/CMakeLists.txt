@@ -1,7 +1,8 @@
 # hal tests: decoders against the real captures, pcap, UDP, CAN, fuzzers, the
 # real-kernel SocketCAN run and the benchmarks.
 ramp_add_test(NAME test_hal_velodyne SOURCES test_velodyne.cc LIBS ramp_hal LABELS "cross")
-ramp_add_test(NAME test_hal_ouster SOURCES test_ouster.cc LIBS ramp_hal LABELS "cross")
+ramp_add_test(NAME test_hal_ouster SOURCES test_ouster.cc LIBS ramp_hal nlohmann_json::nlohmann_json
+              LABELS "cross")
 ramp_add_test(NAME test_hal_pcap SOURCES test_pcap.cc LIBS ramp_hal LABELS "cross")
 if(TARGET ramp_app)
   ramp_add_test(NAME test_hal_driver SOURCES test_driver.cc LIBS ramp_hal ramp_app)
@@ -9,22 +10,29 @@ endif()
 ramp_add_test(NAME test_hal_udp SOURCES test_udp.cc LIBS ramp_hal Threads::Threads LABELS "tsan")
 ramp_add_test(NAME test_hal_can SOURCES test_can.cc LIBS ramp_hal Threads::Threads LABELS "cross")
 
-# libFuzzer targets (RAMP_FUZZ=ON): bounded runs seeded from the real
-# captures; 5 x 30 s keeps CI's fuzz stage under 3 minutes on 2 cores.
+# libFuzzer targets (RAMP_FUZZ=ON): each replays its checked-in corpus
+# (fuzz/corpus/<name>/), its regressions and the real captures, then a fixed
+# number of mutations from a fixed seed (tests/CMakeLists.txt). RUNS keeps the
+# whole fuzz stage at about 3 minutes on 2 cores under ASan.
 set(LIDAR ${RAMP_SHARED_DIR}/data/lidar)
-ramp_add_fuzzer(NAME fuzz_hal_velodyne SOURCES fuzz/fuzz_velodyne.cc LIBS ramp_hal SECONDS 30
-                CORPUS ${LIDAR}/extra ${LIDAR}/nebula_vlp16_from_db3.pcap
-                       ${LIDAR}/mrpt_sample_velodyne_hdl32.pcap)
-ramp_add_fuzzer(NAME fuzz_hal_ouster SOURCES fuzz/fuzz_ouster.cc LIBS ramp_hal SECONDS 30
-                CORPUS ${LIDAR}/ouster_OS-1-32-G_v2.1.1_1024x10_legacy.pcap
-                       ${LIDAR}/ouster_OS-2-128-U1_v2.3.0_1024x10_RNG19.pcap)
-ramp_add_fuzzer(NAME fuzz_hal_pcap SOURCES fuzz/fuzz_pcap.cc LIBS ramp_hal SECONDS 30
-                CORPUS ${LIDAR}/extra ${LIDAR}/mrpt_sample_velodyne_vlp16_gps.pcap
-                       ${LIDAR}/ouster_OS-1-32-G_v2.1.1_1024x10_legacy.pcap)
-ramp_add_fuzzer(NAME fuzz_hal_can SOURCES fuzz/fuzz_can.cc LIBS ramp_hal SECONDS 30
-                CORPUS ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/seeds/can)
-ramp_add_fuzzer(NAME fuzz_hal_config SOURCES fuzz/fuzz_config.cc LIBS ramp_hal SECONDS 30
-                CORPUS ${LIDAR}/ouster_OS-1-32-G_v2.1.1_1024x10_legacy.json ${LIDAR}/ref/calib)
+ramp_add_fuzzer(NAME fuzz_hal_velodyne SOURCES fuzz/fuzz_velodyne.cc LIBS ramp_hal RUNS 6000
+                MAX_LEN 8192
+                SEEDS ${LIDAR}/extra ${LIDAR}/nebula_vlp16_from_db3.pcap
+                      ${LIDAR}/mrpt_sample_velodyne_hdl32.pcap ${LIDAR}/nebula_vlp32_from_db3.pcap)
+ramp_add_fuzzer(NAME fuzz_hal_ouster SOURCES fuzz/fuzz_ouster.cc LIBS ramp_hal RUNS 6000
+                MAX_LEN 32768
+                SEEDS ${LIDAR}/ouster_OS-1-32-G_v2.1.1_1024x10_legacy.pcap
+                      ${LIDAR}/ouster_OS-2-128-U1_v2.3.0_1024x10_RNG19.pcap)
+ramp_add_fuzzer(NAME fuzz_hal_pcap SOURCES fuzz/fuzz_pcap.cc LIBS ramp_hal RUNS 20000
+                MAX_LEN 8192
+                SEEDS ${LIDAR}/extra ${LIDAR}/mrpt_sample_velodyne_vlp16_gps.pcap
+                      ${LIDAR}/ouster_OS-1-32-G_v2.1.1_1024x10_legacy.pcap)
+ramp_add_fuzzer(NAME fuzz_hal_can SOURCES fuzz/fuzz_can.cc LIBS ramp_hal RUNS 20000 MAX_LEN 512
+                CHECK_DETERMINISM)
+ramp_add_fuzzer(NAME fuzz_hal_config SOURCES fuzz/fuzz_config.cc LIBS ramp_hal RUNS 20000
+                MAX_LEN 16384
+                SEEDS ${LIDAR}/ouster_OS-1-32-G_v2.1.1_1024x10_legacy.json
+                      ${LIDAR}/ouster_OS-2-128-U1_v2.3.0_1024x10_RNG19.json ${LIDAR}/ref/calib)
 
 # The real-kernel SocketCAN test (label kernel): a static check binary built
 # from the CAN sources, run in Debian's kernel under qemu-system-x86_64. It

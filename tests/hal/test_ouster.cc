@@ -1,6 +1,8 @@
 // Ouster decoder against the SDK's own test captures and field digests.
 #include <gtest/gtest.h>
 
+#include <nlohmann/json.hpp>
+
 #include <cmath>
 #include <fstream>
 #include <map>
@@ -8,7 +10,6 @@
 
 #include "capture_util.hpp"
 #include "md5.hpp"
-#include "ramp/hal/lidar/json_value.hpp"
 #include "ramp/hal/lidar/lidar_driver.hpp"
 #include "ramp/hal/lidar/ouster_decoder.hpp"
 #include "shared_data.hpp"
@@ -105,13 +106,13 @@ TEST_P(OusterCapture, OneFullFrameAndDigests) {
     ASSERT_LT(p.time_s, 0.11f);  // one 10 Hz turn
   }
 
-  const JsonValue ref =
-      JsonValue::parse(slurp(shared_path(std::string("data/lidar/ref/") + c.digest)));
+  const auto ref =
+      nlohmann::json::parse(slurp(shared_path(std::string("data/lidar/ref/") + c.digest)));
   const auto ours = digests(pcap, dec.layout());
   int checked = 0;
-  for (const auto& [field, hash] : ref.at("packet_hash").object) {
+  for (const auto& [field, hash] : ref.at("packet_hash").items()) {
     ASSERT_TRUE(ours.count(field)) << field;
-    EXPECT_EQ(ours.at(field), hash.as_string()) << field;
+    EXPECT_EQ(ours.at(field), hash.get<std::string>()) << field;
     ++checked;
   }
   EXPECT_GE(checked, 10);

@@ -1,20 +1,51 @@
 #!/usr/bin/env bash
-# run_fuzzer.sh FUZZER WORKDIR SECONDS [SEED_DIR_OR_FILE...]
-# A bounded libFuzzer run: seeds the working corpus from the given files or
-# directories (the real captures), then fuzzes for SECONDS. Fails on any crash
-# or sanitizer report (libFuzzer exits non-zero).
+# run_fuzzer.sh FUZZER WORK RUNS MAX_LEN CORPUS_DIR REGRESSION_DIR [SEED...]
+# The fuzz test of the suite: the same answer for the same commit.
+#  1. replays every checked-in corpus input, every regression input (each
+#     input that ever crashed) and the SEEDS that exist (shared captures);
+#  2. runs RUNS mutations from a fixed seed (-seed=1), starting from the
+#     corpus and regressions in a fixed order (-seed_inputs, sorted by name:
+#     directory order differs between file systems, and libFuzzer's order
+#     decides which mutations it tries).
+# Fails on any crash, leak, sanitizer report or timeout (libFuzzer exits
+# non-zero). New bugs are hunted with random seeds by scripts/fuzz, not here.
 set -euo pipefail
-fuzzer=$1 work=$2 seconds=$3
-shift 3
-mkdir -p "$work"
+fuzzer=$1 work=$2 runs=$3 max_len=$4 corpus=$5 regressions=$6
+shift 6
+name=$(basename "$fuzzer")
+rm -rf "$work"
+mkdir -p "$work/new"
+
+# Inputs only: notes and READMEs live beside the directories, not in them.
+list_inputs() { [ -d "$1" ] && find "$1" -maxdepth 1 -type f | LC_ALL=C sort || true; }
+list_inputs "$corpus" >"$work/inputs.txt"
+list_inputs "$regressions" >>"$work/inputs.txt"
+echo "$name: replaying $(wc -l <"$work/inputs.txt") checked-in inputs"
+[ -s "$work/inputs.txt" ] || { echo "$name: no corpus in $corpus" >&2; exit 1; }
+
+common=(-timeout=120 -rss_limit_mb=2048 -artifact_prefix="$work/")
+# Replay: the files given one by one are each run once.
+mapfile -t inputs <"$work/inputs.txt"
+"$fuzzer" "${common[@]}" "${inputs[@]}" >"$work/replay.log" 2>&1 ||
+  { tail -50 "$work/replay.log"; echo "$name: a checked-in input fails" >&2; exit 1; }
+
 for seed in "$@"; do
-  if [ -d "$seed" ]; then
-    find "$seed" -maxdepth 1 -type f -size -2M -exec cp -n {} "$work"/ \; 2>/dev/null || true
-  elif [ -f "$seed" ]; then
-    cp -n "$seed" "$work"/ 2>/dev/null || true
+  if [ -e "$seed" ]; then
+    mapfile -t files < <(if [ -d "$seed" ]; then find "$seed" -maxdepth 1 -type f | LC_ALL=C sort;
+                         else echo "$seed"; fi)
+    echo "$name: replaying ${#files[@]} input(s) from $seed"
+    "$fuzzer" "${common[@]}" "${files[@]}" >"$work/seeds.log" 2>&1 ||
+      { tail -50 "$work/seeds.log"; echo "$name: shared seed $seed fails" >&2; exit 1; }
   else
-    echo "run_fuzzer: seed $seed absent, fuzzing without it"
+    echo "$name: seed $seed absent (no ../shared checkout), replaying without it"
   fi
 done
-exec "$fuzzer" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 \
-  -artifact_prefix="$work/../" "$work"
+
+echo "$name: $runs mutations from seed 1 (max_len $max_len)"
+"$fuzzer" "${common[@]}" -seed=1 -runs="$runs" -max_len="$max_len" -print_final_stats=1 \
+  -seed_inputs=@"$work/inputs.txt" "$work/new" >"$work/mutate.log" 2>&1 ||
+  { tail -60 "$work/mutate.log"; echo "$name: the fixed-seed run failed" >&2; exit 1; }
+# One line that two runs of the same commit must print identically.
+done_line=$(grep -E '^#[0-9]+[[:space:]]+DONE' "$work/mutate.log" | tail -1 |
+  sed -E 's/[[:space:]]+/ /g; s/ (exec\/s|rss): [0-9]+[^ ]*//g' || true)
+echo "$name: result: $done_line; new inputs $(find "$work/new" -type f | wc -l)"

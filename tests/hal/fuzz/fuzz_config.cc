@@ -1,11 +1,10 @@
-// Configuration-time parsers: the JSON reader / Ouster metadata and the
+// Configuration-time parsers: the Ouster metadata (nlohmann-json) and the
 // Velodyne calibration YAML. They may throw std::runtime_error, nothing else.
 #include <cstddef>
 #include <cstdint>
 #include <stdexcept>
 #include <string>
 
-#include "ramp/hal/lidar/json_value.hpp"
 #include "ramp/hal/lidar/ouster_decoder.hpp"
 #include "ramp/hal/lidar/velodyne_calibration.hpp"
 
