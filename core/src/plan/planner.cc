@@ -115,6 +115,8 @@ struct Planner::Impl {
     in.goal_y = static_cast<float>(goal.y_m - st.y_m);
     in.goal_r2 = static_cast<float>(params.goal_radius_m * params.goal_radius_m);
     in.inv_s2 = static_cast<float>(1.0 / (params.s_default_mps * params.s_default_mps));
+    in.inv_s = static_cast<float>(1.0 / params.s_default_mps);
+    set_reading(in);
     in.alpha = static_cast<float>(params.alpha);
     in.beta = static_cast<float>(params.beta);
     in.gamma = static_cast<float>(params.gamma);
@@ -133,6 +135,24 @@ struct Planner::Impl {
     in.mean_left = mean_left.data();
     in.mean_right = mean_right.data();
     return in;
+  }
+
+  // The reading of equation (1) as the kernel's uniform selectors.
+  void set_reading(KernelInput& in) const noexcept {
+    const CostReading r = params.reading;
+    in.phi_time_to_go = (r == CostReading::kLiteral || r == CostReading::kLiteralTtr) ? 0 : 1;
+    in.cut_at_ttr = (r == CostReading::kLiteral || r == CostReading::kTimeToGo) ? 0 : 1;
+    const bool squared = r == CostReading::kSpeedSquared;
+    in.speed_linear = squared ? 0.0f : 1.0f;
+    in.speed_quadratic = squared ? static_cast<float>(1.0 / vehicle.max_wheel_speed_mps) : 0.0f;
+    // A rollout that stays in known space has one known stretch, [0, TTR]: it
+    // pays for its time there like any other (else never reaching unknown
+    // space is free and known-space speed has almost no price).
+    in.known_only_first_term = squared ? 1.0f : 0.0f;
+    // The mean over the unknown time, but over at most half the horizon: long
+    // stretches are then priced per second (the same speed whatever their
+    // length), short ones as printed.
+    in.max_unknown_steps = squared ? static_cast<float>(0.5 * steps) : 0.0f;
   }
 
   // Runs one sequence (no noise) through the kernel.

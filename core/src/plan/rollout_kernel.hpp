@@ -56,6 +56,14 @@ struct KernelInput {
   float goal_x = 0.0f, goal_y = 0.0f;  // relative to the start
   float goal_r2 = 1.0f;
   float inv_s2 = 1.0f;  // 1 / s_default^2
+  float inv_s = 1.0f;   // 1 / s_default
+  // The reading of equation (1), as uniform selectors (branch-free lanes):
+  std::int32_t phi_time_to_go = 0;  // phi = d / s_default instead of (d / s_default)^2
+  std::int32_t cut_at_ttr = 0;      // third term's denominator counts unknown time up to TTR only
+  float speed_linear = 1.0f;        // unknown speed cost = |v| (linear + quadratic |v| / v_max)
+  float speed_quadratic = 0.0f;     // 1 / v_max for the squared reading, else 0
+  float known_only_first_term = 0.0f;  // 1: m = 0 pays (1 - beta) (gamma TTR^2 + phi(x_TTR))
+  float max_unknown_steps = 0.0f;      // > 0: the third term's denominator is capped at this
   float alpha = 0.0f, beta = 1.0f, gamma = 0.0f;
   float tip_limit = INFINITY;  // |v omega| bound, +inf when risk constraints are off
   float heading_limit_rad = 0.0f;
@@ -77,6 +85,17 @@ struct Recorder {
 
 inline float clampf(float v, float lo, float hi) noexcept { return fminf(fmaxf(v, lo), hi); }
 
+// Cost-to-go phi from the squared goal distance d2, per the reading.
+inline float phi_of(const KernelInput& in, float d2) noexcept {
+  return in.phi_time_to_go ? sqrtf(d2) * in.inv_s : d2 * in.inv_s2;
+}
+
+// What one unknown state's speed adds to the third term's numerator.
+inline float unknown_speed_cost(const KernelInput& in, float v) noexcept {
+  const float a = fabsf(v);
+  return a * (in.speed_linear + in.speed_quadratic * a);
+}
+
 // Packed cell under a relative position (clamped into the padded grid).
 inline std::uint32_t cell_at(const KernelInput& in, float x, float y) noexcept {
   const float fc = clampf(x * in.inv_res + in.col0, 0.0f, in.col_max);
@@ -93,6 +112,7 @@ struct CostLanes {
   std::int32_t enter_step[L];     // t_i of the open unknown stretch, in steps
   std::int32_t transitions[L];    // m
   std::int32_t unknown_steps[L];  // sum f (t'_i - t_i)
+  std::int32_t unknown_ttr[L];    // unknown states with t <= TTR (the cut denominator)
   float last_exit_s[L];           // t'_{i-1}; t'_0 = 0
   float transition_sum[L];        // sum [gamma (t_i - t'_{i-1})^2 + phi(x_{t_i})], t_i <= TTR
   float unknown_speed_sum[L];     // sum |v_t| over unknown states, t <= TTR
@@ -115,6 +135,7 @@ inline void observe(CostLanes<L>& c, int i, std::int32_t t, float t_s, std::int3
   c.enter_step[i] = enter ? t : c.enter_step[i];
   c.last_exit_s[i] = leave ? t_s : c.last_exit_s[i];
   c.unknown_speed_sum[i] += (unknown & before) ? speed : 0.0f;
+  c.unknown_ttr[i] += unknown & before;
   c.in_unknown[i] = unknown;
   const std::int32_t arrive = before & (d2 <= goal_r2 ? 1 : 0);
   c.ttr_s[i] = arrive ? t_s : c.ttr_s[i];
@@ -153,7 +174,8 @@ void rollout_block(const KernelInput& in, int k0, float* __restrict cost_out,
   const std::int32_t start_unknown =
       (start_cell & kCellKindMask) == static_cast<std::uint32_t>(CellKind::kUnknown) ? 1 : 0;
   const float start_d2 = in.goal_x * in.goal_x + in.goal_y * in.goal_y;
-  const float start_speed = fabsf(0.5f * (in.v_left0 + in.v_right0));
+  const float start_speed = unknown_speed_cost(in, 0.5f * (in.v_left0 + in.v_right0));
+  const float start_phi = phi_of(in, start_d2);
   for (int i = 0; i < L; ++i) {
     x[i] = 0.0f;
     y[i] = 0.0f;
@@ -170,6 +192,7 @@ void rollout_block(const KernelInput& in, int k0, float* __restrict cost_out,
     cl.enter_step[i] = 0;
     cl.transitions[i] = 0;
     cl.unknown_steps[i] = 0;
+    cl.unknown_ttr[i] = 0;
     cl.last_exit_s[i] = 0.0f;
     cl.transition_sum[i] = 0.0f;
     cl.unknown_speed_sum[i] = 0.0f;
@@ -177,8 +200,8 @@ void rollout_block(const KernelInput& in, int k0, float* __restrict cost_out,
     cl.phi_ttr[i] = 0.0f;
     cl.violations[i] = 0;  // the current state is not judged: nothing can change it
     if constexpr (kCost == CostKind::kRamp) {
-      observe(cl, i, 0, 0.0f, start_unknown, start_speed, start_d2, start_d2 * in.inv_s2,
-              in.goal_r2, in.gamma);
+      observe(cl, i, 0, 0.0f, start_unknown, start_speed, start_d2, start_phi, in.goal_r2,
+              in.gamma);
     } else {
       cl.reached[i] = start_d2 <= in.goal_r2 ? 1 : 0;
     }
@@ -283,7 +306,8 @@ void rollout_block(const KernelInput& in, int k0, float* __restrict cost_out,
       const float d2 = dx * dx + dy * dy;
       if constexpr (kCost == CostKind::kRamp) {
         const std::int32_t unknown = kind == static_cast<std::uint32_t>(CellKind::kUnknown) ? 1 : 0;
-        observe(cl, i, state_t, t_s, unknown, fabsf(v), d2, d2 * in.inv_s2, in.goal_r2, in.gamma);
+        observe(cl, i, state_t, t_s, unknown, unknown_speed_cost(in, v), d2, phi_of(in, d2),
+                in.goal_r2, in.gamma);
       } else {
         const std::int32_t arrive = (1 - cl.reached[i]) & (d2 <= in.goal_r2 ? 1 : 0);
         cl.ttr_s[i] = arrive ? t_s : cl.ttr_s[i];
@@ -322,21 +346,24 @@ void rollout_block(const KernelInput& in, int k0, float* __restrict cost_out,
   for (int i = 0; i < L; ++i) {
     const float dx = in.goal_x - x[i];
     const float dy = in.goal_y - y[i];
-    const float phi_end = (dx * dx + dy * dy) * in.inv_s2;
+    const float phi_end = phi_of(in, dx * dx + dy * dy);
     const float ttr = cl.reached[i] ? cl.ttr_s[i] : horizon_s;
     float first = 0.0f, second = 0.0f, third = 0.0f;
     if constexpr (kCost == CostKind::kRamp) {
       // An unknown stretch still open at T closes at t'_m = T.
-      const std::int32_t unknown_steps =
+      const std::int32_t all_unknown_steps =
           cl.unknown_steps[i] + (cl.in_unknown[i] ? in.steps - cl.enter_step[i] : 0);
+      // Cut at TTR, the ratio is the mean over exactly the states it sums.
+      const std::int32_t unknown_steps = in.cut_at_ttr ? cl.unknown_ttr[i] : all_unknown_steps;
       const float phi_ttr = cl.reached[i] ? cl.phi_ttr[i] : phi_end;
       first = cl.transitions[i] > 0
                   ? (1.0f - in.beta) * cl.transition_sum[i] / static_cast<float>(cl.transitions[i])
-                  : 0.0f;
+                  : in.known_only_first_term * (1.0f - in.beta) * (in.gamma * ttr * ttr + phi_ttr);
       second = in.beta * (in.gamma * ttr * ttr + phi_ttr);
-      third = unknown_steps > 0
-                  ? in.alpha * cl.unknown_speed_sum[i] / static_cast<float>(unknown_steps)
-                  : 0.0f;
+      const float steps_f = static_cast<float>(unknown_steps);
+      const float denominator =
+          in.max_unknown_steps > 0.0f ? fminf(steps_f, in.max_unknown_steps) : steps_f;
+      third = unknown_steps > 0 ? in.alpha * cl.unknown_speed_sum[i] / denominator : 0.0f;
     } else {
       // Fixed horizon: time to reach plus the cost-to-go from the end of the horizon.
       second = in.gamma * ttr * ttr + phi_end;

@@ -5,6 +5,9 @@ ramp_add_test(NAME test_plan_cost_terms SOURCES test_cost_terms.cc LIBS ramp_cor
 # rollouts there): hence the long timeout.
 ramp_add_test(NAME test_plan_behaviour SOURCES test_behaviour.cc LIBS ramp_core_plan
               LABELS "cross" TIMEOUT 1200)
+# The unknown-space behaviour of the shipped reading (docs/planner.md): ~3 s native.
+ramp_add_test(NAME test_plan_unknown_space SOURCES test_unknown_space.cc LIBS ramp_core_plan
+              LABELS "cross" TIMEOUT 1200)
 # Not labelled tsan: Debian's libtbb is not instrumented, so TSan reports false races
 # inside TBB's partitioner (74 of them, none in planner code).
 ramp_add_test(NAME test_plan_determinism SOURCES test_determinism.cc LIBS ramp_core_plan
@@ -18,4 +21,10 @@ ramp_add_bench(NAME bench_planner SOURCES bench_planner.cc LIBS ramp_core_plan)
 # The `ramp plan` command end to end (needs the app; not in the cross build).
 if(TARGET ramp_app)
   ramp_add_test(NAME test_cmd_plan SOURCES test_cmd_plan.cc LIBS ramp_app)
+endif()
+
+# Prints the reading x alpha table of docs/planner.md (a tool, not a test).
+if(NOT CMAKE_CROSSCOMPILING)
+  add_executable(plan_reading_table plan_reading_table.cc)
+  target_link_libraries(plan_reading_table PRIVATE ramp_core_plan ramp_options)
 endif()

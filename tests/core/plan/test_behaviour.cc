@@ -6,7 +6,7 @@
 #include <cmath>
 #include <cstdio>
 
-#include "plan_test_maps.hpp"
+#include "plan_scenarios.hpp"
 #include "ramp/core/map/map_params.hpp"
 #include "ramp/core/plan/pipeline_preset.hpp"
 
@@ -25,39 +25,9 @@ PlannerParams preset(Pipeline pipeline) {
   return p;
 }
 
-struct Stats {
-  float max_speed = 0.0f;
-  float mean_known_speed = 0.0f;    // over states in free cells (after the first second)
-  float mean_unknown_speed = 0.0f;  // over states in unknown cells
-  int known = 0, unknown = 0, occupied = 0;
-  double final_x = 0.0, final_y = 0.0;
-  float max_abs_yaw_change = 0.0f;
-};
+using Stats = test::SpeedStats;
 
-// Over the states up to the time to reach (the rest is after the goal).
-Stats stats(const Trajectory& tr) {
-  Stats s;
-  double known_sum = 0.0, unknown_sum = 0.0;
-  for (std::size_t i = 1; i < tr.points.size(); ++i) {
-    const TrajectoryPoint& p = tr.points[i];
-    if (tr.reaches_goal && p.t_s > tr.time_to_reach_s) break;
-    s.max_speed = std::max(s.max_speed, std::abs(p.v_mps));
-    if (p.cell == CellState::kFree && p.t_s > 1.0f) {
-      known_sum += std::abs(p.v_mps);
-      ++s.known;
-    } else if (p.cell == CellState::kUnknown) {
-      unknown_sum += std::abs(p.v_mps);
-      ++s.unknown;
-    } else if (p.cell == CellState::kOccupied) {
-      ++s.occupied;
-    }
-  }
-  s.mean_known_speed = s.known ? static_cast<float>(known_sum / s.known) : 0.0f;
-  s.mean_unknown_speed = s.unknown ? static_cast<float>(unknown_sum / s.unknown) : 0.0f;
-  s.final_x = tr.points.back().x_m;  // final: of the whole horizon
-  s.final_y = tr.points.back().y_m;
-  return s;
-}
+Stats stats(const Trajectory& tr) { return test::speed_stats(tr); }
 
 float mean_speed(const Trajectory& tr) {
   double sum = 0.0;
@@ -70,8 +40,8 @@ void print(const char* name, const Trajectory& tr) {
   std::printf(
       "%-22s status %d cost %.1f max v %.2f known v %.2f (%d) unknown v %.2f (%d) occ %d "
       "end (%.1f, %.1f)\n",
-      name, static_cast<int>(tr.status), tr.cost, s.max_speed, s.mean_known_speed, s.known,
-      s.mean_unknown_speed, s.unknown, s.occupied, s.final_x, s.final_y);
+      name, static_cast<int>(tr.status), tr.cost, s.max_mps, s.mean_known_mps, s.known,
+      s.mean_unknown_mps, s.unknown, s.occupied, s.final_x_m, s.final_y_m);
 }
 
 const Trajectory& plan_once(Planner& planner, const TerrainMap& map, const VehicleState& start,
@@ -89,20 +59,21 @@ TEST(PlannerBehaviour, OpenKnownFieldStraightToTheGoalNearTopSpeed) {
                                GoalPoint{58.0, 30.0}, "open field");
     ASSERT_EQ(tr.status, PlanStatus::kOk);
     const Stats s = stats(tr);
-    EXPECT_GT(s.max_speed, 4.5f);
-    EXPECT_GT(s.mean_known_speed, 4.0f);
+    EXPECT_GT(s.max_mps, 4.5f);
+    EXPECT_GT(s.mean_known_mps, 4.0f);
     for (const auto& p : tr.points) EXPECT_NEAR(p.y_m, 30.0, 1.5);
-    EXPECT_GT(s.final_x, 45.0);
+    EXPECT_GT(s.final_x_m, 45.0);
   }
 }
 
-// Known field for x < 25 m, unknown beyond, the goal far beyond the horizon.
-// P1 keeps top speed into the unknown. RAMP slows down more with larger
-// alpha, but with equation (1) taken literally in metres and s_default =
-// 0.1 m/s the cost-to-go phi outweighs alpha * (mean unknown speed) unless
-// alpha is ~1e4 or more (docs/planner.md, "Scales"); at 1e5 it stops short
-// of the unknown rather than enter it.
-TEST(PlannerBehaviour, KnownFieldEndingInUnknown) {
+// Known field for x < 25 m, unknown beyond, the goal far beyond the horizon,
+// with equation (1) read literally (reading: literal): P1 keeps top speed into
+// the unknown. RAMP slows down more with larger alpha, but in metres and with
+// s_default = 0.1 m/s the cost-to-go phi outweighs alpha * (mean unknown
+// speed) unless alpha is ~1e4 or more (docs/planner.md, "Readings of equation
+// (1)"); at 1e5 it stops short of the unknown rather than enter it. The
+// shipped reading's behaviour is in test_unknown_space.cc.
+TEST(PlannerBehaviour, LiteralReadingKnownFieldEndingInUnknown) {
   TerrainMap map = test::flat_map(300, 300, 0.2, CellState::kFree);
   test::paint(
       map, [](double x, double) { return x >= 25.0; }, CellState::kUnknown);
@@ -113,6 +84,7 @@ TEST(PlannerBehaviour, KnownFieldEndingInUnknown) {
   float mean_v[3] = {};
   for (int i = 0; i < 3; ++i) {
     PlannerParams p = preset(Pipeline::kRamp);
+    p.reading = CostReading::kLiteral;
     p.alpha = alphas[i];
     Planner planner(p, VehicleParams{}, RiskParams{});
     char name[32];
@@ -120,16 +92,18 @@ TEST(PlannerBehaviour, KnownFieldEndingInUnknown) {
     s[i] = stats(plan_once(planner, map, start, goal, name));
     mean_v[i] = mean_speed(planner.trajectory());
   }
-  EXPECT_GT(s[0].mean_unknown_speed, 4.5f);  // alpha = 60: no measurable slowdown
-  EXPECT_LT(s[1].mean_unknown_speed, s[0].mean_unknown_speed);
-  EXPECT_LT(s[1].mean_unknown_speed, s[1].mean_known_speed);
+  EXPECT_GT(s[0].mean_unknown_mps, 4.5f);  // alpha = 60: no measurable slowdown
+  EXPECT_LT(s[1].mean_unknown_mps, s[0].mean_unknown_mps);
+  EXPECT_LT(s[1].mean_unknown_mps, s[1].mean_known_mps);
   EXPECT_LT(mean_v[1], mean_v[0]);
   EXPECT_LT(mean_v[2], mean_v[1]);
   EXPECT_LT(mean_v[2], 3.5f);
-  EXPECT_LT(s[2].final_x, 27.0);  // stops at the boundary
-  Planner p1(preset(Pipeline::kP1), VehicleParams{}, RiskParams{});
+  EXPECT_LT(s[2].final_x_m, 27.0);  // stops at the boundary
+  PlannerParams p1_params = preset(Pipeline::kP1);
+  p1_params.reading = CostReading::kLiteral;
+  Planner p1(p1_params, VehicleParams{}, RiskParams{});
   const Stats s1 = stats(plan_once(p1, map, start, goal, "p1"));
-  EXPECT_GT(s1.mean_unknown_speed, 4.5f);
+  EXPECT_GT(s1.mean_unknown_mps, 4.5f);
 }
 
 // Known space is a 15 m disc around the robot: with unknown impenetrable the
@@ -147,19 +121,22 @@ TEST(PlannerBehaviour, ImpenetrableUnknownGivesSlowCurvingPlansInKnownSpace) {
   const Stats s3 = stats(tr);
   EXPECT_EQ(s3.unknown, 0);
   EXPECT_EQ(s3.occupied, 0);
-  EXPECT_LT(s3.mean_known_speed, 2.5f);
+  EXPECT_LT(s3.mean_known_mps, 2.5f);
   float path_m = 0.0f;
   for (std::size_t i = 1; i < tr.points.size(); ++i) {
     path_m += static_cast<float>(std::hypot(tr.points[i].x_m - tr.points[i - 1].x_m,
                                             tr.points[i].y_m - tr.points[i - 1].y_m));
   }
-  const double chord = std::hypot(s3.final_x - start.x_m, s3.final_y - start.y_m);
-  // The paper's P3 also curves; with this min-time cost the optimum is straight
-  // and slow, so only report how much longer than the chord the path is.
+  const double chord = std::hypot(s3.final_x_m - start.x_m, s3.final_y_m - start.y_m);
+  // The paper's P3 also curves (with the time-to-go phi of the shipped reading
+  // this one does: 19.1 m for a 14.2 m chord); only report it.
   std::printf("p3 path %.1f m, chord %.1f m\n", path_m, chord);
+  // RAMP's rollouts may run on into the unknown (slowly), so they need not fit
+  // in the disc: fast in the known space (Fig. 7d against 7c).
   Planner ramp(preset(Pipeline::kRamp), VehicleParams{}, RiskParams{});
-  plan_once(ramp, map, start, goal, "ramp known disc");
-  EXPECT_GT(mean_speed(ramp.trajectory()), mean_speed(tr) + 1.0f);
+  const Stats sr = stats(plan_once(ramp, map, start, goal, "ramp known disc"));
+  EXPECT_GT(sr.mean_known_mps, s3.mean_known_mps + 1.0f);
+  EXPECT_LT(sr.mean_unknown_mps, 0.6f * sr.mean_known_mps);
 }
 
 // A 30 deg hill ascending along +x for 20 <= x <= 40, the goal up and to the

@@ -21,9 +21,12 @@ struct Corridor {
   TerrainMap map = test::flat_map(400, 20, 0.1, CellState::kFree);
   double y0 = 1.05;
 
-  Corridor() {
+  // The RampCost / MinTimeCost tests check equation (1) as printed; the
+  // other readings have their own tests below.
+  explicit Corridor(CostReading reading = CostReading::kLiteral) {
     params.horizon_s = 2.0;           // 40 steps
     params.footprint_radius_m = 0.0;  // point robot: cells are exactly where they are painted
+    params.reading = reading;
   }
 
   RolloutCost run(double speed, double x0 = 0.05, double yaw = 0.0, GoalPoint goal = {30.0, 1.05},
@@ -35,6 +38,14 @@ struct Corridor {
     std::vector<float> right(planner.steps(), static_cast<float>(vr));
     return planner.evaluate(map, VehicleState{x0, y0, yaw, vl, vr}, goal, left.data(),
                             right.data());
+  }
+  // Unknown states 10..14 before the goal is reached (radius 0.25 m, at state
+  // 18: TTR = 0.9 s), 20..24 after it.
+  RolloutCost run_goal_reached_at_0_9_s() {
+    params.goal_radius_m = 0.25;
+    unknown_columns(10, 14);
+    unknown_columns(20, 24);
+    return run(2.0, 0.05, 0.0, GoalPoint{2.05, 1.05});
   }
   void unknown_columns(int first, int last) {
     for (int r = 0; r < map.height; ++r) {
@@ -145,6 +156,88 @@ TEST(MinTimeCost, FixedHorizonTimeToReachPlusCostToGoFromTheEnd) {
   // Reaches at 0.9 s, then drives on to x_T = 4.05: phi(x_T) = (2.0 / 0.1)^2 = 400.
   const RolloutCost g = c.run(2.0, 0.05, 0.0, GoalPoint{2.05, 1.05});
   EXPECT_NEAR(g.total, 50.0 * 0.81 + 400.0, 1e-2);
+}
+
+// The other readings of equation (1) (docs/planner.md), on the same straight
+// 2 m/s runs: x_t = 0.05 + 0.1 t, goal at x = 30.05, T = 2 s (40 steps), so
+// d(x_T) = 25.95 m and time-to-go phi(x_T) = 25.95 / 0.1 = 259.5.
+TEST(ReadingTimeToGo, PhiIsTheDistanceOverSDefault) {
+  Corridor c(CostReading::kTimeToGo);
+  c.unknown_columns(10, 14);  // states 10..14 unknown: t_1 = 0.5 s
+  const RolloutCost r = c.run(2.0);
+  ASSERT_TRUE(r.feasible());
+  // (1 - beta) [gamma 0.5^2 + 28.95 / 0.1] = 0.01 * (12.5 + 289.5).
+  EXPECT_NEAR(r.transition_term, 3.02, 1e-3);
+  EXPECT_NEAR(r.time_to_reach_term, 0.99 * (200.0 + 259.5), 1e-2);  // 454.905
+  EXPECT_NEAR(r.unknown_speed_term, 60.0 * 2.0, 1e-3);              // as printed
+}
+
+TEST(ReadingTimeToGo, MinTimeBaselineUsesTheSamePhi) {
+  Corridor c(CostReading::kTimeToGo);
+  c.params.cost = CostKind::kMinTime;
+  c.params.unknown_space = UnknownSpace::kFree;
+  EXPECT_NEAR(c.run(2.0).total, 200.0 + 259.5, 1e-2);
+}
+
+// Goal reached at TTR = 0.9 s (state 18); unknown states 10..14 before it,
+// 20..24 after it. Cut at TTR, the denominator counts only states 10..14.
+TEST(ReadingLiteralTtr, DenominatorCountsUnknownTimeUpToTtrOnly) {
+  Corridor c(CostReading::kLiteralTtr);
+  const RolloutCost r = c.run_goal_reached_at_0_9_s();
+  ASSERT_TRUE(r.reaches_goal);
+  EXPECT_NEAR(r.unknown_speed_term, 60.0 * 10.0 / 5.0, 1e-3);  // printed: 60 * 10 / 10
+  EXPECT_NEAR(r.time_to_reach_term, 0.99 * (50.0 * 0.81 + 4.0), 1e-3);
+  EXPECT_NEAR(r.transition_term, 0.01 / 2.0 * (12.5 + 100.0), 1e-4);
+}
+
+TEST(ReadingTimeToGoTtr, BothChanges) {
+  Corridor c(CostReading::kTimeToGoTtr);
+  const RolloutCost r = c.run_goal_reached_at_0_9_s();
+  ASSERT_TRUE(r.reaches_goal);
+  // phi(x_TTR) = 0.2 / 0.1 = 2; phi(x_10) = 1.0 / 0.1 = 10.
+  EXPECT_NEAR(r.time_to_reach_term, 0.99 * (40.5 + 2.0), 1e-3);
+  EXPECT_NEAR(r.transition_term, 0.01 / 2.0 * (12.5 + 10.0), 1e-4);
+  EXPECT_NEAR(r.unknown_speed_term, 60.0 * 10.0 / 5.0, 1e-3);
+}
+
+// Shipped: time-to-go phi; speeds in unknown squared over the speed limit
+// (5 m/s): 2 m/s counts 4 / 5 = 0.8; the mean over at most T / 2 (20 steps).
+TEST(ReadingSpeedSquared, ShortStretchIsAMeanOfSquaredSpeeds) {
+  Corridor c(CostReading::kSpeedSquared);
+  c.unknown_columns(10, 14);  // 5 states
+  const RolloutCost r = c.run(2.0);
+  ASSERT_TRUE(r.feasible());
+  EXPECT_NEAR(r.unknown_speed_term, 60.0 * 0.8, 1e-3);
+  EXPECT_NEAR(r.transition_term, 3.02, 1e-3);  // as for time_to_go
+  EXPECT_NEAR(r.time_to_reach_term, 454.905, 1e-2);
+  // 1 m/s (from x0 = 0.025: states 20..29 unknown): 60 * 1 / 5, a quarter of 2 m/s's.
+  EXPECT_NEAR(c.run(1.0, 0.025).unknown_speed_term, 60.0 * 0.2, 1e-3);
+}
+
+TEST(ReadingSpeedSquared, LongStretchIsPricedPerSecondOverHalfTheHorizon) {
+  Corridor c(CostReading::kSpeedSquared);
+  c.unknown_columns(10, 399);  // states 10..40: 31 states, more than T / 2 = 20 steps
+  const RolloutCost r = c.run(2.0);
+  EXPECT_NEAR(r.unknown_speed_term, 60.0 * 31.0 * 0.8 / 20.0, 1e-3);  // 74.4
+}
+
+TEST(ReadingSpeedSquared, KnownOnlyRolloutPaysForItsKnownStretch) {
+  Corridor c(CostReading::kSpeedSquared);
+  const RolloutCost r = c.run(2.0);
+  EXPECT_EQ(r.transitions, 0);
+  // m = 0: one known stretch [0, TTR]: (1 - beta) (gamma T^2 + phi(x_T)).
+  EXPECT_NEAR(r.transition_term, 0.01 * 459.5, 1e-3);
+  EXPECT_FLOAT_EQ(r.unknown_speed_term, 0.0f);
+  // So with no unknown space the cost is the min-time baseline's, gamma T^2 + phi(x_T).
+  EXPECT_NEAR(r.total, 459.5, 1e-2);
+}
+
+TEST(ReadingSpeedSquared, GoalReachedCutsAtTtr) {
+  Corridor c(CostReading::kSpeedSquared);
+  const RolloutCost r = c.run_goal_reached_at_0_9_s();
+  ASSERT_TRUE(r.reaches_goal);
+  EXPECT_NEAR(r.unknown_speed_term, 60.0 * 5.0 * 0.8 / 5.0, 1e-3);
+  EXPECT_NEAR(r.time_to_reach_term, 0.99 * 42.5, 1e-3);
 }
 
 TEST(MinTimeCost, ImpenetrableUnknownIsInfeasible) {

@@ -34,6 +34,7 @@ TEST(PlannerParams, SchemaListsEveryFieldWithinItsLimits) {
   EXPECT_EQ(c.out_of_range, 0);
   for (const char* key : {"pipeline",
                           "cost",
+                          "reading",
                           "unknown_space",
                           "risk_constraints",
                           "horizon_s",
@@ -54,7 +55,7 @@ TEST(PlannerParams, SchemaListsEveryFieldWithinItsLimits) {
                           "seed"}) {
     EXPECT_EQ(c.keys.count(key), 1u) << key;
   }
-  EXPECT_EQ(c.keys.size(), 20u);  // a new field needs its visit() line and this list
+  EXPECT_EQ(c.keys.size(), 21u);  // a new field needs its visit() line and this list
 }
 
 TEST(PipelinePreset, TableOne) {
@@ -88,6 +89,19 @@ TEST(PipelinePreset, StructDefaultsAreRamp) {
   EXPECT_EQ(p.cost, defaults.cost);
   EXPECT_EQ(p.unknown_space, defaults.unknown_space);
   EXPECT_EQ(p.risk_constraints, defaults.risk_constraints);
+}
+
+// The reading that behaves as the paper describes is the default, and no
+// preset changes it (P1-P3 share its phi).
+TEST(PipelinePreset, ShippedReadingIsSpeedSquaredForEveryPipeline) {
+  EXPECT_EQ(PlannerParams{}.reading, CostReading::kSpeedSquared);
+  EXPECT_EQ(PlannerParams{}.alpha, 60.0);
+  for (Pipeline pl : {Pipeline::kP1, Pipeline::kP2, Pipeline::kP3, Pipeline::kRamp}) {
+    MapParams map;
+    PlannerParams p;
+    apply_pipeline_preset(pl, map, p);
+    EXPECT_EQ(p.reading, CostReading::kSpeedSquared);
+  }
 }
 
 }  // namespace

@@ -1,0 +1,110 @@
+// RAMP's unknown-space behaviour with the shipped reading of equation (1)
+// (docs/planner.md, "Readings of equation (1)"), on the constructed maps of
+// plan_scenarios.hpp: fast in known free space (within 20% of P1), slow in
+// unknown space (<= 0.6 of its own known-space speed at alpha 60), slower as
+// alpha rises, goals inside unknown space reached, the goal distance beyond
+// the horizon irrelevant, P1 unaffected by alpha. Speeds are asserted as
+// ranges around the values of the documented table (same seeds, same plans).
+#include <gtest/gtest.h>
+
+#include <cstdio>
+
+#include "plan_scenarios.hpp"
+
+namespace ramp::core {
+namespace {
+
+using test::kCruising;
+using test::make_scenario;
+using test::ScenarioId;
+using test::SpeedStats;
+
+constexpr CostReading kShipped = CostReading::kSpeedSquared;
+
+SpeedStats plan(ScenarioId id, Pipeline pipeline, double alpha, bool cruising = kCruising) {
+  const test::Scenario sc = make_scenario(id);
+  const SpeedStats s =
+      test::plan_scenario(sc, test::scenario_params(pipeline, kShipped, alpha), cruising);
+  std::printf("%-16s %-4s alpha %2.0f %s: known %.2f (%d) unknown %.2f (%d) goal %s\n", sc.name,
+              pipeline == Pipeline::kP1 ? "p1" : "ramp", alpha, cruising ? "cruising" : "rest",
+              s.mean_known_mps, s.known, s.mean_unknown_mps, s.unknown,
+              s.reaches_goal ? "reached" : "not reached");
+  return s;
+}
+
+// Known-space speed within 20% of P1's, unknown-space speed at most 0.6 of
+// its own known-space speed, and the alpha ordering 25 -> 60 -> 75.
+void expect_paper_behaviour(ScenarioId id) {
+  const SpeedStats p1 = plan(id, Pipeline::kP1, 60.0);
+  const SpeedStats a25 = plan(id, Pipeline::kRamp, 25.0);
+  const SpeedStats a60 = plan(id, Pipeline::kRamp, 60.0);
+  const SpeedStats a75 = plan(id, Pipeline::kRamp, 75.0);
+  EXPECT_GT(p1.mean_known_mps, 4.5f);
+  EXPECT_GT(p1.mean_unknown_mps, 4.5f);  // P1: unknown is free space
+  for (const SpeedStats* s : {&a25, &a60, &a75}) {
+    EXPECT_GE(s->mean_known_mps, 0.8f * p1.mean_known_mps);
+    EXPECT_GT(s->unknown, 20);  // it does go on into the unknown space
+  }
+  EXPECT_LE(a60.mean_unknown_mps, 0.6f * a60.mean_known_mps);
+  EXPECT_GT(a60.mean_unknown_mps, 1.0f);  // slow, not stopped
+  EXPECT_GT(a25.mean_unknown_mps, a60.mean_unknown_mps + 0.5f);
+  EXPECT_GT(a60.mean_unknown_mps, a75.mean_unknown_mps + 0.1f);
+}
+
+TEST(UnknownSpace, EdgeAcrossThePath) { expect_paper_behaviour(ScenarioId::kEdge); }
+
+TEST(UnknownSpace, KnownCorridorIntoUnknown) { expect_paper_behaviour(ScenarioId::kCorridor); }
+
+// Known-space speed does not depend on how far beyond the horizon the goal is
+// (phi is the time-to-go: linear in the distance, so its slope is the same).
+TEST(UnknownSpace, GoalBeyondTheHorizonDoesNotChangeKnownSpaceSpeed) {
+  const SpeedStats near = plan(ScenarioId::kEdge, Pipeline::kRamp, 60.0);
+  const SpeedStats far = plan(ScenarioId::kEdgeGoalFar, Pipeline::kRamp, 60.0);
+  EXPECT_NEAR(near.mean_known_mps, far.mean_known_mps, 0.2f);
+  EXPECT_NEAR(near.mean_unknown_mps, far.mean_unknown_mps, 0.2f);
+}
+
+// Unknown patches with known space around them: RAMP either drives round
+// them in known space or crosses them slowly; never at known-space speed.
+TEST(UnknownSpace, UnknownPatchesInsideKnownSpace) {
+  for (bool cruising : {true, false}) {
+    const SpeedStats p1 = plan(ScenarioId::kPatches, Pipeline::kP1, 60.0, cruising);
+    const SpeedStats ramp = plan(ScenarioId::kPatches, Pipeline::kRamp, 60.0, cruising);
+    EXPECT_GE(ramp.mean_known_mps, 0.8f * p1.mean_known_mps);
+    if (ramp.unknown > 0) EXPECT_LE(ramp.mean_unknown_mps, 0.6f * ramp.mean_known_mps);
+    EXPECT_GT(p1.unknown, 20);  // P1 drives straight through them
+  }
+}
+
+// A goal 6 m inside the unknown space is reached within the horizon, at every
+// alpha of the paper, from rest and cruising.
+TEST(UnknownSpace, GoalInsideUnknownSpaceIsReached) {
+  for (bool cruising : {true, false}) {
+    for (double alpha : {25.0, 60.0, 75.0}) {
+      EXPECT_TRUE(plan(ScenarioId::kGoalInUnknown, Pipeline::kRamp, alpha, cruising).reaches_goal)
+          << "alpha " << alpha << (cruising ? " cruising" : " from rest");
+    }
+  }
+}
+
+TEST(UnknownSpace, GoalInKnownSpaceIsReachedAsFastAsP1) {
+  const SpeedStats p1 = plan(ScenarioId::kGoalInKnown, Pipeline::kP1, 60.0);
+  const SpeedStats ramp = plan(ScenarioId::kGoalInKnown, Pipeline::kRamp, 60.0);
+  EXPECT_TRUE(p1.reaches_goal);
+  EXPECT_TRUE(ramp.reaches_goal);
+  EXPECT_EQ(ramp.unknown, 0);
+  EXPECT_GE(ramp.mean_known_mps, 0.8f * p1.mean_known_mps);
+  EXPECT_NEAR(ramp.time_to_reach_s, p1.time_to_reach_s, 0.5f);
+}
+
+// P1 has no alpha in its cost: the same plan whatever alpha says.
+TEST(UnknownSpace, P1IsUnaffectedByAlpha) {
+  const SpeedStats a = plan(ScenarioId::kEdge, Pipeline::kP1, 25.0);
+  const SpeedStats b = plan(ScenarioId::kEdge, Pipeline::kP1, 75.0);
+  EXPECT_EQ(a.mean_known_mps, b.mean_known_mps);
+  EXPECT_EQ(a.mean_unknown_mps, b.mean_unknown_mps);
+  EXPECT_EQ(a.final_x_m, b.final_x_m);
+}
+
+}  // namespace
+}  // namespace ramp::core
