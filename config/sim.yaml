@@ -33,8 +33,8 @@ planner:
   threads: 2
   noise_std_mps: 0.8
   temperature: 0.02         # relative to the cost spread (docs/planner.md)
-  alpha: 30000.0             # the paper says ~60, but with (1) in metres and s_default 0.1 that
-                             # gives no slowdown in unknown space; see docs/planner.md "Scales"
+  reading: speed_squared      # reading of equation (1); see docs/planner.md "Readings of equation (1)"
+  alpha: 60.0                # the paper's alpha (25-75): weight of speed in unknown space
   beta: 0.99
   gamma: 50.0
   s_default_mps: 0.1

@@ -26,11 +26,14 @@ constexpr int kDefaultIterations = 50;  // an offline plan has time to converge 
 
 constexpr const char* kUsage =
     "usage: ramp plan --map DIR --start X,Y,YAW --goal X,Y --out PLAN.csv\n"
-    "                 [--pipeline p1|p2|p3|ramp] [--alpha A] [--iterations N] [--seed S]\n"
+    "                 [--pipeline p1|p2|p3|ramp] [--alpha A] [--reading R] [--iterations N]\n"
+    "                 [--seed S]\n"
     "                 [--samples K] [--threads T] [--speed V] [--config FILE] [--png FILE]\n"
     "  Plans from a standing start (or --speed V m/s on both wheels) and writes the\n"
     "  trajectory as CSV (t,x,y,yaw,v,omega,v_left,v_right,cell,slope) and a PNG\n"
-    "  (default: PLAN.png next to the CSV). Exit 0: a feasible plan; 1: no feasible\n"
+    "  (default: PLAN.png next to the CSV). --reading picks the reading of equation (1):\n"
+    "  literal, literal_ttr, time_to_go, time_to_go_ttr or speed_squared (the default;\n"
+    "  docs/planner.md). Exit 0: a feasible plan; 1: no feasible\n"
     "  plan (a controlled stop is written) or an error; 2: usage.\n";
 
 bool parse_number(const char* text, double& out) { return parse_number_list(text, &out, 1); }
@@ -42,7 +45,7 @@ bool parse_int(const char* text, long lo, long hi, long& out) {
 }
 
 struct Args {
-  std::string map_dir, out_csv, out_png, config, pipeline;
+  std::string map_dir, out_csv, out_png, config, pipeline, reading;
   double start[3] = {};
   double goal[2] = {};
   bool has_start = false, has_goal = false;
@@ -50,6 +53,17 @@ struct Args {
   long iterations = -1, samples = -1, threads = -1;
   long long seed = -1;
 };
+
+// The reading of equation (1) named `name`; false when there is none.
+bool set_reading(const std::string& name, core::CostReading& out) {
+  for (const auto& [choice, value] : core::kCostReadingNames) {
+    if (name == choice) {
+      out = value;
+      return true;
+    }
+  }
+  return false;
+}
 
 int usage_error(const char* why) {
   std::fprintf(stderr, "ramp plan: %s\n%s", why, kUsage);
@@ -79,6 +93,8 @@ int cmd_plan(int argc, char** argv) {
       a.config = value;
     } else if (flag == "--pipeline") {
       a.pipeline = value;
+    } else if (flag == "--reading") {
+      a.reading = value;
     } else if (flag == "--start") {
       if (!parse_number_list(value, a.start, 3)) return usage_error("--start wants X,Y,YAW");
       a.has_start = true;
@@ -126,6 +142,10 @@ int cmd_plan(int argc, char** argv) {
     }
     // The pipeline decides cost, unknown-space mode and risk constraints.
     core::apply_pipeline_preset(pipeline, s.map, s.planner);
+    if (!a.reading.empty() && !set_reading(a.reading, s.planner.reading)) {
+      return usage_error(
+          "--reading wants literal, literal_ttr, time_to_go, time_to_go_ttr or speed_squared");
+    }
     if (!std::isnan(a.alpha)) s.planner.alpha = a.alpha;
     if (a.seed >= 0) s.planner.seed = static_cast<std::uint64_t>(a.seed);
     if (a.samples > 0) s.planner.samples = static_cast<int>(a.samples);
@@ -153,14 +173,17 @@ int cmd_plan(int argc, char** argv) {
                                   ? "all rollouts infeasible: controlled stop"
                                   : "bad input: controlled stop";
     std::printf(
-        "pipeline %s, %d samples x %d steps x %d iterations on %d threads: %.1f ms\n"
+        "pipeline %s (reading %s, alpha %g), %d samples x %d steps x %d iterations on %d "
+        "threads: %.1f ms\n"
         "status: %s; cost %.1f; goal %s (TTR %.2f s); mean speed %.2f m/s; "
         "%d feasible samples\nwrote %s and %s%s\n",
-        std::string(core::choice_name(core::kPipelineNames, pipeline)).c_str(), planner.samples(),
-        planner.steps(), s.planner.iterations, s.planner.threads, ms, status_name, tr.cost,
-        tr.reaches_goal ? "reached" : "not reached", tr.time_to_reach_s,
-        sum_v / static_cast<double>(tr.points.size()), tr.feasible_samples, a.out_csv.c_str(),
-        a.out_png.c_str(), info.has_slope ? "" : " (no slope layer: flat terrain assumed)");
+        std::string(core::choice_name(core::kPipelineNames, pipeline)).c_str(),
+        std::string(core::choice_name(core::kCostReadingNames, s.planner.reading)).c_str(),
+        s.planner.alpha, planner.samples(), planner.steps(), s.planner.iterations,
+        s.planner.threads, ms, status_name, tr.cost, tr.reaches_goal ? "reached" : "not reached",
+        tr.time_to_reach_s, sum_v / static_cast<double>(tr.points.size()), tr.feasible_samples,
+        a.out_csv.c_str(), a.out_png.c_str(),
+        info.has_slope ? "" : " (no slope layer: flat terrain assumed)");
     return status == core::PlanStatus::kOk ? 0 : 1;
   } catch (const ConfigError& e) {
     std::fprintf(stderr, "ramp plan: %s\n", e.what());

@@ -11,6 +11,7 @@
 #include "app/cli/commands.hpp"
 #include "app/io/image_io.hpp"
 #include "app/io/map_reader.hpp"
+#include "ramp/core/plan/planner_params.hpp"
 
 namespace ramp::app {
 namespace {
@@ -106,6 +107,21 @@ TEST(CmdPlan, EveryPipelineRuns) {
               0)
         << p;
   }
+}
+
+TEST(CmdPlan, EveryReadingRuns) {
+  const fs::path dir = make_map_dir("readings");
+  for (const auto& [name, reading] : core::kCostReadingNames) {
+    const fs::path csv = dir / (std::string(name) + ".csv");
+    EXPECT_EQ(run_plan({"--map", dir.string(), "--start", "0,0,0", "--goal", "30,0", "--out",
+                        csv.string(), "--reading", std::string(name), "--samples", "256",
+                        "--iterations", "5"}),
+              0)
+        << name;
+  }
+  EXPECT_EQ(run_plan({"--map", dir.string(), "--start", "0,0,0", "--goal", "30,0", "--out",
+                      (dir / "x.csv").string(), "--reading", "squared"}),
+            2);
 }
 
 TEST(CmdPlan, UsageErrors) {
