@@ -103,6 +103,19 @@ can:
   heartbeat_timeout_s: 0.5  # [s] drive heartbeat missing this long: fault (0 off)
   sdo_timeout_s: 0.1  # [s] SDO answer missing: retry
   state_retry_s: 0.1  # [s] resend NMT / controlword if the drive state does not change
+  tpdo_status_base: 384  # statusword TPDO COB-ID minus node id (TPDO1 0x180)
+  tpdo_velocity_base: 640  # velocity actual value 0x606C TPDO COB-ID minus node id (TPDO2 0x280)
+  tpdo_velocity_offset_B: 0  # [B] byte offset of the int32 velocity in its TPDO
+  feedback_counts_per_mps: 0  # [1/(m/s)] drive velocity feedback units per wheel m/s (0: counts_per_mps)
+  feedback_timeout_s: 0.2  # [s] measured wheel velocity older than this is stale
+  master_node_id: 127  # ramp's node id as NMT master (its heartbeat is 0x700+id)
+  master_heartbeat_period_s: 0.05  # [s] ramp's heartbeat period (0 off)
+  consumer_heartbeat_timeout_s: 0.25  # [s] drives act on 0x6007 when ramp's heartbeat is missing this long (0x1016; 0 off)
+  abort_connection_option: quick_stop  # drive reaction to a lost master heartbeat (0x6007)
+  fault_reset: automatic  # who clears a drive fault: never, operator, automatic
+  fault_reset_max: 3  # automatic fault resets per run before the fault stays
+  recovery_backoff_min_s: 0.2  # [s] first retry of a dead CAN link
+  recovery_backoff_max_s: 5.0  # [s] longest wait between retries of a dead CAN link
   left_signal:
     can_id: 256  # frame identifier
     extended: false  # 29-bit identifier

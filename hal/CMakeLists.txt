@@ -6,3 +6,5 @@ add_library(ramp_hal STATIC ${RAMP_HAL_SOURCES})
 target_include_directories(ramp_hal PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(ramp_hal PUBLIC ramp_core PkgConfig::PCAP PRIVATE nlohmann_json::nlohmann_json
                       ramp_options)
+# rt: the counter type (rt::Counter) of the hal counter structs.
+target_link_libraries(ramp_hal PUBLIC ramp_rt)

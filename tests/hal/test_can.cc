@@ -9,6 +9,7 @@
 #include <limits>
 #include <thread>
 
+#include "cia402_bench.hpp"
 #include "ramp/hal/can/can_signal_codec.hpp"
 #include "ramp/hal/can/cia402_driver.hpp"
 #include "ramp/hal/can/fake_motor_controller.hpp"
@@ -16,8 +17,6 @@
 
 namespace ramp::hal {
 namespace {
-
-constexpr double kDt = 0.02;  // 50 Hz control loop
 
 TEST(CanCodec, FramesAndLittleEndian) {
   const std::uint8_t d[3] = {1, 2, 3};
@@ -135,36 +134,6 @@ TEST(CanTransport, SocketCanUnavailableIsAClearError) {
   }
 }
 
-struct Cia402Bench {
-  CanParams p;
-  std::unique_ptr<Cia402WheelDriver> driver;
-  std::unique_ptr<FakeCia402Drives> fake;
-  double t = 0;
-  explicit Cia402Bench(Cia402Channel ch = Cia402Channel::kRpdo) {
-    p.protocol = CanProtocol::kCia402;
-    p.velocity_channel = ch;
-    p.counts_per_mps = 1000.0;
-    p.invert_right = true;
-    std::unique_ptr<FdCanTransport> a, b;
-    seqpacket_pair(a, b);
-    driver = std::make_unique<Cia402WheelDriver>(p, std::move(a));
-    fake = std::make_unique<FakeCia402Drives>(p, std::move(b));
-  }
-  WheelStatus cycle(double l, double r) {
-    fake->step(t);
-    const WheelStatus s = driver->command(l, r, t);
-    fake->step(t);
-    t += kDt;
-    return s;
-  }
-  int cycles_to_operational(int max_cycles) {
-    for (int i = 0; i < max_cycles; ++i) {
-      if (cycle(0.5, 0.5).state == WheelState::kOperational) return i;
-    }
-    return -1;
-  }
-};
-
 class Cia402Channels : public ::testing::TestWithParam<Cia402Channel> {};
 
 TEST_P(Cia402Channels, BringsUpBothDrivesAndSendsVelocities) {
@@ -280,7 +249,9 @@ TEST(Cia402, ClosedTransportIsFaultNotCrash) {
 }
 
 TEST(Cia402, DriveWatchdogStopsWhenCommandsStop) {
-  Cia402Bench b;
+  // The drive's own command watchdog alone (test_can_feedback.cc has the
+  // master-heartbeat reaction, which would otherwise act first).
+  Cia402Bench b(Cia402Channel::kRpdo, [](CanParams& p) { p.consumer_heartbeat_timeout_s = 0.0; });
   ASSERT_GE(b.cycles_to_operational(50), 0);
   b.cycle(1.0, 1.0);
   for (int i = 0; i < 20; ++i) {

@@ -6,6 +6,12 @@ ramp_add_test(NAME test_latency_histogram SOURCES test_latency_histogram.cc LIBS
 ramp_add_test(NAME test_cyclic_thread SOURCES test_cyclic_thread.cc LIBS ${rt_libs}
               LABELS "tsan;cross")
 ramp_add_test(NAME test_thread_setup SOURCES test_thread_setup.cc LIBS ${rt_libs} LABELS "tsan;cross")
+ramp_add_test(NAME test_counter SOURCES test_counter.cc LIBS ${rt_libs} LABELS "tsan;cross")
+ramp_add_test(NAME test_cpu_dma_latency SOURCES test_cpu_dma_latency.cc LIBS ${rt_libs}
+              LABELS "cross")
+# TBB is not built with TSan: its workers' set-up is tested natively only.
+ramp_add_test(NAME test_tbb_worker_setup SOURCES test_tbb_worker_setup.cc LIBS ramp_rt_tbb
+              LABELS "cross")
 ramp_add_test(NAME test_allocation_counter SOURCES test_allocation_counter.cc
               LIBS ${rt_libs} ramp_rt_allocation_counter LABELS "cross")
 ramp_add_bench(NAME bench_rt SOURCES bench_rt.cc LIBS ${rt_libs})

@@ -30,18 +30,89 @@ sockaddr_un unix_address(const std::string& path) {
   return a;
 }
 
+// The opening steps without exceptions or allocation, for reopen() on the
+// control thread: -1 with errno set on failure.
+int close_keep_errno(int fd) noexcept {
+  const int e = errno;
+  ::close(fd);
+  errno = e;
+  return -1;
+}
+
+int open_seqpacket_fd(const char* path) noexcept {
+  sockaddr_un a{};
+  a.sun_family = AF_UNIX;
+  const std::size_t n = std::strlen(path);
+  if (n >= sizeof a.sun_path) {
+    errno = ENAMETOOLONG;
+    return -1;
+  }
+  std::memcpy(a.sun_path, path, n + 1);
+  const int fd = ::socket(AF_UNIX, SOCK_SEQPACKET | SOCK_CLOEXEC, 0);
+  if (fd < 0) return -1;
+  if (::connect(fd, reinterpret_cast<const sockaddr*>(&a), sizeof a) != 0) {
+    return close_keep_errno(fd);
+  }
+  return fd;
+}
+
+int open_socketcan_fd(const char* interface) noexcept {
+  const int fd = ::socket(PF_CAN, SOCK_RAW | SOCK_CLOEXEC, CAN_RAW);
+  if (fd < 0) return -1;
+  ifreq ifr{};
+  const std::size_t n = std::strlen(interface);
+  if (n >= sizeof ifr.ifr_name) {
+    ::close(fd);
+    errno = ENAMETOOLONG;
+    return -1;
+  }
+  std::memcpy(ifr.ifr_name, interface, n + 1);
+  if (::ioctl(fd, SIOCGIFINDEX, &ifr) != 0) return close_keep_errno(fd);
+  // Error frames (bus-off, controller problems) come in as frames with
+  // CAN_ERR_FLAG; the transport counts them.
+  const can_err_mask_t mask = CAN_ERR_MASK;
+  setsockopt(fd, SOL_CAN_RAW, CAN_RAW_ERR_FILTER, &mask, sizeof mask);
+  sockaddr_can a{};
+  a.can_family = AF_CAN;
+  a.can_ifindex = ifr.ifr_ifindex;
+  if (::bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0) return close_keep_errno(fd);
+  return fd;
+}
+
+void set_nonblocking(int fd) noexcept {
+  if (fd < 0) return;
+  const int flags = fcntl(fd, F_GETFL, 0);
+  fcntl(fd, F_SETFL, flags | O_NONBLOCK);
+}
+
 }  // namespace
 
-FdCanTransport::FdCanTransport(int fd) : fd_(fd) {
-  const int flags = fcntl(fd_, F_GETFL, 0);
-  fcntl(fd_, F_SETFL, flags | O_NONBLOCK);
+FdCanTransport::FdCanTransport(int fd, Endpoint endpoint, std::string name)
+    : fd_(fd), endpoint_(endpoint), name_(std::move(name)) {
+  set_nonblocking(fd_);
 }
 
 FdCanTransport::~FdCanTransport() {
   if (fd_ >= 0) ::close(fd_);
 }
 
+bool FdCanTransport::reopen() noexcept {
+  if (endpoint_ == Endpoint::kNone) return false;
+  if (fd_ >= 0) ::close(fd_);
+  fd_ = endpoint_ == Endpoint::kSeqpacket ? open_seqpacket_fd(name_.c_str())
+                                          : open_socketcan_fd(name_.c_str());
+  if (fd_ < 0) {
+    ++counters_.reopen_failures;
+    return false;
+  }
+  set_nonblocking(fd_);
+  bus_off_ = false;
+  ++counters_.reopens;
+  return true;
+}
+
 CanIo FdCanTransport::send(const CanFrame& f) noexcept {
+  if (fd_ < 0) return CanIo::kClosed;
   const ssize_t n = ::send(fd_, &f, sizeof f, MSG_DONTWAIT | MSG_NOSIGNAL);
   if (n == static_cast<ssize_t>(sizeof f)) {
     ++counters_.sent;
@@ -58,6 +129,7 @@ CanIo FdCanTransport::send(const CanFrame& f) noexcept {
 }
 
 CanIo FdCanTransport::receive(CanFrame& f) noexcept {
+  if (fd_ < 0) return CanIo::kClosed;
   for (;;) {
     const ssize_t n = ::recv(fd_, &f, sizeof f, MSG_DONTWAIT);
     if (n < 0) {
@@ -87,16 +159,12 @@ CanIo FdCanTransport::receive(CanFrame& f) noexcept {
 }
 
 std::unique_ptr<FdCanTransport> connect_seqpacket(const std::string& path) {
-  const int fd = ::socket(AF_UNIX, SOCK_SEQPACKET | SOCK_CLOEXEC, 0);
-  if (fd < 0) fail("can: socket(AF_UNIX, SOCK_SEQPACKET)");
-  const sockaddr_un a = unix_address(path);
-  if (::connect(fd, reinterpret_cast<const sockaddr*>(&a), sizeof a) != 0) {
-    const int e = errno;
-    ::close(fd);
-    errno = e;
-    fail("can: connect " + path);
+  if (path.size() >= sizeof(sockaddr_un{}.sun_path)) {
+    throw std::invalid_argument("can: socket path too long");
   }
-  return std::make_unique<FdCanTransport>(fd);
+  const int fd = open_seqpacket_fd(path.c_str());
+  if (fd < 0) fail("can: connect " + path);
+  return std::make_unique<FdCanTransport>(fd, FdCanTransport::Endpoint::kSeqpacket, path);
 }
 
 std::unique_ptr<FdCanTransport> accept_seqpacket(const std::string& path, double timeout_s) {
@@ -131,39 +199,29 @@ void seqpacket_pair(std::unique_ptr<FdCanTransport>& a, std::unique_ptr<FdCanTra
 }
 
 std::unique_ptr<FdCanTransport> open_socketcan(const std::string& interface) {
-  const int fd = ::socket(PF_CAN, SOCK_RAW | SOCK_CLOEXEC, CAN_RAW);
-  if (fd < 0) fail("can: socket(PF_CAN, SOCK_RAW, CAN_RAW)");
-  ifreq ifr{};
-  if (interface.size() >= sizeof ifr.ifr_name) {
-    ::close(fd);
-    throw std::invalid_argument("can: interface name too long");
+  const int fd = open_socketcan_fd(interface.c_str());
+  if (fd < 0) {
+    fail(errno == ENODEV ? "can: no interface " + interface : "can: open SocketCAN " + interface);
   }
-  std::memcpy(ifr.ifr_name, interface.c_str(), interface.size() + 1);
-  if (::ioctl(fd, SIOCGIFINDEX, &ifr) != 0) {
-    const int e = errno;
-    ::close(fd);
-    errno = e;
-    fail("can: no interface " + interface);
-  }
-  // Error frames (bus-off, controller problems) come in as frames with
-  // CAN_ERR_FLAG; the transport counts them.
-  const can_err_mask_t mask = CAN_ERR_MASK;
-  setsockopt(fd, SOL_CAN_RAW, CAN_RAW_ERR_FILTER, &mask, sizeof mask);
-  sockaddr_can a{};
-  a.can_family = AF_CAN;
-  a.can_ifindex = ifr.ifr_ifindex;
-  if (::bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0) {
-    const int e = errno;
-    ::close(fd);
-    errno = e;
-    fail("can: bind " + interface);
-  }
-  return std::make_unique<FdCanTransport>(fd);
+  return std::make_unique<FdCanTransport>(fd, FdCanTransport::Endpoint::kSocketCan, interface);
 }
 
 std::unique_ptr<CanTransport> make_can_transport(const CanParams& params) {
   if (params.transport == CanTransportKind::kSocketCan) return open_socketcan(params.interface);
   return connect_seqpacket(params.socket_path);
+}
+
+std::unique_ptr<FdCanTransport> make_reconnecting_can_transport(const CanParams& params) {
+  const bool socketcan = params.transport == CanTransportKind::kSocketCan;
+  const std::string& name = socketcan ? params.interface : params.socket_path;
+  if (name.size() >= (socketcan ? std::size_t{IFNAMSIZ} : sizeof(sockaddr_un{}.sun_path))) {
+    throw std::invalid_argument("can: interface name or socket path too long");
+  }
+  auto t = std::make_unique<FdCanTransport>(
+      -1, socketcan ? FdCanTransport::Endpoint::kSocketCan : FdCanTransport::Endpoint::kSeqpacket,
+      name);
+  t->reopen();  // closed if nobody is there yet: the driver retries with back-off
+  return t;
 }
 
 }  // namespace ramp::hal

@@ -16,21 +16,81 @@ FakeCia402Drives::FakeCia402Drives(const CanParams& params, std::unique_ptr<CanT
 
 void FakeCia402Drives::send_status(const Drive& d) noexcept {
   if (faults_.silent) return;
-  std::uint8_t b[2];
+  const auto status_id = static_cast<std::uint32_t>(params_.tpdo_status_base) + d.id;
+  const auto velocity_id = static_cast<std::uint32_t>(params_.tpdo_velocity_base) + d.id;
+  std::uint8_t b[8] = {};
   put_le(b, cia402::statusword_of(d.state), 2);
-  transport_->send(make_frame(cia402::kTpdo1Base + d.id, b, 2));
+  if (status_id == velocity_id) {  // one TPDO carries both
+    put_le(b + params_.tpdo_velocity_offset_B, static_cast<std::uint32_t>(d.target_velocity), 4);
+    transport_->send(make_frame(status_id, b, 8));
+    return;
+  }
+  transport_->send(make_frame(status_id, b, 2));
+  send_velocity(d);
+}
+
+// Velocity actual value 0x606C: this drive follows its target at once.
+void FakeCia402Drives::send_velocity(const Drive& d) noexcept {
+  if (faults_.silent || faults_.no_velocity) return;
+  std::uint8_t b[8] = {};
+  put_le(b + params_.tpdo_velocity_offset_B, static_cast<std::uint32_t>(d.target_velocity), 4);
+  transport_->send(make_frame(static_cast<std::uint32_t>(params_.tpdo_velocity_base) + d.id, b,
+                              static_cast<std::uint8_t>(params_.tpdo_velocity_offset_B + 4)));
+}
+
+void FakeCia402Drives::send_emergency(const Drive& d, std::uint16_t code) noexcept {
+  if (faults_.silent) return;
+  std::uint8_t b[8] = {};
+  put_le(b, code, 2);
+  b[2] = code != 0 ? 0x01 : 0x00;  // error register: generic error
+  transport_->send(make_frame(cia402::kEmcyBase + d.id, b, 8));
+}
+
+// CiA 301 heartbeat consumer: the timer starts with the first beat; on loss
+// the drive takes its abort connection option (0x6007) once per loss.
+void FakeCia402Drives::watch_master(Drive& d, double now_s) noexcept {
+  const double timeout_s = static_cast<double>(d.consumer_entry & 0xFFFF) * 1e-3;
+  if (timeout_s <= 0.0 || d.last_master_beat_s < 0 || d.master_lost) return;
+  if (now_s - d.last_master_beat_s <= timeout_s) return;
+  d.master_lost = true;
+  ++d.master_loss_reactions;
+  const bool enabled = d.state == DriveState::kOperationEnabled ||
+                       d.state == DriveState::kSwitchedOn ||
+                       d.state == DriveState::kReadyToSwitchOn;
+  if (!enabled) return;
+  d.target_velocity = 0;
+  switch (d.abort_option) {
+    case 3:
+      if (d.state == DriveState::kOperationEnabled) d.state = DriveState::kQuickStop;
+      break;
+    case 2:
+      d.state = DriveState::kSwitchOnDisabled;
+      break;
+    case 1:
+      d.state = DriveState::kFault;
+      send_emergency(d, 0x8130);  // heartbeat error
+      break;
+    default:
+      break;
+  }
+  send_status(d);
 }
 
 void FakeCia402Drives::controlword(Drive& d, std::uint16_t cw) noexcept {
   const std::uint16_t prev = d.last_controlword;
   d.last_controlword = cw;
   if (d.state == DriveState::kFault) {
-    if ((cw & 0x80) && !(prev & 0x80)) d.state = DriveState::kSwitchOnDisabled;  // rising edge
+    if ((cw & 0x80) && !(prev & 0x80)) {  // rising edge
+      d.state = DriveState::kSwitchOnDisabled;
+      send_emergency(d, 0);  // error reset
+    }
     return;
   }
   const std::uint16_t c = cw & 0x0F;
   if ((cw & 0x02) == 0) {  // disable voltage
     d.state = DriveState::kSwitchOnDisabled;
+  } else if (d.state == DriveState::kQuickStop) {
+    // Quick stop active is left only through disable voltage (above).
   } else if (c == 0x06) {
     d.state = DriveState::kReadyToSwitchOn;
   } else if (c == 0x07) {
@@ -55,6 +115,12 @@ void FakeCia402Drives::handle(const CanFrame& f, double now_s) noexcept {
     return;
   }
   for (Drive& d : drives_) {
+    const std::uint32_t producer = (d.consumer_entry >> 16) & 0xFF;
+    if (producer != 0 && id == cia402::kHeartbeatBase + producer && f.can_dlc >= 1) {
+      d.last_master_beat_s = now_s;
+      d.master_lost = false;
+      continue;  // every drive consumes it
+    }
     if (id == cia402::kRpdo1Base + d.id && f.can_dlc >= 6) {
       if (!d.nmt_operational) return;  // PDOs only in NMT operational
       controlword(d, static_cast<std::uint16_t>(get_le(f.data, 2)));
@@ -72,6 +138,11 @@ void FakeCia402Drives::handle(const CanFrame& f, double now_s) noexcept {
       bool ok = !faults_.reject_sdo;
       if (ok && index == cia402::kProducerHeartbeatTime) {
         heartbeat_period_s_ = static_cast<double>(get_le(f.data + 4, 2)) * 1e-3;
+      } else if (ok && index == cia402::kConsumerHeartbeatTime && f.data[3] == 1) {
+        d.consumer_entry = static_cast<std::uint32_t>(get_le(f.data + 4, 4));
+        d.last_master_beat_s = -1.0;
+      } else if (ok && index == cia402::kAbortConnectionOption) {
+        d.abort_option = static_cast<std::int16_t>(get_le(f.data + 4, 2));
       } else if (ok && index == cia402::kModesOfOperation) {
         d.mode = f.data[4];
       } else if (ok && index == cia402::kControlword) {
@@ -107,6 +178,7 @@ void FakeCia402Drives::step(double now_s) noexcept {
     handle(f, now_s);
   }
   for (Drive& d : drives_) {
+    watch_master(d, now_s);
     // The drive's own watchdog: no velocity for command_timeout_s -> stop.
     if (d.state == DriveState::kOperationEnabled && d.last_command_s >= 0 &&
         now_s - d.last_command_s > params_.command_timeout_s && d.target_velocity != 0) {
@@ -133,10 +205,12 @@ void FakeCia402Drives::step(double now_s) noexcept {
   }
 }
 
-void FakeCia402Drives::inject_fault(int wheel) noexcept {
-  drives_[wheel].state = DriveState::kFault;
-  drives_[wheel].target_velocity = 0;
-  send_status(drives_[wheel]);
+void FakeCia402Drives::inject_fault(int wheel, std::uint16_t error_code) noexcept {
+  Drive& d = drives_[static_cast<std::size_t>(wheel)];
+  d.state = DriveState::kFault;
+  d.target_velocity = 0;
+  send_emergency(d, error_code);
+  send_status(d);
 }
 
 void FakeCia402Drives::reboot(int wheel) noexcept {

@@ -11,7 +11,9 @@ SignalWheelDriver::SignalWheelDriver(const CanParams& params,
     : params_(params),
       transport_(std::move(transport)),
       shared_frame_(params.left_signal.can_id == params.right_signal.can_id &&
-                    params.left_signal.extended == params.right_signal.extended) {
+                    params.left_signal.extended == params.right_signal.extended),
+      link_(params.recovery_backoff_min_s, params.recovery_backoff_max_s) {
+  if (!transport_) throw std::invalid_argument("can: no transport");
   for (const CanSignal* s : {&params.left_signal, &params.right_signal}) {
     if (!signal_fits(*s)) throw std::invalid_argument("can: a wheel signal does not fit its frame");
     if (!s->extended && s->can_id > 0x7FF) {
@@ -58,9 +60,24 @@ bool SignalWheelDriver::send_speeds(double left_mps, double right_mps) noexcept 
   return ok;
 }
 
+void SignalWheelDriver::recover(double now_s) noexcept {
+  if (!link_.down()) {
+    ++counters_.link_losses;
+    link_.lost(now_s);
+  }
+  if (!link_.retry_due(now_s)) return;
+  ++counters_.link_retries;
+  if (transport_->reopen()) {
+    closed_ = false;
+    link_.retrying();
+  } else {
+    link_.retry_failed(now_s);
+  }
+}
+
 WheelStatus SignalWheelDriver::command(double left_mps, double right_mps, double now_s) noexcept {
-  (void)now_s;
   ++counters_.cycles;
+  if (closed_ || !transport_->is_open()) recover(now_s);
   CanFrame f;
   for (int i = 0; i < 256; ++i) {  // answers / status frames: not used by this protocol
     const CanIo r = transport_->receive(f);
@@ -68,20 +85,24 @@ WheelStatus SignalWheelDriver::command(double left_mps, double right_mps, double
     if (r != CanIo::kOk) break;
     ++counters_.unexpected_frames;
   }
-  const std::uint64_t errs = transport_->counters().error_frames;
+  const std::uint64_t errs = transport_->counters().error_frames.load();
   counters_.bus_errors += errs - last_bus_errors_;
   last_bus_errors_ = errs;
-  const bool bus_off_now = transport_->counters().bus_off != last_bus_off_;
-  last_bus_off_ = transport_->counters().bus_off;
+  const std::uint64_t bus_off = transport_->counters().bus_off.load();
+  const bool bus_off_now = bus_off != last_bus_off_;
+  last_bus_off_ = bus_off;
   WheelStatus st;
   st.left_sent_mps = sanitize_wheel_command(left_mps, params_.max_wheel_mps, counters_);
   st.right_sent_mps = sanitize_wheel_command(right_mps, params_.max_wheel_mps, counters_);
   st.sent = !closed_ && send_speeds(st.left_sent_mps, st.right_sent_mps);
   if (!st.sent) st.left_sent_mps = st.right_sent_mps = 0.0;
-  state_ = (closed_ || transport_->bus_off() || bus_off_now) ? WheelState::kFault
-           : st.sent                                         ? WheelState::kOperational
-                                                             : state_;
-  st.state = state_;
+  if (st.sent) link_.up();
+  const WheelState s = (closed_ || link_.down() || transport_->bus_off() || bus_off_now)
+                           ? WheelState::kFault
+                       : st.sent ? WheelState::kOperational
+                                 : state_.load(std::memory_order_relaxed);
+  state_.store(s, std::memory_order_relaxed);
+  st.state = s;
   return st;
 }
 

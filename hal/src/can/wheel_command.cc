@@ -1,6 +1,7 @@
 #include "ramp/hal/can/wheel_command.hpp"
 
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 
 #include "ramp/hal/can/cia402_driver.hpp"
@@ -18,6 +19,52 @@ const char* to_string(WheelState s) noexcept {
       return "fault";
   }
   return "?";
+}
+
+const char* to_string(WheelPhase p) noexcept {
+  switch (p) {
+    case WheelPhase::kInactive:
+      return "inactive";
+    case WheelPhase::kBringUp:
+      return "bring-up";
+    case WheelPhase::kOperational:
+      return "operational";
+    case WheelPhase::kFault:
+      return "drive fault";
+    case WheelPhase::kRecovering:
+      return "link down, recovering";
+  }
+  return "?";
+}
+
+const char* to_string(WheelIo r) noexcept {
+  switch (r) {
+    case WheelIo::kOk:
+      return "ok";
+    case WheelIo::kError:
+      return "error";
+    case WheelIo::kDeactivate:
+      return "deactivate";
+  }
+  return "?";
+}
+
+std::size_t format_wheel_fault(const WheelFeedback& fb, const CanParams& params, char* buf,
+                               std::size_t cap) noexcept {
+  if (cap == 0) return 0;
+  buf[0] = '\0';
+  if (fb.faulted_drive < 0 || fb.faulted_drive > 1) return 0;
+  const DriveFeedback& d = fb.drives[static_cast<std::size_t>(fb.faulted_drive)];
+  const bool left = fb.faulted_drive == 0;
+  const int node = left ? params.left_node_id : params.right_node_id;
+  const char* what = d.heartbeat_fresh ? cia402::to_string(d.state) : "heartbeat lost";
+  const int n =
+      d.error_code != 0
+          ? std::snprintf(buf, cap, "%s drive (node %d): %s, error 0x%04X (%s)",
+                          left ? "left" : "right", node, what, static_cast<unsigned>(d.error_code),
+                          cia402::error_code_class(d.error_code))
+          : std::snprintf(buf, cap, "%s drive (node %d): %s", left ? "left" : "right", node, what);
+  return n < 0 ? 0 : static_cast<std::size_t>(n);
 }
 
 double sanitize_wheel_command(double mps, double limit_mps, WheelCounters& c) noexcept {
@@ -47,6 +94,10 @@ std::unique_ptr<WheelCommandSink> make_wheel_command_sink(const CanParams& param
 
 std::unique_ptr<WheelCommandSink> make_wheel_command_sink(const CanParams& params) {
   return make_wheel_command_sink(params, make_can_transport(params));
+}
+
+std::unique_ptr<WheelCommandSink> make_wheel_driver(const CanParams& params) {
+  return make_wheel_command_sink(params, make_reconnecting_can_transport(params));
 }
 
 }  // namespace ramp::hal

@@ -48,10 +48,12 @@ ScanAssembler& LidarDriver::assembler() noexcept {
   return velodyne_ ? velodyne_->assembler() : ouster_->assembler();
 }
 
-const LidarCounters& LidarDriver::counters() const noexcept {
-  merged_ = velodyne_ ? velodyne_->counters() : ouster_->counters();
-  merged_.wrong_source += wrong_source_;
-  return merged_;
+LidarCounters LidarDriver::counters() const noexcept {
+  // A snapshot, not a reference: the caller may be another thread than the
+  // decoding one, and this adds the driver's own allowlist count.
+  LidarCounters c = velodyne_ ? velodyne_->counters() : ouster_->counters();
+  c.wrong_source += wrong_source_.load();
+  return c;
 }
 
 void LidarDriver::deliver(LidarConsumer& consumer) noexcept {

@@ -26,6 +26,24 @@ enum class Cia402Channel { kRpdo, kSdo };
 inline constexpr core::ChoiceNames<Cia402Channel, 2> kCia402ChannelNames{
     {{"rpdo", Cia402Channel::kRpdo}, {"sdo", Cia402Channel::kSdo}}};
 
+// What a drive does when it loses the master's heartbeat (object 0x6007,
+// abort connection option code). kNone leaves the drive's own setting.
+enum class AbortConnectionOption { kNone = 0, kFault = 1, kDisableVoltage = 2, kQuickStop = 3 };
+inline constexpr core::ChoiceNames<AbortConnectionOption, 4> kAbortConnectionNames{
+    {{"none", AbortConnectionOption::kNone},
+     {"fault", AbortConnectionOption::kFault},
+     {"disable_voltage", AbortConnectionOption::kDisableVoltage},
+     {"quick_stop", AbortConnectionOption::kQuickStop}}};
+
+// Who clears a drive fault (controlword 0x80): nobody (restart ramp), the
+// operator (request_fault_reset()), or the driver itself a limited number of
+// times per run.
+enum class FaultResetPolicy { kNever, kOperator, kAutomatic };
+inline constexpr core::ChoiceNames<FaultResetPolicy, 3> kFaultResetNames{
+    {{"never", FaultResetPolicy::kNever},
+     {"operator", FaultResetPolicy::kOperator},
+     {"automatic", FaultResetPolicy::kAutomatic}}};
+
 // One wheel's speed as a DBC-style signal: raw = (speed_units - offset) / scale,
 // speed_units = wheel m/s * counts_per_mps.
 struct CanSignal {
@@ -71,6 +89,25 @@ struct CanParams {
   double heartbeat_timeout_s = 0.5;  // drive heartbeat (0x700+node) missing this long: fault
   double sdo_timeout_s = 0.1;        // SDO answer missing this long: retry
   double state_retry_s = 0.1;        // resend the controlword if the state does not change
+  // CiA 402 feedback: statusword in TPDO (status base + node), velocity
+  // actual value 0x606C (int32) in TPDO (velocity base + node) at an offset.
+  int tpdo_status_base = 0x180;
+  int tpdo_velocity_base = 0x280;
+  int tpdo_velocity_offset_B = 0;
+  double feedback_counts_per_mps = 0.0;  // 0: same as counts_per_mps
+  double feedback_timeout_s = 0.2;       // measured velocity older than this is stale
+  // Drives stop on their own when ramp dies: ramp beats as NMT master, each
+  // drive consumes that heartbeat (0x1016 sub 1) and on loss takes 0x6007.
+  int master_node_id = 127;
+  double master_heartbeat_period_s = 0.05;     // 0: no master heartbeat
+  double consumer_heartbeat_timeout_s = 0.25;  // written to 0x1016 sub 1 (0: not configured)
+  AbortConnectionOption abort_connection_option = AbortConnectionOption::kQuickStop;
+  FaultResetPolicy fault_reset = FaultResetPolicy::kAutomatic;
+  int fault_reset_max = 3;  // automatic resets per run, then the fault stays
+  // A dead link (transport closed, sends failing, every drive silent) is
+  // retried with exponential back-off between these bounds.
+  double recovery_backoff_min_s = 0.2;
+  double recovery_backoff_max_s = 5.0;
   // Generic signal layout
   CanSignal left_signal;
   CanSignal right_signal{0x101};
@@ -97,6 +134,31 @@ struct CanParams {
     v.value("sdo_timeout_s", sdo_timeout_s, 0.001, 5.0, "s", "SDO answer missing: retry");
     v.value("state_retry_s", state_retry_s, 0.001, 5.0, "s",
             "resend NMT / controlword if the drive state does not change");
+    v.value("tpdo_status_base", tpdo_status_base, 0x180, 0x57F, "",
+            "statusword TPDO COB-ID minus node id (TPDO1 0x180 = 384)");
+    v.value("tpdo_velocity_base", tpdo_velocity_base, 0x180, 0x57F, "",
+            "velocity actual value 0x606C TPDO COB-ID minus node id (TPDO2 0x280 = 640)");
+    v.value("tpdo_velocity_offset_B", tpdo_velocity_offset_B, 0, 4, "B",
+            "byte offset of the int32 velocity in its TPDO");
+    v.value("feedback_counts_per_mps", feedback_counts_per_mps, 0.0, 1e9, "1/(m/s)",
+            "drive velocity feedback units per wheel m/s (0: counts_per_mps)");
+    v.value("feedback_timeout_s", feedback_timeout_s, 0.001, 5.0, "s",
+            "measured wheel velocity older than this is stale");
+    v.value("master_node_id", master_node_id, 1, 127, "",
+            "ramp's node id as NMT master (its heartbeat is 0x700+id)");
+    v.value("master_heartbeat_period_s", master_heartbeat_period_s, 0.0, 10.0, "s",
+            "ramp's heartbeat period (0 off)");
+    v.value("consumer_heartbeat_timeout_s", consumer_heartbeat_timeout_s, 0.0, 60.0, "s",
+            "drives act on 0x6007 when ramp's heartbeat is missing this long (0x1016; 0 off)");
+    v.choice("abort_connection_option", abort_connection_option, kAbortConnectionNames,
+             "drive reaction to a lost master heartbeat (0x6007)");
+    v.choice("fault_reset", fault_reset, kFaultResetNames, "who clears a drive fault");
+    v.value("fault_reset_max", fault_reset_max, 0, 1000, "",
+            "automatic fault resets per run before the fault stays");
+    v.value("recovery_backoff_min_s", recovery_backoff_min_s, 0.01, 60.0, "s",
+            "first retry of a dead CAN link");
+    v.value("recovery_backoff_max_s", recovery_backoff_max_s, 0.01, 600.0, "s",
+            "longest wait between retries of a dead CAN link");
     v.section("left_signal", left_signal);
     v.section("right_signal", right_signal);
   }

@@ -1,25 +1,18 @@
 // A CAN transport: SocketCAN raw or a UNIX SOCK_SEQPACKET socket carrying
-// struct can_frame records. Both non-blocking; send/receive are noexcept,
-// allocation-free and meant for the control thread. Construction throws.
+// struct can_frame records. Both non-blocking; send/receive/reopen are
+// noexcept, allocation-free and meant for the control thread. Construction
+// throws (except the lazy variant, which starts closed and reconnects).
 #pragma once
 
 #include <cstdint>
 #include <memory>
 #include <string>
 
+#include "ramp/hal/can/can_counters.hpp"
 #include "ramp/hal/can/can_frame.hpp"
 #include "ramp/hal/can/can_params.hpp"
 
 namespace ramp::hal {
-
-struct CanTransportCounters {
-  std::uint64_t sent = 0, received = 0;
-  std::uint64_t tx_dropped = 0;    // ENOBUFS / EAGAIN: the queue was full, frame not sent
-  std::uint64_t tx_errors = 0;     // other send errors
-  std::uint64_t rx_errors = 0;     // receive errors / malformed records
-  std::uint64_t error_frames = 0;  // CAN error frames (SocketCAN, or injected by a fake)
-  std::uint64_t bus_off = 0;       // error frames reporting bus-off
-};
 
 enum class CanIo { kOk, kWouldBlock, kError, kClosed };
 
@@ -32,13 +25,19 @@ class CanTransport {
   virtual const CanTransportCounters& counters() const noexcept = 0;
   // True after a bus-off error frame until a frame is received again.
   virtual bool bus_off() const noexcept { return false; }
+  // Link recovery: closes and opens the link again (same interface / path).
+  // Allocation-free; false if it cannot (still down, or not reopenable).
+  virtual bool reopen() noexcept { return false; }
+  virtual bool is_open() const noexcept { return true; }
 };
 
 // A transport over an already connected SOCK_SEQPACKET (or SOCK_RAW CAN) fd.
 // It takes ownership of the fd.
 class FdCanTransport : public CanTransport {
  public:
-  explicit FdCanTransport(int fd);
+  // How to open the link again after it died (reopen()).
+  enum class Endpoint : std::uint8_t { kNone, kSeqpacket, kSocketCan };
+  explicit FdCanTransport(int fd, Endpoint endpoint = Endpoint::kNone, std::string name = {});
   ~FdCanTransport() override;
   FdCanTransport(const FdCanTransport&) = delete;
   FdCanTransport& operator=(const FdCanTransport&) = delete;
@@ -46,10 +45,14 @@ class FdCanTransport : public CanTransport {
   CanIo receive(CanFrame& f) noexcept override;
   const CanTransportCounters& counters() const noexcept override { return counters_; }
   bool bus_off() const noexcept override { return bus_off_; }
+  bool reopen() noexcept override;
+  bool is_open() const noexcept override { return fd_ >= 0; }
   int fd() const noexcept { return fd_; }
 
  private:
   int fd_;
+  Endpoint endpoint_;
+  std::string name_;  // path or interface, kept for reopen()
   bool bus_off_ = false;
   CanTransportCounters counters_;
 };
@@ -66,5 +69,9 @@ void seqpacket_pair(std::unique_ptr<FdCanTransport>& a, std::unique_ptr<FdCanTra
 std::unique_ptr<FdCanTransport> open_socketcan(const std::string& interface);
 // By params.transport.
 std::unique_ptr<CanTransport> make_can_transport(const CanParams& params);
+// By params.transport, but never fails for a missing peer / interface: the
+// transport then starts closed and the driver's recovery reopens it (start-up
+// without the drives waits instead of failing). Throws only for bad params.
+std::unique_ptr<FdCanTransport> make_reconnecting_can_transport(const CanParams& params);
 
 }  // namespace ramp::hal

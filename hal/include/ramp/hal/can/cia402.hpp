@@ -1,4 +1,5 @@
-// CANopen CiA 402 constants shared by the driver and the fake drive.
+// CANopen CiA 301 / 402 constants shared by the driver, the feedback decoder
+// and the fake drive.
 #pragma once
 
 #include <cstdint>
@@ -7,13 +8,23 @@ namespace ramp::hal::cia402 {
 
 inline constexpr std::uint32_t kNmtId = 0x000;
 inline constexpr std::uint8_t kNmtStart = 0x01;
+inline constexpr std::uint32_t kEmcyBase = 0x080;   // emergency (error code) from the drive
 inline constexpr std::uint32_t kTpdo1Base = 0x180;  // statusword from the drive
 inline constexpr std::uint32_t kRpdo1Base = 0x200;  // controlword + target velocity to the drive
 inline constexpr std::uint32_t kSdoTxBase = 0x580;  // drive -> host
 inline constexpr std::uint32_t kSdoRxBase = 0x600;  // host -> drive
 inline constexpr std::uint32_t kHeartbeatBase = 0x700;
+inline constexpr std::uint32_t kTpdo2Base = 0x280;  // velocity actual value (usual mapping)
 
+// Heartbeat payload: the producer's NMT state.
+inline constexpr std::uint8_t kNmtBootUp = 0x00, kNmtStopped = 0x04, kNmtOperational = 0x05,
+                              kNmtPreOperational = 0x7F;
+
+inline constexpr std::uint16_t kConsumerHeartbeatTime = 0x1016;  // sub n: u32 (node << 16) | ms
 inline constexpr std::uint16_t kProducerHeartbeatTime = 0x1017;  // u16 ms
+inline constexpr std::uint16_t kErrorCode = 0x603F;              // u16, last fault
+inline constexpr std::uint16_t kAbortConnectionOption = 0x6007;  // i16
+inline constexpr std::uint16_t kVelocityActual = 0x606C;         // i32
 inline constexpr std::uint16_t kControlword = 0x6040;
 inline constexpr std::uint16_t kStatusword = 0x6041;
 inline constexpr std::uint16_t kModesOfOperation = 0x6060;
@@ -38,7 +49,7 @@ enum class DriveState : std::uint8_t {
   kFault,
   kUnknown
 };
-inline DriveState decode_statusword(std::uint16_t sw) {
+inline DriveState decode_statusword(std::uint16_t sw) noexcept {
   if ((sw & 0x4F) == 0x00) return DriveState::kNotReady;
   if ((sw & 0x4F) == 0x40) return DriveState::kSwitchOnDisabled;
   if ((sw & 0x6F) == 0x21) return DriveState::kReadyToSwitchOn;
@@ -49,7 +60,7 @@ inline DriveState decode_statusword(std::uint16_t sw) {
   if ((sw & 0x4F) == 0x08) return DriveState::kFault;
   return DriveState::kUnknown;
 }
-inline std::uint16_t statusword_of(DriveState s) {
+inline std::uint16_t statusword_of(DriveState s) noexcept {
   switch (s) {
     case DriveState::kSwitchOnDisabled:
       return 0x0240;
@@ -59,11 +70,20 @@ inline std::uint16_t statusword_of(DriveState s) {
       return 0x0223;
     case DriveState::kOperationEnabled:
       return 0x0227;
+    case DriveState::kQuickStop:
+      return 0x0207;
+    case DriveState::kFaultReaction:
+      return 0x020F;
     case DriveState::kFault:
       return 0x0208;
     default:
       return 0x0200;
   }
 }
+
+const char* to_string(DriveState s) noexcept;
+// The CiA 301 class of an emergency / 0x603F error code ("current",
+// "voltage", "temperature", ...), for the status line.
+const char* error_code_class(std::uint16_t code) noexcept;
 
 }  // namespace ramp::hal::cia402

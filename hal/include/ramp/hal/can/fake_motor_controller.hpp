@@ -1,8 +1,12 @@
 // Fake motor controllers on the far side of a CAN transport, for tests, the
 // simulator and benches: two CiA 402 drives, or a signal-layout controller.
 // step() is called by the test (or the simulator's thread) to process the
-// frames that arrived and to send statuswords / heartbeats. Fault injection:
-// silence (no answers), drive fault, dropped frames, error frames.
+// frames that arrived and to send statuswords, measured velocities and
+// heartbeats. The CiA 402 fake consumes the master's heartbeat as configured
+// by the host (0x1016 sub 1) and, when it is lost, reacts as 0x6007 says
+// (quick stop, disable voltage or fault), as real drives do.
+// Fault injection: silence (no answers), drive fault with an emergency,
+// dropped frames, error frames, missing velocity TPDOs.
 #pragma once
 
 #include <array>
@@ -16,9 +20,10 @@
 namespace ramp::hal {
 
 struct FakeFaults {
-  bool silent = false;      // receive, but never answer (no SDO acks, TPDOs, heartbeats)
-  int drop_every = 0;       // drop every n-th received frame (0: none)
-  bool reject_sdo = false;  // answer every SDO with an abort
+  bool silent = false;       // receive, but never answer (no SDO acks, TPDOs, heartbeats)
+  int drop_every = 0;        // drop every n-th received frame (0: none)
+  bool reject_sdo = false;   // answer every SDO with an abort
+  bool no_velocity = false;  // send no velocity actual value TPDOs
 };
 
 class FakeCia402Drives {
@@ -26,8 +31,9 @@ class FakeCia402Drives {
   FakeCia402Drives(const CanParams& params, std::unique_ptr<CanTransport> transport);
   // Handles received frames, then sends TPDO1 / heartbeats due at now_s.
   void step(double now_s) noexcept;
-  void inject_fault(int wheel) noexcept;  // drive goes to Fault
-  void reboot(int wheel) noexcept;        // boot-up message, back to pre-operational
+  // Drive goes to Fault and sends an emergency with error_code.
+  void inject_fault(int wheel, std::uint16_t error_code = 0x2310) noexcept;
+  void reboot(int wheel) noexcept;  // boot-up message, back to pre-operational
   void send_error_frame(bool bus_off) noexcept;
   FakeFaults& faults() noexcept { return faults_; }
 
@@ -41,6 +47,11 @@ class FakeCia402Drives {
     double last_command_s = -1.0;
     std::uint64_t velocity_frames = 0;
     bool boot_pending = false;
+    std::uint32_t consumer_entry = 0;  // 0x1016 sub 1: (producer node << 16) | timeout ms
+    int abort_option = 1;              // 0x6007 (factory default: fault)
+    double last_master_beat_s = -1.0;  // monitoring starts with the first beat (CiA 301)
+    bool master_lost = false;
+    std::uint64_t master_loss_reactions = 0;
   };
   const Drive& drive(int wheel) const noexcept { return drives_[wheel]; }
   std::uint64_t frames_received() const noexcept { return received_; }
@@ -52,6 +63,9 @@ class FakeCia402Drives {
   void handle(const CanFrame& f, double now_s) noexcept;
   void controlword(Drive& d, std::uint16_t cw) noexcept;
   void send_status(const Drive& d) noexcept;
+  void send_velocity(const Drive& d) noexcept;
+  void send_emergency(const Drive& d, std::uint16_t code) noexcept;
+  void watch_master(Drive& d, double now_s) noexcept;
 
   CanParams params_;
   std::unique_ptr<CanTransport> transport_;

@@ -1,51 +1,56 @@
-// The wheel-command sink the control loop talks to, whatever the protocol.
+// The wheel-command sink the control loop talks to, whatever the protocol,
+// with ros2_control's lifecycle (configure / activate / read / write /
+// deactivate).
 //
-//   auto wheels = hal::make_wheel_command_sink(can_params);   // configure: may throw
+//   auto wheels = hal::make_wheel_driver(can_params);   // configure: may throw (bad params only)
+//   wheels->activate(now_s);                            // enable the drives
 //   each cycle (control thread):
-//     hal::WheelStatus st = wheels->command(left_mps, right_mps, now_s);
-//     if (st.state == hal::WheelState::kFault) -> stop planning / report
+//     hal::WheelFeedback fb;
+//     wheels->read(now_s, fb);              // bus -> feedback; master heartbeat; liveness
+//     if (fb.velocity_fresh()) -> planner's initial wheel speeds from fb.left_mps()/right_mps()
+//     hal::WheelStatus st;
+//     if (wheels->write(left_mps, right_mps, now_s, st) != hal::WheelIo::kOk) -> hold stopped
+//   wheels->deactivate(now_s);                          // zero velocity, drives disabled
 //
-// command() is noexcept and allocation-free: it reads what the bus answered,
-// advances the protocol state machine (NMT, CiA 402 controlword, SDO
-// handshakes) and sends the commands. Non-finite or out-of-limit commands
-// are clamped (non-finite -> 0) and counted; such values are never sent.
-// stop() sends zero velocity once (and disables CiA 402 drives).
+// The older one-call form still works: command() = read() + write() and
+// activates on first use; stop() = deactivate().
+//
+// read(), write(), command() are noexcept and allocation-free: they read what
+// the bus answered, advance the protocol state machine (NMT, SDO
+// configuration, CiA 402 controlword, link recovery) and send the commands.
+// Non-finite or out-of-limit commands are clamped (non-finite -> 0) and
+// counted; such values are never sent.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <memory>
 
+#include "ramp/hal/can/can_counters.hpp"
 #include "ramp/hal/can/can_params.hpp"
 #include "ramp/hal/can/can_transport.hpp"
+#include "ramp/hal/can/wheel_feedback.hpp"
 
 namespace ramp::hal {
 
 enum class WheelState : std::uint8_t {
   kStarting,     // bringing the drives up (CiA 402: NMT, mode, controlword sequence)
   kOperational,  // commands reach the drives
-  kFault,        // drive fault / heartbeat lost / transport closed: recovering
+  kFault,        // drive fault / heartbeat lost / link down (recovering): hold stopped
 };
 const char* to_string(WheelState s) noexcept;
-
-struct WheelCounters {
-  std::uint64_t cycles = 0;
-  std::uint64_t commands_sent = 0;  // velocity frames sent (per wheel)
-  std::uint64_t clamped = 0;        // out-of-limit commands clamped
-  std::uint64_t non_finite = 0;     // NaN / inf commands replaced by 0
-  std::uint64_t send_failures = 0;  // transport refused a frame
-  std::uint64_t drive_faults = 0;   // CiA 402 fault state seen
-  std::uint64_t heartbeat_timeouts = 0;
-  std::uint64_t sdo_timeouts = 0;
-  std::uint64_t sdo_aborts = 0;
-  std::uint64_t unexpected_frames = 0;  // frames nobody expected (ignored)
-  std::uint64_t bus_errors = 0;         // error frames / bus-off seen by the transport
-};
 
 struct WheelStatus {
   WheelState state = WheelState::kStarting;
   double left_sent_mps = 0.0, right_sent_mps = 0.0;  // what went out this cycle, after clamping
   bool sent = false;                                 // velocity frames went out this cycle
 };
+
+// ros2_control's return_type: kError: a drive is faulted (hold stopped, the
+// fault-reset policy applies); kDeactivate: the link is down and being
+// recovered (hold stopped; nothing reaches the wheels).
+enum class WheelIo : std::uint8_t { kOk, kError, kDeactivate };
+const char* to_string(WheelIo r) noexcept;
 
 class WheelCommandSink {
  public:
@@ -54,13 +59,51 @@ class WheelCommandSink {
   virtual void stop(double now_s) noexcept = 0;
   virtual const WheelCounters& counters() const noexcept = 0;
   virtual WheelState state() const noexcept = 0;
+
+  // The lifecycle. Defaults map onto command()/stop() for sinks that have no
+  // feedback (test fakes); the CAN drivers override them.
+  virtual void activate(double now_s) noexcept { (void)now_s; }
+  virtual void deactivate(double now_s) noexcept { stop(now_s); }
+  virtual WheelIo read(double now_s, WheelFeedback& out) noexcept {
+    out = WheelFeedback{};
+    out.stamp_s = now_s;
+    return io_of(state());
+  }
+  virtual WheelIo write(double left_mps, double right_mps, double now_s,
+                        WheelStatus& out) noexcept {
+    out = command(left_mps, right_mps, now_s);
+    return io_of(out.state);
+  }
+  // Operator fault reset (policy "operator"): any thread; acted on by the
+  // next read(). False if the policy does not allow it.
+  virtual bool request_fault_reset() noexcept { return false; }
+  // The driver's detailed state (WheelState is its three-way summary).
+  virtual WheelPhase wheel_phase() const noexcept {
+    return state() == WheelState::kOperational ? WheelPhase::kOperational
+           : state() == WheelState::kFault     ? WheelPhase::kFault
+                                               : WheelPhase::kBringUp;
+  }
+
+ protected:
+  static WheelIo io_of(WheelState s) noexcept {
+    return s == WheelState::kFault ? WheelIo::kError : WheelIo::kOk;
+  }
 };
 
 // Protocol by params.protocol over the given transport.
 std::unique_ptr<WheelCommandSink> make_wheel_command_sink(const CanParams& params,
                                                           std::unique_ptr<CanTransport> transport);
-// Transport too, by params.transport.
+// Transport too, by params.transport (throws when the peer is not there).
 std::unique_ptr<WheelCommandSink> make_wheel_command_sink(const CanParams& params);
+// For the robot: the transport reconnects by itself (make_reconnecting_can_transport),
+// so a missing peer at start-up is phase kRecovering, not an exception.
+std::unique_ptr<WheelCommandSink> make_wheel_driver(const CanParams& params);
+
+// "left drive (node 1): fault, error 0x2310 (current)" or "" when no drive is
+// faulted; for the status line and the final report. Writes at most cap bytes
+// (NUL-terminated); returns the length. Allocation-free.
+std::size_t format_wheel_fault(const WheelFeedback& fb, const CanParams& params, char* buf,
+                               std::size_t cap) noexcept;
 
 // Clamps one wheel command to +-limit; non-finite becomes 0. Counts in `c`.
 double sanitize_wheel_command(double mps, double limit_mps, WheelCounters& c) noexcept;

@@ -1,28 +1,48 @@
 // Counters of everything that goes wrong between the wire and a scan.
-// Written by the one thread that decodes; read by anyone after the fact
-// (copy the struct), never reset behind the decoder's back.
+// Written by the one thread that decodes (rt::Counter: single writer);
+// readable from any thread, walkable through visit() (rt/counter_schema.hpp);
+// copying the struct takes a snapshot. Never reset behind the decoder's back.
 #pragma once
 
-#include <cstdint>
+#include "ramp/rt/counter.hpp"
 
 namespace ramp::hal {
 
 struct LidarCounters {
-  std::uint64_t packets = 0;           // data packets offered to the decoder
-  std::uint64_t decoded = 0;           // accepted and turned into points
-  std::uint64_t wrong_size = 0;        // payload length not the model's
-  std::uint64_t wrong_source = 0;      // not in the allowlist (receiver / pcap filter)
-  std::uint64_t bad_block_flag = 0;    // Velodyne block without FF EE: whole packet dropped
-  std::uint64_t product_mismatch = 0;  // product byte / profile not the configured model
-  std::uint64_t azimuth_gaps = 0;      // missing packets seen as an azimuth / measurement_id jump
-  std::uint64_t out_of_order = 0;      // azimuth / measurement_id went backwards inside a scan
-  std::uint64_t late_packets = 0;      // packets of a frame already handed out
-  std::uint64_t bad_column = 0;        // Ouster column with invalid status / id out of range
-  std::uint64_t points_dropped_full = 0;  // scan buffer full (should stay 0)
-  std::uint64_t scans = 0;                // scans handed out
-  std::uint64_t points = 0;               // points produced
-  std::uint64_t position_packets = 0;     // Velodyne 8308 / Ouster IMU packets seen
-  std::uint64_t position_bad = 0;         // position packets of a wrong size
+  rt::Counter packets;              // data packets offered to the decoder
+  rt::Counter decoded;              // accepted and turned into points
+  rt::Counter wrong_size;           // payload length not the model's
+  rt::Counter wrong_source;         // not in the allowlist (receiver / pcap filter)
+  rt::Counter bad_block_flag;       // Velodyne block without FF EE: whole packet dropped
+  rt::Counter product_mismatch;     // product byte / profile not the configured model
+  rt::Counter azimuth_gaps;         // missing packets seen as an azimuth / measurement_id jump
+  rt::Counter out_of_order;         // azimuth / measurement_id went backwards inside a scan
+  rt::Counter late_packets;         // packets of a frame already handed out
+  rt::Counter bad_column;           // Ouster column with invalid status / id out of range
+  rt::Counter points_dropped_full;  // scan buffer full (should stay 0)
+  rt::Counter scans;                // scans handed out
+  rt::Counter points;               // points produced
+  rt::Counter position_packets;     // Velodyne 8308 / Ouster IMU packets seen
+  rt::Counter position_bad;         // position packets of a wrong size
+
+  template <class V>
+  void visit(V& v) const {
+    v.counter("packets", packets, "packets", "data packets offered to the decoder");
+    v.counter("decoded", decoded, "packets", "accepted and turned into points");
+    v.counter("wrong_size", wrong_size, "packets", "payload length not the model's");
+    v.counter("wrong_source", wrong_source, "packets", "source not in the allowlist");
+    v.counter("bad_block_flag", bad_block_flag, "packets", "Velodyne block without FF EE");
+    v.counter("product_mismatch", product_mismatch, "packets", "not the configured model");
+    v.counter("azimuth_gaps", azimuth_gaps, "gaps", "missing packets inside a scan");
+    v.counter("out_of_order", out_of_order, "packets", "went backwards inside a scan");
+    v.counter("late_packets", late_packets, "packets", "packets of a scan already handed out");
+    v.counter("bad_column", bad_column, "columns", "Ouster column invalid or out of range");
+    v.counter("points_dropped_full", points_dropped_full, "points", "scan buffer full");
+    v.counter("scans", scans, "scans", "scans handed out");
+    v.counter("points", points, "points", "points produced");
+    v.counter("position_packets", position_packets, "packets", "position / IMU packets seen");
+    v.counter("position_bad", position_bad, "packets", "position packets of a wrong size");
+  }
 };
 
 }  // namespace ramp::hal

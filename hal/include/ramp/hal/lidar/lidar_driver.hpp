@@ -54,7 +54,8 @@ class LidarDriver {
   // poll timeout.
   Poll poll(LidarConsumer& consumer, int max_packets) noexcept;
 
-  const LidarCounters& counters() const noexcept;
+  // A snapshot (any thread).
+  LidarCounters counters() const noexcept;
   SourceCounters source_counters() const noexcept { return source_->counters(); }
   PacketSource& source() noexcept { return *source_; }
   ScanAssembler& assembler() noexcept;
@@ -68,8 +69,7 @@ class LidarDriver {
   std::optional<VelodyneDecoder> velodyne_;
   std::optional<OusterDecoder> ouster_;
   std::vector<std::uint32_t> allowed_;
-  mutable LidarCounters merged_;
-  std::uint64_t wrong_source_ = 0;
+  rt::Counter wrong_source_;
   bool ended_ = false;
 };
 

@@ -1,0 +1,49 @@
+// What the drives report back (ros2_control's read() side): per drive the
+// CiA 402 state, fault code, NMT state, measured wheel velocity and how fresh
+// each is; plus the driver's own phase. Plain data, filled by
+// WheelCommandSink::read() on the control thread.
+#pragma once
+
+#include <array>
+#include <cstdint>
+
+#include "ramp/hal/can/cia402.hpp"
+
+namespace ramp::hal {
+
+// The driver's own state machine (PX4 driver style), finer than WheelState.
+enum class WheelPhase : std::uint8_t {
+  kInactive,     // configured, not activated: drives held disabled
+  kBringUp,      // NMT start, SDO configuration, controlword sequence
+  kOperational,  // commands reach the drives
+  kFault,        // a drive faulted; cleared per the fault-reset policy
+  kRecovering,   // link dead (closed, sends failing, every drive silent): retry after back-off
+};
+const char* to_string(WheelPhase p) noexcept;
+
+struct DriveFeedback {
+  cia402::DriveState state = cia402::DriveState::kUnknown;  // from statusword 0x6041
+  std::uint16_t statusword = 0;
+  std::uint16_t error_code = 0;  // last emergency / 0x603F (0: none)
+  std::uint8_t error_register = 0;
+  std::uint8_t nmt_state = 0;      // last heartbeat byte (0x05 operational)
+  double velocity_mps = 0.0;       // measured (0x606C), wheel frame (inversion undone)
+  double velocity_stamp_s = -1.0;  // when it arrived (-1: never)
+  double heartbeat_stamp_s = -1.0;
+  bool velocity_fresh = false;   // younger than feedback_timeout_s
+  bool heartbeat_fresh = false;  // younger than heartbeat_timeout_s
+};
+
+struct WheelFeedback {
+  WheelPhase phase = WheelPhase::kInactive;
+  std::array<DriveFeedback, 2> drives;  // 0 left, 1 right
+  int faulted_drive = -1;               // first drive in fault (-1: none)
+  double stamp_s = 0.0;                 // now_s of the read()
+  [[nodiscard]] bool velocity_fresh() const noexcept {
+    return drives[0].velocity_fresh && drives[1].velocity_fresh;
+  }
+  [[nodiscard]] double left_mps() const noexcept { return drives[0].velocity_mps; }
+  [[nodiscard]] double right_mps() const noexcept { return drives[1].velocity_mps; }
+};
+
+}  // namespace ramp::hal
