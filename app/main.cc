@@ -26,6 +26,8 @@ constexpr Command kCommands[] = {
      ramp::app::cmd_replay},
     {"map", "map --cloud FILE [--labels FILE] [--pose x,y,z,r,p,y] [--method M] --out DIR  map one scan",
      ramp::app::cmd_map},
+    {"top", "top [--config FILE] [--once]  live terminal view of a running ramp over DDS (q quits)",
+     ramp::app::cmd_top},
     // commands: add above this line
 };
 

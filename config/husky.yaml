@@ -140,8 +140,23 @@ can:
 dds:
   enabled: true
   domain_id: 0
-  config_uri: file://config/cyclonedds-loopback.xml
-  topic_prefix: ramp
+  config_uri: file://config/cyclonedds-loopback.xml  # used when CYCLONEDDS_URI is unset
+  topic_prefix: ramp            # outputs: rt/ramp/map, rt/ramp/plan, ... (README "DDS topics")
+  odom_topic: odom              # nav_msgs/Odometry in (best effort: matches any publisher)
+  goal_topic: goal_pose         # geometry_msgs/PoseStamped in (RViz 2D Goal Pose, Foxglove)
+  cancel_topic: ramp/cancel     # std_msgs/Empty in: drop the goal, controlled stop
+  diagnostics_topic: diagnostics
+  odom_frame_id: odom           # frame of odometry and goals; anything else is rejected
+  base_frame_id: base_link      # odometry child frame
+  odom_max_age_s: 0.5           # [s] stamp vs system clock (ROS 2 time = system time on the robot)
+  pose_history_size: 256        # [samples] >= 1 s of odometry for deskew
+  goals_enabled: true           # false: goals only from --goal
+  goal_max_distance_m: 0.0      # [m] 0: half the map size
+  map_rate_hz: 2.0              # [Hz] OccupancyGrid + terrain (transient-local)
+  plan_rate_hz: 10.0            # [Hz] Path + plan steps
+  cmd_rate_hz: 20.0             # [Hz] wheel command + TwistStamped
+  status_rate_hz: 2.0           # [Hz] status + diagnostics
+  qos_depth: 10                 # [samples] keep-last depth
 
 watchdog:
   pose_timeout_s: 0.2
@@ -149,6 +164,7 @@ watchdog:
   goal_timeout_s: 0.0
   can_timeout_s: 0.5
   stop_decel_mps2: 2.0
+  on_bench: false  # true only with the wheels off the ground: allows --static-pose with CAN
 
 runtime:
   rt_mode: best-effort       # off | best-effort | strict

@@ -7,18 +7,57 @@
 
 namespace ramp::app {
 
+// DDS (Cyclone, ROS 2 wire conventions): inputs, telemetry, names, rates.
+// Topic names are ROS 2 names without the leading slash; DDS sees "rt/<name>".
+// Outputs are "<topic_prefix>/<name>" (rt/ramp/map, ...).
 struct DdsParams {
   bool enabled = true;
   int domain_id = 0;
   std::string config_uri = "file://config/cyclonedds-loopback.xml";
   std::string topic_prefix = "ramp";
+  std::string odom_topic = "odom";
+  std::string goal_topic = "goal_pose";
+  std::string cancel_topic = "ramp/cancel";
+  std::string diagnostics_topic = "diagnostics";
+  std::string odom_frame_id = "odom";
+  std::string base_frame_id = "base_link";
+  double odom_max_age_s = 0.0;
+  int pose_history_size = 256;
+  bool goals_enabled = true;
+  double goal_max_distance_m = 0.0;
+  double map_rate_hz = 2.0;
+  double plan_rate_hz = 10.0;
+  double cmd_rate_hz = 20.0;
+  double status_rate_hz = 2.0;
+  int qos_depth = 10;
 
   template <class V>
   void visit(V& v) {
     v.value("enabled", enabled, false, true, "", "publish telemetry and take odometry/goals");
     v.value("domain_id", domain_id, 0, 232, "", "DDS domain (ROS_DOMAIN_ID)");
-    v.text("config_uri", config_uri, "CYCLONEDDS_URI used when the environment sets none");
-    v.text("topic_prefix", topic_prefix, "ROS 2 namespace of every topic");
+    v.text("config_uri", config_uri,
+           "Cyclone XML used when CYCLONEDDS_URI is unset (never Cyclone's multicast default)");
+    v.text("topic_prefix", topic_prefix, "ROS 2 namespace of every output topic");
+    v.text("odom_topic", odom_topic, "nav_msgs/Odometry input (base_link in odom)");
+    v.text("goal_topic", goal_topic, "geometry_msgs/PoseStamped goal input (RViz 2D Goal Pose)");
+    v.text("cancel_topic", cancel_topic, "std_msgs/Empty: drop the goal and stop");
+    v.text("diagnostics_topic", diagnostics_topic, "diagnostic_msgs/DiagnosticArray output");
+    v.text("odom_frame_id", odom_frame_id, "frame of odometry poses and goals");
+    v.text("base_frame_id", base_frame_id, "child frame of the odometry");
+    v.value("odom_max_age_s", odom_max_age_s, 0.0, 60.0, "s",
+            "reject odometry whose header stamp is older than this against the system clock "
+            "(0: off, for simulated or replayed time)");
+    v.value("pose_history_size", pose_history_size, 8, 65536, "samples",
+            "odometry samples kept for deskew (size for >= 1 s at the odometry rate)");
+    v.value("goals_enabled", goals_enabled, false, true, "",
+            "take goals from the DDS domain (false: only --goal)");
+    v.value("goal_max_distance_m", goal_max_distance_m, 0.0, 100000.0, "m",
+            "reject goals farther than this from the robot (0: half the map size)");
+    v.value("map_rate_hz", map_rate_hz, 0.0, 20.0, "Hz", "OccupancyGrid and terrain rate (0: off)");
+    v.value("plan_rate_hz", plan_rate_hz, 0.0, 100.0, "Hz", "Path and plan rate (0: off)");
+    v.value("cmd_rate_hz", cmd_rate_hz, 0.0, 100.0, "Hz", "wheel command and Twist rate (0: off)");
+    v.value("status_rate_hz", status_rate_hz, 0.0, 50.0, "Hz", "status and diagnostics rate");
+    v.value("qos_depth", qos_depth, 1, 1000, "samples", "keep-last depth of every topic");
   }
 };
 
@@ -28,6 +67,7 @@ struct WatchdogParams {
   double goal_timeout_s = 0.0;  // 0: goals do not expire
   double can_timeout_s = 0.5;
   double stop_decel_mps2 = 2.0;
+  bool on_bench = false;
 
   template <class V>
   void visit(V& v) {
@@ -37,6 +77,8 @@ struct WatchdogParams {
     v.value("can_timeout_s", can_timeout_s, 0.01, 10.0, "s", "no drive feedback for this long");
     v.value("stop_decel_mps2", stop_decel_mps2, 0.1, 20.0, "m/s^2",
             "deceleration of the controlled stop when inputs go stale");
+    v.value("on_bench", on_bench, false, true, "",
+            "the robot is on a bench, wheels off the ground: allows --static-pose with CAN");
   }
 };
 

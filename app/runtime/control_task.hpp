@@ -8,7 +8,9 @@
 #include <cstdint>
 
 #include "app/config/settings.hpp"
+#include "app/runtime/control_snapshot.hpp"
 #include "app/runtime/controlled_stop.hpp"
+#include "app/runtime/pose_history.hpp"
 #include "app/runtime/stop_reason.hpp"
 #include "ramp/core/plan/planner.hpp"
 #include "ramp/core/terrain_map.hpp"
@@ -23,16 +25,28 @@ namespace ramp::app {
 struct Goal {
   double x_m = 0.0;
   double y_m = 0.0;
+  bool active = true;  // false: a cancellation
 };
 
-// Written by the input threads, read by the control cycle (one reader each).
+// The data between the threads. Single writer each: the odometry input
+// (poses), the goal input (goal), the mapper (map, map_telemetry and the
+// scan fields), the control cycle (telemetry).
 struct ControlInputs {
-  rt::Mailbox<core::StampedPose> pose;      // odometry: base_link in odom
-  rt::Mailbox<core::StampedPose> map_pose;  // the same samples, for the mapper
+  explicit ControlInputs(std::size_t pose_history_size = 256) : poses(pose_history_size) {}
+
+  PoseHistory poses;  // odometry: base_link in odom; read by the mapper and the control cycle
   rt::Mailbox<Goal> goal;
-  rt::Mailbox<core::TerrainMap> map;        // written by the mapper
-  std::atomic<std::int64_t> last_scan_ns{0};  // CLOCK_MONOTONIC of the newest slice
-  bool static_pose = false;  // a parked robot / bench: the pose never goes stale
+  rt::Mailbox<core::TerrainMap> map;            // mapper -> control cycle
+  rt::Mailbox<core::TerrainMap> map_telemetry;  // mapper -> telemetry, at dds.map_rate_hz
+  rt::Mailbox<ControlSnapshot> telemetry;       // control cycle -> telemetry
+  std::atomic<std::int64_t> last_scan_ns{0};    // CLOCK_MONOTONIC of the newest slice
+  std::atomic<double> last_scan_stamp_s{0.0};   // its start, LiDAR clock
+  // CLOCK_MONOTONIC when the mapper last refused a slice outside the pose
+  // history (0: never): the LiDAR and odometry clocks disagree.
+  std::atomic<std::int64_t> clock_mismatch_ns{0};
+  // A parked robot / bench: the one pose never goes stale. Cleared by the
+  // odometry input when real odometry arrives.
+  std::atomic<bool> static_pose{false};
 };
 
 // Published by the control cycle for the status line and telemetry.
@@ -43,11 +57,29 @@ struct ControlStatus {
   std::atomic<std::uint64_t> plans_infeasible{0};
   std::atomic<std::uint64_t> stops_commanded{0};
   std::atomic<std::uint64_t> rejected_inputs{0};
-  std::atomic<std::uint64_t> unsent_commands{0};  // no wheel sink configured
+  std::atomic<std::uint64_t> unsent_commands{0};      // no wheel sink configured
+  std::atomic<std::uint64_t> pose_read_contended{0};  // history lapped the reader
   std::atomic<double> left_mps{0.0};
   std::atomic<double> right_mps{0.0};
   std::atomic<int> feasible_samples{0};
+  std::atomic<std::int64_t> last_plan_ns{0};
   rt::LatencyHistogram plan_ns;
+
+  template <class V>
+  void visit(V& v) const {
+    v.counter("control", "cycles", cycles.load(), "cycles", "control cycles run");
+    v.counter("control", "plans", plans.load(), "plans", "planning cycles");
+    v.counter("control", "plans_infeasible", plans_infeasible.load(), "plans",
+              "every rollout infeasible");
+    v.counter("control", "stops_commanded", stops_commanded.load(), "cycles",
+              "cycles in a controlled stop");
+    v.counter("control", "rejected_inputs", rejected_inputs.load(), "inputs",
+              "non-finite goals refused");
+    v.counter("control", "unsent_commands", unsent_commands.load(), "cycles",
+              "commands computed without a wheel sink");
+    v.counter("control", "pose_read_contended", pose_read_contended.load(), "reads",
+              "pose history lapped the control cycle");
+  }
 };
 
 class ControlTask final : public rt::CyclicTask {
@@ -62,6 +94,8 @@ class ControlTask final : public rt::CyclicTask {
  private:
   [[nodiscard]] DriveState check_inputs(std::int64_t now_ns) noexcept;
   [[nodiscard]] WheelSpeeds plan(DriveState& state) noexcept;
+  void publish_snapshot(const rt::CycleInfo& info, DriveState state, WheelSpeeds cmd,
+                        bool planned) noexcept;
 
   const WatchdogParams watchdog_;
   const double period_s_;
@@ -74,7 +108,8 @@ class ControlTask final : public rt::CyclicTask {
   bool have_pose_ = false;
   bool have_goal_ = false;
   bool have_map_ = false;
-  std::int64_t pose_rx_ns_ = 0;  // when the current pose was taken
+  bool sent_ = false;
+  OdomSample pose_;  // the newest sample taken from the history
 };
 
 }  // namespace ramp::app

@@ -16,9 +16,20 @@ struct LidarInputCounters {
   std::atomic<std::uint64_t> slices{0};
   std::atomic<std::uint64_t> scans{0};
   std::atomic<std::uint64_t> points{0};
-  std::atomic<std::uint64_t> slices_dropped{0};   // mapper behind: no free buffer
-  std::atomic<std::uint64_t> points_truncated{0}; // slice larger than a buffer
-  std::atomic<bool> ended{false};                 // the recording is over
+  std::atomic<std::uint64_t> slices_dropped{0};    // mapper behind: no free buffer
+  std::atomic<std::uint64_t> points_truncated{0};  // slice larger than a buffer
+  std::atomic<bool> ended{false};                  // the recording is over
+
+  template <class V>
+  void visit(V& v) const {
+    v.counter("lidar", "slices", slices.load(), "slices", "slices handed to the mapper");
+    v.counter("lidar", "scans", scans.load(), "scans", "complete turns");
+    v.counter("lidar", "points", points.load(), "points", "points handed to the mapper");
+    v.counter("lidar", "slices_dropped", slices_dropped.load(), "slices",
+              "mapper behind: no free buffer");
+    v.counter("lidar", "points_truncated", points_truncated.load(), "points",
+              "slice larger than a buffer");
+  }
 };
 
 class LidarInput final : public hal::LidarConsumer {

@@ -1,5 +1,7 @@
 #include "app/runtime/mapper_task.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <span>
 
 #include "app/runtime/pose_provider.hpp"
@@ -14,15 +16,19 @@ void set(std::atomic<std::uint64_t>& a, std::uint64_t v) noexcept {
 
 }  // namespace
 
-MapperTask::MapperTask(const Settings& settings, SlicePool& pool,
-                       rt::Mailbox<core::StampedPose>& base_pose,
-                       rt::Mailbox<core::TerrainMap>& map_out)
+MapperTask::MapperTask(const Settings& settings, SlicePool& pool, const MapperIo& io)
     : map_(settings.map),
       pool_(pool),
-      base_pose_(base_pose),
-      map_out_(map_out),
-      sensor_in_base_(extrinsics_pose(settings.lidar.extrinsics)) {
-  map_out_.init([this](core::TerrainMap& m) { map_.prepare(m); });
+      io_(io),
+      sensor_in_base_(extrinsics_pose(settings.lidar.extrinsics)),
+      tolerance_s_(settings.watchdog.pose_timeout_s),
+      telemetry_period_ns_(io.telemetry_period_s > 0.0
+                               ? static_cast<std::int64_t>(io.telemetry_period_s * 1e9)
+                               : 0) {
+  io_.map_out.init([this](core::TerrainMap& m) { map_.prepare(m); });
+  if (io_.map_telemetry != nullptr) {
+    io_.map_telemetry->init([this](core::TerrainMap& m) { map_.prepare(m); });
+  }
 }
 
 void MapperTask::run(const std::atomic<bool>& stop) noexcept {
@@ -37,37 +43,81 @@ void MapperTask::run(const std::atomic<bool>& stop) noexcept {
   }
 }
 
+int MapperTask::sensor_poses_for(const SliceBuffer& slice) noexcept {
+  std::size_t n = 0;
+  std::span<core::StampedPose> out(sensor_poses_);
+  if (io_.static_pose.load(std::memory_order_acquire)) {
+    OdomSample s;
+    if (io_.poses.latest(s) == ReadStatus::kOk) out[n++] = {slice.scan_start_s, s.pose};
+  } else {
+    float lo = INFINITY, hi = -INFINITY;
+    for (std::size_t i = 0; i < slice.count; ++i) {
+      lo = std::min(lo, slice.points[i].time_s);
+      hi = std::max(hi, slice.points[i].time_s);
+    }
+    if (slice.count == 0) lo = hi = 0.0f;
+    const double t0 = slice.scan_start_s + lo, t1 = slice.scan_start_s + hi;
+    const ReadStatus st = io_.poses.window(t0, t1, out, n);
+    if (st == ReadStatus::kContended) {
+      counters_.pose_read_contended.fetch_add(1, std::memory_order_relaxed);
+    }
+    if (n > 0 && (st == ReadStatus::kBefore || st == ReadStatus::kAfter)) {
+      // Odometry lags the LiDAR a little; much more means another clock.
+      const bool outside =
+          t0 < out[0].stamp_s - tolerance_s_ || t1 > out[n - 1].stamp_s + tolerance_s_;
+      if (outside) return -1;
+      counters_.slices_pose_clamped.fetch_add(1, std::memory_order_relaxed);
+    }
+  }
+  for (std::size_t i = 0; i < n; ++i) out[i].pose = compose(out[i].pose, sensor_in_base_);
+  return static_cast<int>(n);
+}
+
 void MapperTask::process(const SliceBuffer& slice) noexcept {
-  if (base_pose_.try_take()) {
-    const core::StampedPose& base = base_pose_.front();
-    core::StampedPose sensor{base.stamp_s, compose(base.pose, sensor_in_base_)};
-    if (pose_count_ == 2) poses_[0] = poses_[1];
-    poses_[pose_count_ == 2 ? 1 : pose_count_] = sensor;
-    pose_count_ = pose_count_ == 2 ? 2 : pose_count_ + 1;
+  io_.last_scan_stamp_s.store(slice.scan_start_s, std::memory_order_relaxed);
+  const int n = sensor_poses_for(slice);
+  if (n < 0) {
+    counters_.slices_clock_mismatch.fetch_add(1, std::memory_order_relaxed);
+    io_.clock_mismatch_ns.store(rt::monotonic_now_ns(), std::memory_order_release);
+    return;
   }
   const std::int64_t t0 = rt::monotonic_now_ns();
   const auto status =
-      map_.update(slice.slice(), std::span<const core::StampedPose>(poses_, pose_count_));
+      map_.update(slice.slice(), std::span<const core::StampedPose>(sensor_poses_.data(), n));
   counters_.updates.fetch_add(1, std::memory_order_relaxed);
   if (status != core::MapUpdateStatus::kOk) {
     counters_.updates_without_pose.fetch_add(1, std::memory_order_relaxed);
     return;
   }
-  core::TerrainMap& out = map_out_.back();
+  core::TerrainMap& out = io_.map_out.back();
   if (map_.export_to(out)) {
     std::uint64_t free_cells = 0, occupied = 0;
     for (const auto s : out.state) {
       free_cells += s == core::CellState::kFree;
       occupied += s == core::CellState::kOccupied;
     }
-    map_out_.publish();
+    io_.map_out.publish();
     counters_.published.fetch_add(1, std::memory_order_relaxed);
     set(counters_.free_cells, free_cells);
     set(counters_.occupied_cells, occupied);
   }
   set(counters_.points_ground, map_.counters().points_ground);
   set(counters_.points_obstacle, map_.counters().points_obstacle);
-  counters_.update_ns.record(rt::monotonic_now_ns() - t0);
+  const std::int64_t t1 = rt::monotonic_now_ns();
+  counters_.update_ns.record(t1 - t0);
+  counters_.last_update_ns.store(t1 - t0, std::memory_order_relaxed);
+  publish_telemetry(t1);
+}
+
+// A second export, at the telemetry rate only: the map copy is the mapper's
+// cost, never the control cycle's, and the DDS write happens elsewhere.
+void MapperTask::publish_telemetry(std::int64_t now_ns) noexcept {
+  if (io_.map_telemetry == nullptr || telemetry_period_ns_ == 0) return;
+  if (last_telemetry_ns_ != 0 && now_ns - last_telemetry_ns_ < telemetry_period_ns_) return;
+  if (!map_.export_to(io_.map_telemetry->back())) return;
+  io_.map_telemetry->publish();
+  last_telemetry_ns_ = now_ns;
+  counters_.published_telemetry.fetch_add(1, std::memory_order_relaxed);
 }
 
 }  // namespace ramp::app

@@ -2,6 +2,7 @@
 
 #include <cstdio>
 #include <sstream>
+#include <stdexcept>
 #include <thread>
 
 #include "app/runtime/pose_provider.hpp"
@@ -13,9 +14,12 @@ namespace {
 
 rt::SetupMode to_setup_mode(RtMode m) {
   switch (m) {
-    case RtMode::kOff: return rt::SetupMode::kOff;
-    case RtMode::kBestEffort: return rt::SetupMode::kBestEffort;
-    case RtMode::kStrict: return rt::SetupMode::kStrict;
+    case RtMode::kOff:
+      return rt::SetupMode::kOff;
+    case RtMode::kBestEffort:
+      return rt::SetupMode::kBestEffort;
+    case RtMode::kStrict:
+      return rt::SetupMode::kStrict;
   }
   return rt::SetupMode::kBestEffort;
 }
@@ -32,13 +36,28 @@ Stack::Stack(const Settings& settings, const StackOptions& options)
     : settings_(settings),
       options_(options),
       mode_(to_setup_mode(settings.runtime.rt_mode)),
+      inputs_(static_cast<std::size_t>(settings.dds.pose_history_size)),
       pool_(pool_buffers(settings), static_cast<std::size_t>(settings.map.max_points)) {
+  // A static pose with live drives is open-loop driving: only on a bench.
+  if (options_.static_pose && options_.use_can && !settings_.watchdog.on_bench) {
+    throw std::runtime_error(
+        "--static-pose with CAN enabled drives open-loop; set watchdog.on_bench: true "
+        "(wheels off the ground) or use --no-can");
+  }
+  gate_ = std::make_unique<InputGate>(settings_, inputs_.poses, inputs_.goal, inputs_.static_pose);
   lidar_ = std::make_unique<LidarInput>(hal::LidarDriver::create(settings_.lidar), pool_,
                                         inputs_.last_scan_ns);
-  mapper_ = std::make_unique<MapperTask>(settings_, pool_, inputs_.map_pose, inputs_.map);
+  const double telemetry_period_s =
+      options_.telemetry && settings_.dds.map_rate_hz > 0.0 ? 1.0 / settings_.dds.map_rate_hz : 0.0;
+  mapper_ = std::make_unique<MapperTask>(
+      settings_, pool_,
+      MapperIo{inputs_.poses, inputs_.static_pose, inputs_.map,
+               options_.telemetry ? &inputs_.map_telemetry : nullptr, telemetry_period_s,
+               inputs_.clock_mismatch_ns, inputs_.last_scan_stamp_s});
   planner_ = std::make_unique<core::Planner>(settings_.planner, settings_.vehicle, settings_.risk);
   {
-    const int cells = static_cast<int>(std::lround(settings_.map.size_m / settings_.map.resolution_m));
+    const int cells =
+        static_cast<int>(std::lround(settings_.map.size_m / settings_.map.resolution_m));
     planner_->reserve_map(cells, cells);
   }
   if (options_.use_can) wheels_ = hal::make_wheel_command_sink(settings_.can);
@@ -51,13 +70,13 @@ Stack::Stack(const Settings& settings, const StackOptions& options)
       mode_, period_ns, *control_);
 
   if (options_.static_pose) {
-    inputs_.static_pose = true;
+    // One sample at stamp 0 that never ages; real odometry replaces it.
+    inputs_.static_pose.store(true);
     const auto& p = *options_.static_pose;
-    const core::StampedPose sp{0.0, planar_pose(p.x_m, p.y_m, p.yaw_rad)};
-    inputs_.pose.back() = sp;
-    inputs_.pose.publish();
-    inputs_.map_pose.back() = sp;
-    inputs_.map_pose.publish();
+    OdomSample sp;
+    sp.pose = planar_pose(p.x_m, p.y_m, p.yaw_rad);
+    sp.received_ns = rt::monotonic_now_ns();
+    (void)inputs_.poses.push(sp);
   }
   if (options_.goal) {
     inputs_.goal.back() = *options_.goal;

@@ -5,7 +5,8 @@
 //
 //   lidar thread --slice pool--> mapper thread --map mailbox--> control thread --> CAN
 //   (UDP / pcap)                 (RollingTerrainMap)            (MPPI, 20 Hz)
-//                     pose mailboxes (odometry) --^-------------------^   ^ goal mailbox
+//            odometry --input gate--> pose history --^-------------------^   ^ goal mailbox
+//   control cycle --snapshot mailbox--> telemetry (app/dds, its own thread)
 #pragma once
 
 #include <atomic>
@@ -15,6 +16,7 @@
 
 #include "app/config/settings.hpp"
 #include "app/runtime/control_task.hpp"
+#include "app/runtime/input_gate.hpp"
 #include "app/runtime/lidar_input.hpp"
 #include "app/runtime/mapper_task.hpp"
 #include "app/runtime/slice_pool.hpp"
@@ -34,6 +36,7 @@ struct StackOptions {
   std::optional<PlanarPose> static_pose;  // a parked robot (replay, bench): fixed odometry
   std::optional<Goal> goal;               // set at start (else from the goal input)
   bool stop_at_end_of_recording = true;   // replay: return once the pcap is drained
+  bool telemetry = false;  // the mapper also exports maps for telemetry (dds.map_rate_hz)
 };
 
 class Stack {
@@ -53,6 +56,16 @@ class Stack {
   [[nodiscard]] std::string final_report() const;
 
   ControlInputs& inputs() noexcept { return inputs_; }
+  [[nodiscard]] const ControlInputs& inputs_view() const noexcept { return inputs_; }
+  // The odometry/goal input's end: one input thread only (see input_gate.hpp).
+  InputGate& input_gate() noexcept { return *gate_; }
+  [[nodiscard]] const InputCounters& input_counters() const noexcept { return gate_->counters(); }
+  [[nodiscard]] const rt::CyclicStats& control_cycle_stats() const noexcept {
+    return control_thread_->stats();
+  }
+  [[nodiscard]] const hal::LidarDriver& lidar_driver() const noexcept { return lidar_->driver(); }
+  [[nodiscard]] const hal::WheelCommandSink* wheels() const noexcept { return wheels_.get(); }
+  [[nodiscard]] const Settings& settings() const noexcept { return settings_; }
   [[nodiscard]] const ControlStatus& control_status() const noexcept { return control_->status(); }
   [[nodiscard]] const MapperCounters& mapper_counters() const noexcept {
     return mapper_->counters();
@@ -66,6 +79,7 @@ class Stack {
   StackOptions options_;
   rt::SetupMode mode_;
   ControlInputs inputs_;
+  std::unique_ptr<InputGate> gate_;
   SlicePool pool_;
   std::unique_ptr<LidarInput> lidar_;
   std::unique_ptr<MapperTask> mapper_;

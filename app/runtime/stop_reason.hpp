@@ -7,29 +7,42 @@ namespace ramp::app {
 
 enum class DriveState : std::uint8_t {
   kDriving = 0,
-  kNoGoal,         // idle: nothing to do
+  kNoGoal,  // idle: nothing to do
   kGoalReached,
-  kNoPose,         // odometry never arrived or is stale
-  kNoLidar,        // no scan within watchdog.lidar_timeout_s
-  kNoMap,          // the mapper has not produced a map yet
-  kCanDown,        // the wheel command sink reports an error
-  kPlanInfeasible, // every rollout violated a constraint
-  kBadInput,       // NaN pose or goal
+  kNoPose,          // odometry never arrived or is stale
+  kNoLidar,         // no scan within watchdog.lidar_timeout_s
+  kNoMap,           // the mapper has not produced a map yet
+  kCanDown,         // the wheel command sink reports an error
+  kPlanInfeasible,  // every rollout violated a constraint
+  kBadInput,        // NaN pose or goal
   kShutdown,
+  kClockMismatch,  // LiDAR slices fall outside the odometry history (clocks disagree)
 };
 
 constexpr const char* drive_state_name(DriveState s) noexcept {
   switch (s) {
-    case DriveState::kDriving: return "driving";
-    case DriveState::kNoGoal: return "stopped: no goal";
-    case DriveState::kGoalReached: return "stopped: goal reached";
-    case DriveState::kNoPose: return "stopping: odometry stale";
-    case DriveState::kNoLidar: return "stopping: lidar stale";
-    case DriveState::kNoMap: return "stopping: no map yet";
-    case DriveState::kCanDown: return "stopping: CAN down";
-    case DriveState::kPlanInfeasible: return "stopping: every plan infeasible";
-    case DriveState::kBadInput: return "stopping: non-finite input rejected";
-    case DriveState::kShutdown: return "stopped: shutdown";
+    case DriveState::kDriving:
+      return "driving";
+    case DriveState::kNoGoal:
+      return "stopped: no goal";
+    case DriveState::kGoalReached:
+      return "stopped: goal reached";
+    case DriveState::kNoPose:
+      return "stopping: odometry stale";
+    case DriveState::kNoLidar:
+      return "stopping: lidar stale";
+    case DriveState::kNoMap:
+      return "stopping: no map yet";
+    case DriveState::kCanDown:
+      return "stopping: CAN down";
+    case DriveState::kPlanInfeasible:
+      return "stopping: every plan infeasible";
+    case DriveState::kBadInput:
+      return "stopping: non-finite input rejected";
+    case DriveState::kShutdown:
+      return "stopped: shutdown";
+    case DriveState::kClockMismatch:
+      return "stopping: lidar and odometry clocks disagree";
   }
   return "?";
 }

@@ -38,3 +38,17 @@ ramp_add_fuzzer(NAME fuzz_app_settings SOURCES fuzz/fuzz_settings.cc LIBS ramp_a
                 MAX_LEN 8192 SEEDS ${PROJECT_SOURCE_DIR}/config CHECK_DETERMINISM)
 ramp_add_fuzzer(NAME fuzz_app_file_readers SOURCES fuzz/fuzz_file_readers.cc LIBS ramp_app
                 RUNS 10000 MAX_LEN 4096)
+
+# Odometry and goals in, telemetry out (issue 10): the pose history (TSan
+# stress test), the input checks and decoders, and the DDS loopback test.
+ramp_add_test(NAME test_pose_history SOURCES test_pose_history.cc LIBS ramp_app ramp_rt_allocation_counter
+              LABELS "tsan")
+ramp_add_test(NAME test_dds_inputs SOURCES test_dds_inputs.cc LIBS ramp_app)
+# The binary now opens a DDS participant: keep its traffic on loopback.
+set_tests_properties(cli_signal_shutdown PROPERTIES ENVIRONMENT
+                     "CYCLONEDDS_URI=file://${PROJECT_SOURCE_DIR}/config/cyclonedds-loopback.xml")
+# Seeds: fuzz/corpus/fuzz_app_dds_inputs/ (odometry sequences, goals, cancel).
+ramp_add_fuzzer(NAME fuzz_app_dds_inputs SOURCES fuzz/fuzz_dds_inputs.cc LIBS ramp_app)
+ramp_add_test(NAME test_dds_e2e SOURCES test_dds_e2e.cc LIBS ramp_app LABELS "e2e" TIMEOUT 120)
+target_compile_definitions(test_dds_e2e PRIVATE RAMP_BINARY="$<TARGET_FILE:ramp>")
+add_dependencies(test_dds_e2e ramp)

@@ -1,11 +1,10 @@
 // The control cycle's decisions: plan when every input is fresh, otherwise a
 // controlled stop with the reason; bad inputs counted and rejected.
-#include "app/runtime/control_task.hpp"
-
 #include <gtest/gtest.h>
 
 #include <cmath>
 
+#include "app/runtime/control_task.hpp"
 #include "app/runtime/pose_provider.hpp"
 #include "ramp/rt/monotonic_clock.hpp"
 
@@ -36,7 +35,8 @@ class ControlTaskTest : public ::testing::Test {
     settings_ = default_settings();
     settings_.planner.samples = 64;
     settings_.planner.threads = 1;
-    planner_ = std::make_unique<core::Planner>(settings_.planner, settings_.vehicle, settings_.risk);
+    planner_ =
+        std::make_unique<core::Planner>(settings_.planner, settings_.vehicle, settings_.risk);
     inputs_.map.init([](core::TerrainMap& m) {
       m.resize(200, 200);
       m.origin_x_m = -20.0;
@@ -50,9 +50,14 @@ class ControlTaskTest : public ::testing::Test {
     task_ = std::make_unique<ControlTask>(settings_, inputs_, *planner_, &wheels_);
   }
 
-  void publish_pose(double x, double y, double yaw) {
-    inputs_.pose.back() = {0.0, planar_pose(x, y, yaw)};
-    inputs_.pose.publish();
+  // Odometry as the input gate would push it: increasing stamps, received now.
+  PushStatus publish_pose(double x, double y, double yaw) {
+    OdomSample s;
+    stamp_s_ += 0.05;
+    s.stamp_s = stamp_s_;
+    s.received_ns = rt::monotonic_now_ns();
+    s.pose = planar_pose(x, y, yaw);
+    return inputs_.poses.push(s);
   }
   void publish_goal(double x, double y) {
     inputs_.goal.back() = {x, y};
@@ -70,6 +75,7 @@ class ControlTaskTest : public ::testing::Test {
   Settings settings_;
   std::unique_ptr<core::Planner> planner_;
   ControlInputs inputs_;
+  double stamp_s_ = 0.0;
   FakeWheels wheels_;
   std::unique_ptr<ControlTask> task_;
 };
@@ -112,8 +118,8 @@ TEST_F(ControlTaskTest, StaleOdometryBringsAControlledStop) {
   cycle(t0);
   ASSERT_EQ(state(), DriveState::kDriving);
   // No new pose for longer than pose_timeout_s: stop, decelerating at the limit.
-  const std::int64_t later = t0 + static_cast<std::int64_t>(
-                                      (settings_.watchdog.pose_timeout_s + 0.05) * 1e9);
+  const std::int64_t later =
+      t0 + static_cast<std::int64_t>((settings_.watchdog.pose_timeout_s + 0.05) * 1e9);
   inputs_.last_scan_ns = later;
   const double before = std::abs(wheels_.last_left) + std::abs(wheels_.last_right);
   cycle(later);
@@ -127,10 +133,11 @@ TEST_F(ControlTaskTest, NonFinitePoseIsRejectedAndCounted) {
   publish_goal(15, 0);
   publish_map();
   inputs_.last_scan_ns = rt::monotonic_now_ns();
-  publish_pose(NAN, 0, 0);
+  // The pose history refuses it at the input (the gate counts it): the
+  // control cycle never sees a NaN pose and stops for want of odometry.
+  EXPECT_EQ(publish_pose(NAN, 0, 0), PushStatus::kNonFinite);
   cycle(rt::monotonic_now_ns());
-  EXPECT_EQ(state(), DriveState::kBadInput);
-  EXPECT_EQ(task_->status().rejected_inputs.load(), 1u);
+  EXPECT_EQ(state(), DriveState::kNoPose);
   EXPECT_TRUE(std::isfinite(wheels_.last_left));
 }
 

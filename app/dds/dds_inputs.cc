@@ -1,0 +1,112 @@
+#include "app/dds/dds_inputs.hpp"
+
+#include <time.h>
+
+#include "app/dds/ros_convert.hpp"
+#include "geometry_msgs.h"
+#include "nav_msgs.h"
+#include "ramp/rt/monotonic_clock.hpp"
+#include "std_msgs.h"
+
+namespace ramp::app::dds {
+namespace {
+
+constexpr int kBatch = 16;
+
+double realtime_now_s() noexcept {
+  timespec ts{};
+  clock_gettime(CLOCK_REALTIME, &ts);
+  return static_cast<double>(ts.tv_sec) + static_cast<double>(ts.tv_nsec) * 1e-9;
+}
+
+// Takes every waiting sample of `reader` on loan and calls f on the valid ones.
+template <class Msg, class F>
+void take_all(dds_entity_t reader, std::atomic<std::uint64_t>& invalid, F&& f) noexcept {
+  void* samples[kBatch] = {};
+  dds_sample_info_t infos[kBatch];
+  for (;;) {
+    const dds_return_t n = dds_take(reader, samples, infos, kBatch, kBatch);
+    if (n <= 0) {
+      if (n < 0) invalid.fetch_add(1, std::memory_order_relaxed);
+      return;
+    }
+    for (dds_return_t i = 0; i < n; ++i) {
+      if (infos[i].valid_data) {
+        f(*static_cast<const Msg*>(samples[i]));
+      } else {
+        invalid.fetch_add(1, std::memory_order_relaxed);
+      }
+    }
+    (void)dds_return_loan(reader, samples, n);
+    if (n < kBatch) return;
+  }
+}
+
+}  // namespace
+
+DdsInputs::DdsInputs(const Participant& p, const Settings& settings, InputGate& gate)
+    : gate_(gate) {
+  const int depth = settings.dds.qos_depth;
+  // Best effort matches reliable and best-effort (sensor QoS) publishers alike;
+  // odometry is a stream where only the newest samples matter.
+  odom_ = make_reader(p, &nav_msgs_msg_dds__Odometry__desc, settings.dds.odom_topic,
+                      {.reliable = false, .transient_local = false, .depth = depth});
+  if (settings.dds.goals_enabled) {
+    goal_ = make_reader(p, &geometry_msgs_msg_dds__PoseStamped__desc, settings.dds.goal_topic,
+                        {.reliable = true, .transient_local = false, .depth = depth});
+    cancel_ = make_reader(p, &std_msgs_msg_dds__Empty__desc, settings.dds.cancel_topic,
+                          {.reliable = true, .transient_local = false, .depth = depth});
+  }
+  waitset_ = dds_create_waitset(p.handle());
+  if (waitset_ < 0) throw DdsError("waitset", waitset_);
+  for (const Endpoint* e : {&odom_, &goal_, &cancel_}) {
+    if (e->entity <= 0) continue;
+    (void)dds_set_status_mask(e->entity, DDS_DATA_AVAILABLE_STATUS);
+    const dds_return_t rc = dds_waitset_attach(waitset_, e->entity, e->entity);
+    if (rc < 0) throw DdsError("waitset attach", rc);
+  }
+}
+
+DdsInputs::~DdsInputs() { stop(); }
+
+void DdsInputs::start() {
+  thread_ = std::thread([this] { run(); });
+}
+
+void DdsInputs::stop() noexcept {
+  stop_.store(true, std::memory_order_release);
+  if (waitset_ > 0) (void)dds_waitset_set_trigger(waitset_, true);
+  if (thread_.joinable()) thread_.join();
+}
+
+void DdsInputs::run() noexcept {
+  dds_attach_t fired[3];
+  while (!stop_.load(std::memory_order_acquire)) {
+    // The timeout only bounds how long a stop request can go unseen.
+    const dds_return_t n = dds_waitset_wait(waitset_, fired, 3, DDS_MSECS(200));
+    if (n < 0) invalid_.fetch_add(1, std::memory_order_relaxed);
+    take_odometry();
+    take_goals();
+    take_cancels();
+  }
+}
+
+void DdsInputs::take_odometry() noexcept {
+  take_all<nav_msgs_msg_dds__Odometry_>(odom_.entity, invalid_, [this](const auto& m) {
+    (void)gate_.on_odometry(decode_odometry(m, rt::monotonic_now_ns()), realtime_now_s());
+  });
+}
+
+void DdsInputs::take_goals() noexcept {
+  if (goal_.entity <= 0) return;
+  take_all<geometry_msgs_msg_dds__PoseStamped_>(
+      goal_.entity, invalid_, [this](const auto& m) { (void)gate_.on_goal(decode_goal(m)); });
+}
+
+void DdsInputs::take_cancels() noexcept {
+  if (cancel_.entity <= 0) return;
+  take_all<std_msgs_msg_dds__Empty_>(cancel_.entity, invalid_,
+                                     [this](const auto&) { gate_.on_cancel(); });
+}
+
+}  // namespace ramp::app::dds

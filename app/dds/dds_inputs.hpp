@@ -1,0 +1,46 @@
+// The DDS input thread: takes nav_msgs/Odometry, geometry_msgs/PoseStamped
+// goals and std_msgs/Empty cancellations as they arrive (a waitset, no
+// polling) and hands each to the stack's InputGate, which checks, counts and
+// stores it. This thread is the gate's only caller; it is not a real-time
+// thread (Cyclone deserialises, and may allocate, before we see a sample).
+#pragma once
+
+#include <atomic>
+#include <thread>
+
+#include "app/config/settings.hpp"
+#include "app/dds/dds_entities.hpp"
+#include "app/runtime/input_gate.hpp"
+
+namespace ramp::app::dds {
+
+class DdsInputs {
+ public:
+  // Configuration time: creates the readers (the goal and cancel readers only
+  // when dds.goals_enabled: a robot in a demo takes goals from no one).
+  DdsInputs(const Participant& participant, const Settings& settings, InputGate& gate);
+  ~DdsInputs();
+  DdsInputs(const DdsInputs&) = delete;
+  DdsInputs& operator=(const DdsInputs&) = delete;
+
+  void start();
+  void stop() noexcept;
+
+  // Samples Cyclone delivered with invalid_data (disposals), and take errors.
+  [[nodiscard]] std::uint64_t invalid_samples() const noexcept { return invalid_.load(); }
+
+ private:
+  void run() noexcept;
+  void take_odometry() noexcept;
+  void take_goals() noexcept;
+  void take_cancels() noexcept;
+
+  InputGate& gate_;
+  Endpoint odom_, goal_, cancel_;
+  dds_entity_t waitset_ = 0;
+  std::atomic<bool> stop_{false};
+  std::atomic<std::uint64_t> invalid_{0};
+  std::thread thread_;
+};
+
+}  // namespace ramp::app::dds

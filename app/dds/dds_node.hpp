@@ -1,0 +1,36 @@
+// ramp as a DDS node: one participant, the input thread (odometry, goals,
+// cancellations) and the telemetry thread, wired to a running Stack. Made by
+// `ramp run` / `ramp replay` when dds.enabled; nothing in app/runtime knows
+// about DDS.
+#pragma once
+
+#include <memory>
+
+#include "app/dds/dds_entities.hpp"
+#include "app/dds/dds_inputs.hpp"
+#include "app/dds/telemetry.hpp"
+
+namespace ramp::app::dds {
+
+class DdsNode {
+ public:
+  // Configuration time (throws DdsError / std::runtime_error). The stack
+  // outlives the node. The configuration: CYCLONEDDS_URI when set, else
+  // dds.config_uri.
+  explicit DdsNode(Stack& stack);
+  ~DdsNode();
+  DdsNode(const DdsNode&) = delete;
+  DdsNode& operator=(const DdsNode&) = delete;
+
+  // Before Stack::start(): inputs may arrive as soon as the stack runs.
+  void start();
+  // After Stack::stop() is fine too; idempotent.
+  void stop() noexcept;
+
+ private:
+  Participant participant_;
+  DdsInputs inputs_;
+  Telemetry telemetry_;
+};
+
+}  // namespace ramp::app::dds

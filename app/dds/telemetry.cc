@@ -1,0 +1,198 @@
+#include "app/dds/telemetry.hpp"
+
+#include <cmath>
+
+#include "app/dds/ros_convert.hpp"
+#include "ramp/rt/monotonic_clock.hpp"
+
+namespace ramp::app::dds {
+namespace {
+
+std::int64_t period_of(double hz) noexcept {
+  return hz > 0.0 ? static_cast<std::int64_t>(1e9 / hz) : 0;
+}
+
+template <class Seq, class T>
+void point_seq(Seq& seq, T* buffer, std::size_t capacity) noexcept {
+  seq._buffer = buffer;
+  seq._maximum = static_cast<std::uint32_t>(capacity);
+  seq._length = 0;
+  seq._release = false;
+}
+
+}  // namespace
+
+bool Telemetry::Stream::due(std::int64_t now_ns) noexcept {
+  if (period_ns == 0 || ep.entity <= 0 || now_ns < next_ns) return false;
+  next_ns = now_ns + period_ns;
+  return true;
+}
+
+Telemetry::Telemetry(const Participant& p, Stack& stack) : stack_(stack) {
+  const Settings& s = stack.settings();
+  const auto& d = s.dds;
+  frame_ = d.odom_frame_id;
+  const QosSpec volatile_qos{.reliable = true, .transient_local = false, .depth = d.qos_depth};
+  // Transient-local depth 1: a late subscriber (Foxglove asks for it) gets
+  // the newest map at once; a volatile reader is served by it as well.
+  const QosSpec latched{.reliable = true, .transient_local = true, .depth = 1};
+  const auto out = [&](const char* name) { return join_topic(d.topic_prefix, name); };
+  map_ = {make_writer(p, &nav_msgs_msg_dds__OccupancyGrid__desc, out("map"), latched),
+          period_of(d.map_rate_hz)};
+  terrain_ = {make_writer(p, &ramp_msgs_msg_dds__TerrainGrid__desc, out("terrain"), latched),
+              period_of(d.map_rate_hz)};
+  plan_ = {make_writer(p, &nav_msgs_msg_dds__Path__desc, out("plan"), volatile_qos),
+           period_of(d.plan_rate_hz)};
+  plan_steps_ = {make_writer(p, &ramp_msgs_msg_dds__Plan__desc, out("plan_steps"), volatile_qos),
+                 period_of(d.plan_rate_hz)};
+  cmd_ = {make_writer(p, &ramp_msgs_msg_dds__WheelCommand__desc, out("cmd"), volatile_qos),
+          period_of(d.cmd_rate_hz)};
+  twist_ = {
+      make_writer(p, &geometry_msgs_msg_dds__TwistStamped__desc, out("cmd_twist"), volatile_qos),
+      period_of(d.cmd_rate_hz)};
+  status_ = {make_writer(p, &ramp_msgs_msg_dds__Status__desc, out("status"), volatile_qos),
+             period_of(d.status_rate_hz)};
+  diagnostics_ = {make_writer(p, &diagnostic_msgs_msg_dds__DiagnosticArray__desc,
+                              d.diagnostics_topic, volatile_qos),
+                  period_of(d.status_rate_hz)};
+  const int cells = static_cast<int>(std::lround(s.map.size_m / s.map.resolution_m));
+  const auto n = static_cast<std::size_t>(cells) * static_cast<std::size_t>(cells);
+  occupancy_.resize(n);
+  elevation_.resize(n);
+  slope_.resize(n);
+  path_poses_.resize(ControlSnapshot::kMaxPlanSteps);
+  plan_steps_buf_.resize(ControlSnapshot::kMaxPlanSteps);
+}
+
+Telemetry::~Telemetry() { stop(); }
+
+void Telemetry::start() {
+  thread_ = std::thread([this] {
+    while (!stop_.load(std::memory_order_acquire)) {
+      step(rt::monotonic_now_ns());
+      // 10 ms: twice per control period at 20 Hz; a snapshot missed is counted.
+      rt::sleep_until_ns(rt::monotonic_now_ns() + 10'000'000);
+    }
+  });
+}
+
+void Telemetry::stop() noexcept {
+  stop_.store(true, std::memory_order_release);
+  if (thread_.joinable()) thread_.join();
+}
+
+void Telemetry::write(const Endpoint& ep, const void* msg) noexcept {
+  counters_.writes.fetch_add(1, std::memory_order_relaxed);
+  if (dds_write(ep.entity, msg) < 0)
+    counters_.write_failures.fetch_add(1, std::memory_order_relaxed);
+}
+
+void Telemetry::step(std::int64_t now_ns) noexcept {
+  ControlInputs& in = stack_.inputs();
+  bool fresh = false;
+  if (in.telemetry.try_take()) {
+    const std::uint64_t cycle = in.telemetry.front().cycle;
+    if (last_cycle_ != 0 && cycle > last_cycle_ + 1) {
+      counters_.snapshots_dropped.fetch_add(cycle - last_cycle_ - 1, std::memory_order_relaxed);
+    }
+    last_cycle_ = cycle;
+    counters_.snapshots_taken.fetch_add(1, std::memory_order_relaxed);
+    fresh = true;
+  }
+  const ControlSnapshot& snap = in.telemetry.front();
+  if (fresh) {
+    if (cmd_.due(now_ns)) publish_cmd(snap);
+    if (snap.plan_steps > 0 && plan_.due(now_ns)) publish_plan(snap);
+  }
+  // The mapper already limits its copies to dds.map_rate_hz.
+  if (in.map_telemetry.try_take()) publish_map(in.map_telemetry.front(), now_ns);
+  if (last_cycle_ != 0 && status_.due(now_ns)) publish_status(snap, now_ns);
+}
+
+void Telemetry::publish_map(const core::TerrainMap& map, std::int64_t now_ns) noexcept {
+  nav_msgs_msg_dds__OccupancyGrid_ grid{};
+  grid.header.stamp = to_time_ns(now_ns);
+  grid.header.frame_id = frame_.data();
+  encode_map_info(map, grid.info);
+  point_seq(grid.data, occupancy_.data(), occupancy_.size());
+  if (!encode_occupancy(map, grid.data)) {
+    counters_.write_failures.fetch_add(1, std::memory_order_relaxed);
+    return;
+  }
+  write(map_.ep, &grid);
+  counters_.maps_written.fetch_add(1, std::memory_order_relaxed);
+
+  ramp_msgs_msg_dds__TerrainGrid_ t{};
+  t.header = grid.header;
+  t.info = grid.info;
+  const std::size_t n = std::min(map.elevation_m.size(), elevation_.size());
+  for (std::size_t i = 0; i < n; ++i) {
+    elevation_[i] = map.elevation_m[i];
+    slope_[i] = map.slope_rad[i];
+  }
+  point_seq(t.elevation_m, elevation_.data(), elevation_.size());
+  point_seq(t.slope_rad, slope_.data(), slope_.size());
+  t.elevation_m._length = t.slope_rad._length = static_cast<std::uint32_t>(n);
+  write(terrain_.ep, &t);
+}
+
+void Telemetry::publish_cmd(const ControlSnapshot& s) noexcept {
+  std_msgs_msg_dds__Header_ h{to_time_ns(s.wake_ns), frame_.data()};
+  ramp_msgs_msg_dds__WheelCommand_ c{
+      h, s.left_mps, s.right_mps, s.sent, static_cast<std::uint8_t>(s.state), s.cycle};
+  write(cmd_.ep, &c);
+  // The same command as a body twist (REP-103: x forward, z up), base_link.
+  // The planner's skid-steer model: omega = (right - left) / B_eff.
+  const auto& v = stack_.settings().vehicle;
+  const double track_m = v.track_width_m * v.track_slip_factor;
+  geometry_msgs_msg_dds__TwistStamped_ t{};
+  t.header = h;
+  t.header.frame_id = const_cast<char*>(stack_.settings().dds.base_frame_id.c_str());
+  t.twist.linear.x = 0.5 * (s.left_mps + s.right_mps);
+  t.twist.angular.z = track_m > 0.0 ? (s.right_mps - s.left_mps) / track_m : 0.0;
+  write(twist_.ep, &t);
+}
+
+void Telemetry::publish_plan(const ControlSnapshot& s) noexcept {
+  const std::size_t n = std::min<std::size_t>(s.plan_steps, path_poses_.size());
+  std_msgs_msg_dds__Header_ h{to_time_ns(s.wake_ns), frame_.data()};
+  for (std::size_t i = 0; i < n; ++i) {
+    const PlanStepSnapshot& p = s.plan[i];
+    auto& ps = path_poses_[i];
+    ps.header = {to_time_ns(s.wake_ns + static_cast<std::int64_t>(p.t_s * 1e9)), frame_.data()};
+    ps.pose.position = {p.x_m, p.y_m, 0.0};
+    ps.pose.orientation = yaw_quaternion(p.yaw_rad);
+    plan_steps_buf_[i] = {p.t_s, p.x_m, p.y_m, p.yaw_rad, p.v_mps, p.cell};
+  }
+  nav_msgs_msg_dds__Path_ path{};
+  path.header = h;
+  point_seq(path.poses, path_poses_.data(), path_poses_.size());
+  path.poses._length = static_cast<std::uint32_t>(n);
+  write(plan_.ep, &path);
+
+  ramp_msgs_msg_dds__Plan_ plan{};
+  plan.header = h;
+  plan.status = s.plan_status;
+  plan.reaches_goal = s.reaches_goal;
+  plan.time_to_reach_s = s.time_to_reach_s;
+  plan.feasible_samples = s.feasible_samples;
+  point_seq(plan.steps, plan_steps_buf_.data(), plan_steps_buf_.size());
+  plan.steps._length = static_cast<std::uint32_t>(n);
+  write(plan_steps_.ep, &plan);
+}
+
+void Telemetry::publish_status(const ControlSnapshot& s, std::int64_t now_ns) noexcept {
+  // The report builds strings: this thread may allocate, the control path never does.
+  try {
+    ramp_msgs_msg_dds__Status_ st{};
+    report_.build_status(stack_, counters_, s, now_ns, st);
+    write(status_.ep, &st);
+    diagnostic_msgs_msg_dds__DiagnosticArray_ diag{};
+    report_.build_diagnostics(stack_, counters_, s, now_ns, diag);
+    write(diagnostics_.ep, &diag);
+  } catch (...) {
+    counters_.write_failures.fetch_add(1, std::memory_order_relaxed);
+  }
+}
+
+}  // namespace ramp::app::dds

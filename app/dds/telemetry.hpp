@@ -1,0 +1,73 @@
+// The telemetry thread: the only thread that calls dds_write. It takes the
+// control cycle's snapshots and the mapper's map copies from their mailboxes
+// (so a slow or absent subscriber can never delay a control cycle) and
+// publishes, at the configured rates:
+//   <prefix>/map         nav_msgs/OccupancyGrid   reliable, transient-local, depth 1
+//   <prefix>/terrain     ramp_msgs/TerrainGrid    reliable, transient-local, depth 1
+//   <prefix>/plan        nav_msgs/Path            reliable, volatile
+//   <prefix>/plan_steps  ramp_msgs/Plan           reliable, volatile
+//   <prefix>/cmd         ramp_msgs/WheelCommand   reliable, volatile
+//   <prefix>/cmd_twist   geometry_msgs/TwistStamped
+//   <prefix>/status      ramp_msgs/Status
+//   diagnostics          diagnostic_msgs/DiagnosticArray
+// Snapshots the thread never took are counted as dropped.
+#pragma once
+
+#include <atomic>
+#include <thread>
+#include <vector>
+
+#include "app/dds/dds_entities.hpp"
+#include "app/dds/status_report.hpp"
+#include "app/dds/telemetry_sources.hpp"
+#include "geometry_msgs.h"
+#include "nav_msgs.h"
+#include "ramp_msgs.h"
+
+namespace ramp::app::dds {
+
+class Telemetry {
+ public:
+  // Configuration time: writers and every message buffer, sized for the map
+  // and the plan. The stack outlives this object.
+  Telemetry(const Participant& participant, Stack& stack);
+  ~Telemetry();
+  Telemetry(const Telemetry&) = delete;
+  Telemetry& operator=(const Telemetry&) = delete;
+
+  void start();
+  void stop() noexcept;
+  // One pass of the thread's loop at monotonic time now_ns (exposed for tests).
+  void step(std::int64_t now_ns) noexcept;
+
+  [[nodiscard]] TelemetryCounters& counters() noexcept { return counters_; }
+
+ private:
+  struct Stream {
+    Endpoint ep;
+    std::int64_t period_ns = 0;  // 0: off
+    std::int64_t next_ns = 0;
+    [[nodiscard]] bool due(std::int64_t now_ns) noexcept;
+  };
+  void write(const Endpoint& ep, const void* msg) noexcept;
+  void publish_map(const core::TerrainMap& map, std::int64_t now_ns) noexcept;
+  void publish_cmd(const ControlSnapshot& s) noexcept;
+  void publish_plan(const ControlSnapshot& s) noexcept;
+  void publish_status(const ControlSnapshot& s, std::int64_t now_ns) noexcept;
+
+  Stack& stack_;
+  std::string frame_;
+  Stream map_, terrain_, plan_, plan_steps_, cmd_, twist_, status_, diagnostics_;
+  // Message storage, sized once.
+  std::vector<std::int8_t> occupancy_;
+  std::vector<float> elevation_, slope_;
+  std::vector<geometry_msgs_msg_dds__PoseStamped_> path_poses_;
+  std::vector<ramp_msgs_msg_dds__PlanStep_> plan_steps_buf_;
+  StatusReport report_;
+  std::uint64_t last_cycle_ = 0;  // of the newest snapshot taken (0: none yet)
+  TelemetryCounters counters_;
+  std::atomic<bool> stop_{false};
+  std::thread thread_;
+};
+
+}  // namespace ramp::app::dds

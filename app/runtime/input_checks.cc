@@ -1,0 +1,38 @@
+#include "app/runtime/input_checks.hpp"
+
+#include <cmath>
+
+namespace ramp::app {
+
+OdomVerdict check_odometry(const OdomInput& in, const OdomRules& rules, double newest_stamp_s,
+                           double now_s) noexcept {
+  if (in.frame_id != rules.frame_id || in.child_frame_id != rules.child_frame_id) {
+    return OdomVerdict::kWrongFrame;
+  }
+  const OdomSample& s = in.sample;
+  if (!std::isfinite(s.stamp_s) || !s.pose.translation_m.allFinite() ||
+      !s.pose.rotation.coeffs().allFinite() || !std::isfinite(s.vx_mps) ||
+      !std::isfinite(s.vy_mps) || !std::isfinite(s.wz_radps)) {
+    return OdomVerdict::kNonFinite;
+  }
+  // Estimators publish normalised quaternions; 1e-2 allows float round trips.
+  if (std::abs(s.pose.rotation.norm() - 1.0) > 1e-2) return OdomVerdict::kBadRotation;
+  if (!(s.stamp_s > newest_stamp_s)) return OdomVerdict::kBackwards;
+  if (rules.max_age_s > 0.0 && std::isfinite(now_s) && now_s - s.stamp_s > rules.max_age_s) {
+    return OdomVerdict::kStale;
+  }
+  return OdomVerdict::kAccepted;
+}
+
+GoalVerdict check_goal(const GoalInput& in, const GoalRules& rules, double robot_x_m,
+                       double robot_y_m) noexcept {
+  if (!rules.enabled) return GoalVerdict::kDisabled;
+  if (in.frame_id != rules.frame_id) return GoalVerdict::kWrongFrame;
+  if (!std::isfinite(in.x_m) || !std::isfinite(in.y_m)) return GoalVerdict::kNonFinite;
+  if (std::hypot(in.x_m - robot_x_m, in.y_m - robot_y_m) > rules.max_distance_m) {
+    return GoalVerdict::kTooFar;
+  }
+  return GoalVerdict::kAccepted;
+}
+
+}  // namespace ramp::app

@@ -1,0 +1,172 @@
+// The running binary as a DDS node, on loopback: `ramp replay` of a real
+// capture in a child process; this test is an independent participant that
+// publishes odometry (stamped in the LiDAR's clock, as a simulator would) and
+// a goal, and must receive the map, the plan, the wheel commands, the status
+// and the diagnostics, and see its inputs acted on (the status shows the goal
+// and the published pose). CYCLONEDDS_URI (set by ctest) keeps it on lo.
+#include <fcntl.h>
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "app/dds/dds_entities.hpp"
+#include "app/dds/ros_convert.hpp"
+#include "diagnostic_msgs.h"
+#include "geometry_msgs.h"
+#include "nav_msgs.h"
+#include "ramp_msgs.h"
+#include "shared_data.hpp"
+
+extern char** environ;
+
+namespace ramp::app::dds {
+namespace {
+
+std::string read_file(const std::string& path) {
+  std::ifstream f(path);
+  std::stringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+void replace(std::string& text, const std::string& from, const std::string& to) {
+  const auto at = text.find(from);
+  ASSERT_NE(at, std::string::npos) << from;
+  text.replace(at, from.size(), to);
+}
+
+template <class Msg, class F>
+void take_all(dds_entity_t reader, F&& f) {
+  void* samples[8] = {};
+  dds_sample_info_t infos[8];
+  const dds_return_t n = dds_take(reader, samples, infos, 8, 8);
+  for (dds_return_t i = 0; i < n; ++i) {
+    if (infos[i].valid_data) f(*static_cast<const Msg*>(samples[i]));
+  }
+  if (n > 0) (void)dds_return_loan(reader, samples, n);
+}
+
+TEST(DdsLoopback, OdometryAndGoalInMapPlanCmdStatusAndDiagnosticsOut) {
+  RAMP_REQUIRE_SHARED("data/lidar/mrpt_sample_velodyne_vlp16_gps.pcap");
+  const char* uri = std::getenv("CYCLONEDDS_URI");
+  ASSERT_NE(uri, nullptr) << "run through ctest: DDS must stay on loopback";
+  // A domain of its own (per process id, not random) so parallel tests never meet.
+  const int domain = 100 + static_cast<int>(getpid() % 100);
+  std::string cfg = read_file(std::string(RAMP_SOURCE_DIR) + "/config/sim.yaml");
+  replace(cfg, "  domain_id: 0", "  domain_id: " + std::to_string(domain));
+  replace(cfg, "  samples: 8192", "  samples: 1024");      // light: the machine is shared
+  replace(cfg, "  slice_deg: 90.0", "  slice_deg: 30.0");  // slices well inside lidar_timeout_s
+  const std::string dir = ::testing::TempDir();
+  const std::string cfg_path = dir + "/ramp_dds_e2e.yaml", log_path = dir + "/ramp_dds_e2e.log";
+  std::ofstream(cfg_path) << cfg;
+
+  Participant p(domain, uri, "");
+  const QosSpec q{.reliable = true, .transient_local = false, .depth = 10};
+  const QosSpec latched{.reliable = true, .transient_local = true, .depth = 1};
+  const auto status = make_reader(p, &ramp_msgs_msg_dds__Status__desc, "ramp/status", q);
+  const auto map = make_reader(p, &nav_msgs_msg_dds__OccupancyGrid__desc, "ramp/map", latched);
+  const auto plan = make_reader(p, &nav_msgs_msg_dds__Path__desc, "ramp/plan", q);
+  const auto cmd = make_reader(p, &ramp_msgs_msg_dds__WheelCommand__desc, "ramp/cmd", q);
+  const auto diag =
+      make_reader(p, &diagnostic_msgs_msg_dds__DiagnosticArray__desc, "diagnostics", q);
+  const auto odom = make_writer(p, &nav_msgs_msg_dds__Odometry__desc, "odom", q);
+  const auto goal = make_writer(p, &geometry_msgs_msg_dds__PoseStamped__desc, "goal_pose", q);
+
+  // 0.05 x real time: the 0.4 s capture lasts about 8 s.
+  const std::string pcap = test::shared_path("data/lidar/mrpt_sample_velodyne_vlp16_gps.pcap");
+  std::vector<std::string> args = {RAMP_BINARY, "replay", "--config",          cfg_path,
+                                   "--pcap",    pcap,     "--sensor",          "vlp16",
+                                   "--rate",    "0.05",   "--status-period-s", "0.5"};
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_addopen(&fa, 1, log_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_adddup2(&fa, 1, 2);
+  pid_t pid = 0;
+  ASSERT_EQ(posix_spawn(&pid, argv[0], &fa, nullptr, argv.data(), environ), 0);
+  posix_spawn_file_actions_destroy(&fa);
+
+  char odom_frame[] = "odom", base_frame[] = "base_link";
+  double lidar_stamp_s = 0.0, odom_stamp_s = 0.0, status_x_m = NAN;
+  bool goal_seen = false, map_ok = false, plan_ok = false, diag_ok = false;
+  std::uint64_t odom_accepted = 0, cmds = 0;
+  int exited = 0, child_status = 0;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  for (int tick = 0; std::chrono::steady_clock::now() < deadline; ++tick) {
+    take_all<ramp_msgs_msg_dds__Status_>(status.entity, [&](const auto& s) {
+      lidar_stamp_s = s.lidar_stamp_s;
+      goal_seen = goal_seen || (s.goal_active && std::abs(s.goal_x_m - 8.0) < 1e-9);
+      status_x_m = s.x_m;
+      for (std::uint32_t i = 0; i < s.counters._length; ++i) {
+        if (std::string(s.counters._buffer[i].name) == "odom.accepted") {
+          odom_accepted = s.counters._buffer[i].value;
+        }
+      }
+    });
+    take_all<nav_msgs_msg_dds__OccupancyGrid_>(map.entity, [&](const auto& m) {
+      std::uint32_t free_cells = 0;
+      for (std::uint32_t i = 0; i < m.data._length; ++i) free_cells += m.data._buffer[i] == 0;
+      map_ok = map_ok || (m.info.width > 0 && m.data._length == m.info.width * m.info.height &&
+                          free_cells > 0 && std::string(m.header.frame_id) == "odom");
+    });
+    take_all<nav_msgs_msg_dds__Path_>(plan.entity,
+                                      [&](const auto& m) { plan_ok |= m.poses._length > 1; });
+    take_all<ramp_msgs_msg_dds__WheelCommand_>(cmd.entity, [&](const auto&) { ++cmds; });
+    take_all<diagnostic_msgs_msg_dds__DiagnosticArray_>(
+        diag.entity, [&](const auto& m) { diag_ok |= m.status._length >= 5; });
+
+    // Odometry in the LiDAR's clock (what the status says it is at), 20 Hz.
+    if (lidar_stamp_s > 0.0) {
+      odom_stamp_s = std::max(odom_stamp_s + 1e-3, lidar_stamp_s);
+      nav_msgs_msg_dds__Odometry_ o{};
+      o.header.stamp = to_time(odom_stamp_s);
+      o.header.frame_id = odom_frame;
+      o.child_frame_id = base_frame;
+      o.pose.pose.position = {0.5, 0.0, 0.0};
+      o.pose.pose.orientation = {0.0, 0.0, 0.0, 1.0};
+      ASSERT_GE(dds_write(odom.entity, &o), 0);
+      if (!goal_seen && tick % 10 == 0) {
+        geometry_msgs_msg_dds__PoseStamped_ g{};
+        g.header.frame_id = odom_frame;
+        g.pose.position = {8.0, 0.0, 0.0};
+        g.pose.orientation = {0.0, 0.0, 0.0, 1.0};
+        ASSERT_GE(dds_write(goal.entity, &g), 0);
+      }
+    }
+    const bool done = goal_seen && map_ok && plan_ok && diag_ok && cmds > 0 && odom_accepted > 0 &&
+                      std::abs(status_x_m - 0.5) < 1e-9;
+    if (done) break;
+    exited = waitpid(pid, &child_status, WNOHANG);
+    if (exited == pid) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  if (exited != pid) {
+    kill(pid, SIGINT);
+    ASSERT_EQ(waitpid(pid, &child_status, 0), pid);
+  }
+  const std::string log = read_file(log_path);
+  EXPECT_TRUE(WIFEXITED(child_status) && WEXITSTATUS(child_status) == 0) << log;
+  EXPECT_TRUE(map_ok) << "no OccupancyGrid with free cells\n" << log;
+  EXPECT_TRUE(goal_seen) << "the status never showed the published goal\n" << log;
+  EXPECT_GT(odom_accepted, 0u) << log;
+  EXPECT_NEAR(status_x_m, 0.5, 1e-9) << "the pose is not the published odometry\n" << log;
+  EXPECT_GT(cmds, 0u) << log;
+  EXPECT_TRUE(plan_ok) << "no Path\n" << log;
+  EXPECT_TRUE(diag_ok) << log;
+}
+
+}  // namespace
+}  // namespace ramp::app::dds

@@ -1,0 +1,200 @@
+// The checks every odometry sample and goal passes before the stack uses it
+// (stale, backwards time, NaN, wrong frame, goal too far), the ROS message
+// decoders, and the input gate that counts each verdict.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+
+#include "app/dds/ros_convert.hpp"
+#include "app/runtime/input_gate.hpp"
+#include "app/runtime/mapper_task.hpp"
+#include "app/runtime/pose_provider.hpp"
+
+namespace ramp::app {
+namespace {
+
+OdomInput odom(double stamp_s, double x_m = 0.0) {
+  OdomInput in;
+  in.frame_id = "odom";
+  in.child_frame_id = "base_link";
+  in.sample.stamp_s = stamp_s;
+  in.sample.pose = planar_pose(x_m, 0.0, 0.0);
+  return in;
+}
+
+TEST(OdometryCheck, AcceptsAWellFormedSample) {
+  EXPECT_EQ(check_odometry(odom(10.0), OdomRules{}, 9.9, 10.05), OdomVerdict::kAccepted);
+}
+
+TEST(OdometryCheck, RejectsWrongFrames) {
+  OdomInput in = odom(10.0);
+  in.frame_id = "map";
+  EXPECT_EQ(check_odometry(in, OdomRules{}, -INFINITY, 10.0), OdomVerdict::kWrongFrame);
+  in = odom(10.0);
+  in.child_frame_id = "";
+  EXPECT_EQ(check_odometry(in, OdomRules{}, -INFINITY, 10.0), OdomVerdict::kWrongFrame);
+}
+
+TEST(OdometryCheck, RejectsNonFiniteValues) {
+  OdomInput in = odom(10.0);
+  in.sample.pose.translation_m.y() = NAN;
+  EXPECT_EQ(check_odometry(in, OdomRules{}, -INFINITY, 10.0), OdomVerdict::kNonFinite);
+  in = odom(NAN);
+  EXPECT_EQ(check_odometry(in, OdomRules{}, -INFINITY, 10.0), OdomVerdict::kNonFinite);
+  in = odom(10.0);
+  in.sample.vx_mps = INFINITY;
+  EXPECT_EQ(check_odometry(in, OdomRules{}, -INFINITY, 10.0), OdomVerdict::kNonFinite);
+  in = odom(10.0);
+  in.sample.pose.rotation = Eigen::Quaterniond(0.0, 0.0, 0.0, 0.0);
+  EXPECT_EQ(check_odometry(in, OdomRules{}, -INFINITY, 10.0), OdomVerdict::kBadRotation);
+}
+
+TEST(OdometryCheck, RejectsTimeGoingBackwardsOrRepeating) {
+  EXPECT_EQ(check_odometry(odom(10.0), OdomRules{}, 10.5, 11.0), OdomVerdict::kBackwards);
+  EXPECT_EQ(check_odometry(odom(10.0), OdomRules{}, 10.0, 11.0), OdomVerdict::kBackwards);
+}
+
+TEST(OdometryCheck, RejectsStaleSamplesOnlyWhenAnAgeLimitIsSet) {
+  OdomRules rules;
+  EXPECT_EQ(check_odometry(odom(10.0), rules, -INFINITY, 100.0), OdomVerdict::kAccepted);
+  rules.max_age_s = 0.5;
+  EXPECT_EQ(check_odometry(odom(10.0), rules, -INFINITY, 10.4), OdomVerdict::kAccepted);
+  EXPECT_EQ(check_odometry(odom(10.0), rules, -INFINITY, 10.6), OdomVerdict::kStale);
+}
+
+TEST(GoalCheck, VerdictsForEachReason) {
+  GoalRules rules;
+  rules.max_distance_m = 25.0;
+  EXPECT_EQ(check_goal({"odom", 10.0, 0.0}, rules, 0.0, 0.0), GoalVerdict::kAccepted);
+  EXPECT_EQ(check_goal({"map", 10.0, 0.0}, rules, 0.0, 0.0), GoalVerdict::kWrongFrame);
+  EXPECT_EQ(check_goal({"odom", NAN, 0.0}, rules, 0.0, 0.0), GoalVerdict::kNonFinite);
+  EXPECT_EQ(check_goal({"odom", 30.0, 0.0}, rules, 0.0, 0.0), GoalVerdict::kTooFar);
+  EXPECT_EQ(check_goal({"odom", 30.0, 0.0}, rules, 10.0, 0.0), GoalVerdict::kAccepted);
+  rules.enabled = false;
+  EXPECT_EQ(check_goal({"odom", 10.0, 0.0}, rules, 0.0, 0.0), GoalVerdict::kDisabled);
+  EXPECT_STREQ(goal_verdict_name(GoalVerdict::kTooFar), "too far for the map");
+}
+
+class InputGateTest : public ::testing::Test {
+ protected:
+  InputGateTest()
+      : settings_(default_settings()),
+        gate_(settings_, inputs_.poses, inputs_.goal, inputs_.static_pose) {}
+  Settings settings_;
+  ControlInputs inputs_;
+  InputGate gate_;
+};
+
+TEST_F(InputGateTest, CountsEveryVerdictAndStoresOnlyAcceptedSamples) {
+  EXPECT_EQ(gate_.on_odometry(odom(1.0, 1.0), 0.0), OdomVerdict::kAccepted);
+  EXPECT_EQ(gate_.on_odometry(odom(0.5, 2.0), 0.0), OdomVerdict::kBackwards);
+  OdomInput bad = odom(2.0);
+  bad.frame_id = "world";
+  EXPECT_EQ(gate_.on_odometry(bad, 0.0), OdomVerdict::kWrongFrame);
+  EXPECT_EQ(gate_.on_odometry(odom(2.0, 3.0), 0.0), OdomVerdict::kAccepted);
+  const auto& c = gate_.counters();
+  EXPECT_EQ(c.odom[static_cast<int>(OdomVerdict::kAccepted)].load(), 2u);
+  EXPECT_EQ(c.odom[static_cast<int>(OdomVerdict::kBackwards)].load(), 1u);
+  EXPECT_EQ(c.odom[static_cast<int>(OdomVerdict::kWrongFrame)].load(), 1u);
+  EXPECT_EQ(inputs_.poses.pushed(), 2u);
+  OdomSample s;
+  ASSERT_EQ(inputs_.poses.latest(s), ReadStatus::kOk);
+  EXPECT_DOUBLE_EQ(s.pose.translation_m.x(), 3.0);
+}
+
+TEST_F(InputGateTest, RealOdometryReplacesAStaticPose) {
+  inputs_.static_pose.store(true);
+  ASSERT_EQ(inputs_.poses.push(OdomSample{}), PushStatus::kOk);  // stamp 0, as Stack does
+  EXPECT_EQ(gate_.on_odometry(odom(1234.5), 0.0), OdomVerdict::kAccepted);
+  EXPECT_FALSE(inputs_.static_pose.load());
+}
+
+TEST_F(InputGateTest, GoalsTooFarAreRefusedWithAReasonAndCancelClearsTheGoal) {
+  ASSERT_EQ(gate_.on_odometry(odom(1.0, 0.0), 0.0), OdomVerdict::kAccepted);
+  const double far = settings_.map.size_m;  // default limit: half the map size
+  EXPECT_EQ(gate_.on_goal({"odom", far, 0.0}), GoalVerdict::kTooFar);
+  EXPECT_EQ(gate_.counters().last_goal_verdict.load(), GoalVerdict::kTooFar);
+  EXPECT_FALSE(inputs_.goal.try_take());
+  EXPECT_EQ(gate_.on_goal({"odom", 5.0, 1.0}), GoalVerdict::kAccepted);
+  ASSERT_TRUE(inputs_.goal.try_take());
+  EXPECT_TRUE(inputs_.goal.front().active);
+  EXPECT_DOUBLE_EQ(inputs_.goal.front().x_m, 5.0);
+  gate_.on_cancel();
+  ASSERT_TRUE(inputs_.goal.try_take());
+  EXPECT_FALSE(inputs_.goal.front().active);
+}
+
+TEST(InputGateConfig, GoalsSwitchedOffInConfigAreRefused) {
+  Settings s = default_settings();
+  s.dds.goals_enabled = false;
+  ControlInputs inputs;
+  InputGate gate(s, inputs.poses, inputs.goal, inputs.static_pose);
+  EXPECT_EQ(gate.on_goal({"odom", 1.0, 0.0}), GoalVerdict::kDisabled);
+  EXPECT_FALSE(inputs.goal.try_take());
+}
+
+TEST(RosDecode, OdometryFieldsAndNullStrings) {
+  nav_msgs_msg_dds__Odometry_ m;
+  std::memset(&m, 0, sizeof(m));
+  char frame[] = "odom";
+  m.header.frame_id = frame;
+  m.child_frame_id = nullptr;  // a decoder must not trust the pointers either
+  m.header.stamp = {12, 500'000'000};
+  m.pose.pose.position = {1.0, 2.0, 3.0};
+  m.pose.pose.orientation = {0.0, 0.0, 0.0, 1.0};
+  m.twist.twist.linear.x = 0.7;
+  m.twist.twist.angular.z = -0.2;
+  const OdomInput in = dds::decode_odometry(m, 42);
+  EXPECT_EQ(in.frame_id, "odom");
+  EXPECT_EQ(in.child_frame_id, "");
+  EXPECT_DOUBLE_EQ(in.sample.stamp_s, 12.5);
+  EXPECT_EQ(in.sample.received_ns, 42);
+  EXPECT_DOUBLE_EQ(in.sample.pose.translation_m.z(), 3.0);
+  EXPECT_DOUBLE_EQ(in.sample.vx_mps, 0.7);
+  EXPECT_DOUBLE_EQ(in.sample.wz_radps, -0.2);
+  m.header.stamp.nanosec = 2'000'000'000u;  // not a ROS time
+  EXPECT_TRUE(std::isnan(dds::decode_odometry(m, 0).sample.stamp_s));
+}
+
+TEST(RosEncode, OccupancyValuesAndTimeRoundTrip) {
+  EXPECT_EQ(dds::occupancy_of(core::CellState::kUnknown), -1);
+  EXPECT_EQ(dds::occupancy_of(core::CellState::kFree), 0);
+  EXPECT_EQ(dds::occupancy_of(core::CellState::kOccupied), 100);
+  const auto t = dds::to_time(1.999999999);
+  EXPECT_EQ(t.sec, 1);
+  EXPECT_EQ(t.nanosec, 999'999'999u);
+  EXPECT_NEAR(dds::to_seconds(dds::to_time(123.25)), 123.25, 1e-9);
+}
+
+// A LiDAR clock far from the odometry clock: the slice is not mapped, it is
+// counted, and the control cycle is told (not a silent smear).
+TEST(MapperClock, SlicesOutsideThePoseHistoryAreCountedNotMapped) {
+  Settings s = default_settings();
+  s.map.size_m = 20.0;
+  ControlInputs inputs;
+  for (int i = 1; i <= 20; ++i) {
+    OdomSample o;
+    o.stamp_s = 100.0 + 0.01 * i;  // the estimator's clock: t = 100 s
+    ASSERT_EQ(inputs.poses.push(o), PushStatus::kOk);
+  }
+  SlicePool pool(2, 16);
+  MapperTask mapper(s, pool,
+                    MapperIo{inputs.poses, inputs.static_pose, inputs.map, nullptr, 0.0,
+                             inputs.clock_mismatch_ns, inputs.last_scan_stamp_s});
+  SliceBuffer b;
+  b.points.assign(16, core::LidarPoint{5.0f, 0.0f, -0.5f, 1.0f, 0.0f, 0, 0, 0});
+  b.count = 16;
+  b.scan_start_s = 1.7e9;  // the LiDAR's wall clock
+  mapper.process(b);
+  EXPECT_EQ(mapper.counters().slices_clock_mismatch.load(), 1u);
+  EXPECT_EQ(mapper.counters().updates.load(), 0u);
+  EXPECT_NE(inputs.clock_mismatch_ns.load(), 0);
+  b.scan_start_s = 100.1;  // within the history: mapped
+  mapper.process(b);
+  EXPECT_EQ(mapper.counters().updates.load(), 1u);
+  EXPECT_EQ(mapper.counters().slices_clock_mismatch.load(), 1u);
+}
+
+}  // namespace
+}  // namespace ramp::app
