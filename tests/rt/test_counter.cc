@@ -37,24 +37,28 @@ TEST(Counter, WriterAndReaderThreads) {
   // a value go backwards, and the last value is exact (run under TSan).
   constexpr std::uint64_t kN = 200000;
   Outer c;
-  std::atomic<bool> done{false};
+  std::atomic<bool> done{false}, reading{false};
   std::thread writer([&] {
+    while (!reading.load(std::memory_order_acquire)) std::this_thread::yield();
     for (std::uint64_t i = 0; i < kN; ++i) {
       ++c.frames;
       if (i % 3 == 0) c.link.retries += 2;
     }
     done.store(true, std::memory_order_release);
   });
-  std::uint64_t last = 0, reads = 0;
+  std::uint64_t last = 0, last_sum = 0, reads = 0;
   bool monotonic = true;
-  while (!done.load(std::memory_order_acquire)) {
+  reading.store(true, std::memory_order_release);
+  do {
     const std::uint64_t v = c.frames.load();
     monotonic &= v >= last;
     last = v;
     std::uint64_t sum = 0;
-    for_each_counter(c, [&](const CounterInfo& i) { sum += i.value; });
+    for_each_counter(c, [&](const CounterInfo& i) { sum += i.value; });  // the walker, concurrently
+    monotonic &= sum >= last_sum;
+    last_sum = sum;
     ++reads;
-  }
+  } while (!done.load(std::memory_order_acquire));
   writer.join();
   EXPECT_TRUE(monotonic);
   EXPECT_GT(reads, 0u);

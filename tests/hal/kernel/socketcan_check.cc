@@ -79,11 +79,36 @@ void cia402_over_vcan(const std::string& ifname) {
   }
   check(fake.drive(0).target_velocity == 750 && fake.drive(1).target_velocity == -250,
         "cia402 over vcan: target velocities arrive (RPDO)");
+  WheelFeedback fb;
+  fake.step(t);
+  drv.read(t, fb);
+  check(fb.velocity_fresh() && std::fabs(fb.left_mps() - 0.75) < 1e-9 &&
+            std::fabs(fb.right_mps() + 0.25) < 1e-9,
+        "cia402 over vcan: measured velocities arrive (TPDO2, 0x606C)");
+  check(fake.drive(0).consumer_entry == ((127u << 16) | 250u) && fake.drive(1).abort_option == 3 &&
+            drv.counters().master_heartbeats > 0,
+        "cia402 over vcan: drives consume ramp's heartbeat (0x1016), quick stop on loss (0x6007)");
   drv.command(std::numeric_limits<double>::quiet_NaN(), 1e6, t);
   fake.step(t);
   check(fake.drive(0).target_velocity == 0 && fake.drive(1).target_velocity == 5000 &&
             drv.counters().non_finite == 1 && drv.counters().clamped == 1,
         "cia402 over vcan: NaN -> 0 and out-of-limit clamped, counted");
+}
+
+void reconnect(const std::string& ifname) {
+  CanParams p;
+  p.transport = CanTransportKind::kSocketCan;
+  p.interface = "nosuchcan9";
+  auto missing = make_reconnecting_can_transport(p);  // start-up without the interface: no throw
+  check(!missing->is_open() && !missing->reopen(),
+        "reconnecting transport: missing interface waits");
+  p.interface = ifname;
+  auto t = make_reconnecting_can_transport(p);
+  check(t->is_open() && t->reopen() && t->is_open() && t->counters().reopens == 2,
+        "reconnecting transport: opens and reopens the interface");
+  const std::uint8_t d[1] = {5};
+  check(t->send(make_frame(0x77F, d, 1)) == CanIo::kOk,
+        "reconnecting transport: sends after reopen");
 }
 
 void signals(const std::string& ifname) {
@@ -114,6 +139,7 @@ int main(int argc, char** argv) {
   try {
     raw_round_trip(ifname);
     cia402_over_vcan(ifname);
+    reconnect(ifname);
     signals(ifname);
   } catch (const std::exception& e) {
     std::printf("FAIL exception: %s\n", e.what());
