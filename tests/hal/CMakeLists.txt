@@ -48,7 +48,8 @@ if(NOT CMAKE_CROSSCOMPILING AND NOT RAMP_SANITIZE AND NOT RAMP_FUZZ)
   file(GLOB RAMP_HAL_CAN_SOURCES ${PROJECT_SOURCE_DIR}/hal/src/can/*.cc)
   add_executable(socketcan_check kernel/socketcan_check.cc ${RAMP_HAL_CAN_SOURCES})
   target_include_directories(socketcan_check PRIVATE ${PROJECT_SOURCE_DIR}/hal/include
-                                                     ${PROJECT_SOURCE_DIR}/core/include)
+                                                     ${PROJECT_SOURCE_DIR}/core/include
+                                                     ${PROJECT_SOURCE_DIR}/rt/include)
   # Generic x86-64, not ramp_options' -march=native: qemu's TCG CPU has no AVX-512.
   target_compile_features(socketcan_check PRIVATE cxx_std_20)
   target_compile_options(socketcan_check PRIVATE -Wall -Wextra -march=x86-64)
