@@ -67,7 +67,11 @@ std::vector<core::LidarPoint> read_pcd(const std::string& path) {
       ls >> points;
     } else if (key == "DATA") {
       ls >> data;
-      data_offset = static_cast<std::size_t>(header.tellg());
+      // A DATA line without its newline leaves the stream at EOF, where
+      // tellg() is -1: no point data follows (found by the fuzzer).
+      const auto at = header.tellg();
+      if (at < 0) fail(path, "DATA line is not terminated: no point data follows");
+      data_offset = static_cast<std::size_t>(at);
       break;
     }
   }
@@ -155,7 +159,8 @@ std::vector<std::uint32_t> read_labels(const std::string& path) {
   const std::string bytes = slurp(path);
   if (bytes.size() % 4 != 0) fail(path, "size is not a multiple of 4 bytes (uint32 labels)");
   std::vector<std::uint32_t> labels(bytes.size() / 4);
-  if (!bytes.empty()) std::memcpy(labels.data(), bytes.data(), bytes.size());  // empty: data() may be null
+  if (!bytes.empty())
+    std::memcpy(labels.data(), bytes.data(), bytes.size());  // empty: data() may be null
   return labels;
 }
 

@@ -1,6 +1,7 @@
 ramp_add_test(NAME test_settings SOURCES test_settings.cc LIBS ramp_app)
 ramp_add_test(NAME test_settings_malformed SOURCES test_settings_malformed.cc LIBS ramp_app)
 ramp_add_test(NAME test_image_io SOURCES test_image_io.cc LIBS ramp_app)
+ramp_add_test(NAME test_cloud_reader SOURCES test_cloud_reader.cc LIBS ramp_app)
 
 # The binary's own surface: help, version, check-config on good and bad files.
 add_test(NAME cli_help COMMAND ramp --help)

@@ -193,6 +193,10 @@ TEST(Ouster, MetadataErrorsAreClear) {
   EXPECT_THROW(parse_ouster_metadata("{"), std::runtime_error);
   EXPECT_THROW(parse_ouster_metadata("{\"data_format\": {}}"), std::runtime_error);
   EXPECT_THROW(load_ouster_metadata("/nonexistent.json"), std::runtime_error);
+  // A number beyond double's range: nlohmann's out_of_range, not a parse_error
+  // (found by the fuzzer: it escaped as an uncaught exception).
+  EXPECT_THROW(parse_ouster_metadata("{\"data_format\": {\"pixels_per_column\": 1e340}}"),
+               std::runtime_error);
 }
 
 }  // namespace

@@ -4,9 +4,9 @@
 #  1. replays every checked-in corpus input, every regression input (each
 #     input that ever crashed) and the SEEDS that exist (shared captures);
 #  2. runs RUNS mutations from a fixed seed (-seed=1), starting from the
-#     corpus and regressions in a fixed order (-seed_inputs, sorted by name:
-#     directory order differs between file systems, and libFuzzer's order
-#     decides which mutations it tries).
+#     corpus, the regressions and the seeds in a fixed order (-seed_inputs,
+#     sorted by name: directory order differs between file systems, and
+#     libFuzzer's order decides which mutations it tries).
 # Fails on any crash, leak, sanitizer report or timeout (libFuzzer exits
 # non-zero). New bugs are hunted with random seeds by scripts/fuzz, not here.
 set -euo pipefail
@@ -29,6 +29,9 @@ mapfile -t inputs <"$work/inputs.txt"
 "$fuzzer" "${common[@]}" "${inputs[@]}" >"$work/replay.log" 2>&1 ||
   { tail -50 "$work/replay.log"; echo "$name: a checked-in input fails" >&2; exit 1; }
 
+# The shared captures are read in place (never copied into the repository):
+# replayed whole, and their first max_len bytes seed the mutations too.
+cp "$work/inputs.txt" "$work/mutation_seeds.txt"
 for seed in "$@"; do
   if [ -e "$seed" ]; then
     mapfile -t files < <(if [ -d "$seed" ]; then find "$seed" -maxdepth 1 -type f | LC_ALL=C sort;
@@ -36,6 +39,7 @@ for seed in "$@"; do
     echo "$name: replaying ${#files[@]} input(s) from $seed"
     "$fuzzer" "${common[@]}" "${files[@]}" >"$work/seeds.log" 2>&1 ||
       { tail -50 "$work/seeds.log"; echo "$name: shared seed $seed fails" >&2; exit 1; }
+    printf '%s\n' "${files[@]}" >>"$work/mutation_seeds.txt"
   else
     echo "$name: seed $seed absent (no ../shared checkout), replaying without it"
   fi
@@ -43,7 +47,7 @@ done
 
 echo "$name: $runs mutations from seed 1 (max_len $max_len)"
 "$fuzzer" "${common[@]}" -seed=1 -runs="$runs" -max_len="$max_len" -print_final_stats=1 \
-  -seed_inputs=@"$work/inputs.txt" "$work/new" >"$work/mutate.log" 2>&1 ||
+  -seed_inputs=@"$work/mutation_seeds.txt" "$work/new" >"$work/mutate.log" 2>&1 ||
   { tail -60 "$work/mutate.log"; echo "$name: the fixed-seed run failed" >&2; exit 1; }
 # One line that two runs of the same commit must print identically.
 done_line=$(grep -E '^#[0-9]+[[:space:]]+DONE' "$work/mutate.log" | tail -1 |

@@ -59,14 +59,18 @@ int metadata_int(double v, const char* key) {
   return static_cast<int>(v);
 }
 
-// nlohmann-json: a parse error becomes the runtime_error the callers expect,
-// with the byte offset of the problem.
+// nlohmann-json: every error it throws becomes the runtime_error the callers
+// expect, a syntax error with the byte offset of the problem.
 Json parse_json(const std::string& text) {
   try {
     return Json::parse(text);
   } catch (const Json::parse_error& e) {
     throw std::runtime_error(std::string("json: syntax error at offset ") + std::to_string(e.byte) +
                              ": " + e.what());
+  } catch (const Json::exception& e) {
+    // Not only parse_error: a number too large for a double is out_of_range
+    // (found by the fuzzer).
+    throw std::runtime_error(std::string("json: ") + e.what());
   }
 }
 

@@ -2,6 +2,7 @@
 // handling, the rest is a stream of length-prefixed packets.
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "pcap_feed.hpp"
@@ -10,18 +11,51 @@
 
 using namespace ramp::hal;
 
-extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  if (size < 1) return 0;
+namespace {
+
+LidarParams params_for(std::uint8_t config) {
   static const LidarModel kModels[3] = {LidarModel::kVlp16, LidarModel::kVlp32c,
                                         LidarModel::kHdl32e};
   LidarParams p;
-  p.model = kModels[data[0] % 3];
-  p.cut_angle_deg = (data[0] >> 2) * 6.0;
-  p.slice_deg = 10.0 + (data[0] >> 4) * 20.0;
+  p.model = kModels[config % 3];
+  p.cut_angle_deg = (config >> 2) * 6.0;
+  p.slice_deg = 10.0 + (config >> 4) * 20.0;
   p.min_range_m = 0.0;
   p.max_range_m = 500.0;
-  p.check_product_byte = (data[0] & 0x80) == 0;
-  VelodyneDecoder dec(p, builtin_calibration(p.model));
+  p.check_product_byte = (config & 0x80) == 0;
+  return p;
+}
+
+// A decoder owns two scan buffers sized for the slowest rotation (~16 MB):
+// building one per input ran the target at about one input a second under
+// ASan. The decoder of the last configuration byte is kept and reused by the
+// inputs that share it; each input ends with a flush, so little state
+// carries over (and what does is the same for the same input sequence).
+VelodyneDecoder& decoder_for(std::uint8_t config) {
+  static std::unique_ptr<VelodyneDecoder> dec;
+  static int built_for = -1;
+  if (built_for != config) {
+    dec.reset();
+    const LidarParams p = params_for(config);
+    dec = std::make_unique<VelodyneDecoder>(p, builtin_calibration(p.model));
+    built_for = config;
+  }
+  return *dec;
+}
+
+// Closes the input: what the flush completes is taken, so the next input
+// starts from an empty assembler.
+void end_input(VelodyneDecoder& dec) {
+  dec.flush();
+  if (dec.assembler().slice_ready()) dec.assembler().take_slice();
+  if (dec.assembler().scan_ready()) dec.assembler().take_scan();
+}
+
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  if (size < 1) return 0;
+  VelodyneDecoder& dec = decoder_for(data[0]);
   // A capture: every model decodes every datagram (mismatches are counted).
   if (feed_pcap(data, size, [&](const Datagram& d) {
         VelodynePosition pos;
@@ -31,6 +65,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
           dec.decode(d.payload, d.size, d.stamp_s);
         if (dec.assembler().scan_ready()) dec.assembler().take_scan();
       })) {
+    end_input(dec);
     return 0;
   }
   ++data;
@@ -48,6 +83,6 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   dec.decode(data, size, 0.0);
   VelodynePosition pos;
   dec.decode_position(data, size, pos);
-  dec.flush();
+  end_input(dec);
   return 0;
 }
