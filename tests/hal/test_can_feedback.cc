@@ -330,6 +330,10 @@ TEST(Cia402Recovery, StartWithoutPeerWaitsThenBusGoneAndBack) {
   char text[1024];
   rt::format_counters(c, text, sizeof text, {.prefix = "can", .separator = ' ', .skip_zero = true});
   EXPECT_NE(std::string(text).find("can.link_losses=3"), std::string::npos) << text;
+  ASSERT_NE(driver->transport_counters(), nullptr);
+  rt::format_counters(*driver->transport_counters(), text, sizeof text,
+                      {.prefix = "can.bus", .separator = ' ', .skip_zero = true});
+  EXPECT_NE(std::string(text).find("can.bus.reopens=2"), std::string::npos) << text;
 }
 
 }  // namespace

@@ -53,6 +53,9 @@ class Cia402WheelDriver final : public WheelCommandSink {
   bool request_fault_reset() noexcept override;
 
   const WheelCounters& counters() const noexcept override { return counters_; }
+  const CanTransportCounters* transport_counters() const noexcept override {
+    return &transport_->counters();
+  }
   WheelState state() const noexcept override { return state_.load(std::memory_order_relaxed); }
   WheelPhase wheel_phase() const noexcept override {
     return wheel_phase_.load(std::memory_order_relaxed);

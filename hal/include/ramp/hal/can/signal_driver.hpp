@@ -27,6 +27,9 @@ class SignalWheelDriver final : public WheelCommandSink {
   WheelStatus command(double left_mps, double right_mps, double now_s) noexcept override;
   void stop(double now_s) noexcept override;
   const WheelCounters& counters() const noexcept override { return counters_; }
+  const CanTransportCounters* transport_counters() const noexcept override {
+    return &transport_->counters();
+  }
   WheelState state() const noexcept override { return state_.load(std::memory_order_relaxed); }
   WheelPhase wheel_phase() const noexcept override {
     return link_.down()                          ? WheelPhase::kRecovering

@@ -77,6 +77,9 @@ class WheelCommandSink {
   // Operator fault reset (policy "operator"): any thread; acted on by the
   // next read(). False if the policy does not allow it.
   virtual bool request_fault_reset() noexcept { return false; }
+  // The bus side's counters (sent, dropped, error frames, reopens), for the
+  // report; nullptr for sinks without a CAN transport.
+  virtual const CanTransportCounters* transport_counters() const noexcept { return nullptr; }
   // The driver's detailed state (WheelState is its three-way summary).
   virtual WheelPhase wheel_phase() const noexcept {
     return state() == WheelState::kOperational ? WheelPhase::kOperational
