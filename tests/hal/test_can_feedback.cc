@@ -226,6 +226,27 @@ TEST(Cia402FaultReset, OperatorRequestClearsIt) {
   EXPECT_EQ(f.b.fb.drives[0].error_code, 0);  // the drive's "error reset" emergency
 }
 
+TEST(LinkRecovery, BackOffDoublesToTheMaximumAndResetsWhenUp) {
+  LinkRecovery l(0.2, 0.5);
+  l.lost(0.0);
+  EXPECT_TRUE(l.down());
+  EXPECT_FALSE(l.retry_due(0.1));
+  EXPECT_TRUE(l.retry_due(0.2));
+  l.retry_failed(0.2);
+  EXPECT_DOUBLE_EQ(l.backoff_s(), 0.4);
+  EXPECT_FALSE(l.retry_due(0.5));
+  l.retry_failed(0.6);
+  EXPECT_DOUBLE_EQ(l.backoff_s(), 0.5);  // capped
+  l.retrying();
+  EXPECT_FALSE(l.down());
+  l.up();
+  EXPECT_DOUBLE_EQ(l.backoff_s(), 0.2);
+  for (int i = 1; i < LinkRecovery::kSendFailuresForLoss; ++i) EXPECT_FALSE(l.send_failed());
+  EXPECT_TRUE(l.send_failed());
+  l.send_ok();
+  EXPECT_FALSE(l.send_failed());
+}
+
 TEST(Cia402Recovery, SilentBusBacksOffAndRecovers) {
   Cia402Bench b(Cia402Channel::kRpdo, [](CanParams& p) {
     p.recovery_backoff_min_s = 0.2;
