@@ -10,6 +10,7 @@
 // trajectory is costed by exactly the code that ranked the samples.
 #pragma once
 
+#include <bit>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -85,9 +86,22 @@ struct Recorder {
 
 inline float clampf(float v, float lo, float hi) noexcept { return fminf(fmaxf(v, lo), hi); }
 
+// sqrt(d2) for d2 >= 0 without the library call: sqrtf may set errno, so clang
+// will not vectorise a lane loop that calls it (the kernel ran 5x slower).
+// Bit-trick reciprocal square root plus three Newton steps: to float rounding
+// (relative error < 2e-7 for d2 in [1e-30, 1e30]); d2 = 0 gives ~1e-15.
+inline float sqrt_nonneg(float d2) noexcept {
+  const float x = fmaxf(d2, 1e-30f);
+  float y = std::bit_cast<float>(0x5F3759DFu - (std::bit_cast<std::uint32_t>(x) >> 1));
+  for (int k = 0; k < 3; ++k) y *= 1.5f - 0.5f * x * y * y;
+  return x * y;
+}
+
 // Cost-to-go phi from the squared goal distance d2, per the reading.
 inline float phi_of(const KernelInput& in, float d2) noexcept {
-  return in.phi_time_to_go ? sqrtf(d2) * in.inv_s : d2 * in.inv_s2;
+  const float time_to_go = sqrt_nonneg(d2) * in.inv_s;
+  const float squared = d2 * in.inv_s2;
+  return in.phi_time_to_go ? time_to_go : squared;
 }
 
 // What one unknown state's speed adds to the third term's numerator.

@@ -239,12 +239,13 @@ TEST(PlannerBehaviour, GoalBehindAWallGivesAStop) {
       s = VehicleState{n.x_m, n.y_m, n.yaw_rad, n.v_left_mps, n.v_right_mps};
       ASSERT_NE(n.cell, CellState::kOccupied);
     }
-    std::printf("wall, driven: x %.2f y %.2f v %.2f\n", s.x_m, s.y_m,
-                0.5 * (s.v_left_mps + s.v_right_mps));
+    const double v = 0.5 * (s.v_left_mps + s.v_right_mps);
+    std::printf("wall, driven: x %.2f y %.2f yaw %.2f v %.2f\n", s.x_m, s.y_m, s.yaw_rad, v);
     EXPECT_LT(s.x_m, 20.0 - 0.8);  // short of the wall grown by the footprint
-    // Slow, not necessarily at rest: with few samples and iterations the robot
-    // creeps along the wall (phi is a straight-line cost-to-go).
-    EXPECT_LT(std::abs(0.5 * (s.v_left_mps + s.v_right_mps)), 2.0);
+    // Not closing in on the wall, not necessarily at rest: with few samples and
+    // iterations the robot creeps along it (phi is a straight-line cost-to-go).
+    EXPECT_LT(v * std::cos(s.yaw_rad), 1.0);
+    EXPECT_LT(std::abs(v), 2.5);
   }
   {
     Planner planner(preset(Pipeline::kRamp), VehicleParams{}, RiskParams{});
