@@ -41,6 +41,11 @@ void cross_check(const Settings& s, std::vector<std::string>& problems) {
     problems.push_back("planner.horizon_s: found '" + show(s.planner.horizon_s) +
                        "', allowed: a whole number of planner periods (1/rate_hz), at most 2000");
   }
+  if (s.dds.odom_frame_id.empty() || s.dds.odom_frame_id == s.dds.base_frame_id) {
+    problems.push_back("dds.odom_frame_id: found '" + s.dds.odom_frame_id +
+                       "', allowed: a frame name other than dds.base_frame_id ('" +
+                       s.dds.base_frame_id + "')");
+  }
 }
 
 }  // namespace

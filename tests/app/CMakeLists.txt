@@ -53,3 +53,9 @@ ramp_add_fuzzer(NAME fuzz_app_dds_inputs SOURCES fuzz/fuzz_dds_inputs.cc LIBS ra
 ramp_add_test(NAME test_dds_e2e SOURCES test_dds_e2e.cc LIBS ramp_app LABELS "e2e" TIMEOUT 120)
 target_compile_definitions(test_dds_e2e PRIVATE RAMP_BINARY="$<TARGET_FILE:ramp>")
 add_dependencies(test_dds_e2e ramp)
+# ramp top in a real terminal (tmux) against a running replay.
+add_test(NAME cli_top COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_top.sh $<TARGET_FILE:ramp>
+                              ${PROJECT_SOURCE_DIR} ${RAMP_SHARED_DIR})
+set_tests_properties(cli_top PROPERTIES LABELS "unit;e2e" TIMEOUT 90 SKIP_RETURN_CODE 77
+  ENVIRONMENT "CYCLONEDDS_URI=file://${PROJECT_SOURCE_DIR}/config/cyclonedds-loopback.xml")
+target_link_libraries(test_control_task PRIVATE ramp_rt_allocation_counter)

@@ -3,9 +3,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 
 #include "app/runtime/control_task.hpp"
 #include "app/runtime/pose_provider.hpp"
+#include "ramp/rt/allocation_counter.hpp"
 #include "ramp/rt/monotonic_clock.hpp"
 
 namespace ramp::app {
@@ -159,6 +161,39 @@ TEST_F(ControlTaskTest, GoalReachedStops) {
   inputs_.last_scan_ns = rt::monotonic_now_ns();
   cycle(rt::monotonic_now_ns());
   EXPECT_EQ(state(), DriveState::kGoalReached);
+}
+
+// The telemetry hand-off: every cycle copies a snapshot (with the whole
+// plan when it planned) into the telemetry slot, allocating nothing. The time
+// outside the planner is printed (not asserted): it bounds the hand-off cost.
+TEST_F(ControlTaskTest, TelemetrySnapshotCarriesThePlanAndAllocatesNothing) {
+  const std::int64_t t0 = rt::monotonic_now_ns();
+  inputs_.static_pose = true;
+  publish_pose(0, 0, 0);
+  publish_goal(15, 0);
+  publish_map();
+  inputs_.last_scan_ns = t0;
+  cycle(t0);  // warm-up
+  std::int64_t outside_plan_ns = 0;
+  constexpr int kCycles = 200;
+  const rt::AllocationScope scope;
+  for (int i = 1; i <= kCycles; ++i) {
+    const std::int64_t a = rt::monotonic_now_ns();
+    cycle(t0 + i * 1'000'000);  // 1 ms apart: every input stays fresh
+    outside_plan_ns += rt::monotonic_now_ns() - a - task_->status().last_plan_ns.load();
+  }
+  EXPECT_EQ(scope.count(), 0u);
+  ASSERT_TRUE(inputs_.telemetry.try_take());
+  const ControlSnapshot& snap = inputs_.telemetry.front();
+  EXPECT_EQ(snap.state, DriveState::kDriving);
+  EXPECT_EQ(snap.cycle, static_cast<std::uint64_t>(kCycles + 1));
+  EXPECT_EQ(snap.plan_steps, planner_->trajectory().points.size());
+  EXPECT_EQ(snap.plan_status, 0);
+  EXPECT_DOUBLE_EQ(snap.plan[1].x_m, planner_->trajectory().points[1].x_m);
+  std::printf(
+      "control cycle outside the planner (input checks + stop logic + snapshot of %u "
+      "steps): mean %.2f us over %d cycles\n",
+      snap.plan_steps, outside_plan_ns / 1e3 / kCycles, kCycles);
 }
 
 TEST(ControlledStop, RampsToZeroAtTheDecelerationLimit) {

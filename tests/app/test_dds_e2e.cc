@@ -11,9 +11,12 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
+#include <ctime>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -44,6 +47,23 @@ void replace(std::string& text, const std::string& from, const std::string& to) 
   const auto at = text.find(from);
   ASSERT_NE(at, std::string::npos) << from;
   text.replace(at, from.size(), to);
+}
+
+// Publish-to-receive latency: both stamps are CLOCK_MONOTONIC of this machine
+// (the telemetry stamps headers with it). Printed, never asserted.
+std::int64_t now_ns() {
+  timespec ts{};
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
+}
+std::int64_t age_ns(const builtin_interfaces_msg_dds__Time_& t) {
+  return now_ns() - (static_cast<std::int64_t>(t.sec) * 1'000'000'000 + t.nanosec);
+}
+void print_latency(const char* what, std::vector<std::int64_t> v) {
+  if (v.empty()) return;
+  std::sort(v.begin(), v.end());
+  std::printf("%s publish-to-take latency over %zu samples: median %.3f ms, max %.3f ms\n", what,
+              v.size(), v[v.size() / 2] * 1e-6, v.back() * 1e-6);
 }
 
 template <class Msg, class F>
@@ -104,9 +124,11 @@ TEST(DdsLoopback, OdometryAndGoalInMapPlanCmdStatusAndDiagnosticsOut) {
   bool goal_seen = false, map_ok = false, plan_ok = false, diag_ok = false;
   std::uint64_t odom_accepted = 0, cmds = 0;
   int exited = 0, child_status = 0;
+  std::vector<std::int64_t> status_latency, map_latency;
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
   for (int tick = 0; std::chrono::steady_clock::now() < deadline; ++tick) {
     take_all<ramp_msgs_msg_dds__Status_>(status.entity, [&](const auto& s) {
+      status_latency.push_back(age_ns(s.header.stamp));
       lidar_stamp_s = s.lidar_stamp_s;
       goal_seen = goal_seen || (s.goal_active && std::abs(s.goal_x_m - 8.0) < 1e-9);
       status_x_m = s.x_m;
@@ -117,6 +139,7 @@ TEST(DdsLoopback, OdometryAndGoalInMapPlanCmdStatusAndDiagnosticsOut) {
       }
     });
     take_all<nav_msgs_msg_dds__OccupancyGrid_>(map.entity, [&](const auto& m) {
+      map_latency.push_back(age_ns(m.header.stamp));
       std::uint32_t free_cells = 0;
       for (std::uint32_t i = 0; i < m.data._length; ++i) free_cells += m.data._buffer[i] == 0;
       map_ok = map_ok || (m.info.width > 0 && m.data._length == m.info.width * m.info.height &&
@@ -128,8 +151,8 @@ TEST(DdsLoopback, OdometryAndGoalInMapPlanCmdStatusAndDiagnosticsOut) {
     take_all<diagnostic_msgs_msg_dds__DiagnosticArray_>(
         diag.entity, [&](const auto& m) { diag_ok |= m.status._length >= 5; });
 
-    // Odometry in the LiDAR's clock (what the status says it is at), 20 Hz.
-    if (lidar_stamp_s > 0.0) {
+    // Odometry in the LiDAR's clock (what the status says it is at), ~20 Hz.
+    if (lidar_stamp_s > 0.0 && tick % 10 == 0) {
       odom_stamp_s = std::max(odom_stamp_s + 1e-3, lidar_stamp_s);
       nav_msgs_msg_dds__Odometry_ o{};
       o.header.stamp = to_time(odom_stamp_s);
@@ -138,7 +161,7 @@ TEST(DdsLoopback, OdometryAndGoalInMapPlanCmdStatusAndDiagnosticsOut) {
       o.pose.pose.position = {0.5, 0.0, 0.0};
       o.pose.pose.orientation = {0.0, 0.0, 0.0, 1.0};
       ASSERT_GE(dds_write(odom.entity, &o), 0);
-      if (!goal_seen && tick % 10 == 0) {
+      if (!goal_seen && tick % 100 == 0) {
         geometry_msgs_msg_dds__PoseStamped_ g{};
         g.header.frame_id = odom_frame;
         g.pose.position = {8.0, 0.0, 0.0};
@@ -151,12 +174,15 @@ TEST(DdsLoopback, OdometryAndGoalInMapPlanCmdStatusAndDiagnosticsOut) {
     if (done) break;
     exited = waitpid(pid, &child_status, WNOHANG);
     if (exited == pid) break;
-    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
   if (exited != pid) {
     kill(pid, SIGINT);
     ASSERT_EQ(waitpid(pid, &child_status, 0), pid);
   }
+  // Includes up to one 5 ms poll period of this loop: an upper bound.
+  print_latency("status", status_latency);
+  print_latency("map", map_latency);
   const std::string log = read_file(log_path);
   EXPECT_TRUE(WIFEXITED(child_status) && WEXITSTATUS(child_status) == 0) << log;
   EXPECT_TRUE(map_ok) << "no OccupancyGrid with free cells\n" << log;

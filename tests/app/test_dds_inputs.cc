@@ -134,6 +134,11 @@ TEST(InputGateConfig, GoalsSwitchedOffInConfigAreRefused) {
   EXPECT_FALSE(inputs.goal.try_take());
 }
 
+TEST(DdsConfig, OdometryFrameMustDifferFromTheBaseFrame) {
+  EXPECT_THROW((void)load_settings_text("dds:\n  odom_frame_id: base_link\n"), ConfigError);
+  EXPECT_NO_THROW((void)load_settings_text("dds:\n  odom_frame_id: odom\n"));
+}
+
 TEST(RosDecode, OdometryFieldsAndNullStrings) {
   nav_msgs_msg_dds__Odometry_ m;
   std::memset(&m, 0, sizeof(m));
