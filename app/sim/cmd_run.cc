@@ -1,0 +1,54 @@
+// ramp-sim run / check-scenario: one trial, printed and optionally written.
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <stdexcept>
+
+#include "app/sim/commands.hpp"
+#include "app/sim/experiment.hpp"
+#include "app/sim/pipeline.hpp"
+#include "app/sim/scenario.hpp"
+#include "app/sim/sil.hpp"
+
+namespace ramp::sim {
+namespace {
+
+int check_scenario(const std::vector<std::string>& args) {
+  if (args.size() != 2) throw app::ConfigError({std::string("usage: ") + kUsage});
+  std::fputs(describe_scenario(load_scenario_file(args[1])).c_str(), stdout);
+  return 0;
+}
+
+int run(const Options& o) {
+  const Scenario s = load_scenario_file(o.scenario);
+  const app::Settings robot = load_robot(o, s);
+  const std::string label = o.pipelines.empty() ? "ramp" : o.pipelines.front();
+  const double scale = o.alpha_scale > 0 ? o.alpha_scale : default_alpha_scale(robot);
+  const TrialResult r =
+      run_trial(s, pipeline_settings(robot, label, scale), o.seed, label, repo_root());
+  std::printf("%s\n", trial_line(r).c_str());
+  if (!o.out.empty()) {
+    std::filesystem::create_directories(o.out);
+    write_trials_csv(o.out + "/trials.csv", {r});
+    write_trace_csv(o.out + "/trace.csv", r);
+  }
+  return 0;
+}
+
+}  // namespace
+
+int dispatch(const std::vector<std::string>& args) {
+  if (args.empty() || args[0] == "--help" || args[0] == "-h") {
+    std::fputs(kUsage, args.empty() ? stderr : stdout);
+    return args.empty() ? 2 : 0;
+  }
+  if (args[0] == "check-scenario") return check_scenario(args);
+  const Options o = parse_options(args);
+  if (args[0] == "run") return run(o);
+  if (args[0] == "experiment") return run_experiment(o);
+  if (args[0] == "merge") return merge_parts(o);
+  throw app::ConfigError({"unknown command '" + args[0] + "', allowed:\n" + kUsage});
+}
+
+}  // namespace ramp::sim

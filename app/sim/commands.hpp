@@ -1,0 +1,21 @@
+// The ramp-sim command line. Configuration errors throw app::ConfigError.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace ramp::sim {
+
+inline constexpr const char* kUsage =
+    "ramp-sim check-scenario FILE\n"
+    "ramp-sim run --scenario FILE [--config F] [--pipeline p1|p2|p3|ramp|rampNN] [--seed N]\n"
+    "             [--alpha-scale S] [--out DIR]\n"
+    "ramp-sim experiment --scenario FILE [--config F] --pipelines p1,p2,p3,ramp25,ramp60,ramp75\n"
+    "             --trials N --seed S --out DIR [--jobs J] [--shard I/N] [--alpha-scale S]\n"
+    "             [--no-figures]\n"
+    "ramp-sim merge --out DIR PART_DIR...   # summary and figures from --shard parts\n";
+
+// Returns the exit status.
+int dispatch(const std::vector<std::string>& args);
+
+}  // namespace ramp::sim

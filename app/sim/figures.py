@@ -1,0 +1,135 @@
+#!/usr/bin/env python3
+"""Figures of a ramp-sim experiment directory (trials.csv, traces/), drawn with
+matplotlib (Debian python3-matplotlib):
+  success_vs_speed.png  success rate vs average speed of successful trials (paper Fig. 9)
+  collisions.png        rock collision rate, raytracing (p1, p2) vs inflation (p3, ramp*) (Fig. 8)
+  trial_<pipeline>.png  one representative trial per pipeline, top-down (Fig. 7)
+Usage: figures.py DIR"""
+import csv
+import math
+import os
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+RAYTRACING = {"p1", "p2"}  # Table I: pipelines 1 and 2 map by raytracing
+
+
+def wilson(k, n, z=1.96):
+    if n == 0:
+        return 0.0, 1.0
+    p = k / n
+    d = 1 + z * z / n
+    c = (p + z * z / (2 * n)) / d
+    h = z * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / d
+    return max(0.0, c - h), min(1.0, c + h)
+
+
+def load(d):
+    with open(os.path.join(d, "trials.csv")) as f:
+        rows = list(csv.DictReader(f))
+    order = []
+    for r in rows:
+        if r["pipeline"] not in order:
+            order.append(r["pipeline"])
+    return rows, order
+
+
+def success_vs_speed(d, rows, order):
+    fig, ax = plt.subplots(figsize=(5, 4))
+    for p in order:
+        rs = [r for r in rows if r["pipeline"] == p]
+        ok = [float(r["avg_speed_mps"]) for r in rs if r["outcome"] == "goal"]
+        rate = len(ok) / len(rs)
+        lo, hi = wilson(len(ok), len(rs))
+        speed = sum(ok) / len(ok) if ok else 0.0
+        ax.errorbar(speed, 100 * rate, yerr=[[100 * (rate - lo)], [100 * (hi - rate)]], fmt="o", capsize=3)
+        ax.annotate(p, (speed, 100 * rate), textcoords="offset points", xytext=(6, 4))
+    ax.set_xlabel("average speed of successful trials [m/s]")
+    ax.set_ylabel("success rate [%] (Wilson 95%)")
+    ax.set_ylim(-5, 105)
+    ax.grid(alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(os.path.join(d, "success_vs_speed.png"), dpi=120)
+
+
+def collisions(d, rows, order):
+    fig, ax = plt.subplots(figsize=(5, 4))
+    names, rates, errs, colours = [], [], [[], []], []
+    for p in order:
+        rs = [r for r in rows if r["pipeline"] == p]
+        k = sum(1 for r in rs if r["outcome"] == "collision" and r["hit"] == "rock")
+        rate = k / len(rs)
+        lo, hi = wilson(k, len(rs))
+        names.append(p)
+        rates.append(100 * rate)
+        errs[0].append(100 * (rate - lo))
+        errs[1].append(100 * (hi - rate))
+        colours.append("tab:red" if p in RAYTRACING else "tab:green")
+    ax.bar(names, rates, yerr=errs, color=colours, capsize=3)
+    ax.set_ylabel("rock collision rate [%] (Wilson 95%)")
+    ax.set_title("red: raytracing map, green: ground point inflation")
+    ax.set_ylim(0, 105)
+    fig.tight_layout()
+    fig.savefig(os.path.join(d, "collisions.png"), dpi=120)
+
+
+def read_trace(path):
+    pts, obstacles, outcome = [], [], ""
+    with open(path) as f:
+        for line in f:
+            line = line.strip()
+            if line.startswith("# outcome:"):
+                outcome = line.split(":", 1)[1].strip()
+            elif line.startswith("# rock") or line.startswith("# structure"):
+                kind, x, y, r = line[2:].split(",")
+                obstacles.append((kind, float(x), float(y), float(r)))
+            elif line and line[0].isdigit():
+                t, x, y, v, known = line.split(",")
+                pts.append((float(x), float(y), float(v), known == "1"))
+    return pts, obstacles, outcome
+
+
+def trial_picture(d, rows, order):
+    for p in order:
+        rs = [r for r in rows if r["pipeline"] == p]
+        # Representative: the most common outcome, lowest seed with it.
+        counts = {}
+        for r in rs:
+            counts[r["outcome"]] = counts.get(r["outcome"], 0) + 1
+        common = max(counts, key=counts.get)
+        r = min((r for r in rs if r["outcome"] == common), key=lambda r: int(r["seed"]))
+        path = os.path.join(d, "traces", "%s_%s.csv" % (p, r["seed"]))
+        if not os.path.exists(path):
+            continue
+        pts, obstacles, outcome = read_trace(path)
+        fig, ax = plt.subplots(figsize=(8, 4))
+        for kind, x, y, rad in obstacles:
+            ax.add_patch(plt.Circle((x, y), rad, color="grey" if kind == "rock" else "black"))
+        sc = ax.scatter([q[0] for q in pts], [q[1] for q in pts], c=[q[2] for q in pts], cmap="viridis",
+                        s=[10 if q[3] else 4 for q in pts])
+        if pts:
+            ax.plot(pts[-1][0], pts[-1][1], "rx", markersize=12, mew=3)
+        fig.colorbar(sc, ax=ax, label="speed [m/s] (large dots: robot in known free space)")
+        ax.set_aspect("equal")
+        ax.set_xlabel("x [m] (up the hill)")
+        ax.set_ylabel("y [m]")
+        ax.set_title("%s seed %s: %s" % (p, r["seed"], outcome))
+        fig.tight_layout()
+        fig.savefig(os.path.join(d, "trial_%s.png" % p), dpi=110)
+        plt.close(fig)
+
+
+def main():
+    d = sys.argv[1]
+    rows, order = load(d)
+    success_vs_speed(d, rows, order)
+    collisions(d, rows, order)
+    trial_picture(d, rows, order)
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,186 @@
+#include "app/sim/sil.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <deque>
+#include <memory>
+#include <numbers>
+
+#include "app/runtime/control_task.hpp"
+#include "app/runtime/lidar_input.hpp"
+#include "app/runtime/mapper_task.hpp"
+#include "app/sim/lidar_sim.hpp"
+#include "app/sim/raycast.hpp"
+#include "app/sim/sim_packet_source.hpp"
+#include "app/sim/sim_wheels.hpp"
+#include "app/sim/vehicle.hpp"
+#include "ramp/core/plan/planner.hpp"
+#include "ramp/hal/lidar/lidar_driver.hpp"
+
+namespace ramp::sim {
+namespace {
+
+constexpr double kTracePeriod_s = 0.1;
+constexpr double kDegToRad = std::numbers::pi / 180.0;
+
+std::int64_t to_ns(double t_s) { return static_cast<std::int64_t>(std::llround(t_s * 1e9)); }
+
+// Odometry as the robot's state estimator would give it: sampled, noisy,
+// delivered late. The odom frame is the world frame.
+class Odometry {
+ public:
+  Odometry(const OdometryParams& p, std::uint64_t seed) : p_(p), rng_(seed ^ 0x0D0ull) {}
+  void sample(const VehicleState& s) {
+    if (s.t_s + 1e-9 < next_s_) return;
+    next_s_ += 1.0 / p_.rate_hz;
+    core::StampedPose sp{s.t_s, {s.position_m, s.rotation}};
+    if (p_.position_noise_m > 0.0) {
+      sp.pose.translation_m.x() += p_.position_noise_m * rng_.normal();
+      sp.pose.translation_m.y() += p_.position_noise_m * rng_.normal();
+    }
+    if (p_.yaw_noise_deg > 0.0) {
+      sp.pose.rotation = Eigen::AngleAxisd(p_.yaw_noise_deg * kDegToRad * rng_.normal(),
+                                           Eigen::Vector3d::UnitZ()) *
+                         sp.pose.rotation;
+    }
+    pending_.push_back(sp);
+  }
+  void deliver(double now_s, app::ControlInputs& in) {
+    while (!pending_.empty() && pending_.front().stamp_s + p_.latency_s <= now_s + 1e-9) {
+      in.pose.back() = pending_.front();
+      in.pose.publish();
+      in.map_pose.back() = pending_.front();
+      in.map_pose.publish();
+      pending_.pop_front();
+    }
+  }
+
+ private:
+  OdometryParams p_;
+  SplitMix64 rng_;
+  double next_s_ = 0.0;
+  std::deque<core::StampedPose> pending_;
+};
+
+bool known_at(const core::TerrainMap& m, double x_m, double y_m) {
+  if (m.width == 0) return false;
+  const int c = static_cast<int>(std::floor((x_m - m.origin_x_m) / m.resolution_m));
+  const int r = static_cast<int>(std::floor((y_m - m.origin_y_m) / m.resolution_m));
+  return m.contains(c, r) && m.state[m.index(c, r)] == core::CellState::kFree;
+}
+
+void summarise(TrialResult& r) {
+  double sum = 0, known = 0, unknown = 0;
+  int n_known = 0, n_unknown = 0;
+  for (const auto& p : r.trace) {
+    sum += p.speed_mps;
+    r.max_speed_mps = std::max(r.max_speed_mps, p.speed_mps);
+    (p.known ? known : unknown) += p.speed_mps;
+    ++(p.known ? n_known : n_unknown);
+  }
+  const auto n = static_cast<double>(r.trace.size());
+  r.avg_speed_mps = r.trace.empty() ? 0.0 : sum / n;
+  r.avg_known_mps = n_known > 0 ? known / n_known : NAN;
+  r.avg_unknown_mps = n_unknown > 0 ? unknown / n_unknown : NAN;
+}
+
+}  // namespace
+
+app::Settings sil_settings(const app::Settings& robot, const Scenario& s, std::uint64_t seed) {
+  app::Settings out = robot;
+  out.lidar.model =
+      s.lidar.model == SimLidarModel::kVlp32c ? hal::LidarModel::kVlp32c : hal::LidarModel::kVlp16;
+  out.lidar.calibration_file.clear();  // the nominal table, which the simulator fires
+  out.lidar.allowed_sources = {"127.0.0.1"};
+  out.lidar.extrinsics = {s.lidar.x_m,      s.lidar.y_m,       s.lidar.z_m,
+                          s.lidar.roll_deg, s.lidar.pitch_deg, s.lidar.yaw_deg};
+  out.planner.seed = seed;
+  return out;
+}
+
+TrialResult run_trial(const Scenario& scenario, const app::Settings& robot, std::uint64_t seed,
+                      const std::string& pipeline_label, const std::string& base_dir) {
+  const auto wall0 = std::chrono::steady_clock::now();
+  const app::Settings settings = sil_settings(robot, scenario, seed);
+  const World world = build_world(scenario, seed, base_dir);
+  const RayCaster caster(world);
+  auto vehicle = make_mujoco_vehicle(world, scenario, settings.vehicle.max_wheel_speed_mps);
+  LidarSim lidar(scenario.lidar, caster, seed);
+  OutcomeDetector outcome(scenario, world);
+  Odometry odometry(scenario.odometry, seed);
+
+  // The robot's side, wired as app::Stack wires it, minus the threads.
+  app::ControlInputs inputs;
+  app::SlicePool pool(static_cast<std::size_t>(2.0 * 360.0 / settings.lidar.slice_deg) + 4,
+                      static_cast<std::size_t>(settings.map.max_points));
+  std::atomic<bool> drained{false};
+  auto source = std::make_unique<SimPacketSource>(
+      static_cast<std::uint16_t>(settings.lidar.data_port), drained);
+  SimPacketSource& wire = *source;
+  app::LidarInput lidar_input(std::make_unique<hal::LidarDriver>(settings.lidar, std::move(source)),
+                              pool, inputs.last_scan_ns);
+  app::MapperTask mapper(settings, pool, inputs.map_pose, inputs.map);
+  core::Planner planner(settings.planner, settings.vehicle, settings.risk);
+  const int cells = static_cast<int>(std::lround(settings.map.size_m / settings.map.resolution_m));
+  planner.reserve_map(cells, cells);
+  SimWheels wheels(settings.can.max_wheel_mps);
+  app::ControlTask control(settings, inputs, planner, &wheels);
+  inputs.goal.back() = {scenario.goal.x_m, scenario.goal.y_m};
+  inputs.goal.publish();
+
+  TrialResult result;
+  result.scenario = scenario.name;
+  result.pipeline = pipeline_label;
+  result.seed = seed;
+  result.obstacles = world.obstacles;
+  const auto period_ns = static_cast<std::int64_t>(std::llround(1e9 / settings.planner.rate_hz));
+  std::int64_t next_cycle_ns = period_ns;
+  std::uint64_t cycle = 0;
+  double next_trace_s = 0.0;
+  VehicleState st = vehicle->state();
+  TimedPose prev = sensor_pose(st.t_s, st.position_m, st.rotation, scenario.lidar);
+  while (true) {
+    vehicle->set_wheel_targets(wheels.left_mps(), wheels.right_mps());
+    vehicle->step();
+    st = vehicle->state();
+    const std::int64_t now_ns = to_ns(st.t_s);
+    const TimedPose cur = sensor_pose(st.t_s, st.position_m, st.rotation, scenario.lidar);
+    lidar.advance(prev, cur, wire);
+    prev = cur;
+    odometry.sample(st);
+    odometry.deliver(st.t_s, inputs);
+    // The LiDAR input drains the wire through the robot's driver, then the
+    // mapper takes every finished slice: in lockstep, as fast as needed.
+    const std::uint64_t slices = lidar_input.counters().slices.load();
+    drained = false;
+    lidar_input.run(drained);
+    for (app::SliceBuffer* b = pool.take(); b != nullptr; b = pool.take()) {
+      mapper.process(*b);
+      pool.release(b);
+    }
+    if (lidar_input.counters().slices.load() != slices) inputs.last_scan_ns.store(now_ns);
+    if (now_ns >= next_cycle_ns) {
+      control.on_cycle({cycle++, next_cycle_ns, now_ns, period_ns});
+      next_cycle_ns += period_ns;
+    }
+    const Outcome o =
+        outcome.update(st, vehicle->contacts(), 0.5 * (wheels.left_mps() + wheels.right_mps()));
+    if (st.t_s + 1e-9 >= next_trace_s || o != Outcome::kRunning) {
+      next_trace_s += kTracePeriod_s;
+      result.trace.push_back({st.t_s, st.position_m.x(), st.position_m.y(), st.velocity_mps.norm(),
+                              known_at(inputs.map.front(), st.position_m.x(), st.position_m.y())});
+    }
+    if (o != Outcome::kRunning) break;
+  }
+  result.report = outcome.report();
+  summarise(result);
+  const auto& cs = control.status();
+  result.plan_ms_median = static_cast<double>(cs.plan_ns.percentile_ns(0.5)) / 1e6;
+  result.plan_ms_max = static_cast<double>(cs.plan_ns.max_ns()) / 1e6;
+  result.map_ms_median = static_cast<double>(mapper.counters().update_ns.percentile_ns(0.5)) / 1e6;
+  result.map_ms_max = static_cast<double>(mapper.counters().update_ns.max_ns()) / 1e6;
+  result.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  return result;
+}
+
+}  // namespace ramp::sim

@@ -1,0 +1,50 @@
+// Software in the loop: one trial of the robot's own pipeline against the
+// simulated world, in lockstep on the simulated clock. The packets the
+// simulated LiDAR emits go through the robot's LiDAR driver and LiDAR input
+// (hal decoder, scan assembly, slice pool), the robot's MapperTask and
+// ControlTask (the same objects `ramp run` threads drive), and the wheel
+// commands to the simulated drives. Every 1 ms physics step: LiDAR firings,
+// odometry (with noise and latency), the mapper on every completed slice,
+// the 20 Hz control cycle on its grid point. Nothing reads a wall clock on
+// the data path, so a scenario and a seed give the same trial, bit for bit.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "app/config/settings.hpp"
+#include "app/sim/outcome.hpp"
+#include "app/sim/scenario.hpp"
+#include "app/sim/world.hpp"
+
+namespace ramp::sim {
+
+struct TracePoint {
+  double t_s = 0.0, x_m = 0.0, y_m = 0.0, speed_mps = 0.0;
+  bool known = false;  // the robot's own map holds its cell as known free
+};
+
+struct TrialResult {
+  std::string scenario, pipeline;
+  std::uint64_t seed = 0;
+  OutcomeReport report;
+  double avg_speed_mps = 0.0, max_speed_mps = 0.0;
+  double avg_known_mps = 0.0, avg_unknown_mps = 0.0;  // NaN when never there
+  double plan_ms_median = 0.0, plan_ms_max = 0.0;     // wall time of a planning cycle
+  double map_ms_median = 0.0, map_ms_max = 0.0;       // wall time of a map update
+  double wall_s = 0.0;                                // the whole trial, wall clock
+  std::vector<TracePoint> trace;                      // 10 Hz
+  std::vector<Obstacle> obstacles;                    // the trial's rocks and structures
+};
+
+// Robot settings as the bench runs them: the scenario's LiDAR model and
+// mount, packets from the simulator's loopback source, the planner seeded
+// from the trial. Configuration time.
+app::Settings sil_settings(const app::Settings& robot, const Scenario& s, std::uint64_t seed);
+
+// Runs one trial to its outcome. Configuration errors throw; the loop does not.
+TrialResult run_trial(const Scenario& scenario, const app::Settings& robot, std::uint64_t seed,
+                      const std::string& pipeline_label, const std::string& base_dir = ".");
+
+}  // namespace ramp::sim

@@ -1,0 +1,55 @@
+// Whole SIL trials: the robot's own pipeline (hal driver on the simulated
+// packets, MapperTask, ControlTask with the MPPI planner) drives the MuJoCo
+// Warthog up hill30 to the goal; the same seed gives the same trial.
+#include <gtest/gtest.h>
+
+#include "app/sim/experiment.hpp"
+#include "app/sim/pipeline.hpp"
+#include "app/sim/sil.hpp"
+#include "sim_fixture.hpp"
+
+namespace ramp::sim {
+namespace {
+
+app::Settings robot_for(const Scenario& s, const std::string& pipeline) {
+  const app::Settings robot =
+      app::load_settings_file(std::string(RAMP_SOURCE_DIR) + "/" + s.robot_config);
+  return pipeline_settings(robot, pipeline, default_alpha_scale(robot));
+}
+
+// The closed loop drives: the robot's own planner, on the robot's own map
+// of the simulated scans, takes the Warthog to the foot of the hill at speed.
+// (Whole hill30 trials do not reach the goal with the current planner: see
+// docs/sim.md "Measured"; the experiment reports that, this test does not
+// hide it behind a chosen seed.)
+TEST(SimSil, PipelineDrivesTheWarthogTowardsTheHill) {
+  Scenario s = test::shipped("hill30");
+  s.outcome.time_limit_s = 8.0;
+  const TrialResult r = run_trial(s, robot_for(s, "ramp60"), 1, "ramp60", RAMP_SOURCE_DIR);
+  std::printf("%s\n", trial_line(r).c_str());
+  EXPECT_EQ(r.report.outcome, Outcome::kTimeout);
+  EXPECT_GT(r.trace.back().x_m, 10.0);
+  EXPECT_GT(r.max_speed_mps, 3.0);
+  EXPECT_GT(r.map_ms_median, 0.0);  // the mapper ran on the decoded packets
+  EXPECT_GT(r.plan_ms_median, 0.0);
+  int known = 0;
+  for (const auto& p : r.trace) known += p.known;
+  EXPECT_GT(known, static_cast<int>(r.trace.size()) / 3);  // on mapped free ground once moving
+}
+
+TEST(SimSil, SameSeedSameTrial) {
+  Scenario s = test::shipped("hill30");
+  s.outcome.time_limit_s = 5.0;  // the determinism check needs no whole trial
+  const app::Settings robot = robot_for(s, "ramp60");
+  const TrialResult a = run_trial(s, robot, 3, "ramp60", RAMP_SOURCE_DIR);
+  const TrialResult b = run_trial(s, robot, 3, "ramp60", RAMP_SOURCE_DIR);
+  ASSERT_EQ(a.trace.size(), b.trace.size());
+  for (std::size_t i = 0; i < a.trace.size(); ++i) {
+    ASSERT_EQ(a.trace[i].x_m, b.trace[i].x_m) << i;
+    ASSERT_EQ(a.trace[i].y_m, b.trace[i].y_m) << i;
+  }
+  EXPECT_GT(a.trace.back().x_m, 2.0);  // it was driving
+}
+
+}  // namespace
+}  // namespace ramp::sim
