@@ -5,7 +5,8 @@ ramp_add_test(NAME test_plan_cost_terms SOURCES test_cost_terms.cc LIBS ramp_cor
 # rollouts there): hence the long timeout.
 ramp_add_test(NAME test_plan_behaviour SOURCES test_behaviour.cc LIBS ramp_core_plan
               LABELS "cross" TIMEOUT 1200)
-# The unknown-space behaviour of the shipped reading (docs/planner.md): ~3 s native.
+# The unknown-space behaviour of the shipped reading (docs/planner.md): ~7 s native,
+# ~5.5 min under qemu-aarch64.
 ramp_add_test(NAME test_plan_unknown_space SOURCES test_unknown_space.cc LIBS ramp_core_plan
               LABELS "cross" TIMEOUT 1200)
 # Not labelled tsan: Debian's libtbb is not instrumented, so TSan reports false races
