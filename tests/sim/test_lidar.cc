@@ -34,6 +34,8 @@ struct Bench {
   Collect out;
 
   // Sensor at (x0 + v t, 0, 0.85) looking along +x for duration_s.
+  double wall_y_m = 0.0, wall_half_y_m = 20.0;
+
   void run(SimLidarModel model, double x0_m, double v_mps, double duration_s) {
     scenario.lidar.model = model;
     scenario.lidar.range_noise_m = 0.0;
@@ -41,8 +43,8 @@ struct Bench {
     Obstacle wall;  // a wall across the +x direction, 10 m ahead
     wall.shape = ObstacleShape::kBox;
     wall.structure = true;
-    wall.center_m = {x0_m + 10.5, 0.0, 2.0};
-    wall.half_m = {0.5, 20.0, 2.0};
+    wall.center_m = {x0_m + 10.5, wall_y_m, 2.0};
+    wall.half_m = {0.5, wall_half_y_m, 2.0};
     world.obstacles.push_back(wall);
     const RayCaster caster(world);
     LidarSim lidar(scenario.lidar, caster, 1);
@@ -149,6 +151,22 @@ TEST(SimLidar, MotionDistortsTheScanByThePointTimes) {
     EXPECT_NEAR(sensor_x + p.x_m, 10.0, 0.01 + kSpeed_mps * 1.33e-3);
   }
   EXPECT_GT(max_x - min_x, 0.3);  // the wall is not where a static scan would put it
+}
+
+TEST(SimLidar, LeftIsLeft) {
+  // A wall only on the left (+y, REP-103): a mirrored azimuth would put it right.
+  Bench b;
+  b.wall_y_m = 5.0;
+  b.wall_half_y_m = 3.0;
+  b.run(SimLidarModel::kVlp16, 0.0, 0.0, 0.25);
+  int wall = 0;
+  for (const auto& p : b.out.scans.front()) {
+    if (std::abs(p.x_m - 10.0f) > 0.01f || p.z_m < -0.5f) continue;
+    ++wall;
+    EXPECT_GT(p.y_m, 1.9f);
+    EXPECT_LT(p.y_m, 8.1f);
+  }
+  EXPECT_GT(wall, 100);
 }
 
 TEST(SimLidar, Vlp32cPacketsDecode) {
