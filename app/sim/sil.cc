@@ -9,6 +9,7 @@
 #include "app/runtime/control_task.hpp"
 #include "app/runtime/lidar_input.hpp"
 #include "app/runtime/mapper_task.hpp"
+#include "app/runtime/pose_provider.hpp"
 #include "app/sim/lidar_sim.hpp"
 #include "app/sim/raycast.hpp"
 #include "app/sim/sim_packet_source.hpp"
@@ -26,31 +27,43 @@ constexpr double kDegToRad = std::numbers::pi / 180.0;
 std::int64_t to_ns(double t_s) { return static_cast<std::int64_t>(std::llround(t_s * 1e9)); }
 
 // Odometry as the robot's state estimator would give it: sampled, noisy,
-// delivered late. The odom frame is the world frame.
+// delivered late into the robot's pose history. The odom frame is the world
+// frame; the twist is in base_link.
 class Odometry {
  public:
   Odometry(const OdometryParams& p, std::uint64_t seed) : p_(p), rng_(seed ^ 0x0D0ull) {}
   void sample(const VehicleState& s) {
     if (s.t_s + 1e-9 < next_s_) return;
     next_s_ += 1.0 / p_.rate_hz;
-    core::StampedPose sp{s.t_s, {s.position_m, s.rotation}};
+    app::OdomSample o;
+    o.stamp_s = s.t_s;
+    o.pose = {s.position_m, s.rotation};
+    const Eigen::Vector3d body_v = s.rotation.conjugate() * s.velocity_mps;
+    o.vx_mps = body_v.x();
+    o.vy_mps = body_v.y();
+    const double yaw = app::yaw_of(o.pose);
+    if (have_last_) {
+      o.wz_radps = std::remainder(yaw - last_yaw_, 2 * std::numbers::pi) / (s.t_s - last_t_s_);
+    }
+    have_last_ = true;
+    last_yaw_ = yaw;
+    last_t_s_ = s.t_s;
     if (p_.position_noise_m > 0.0) {
-      sp.pose.translation_m.x() += p_.position_noise_m * rng_.normal();
-      sp.pose.translation_m.y() += p_.position_noise_m * rng_.normal();
+      o.pose.translation_m.x() += p_.position_noise_m * rng_.normal();
+      o.pose.translation_m.y() += p_.position_noise_m * rng_.normal();
     }
     if (p_.yaw_noise_deg > 0.0) {
-      sp.pose.rotation = Eigen::AngleAxisd(p_.yaw_noise_deg * kDegToRad * rng_.normal(),
-                                           Eigen::Vector3d::UnitZ()) *
-                         sp.pose.rotation;
+      o.pose.rotation = Eigen::AngleAxisd(p_.yaw_noise_deg * kDegToRad * rng_.normal(),
+                                          Eigen::Vector3d::UnitZ()) *
+                        o.pose.rotation;
     }
-    pending_.push_back(sp);
+    pending_.push_back(o);
   }
   void deliver(double now_s, app::ControlInputs& in) {
     while (!pending_.empty() && pending_.front().stamp_s + p_.latency_s <= now_s + 1e-9) {
-      in.pose.back() = pending_.front();
-      in.pose.publish();
-      in.map_pose.back() = pending_.front();
-      in.map_pose.publish();
+      app::OdomSample o = pending_.front();
+      o.received_ns = to_ns(now_s);  // the watchdog's clock is the simulated one
+      (void)in.poses.push(o);
       pending_.pop_front();
     }
   }
@@ -59,7 +72,9 @@ class Odometry {
   OdometryParams p_;
   SplitMix64 rng_;
   double next_s_ = 0.0;
-  std::deque<core::StampedPose> pending_;
+  bool have_last_ = false;
+  double last_yaw_ = 0.0, last_t_s_ = 0.0;
+  std::deque<app::OdomSample> pending_;
 };
 
 bool known_at(const core::TerrainMap& m, double x_m, double y_m) {
@@ -119,13 +134,15 @@ TrialResult run_trial(const Scenario& scenario, const app::Settings& robot, std:
   SimPacketSource& wire = *source;
   app::LidarInput lidar_input(std::make_unique<hal::LidarDriver>(settings.lidar, std::move(source)),
                               pool, inputs.last_scan_ns);
-  app::MapperTask mapper(settings, pool, inputs.map_pose, inputs.map);
+  app::MapperTask mapper(settings, pool,
+                         app::MapperIo{inputs.poses, inputs.static_pose, inputs.map, nullptr, 1.0,
+                                       inputs.clock_mismatch_ns, inputs.last_scan_stamp_s});
   core::Planner planner(settings.planner, settings.vehicle, settings.risk);
   const int cells = static_cast<int>(std::lround(settings.map.size_m / settings.map.resolution_m));
   planner.reserve_map(cells, cells);
   SimWheels wheels(settings.can.max_wheel_mps);
   app::ControlTask control(settings, inputs, planner, &wheels);
-  inputs.goal.back() = {scenario.goal.x_m, scenario.goal.y_m};
+  inputs.goal.back() = {scenario.goal.x_m, scenario.goal.y_m, true};
   inputs.goal.publish();
 
   TrialResult result;
