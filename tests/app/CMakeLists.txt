@@ -42,8 +42,7 @@ ramp_add_fuzzer(NAME fuzz_app_file_readers SOURCES fuzz/fuzz_file_readers.cc LIB
 
 # Odometry and goals in, telemetry out (issue 10): the pose history (TSan
 # stress test), the input checks and decoders, and the DDS loopback test.
-ramp_add_test(NAME test_pose_history SOURCES test_pose_history.cc LIBS ramp_app ramp_rt_allocation_counter
-              LABELS "tsan")
+ramp_add_test(NAME test_pose_history SOURCES test_pose_history.cc LIBS ramp_app LABELS "tsan")
 ramp_add_test(NAME test_dds_inputs SOURCES test_dds_inputs.cc LIBS ramp_app)
 # The binary now opens a DDS participant: keep its traffic on loopback.
 set_tests_properties(cli_signal_shutdown PROPERTIES ENVIRONMENT
@@ -58,4 +57,11 @@ add_test(NAME cli_top COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_top.sh $<TARGET_FI
                               ${PROJECT_SOURCE_DIR} ${RAMP_SHARED_DIR})
 set_tests_properties(cli_top PROPERTIES LABELS "unit;e2e" TIMEOUT 90 SKIP_RETURN_CODE 77
   ENVIRONMENT "CYCLONEDDS_URI=file://${PROJECT_SOURCE_DIR}/config/cyclonedds-loopback.xml")
-target_link_libraries(test_control_task PRIVATE ramp_rt_allocation_counter)
+# The allocation counter replaces global operator new, as TSan's runtime does:
+# the no-allocation checks of these two tsan-labelled tests run without TSan.
+if(NOT RAMP_SANITIZE MATCHES "thread")
+  foreach(t test_pose_history test_control_task)
+    target_link_libraries(${t} PRIVATE ramp_rt_allocation_counter)
+    target_compile_definitions(${t} PRIVATE RAMP_COUNTS_ALLOCATIONS=1)
+  endforeach()
+endif()

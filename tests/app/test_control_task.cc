@@ -176,13 +176,17 @@ TEST_F(ControlTaskTest, TelemetrySnapshotCarriesThePlanAndAllocatesNothing) {
   cycle(t0);  // warm-up
   std::int64_t outside_plan_ns = 0;
   constexpr int kCycles = 200;
+#if RAMP_COUNTS_ALLOCATIONS
   const rt::AllocationScope scope;
+#endif
   for (int i = 1; i <= kCycles; ++i) {
     const std::int64_t a = rt::monotonic_now_ns();
     cycle(t0 + i * 1'000'000);  // 1 ms apart: every input stays fresh
     outside_plan_ns += rt::monotonic_now_ns() - a - task_->status().last_plan_ns.load();
   }
+#if RAMP_COUNTS_ALLOCATIONS
   EXPECT_EQ(scope.count(), 0u);
+#endif
   ASSERT_TRUE(inputs_.telemetry.try_take());
   const ControlSnapshot& snap = inputs_.telemetry.front();
   EXPECT_EQ(snap.state, DriveState::kDriving);

@@ -100,6 +100,9 @@ TEST(PoseHistory, WrapsAroundKeepingTheNewestSamples) {
 }
 
 TEST(PoseHistory, ReadsAndWritesDoNotAllocate) {
+#if !RAMP_COUNTS_ALLOCATIONS
+  GTEST_SKIP() << "allocation counter not linked (TSan build)";
+#else
   PoseHistory h(64);
   core::StampedPose out[8];
   std::size_t n = 0;
@@ -113,6 +116,7 @@ TEST(PoseHistory, ReadsAndWritesDoNotAllocate) {
     (void)h.latest(s);
   }
   EXPECT_EQ(scope.count(), 0u);
+#endif
 }
 
 // One writer, two readers (the mapper's window and the control cycle's
