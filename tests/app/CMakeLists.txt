@@ -35,10 +35,10 @@ set_tests_properties(cli_signal_shutdown PROPERTIES LABELS "unit;e2e" TIMEOUT 60
 # Fuzzers for the parsers of the app layer: the configuration loader and the
 # files the offline tools read (corpora in fuzz/corpus/, from the shipped
 # configs and test files).
-ramp_add_fuzzer(NAME fuzz_app_settings SOURCES fuzz/fuzz_settings.cc LIBS ramp_app RUNS 20000
+ramp_add_fuzzer(NAME fuzz_app_settings SOURCES fuzz/fuzz_settings.cc LIBS ramp_app RUNS 30000
                 MAX_LEN 8192 SEEDS ${PROJECT_SOURCE_DIR}/config CHECK_DETERMINISM)
 ramp_add_fuzzer(NAME fuzz_app_file_readers SOURCES fuzz/fuzz_file_readers.cc LIBS ramp_app
-                RUNS 10000 MAX_LEN 4096)
+                RUNS 30000 MAX_LEN 4096)
 
 # Odometry and goals in, telemetry out (issue 10): the pose history (TSan
 # stress test), the input checks and decoders, and the DDS loopback test.
@@ -48,7 +48,7 @@ ramp_add_test(NAME test_dds_inputs SOURCES test_dds_inputs.cc LIBS ramp_app)
 set_tests_properties(cli_signal_shutdown PROPERTIES ENVIRONMENT
                      "CYCLONEDDS_URI=file://${PROJECT_SOURCE_DIR}/config/cyclonedds-loopback.xml")
 # Seeds: fuzz/corpus/fuzz_app_dds_inputs/ (odometry sequences, goals, cancel).
-ramp_add_fuzzer(NAME fuzz_app_dds_inputs SOURCES fuzz/fuzz_dds_inputs.cc LIBS ramp_app)
+ramp_add_fuzzer(NAME fuzz_app_dds_inputs SOURCES fuzz/fuzz_dds_inputs.cc LIBS ramp_app RUNS 60000)
 ramp_add_test(NAME test_dds_e2e SOURCES test_dds_e2e.cc LIBS ramp_app LABELS "e2e" TIMEOUT 120)
 target_compile_definitions(test_dds_e2e PRIVATE RAMP_BINARY="$<TARGET_FILE:ramp>")
 add_dependencies(test_dds_e2e ramp)

@@ -21,7 +21,13 @@ for sig in INT TERM; do
   "$ramp" run --config "$work/sim.yaml" --no-can --goal 10,0 --status-period-s 0.2 "${extra[@]}" \
     > "$work/out.txt" 2>&1 &
   pid=$!
-  sleep 1.5
+  # Signal once the status has said why it stops (start-up takes seconds on a
+  # loaded machine: a fixed sleep made this test flaky).
+  for _ in $(seq 300); do
+    grep -q "$why" "$work/out.txt" 2>/dev/null && break
+    kill -0 "$pid" 2>/dev/null || break
+    sleep 0.1
+  done
   kill -"$sig" "$pid"
   rc=0
   wait "$pid" || rc=$?

@@ -22,21 +22,21 @@ set_tests_properties(test_systemd_unit PROPERTIES LABELS "unit" SKIP_RETURN_CODE
 # number of mutations from a fixed seed (tests/CMakeLists.txt). RUNS keeps the
 # whole fuzz stage at about 3 minutes on 2 cores under ASan.
 set(LIDAR ${RAMP_SHARED_DIR}/data/lidar)
-ramp_add_fuzzer(NAME fuzz_hal_velodyne SOURCES fuzz/fuzz_velodyne.cc LIBS ramp_hal RUNS 6000
+ramp_add_fuzzer(NAME fuzz_hal_velodyne SOURCES fuzz/fuzz_velodyne.cc LIBS ramp_hal RUNS 20000
                 MAX_LEN 8192
                 SEEDS ${LIDAR}/extra ${LIDAR}/nebula_vlp16_from_db3.pcap
                       ${LIDAR}/mrpt_sample_velodyne_hdl32.pcap ${LIDAR}/nebula_vlp32_from_db3.pcap)
-ramp_add_fuzzer(NAME fuzz_hal_ouster SOURCES fuzz/fuzz_ouster.cc LIBS ramp_hal RUNS 6000
+ramp_add_fuzzer(NAME fuzz_hal_ouster SOURCES fuzz/fuzz_ouster.cc LIBS ramp_hal RUNS 30000
                 MAX_LEN 32768
                 SEEDS ${LIDAR}/ouster_OS-1-32-G_v2.1.1_1024x10_legacy.pcap
                       ${LIDAR}/ouster_OS-2-128-U1_v2.3.0_1024x10_RNG19.pcap)
-ramp_add_fuzzer(NAME fuzz_hal_pcap SOURCES fuzz/fuzz_pcap.cc LIBS ramp_hal RUNS 20000
+ramp_add_fuzzer(NAME fuzz_hal_pcap SOURCES fuzz/fuzz_pcap.cc LIBS ramp_hal RUNS 60000
                 MAX_LEN 8192
                 SEEDS ${LIDAR}/extra ${LIDAR}/mrpt_sample_velodyne_vlp16_gps.pcap
                       ${LIDAR}/ouster_OS-1-32-G_v2.1.1_1024x10_legacy.pcap)
-ramp_add_fuzzer(NAME fuzz_hal_can SOURCES fuzz/fuzz_can.cc LIBS ramp_hal RUNS 20000 MAX_LEN 512
+ramp_add_fuzzer(NAME fuzz_hal_can SOURCES fuzz/fuzz_can.cc LIBS ramp_hal RUNS 40000 MAX_LEN 512
                 CHECK_DETERMINISM)
-ramp_add_fuzzer(NAME fuzz_hal_config SOURCES fuzz/fuzz_config.cc LIBS ramp_hal RUNS 20000
+ramp_add_fuzzer(NAME fuzz_hal_config SOURCES fuzz/fuzz_config.cc LIBS ramp_hal RUNS 40000
                 MAX_LEN 16384
                 SEEDS ${LIDAR}/ouster_OS-1-32-G_v2.1.1_1024x10_legacy.json
                       ${LIDAR}/ouster_OS-2-128-U1_v2.3.0_1024x10_RNG19.json ${LIDAR}/ref/calib)

@@ -10,5 +10,5 @@ ramp_add_test(NAME test_sim_sil SOURCES test_sil.cc LIBS ramp_sim LABELS e2e TIM
 ramp_add_test(NAME test_sim_experiment SOURCES test_experiment.cc LIBS ramp_sim LABELS e2e)
 # The scenario loader parses files a user writes: a fuzz target, seeded from
 # the shipped scenarios (corpus in fuzz/corpus/fuzz_sim_scenario/).
-ramp_add_fuzzer(NAME fuzz_sim_scenario SOURCES fuzz/fuzz_scenario.cc LIBS ramp_sim RUNS 10000
+ramp_add_fuzzer(NAME fuzz_sim_scenario SOURCES fuzz/fuzz_scenario.cc LIBS ramp_sim RUNS 20000
                 MAX_LEN 8192 SEEDS ${PROJECT_SOURCE_DIR}/config/scenarios)

@@ -45,9 +45,16 @@ for seed in "$@"; do
   fi
 done
 
+# libFuzzer reads -seed_inputs=@FILE as one comma-separated list.
+paste -sd, "$work/mutation_seeds.txt" >"$work/mutation_seeds.csv"
+# Address-space randomisation changes the order of pointer-keyed containers
+# (yaml-cpp keeps its nodes in one), hence the coverage libFuzzer sees: run
+# without it where the kernel lets us.
+norandom=()
+if setarch "$(uname -m)" -R true 2>/dev/null; then norandom=(setarch "$(uname -m)" -R); fi
 echo "$name: $runs mutations from seed 1 (max_len $max_len)"
-"$fuzzer" "${common[@]}" -seed=1 -runs="$runs" -max_len="$max_len" -print_final_stats=1 \
-  -seed_inputs=@"$work/mutation_seeds.txt" "$work/new" >"$work/mutate.log" 2>&1 ||
+"${norandom[@]}" "$fuzzer" "${common[@]}" -seed=1 -runs="$runs" -max_len="$max_len" \
+  -print_final_stats=1 -seed_inputs=@"$work/mutation_seeds.csv" "$work/new" >"$work/mutate.log" 2>&1 ||
   { tail -60 "$work/mutate.log"; echo "$name: the fixed-seed run failed" >&2; exit 1; }
 # One line that two runs of the same commit must print identically.
 done_line=$(grep -E '^#[0-9]+[[:space:]]+DONE' "$work/mutate.log" | tail -1 |
