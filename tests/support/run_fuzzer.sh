@@ -53,8 +53,12 @@ paste -sd, "$work/mutation_seeds.txt" >"$work/mutation_seeds.csv"
 norandom=()
 if setarch "$(uname -m)" -R true 2>/dev/null; then norandom=(setarch "$(uname -m)" -R); fi
 echo "$name: $runs mutations from seed 1 (max_len $max_len)"
-"${norandom[@]}" "$fuzzer" "${common[@]}" -seed=1 -runs="$runs" -max_len="$max_len" \
-  -print_final_stats=1 -seed_inputs=@"$work/mutation_seeds.csv" "$work/new" >"$work/mutate.log" 2>&1 ||
+# No RSS-watching thread (its allocations shift the heap addresses the main
+# thread gets) and no timed corpus reload: a per-allocation memory limit
+# instead, and nothing that depends on the clock.
+"${norandom[@]}" "$fuzzer" "${common[@]}" -rss_limit_mb=0 -malloc_limit_mb=2048 -reload=0 \
+  -seed=1 -runs="$runs" -max_len="$max_len" -print_final_stats=1 \
+  -seed_inputs=@"$work/mutation_seeds.csv" "$work/new" >"$work/mutate.log" 2>&1 ||
   { tail -60 "$work/mutate.log"; echo "$name: the fixed-seed run failed" >&2; exit 1; }
 # One line that two runs of the same commit must print identically.
 done_line=$(grep -E '^#[0-9]+[[:space:]]+DONE' "$work/mutate.log" | tail -1 |
