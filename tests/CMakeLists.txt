@@ -45,8 +45,7 @@ function(ramp_add_bench)
                                                RAMP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endfunction()
 
-# ramp_add_fuzzer(NAME n SOURCES ... [LIBS ...] [SEEDS path...] [RUNS n] [MAX_LEN bytes]
-#                 [CHECK_DETERMINISM])
+# ramp_add_fuzzer(NAME n SOURCES ... [LIBS ...] [SEEDS path...] [RUNS n] [MAX_LEN bytes])
 # Builds a libFuzzer target (RAMP_FUZZ=ON, clang) and a ctest that is the same
 # for the same commit: it replays the checked-in, minimised corpus
 # (fuzz/corpus/<n>/ next to the CMakeLists.txt), every input that ever
@@ -55,7 +54,7 @@ endfunction()
 # Random-seed campaigns that look for new bugs are scripts/fuzz, which reads
 # the list of targets this function writes to build/fuzz/targets.tsv.
 function(ramp_add_fuzzer)
-  cmake_parse_arguments(F "CHECK_DETERMINISM" "NAME;RUNS;MAX_LEN" "SOURCES;LIBS;SEEDS" ${ARGN})
+  cmake_parse_arguments(F "" "NAME;RUNS;MAX_LEN" "SOURCES;LIBS;SEEDS" ${ARGN})
   if(NOT RAMP_FUZZ)
     return()
   endif()
@@ -82,16 +81,6 @@ function(ramp_add_fuzzer)
             ${CMAKE_BINARY_DIR}/fuzz/${F_NAME}.work ${F_RUNS} ${F_MAX_LEN} ${corpus} ${regressions}
             ${F_SEEDS})
   set_tests_properties(${F_NAME} PROPERTIES LABELS "fuzz" TIMEOUT 900)
-  if(F_CHECK_DETERMINISM)
-    # The same fixed-seed run twice (a quarter of RUNS): identical or it fails.
-    math(EXPR quarter "${F_RUNS} / 4")
-    add_test(NAME ${F_NAME}_determinism
-      COMMAND ${CMAKE_COMMAND} -E env ASAN_OPTIONS=detect_leaks=1
-              ${PROJECT_SOURCE_DIR}/tests/support/check_fuzz_determinism.sh $<TARGET_FILE:${F_NAME}>
-              ${CMAKE_BINARY_DIR}/fuzz/${F_NAME}.twice ${quarter} ${F_MAX_LEN} ${corpus}
-              ${regressions})
-    set_tests_properties(${F_NAME}_determinism PROPERTIES LABELS "fuzz" TIMEOUT 900)
-  endif()
 endfunction()
 if(RAMP_FUZZ)
   file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/fuzz)

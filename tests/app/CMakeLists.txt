@@ -34,9 +34,7 @@ set_tests_properties(cli_signal_shutdown PROPERTIES LABELS "unit;e2e" TIMEOUT 60
 
 # Fuzzers for the parsers of the app layer: the configuration loader and the
 # files the offline tools read (corpora in fuzz/corpus/, from the shipped
-# configs and test files). No CHECK_DETERMINISM for the settings target:
-# yaml-cpp orders its nodes by address, so its exact coverage after the
-# mutations varies by an edge or two between runs (its replays do not).
+# configs and test files).
 ramp_add_fuzzer(NAME fuzz_app_settings SOURCES fuzz/fuzz_settings.cc LIBS ramp_app RUNS 30000
                 MAX_LEN 8192 SEEDS ${PROJECT_SOURCE_DIR}/config)
 ramp_add_fuzzer(NAME fuzz_app_file_readers SOURCES fuzz/fuzz_file_readers.cc LIBS ramp_app

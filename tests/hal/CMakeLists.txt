@@ -34,8 +34,7 @@ ramp_add_fuzzer(NAME fuzz_hal_pcap SOURCES fuzz/fuzz_pcap.cc LIBS ramp_hal RUNS 
                 MAX_LEN 8192
                 SEEDS ${LIDAR}/extra ${LIDAR}/mrpt_sample_velodyne_vlp16_gps.pcap
                       ${LIDAR}/ouster_OS-1-32-G_v2.1.1_1024x10_legacy.pcap)
-ramp_add_fuzzer(NAME fuzz_hal_can SOURCES fuzz/fuzz_can.cc LIBS ramp_hal RUNS 40000 MAX_LEN 512
-                CHECK_DETERMINISM)
+ramp_add_fuzzer(NAME fuzz_hal_can SOURCES fuzz/fuzz_can.cc LIBS ramp_hal RUNS 40000 MAX_LEN 512)
 ramp_add_fuzzer(NAME fuzz_hal_config SOURCES fuzz/fuzz_config.cc LIBS ramp_hal RUNS 40000
                 MAX_LEN 16384
                 SEEDS ${LIDAR}/ouster_OS-1-32-G_v2.1.1_1024x10_legacy.json

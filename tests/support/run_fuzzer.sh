@@ -60,7 +60,7 @@ echo "$name: $runs mutations from seed 1 (max_len $max_len)"
   -seed=1 -runs="$runs" -max_len="$max_len" -print_final_stats=1 \
   -seed_inputs=@"$work/mutation_seeds.csv" "$work/new" >"$work/mutate.log" 2>&1 ||
   { tail -60 "$work/mutate.log"; echo "$name: the fixed-seed run failed" >&2; exit 1; }
-# One line that two runs of the same commit must print identically.
+# The run in one line (coverage, features, corpus) for the log.
 done_line=$(grep -E '^#[0-9]+[[:space:]]+DONE' "$work/mutate.log" | tail -1 |
   sed -E 's/[[:space:]]+/ /g; s/ (exec\/s|rss): [0-9]+[^ ]*//g' || true)
 echo "$name: result: $done_line; new inputs $(find "$work/new" -type f | wc -l)"
