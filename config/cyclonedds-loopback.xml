@@ -17,5 +17,11 @@
         <Peer address="localhost"/>
       </Peers>
     </Discovery>
+    <!-- Announce every QoS, defaults included: some ROS 2 stacks (@foxglove/ros2,
+         which Foxglove's native ROS 2 connection uses) cannot parse a writer
+         whose reliability is left at the RTPS default. -->
+    <Compatibility>
+      <ExplicitlyPublishQosSetToDefault>true</ExplicitlyPublishQosSetToDefault>
+    </Compatibility>
   </Domain>
 </CycloneDDS>

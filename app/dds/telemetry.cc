@@ -32,29 +32,30 @@ Telemetry::Telemetry(const Participant& p, Stack& stack) : stack_(stack) {
   const Settings& s = stack.settings();
   const auto& d = s.dds;
   frame_ = d.odom_frame_id;
-  const QosSpec volatile_qos{.reliable = true, .transient_local = false, .depth = d.qos_depth};
-  // Transient-local depth 1: a late subscriber (Foxglove asks for it) gets
-  // the newest map at once; a volatile reader is served by it as well.
+  // Every writer is transient-local: Foxglove's ROS 2 reader (@foxglove/ros2)
+  // requests it and DDS never matches such a reader with a volatile writer;
+  // volatile readers (the ROS 2 default) are served by it as well. The maps
+  // keep depth 1, so a late subscriber gets the newest map at once.
+  const QosSpec stream{.reliable = true, .transient_local = true, .depth = d.qos_depth};
   const QosSpec latched{.reliable = true, .transient_local = true, .depth = 1};
   const auto out = [&](const char* name) { return join_topic(d.topic_prefix, name); };
   map_ = {make_writer(p, &nav_msgs_msg_dds__OccupancyGrid__desc, out("map"), latched),
           period_of(d.map_rate_hz)};
   terrain_ = {make_writer(p, &ramp_msgs_msg_dds__TerrainGrid__desc, out("terrain"), latched),
               period_of(d.map_rate_hz)};
-  plan_ = {make_writer(p, &nav_msgs_msg_dds__Path__desc, out("plan"), volatile_qos),
+  plan_ = {make_writer(p, &nav_msgs_msg_dds__Path__desc, out("plan"), stream),
            period_of(d.plan_rate_hz)};
-  plan_steps_ = {make_writer(p, &ramp_msgs_msg_dds__Plan__desc, out("plan_steps"), volatile_qos),
+  plan_steps_ = {make_writer(p, &ramp_msgs_msg_dds__Plan__desc, out("plan_steps"), stream),
                  period_of(d.plan_rate_hz)};
-  cmd_ = {make_writer(p, &ramp_msgs_msg_dds__WheelCommand__desc, out("cmd"), volatile_qos),
+  cmd_ = {make_writer(p, &ramp_msgs_msg_dds__WheelCommand__desc, out("cmd"), stream),
           period_of(d.cmd_rate_hz)};
-  twist_ = {
-      make_writer(p, &geometry_msgs_msg_dds__TwistStamped__desc, out("cmd_twist"), volatile_qos),
-      period_of(d.cmd_rate_hz)};
-  status_ = {make_writer(p, &ramp_msgs_msg_dds__Status__desc, out("status"), volatile_qos),
+  twist_ = {make_writer(p, &geometry_msgs_msg_dds__TwistStamped__desc, out("cmd_twist"), stream),
+            period_of(d.cmd_rate_hz)};
+  status_ = {make_writer(p, &ramp_msgs_msg_dds__Status__desc, out("status"), stream),
              period_of(d.status_rate_hz)};
-  diagnostics_ = {make_writer(p, &diagnostic_msgs_msg_dds__DiagnosticArray__desc,
-                              d.diagnostics_topic, volatile_qos),
-                  period_of(d.status_rate_hz)};
+  diagnostics_ = {
+      make_writer(p, &diagnostic_msgs_msg_dds__DiagnosticArray__desc, d.diagnostics_topic, stream),
+      period_of(d.status_rate_hz)};
   const int cells = static_cast<int>(std::lround(s.map.size_m / s.map.resolution_m));
   const auto n = static_cast<std::size_t>(cells) * static_cast<std::size_t>(cells);
   occupancy_.resize(n);

@@ -2,14 +2,15 @@
 // control cycle's snapshots and the mapper's map copies from their mailboxes
 // (so a slow or absent subscriber can never delay a control cycle) and
 // publishes, at the configured rates:
-//   <prefix>/map         nav_msgs/OccupancyGrid   reliable, transient-local, depth 1
-//   <prefix>/terrain     ramp_msgs/TerrainGrid    reliable, transient-local, depth 1
-//   <prefix>/plan        nav_msgs/Path            reliable, volatile
-//   <prefix>/plan_steps  ramp_msgs/Plan           reliable, volatile
-//   <prefix>/cmd         ramp_msgs/WheelCommand   reliable, volatile
+//   <prefix>/map         nav_msgs/OccupancyGrid   depth 1
+//   <prefix>/terrain     ramp_msgs/TerrainGrid    depth 1
+//   <prefix>/plan        nav_msgs/Path            depth dds.qos_depth (and below)
+//   <prefix>/plan_steps  ramp_msgs/Plan
+//   <prefix>/cmd         ramp_msgs/WheelCommand
 //   <prefix>/cmd_twist   geometry_msgs/TwistStamped
 //   <prefix>/status      ramp_msgs/Status
 //   diagnostics          diagnostic_msgs/DiagnosticArray
+// every one reliable and transient-local (Foxglove's reader asks for it).
 // Snapshots the thread never took are counted as dropped.
 #pragma once
 

@@ -65,3 +65,22 @@ if(NOT RAMP_SANITIZE MATCHES "thread")
     target_compile_definitions(${t} PRIVATE RAMP_COUNTS_ALLOCATIONS=1)
   endforeach()
 endif()
+# DDS benchmarks: the status hand-off (allocations counted) and the
+# publish-to-receive latency of map and status on loopback.
+ramp_add_bench(NAME bench_dds SOURCES bench_dds.cc LIBS ramp_app ramp_rt_allocation_counter)
+# An independent ROS 2 / RTPS implementation against the running binary:
+# @foxglove/ros2 (tests/interop, pinned, installed by scripts/setup) takes the
+# map, plan, status and diagnostics and publishes odometry and goals.
+find_program(RAMP_NODE node)
+if(RAMP_NODE)
+  add_test(NAME interop_foxglove_ros2
+           COMMAND ${RAMP_NODE} ${PROJECT_SOURCE_DIR}/tests/interop/ramp_interop.js
+                   $<TARGET_FILE:ramp> ${PROJECT_SOURCE_DIR} ${RAMP_SHARED_DIR})
+else()
+  add_test(NAME interop_foxglove_ros2
+           COMMAND ${CMAKE_COMMAND} -E echo "node not found: scripts/setup installs it")
+  set_tests_properties(interop_foxglove_ros2 PROPERTIES WILL_FAIL TRUE)
+endif()
+set_tests_properties(interop_foxglove_ros2 PROPERTIES LABELS "unit;e2e" TIMEOUT 90
+  SKIP_RETURN_CODE 77
+  ENVIRONMENT "CYCLONEDDS_URI=file://${PROJECT_SOURCE_DIR}/config/cyclonedds-loopback.xml")

@@ -1,0 +1,296 @@
+// DDS telemetry benchmarks (issue 10):
+//   - the control side's hand-off of a status snapshot to the telemetry
+//     thread (fill the triple-buffer slot with a 10 s plan, publish), with its
+//     heap allocations counted;
+//   - publish-to-receive latency of rt/ramp/map and rt/ramp/status on
+//     loopback: ramp's own Telemetry::step() (encode + dds_write) in this
+//     process, a Cyclone reader in a forked second process (its own
+//     participant, so samples cross the loopback interface), which takes each
+//     sample on a waitset and sends back (CLOCK_MONOTONIC at take) - (header
+//     stamp). Reported as manual time per sample; read the median.
+//
+//   build/bin/bench_dds --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
+// CYCLONEDDS_URI defaults to config/cyclonedds-loopback.xml (never Cyclone's default).
+#include <benchmark/benchmark.h>
+#include <poll.h>
+#include <signal.h>
+#include <sys/prctl.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "app/dds/dds_entities.hpp"
+#include "app/dds/telemetry.hpp"
+#include "ramp/rt/allocation_counter.hpp"
+#include "ramp/rt/monotonic_clock.hpp"
+
+namespace ramp::app::dds {
+namespace {
+
+// ---- hand-off ----
+
+core::Trajectory ten_second_plan() {
+  core::Trajectory t;
+  t.status = core::PlanStatus::kOk;
+  t.points.resize(201);  // 10 s at 20 Hz, the default horizon
+  for (std::size_t i = 0; i < t.points.size(); ++i) {
+    auto& p = t.points[i];
+    p.t_s = 0.05f * static_cast<float>(i);
+    p.x_m = 0.1 * static_cast<double>(i);
+    p.v_mps = 2.0f;
+    p.cell = core::CellState::kFree;
+  }
+  return t;
+}
+
+// What ControlTask::publish_snapshot does each cycle: every field of the
+// snapshot and the plan's states into the writer's slot, then one exchange.
+// A telemetry thread takes slots every 10 ms, as Telemetry's loop does.
+void BM_StatusSnapshotHandOff(benchmark::State& state) {
+  auto box = std::make_unique<rt::Mailbox<ControlSnapshot>>();
+  const core::Trajectory t = ten_second_plan();
+  std::atomic<bool> done{false};
+  std::thread telemetry([&] {
+    while (!done.load(std::memory_order_relaxed)) {
+      if (box->try_take()) benchmark::DoNotOptimize(box->front().cycle);
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+  });
+  std::uint64_t cycle = 0;
+  const rt::AllocationScope allocations;
+  for (auto _ : state) {
+    ControlSnapshot& s = box->back();
+    s.cycle = ++cycle;
+    s.wake_ns = static_cast<std::int64_t>(cycle) * 50'000'000;
+    s.state = DriveState::kDriving;
+    s.left_mps = s.right_mps = 1.0;
+    s.sent = true;
+    s.have_pose = s.goal_active = true;
+    s.x_m = s.y_m = s.yaw_rad = s.v_mps = s.wz_radps = s.odom_stamp_s = 0.0;
+    s.goal_x_m = 8.0;
+    s.goal_y_m = 0.0;
+    s.plan_status = static_cast<std::uint8_t>(t.status);
+    s.reaches_goal = t.reaches_goal;
+    s.time_to_reach_s = t.time_to_reach_s;
+    s.feasible_samples = t.feasible_samples;
+    const std::size_t n = std::min(t.points.size(), ControlSnapshot::kMaxPlanSteps);
+    for (std::size_t i = 0; i < n; ++i) {
+      const core::TrajectoryPoint& q = t.points[i];
+      s.plan[i] = {q.t_s, q.yaw_rad, q.x_m, q.y_m, q.v_mps, static_cast<std::uint8_t>(q.cell)};
+    }
+    s.plan_steps = static_cast<std::uint32_t>(n);
+    box->publish();
+  }
+  const auto allocated = allocations.count();
+  done = true;
+  telemetry.join();
+  state.counters["allocations"] = static_cast<double>(allocated);
+  state.counters["plan_steps"] = static_cast<double>(t.points.size());
+}
+BENCHMARK(BM_StatusSnapshotHandOff);
+
+// ---- publish-to-receive ----
+
+constexpr std::uint8_t kMap = 1, kStatus = 2;
+struct Receipt {
+  std::uint8_t topic = 0;
+  std::int64_t latency_ns = 0;
+};
+
+int g_domain = 0;
+int g_receipts = -1;  // parent's read end
+pid_t g_receiver = 0;
+
+std::int64_t stamp_ns(const builtin_interfaces_msg_dds__Time_& t) {
+  return static_cast<std::int64_t>(t.sec) * 1'000'000'000 + t.nanosec;
+}
+
+template <class Msg>
+void take_and_report(dds_entity_t reader, std::uint8_t topic, int out) {
+  void* samples[4] = {};
+  dds_sample_info_t infos[4];
+  const dds_return_t n = dds_take(reader, samples, infos, 4, 4);
+  const std::int64_t now = rt::monotonic_now_ns();
+  for (dds_return_t i = 0; i < n; ++i) {
+    if (!infos[i].valid_data) continue;
+    const Receipt r{topic, now - stamp_ns(static_cast<const Msg*>(samples[i])->header.stamp)};
+    if (write(out, &r, sizeof(r)) != static_cast<ssize_t>(sizeof(r))) _exit(0);
+  }
+  if (n > 0) (void)dds_return_loan(reader, samples, n);
+}
+
+// The second process: a reader of each topic, ROS default QoS (volatile).
+[[noreturn]] void receive(int out) {
+  prctl(PR_SET_PDEATHSIG, SIGTERM);
+  Participant p(g_domain, std::getenv("CYCLONEDDS_URI"), "");
+  const QosSpec q{.reliable = true, .transient_local = false, .depth = 10};
+  const auto map = make_reader(p, &nav_msgs_msg_dds__OccupancyGrid__desc, "ramp/map", q);
+  const auto status = make_reader(p, &ramp_msgs_msg_dds__Status__desc, "ramp/status", q);
+  const dds_entity_t ws = dds_create_waitset(p.handle());
+  for (const auto& r : {map, status}) {
+    const dds_entity_t cond = dds_create_readcondition(r.entity, DDS_ANY_STATE);
+    (void)dds_waitset_attach(ws, cond, r.entity);
+  }
+  for (;;) {
+    dds_attach_t hits[2];
+    const dds_return_t n = dds_waitset_wait(ws, hits, 2, DDS_SECS(1));
+    for (dds_return_t i = 0; i < n; ++i) {
+      if (hits[i] == map.entity)
+        take_and_report<nav_msgs_msg_dds__OccupancyGrid_>(map.entity, kMap, out);
+      if (hits[i] == status.entity)
+        take_and_report<ramp_msgs_msg_dds__Status_>(status.entity, kStatus, out);
+    }
+  }
+}
+
+bool next_receipt(std::uint8_t topic, std::int64_t& latency_ns, int timeout_ms) {
+  for (;;) {
+    pollfd fd{g_receipts, POLLIN, 0};
+    if (poll(&fd, 1, timeout_ms) != 1) return false;
+    Receipt r;
+    if (read(g_receipts, &r, sizeof(r)) != static_cast<ssize_t>(sizeof(r))) return false;
+    if (r.topic != topic) continue;  // a leftover of the other benchmark
+    latency_ns = r.latency_ns;
+    return true;
+  }
+}
+
+// Per-sample percentiles (the reported time is their mean).
+void report_latencies(benchmark::State& state, std::vector<std::int64_t>& v) {
+  if (v.empty()) return;
+  std::sort(v.begin(), v.end());
+  const auto at = [&](double q) {
+    return static_cast<double>(v[static_cast<std::size_t>(q * static_cast<double>(v.size() - 1))]) *
+           1e-3;
+  };
+  state.counters["p50_us"] = at(0.5);
+  state.counters["p99_us"] = at(0.99);
+  state.counters["max_us"] = at(1.0);
+}
+
+// A stack that is never started: the benchmark plays the control cycle and
+// the mapper (it fills their mailboxes) and calls the telemetry step itself.
+struct Rig {
+  Settings settings;
+  std::unique_ptr<Stack> stack;
+  std::unique_ptr<Participant> participant;
+  std::unique_ptr<Telemetry> telemetry;
+  Rig() {
+    settings = load_settings_file(std::string(RAMP_SOURCE_DIR) + "/config/sim.yaml");
+    settings.dds.domain_id = g_domain;
+    settings.dds.cmd_rate_hz = settings.dds.plan_rate_hz = 0.0;  // only map and status
+    settings.dds.status_rate_hz = 50.0;
+    settings.runtime.rt_mode = RtMode::kOff;
+    StackOptions o;
+    o.use_can = false;
+    o.static_pose = PlanarPose{};
+    o.telemetry = true;
+    stack = std::make_unique<Stack>(settings, o);
+    participant = std::make_unique<Participant>(g_domain, std::getenv("CYCLONEDDS_URI"), "");
+    telemetry = std::make_unique<Telemetry>(*participant, *stack);
+  }
+};
+
+// The map as the mapper exports it (every cell known, a few occupied).
+void fill_map(core::TerrainMap& m, std::uint64_t k) {
+  for (std::size_t i = 0; i < m.state.size(); ++i) {
+    m.state[i] = (i + k) % 97 == 0 ? core::CellState::kOccupied : core::CellState::kFree;
+  }
+}
+
+void BM_MapPublishToReceive(benchmark::State& state) {
+  Rig rig;
+  auto& box = rig.stack->inputs().map_telemetry;
+  std::vector<std::int64_t> latencies;
+  latencies.reserve(static_cast<std::size_t>(state.max_iterations));
+  std::uint64_t k = 0;
+  for (auto _ : state) {
+    fill_map(box.back(), ++k);
+    box.publish();
+    rig.telemetry->step(rt::monotonic_now_ns());
+    std::int64_t latency_ns = 0;
+    if (!next_receipt(kMap, latency_ns, 5000)) {
+      state.SkipWithError("no map received within 5 s");
+      break;
+    }
+    state.SetIterationTime(static_cast<double>(latency_ns) * 1e-9);
+    latencies.push_back(latency_ns);
+  }
+  report_latencies(state, latencies);
+  state.counters["cells"] = static_cast<double>(box.front().state.size());
+}
+BENCHMARK(BM_MapPublishToReceive)->UseManualTime()->Iterations(200)->Unit(benchmark::kMicrosecond);
+
+void BM_StatusPublishToReceive(benchmark::State& state) {
+  Rig rig;
+  auto& box = rig.stack->inputs().telemetry;
+  const std::int64_t period_ns = static_cast<std::int64_t>(1e9 / rig.settings.dds.status_rate_hz);
+  std::uint64_t cycle = 0;
+  std::int64_t latency_ns = 0;
+  std::vector<std::int64_t> latencies;
+  latencies.reserve(static_cast<std::size_t>(state.max_iterations));
+  // Volatile: samples written before the reader matched are gone. Publish
+  // until one arrives, then measure.
+  auto publish = [&] {
+    box.back().cycle = ++cycle;
+    box.publish();
+    rt::sleep_until_ns(rt::monotonic_now_ns() + period_ns);
+    rig.telemetry->step(rt::monotonic_now_ns());
+  };
+  bool matched = false;
+  for (int i = 0; i < 250 && !matched; ++i) {
+    publish();
+    matched = next_receipt(kStatus, latency_ns, 20);
+  }
+  if (!matched) {
+    state.SkipWithError("the reader never matched");
+    return;
+  }
+  while (next_receipt(kStatus, latency_ns, 100)) {
+  }
+  for (auto _ : state) {
+    publish();
+    if (!next_receipt(kStatus, latency_ns, 5000)) {
+      state.SkipWithError("no status received within 5 s");
+      break;
+    }
+    state.SetIterationTime(static_cast<double>(latency_ns) * 1e-9);
+    latencies.push_back(latency_ns);
+  }
+  report_latencies(state, latencies);
+}
+BENCHMARK(BM_StatusPublishToReceive)
+    ->UseManualTime()
+    ->Iterations(200)
+    ->Unit(benchmark::kMicrosecond);
+
+}  // namespace
+}  // namespace ramp::app::dds
+
+int main(int argc, char** argv) {
+  using namespace ramp::app::dds;
+  setenv("CYCLONEDDS_URI", "file://" RAMP_SOURCE_DIR "/config/cyclonedds-loopback.xml", 0);
+  g_domain = 180 + static_cast<int>(getpid() % 20);
+  // Fork before any thread or DDS entity exists.
+  int fds[2];
+  if (pipe(fds) != 0) return 1;
+  g_receiver = fork();
+  if (g_receiver == 0) {
+    close(fds[0]);
+    receive(fds[1]);
+  }
+  close(fds[1]);
+  g_receipts = fds[0];
+  benchmark::Initialize(&argc, argv);
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  kill(g_receiver, SIGTERM);
+  waitpid(g_receiver, nullptr, 0);
+  return 0;
+}

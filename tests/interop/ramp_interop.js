@@ -1,0 +1,382 @@
+#!/usr/bin/env node
+// ramp against an independent ROS 2 / RTPS implementation: @foxglove/ros2 (and
+// the @foxglove/rtps stack under it; pinned in package-lock.json, installed by
+// scripts/setup). `ramp replay` of a real capture runs on loopback; this
+// script is a second ROS 2 node that
+//   - subscribes to /ramp/map, /ramp/plan, /ramp/status and /diagnostics with
+//     @foxglove/ros2 and checks the decoded values against each other and
+//     against the binary's own final report;
+//   - publishes /odom and /goal_pose (ramp must act on them: the status
+//     reports the published poses, their count and the goal; a goal in the
+//     wrong frame is refused with a reason).
+// @foxglove/ros2 1.0.8 only subscribes; the publishers are @foxglove/rtps
+// writers announced through the participant's own discovery writer (see
+// RtpsPublisher), with CDR from @foxglove/rosmsg2-serialization.
+//
+// Loopback only: every socket of the JS participant is bound to 127.0.0.1,
+// joins no multicast group and may send only to 127.0.0.0/8 (anything else is
+// dropped and counted). Cyclone finds it through a unicast peer on its
+// discovery port (the test's own Cyclone XML, derived from
+// config/cyclonedds-loopback.xml).
+//
+//   node ramp_interop.js RAMP_BINARY SOURCE_DIR SHARED_DIR
+// Exit 0 pass, 1 fail, 77 skip (no shared capture).
+"use strict";
+
+const fs = require("fs");
+const os = require("os");
+const path = require("path");
+const { spawn } = require("child_process");
+
+const [ramp, src, shared] = process.argv.slice(2);
+const pcap = path.join(shared ?? "", "data/lidar/mrpt_sample_velodyne_vlp16_gps.pcap");
+if (!fs.existsSync(pcap)) {
+  console.log(`SKIP: ${pcap} absent (the shared captures are not checked out)`);
+  process.exit(77);
+}
+let ros2, rtps, rosmsg, MessageWriter, common;
+try {
+  ros2 = require("@foxglove/ros2");
+  rtps = require("@foxglove/rtps");
+  ({ UdpSocketNode: rtps.UdpSocketNode } = require("@foxglove/rtps/nodejs"));
+  rosmsg = require("@foxglove/rosmsg");
+  ({ MessageWriter } = require("@foxglove/rosmsg2-serialization"));
+  common = require("@foxglove/rosmsg-msgs-common").ros2humble;
+} catch (e) {
+  console.log(`FAIL: ${e.message}\n  install the pinned packages: scripts/setup (npm ci in tests/interop)`);
+  process.exit(1);
+}
+
+// ---- message definitions: the ROS 2 common ones plus ramp_msgs/*.msg ----
+const defs = { ...common };
+for (const f of fs.readdirSync(path.join(__dirname, "ramp_msgs/msg"))) {
+  const name = `ramp_msgs/${path.basename(f, ".msg")}`;
+  const text = fs.readFileSync(path.join(__dirname, "ramp_msgs/msg", f), "utf8");
+  const [d] = rosmsg.parse(text, { ros2: true, skipTypeFixup: true });
+  defs[name] = { ...d, name };
+}
+// The root type first, then every type it reaches (what MessageReader wants).
+function definition(root) {
+  const out = [], seen = new Set();
+  const visit = (name) => {
+    if (seen.has(name)) return;
+    const d = defs[name];
+    if (d == undefined) throw new Error(`no definition of ${name}`);
+    seen.add(name);
+    out.push(d);
+    for (const f of d.definitions) if (f.isComplex) visit(f.type);
+  };
+  visit(root);
+  return out;
+}
+
+// ---- loopback-only UDP ----
+let sendsRefused = 0;
+const loopbackSocket = async (options) => {
+  const s = await rtps.UdpSocketNode.Create(options);
+  const bind = s.bind.bind(s), send = s.send.bind(s);
+  s.bind = (o) => bind({ ...o, address: "127.0.0.1" });
+  s.addMembership = async () => {}; // no multicast group on any interface
+  s.send = async (data, offset, length, port, address) => {
+    if (!address.startsWith("127.")) {
+      ++sendsRefused; // the SPDP multicast announcement: loopback only
+      return;
+    }
+    await send(data, offset, length, port, address);
+  };
+  return s;
+};
+
+// ---- a ROS 2 publisher on @foxglove/rtps ----
+// A user writer, announced on the participant's PublicationsWriter exactly as
+// Participant.subscribe() announces a reader, and linked to every remote
+// reader of the same topic and type (the matching rtps does for readers).
+class RtpsPublisher {
+  constructor(participant, topic, dataType, key) {
+    this.p = participant;
+    this.topicName = `rt${topic}`;
+    this.typeName = dataType.replace(/^(\w+)\/msg\/(\w+)$/, "$1::msg::dds_::$2_");
+    this.msgWriter = new MessageWriter(definition(dataType.replace("/msg/", "/")));
+    const entityId = rtps.makeEntityId(key, rtps.EntityKind.AppdefWriterNoKey);
+    this.guid = rtps.makeGuid(participant.attributes.guidPrefix, entityId);
+    const attrs = {
+      guidPrefix: participant.attributes.guidPrefix,
+      entityId,
+      topicName: this.topicName,
+      typeName: this.typeName,
+      durability: rtps.Durability.Volatile,
+      reliability: { kind: rtps.Reliability.Reliable, maxBlockingTime: { sec: 0, nsec: 100e6 } },
+      history: { kind: rtps.HistoryKind.KeepLast, depth: 10 },
+      protocolVersion: participant.attributes.protocolVersion,
+      vendorId: participant.attributes.vendorId,
+    };
+    this.writer = new rtps.Writer(attrs);
+    this.matched = 0;
+    participant._writers.set(entityId, this.writer);
+    participant.on("discoveredSubscription", (r) => this.link(r));
+    this.announce(attrs);
+  }
+  announce(a) {
+    const pubs = this.p._writers.get(rtps.EntityIdBuiltin.PublicationsWriter);
+    const q = new rtps.Parameters();
+    q.topicName(a.topicName);
+    q.typeName(a.typeName);
+    q.durability(a.durability);
+    q.reliability(a.reliability);
+    q.history(a.history);
+    q.protocolVersion(a.protocolVersion);
+    q.vendorId(a.vendorId);
+    q.endpointGuid(this.guid);
+    q.adlinkEntityFactory(1);
+    q.finish();
+    pubs.history.set({
+      timestamp: { sec: 0, nsec: 0 },
+      kind: rtps.ChangeKind.Alive,
+      writerGuid: rtps.makeGuid(this.p.attributes.guidPrefix, rtps.EntityIdBuiltin.PublicationsWriter),
+      sequenceNumber: pubs.history.nextSequenceNum(),
+      data: q.data,
+      instanceHandle: this.guid,
+    });
+    void this.p.sendMetatrafficChanges(pubs);
+  }
+  link(reader) {
+    if (reader.topicName !== this.topicName || reader.typeName !== this.typeName) return;
+    const view = this.p._participants.get(reader.guidPrefix);
+    if (view == undefined) return;
+    const ids = view.localWriterIdToRemoteReaderIds.get(this.writer.attributes.entityId) ?? [];
+    if (!ids.includes(reader.entityId)) {
+      ids.push(reader.entityId);
+      ++this.matched;
+    }
+    view.localWriterIdToRemoteReaderIds.set(this.writer.attributes.entityId, ids);
+  }
+  publish(msg) {
+    const h = this.writer.history;
+    h.set({
+      timestamp: { sec: 0, nsec: 0 },
+      kind: rtps.ChangeKind.Alive,
+      writerGuid: this.guid,
+      sequenceNumber: h.nextSequenceNum(),
+      data: this.msgWriter.writeMessage(msg),
+      instanceHandle: this.guid,
+    });
+    void this.p.sendDefaultChanges(this.writer);
+  }
+}
+
+// ---- the run ----
+const domain = 200 + (process.pid % 30); // of its own, from the pid (ramp replay uses it too)
+const discoveryPort = 7400 + 250 * domain; // RTPS: PB + DG * domain + d0
+const work = fs.mkdtempSync(path.join(os.tmpdir(), "ramp-interop-"));
+let xml = fs.readFileSync(path.join(src, "config/cyclonedds-loopback.xml"), "utf8");
+xml = xml.replace('<Peer address="localhost"/>',
+                  `<Peer address="localhost"/>\n        <Peer address="127.0.0.1:${discoveryPort}"/>`);
+fs.writeFileSync(path.join(work, "cyclonedds.xml"), xml);
+let cfg = fs.readFileSync(path.join(src, "config/sim.yaml"), "utf8");
+for (const [from, to] of [["  domain_id: 0", `  domain_id: ${domain}`],
+                          ["  samples: 8192", "  samples: 1024"],      // light: a shared machine
+                          ["  slice_deg: 90.0", "  slice_deg: 30.0"]]) { // slices inside lidar_timeout_s
+  if (!cfg.includes(from)) fail(`config/sim.yaml has no '${from}'`);
+  cfg = cfg.replace(from, to);
+}
+fs.writeFileSync(path.join(work, "sim.yaml"), cfg);
+const resolution_m = Number(/resolution_m:\s*([0-9.]+)/.exec(cfg)[1]);
+const size_m = Number(/size_m:\s*([0-9.]+)/.exec(cfg)[1]);
+
+const failures = [];
+function check(ok, what) {
+  console.log(`${ok ? "ok  " : "FAIL"} ${what}`);
+  if (!ok) failures.push(what);
+}
+function fail(what) {
+  console.log(`FAIL: ${what}`);
+  process.exit(1);
+}
+
+const got = { maps: [], plans: [], statuses: [], diagnostics: [] };
+const counter = (s, name) => s.counters.find((c) => c.name === name)?.value;
+const last = (a) => a[a.length - 1];
+
+async function main() {
+  const node = new ros2.RosNode({
+    name: "ramp_interop",
+    domainId: domain,
+    addresses: ["127.0.0.1"],
+    udpSocketCreate: loopbackSocket,
+    log: process.env.RAMP_INTEROP_DEBUG ? console : undefined, // rtps's own trace
+  });
+  await node.start();
+  const participant = node._participant;
+  for (const [topic, type, into] of [["/ramp/map", "nav_msgs/msg/OccupancyGrid", got.maps],
+                                     ["/ramp/plan", "nav_msgs/msg/Path", got.plans],
+                                     ["/ramp/status", "ramp_msgs/msg/Status", got.statuses],
+                                     ["/diagnostics", "diagnostic_msgs/msg/DiagnosticArray", got.diagnostics]]) {
+    node.subscribe({ topic, dataType: type, msgDefinition: definition(type.replace("/msg/", "/")) })
+        .on("message", (_t, msg) => into.push(msg));
+  }
+  const odomPub = new RtpsPublisher(participant, "/odom", "nav_msgs/msg/Odometry", 1001);
+  const goalPub = new RtpsPublisher(participant, "/goal_pose", "geometry_msgs/msg/PoseStamped", 1002);
+
+  // 0.04 x real time: the 0.4 s capture lasts about 10 s; stopped once done.
+  const child = spawn(ramp, ["replay", "--config", path.join(work, "sim.yaml"), "--pcap", pcap,
+                             "--sensor", "vlp16", "--rate", "0.04", "--status-period-s", "0"],
+                      { env: { ...process.env, CYCLONEDDS_URI: `file://${path.join(work, "cyclonedds.xml")}` } });
+  let stdout = "", stderr = "", exitCode = null;
+  child.stdout.on("data", (d) => (stdout += d));
+  child.stderr.on("data", (d) => (stderr += d));
+  const exited = new Promise((resolve) => child.on("exit", (code) => resolve((exitCode = code))));
+
+  // The script's phases, one step per 50 ms tick (20 Hz odometry).
+  const published = []; // {stamp_s, x_m, y_m}
+  const kPoses = 40;
+  let phase = "handshake", settleUntil = 0, baseAccepted = 0, t = 0, stamp_s = 0;
+  const odometry = (x_m, y_m) => {
+    const s = last(got.statuses);
+    stamp_s = Math.max(stamp_s + 1e-3, s.lidar_stamp_s); // the LiDAR's clock, as a simulator would
+    const sec = Math.floor(stamp_s), nanosec = Math.round((stamp_s - sec) * 1e9);
+    odomPub.publish({
+      header: { stamp: { sec, nanosec }, frame_id: "odom" },
+      child_frame_id: "base_link",
+      pose: { pose: { position: { x: x_m, y: y_m, z: 0 }, orientation: { x: 0, y: 0, z: 0, w: 1 } },
+              covariance: new Float64Array(36) },
+      twist: { twist: { linear: { x: 0, y: 0, z: 0 }, angular: { x: 0, y: 0, z: 0 } },
+               covariance: new Float64Array(36) },
+    });
+    published.push({ stamp_s: sec + nanosec * 1e-9, x_m, y_m });
+  };
+  const goal = (frame_id, x_m) => goalPub.publish({
+    header: { stamp: { sec: 0, nanosec: 0 }, frame_id },
+    pose: { position: { x: x_m, y: 0, z: 0 }, orientation: { x: 0, y: 0, z: 0, w: 1 } },
+  });
+  const deadline = Date.now() + 45000;
+  while (Date.now() < deadline && exitCode === null && phase !== "done") {
+    await new Promise((r) => setTimeout(r, 50));
+    ++t;
+    const s = last(got.statuses);
+    if (s == undefined || s.lidar_stamp_s <= 0 || odomPub.matched === 0) continue;
+    if (phase === "handshake") {
+      // Until ramp has taken one sample: both sides have matched.
+      if ((counter(s, "odom.accepted") ?? 0n) > 0n) {
+        phase = "settle";
+        settleUntil = got.statuses.length + 2;
+      } else if (t % 4 === 0) {
+        odometry(0.5, 0.0);
+      }
+    } else if (phase === "settle") {
+      // Nothing sent: two statuses later the count is final.
+      if (got.statuses.length >= settleUntil) {
+        baseAccepted = counter(s, "odom.accepted");
+        phase = "poses";
+        goal("map", 8.0); // the wrong frame: refused, with a reason
+      }
+    } else if (phase === "poses") {
+      const k = published.length;
+      odometry(0.5 + 0.01 * k, 0.002 * k); // each pose distinct
+      if (published.length % 10 === 0 && goalPub.matched > 0 && s.goal_rejection !== "") goal("odom", 8.0);
+      if (published.filter((p) => p.x_m !== 0.5).length >= kPoses) phase = "drain";
+    } else if (phase === "drain") {
+      const want = baseAccepted + BigInt(kPoses);
+      // The control cycle's pose trails the input by up to a cycle: wait for both.
+      if (counter(s, "odom.accepted") === want && s.x_m === last(published).x_m &&
+          s.goal_active && got.plans.length > 0 &&
+          got.maps.length > 0 && got.diagnostics.length > 0) {
+        phase = "done";
+      }
+    }
+  }
+  if (exitCode === null) child.kill("SIGINT");
+  await exited;
+  await node.shutdown();
+  report(published, baseAccepted, kPoses, stdout, stderr, exitCode, phase);
+}
+
+function report(published, baseAccepted, kPoses, stdout, stderr, exitCode, phase) {
+  const poses = published.filter((p) => p.x_m !== 0.5);
+  const lastPose = last(poses);
+  console.log(`phase reached: ${phase}; received ${got.maps.length} maps, ${got.plans.length} plans, ` +
+              `${got.statuses.length} statuses, ${got.diagnostics.length} diagnostics; ` +
+              `published ${published.length} odometry samples; ${sendsRefused} non-loopback sends refused`);
+  check(exitCode === 0, `ramp replay exited 0 after SIGINT (got ${exitCode})`);
+
+  // Map: geometry from the config, ROS occupancy values, cross-checked with
+  // the binary's own counters.
+  const m = last(got.maps);
+  check(m != undefined, "an OccupancyGrid arrived on /ramp/map");
+  if (m != undefined) {
+    const cells = Math.round(size_m / resolution_m);
+    check(m.header.frame_id === "odom", `map frame_id odom (${m.header.frame_id})`);
+    check(Math.abs(m.info.resolution - resolution_m) < 1e-6 && m.info.width === cells &&
+          m.info.height === cells && m.data.length === cells * cells,
+          `map ${m.info.width} x ${m.info.height} at ${m.info.resolution} m = map.size_m / resolution_m`);
+    const hist = { "-1": 0, 0: 0, 100: 0, other: 0 };
+    for (const v of m.data) hist[v in hist ? v : "other"]++;
+    check(hist.other === 0 && hist[0] > 0 && hist[-1] > 0,
+          `map cells are -1/0/100 only: ${hist[-1]} unknown, ${hist[0]} free, ${hist[100]} occupied`);
+  }
+  // Status: the published inputs acted on, and consistent with the rest.
+  const s = last(got.statuses);
+  check(s != undefined, "a ramp_msgs/Status arrived on /ramp/status");
+  if (s == undefined) return finish(stdout, stderr);
+  const accepted = counter(s, "odom.accepted");
+  check(accepted === baseAccepted + BigInt(kPoses),
+        `status odom.accepted ${accepted} = ${baseAccepted} (handshake) + ${kPoses} published poses`);
+  const rejected = s.counters.filter((c) => c.name.startsWith("odom.") && c.name !== "odom.accepted" && c.value > 0n);
+  check(rejected.length === 0, `no odometry sample rejected (${rejected.map((c) => c.name).join(", ")})`);
+  check(lastPose != undefined && s.x_m === lastPose.x_m && s.y_m === lastPose.y_m &&
+        Math.abs(s.odom_stamp_s - lastPose.stamp_s) < 1e-6,
+        `status pose (${s.x_m}, ${s.y_m}) at ${s.odom_stamp_s} s is the last published pose`);
+  // Every status after the first accepted sample shows a published pose (the
+  // control cycle's, x/y) and a published stamp (the input's newest; the two
+  // may be a sample apart).
+  const poseKeys = new Set(published.map((p) => `${p.x_m},${p.y_m}`));
+  const stampKeys = new Set(published.map((p) => p.stamp_s.toFixed(6)));
+  const foreign = got.statuses.filter((x) => (counter(x, "odom.accepted") ?? 0n) > 0n &&
+      (!poseKeys.has(`${x.x_m},${x.y_m}`) || !stampKeys.has(x.odom_stamp_s.toFixed(6))));
+  check(foreign.length === 0, `every status pose and odometry stamp is a published one (${foreign.length} not` +
+        `${foreign.map((x) => `: (${x.x_m}, ${x.y_m}) at ${x.odom_stamp_s}`).join("")})`);
+  const refused = got.statuses.find((x) => x.goal_rejection !== "");
+  check(refused != undefined && refused.goal_rejection === "wrong frame" &&
+        counter(s, "goal.wrong frame") === 1n,
+        `the goal in frame 'map' was refused: "${refused?.goal_rejection}"`);
+  check(s.goal_active && s.goal_x_m === 8.0 && s.goal_y_m === 0.0,
+        `status shows the published goal (${s.goal_active}, ${s.goal_x_m}, ${s.goal_y_m})`);
+  check(counter(s, "dds.maps_written") >= BigInt(got.maps.length),
+        `dds.maps_written ${counter(s, "dds.maps_written")} >= maps received ${got.maps.length}`);
+  // Plan: odom frame, starts at a pose ramp was given.
+  check(got.plans.length > 0 && got.plans.every((p) => p.header.frame_id === "odom" && p.poses.length > 1),
+        `${got.plans.length} Paths in odom with more than one pose`);
+  const starts = got.plans.map((p) => p.poses[0].pose.position);
+  const xs = new Set(published.map((p) => p.x_m));
+  check(starts.some((p) => xs.has(p.x)),
+        "a plan starts at a published odometry pose");
+  // Diagnostics: one status per component, ROS levels, the goal's refusal.
+  const d = last(got.diagnostics);
+  check(d != undefined && d.status.length >= 5 && d.status.every((c) => c.level <= 3 && c.hardware_id === "ramp"),
+        `DiagnosticArray of ${d?.status.length} components, levels OK..STALE, hardware_id ramp`);
+  check(d != undefined && d.status.map((c) => c.name).join(",") === got.diagnostics[0].status.map((c) => c.name).join(","),
+        `the same components every time: ${d?.status.map((c) => c.name).join(", ")}`);
+  // The final report (stdout) counts at least what the last status did.
+  const cycles = Number(/control: (\d+) cycles/.exec(stdout)?.[1]);
+  const plans = Number(/planner: (\d+) plans/.exec(stdout)?.[1]);
+  check(cycles >= Number(counter(s, "control.cycles")) && Number(counter(s, "control.cycles")) > 0,
+        `final report ${cycles} control cycles >= last status ${counter(s, "control.cycles")}`);
+  check(plans >= Number(counter(s, "control.plans")) && got.plans.length <= plans,
+        `final report ${plans} plans >= last status ${counter(s, "control.plans")} and >= Paths received ${got.plans.length}`);
+  finish(stdout, stderr);
+}
+
+function finish(stdout, stderr) {
+  fs.rmSync(work, { recursive: true, force: true });
+  if (failures.length > 0) {
+    console.log(`--- ramp stdout\n${stdout}--- ramp stderr\n${stderr}`);
+    console.log(`${failures.length} check(s) failed`);
+    process.exit(1);
+  }
+  console.log("PASS: ramp and @foxglove/ros2 interoperate on loopback");
+  process.exit(0);
+}
+
+main().catch((e) => {
+  console.log(`FAIL: ${e.stack}`);
+  process.exit(1);
+});

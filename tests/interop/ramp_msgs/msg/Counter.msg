@@ -1,0 +1,3 @@
+string name
+string unit
+uint64 value
