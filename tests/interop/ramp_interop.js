@@ -11,7 +11,9 @@
 //     wrong frame is refused with a reason).
 // @foxglove/ros2 1.0.8 only subscribes; the publishers are @foxglove/rtps
 // writers announced through the participant's own discovery writer (see
-// RtpsPublisher), with CDR from @foxglove/rosmsg2-serialization.
+// RtpsPublisher), with CDR from @foxglove/rosmsg2-serialization. The common
+// message definitions are @foxglove/rosmsg-msgs-common's; ramp_msgs' are read
+// from app/dds/idl/ramp_msgs.idl (one description, the one ramp is built from).
 //
 // Loopback only: every socket of the JS participant is bound to 127.0.0.1,
 // joins no multicast group and may send only to 127.0.0.0/8 (anything else is
@@ -34,12 +36,11 @@ if (!fs.existsSync(pcap)) {
   console.log(`SKIP: ${pcap} absent (the shared captures are not checked out)`);
   process.exit(77);
 }
-let ros2, rtps, rosmsg, MessageWriter, common;
+let ros2, rtps, MessageWriter, common;
 try {
   ros2 = require("@foxglove/ros2");
   rtps = require("@foxglove/rtps");
   ({ UdpSocketNode: rtps.UdpSocketNode } = require("@foxglove/rtps/nodejs"));
-  rosmsg = require("@foxglove/rosmsg");
   ({ MessageWriter } = require("@foxglove/rosmsg2-serialization"));
   common = require("@foxglove/rosmsg-msgs-common").ros2humble;
 } catch (e) {
@@ -47,14 +48,28 @@ try {
   process.exit(1);
 }
 
-// ---- message definitions: the ROS 2 common ones plus ramp_msgs/*.msg ----
+// ---- message definitions: the ROS 2 common ones, and ramp_msgs read from
+// the IDL the binary was built from (app/dds/idl/ramp_msgs.idl: @final
+// structs of primitives, strings, nested types and unbounded sequences). ----
 const defs = { ...common };
-for (const f of fs.readdirSync(path.join(__dirname, "ramp_msgs/msg"))) {
-  const name = `ramp_msgs/${path.basename(f, ".msg")}`;
-  const text = fs.readFileSync(path.join(__dirname, "ramp_msgs/msg", f), "utf8");
-  const [d] = rosmsg.parse(text, { ros2: true, skipTypeFixup: true });
-  defs[name] = { ...d, name };
+const kIdlPrimitive = { boolean: "bool", octet: "uint8", double: "float64", float: "float32" };
+function rosType(idl) {
+  const nested = /^(\w+)::msg::dds_::(\w+)_$/.exec(idl);
+  if (nested) return { type: `${nested[1]}/${nested[2]}`, isComplex: true };
+  return { type: kIdlPrimitive[idl] ?? idl, isComplex: false };
 }
+function readIdl(file) {
+  const text = fs.readFileSync(file, "utf8").replace(/\/\/[^\n]*/g, "");
+  const pkg = /module\s+(\w+)\s*\{\s*module\s+msg/.exec(text)[1];
+  for (const [, name, body] of text.matchAll(/@final\s+struct\s+(\w+)_\s*\{([^}]*)\}/g)) {
+    const definitions = [];
+    for (const [, seq, scalar, field] of body.matchAll(/(?:sequence<\s*([\w:]+)\s*>|([\w:]+))\s+(\w+)\s*;/g)) {
+      definitions.push({ name: field, ...rosType(seq ?? scalar), isArray: seq != undefined });
+    }
+    defs[`${pkg}/${name}`] = { name: `${pkg}/${name}`, definitions };
+  }
+}
+readIdl(path.join(src, "app/dds/idl/ramp_msgs.idl"));
 // The root type first, then every type it reaches (what MessageReader wants).
 function definition(root) {
   const out = [], seen = new Set();
@@ -88,6 +103,10 @@ const loopbackSocket = async (options) => {
 };
 
 // ---- a ROS 2 publisher on @foxglove/rtps ----
+const now = () => {
+  const ms = Date.now();
+  return { sec: Math.floor(ms / 1000), nsec: (ms % 1000) * 1e6 };
+};
 // A user writer, announced on the participant's PublicationsWriter exactly as
 // Participant.subscribe() announces a reader, and linked to every remote
 // reader of the same topic and type (the matching rtps does for readers).
@@ -130,7 +149,7 @@ class RtpsPublisher {
     q.adlinkEntityFactory(1);
     q.finish();
     pubs.history.set({
-      timestamp: { sec: 0, nsec: 0 },
+      timestamp: now(),
       kind: rtps.ChangeKind.Alive,
       writerGuid: rtps.makeGuid(this.p.attributes.guidPrefix, rtps.EntityIdBuiltin.PublicationsWriter),
       sequenceNumber: pubs.history.nextSequenceNum(),
@@ -153,7 +172,7 @@ class RtpsPublisher {
   publish(msg) {
     const h = this.writer.history;
     h.set({
-      timestamp: { sec: 0, nsec: 0 },
+      timestamp: now(),
       kind: rtps.ChangeKind.Alive,
       writerGuid: this.guid,
       sequenceNumber: h.nextSequenceNum(),

@@ -1,3 +1,0 @@
-string name
-string unit
-uint64 value
