@@ -214,6 +214,7 @@ function fail(what) {
 
 const got = { maps: [], plans: [], statuses: [], diagnostics: [] };
 const counter = (s, name) => s.counters.find((c) => c.name === name)?.value;
+const ns = (t) => BigInt(t.sec) * 1000000000n + BigInt(t.nsec ?? t.nanosec); // "time" decodes as nsec
 const last = (a) => a[a.length - 1];
 
 async function main() {
@@ -236,9 +237,10 @@ async function main() {
   const odomPub = new RtpsPublisher(participant, "/odom", "nav_msgs/msg/Odometry", 1001);
   const goalPub = new RtpsPublisher(participant, "/goal_pose", "geometry_msgs/msg/PoseStamped", 1002);
 
-  // 0.04 x real time: the 0.4 s capture lasts about 10 s; stopped once done.
+  // 0.03 x real time: the 0.4 s capture lasts about 13 s (margin for a loaded
+  // machine); stopped as soon as every check has its data (about 6 s).
   const child = spawn(ramp, ["replay", "--config", path.join(work, "sim.yaml"), "--pcap", pcap,
-                             "--sensor", "vlp16", "--rate", "0.04", "--status-period-s", "0"],
+                             "--sensor", "vlp16", "--rate", "0.03", "--status-period-s", "0"],
                       { env: { ...process.env, CYCLONEDDS_URI: `file://${path.join(work, "cyclonedds.xml")}` } });
   let stdout = "", stderr = "", exitCode = null;
   child.stdout.on("data", (d) => (stdout += d));
@@ -359,8 +361,13 @@ function report(published, baseAccepted, kPoses, stdout, stderr, exitCode, phase
         `the goal in frame 'map' was refused: "${refused?.goal_rejection}"`);
   check(s.goal_active && s.goal_x_m === 8.0 && s.goal_y_m === 0.0,
         `status shows the published goal (${s.goal_active}, ${s.goal_x_m}, ${s.goal_y_m})`);
-  check(counter(s, "dds.maps_written") >= BigInt(got.maps.length),
-        `dds.maps_written ${counter(s, "dds.maps_written")} >= maps received ${got.maps.length}`);
+  // Maps stamped no later than the status were written before it was built
+  // (one telemetry thread, one clock): the status counted each of them.
+  // Distinct stamps: @foxglove/rtps hands a retransmitted sample on again.
+  const before = new Set(got.maps.map((x) => ns(x.header.stamp))
+                                 .filter((t) => t <= ns(s.header.stamp))).size;
+  check(before > 0 && counter(s, "dds.maps_written") >= BigInt(before),
+        `dds.maps_written ${counter(s, "dds.maps_written")} >= ${before} maps received stamped before the last status`);
   // Plan: odom frame, starts at a pose ramp was given.
   check(got.plans.length > 0 && got.plans.every((p) => p.header.frame_id === "odom" && p.poses.length > 1),
         `${got.plans.length} Paths in odom with more than one pose`);
@@ -379,8 +386,9 @@ function report(published, baseAccepted, kPoses, stdout, stderr, exitCode, phase
   const plans = Number(/planner: (\d+) plans/.exec(stdout)?.[1]);
   check(cycles >= Number(counter(s, "control.cycles")) && Number(counter(s, "control.cycles")) > 0,
         `final report ${cycles} control cycles >= last status ${counter(s, "control.cycles")}`);
-  check(plans >= Number(counter(s, "control.plans")) && got.plans.length <= plans,
-        `final report ${plans} plans >= last status ${counter(s, "control.plans")} and >= Paths received ${got.plans.length}`);
+  const distinctPlans = new Set(got.plans.map((p) => ns(p.header.stamp))).size;
+  check(plans >= Number(counter(s, "control.plans")) && distinctPlans <= plans,
+        `final report ${plans} plans >= last status ${counter(s, "control.plans")} and >= distinct Paths received ${distinctPlans}`);
   finish(stdout, stderr);
 }
 
