@@ -1,12 +1,10 @@
 // ramp decode: decode a LiDAR capture into one binary PCD per scan.
 #include <cstdio>
-#include <cstdlib>
-#include <cstring>
 #include <exception>
 #include <filesystem>
 #include <string>
-#include <string_view>
 
+#include "app/cli/arg_parse.hpp"
 #include "app/cli/commands.hpp"
 #include "app/io/pcd_writer.hpp"
 #include "ramp/hal/lidar/lidar_driver.hpp"
@@ -14,12 +12,6 @@
 
 namespace ramp::app {
 namespace {
-
-constexpr const char* kUsage =
-    "usage: ramp decode --pcap FILE --sensor vlp16|vlp32c|hdl32e|ouster\n"
-    "                   [--calib FILE | --metadata FILE] [--cut-deg A]\n"
-    "                   [--min-range M] [--max-range M] [--port P] [--no-product-check]\n"
-    "                   --out DIR\n";
 
 struct Writer : hal::LidarConsumer {
   std::string dir;
@@ -50,54 +42,35 @@ int cmd_decode(int argc, char** argv) {
   p.max_range_m = 300.0;
   std::string sensor, out;
   int port = 0;
-  for (int i = 1; i < argc; ++i) {
-    const std::string_view a = argv[i];
-    auto value = [&]() -> const char* {
-      if (i + 1 >= argc) {
-        std::fprintf(stderr, "ramp decode: %s needs a value\n%s", argv[i], kUsage);
-        std::exit(2);
-      }
-      return argv[++i];
-    };
-    if (a == "--pcap")
-      p.pcap_file = value();
-    else if (a == "--sensor")
-      sensor = value();
-    else if (a == "--calib")
-      p.calibration_file = value();
-    else if (a == "--metadata")
-      p.metadata_file = value();
-    else if (a == "--cut-deg")
-      p.cut_angle_deg = std::atof(value());
-    else if (a == "--min-range")
-      p.min_range_m = std::atof(value());
-    else if (a == "--max-range")
-      p.max_range_m = std::atof(value());
-    else if (a == "--port")
-      port = std::atoi(value());
-    else if (a == "--no-product-check")
-      p.check_product_byte = false;
-    else if (a == "--out")
-      out = value();
-    else if (a == "--help" || a == "-h") {
-      std::printf("%s", kUsage);
-      return 0;
-    } else {
-      std::fprintf(stderr, "ramp decode: unknown argument %s\n%s", argv[i], kUsage);
-      return 2;
-    }
-  }
-  bool known = false;
-  for (const auto& [name, model] : hal::kLidarModelNames) {
-    if (name == sensor) {
-      p.model = model;
-      known = true;
-    }
-  }
-  if (p.pcap_file.empty() || out.empty() || !known) {
-    std::fprintf(stderr, "%s", kUsage);
-    return 2;
-  }
+  CLI::App app("Decode a LiDAR capture into one binary PCD per scan (x y z intensity ring time).",
+               "ramp decode");
+  setup_command(app);
+  app.add_option("--pcap", p.pcap_file, "the capture")->required()->type_name("FILE");
+  add_choice(
+      app, "--sensor", choice_names(hal::kLidarModelNames),
+      [&](std::size_t i) {
+        sensor = std::string(hal::kLidarModelNames[i].first);
+        p.model = hal::kLidarModelNames[i].second;
+      },
+      "the sensor's model")
+      ->required();
+  app.add_option("--calib", p.calibration_file, "Velodyne calibration file")->type_name("FILE");
+  app.add_option("--metadata", p.metadata_file, "Ouster metadata JSON")->type_name("FILE");
+  add_number(app, "--cut-deg", p.cut_angle_deg, NumberRange{.lo = 0.0, .hi = 360.0},
+             "azimuth where one scan ends (deg)")
+      ->type_name("A");
+  add_number(app, "--min-range", p.min_range_m, kNonNegative, "nearer returns are dropped (m)")
+      ->type_name("M");
+  add_number(app, "--max-range", p.max_range_m, kPositive, "farther returns are dropped (m)")
+      ->type_name("M");
+  add_integer(app, "--port", port, 0, 65535,
+              "UDP data port in the capture (0: the model's, 2368 or Ouster's 7502)")
+      ->type_name("P");
+  app.add_flag_callback(
+      "--no-product-check", [&p] { p.check_product_byte = false; },
+      "decode packets whose product byte / profile names another model");
+  app.add_option("--out", out, "directory for scan_NNNN.pcd")->required()->type_name("DIR");
+  if (const auto rc = parse_command_line(app, argc, argv)) return *rc;
   if (p.model == hal::LidarModel::kOuster) {
     p.data_port = port != 0 ? port : 7502;
     p.position_port = 7503;

@@ -1,12 +1,11 @@
 // `ramp map`: one scan through the mapping core (the same code as the robot),
 // written as a map directory; with --labels, the ground classifier's score.
+#include <array>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
-#include <cstring>
 #include <exception>
+#include <optional>
 #include <string>
-#include <string_view>
 
 #include "app/cli/arg_parse.hpp"
 #include "app/cli/commands.hpp"
@@ -18,19 +17,6 @@
 
 namespace ramp::app {
 namespace {
-
-constexpr const char* kUsage =
-    "usage: ramp map --cloud FILE [--labels FILE] [--pose x,y,z,roll,pitch,yaw]\n"
-    "                [--method inflation|raytrace] [--config FILE] --out DIR\n"
-    "  FILE: KITTI .bin (float32 x y z intensity) or .pcd. --pose: the sensor in odom\n"
-    "  (m, rad; default 0,0,0,0,0,0). Writes DIR/map.pgm, map.yaml, elevation.npy,\n"
-    "  slope.npy, ascent_yaw.npy, ground_mask.npy and map.png. With --labels\n"
-    "  (SemanticKITTI .label), prints ground precision, recall and F1.\n";
-
-int usage_error(const char* why) {
-  std::fprintf(stderr, "ramp map: %s\n%s", why, kUsage);
-  return 2;
-}
 
 // Ground cells and the height of the tallest obstacle return per exported cell.
 MapOverlay make_overlay(const core::RollingTerrainMap& map, const core::TerrainMap& tm) {
@@ -65,43 +51,32 @@ MapOverlay make_overlay(const core::RollingTerrainMap& map, const core::TerrainM
 }  // namespace
 
 int cmd_map(int argc, char** argv) {
-  std::string cloud, labels, config, out, method;
-  double pose[6] = {0, 0, 0, 0, 0, 0};
-  for (int i = 1; i < argc; ++i) {
-    const std::string_view a = argv[i];
-    if (a == "--help" || a == "-h") {
-      std::printf("%s", kUsage);
-      return 0;
-    }
-    if (i + 1 >= argc) return usage_error("every option takes a value");
-    const char* value = argv[++i];
-    if (a == "--cloud") {
-      cloud = value;
-    } else if (a == "--labels") {
-      labels = value;
-    } else if (a == "--config") {
-      config = value;
-    } else if (a == "--out") {
-      out = value;
-    } else if (a == "--method") {
-      method = value;
-    } else if (a == "--pose") {
-      if (!parse_number_list(value, pose, 6)) return usage_error("--pose wants x,y,z,roll,pitch,yaw");
-    } else {
-      return usage_error("unknown option");
-    }
-  }
-  if (cloud.empty() || out.empty()) return usage_error("--cloud and --out are required");
+  std::string cloud, labels, config, out;
+  std::optional<core::MapMethod> method;
+  std::array<double, 6> pose{};
+  CLI::App app(
+      "One scan through the mapping core (the same code as the robot), written as a map "
+      "directory: DIR/map.pgm, map.yaml, elevation.npy, slope.npy, ascent_yaw.npy, "
+      "ground_mask.npy and map.png. With --labels, prints ground precision, recall and F1.",
+      "ramp map");
+  setup_command(app);
+  app.add_option("--cloud", cloud, "KITTI .bin (float32 x y z intensity) or .pcd")
+      ->required()
+      ->type_name("FILE");
+  app.add_option("--labels", labels, "SemanticKITTI .label of the cloud: score the ground")
+      ->type_name("FILE");
+  add_number_list(app, "--pose", pose, {"x", "y", "z", "roll", "pitch", "yaw"},
+                  "the sensor in odom (m, rad)")
+      ->default_str("0,0,0,0,0,0");
+  add_choice(app, "--method", method, core::kMapMethodNames,
+             "mapping method (default: map.method of the config)");
+  app.add_option("--config", config, "configuration whose map section is used")->type_name("FILE");
+  app.add_option("--out", out, "the map directory to write")->required()->type_name("DIR");
+  if (const auto rc = parse_command_line(app, argc, argv)) return *rc;
   try {
     core::MapParams params =
         config.empty() ? default_settings().map : load_settings_file(config).map;
-    if (method == "inflation") {
-      params.method = core::MapMethod::kInflation;
-    } else if (method == "raytrace") {
-      params.method = core::MapMethod::kRaytrace;
-    } else if (!method.empty()) {
-      return usage_error("--method is inflation or raytrace");
-    }
+    if (method) params.method = *method;
     const auto points = read_cloud(cloud);
     core::RollingTerrainMap map(params);
     core::StampedPose sp;

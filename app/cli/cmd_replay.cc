@@ -5,14 +5,12 @@
 #include <string>
 
 #include "app/cli/commands.hpp"
+#include "app/cli/run_args.hpp"
 #include "app/cli/run_options.hpp"
+#include "app/config/settings.hpp"
+#include "ramp/hal/lidar/lidar_params.hpp"
 
 namespace ramp::app {
-
-bool parse_run_args(int argc, char** argv, RunArgs& args,
-                    bool (*extra)(const std::string&, const char*, void*), void* ctx);
-std::optional<Settings> load_for_run(const RunArgs& args);
-
 namespace {
 
 struct ReplayArgs {
@@ -21,32 +19,26 @@ struct ReplayArgs {
   bool rate_set = false;
 };
 
-bool parse_replay_arg(const std::string& a, const char* v, void* ctx) {
-  auto& r = *static_cast<ReplayArgs*>(ctx);
-  if (a == "--pcap") {
-    r.pcap = v;
-  } else if (a == "--sensor") {
-    r.sensor = v;
-  } else if (a == "--calib") {
-    r.calib = v;
-  } else if (a == "--metadata") {
-    r.metadata = v;
-  } else if (a == "--rate") {
-    r.rate = std::atof(v);
-    r.rate_set = true;
-  } else {
-    return false;
-  }
-  return true;
-}
-
-int usage() {
-  std::fprintf(stderr,
-               "usage: ramp replay --config FILE --pcap FILE [--sensor vlp16|vlp32c|hdl32e|ouster]\n"
-               "                   [--calib FILE | --metadata FILE] [--rate R (0: as fast as "
-               "possible)]\n"
-               "                   [--goal X,Y] [--static-pose X,Y,YAW] [--can] [--duration-s S]\n");
-  return 2;
+void add_replay_options(CLI::App& app, ReplayArgs& r) {
+  app.add_option("--pcap", r.pcap, "the LiDAR recording, in place of the UDP stream")
+      ->required()
+      ->type_name("FILE");
+  add_choice(
+      app, "--sensor", choice_names(hal::kLidarModelNames),
+      [&r](std::size_t i) { r.sensor = std::string(hal::kLidarModelNames[i].first); },
+      "the recorded sensor's model (default: lidar.model of the config)");
+  app.add_option("--calib", r.calib, "Velodyne calibration file (lidar.calibration_file)")
+      ->type_name("FILE");
+  app.add_option("--metadata", r.metadata, "Ouster metadata JSON (lidar.metadata_file)")
+      ->type_name("FILE");
+  add_number(
+      app, "--rate",
+      [&r](double v) {
+        r.rate = v;
+        r.rate_set = true;
+      },
+      kNonNegative, "replay speed, 1: as recorded, 0: as fast as possible (lidar.replay_rate)")
+      ->type_name("R");
 }
 
 }  // namespace
@@ -55,19 +47,17 @@ int cmd_replay(int argc, char** argv) {
   RunArgs args;
   ReplayArgs replay;
   args.stack.use_can = false;  // a recording has no drives; --can to talk to a bench anyway
-  std::vector<char*> rest;
-  for (int i = 0; i < argc; ++i) {
-    if (std::string(argv[i]) == "--can") {
-      args.stack.use_can = true;
-    } else {
-      rest.push_back(argv[i]);
-    }
-  }
-  if (!parse_run_args(static_cast<int>(rest.size()), rest.data(), args, parse_replay_arg,
-                      &replay) ||
-      replay.pcap.empty()) {
-    return usage();
-  }
+  CLI::App app(
+      "The whole stack on a LiDAR recording: the pcap takes the place of the LiDAR's "
+      "UDP stream (same driver, same threads); the robot is parked at --static-pose "
+      "(default the origin) unless odometry arrives.",
+      "ramp replay");
+  setup_command(app);
+  add_run_options(app, args);
+  add_replay_options(app, replay);
+  app.add_flag("--can,!--no-can", args.stack.use_can,
+               "send the wheel commands on CAN (a bench); default: computed and counted only");
+  if (const auto rc = parse_command_line(app, argc, argv)) return *rc;
   if (!args.stack.static_pose) args.stack.static_pose = PlanarPose{};
   // The command line overrides the file, through the same validation.
   std::string overrides = "lidar:\n  source: pcap\n  pcap_file: \"" + replay.pcap + "\"\n";

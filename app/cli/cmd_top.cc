@@ -11,6 +11,7 @@
 #include <string>
 #include <thread>
 
+#include "app/cli/arg_parse.hpp"
 #include "app/cli/commands.hpp"
 #include "app/config/settings.hpp"
 #include "app/dds/dds_entities.hpp"
@@ -19,13 +20,6 @@
 
 namespace ramp::app {
 namespace {
-
-int usage() {
-  std::fprintf(stderr,
-               "usage: ramp top [--config FILE] [--period-s S] [--once [--timeout-s S]]\n"
-               "  q or Ctrl-C quits; --once prints one frame once a status arrives\n");
-  return 2;
-}
 
 // The newest sample of one reader, kept in our own memory (Cyclone reuses
 // the strings and sequences of a sample it deserialises into).
@@ -95,25 +89,18 @@ int cmd_top(int argc, char** argv) {
   std::string config;
   double period_s = 0.25, timeout_s = 10.0;
   bool once = false;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    const char* v = i + 1 < argc ? argv[i + 1] : nullptr;
-    if (a == "--once") {
-      once = true;
-    } else if (a == "--config" && v != nullptr) {
-      config = v;
-      ++i;
-    } else if (a == "--period-s" && v != nullptr) {
-      period_s = std::atof(v);
-      ++i;
-    } else if (a == "--timeout-s" && v != nullptr) {
-      timeout_s = std::atof(v);
-      ++i;
-    } else {
-      return usage();
-    }
-  }
-  if (!(period_s > 0.0)) return usage();
+  CLI::App app(
+      "A live terminal view of a running ramp over DDS (status, map, plan), usable over "
+      "ssh; q or Ctrl-C quits. Exit 1 with --once when no status arrived in time.",
+      "ramp top");
+  setup_command(app);
+  app.add_option("--config", config, "configuration whose dds section (domain, topics) is used")
+      ->type_name("FILE");
+  add_number(app, "--period-s", period_s, kPositive, "seconds between refreshes")->type_name("S");
+  app.add_flag("--once", once, "print one frame once a status arrives (for scripts), then exit");
+  add_number(app, "--timeout-s", timeout_s, kNonNegative, "how long --once waits for a status")
+      ->type_name("S");
+  if (const auto rc = parse_command_line(app, argc, argv)) return *rc;
   try {
     const Settings s = config.empty() ? default_settings() : load_settings_file(config);
     const char* env = std::getenv("CYCLONEDDS_URI");

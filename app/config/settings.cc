@@ -58,15 +58,15 @@ ConfigError::ConfigError(std::vector<std::string> problems)
       }()),
       problems_(std::move(problems)) {}
 
-void apply_presets(Settings& s);  // app/config/presets.cc
-
-Settings default_settings() {
+Settings default_settings(std::optional<core::Pipeline> pipeline) {
   Settings s;
+  if (pipeline) s.planner.pipeline = *pipeline;
   apply_presets(s);
   return s;
 }
 
-Settings load_settings_text(const std::string& yaml_text, const std::string& origin) {
+Settings load_settings_text(const std::string& yaml_text, const std::string& origin,
+                            std::optional<core::Pipeline> pipeline) {
   std::vector<std::string> problems;
   Settings s;
   try {
@@ -76,9 +76,10 @@ Settings load_settings_text(const std::string& yaml_text, const std::string& ori
       // The preset of the file's pipeline first, then the file over it, so an
       // explicit key (planner.cost, ...) wins over the preset.
       Settings preset;
-      preset.planner.pipeline = s.planner.pipeline;
+      preset.planner.pipeline = pipeline.value_or(s.planner.pipeline);
       apply_presets(preset);
       schema::read_document(root, preset, problems);
+      if (pipeline) preset.planner.pipeline = *pipeline;
       s = preset;
       cross_check(s, problems);
     }
@@ -95,7 +96,7 @@ Settings load_settings_text(const std::string& yaml_text, const std::string& ori
   return s;
 }
 
-Settings load_settings_file(const std::string& path) {
+Settings load_settings_file(const std::string& path, std::optional<core::Pipeline> pipeline) {
   std::ifstream in(path);
   if (!in) throw ConfigError({path + ": cannot open the configuration file"});
   std::stringstream text;
@@ -105,7 +106,7 @@ Settings load_settings_file(const std::string& path) {
   if (text.str().find_first_not_of(" \t\r\n") == std::string::npos) {
     throw ConfigError({path + ": the file is empty, allowed: a mapping of sections (see config/)"});
   }
-  return load_settings_text(text.str(), path);
+  return load_settings_text(text.str(), path, pipeline);
 }
 
 std::vector<std::string> settings_keys() { return schema::keys_of<Settings>(); }

@@ -2,15 +2,16 @@
 // typed, validated before any thread starts, then const.
 #pragma once
 
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "app/config/runtime_params.hpp"
 #include "ramp/core/map/map_params.hpp"
 #include "ramp/core/plan/planner_params.hpp"
 #include "ramp/hal/can/can_params.hpp"
 #include "ramp/hal/lidar/lidar_params.hpp"
-#include "app/config/runtime_params.hpp"
 
 namespace ramp::app {
 
@@ -52,12 +53,20 @@ class ConfigError : public std::runtime_error {
 };
 
 // Struct defaults (the simulated Warthog), with the pipeline preset applied.
-Settings default_settings();
+// `pipeline`: that pipeline in place of the default one.
+Settings default_settings(std::optional<core::Pipeline> pipeline = std::nullopt);
 // Parses and validates a YAML file. Keys missing from the file keep their
 // defaults; unknown keys, wrong types and out-of-range values are errors.
+// The preset of the pipeline (planner.pipeline of the file, or `pipeline`
+// when given, which then replaces the file's) comes first and the file's keys
+// over it, so a key the file sets explicitly wins over the preset.
 // Throws ConfigError listing every problem.
-Settings load_settings_file(const std::string& path);
-Settings load_settings_text(const std::string& yaml_text, const std::string& origin = "<text>");
+Settings load_settings_file(const std::string& path,
+                            std::optional<core::Pipeline> pipeline = std::nullopt);
+Settings load_settings_text(const std::string& yaml_text, const std::string& origin = "<text>",
+                            std::optional<core::Pipeline> pipeline = std::nullopt);
+// Applies the preset of s.planner.pipeline (app/config/presets.cc).
+void apply_presets(Settings& s);
 // Every key path of the schema ("map.resolution_m", ...), in schema order.
 std::vector<std::string> settings_keys();
 // Human-readable "key: value  # unit, description" listing of all settings.

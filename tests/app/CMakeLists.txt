@@ -25,6 +25,10 @@ add_test(NAME cli_check_config_complex_key
          COMMAND ramp check-config ${CMAKE_CURRENT_SOURCE_DIR}/data/complex_key.yaml)
 set_tests_properties(cli_check_config_complex_key PROPERTIES LABELS "unit;e2e"
                      PASS_REGULAR_EXPRESSION "top level: found a key <a list> \\(line 1, column 3\\)")
+# Every subcommand's --help (exit 0, every flag listed) and usage errors (exit
+# 2, the flag named with what it wants).
+add_test(NAME cli_usage COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_usage.sh $<TARGET_FILE:ramp>)
+set_tests_properties(cli_usage PROPERTIES LABELS "unit;e2e" TIMEOUT 60)
 ramp_add_test(NAME test_control_task SOURCES test_control_task.cc LIBS ramp_app LABELS "tsan")
 ramp_add_test(NAME test_stack_replay SOURCES test_stack_replay.cc LIBS ramp_app LABELS "tsan;e2e"
               TIMEOUT 120)

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "app/cli/commands.hpp"
+#include "app/cli/plan_args.hpp"
 #include "app/io/image_io.hpp"
 #include "app/io/map_reader.hpp"
 #include "ramp/core/plan/planner_params.hpp"
@@ -41,6 +42,26 @@ fs::path make_map_dir(const std::string& name) {
   std::ofstream(dir / "map.yaml") << "image: map.pgm\nresolution: 0.2\norigin: [-5.0, -10.0, 0.0]\n"
                                      "negate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n";
   return dir;
+}
+
+// The settings `ramp plan` would plan with for these arguments (no planning).
+Settings plan_settings_for(std::vector<std::string> args) {
+  args.insert(args.begin(), "plan");
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  CLI::App app("test", "ramp plan");
+  setup_command(app);
+  PlanArgs a;
+  add_plan_options(app, a);
+  app.parse(static_cast<int>(argv.size()), argv.data());
+  return plan_settings(a);
+}
+
+// A config that sets the keys the pipeline preset also sets.
+fs::path write_config(const fs::path& dir, const std::string& planner_keys) {
+  const fs::path path = dir / "plan_config.yaml";
+  std::ofstream(path) << "planner:\n" << planner_keys;
+  return path;
 }
 
 int run_plan(std::vector<std::string> args) {
@@ -133,6 +154,63 @@ TEST(CmdPlan, UsageErrors) {
   EXPECT_EQ(run_plan({"--map", "/nonexistent", "--start", "0,0,0", "--goal", "1,1", "--out",
                       "/tmp/ramp_o.csv"}),
             1);
+}
+
+// The defect of issue 11: the preset was applied again after the file was
+// read, so planner.cost, unknown_space and risk_constraints from --config
+// were lost. An explicit key wins over the preset, with or without --pipeline.
+TEST(CmdPlan, ExplicitConfigKeysWinOverThePipelinePreset) {
+  const fs::path dir = make_map_dir("preset_keys");
+  const std::vector<std::string> required = {
+      "--map",  dir.string(), "--start", "0,0,0",
+      "--goal", "30,0",       "--out",   (dir / "p.csv").string()};
+  const auto with = [&](std::vector<std::string> extra) {
+    extra.insert(extra.begin(), required.begin(), required.end());
+    return plan_settings_for(extra);
+  };
+  const fs::path cfg = write_config(
+      dir,
+      "  pipeline: ramp\n  cost: min_time\n  unknown_space: free\n  risk_constraints: false\n");
+  const Settings s = with({"--config", cfg.string()});
+  EXPECT_EQ(s.planner.pipeline, core::Pipeline::kRamp);
+  EXPECT_EQ(s.planner.cost, core::CostKind::kMinTime);
+  EXPECT_EQ(s.planner.unknown_space, core::UnknownSpace::kFree);
+  EXPECT_FALSE(s.planner.risk_constraints);
+
+  // --pipeline replaces the file's pipeline: its preset for the keys the file
+  // leaves out, the file's keys where it sets them.
+  const fs::path only_cost = write_config(dir, "  pipeline: p1\n  cost: ramp\n");
+  const Settings p2 = with({"--config", only_cost.string(), "--pipeline", "p2"});
+  EXPECT_EQ(p2.planner.pipeline, core::Pipeline::kP2);
+  EXPECT_EQ(p2.planner.cost, core::CostKind::kRamp);                       // the file's
+  EXPECT_EQ(p2.planner.unknown_space, core::UnknownSpace::kImpenetrable);  // p2's preset
+  EXPECT_FALSE(p2.planner.risk_constraints);                               // p2's preset
+  EXPECT_EQ(p2.map.method, core::MapMethod::kRaytrace);                    // p2's preset
+
+  // Without a file the preset decides everything.
+  const Settings p3 = with({"--pipeline", "p3"});
+  EXPECT_EQ(p3.planner.cost, core::CostKind::kMinTime);
+  EXPECT_EQ(p3.planner.unknown_space, core::UnknownSpace::kImpenetrable);
+  const Settings ramp = with({});
+  EXPECT_EQ(ramp.planner.cost, core::CostKind::kRamp);
+  EXPECT_EQ(ramp.planner.unknown_space, core::UnknownSpace::kCosted);
+  EXPECT_TRUE(ramp.planner.risk_constraints);
+}
+
+// The same through the command: it plans with, and prints, the file's keys.
+TEST(CmdPlan, PrintsTheEffectiveCostOfTheConfig) {
+  const fs::path dir = make_map_dir("preset_print");
+  const fs::path cfg = write_config(dir, "  cost: min_time\n  unknown_space: impenetrable\n");
+  ::testing::internal::CaptureStdout();
+  const int rc = run_plan({"--map", dir.string(), "--start", "0,0,0", "--goal", "30,0", "--out",
+                           (dir / "p.csv").string(), "--config", cfg.string(), "--samples", "256",
+                           "--iterations", "3"});
+  const std::string out = ::testing::internal::GetCapturedStdout();
+  EXPECT_EQ(rc, 0);
+  EXPECT_NE(out.find("pipeline ramp (cost min_time, unknown space impenetrable, risk "
+                     "constraints on,"),
+            std::string::npos)
+      << out;
 }
 
 }  // namespace
