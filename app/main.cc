@@ -30,7 +30,7 @@ void print_help(std::FILE* out) {
                "ramp %s: risk-aware mapping and planning for fast off-road robots\n\n"
                "usage: ramp COMMAND [OPTIONS]\n       ramp --help | --version\n\ncommands:\n",
                RAMP_VERSION);
-  for (const auto& c : kCommands) std::fprintf(out, "  %-14s%s\n", c.name, c.summary);
+  for (const auto& c : kCommands) std::fprintf(out, "  ramp %-14s%s\n", c.name, c.summary);
   std::fprintf(out,
                "\nramp COMMAND --help lists the options of a command. Exit status 2: a usage "
                "error.\n");
