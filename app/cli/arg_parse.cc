@@ -64,9 +64,7 @@ std::optional<int> parse_command_line(CLI::App& app, int argc, char** argv) {
   try {
     app.parse(argc, argv);
     return std::nullopt;
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e, std::cout, std::cerr);
-  } catch (const CLI::CallForAllHelp& e) {
+  } catch (const CLI::Success& e) {  // --help
     return app.exit(e, std::cout, std::cerr);
   } catch (const CLI::ParseError& e) {
     (void)app.exit(e, std::cout, std::cerr);  // CLI11's own codes are 100+: ours is 2
