@@ -2,6 +2,7 @@
 // the LiDAR's UDP stream (same driver, same threads); the robot is parked at
 // --static-pose (default the origin) unless odometry arrives.
 #include <cstdio>
+#include <optional>
 #include <string>
 
 #include "app/cli/commands.hpp"
@@ -15,8 +16,7 @@ namespace {
 
 struct ReplayArgs {
   std::string pcap, sensor, calib, metadata;
-  double rate = 1.0;
-  bool rate_set = false;
+  std::optional<double> rate;  // unset: lidar.replay_rate of the config
 };
 
 void add_replay_options(CLI::App& app, ReplayArgs& r) {
@@ -31,13 +31,8 @@ void add_replay_options(CLI::App& app, ReplayArgs& r) {
       ->type_name("FILE");
   app.add_option("--metadata", r.metadata, "Ouster metadata JSON (lidar.metadata_file)")
       ->type_name("FILE");
-  add_number(
-      app, "--rate",
-      [&r](double v) {
-        r.rate = v;
-        r.rate_set = true;
-      },
-      kNonNegative, "replay speed, 1: as recorded, 0: as fast as possible (lidar.replay_rate)")
+  add_number(app, "--rate", r.rate, kNonNegative,
+             "replay speed, 1: as recorded, 0: as fast as possible (lidar.replay_rate)")
       ->type_name("R");
 }
 
@@ -64,7 +59,7 @@ int cmd_replay(int argc, char** argv) {
   if (!replay.sensor.empty()) overrides += "  model: " + replay.sensor + "\n";
   if (!replay.calib.empty()) overrides += "  calibration_file: \"" + replay.calib + "\"\n";
   if (!replay.metadata.empty()) overrides += "  metadata_file: \"" + replay.metadata + "\"\n";
-  if (replay.rate_set) overrides += "  replay_rate: " + std::to_string(replay.rate) + "\n";
+  if (replay.rate) overrides += "  replay_rate: " + std::to_string(*replay.rate) + "\n";
   auto settings = load_for_run(args);
   if (!settings) return 1;
   try {
@@ -74,7 +69,7 @@ int cmd_replay(int argc, char** argv) {
     if (!replay.sensor.empty()) settings->lidar.model = o.lidar.model;
     if (!replay.calib.empty()) settings->lidar.calibration_file = o.lidar.calibration_file;
     if (!replay.metadata.empty()) settings->lidar.metadata_file = o.lidar.metadata_file;
-    if (replay.rate_set) settings->lidar.replay_rate = o.lidar.replay_rate;
+    if (replay.rate) settings->lidar.replay_rate = o.lidar.replay_rate;
     // The allowlist guards a live network; a recording carries the recording
     // robot's sensor addresses, which the config of this machine need not know.
     settings->lidar.allowed_sources.clear();
