@@ -26,7 +26,7 @@ list(REMOVE_ITEM RAMP_APP_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/main.cc)
 list(FILTER RAMP_APP_SOURCES EXCLUDE REGEX "^${CMAKE_CURRENT_SOURCE_DIR}/sim/")
 add_library(ramp_app STATIC ${RAMP_APP_SOURCES})
 target_include_directories(ramp_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
-target_link_libraries(ramp_app PUBLIC ramp_core ramp_hal ramp_rt yaml-cpp PNG::PNG Threads::Threads
+target_link_libraries(ramp_app PUBLIC ramp_core ramp_hal ramp_rt ramp_rt_tbb yaml-cpp PNG::PNG Threads::Threads
                       ramp_dds_types PRIVATE ramp_options)
 target_compile_definitions(ramp_app PUBLIC RAMP_VERSION="${PROJECT_VERSION}")
 

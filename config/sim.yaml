@@ -95,7 +95,7 @@ can:
   left_node_id: 1
   right_node_id: 2
   counts_per_mps: 1000.0
-  command_timeout_s: 0.25
+  command_timeout_s: 0.25  # [s] the controller's own command watchdog: set it on the controller to this (ramp cannot; the fake drives use it)
   max_wheel_mps: 5  # [m/s] commands beyond are clamped
   invert_left: false  # negate the left wheel command
   invert_right: false  # negate the right wheel command
@@ -162,17 +162,19 @@ dds:
 watchdog:
   pose_timeout_s: 0.2
   lidar_timeout_s: 0.5
-  goal_timeout_s: 0.0
-  can_timeout_s: 0.5
-  stop_decel_mps2: 2.0
+  goal_timeout_s: 0.0  # [s] drop a goal not reached this long after it arrived (0: never)
+  stop_decel_mps2: 2.0  # [m/s^2] controlled stop: stale input, CAN or drive fault, no feasible plan
   on_bench: false  # true only with the wheels off the ground: allows --static-pose with CAN
 
 runtime:
-  rt_mode: off               # off | best-effort | strict
-  planner_priority: 80
+  rt_mode: off              # off | best-effort | strict
+  planner_priority: 80       # control thread: planner + CAN read/write (the wheels have no thread)
   mapper_priority: 70
   lidar_priority: 85
-  can_priority: 90
+  planner_workers_priority: 79  # the planner's TBB workers (0: SCHED_OTHER)
   planner_cpu: -1
+  planner_workers_cpu_first: -1  # TBB workers on CPUs first .. first+count-1 (-1: no pinning)
+  planner_workers_cpu_count: 0
   mapper_cpu: -1
-  io_cpu: -1
+  io_cpu: -1                 # the LiDAR thread
+  cpu_dma_latency_us: -1     # [us] hold /dev/cpu_dma_latency (0: no deep idle; -1: no request)

@@ -65,7 +65,6 @@ struct WatchdogParams {
   double pose_timeout_s = 0.2;
   double lidar_timeout_s = 0.5;
   double goal_timeout_s = 0.0;  // 0: goals do not expire
-  double can_timeout_s = 0.5;
   double stop_decel_mps2 = 2.0;
   bool on_bench = false;
 
@@ -73,10 +72,11 @@ struct WatchdogParams {
   void visit(V& v) {
     v.value("pose_timeout_s", pose_timeout_s, 0.01, 10.0, "s", "odometry older than this is stale");
     v.value("lidar_timeout_s", lidar_timeout_s, 0.05, 10.0, "s", "no scan for this long is stale");
-    v.value("goal_timeout_s", goal_timeout_s, 0.0, 3600.0, "s", "goal expiry (0: never)");
-    v.value("can_timeout_s", can_timeout_s, 0.01, 10.0, "s", "no drive feedback for this long");
+    v.value("goal_timeout_s", goal_timeout_s, 0.0, 3600.0, "s",
+            "a goal not reached this long after it arrived is dropped: controlled stop (0: never)");
     v.value("stop_decel_mps2", stop_decel_mps2, 0.1, 20.0, "m/s^2",
-            "deceleration of the controlled stop when inputs go stale");
+            "deceleration of the controlled stop (stale input, CAN or drive fault, no feasible "
+            "plan)");
     v.value("on_bench", on_bench, false, true, "",
             "the robot is on a bench, wheels off the ground: allows --static-pose with CAN");
   }
@@ -86,27 +86,42 @@ enum class RtMode { kOff, kBestEffort, kStrict };
 inline constexpr core::ChoiceNames<RtMode, 3> kRtModeNames{
     {{"off", RtMode::kOff}, {"best-effort", RtMode::kBestEffort}, {"strict", RtMode::kStrict}}};
 
+// The CAN traffic runs on the control thread (read / write each cycle), so
+// the wheels have no thread, priority or CPU of their own.
 struct RuntimeParams {
   RtMode rt_mode = RtMode::kBestEffort;
   int planner_priority = 80;
   int mapper_priority = 70;
   int lidar_priority = 85;
-  int can_priority = 90;
-  int planner_cpu = -1;  // -1: no pinning
+  int planner_workers_priority = 79;  // the planner's TBB workers, just below its thread
+  int planner_cpu = -1;               // -1: no pinning
+  int planner_workers_cpu_first = -1;
+  int planner_workers_cpu_count = 0;
   int mapper_cpu = -1;
   int io_cpu = -1;
+  int cpu_dma_latency_us = -1;  // -1: no request
 
   template <class V>
   void visit(V& v) {
     v.choice("rt_mode", rt_mode, kRtModeNames,
              "real-time set-up: strict fails when the machine refuses a step");
-    v.value("planner_priority", planner_priority, 1, 99, "", "SCHED_FIFO priority");
+    v.value("planner_priority", planner_priority, 1, 99, "",
+            "SCHED_FIFO priority of the control thread (planner, CAN read / write)");
     v.value("mapper_priority", mapper_priority, 1, 99, "", "SCHED_FIFO priority");
     v.value("lidar_priority", lidar_priority, 1, 99, "", "SCHED_FIFO priority");
-    v.value("can_priority", can_priority, 1, 99, "", "SCHED_FIFO priority");
-    v.value("planner_cpu", planner_cpu, -1, 1023, "", "CPU the planner thread is pinned to");
+    v.value("planner_workers_priority", planner_workers_priority, 0, 99, "",
+            "SCHED_FIFO priority of the planner's TBB workers (0: SCHED_OTHER)");
+    v.value("planner_cpu", planner_cpu, -1, 1023, "",
+            "CPU the control thread (planner, CAN) is pinned to");
+    v.value("planner_workers_cpu_first", planner_workers_cpu_first, -1, 1023, "",
+            "first CPU of the planner's TBB workers (-1: no pinning)");
+    v.value("planner_workers_cpu_count", planner_workers_cpu_count, 0, 1024, "",
+            "CPUs first .. first + count - 1 for the planner's TBB workers");
     v.value("mapper_cpu", mapper_cpu, -1, 1023, "", "CPU the mapper thread is pinned to");
-    v.value("io_cpu", io_cpu, -1, 1023, "", "CPU of the LiDAR and CAN threads");
+    v.value("io_cpu", io_cpu, -1, 1023, "", "CPU the LiDAR thread is pinned to");
+    v.value("cpu_dma_latency_us", cpu_dma_latency_us, -1, 100000, "us",
+            "hold /dev/cpu_dma_latency at this while running, keeping CPUs out of deep idle "
+            "states (-1: no request)");
   }
 };
 

@@ -26,7 +26,7 @@ void DdsNode::start() {
 
 void DdsNode::stop() noexcept {
   inputs_.stop();
-  telemetry_.counters().inputs_invalid.store(inputs_.invalid_samples());
+  telemetry_.counters().inputs_invalid.set(inputs_.invalid_samples());
   telemetry_.stop();
 }
 

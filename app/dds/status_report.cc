@@ -4,6 +4,7 @@
 #include <cstdio>
 
 #include "app/dds/ros_convert.hpp"
+#include "ramp/rt/counter_schema.hpp"
 
 namespace ramp::app::dds {
 namespace {
@@ -18,18 +19,24 @@ void point_seq(T& seq, auto* buffer, std::size_t n) {
 
 char* c_str(std::string& s) { return s.data(); }
 
-// The visit() protocol of the counter structs: collects name, unit, value.
-struct Collector {
-  std::vector<CounterEntry>* out;
-  void counter(const char* component, const char* name, std::uint64_t value, const char* unit,
-               const char* /*meaning*/) {
-    out->push_back({std::string(component) + "." + name, unit, value});
+// The stages as Stack::visit_timings describes them.
+struct StageCollector {
+  struct Stage {
+    const char* name;
+    const rt::LatencyHistogram* h;
+    std::int64_t last_ns;
+  };
+  std::vector<Stage> out;
+  void timing(const char* name, const rt::LatencyHistogram& h, std::int64_t last_ns,
+              const char* /*meaning*/) {
+    out.push_back({name, &h, last_ns});
   }
 };
 
 bool stale_input(DriveState s) noexcept {
   return s == DriveState::kNoPose || s == DriveState::kNoLidar || s == DriveState::kCanDown ||
-         s == DriveState::kBadInput || s == DriveState::kClockMismatch;
+         s == DriveState::kBadInput || s == DriveState::kClockMismatch ||
+         s == DriveState::kDriveFault;
 }
 
 std::string num(double v) {
@@ -42,16 +49,11 @@ std::string num(double v) {
 
 std::vector<CounterEntry> collect_counters(const Stack& stack, const TelemetryCounters& t) {
   std::vector<CounterEntry> out;
-  Collector c{&out};
-  stack.lidar_counters().visit(c);
-  stack.mapper_counters().visit(c);
-  stack.control_status().visit(c);
-  stack.input_counters().visit(c);
-  t.visit(c);
-  const auto& cs = stack.control_cycle_stats();
-  c.counter("cycle", "overruns", cs.overruns.load(), "cycles", "control deadline missed");
-  c.counter("cycle", "skipped_periods", cs.skipped_periods.load(), "periods",
-            "periods skipped after overruns");
+  const auto collect = [&out](const rt::CounterInfo& c) {
+    out.push_back({c.name, c.unit, c.value});
+  };
+  rt::for_each_counter(stack, collect);
+  rt::for_each_counter(t, collect, "dds");
   return out;
 }
 
@@ -93,30 +95,19 @@ void StatusReport::build_status(const Stack& stack, const TelemetryCounters& t,
   pipeline_ = std::string(core::choice_name(core::kPipelineNames, cfg.planner.pipeline));
   msg.pipeline = c_str(pipeline_);
 
-  struct Stage {
-    const char* name;
-    const rt::LatencyHistogram* h;
-    double last_ns;
-  };
-  const Stage stages[] = {
-      {"map", &stack.mapper_counters().update_ns,
-       static_cast<double>(stack.mapper_counters().last_update_ns.load())},
-      {"plan", &stack.control_status().plan_ns,
-       static_cast<double>(stack.control_status().last_plan_ns.load())},
-      {"cycle", &cs.loop_time_ns, NAN},
-      {"wakeup_latency", &cs.wakeup_latency_ns, NAN},
-  };
-  stage_names_.assign(std::size(stages), {});
-  stages_.assign(std::size(stages), {});
-  for (std::size_t i = 0; i < std::size(stages); ++i) {
-    stage_names_[i] = stages[i].name;
-    const auto* h = stages[i].h;
+  StageCollector stages;
+  stack.visit_timings(stages);
+  stage_names_.assign(stages.out.size(), {});
+  stages_.assign(stages.out.size(), {});
+  for (std::size_t i = 0; i < stages.out.size(); ++i) {
+    const auto& st = stages.out[i];
+    stage_names_[i] = st.name;
     stages_[i] = {c_str(stage_names_[i]),
-                  stages[i].last_ns * 1e-6,
-                  static_cast<double>(h->percentile_ns(0.5)) * 1e-6,
-                  static_cast<double>(h->percentile_ns(0.99)) * 1e-6,
-                  static_cast<double>(h->max_ns()) * 1e-6,
-                  h->count()};
+                  st.last_ns >= 0 ? static_cast<double>(st.last_ns) * 1e-6 : NAN,
+                  static_cast<double>(st.h->percentile_ns(0.5)) * 1e-6,
+                  static_cast<double>(st.h->percentile_ns(0.99)) * 1e-6,
+                  static_cast<double>(st.h->max_ns()) * 1e-6,
+                  st.h->count()};
   }
   point_seq(msg.stages, stages_.data(), stages_.size());
 
@@ -177,8 +168,9 @@ void StatusReport::build_diagnostics(const Stack& stack, const TelemetryCounters
   add("cycle", kOk, "");
   add("dds", t.write_failures.load() > 0 ? kWarn : kOk, "");
   const hal::WheelCommandSink* w = stack.wheels();
-  add("can", w == nullptr ? kOk : (w->state() == hal::WheelState::kFault ? kError : kOk),
-      w == nullptr ? "disabled (no CAN)" : hal::to_string(w->state()));
+  const bool can_bad = w != nullptr && (w->wheel_phase() == hal::WheelPhase::kFault ||
+                                        w->wheel_phase() == hal::WheelPhase::kRecovering);
+  add("can", can_bad ? kError : kOk, w == nullptr ? "disabled (no CAN)" : stack.wheel_text());
 
   component_values_.resize(components_.size());
   statuses_.resize(components_.size());

@@ -82,9 +82,8 @@ void Telemetry::stop() noexcept {
 }
 
 void Telemetry::write(const Endpoint& ep, const void* msg) noexcept {
-  counters_.writes.fetch_add(1, std::memory_order_relaxed);
-  if (dds_write(ep.entity, msg) < 0)
-    counters_.write_failures.fetch_add(1, std::memory_order_relaxed);
+  ++counters_.writes;
+  if (dds_write(ep.entity, msg) < 0) ++counters_.write_failures;
 }
 
 void Telemetry::step(std::int64_t now_ns) noexcept {
@@ -93,10 +92,10 @@ void Telemetry::step(std::int64_t now_ns) noexcept {
   if (in.telemetry.try_take()) {
     const std::uint64_t cycle = in.telemetry.front().cycle;
     if (last_cycle_ != 0 && cycle > last_cycle_ + 1) {
-      counters_.snapshots_dropped.fetch_add(cycle - last_cycle_ - 1, std::memory_order_relaxed);
+      counters_.snapshots_dropped += cycle - last_cycle_ - 1;
     }
     last_cycle_ = cycle;
-    counters_.snapshots_taken.fetch_add(1, std::memory_order_relaxed);
+    ++counters_.snapshots_taken;
     fresh = true;
   }
   const ControlSnapshot& snap = in.telemetry.front();
@@ -116,11 +115,11 @@ void Telemetry::publish_map(const core::TerrainMap& map, std::int64_t now_ns) no
   encode_map_info(map, grid.info);
   point_seq(grid.data, occupancy_.data(), occupancy_.size());
   if (!encode_occupancy(map, grid.data)) {
-    counters_.write_failures.fetch_add(1, std::memory_order_relaxed);
+    ++counters_.write_failures;
     return;
   }
   write(map_.ep, &grid);
-  counters_.maps_written.fetch_add(1, std::memory_order_relaxed);
+  ++counters_.maps_written;
 
   ramp_msgs_msg_dds__TerrainGrid_ t{};
   t.header = grid.header;
@@ -191,7 +190,7 @@ void Telemetry::publish_status(const ControlSnapshot& s, std::int64_t now_ns) no
     report_.build_diagnostics(stack_, counters_, s, now_ns, diag);
     write(diagnostics_.ep, &diag);
   } catch (...) {
-    counters_.write_failures.fetch_add(1, std::memory_order_relaxed);
+    ++counters_.write_failures;
   }
 }
 

@@ -8,28 +8,28 @@
 #include <cstdint>
 
 #include "app/runtime/stack.hpp"
+#include "ramp/rt/counter.hpp"
 
 namespace ramp::app::dds {
 
 // Counted by the telemetry thread itself.
 struct TelemetryCounters {
-  std::atomic<std::uint64_t> snapshots_taken{0};
-  std::atomic<std::uint64_t> snapshots_dropped{0};  // control cycles never taken (overwritten)
-  std::atomic<std::uint64_t> maps_written{0};
-  std::atomic<std::uint64_t> writes{0};
-  std::atomic<std::uint64_t> write_failures{0};  // dds_write returned an error
-  std::atomic<std::uint64_t> inputs_invalid{0};  // from DdsInputs
+  rt::Counter snapshots_taken;
+  rt::Counter snapshots_dropped;  // control cycles never taken (overwritten)
+  rt::Counter maps_written;
+  rt::Counter writes;
+  rt::Counter write_failures;  // dds_write returned an error
+  rt::Counter inputs_invalid;  // from DdsInputs
 
   template <class V>
   void visit(V& v) const {
-    v.counter("dds", "snapshots_taken", snapshots_taken.load(), "cycles",
-              "control snapshots taken by telemetry");
-    v.counter("dds", "snapshots_dropped", snapshots_dropped.load(), "cycles",
+    v.counter("snapshots_taken", snapshots_taken, "cycles", "control snapshots taken by telemetry");
+    v.counter("snapshots_dropped", snapshots_dropped, "cycles",
               "control snapshots overwritten before telemetry took them");
-    v.counter("dds", "maps_written", maps_written.load(), "maps", "OccupancyGrid samples written");
-    v.counter("dds", "writes", writes.load(), "samples", "dds_write calls");
-    v.counter("dds", "write_failures", write_failures.load(), "samples", "dds_write errors");
-    v.counter("dds", "inputs_invalid", inputs_invalid.load(), "samples",
+    v.counter("maps_written", maps_written, "maps", "OccupancyGrid samples written");
+    v.counter("writes", writes, "samples", "dds_write calls");
+    v.counter("write_failures", write_failures, "samples", "dds_write errors");
+    v.counter("inputs_invalid", inputs_invalid, "samples",
               "input samples without data, take errors");
   }
 };

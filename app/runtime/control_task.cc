@@ -8,6 +8,31 @@
 
 namespace ramp::app {
 
+void WheelReport::publish(const hal::WheelFeedback& fb, hal::WheelPhase p) noexcept {
+  phase.store(p, std::memory_order_relaxed);
+  faulted_drive.store(fb.faulted_drive, std::memory_order_relaxed);
+  const int d = fb.faulted_drive == 1 ? 1 : 0;
+  error_code.store(fb.drives[d].error_code, std::memory_order_relaxed);
+  drive_state.store(fb.drives[d].state, std::memory_order_relaxed);
+  heartbeat_fresh.store(fb.drives[d].heartbeat_fresh, std::memory_order_relaxed);
+  velocity_fresh.store(fb.velocity_fresh(), std::memory_order_relaxed);
+  measured_left_mps.store(fb.left_mps(), std::memory_order_relaxed);
+  measured_right_mps.store(fb.right_mps(), std::memory_order_relaxed);
+}
+
+hal::WheelFeedback WheelReport::feedback() const noexcept {
+  hal::WheelFeedback fb;
+  fb.phase = phase.load(std::memory_order_relaxed);
+  fb.faulted_drive = faulted_drive.load(std::memory_order_relaxed);
+  const int d = fb.faulted_drive == 1 ? 1 : 0;
+  fb.drives[d].error_code = error_code.load(std::memory_order_relaxed);
+  fb.drives[d].state = drive_state.load(std::memory_order_relaxed);
+  fb.drives[d].heartbeat_fresh = heartbeat_fresh.load(std::memory_order_relaxed);
+  fb.drives[0].velocity_mps = measured_left_mps.load(std::memory_order_relaxed);
+  fb.drives[1].velocity_mps = measured_right_mps.load(std::memory_order_relaxed);
+  return fb;
+}
+
 ControlTask::ControlTask(const Settings& settings, ControlInputs& inputs, core::Planner& planner,
                          hal::WheelCommandSink* wheels)
     : watchdog_(settings.watchdog),
@@ -25,7 +50,7 @@ DriveState ControlTask::check_inputs(std::int64_t now_ns) noexcept {
       have_pose_ = true;
       break;
     case ReadStatus::kContended:  // keep the previous sample; staleness still applies
-      status_.pose_read_contended.fetch_add(1, std::memory_order_relaxed);
+      ++status_.pose_read_contended;
       break;
     default:
       break;
@@ -33,7 +58,9 @@ DriveState ControlTask::check_inputs(std::int64_t now_ns) noexcept {
   if (inputs_.goal.try_take()) {
     const auto& g = inputs_.goal.front();
     have_goal_ = g.active && std::isfinite(g.x_m) && std::isfinite(g.y_m);
-    if (g.active && !have_goal_) status_.rejected_inputs.fetch_add(1, std::memory_order_relaxed);
+    if (g.active && !have_goal_) ++status_.rejected_inputs;
+    goal_since_ns_ = now_ns;
+    goal_expired_ = false;
     planner_.reset();  // a new goal: the old warm start points elsewhere
   }
   if (inputs_.map.try_take()) have_map_ = true;
@@ -41,7 +68,13 @@ DriveState ControlTask::check_inputs(std::int64_t now_ns) noexcept {
   const auto stale = [now_ns](std::int64_t t_ns, double timeout_s) {
     return t_ns == 0 || static_cast<double>(now_ns - t_ns) > timeout_s * 1e9;
   };
-  if (!have_goal_) return DriveState::kNoGoal;
+  if (have_goal_ && watchdog_.goal_timeout_s > 0.0 &&
+      static_cast<double>(now_ns - goal_since_ns_) > watchdog_.goal_timeout_s * 1e9) {
+    have_goal_ = false;
+    goal_expired_ = true;
+    ++status_.goals_expired;
+  }
+  if (!have_goal_) return goal_expired_ ? DriveState::kGoalExpired : DriveState::kNoGoal;
   if (!have_pose_ || (!inputs_.static_pose.load(std::memory_order_acquire) &&
                       stale(pose_.received_ns, watchdog_.pose_timeout_s))) {
     return DriveState::kNoPose;
@@ -54,9 +87,8 @@ DriveState ControlTask::check_inputs(std::int64_t now_ns) noexcept {
     return DriveState::kClockMismatch;
   }
   if (!have_map_) return DriveState::kNoMap;
-  if (wheels_ != nullptr && wheels_->state() == hal::WheelState::kFault) {
-    return DriveState::kCanDown;
-  }
+  const DriveState w = check_wheels();
+  if (w != DriveState::kDriving) return w;
   const auto& pos = pose_.pose.translation_m;
   const auto& g = inputs_.goal.front();
   if (std::hypot(g.x_m - pos.x(), g.y_m - pos.y()) <= goal_radius_m_) {
@@ -65,33 +97,120 @@ DriveState ControlTask::check_inputs(std::int64_t now_ns) noexcept {
   return DriveState::kDriving;
 }
 
+// The drives as read() left them: only operational drives are driven.
+DriveState ControlTask::check_wheels() noexcept {
+  if (wheels_ == nullptr) return DriveState::kDriving;
+  switch (wheels_->wheel_phase()) {
+    case hal::WheelPhase::kOperational:
+      return DriveState::kDriving;
+    case hal::WheelPhase::kFault:
+      ++status_.drive_fault_cycles;
+      return DriveState::kDriveFault;
+    case hal::WheelPhase::kRecovering:
+      ++status_.can_down_cycles;
+      return DriveState::kCanDown;
+    case hal::WheelPhase::kInactive:
+    case hal::WheelPhase::kBringUp:
+      ++status_.can_down_cycles;
+      return DriveState::kCanStarting;
+  }
+  return DriveState::kCanDown;
+}
+
 WheelSpeeds ControlTask::plan(DriveState& state) noexcept {
   const auto& pose = pose_.pose;
   core::VehicleState vs;
   vs.x_m = pose.translation_m.x();
   vs.y_m = pose.translation_m.y();
   vs.yaw_rad = yaw_of(pose);
-  vs.v_left_mps = last_cmd_.left_mps;
-  vs.v_right_mps = last_cmd_.right_mps;
+  // The rollouts start from what the wheels do, not from what they were told.
+  if (fb_.velocity_fresh()) {
+    vs.v_left_mps = fb_.left_mps();
+    vs.v_right_mps = fb_.right_mps();
+    ++status_.feedback_used;
+  } else {
+    vs.v_left_mps = last_cmd_.left_mps;
+    vs.v_right_mps = last_cmd_.right_mps;
+    ++status_.feedback_missing;
+  }
   const auto& g = inputs_.goal.front();
   const std::int64_t t0 = rt::monotonic_now_ns();
   const core::PlanStatus ps = planner_.plan(inputs_.map.front(), vs, {g.x_m, g.y_m});
   const std::int64_t plan_ns = rt::monotonic_now_ns() - t0;
   status_.plan_ns.record(plan_ns);
   status_.last_plan_ns.store(plan_ns, std::memory_order_relaxed);
-  status_.plans.fetch_add(1, std::memory_order_relaxed);
+  ++status_.plans;
   status_.feasible_samples.store(planner_.trajectory().feasible_samples, std::memory_order_relaxed);
-  if (ps == core::PlanStatus::kAllInfeasible) {
-    state = DriveState::kPlanInfeasible;
-    status_.plans_infeasible.fetch_add(1, std::memory_order_relaxed);
-  } else if (ps == core::PlanStatus::kBadInput) {
-    state = DriveState::kBadInput;
+  if (ps == core::PlanStatus::kAllInfeasible || ps == core::PlanStatus::kBadInput) {
+    if (ps == core::PlanStatus::kAllInfeasible) {
+      state = DriveState::kPlanInfeasible;
+      ++status_.plans_infeasible;
+    } else {
+      state = DriveState::kBadInput;
+      ++status_.plans_bad_input;
+    }
+    // The same controlled stop as for a stale input (watchdog.stop_decel_mps2),
+    // not the planner's own stop trajectory (the wheel acceleration limit).
+    return controlled_stop_step(last_cmd_, watchdog_.stop_decel_mps2, period_s_);
   }
-  // On a stop the planner's own trajectory already ramps the wheels down.
   return {planner_.command_left_mps(), planner_.command_right_mps()};
 }
 
+// For every slice newly in the map this command was planned on: from its
+// last packet to now (the CAN write just returned).
+void ControlTask::time_end_to_end(std::int64_t written_ns) noexcept {
+  const std::uint64_t newest = inputs_.map.front().newest_slice;
+  if (newest <= timed_slice_) return;
+  // A reader far behind the ring only times what is still there.
+  std::uint64_t first = timed_slice_ + 1;
+  if (newest - first >= SliceArrivals::kSlots) {
+    status_.e2e_unmatched += newest - first - SliceArrivals::kSlots + 1;
+    first = newest - SliceArrivals::kSlots + 1;
+  }
+  for (std::uint64_t s = first; s <= newest; ++s) {
+    const std::int64_t at = inputs_.arrivals.arrival_ns(s);
+    if (at <= 0) {
+      ++status_.e2e_unmatched;  // dropped by the LiDAR thread, or not mapped
+      continue;
+    }
+    status_.e2e_ns.record(written_ns - at);
+    status_.last_e2e_ns.store(written_ns - at, std::memory_order_relaxed);
+    ++status_.e2e_slices;
+  }
+  timed_slice_ = newest;
+}
+
+void ControlTask::command_wheels(WheelSpeeds& cmd, bool planned) noexcept {
+  sent_ = wheels_ != nullptr;
+  if (wheels_ == nullptr) {
+    ++status_.unsent_commands;
+    return;
+  }
+  hal::WheelStatus st;
+  const std::int64_t t0 = rt::monotonic_now_ns();
+  (void)wheels_->write(cmd.left_mps, cmd.right_mps, static_cast<double>(t0) * 1e-9, st);
+  const std::int64_t t1 = rt::monotonic_now_ns();
+  status_.can_write_ns.record(t1 - t0);
+  status_.last_can_write_ns.store(t1 - t0, std::memory_order_relaxed);
+  cmd = {st.left_sent_mps, st.right_sent_mps};
+  if (planned && st.sent) {
+    time_end_to_end(t1);
+  } else {
+    // Slices mapped while not driving never reach the wheels by a plan.
+    timed_slice_ = inputs_.map.front().newest_slice;
+  }
+}
+
 void ControlTask::on_cycle(const rt::CycleInfo& info) noexcept {
+  if (wheels_ != nullptr) {
+    const double now_s = static_cast<double>(info.wake_ns) * 1e-9;
+    if (!activated_) {
+      wheels_->activate(now_s);
+      activated_ = true;
+    }
+    (void)wheels_->read(now_s, fb_);  // the phase says what the result would
+    status_.wheels.publish(fb_, wheels_->wheel_phase());
+  }
   DriveState state = check_inputs(info.wake_ns);
   WheelSpeeds cmd;
   const bool planned = state == DriveState::kDriving;
@@ -100,21 +219,13 @@ void ControlTask::on_cycle(const rt::CycleInfo& info) noexcept {
   } else {
     cmd = controlled_stop_step(last_cmd_, watchdog_.stop_decel_mps2, period_s_);
   }
-  if (state != DriveState::kDriving)
-    status_.stops_commanded.fetch_add(1, std::memory_order_relaxed);
-  sent_ = wheels_ != nullptr;
-  if (wheels_ != nullptr) {
-    const auto st =
-        wheels_->command(cmd.left_mps, cmd.right_mps, static_cast<double>(info.wake_ns) * 1e-9);
-    cmd = {st.left_sent_mps, st.right_sent_mps};
-  } else {
-    status_.unsent_commands.fetch_add(1, std::memory_order_relaxed);
-  }
+  if (state != DriveState::kDriving) ++status_.stops_commanded;
+  command_wheels(cmd, planned && state == DriveState::kDriving);
   last_cmd_ = cmd;
   status_.left_mps.store(cmd.left_mps, std::memory_order_relaxed);
   status_.right_mps.store(cmd.right_mps, std::memory_order_relaxed);
   status_.state.store(state, std::memory_order_relaxed);
-  status_.cycles.fetch_add(1, std::memory_order_relaxed);
+  ++status_.cycles;
   publish_snapshot(info, state, cmd, planned);
 }
 
@@ -123,7 +234,7 @@ void ControlTask::on_cycle(const rt::CycleInfo& info) noexcept {
 void ControlTask::publish_snapshot(const rt::CycleInfo& info, DriveState state, WheelSpeeds cmd,
                                    bool planned) noexcept {
   ControlSnapshot& s = inputs_.telemetry.back();
-  s.cycle = status_.cycles.load(std::memory_order_relaxed);
+  s.cycle = status_.cycles.load();
   s.wake_ns = info.wake_ns;
   s.state = state;
   s.left_mps = cmd.left_mps;

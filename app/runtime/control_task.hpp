@@ -1,6 +1,8 @@
-// The 20 Hz control cycle: take the newest map, pose and goal, run one MPPI
-// planning cycle, and command the wheels; or bring the robot to a controlled
-// stop and say why. Runs on the planner's cyclic thread: noexcept, no
+// The 20 Hz control cycle (ros2_control's read / update / write): read the
+// drives' feedback, take the newest map, pose and goal, run one MPPI planning
+// cycle from the measured wheel speeds, and write the wheel command; or bring
+// the robot to a controlled stop and say why (a stale input, a drive fault,
+// the CAN link down). Runs on the planner's cyclic thread: noexcept, no
 // allocation, no locks (the planner's TBB arena does the parallel work).
 #pragma once
 
@@ -10,12 +12,14 @@
 #include "app/config/settings.hpp"
 #include "app/runtime/control_snapshot.hpp"
 #include "app/runtime/controlled_stop.hpp"
+#include "app/runtime/map_snapshot.hpp"
 #include "app/runtime/pose_history.hpp"
 #include "app/runtime/stop_reason.hpp"
 #include "ramp/core/plan/planner.hpp"
 #include "ramp/core/terrain_map.hpp"
 #include "ramp/core/types.hpp"
 #include "ramp/hal/can/wheel_command.hpp"
+#include "ramp/rt/counter.hpp"
 #include "ramp/rt/cyclic_thread.hpp"
 #include "ramp/rt/latency_histogram.hpp"
 #include "ramp/rt/mailbox.hpp"
@@ -29,16 +33,17 @@ struct Goal {
 };
 
 // The data between the threads. Single writer each: the odometry input
-// (poses), the goal input (goal), the mapper (map, map_telemetry and the
-// scan fields), the control cycle (telemetry).
+// (poses), the goal input (goal), the mapper (map, map_telemetry, arrivals
+// and the scan fields), the control cycle (telemetry).
 struct ControlInputs {
   explicit ControlInputs(std::size_t pose_history_size = 256) : poses(pose_history_size) {}
 
   PoseHistory poses;  // odometry: base_link in odom; read by the mapper and the control cycle
   rt::Mailbox<Goal> goal;
-  rt::Mailbox<core::TerrainMap> map;            // mapper -> control cycle
+  rt::Mailbox<MapSnapshot> map;                 // mapper -> control cycle
   rt::Mailbox<core::TerrainMap> map_telemetry;  // mapper -> telemetry, at dds.map_rate_hz
   rt::Mailbox<ControlSnapshot> telemetry;       // control cycle -> telemetry
+  SliceArrivals arrivals;                       // mapper -> control cycle: e2e timing
   std::atomic<std::int64_t> last_scan_ns{0};    // CLOCK_MONOTONIC of the newest slice
   std::atomic<double> last_scan_stamp_s{0.0};   // its start, LiDAR clock
   // CLOCK_MONOTONIC when the mapper last refused a slice outside the pose
@@ -49,36 +54,85 @@ struct ControlInputs {
   std::atomic<bool> static_pose{false};
 };
 
+// What the drives reported last (control thread writes, anyone reads): enough
+// to name the faulted drive and its fault (hal::format_wheel_fault).
+struct WheelReport {
+  std::atomic<hal::WheelPhase> phase{hal::WheelPhase::kInactive};
+  std::atomic<int> faulted_drive{-1};
+  std::atomic<std::uint16_t> error_code{0};
+  std::atomic<hal::cia402::DriveState> drive_state{hal::cia402::DriveState::kUnknown};
+  std::atomic<bool> heartbeat_fresh{false};
+  std::atomic<bool> velocity_fresh{false};
+  std::atomic<double> measured_left_mps{0.0}, measured_right_mps{0.0};
+
+  void publish(const hal::WheelFeedback& fb, hal::WheelPhase p) noexcept;
+  // The feedback as far as kept here (for hal::format_wheel_fault).
+  [[nodiscard]] hal::WheelFeedback feedback() const noexcept;
+};
+
 // Published by the control cycle for the status line and telemetry.
 struct ControlStatus {
   std::atomic<DriveState> state{DriveState::kNoGoal};
-  std::atomic<std::uint64_t> cycles{0};
-  std::atomic<std::uint64_t> plans{0};
-  std::atomic<std::uint64_t> plans_infeasible{0};
-  std::atomic<std::uint64_t> stops_commanded{0};
-  std::atomic<std::uint64_t> rejected_inputs{0};
-  std::atomic<std::uint64_t> unsent_commands{0};      // no wheel sink configured
-  std::atomic<std::uint64_t> pose_read_contended{0};  // history lapped the reader
+  rt::Counter cycles;
+  rt::Counter plans;
+  rt::Counter plans_infeasible;
+  rt::Counter plans_bad_input;
+  rt::Counter stops_commanded;
+  rt::Counter rejected_inputs;
+  rt::Counter goals_expired;
+  rt::Counter unsent_commands;  // no wheel sink configured
+  rt::Counter pose_read_contended;
+  rt::Counter feedback_used;     // cycles planned from measured wheel speeds
+  rt::Counter feedback_missing;  // cycles planned from the last command (feedback stale)
+  rt::Counter drive_fault_cycles;
+  rt::Counter can_down_cycles;  // link down or drives not up: held stopped
+  rt::Counter e2e_slices;       // slices whose latency to the wheels was measured
+  rt::Counter e2e_unmatched;    // slices reached the wheels but their arrival was overwritten
   std::atomic<double> left_mps{0.0};
   std::atomic<double> right_mps{0.0};
   std::atomic<int> feasible_samples{0};
-  std::atomic<std::int64_t> last_plan_ns{0};
+  std::atomic<std::int64_t> last_plan_ns{-1};
+  std::atomic<std::int64_t> last_can_write_ns{-1};
+  std::atomic<std::int64_t> last_e2e_ns{-1};
   rt::LatencyHistogram plan_ns;
+  rt::LatencyHistogram can_write_ns;
+  // Last packet of a slice -> the CAN write of the first command planned on a
+  // map containing it.
+  rt::LatencyHistogram e2e_ns;
+  WheelReport wheels;
 
   template <class V>
   void visit(V& v) const {
-    v.counter("control", "cycles", cycles.load(), "cycles", "control cycles run");
-    v.counter("control", "plans", plans.load(), "plans", "planning cycles");
-    v.counter("control", "plans_infeasible", plans_infeasible.load(), "plans",
-              "every rollout infeasible");
-    v.counter("control", "stops_commanded", stops_commanded.load(), "cycles",
-              "cycles in a controlled stop");
-    v.counter("control", "rejected_inputs", rejected_inputs.load(), "inputs",
-              "non-finite goals refused");
-    v.counter("control", "unsent_commands", unsent_commands.load(), "cycles",
+    v.counter("cycles", cycles, "cycles", "control cycles run");
+    v.counter("plans", plans, "plans", "planning cycles");
+    v.counter("plans_infeasible", plans_infeasible, "plans", "every rollout infeasible");
+    v.counter("plans_bad_input", plans_bad_input, "plans", "planner refused its input");
+    v.counter("stops_commanded", stops_commanded, "cycles", "cycles in a controlled stop");
+    v.counter("rejected_inputs", rejected_inputs, "inputs", "non-finite goals refused");
+    v.counter("goals_expired", goals_expired, "goals",
+              "goals dropped after watchdog.goal_timeout_s");
+    v.counter("unsent_commands", unsent_commands, "cycles",
               "commands computed without a wheel sink");
-    v.counter("control", "pose_read_contended", pose_read_contended.load(), "reads",
+    v.counter("pose_read_contended", pose_read_contended, "reads",
               "pose history lapped the control cycle");
+    v.counter("feedback_used", feedback_used, "plans", "planned from measured wheel speeds");
+    v.counter("feedback_missing", feedback_missing, "plans",
+              "planned from the last command (wheel feedback stale)");
+    v.counter("drive_fault_cycles", drive_fault_cycles, "cycles", "held stopped: a drive faulted");
+    v.counter("can_down_cycles", can_down_cycles, "cycles",
+              "held stopped: CAN link down or drives not up yet");
+    v.counter("e2e_slices", e2e_slices, "slices", "slices timed from packet to wheels");
+    v.counter("e2e_unmatched", e2e_unmatched, "slices",
+              "slices that reached the wheels without a recorded arrival");
+  }
+  template <class V>
+  void visit_timings(V& v) const {
+    v.timing("plan", plan_ns, last_plan_ns.load(std::memory_order_relaxed),
+             "one MPPI planning cycle");
+    v.timing("can_write", can_write_ns, last_can_write_ns.load(std::memory_order_relaxed),
+             "wheel driver read + write of one cycle");
+    v.timing("e2e", e2e_ns, last_e2e_ns.load(std::memory_order_relaxed),
+             "last packet of a slice -> first CAN write planned on a map containing it");
   }
 };
 
@@ -93,7 +147,10 @@ class ControlTask final : public rt::CyclicTask {
 
  private:
   [[nodiscard]] DriveState check_inputs(std::int64_t now_ns) noexcept;
+  [[nodiscard]] DriveState check_wheels() noexcept;
   [[nodiscard]] WheelSpeeds plan(DriveState& state) noexcept;
+  void command_wheels(WheelSpeeds& cmd, bool planned) noexcept;
+  void time_end_to_end(std::int64_t written_ns) noexcept;
   void publish_snapshot(const rt::CycleInfo& info, DriveState state, WheelSpeeds cmd,
                         bool planned) noexcept;
 
@@ -105,6 +162,11 @@ class ControlTask final : public rt::CyclicTask {
   hal::WheelCommandSink* wheels_;
   ControlStatus status_;
   WheelSpeeds last_cmd_;
+  hal::WheelFeedback fb_;
+  std::int64_t goal_since_ns_ = 0;
+  std::uint64_t timed_slice_ = 0;  // newest slice already timed end to end
+  bool activated_ = false;
+  bool goal_expired_ = false;
   bool have_pose_ = false;
   bool have_goal_ = false;
   bool have_map_ = false;

@@ -24,7 +24,7 @@ OdomVerdict InputGate::on_odometry(const OdomInput& in, double now_s) noexcept {
   if (v == OdomVerdict::kAccepted && poses_.push(in.sample) != PushStatus::kOk) {
     v = OdomVerdict::kBackwards;  // the history's own order check (same rule)
   }
-  counters_.odom[static_cast<int>(v)].fetch_add(1, std::memory_order_relaxed);
+  ++counters_.odom[static_cast<std::size_t>(v)];
   if (v == OdomVerdict::kAccepted) {
     newest_stamp_s_ = in.sample.stamp_s;
     counters_.newest_odom_stamp_s.store(newest_stamp_s_, std::memory_order_relaxed);
@@ -39,7 +39,7 @@ GoalVerdict InputGate::on_goal(const GoalInput& in) noexcept {
   const double x = have_pose ? now.pose.translation_m.x() : 0.0;
   const double y = have_pose ? now.pose.translation_m.y() : 0.0;
   const GoalVerdict v = check_goal(in, goal_rules_, x, y);
-  counters_.goal[static_cast<int>(v)].fetch_add(1, std::memory_order_relaxed);
+  ++counters_.goal[static_cast<std::size_t>(v)];
   counters_.last_goal_verdict.store(v, std::memory_order_relaxed);
   if (v == GoalVerdict::kAccepted) {
     goal_out_.back() = Goal{in.x_m, in.y_m, true};
@@ -49,7 +49,7 @@ GoalVerdict InputGate::on_goal(const GoalInput& in) noexcept {
 }
 
 void InputGate::on_cancel() noexcept {
-  counters_.cancels.fetch_add(1, std::memory_order_relaxed);
+  ++counters_.cancels;
   goal_out_.back() = Goal{0.0, 0.0, false};
   goal_out_.publish();
 }

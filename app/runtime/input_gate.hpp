@@ -15,29 +15,54 @@
 #include "app/runtime/control_task.hpp"
 #include "app/runtime/input_checks.hpp"
 #include "app/runtime/pose_history.hpp"
+#include "ramp/rt/counter.hpp"
 
 namespace ramp::app {
 
+// Counters indexed by a verdict enum, as one visit() section.
+template <std::size_t N>
+struct VerdictCounters {
+  const std::array<rt::Counter, N>& by;
+  const char* (*name)(int);
+  const char* unit;
+  const char* meaning;
+  template <class V>
+  void visit(V& v) const {
+    for (std::size_t i = 0; i < N; ++i) v.counter(name(static_cast<int>(i)), by[i], unit, meaning);
+  }
+};
+
+// The goal section: counts by verdict, then the cancellations.
+template <std::size_t N>
+struct GoalSection {
+  const VerdictCounters<N>& by_verdict;
+  const rt::Counter& cancels;
+  template <class V>
+  void visit(V& v) const {
+    by_verdict.visit(v);
+    v.counter("cancels", cancels, "messages", "goal cancellations taken");
+  }
+};
+
 struct InputCounters {
-  std::array<std::atomic<std::uint64_t>, static_cast<int>(OdomVerdict::kCount)> odom{};
-  std::array<std::atomic<std::uint64_t>, static_cast<int>(GoalVerdict::kCount)> goal{};
-  std::atomic<std::uint64_t> cancels{0};
+  static constexpr std::size_t kOdom = static_cast<std::size_t>(OdomVerdict::kCount);
+  static constexpr std::size_t kGoal = static_cast<std::size_t>(GoalVerdict::kCount);
+  std::array<rt::Counter, kOdom> odom{};
+  std::array<rt::Counter, kGoal> goal{};
+  rt::Counter cancels;
   std::atomic<GoalVerdict> last_goal_verdict{GoalVerdict::kAccepted};
   std::atomic<double> newest_odom_stamp_s{0.0};
 
-  // Every counter once, with its unit and meaning (walked by the status line,
-  // the DDS status and diagnostics): v.counter(name, value, unit, meaning).
   template <class V>
   void visit(V& v) const {
-    for (int i = 0; i < static_cast<int>(OdomVerdict::kCount); ++i) {
-      v.counter("odom", odom_verdict_name(static_cast<OdomVerdict>(i)), odom[i].load(), "samples",
-                "odometry samples by verdict");
-    }
-    for (int i = 0; i < static_cast<int>(GoalVerdict::kCount); ++i) {
-      v.counter("goal", goal_verdict_name(static_cast<GoalVerdict>(i)), goal[i].load(), "goals",
-                "goals by verdict");
-    }
-    v.counter("goal", "cancels", cancels.load(), "messages", "goal cancellations taken");
+    const VerdictCounters<kOdom> o{
+        odom, [](int i) { return odom_verdict_name(static_cast<OdomVerdict>(i)); }, "samples",
+        "odometry samples by verdict"};
+    const VerdictCounters<kGoal> g{
+        goal, [](int i) { return goal_verdict_name(static_cast<GoalVerdict>(i)); }, "goals",
+        "goals by verdict"};
+    v.section("odom", o);
+    v.section("goal", GoalSection<kGoal>{g, cancels});
   }
 };
 

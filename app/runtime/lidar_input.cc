@@ -7,20 +7,48 @@
 namespace ramp::app {
 namespace {
 
-void add(std::atomic<std::uint64_t>& a, std::uint64_t n) noexcept {
-  a.store(a.load(std::memory_order_relaxed) + n, std::memory_order_relaxed);
+std::unique_ptr<hal::LidarDriver> make_driver(const hal::LidarParams& params, bool loop,
+                                              TimedSource*& timed) {
+  TimedSource::Reopen reopen;
+  if (loop && params.source == hal::LidarSourceKind::kPcap) {
+    reopen = [params] { return hal::LidarDriver::make_source(params); };
+  }
+  auto source = std::make_unique<TimedSource>(hal::LidarDriver::make_source(params), reopen);
+  timed = source.get();
+  return std::make_unique<hal::LidarDriver>(params, std::move(source));
 }
 
 }  // namespace
 
+LidarInput::LidarInput(const hal::LidarParams& params, SlicePool& pool,
+                       std::atomic<std::int64_t>& last_scan_ns, bool loop_recording)
+    : source_(nullptr),
+      driver_(make_driver(params, loop_recording, source_)),
+      pool_(pool),
+      last_scan_ns_(last_scan_ns) {}
+
 LidarInput::LidarInput(std::unique_ptr<hal::LidarDriver> driver, SlicePool& pool,
                        std::atomic<std::int64_t>& last_scan_ns)
-    : driver_(std::move(driver)), pool_(pool), last_scan_ns_(last_scan_ns) {}
+    : source_(nullptr), driver_(std::move(driver)), pool_(pool), last_scan_ns_(last_scan_ns) {}
+
+std::string LidarInput::error() const {
+  return source_ != nullptr ? source_->error() : std::string("LiDAR source error");
+}
 
 void LidarInput::run(const std::atomic<bool>& stop) noexcept {
   while (!stop.load(std::memory_order_acquire)) {
+    const std::int64_t wait0 = source_ != nullptr ? source_->wait_ns() : 0;
+    const std::int64_t t0 = rt::monotonic_now_ns();
     const auto r = driver_->poll(*this, 64);
+    const std::int64_t t1 = rt::monotonic_now_ns();
+    const std::int64_t waited = source_ != nullptr ? source_->wait_ns() - wait0 : 0;
+    if (r == hal::LidarDriver::Poll::kPackets) decode_.record((t1 - t0) - waited);
+    source_counters_.mirror(driver_->source_counters());
+    if (source_ != nullptr) counters_.loops.set(source_->loops());
     if (r == hal::LidarDriver::Poll::kEnd || r == hal::LidarDriver::Poll::kError) {
+      if (r == hal::LidarDriver::Poll::kError) {
+        counters_.read_error.store(true, std::memory_order_release);
+      }
       counters_.ended.store(true, std::memory_order_release);
       return;
     }
@@ -28,26 +56,30 @@ void LidarInput::run(const std::atomic<bool>& stop) noexcept {
 }
 
 void LidarInput::on_slice(const core::ScanSlice& slice) noexcept {
-  add(counters_.slices, 1);
-  add(counters_.points, slice.count);
+  ++counters_.slices;
+  counters_.points += slice.count;
+  const std::uint64_t seq = ++next_seq_;
   SliceBuffer* b = pool_.acquire();
   if (b == nullptr) {
-    add(counters_.slices_dropped, 1);
+    ++counters_.slices_dropped;
     return;
   }
   const std::size_t n = std::min(slice.count, b->points.size());
-  if (n < slice.count) add(counters_.points_truncated, slice.count - n);
+  if (n < slice.count) counters_.points_truncated += slice.count - n;
   std::copy_n(slice.points, n, b->points.data());
   b->count = n;
   b->scan_start_s = slice.scan_start_s;
   b->received_ns = rt::monotonic_now_ns();
+  // The slice closed with the packet the source handed out last.
+  b->last_packet_ns = source_ != nullptr ? source_->last_packet_ns() : b->received_ns;
+  b->seq = seq;
   b->closes_scan = false;
   pool_.submit(b);
   last_scan_ns_.store(b->received_ns, std::memory_order_release);
 }
 
 void LidarInput::on_scan(const core::ScanSlice& /*scan*/, const hal::ScanInfo& /*info*/) noexcept {
-  add(counters_.scans, 1);
+  ++counters_.scans;
 }
 
 }  // namespace ramp::app

@@ -1,6 +1,7 @@
 // The LiDAR thread: polls the driver (UDP or pcap replay), copies each slice
 // into a pooled buffer for the mapper, and keeps the LiDAR watchdog fed.
-// Runs on its own rt thread; everything after construction is real-time safe.
+// Runs on its own rt thread; everything after construction is real-time safe
+// (but a looped recording reopens its file at each pass: benches only).
 #pragma once
 
 #include <atomic>
@@ -8,36 +9,70 @@
 #include <memory>
 
 #include "app/runtime/slice_pool.hpp"
+#include "app/runtime/stage_timing.hpp"
+#include "app/runtime/timed_source.hpp"
 #include "ramp/hal/lidar/lidar_driver.hpp"
+#include "ramp/rt/counter.hpp"
 
 namespace ramp::app {
 
 struct LidarInputCounters {
-  std::atomic<std::uint64_t> slices{0};
-  std::atomic<std::uint64_t> scans{0};
-  std::atomic<std::uint64_t> points{0};
-  std::atomic<std::uint64_t> slices_dropped{0};    // mapper behind: no free buffer
-  std::atomic<std::uint64_t> points_truncated{0};  // slice larger than a buffer
-  std::atomic<bool> ended{false};                  // the recording is over
+  rt::Counter slices;
+  rt::Counter scans;
+  rt::Counter points;
+  rt::Counter slices_dropped;           // mapper behind: no free buffer
+  rt::Counter points_truncated;         // slice larger than a buffer
+  rt::Counter loops;                    // passes of a looped recording
+  std::atomic<bool> ended{false};       // the LiDAR thread is done (end of recording or error)
+  std::atomic<bool> read_error{false};  // ... because the source failed (not end of file)
 
   template <class V>
   void visit(V& v) const {
-    v.counter("lidar", "slices", slices.load(), "slices", "slices handed to the mapper");
-    v.counter("lidar", "scans", scans.load(), "scans", "complete turns");
-    v.counter("lidar", "points", points.load(), "points", "points handed to the mapper");
-    v.counter("lidar", "slices_dropped", slices_dropped.load(), "slices",
-              "mapper behind: no free buffer");
-    v.counter("lidar", "points_truncated", points_truncated.load(), "points",
-              "slice larger than a buffer");
+    v.counter("slices", slices, "slices", "slices handed to the mapper");
+    v.counter("scans", scans, "scans", "complete turns");
+    v.counter("points", points, "points", "points handed to the mapper");
+    v.counter("slices_dropped", slices_dropped, "slices", "mapper behind: no free buffer");
+    v.counter("points_truncated", points_truncated, "points", "slice larger than a buffer");
+    v.counter("loops", loops, "passes", "passes of a looped recording (benches)");
+  }
+};
+
+// The packet source's counters (receiver or pcap), copied into single-writer
+// counters by the LiDAR thread after each poll, so any thread may read them.
+struct LidarSourceCounters {
+  rt::Counter datagrams, batches, truncated, errors, kernel_drops, idle_polls;
+
+  void mirror(const hal::SourceCounters& c) noexcept {
+    datagrams.set(c.datagrams);
+    batches.set(c.batches);
+    truncated.set(c.truncated);
+    errors.set(c.errors);
+    kernel_drops.set(c.kernel_drops);
+    idle_polls.set(c.idle_polls);
+  }
+  template <class V>
+  void visit(V& v) const {
+    v.counter("datagrams", datagrams, "datagrams", "datagrams from the receiver / recording");
+    v.counter("batches", batches, "calls", "recvmmsg calls that returned data");
+    v.counter("truncated", truncated, "datagrams", "larger than the receive buffer");
+    v.counter("errors", errors, "calls", "receive / read errors");
+    v.counter("kernel_drops", kernel_drops, "datagrams", "dropped by the kernel (buffer full)");
+    v.counter("idle_polls", idle_polls, "polls", "nothing arrived within the poll timeout");
   }
 };
 
 class LidarInput final : public hal::LidarConsumer {
  public:
+  // loop_recording: a pcap source starts again at its end (benches).
+  LidarInput(const hal::LidarParams& params, SlicePool& pool,
+             std::atomic<std::int64_t>& last_scan_ns, bool loop_recording = false);
+  // Any driver (the simulator's packets): decode times then include the
+  // source's waits, and a slice's last packet is taken as its hand-over.
   LidarInput(std::unique_ptr<hal::LidarDriver> driver, SlicePool& pool,
              std::atomic<std::int64_t>& last_scan_ns);
 
-  // Thread body: polls until stop is set or the recording ends.
+  // Thread body: polls until stop is set, the recording ends or the source
+  // fails (read_error).
   void run(const std::atomic<bool>& stop) noexcept;
 
   void on_slice(const core::ScanSlice& slice) noexcept override;
@@ -45,12 +80,31 @@ class LidarInput final : public hal::LidarConsumer {
 
   [[nodiscard]] const LidarInputCounters& counters() const noexcept { return counters_; }
   [[nodiscard]] const hal::LidarDriver& driver() const noexcept { return *driver_; }
+  // After the thread ended with read_error: what failed (main thread).
+  [[nodiscard]] std::string error() const;
+
+  template <class V>
+  void visit(V& v) const {
+    v.section("", counters_);
+    const hal::LidarCounters decoder = driver_->counters();  // rt::Counter snapshot
+    v.section("decoder", decoder);
+    v.section("source", source_counters_);
+  }
+  template <class V>
+  void visit_timings(V& v) const {
+    v.timing("decode", decode_.ns, decode_.last_ns.load(std::memory_order_relaxed),
+             "decode + scan assembly of one poll, waits for packets excluded");
+  }
 
  private:
+  TimedSource* source_;  // owned by driver_; null for a driver given whole
   std::unique_ptr<hal::LidarDriver> driver_;
   SlicePool& pool_;
   std::atomic<std::int64_t>& last_scan_ns_;
+  std::uint64_t next_seq_ = 0;
   LidarInputCounters counters_;
+  LidarSourceCounters source_counters_;
+  StageTiming decode_;
 };
 
 }  // namespace ramp::app

@@ -8,14 +8,6 @@
 #include "ramp/rt/monotonic_clock.hpp"
 
 namespace ramp::app {
-namespace {
-
-void set(std::atomic<std::uint64_t>& a, std::uint64_t v) noexcept {
-  a.store(v, std::memory_order_relaxed);
-}
-
-}  // namespace
-
 MapperTask::MapperTask(const Settings& settings, SlicePool& pool, const MapperIo& io)
     : map_(settings.map),
       pool_(pool),
@@ -25,7 +17,7 @@ MapperTask::MapperTask(const Settings& settings, SlicePool& pool, const MapperIo
       telemetry_period_ns_(io.telemetry_period_s > 0.0
                                ? static_cast<std::int64_t>(io.telemetry_period_s * 1e9)
                                : 0) {
-  io_.map_out.init([this](core::TerrainMap& m) { map_.prepare(m); });
+  io_.map_out.init([this](MapSnapshot& m) { map_.prepare(m); });
   if (io_.map_telemetry != nullptr) {
     io_.map_telemetry->init([this](core::TerrainMap& m) { map_.prepare(m); });
   }
@@ -59,14 +51,14 @@ int MapperTask::sensor_poses_for(const SliceBuffer& slice) noexcept {
     const double t0 = slice.scan_start_s + lo, t1 = slice.scan_start_s + hi;
     const ReadStatus st = io_.poses.window(t0, t1, out, n);
     if (st == ReadStatus::kContended) {
-      counters_.pose_read_contended.fetch_add(1, std::memory_order_relaxed);
+      ++counters_.pose_read_contended;
     }
     if (n > 0 && (st == ReadStatus::kBefore || st == ReadStatus::kAfter)) {
       // Odometry lags the LiDAR a little; much more means another clock.
       const bool outside =
           t0 < out[0].stamp_s - tolerance_s_ || t1 > out[n - 1].stamp_s + tolerance_s_;
       if (outside) return -1;
-      counters_.slices_pose_clamped.fetch_add(1, std::memory_order_relaxed);
+      ++counters_.slices_pose_clamped;
     }
   }
   for (std::size_t i = 0; i < n; ++i) out[i].pose = compose(out[i].pose, sensor_in_base_);
@@ -77,32 +69,33 @@ void MapperTask::process(const SliceBuffer& slice) noexcept {
   io_.last_scan_stamp_s.store(slice.scan_start_s, std::memory_order_relaxed);
   const int n = sensor_poses_for(slice);
   if (n < 0) {
-    counters_.slices_clock_mismatch.fetch_add(1, std::memory_order_relaxed);
+    ++counters_.slices_clock_mismatch;
     io_.clock_mismatch_ns.store(rt::monotonic_now_ns(), std::memory_order_release);
     return;
   }
   const std::int64_t t0 = rt::monotonic_now_ns();
   const auto status =
       map_.update(slice.slice(), std::span<const core::StampedPose>(sensor_poses_.data(), n));
-  counters_.updates.fetch_add(1, std::memory_order_relaxed);
+  ++counters_.updates;
+  map_counters_.mirror(map_.counters());
   if (status != core::MapUpdateStatus::kOk) {
-    counters_.updates_without_pose.fetch_add(1, std::memory_order_relaxed);
+    ++counters_.updates_without_pose;
     return;
   }
-  core::TerrainMap& out = io_.map_out.back();
+  if (io_.arrivals != nullptr) io_.arrivals->record(slice.seq, slice.last_packet_ns);
+  MapSnapshot& out = io_.map_out.back();
   if (map_.export_to(out)) {
+    out.newest_slice = slice.seq;
     std::uint64_t free_cells = 0, occupied = 0;
     for (const auto s : out.state) {
       free_cells += s == core::CellState::kFree;
       occupied += s == core::CellState::kOccupied;
     }
     io_.map_out.publish();
-    counters_.published.fetch_add(1, std::memory_order_relaxed);
-    set(counters_.free_cells, free_cells);
-    set(counters_.occupied_cells, occupied);
+    ++counters_.published;
+    counters_.free_cells.set(free_cells);
+    counters_.occupied_cells.set(occupied);
   }
-  set(counters_.points_ground, map_.counters().points_ground);
-  set(counters_.points_obstacle, map_.counters().points_obstacle);
   const std::int64_t t1 = rt::monotonic_now_ns();
   counters_.update_ns.record(t1 - t0);
   counters_.last_update_ns.store(t1 - t0, std::memory_order_relaxed);
@@ -117,7 +110,7 @@ void MapperTask::publish_telemetry(std::int64_t now_ns) noexcept {
   if (!map_.export_to(io_.map_telemetry->back())) return;
   io_.map_telemetry->publish();
   last_telemetry_ns_ = now_ns;
-  counters_.published_telemetry.fetch_add(1, std::memory_order_relaxed);
+  ++counters_.published_telemetry;
 }
 
 }  // namespace ramp::app

@@ -15,47 +15,83 @@
 #include <cstdint>
 
 #include "app/config/settings.hpp"
+#include "app/runtime/map_snapshot.hpp"
 #include "app/runtime/pose_history.hpp"
 #include "app/runtime/slice_pool.hpp"
 #include "ramp/core/map/rolling_terrain_map.hpp"
+#include "ramp/rt/counter.hpp"
 #include "ramp/rt/latency_histogram.hpp"
 #include "ramp/rt/mailbox.hpp"
 
 namespace ramp::app {
 
 struct MapperCounters {
-  std::atomic<std::uint64_t> updates{0};
-  std::atomic<std::uint64_t> updates_without_pose{0};
-  std::atomic<std::uint64_t> published{0};
-  std::atomic<std::uint64_t> published_telemetry{0};
-  std::atomic<std::uint64_t> slices_clock_mismatch{0};  // outside the pose history: not mapped
-  std::atomic<std::uint64_t> slices_pose_clamped{0};    // partly outside, within tolerance
-  std::atomic<std::uint64_t> pose_read_contended{0};
-  std::atomic<std::uint64_t> free_cells{0};  // of the last published map
-  std::atomic<std::uint64_t> occupied_cells{0};
-  std::atomic<std::uint64_t> points_ground{0};
-  std::atomic<std::uint64_t> points_obstacle{0};
-  std::atomic<std::int64_t> last_update_ns{0};
+  rt::Counter updates;
+  rt::Counter updates_without_pose;
+  rt::Counter published;
+  rt::Counter published_telemetry;
+  rt::Counter slices_clock_mismatch;  // outside the pose history: not mapped
+  rt::Counter slices_pose_clamped;    // partly outside, within tolerance
+  rt::Counter pose_read_contended;
+  rt::Counter free_cells;  // of the last published map (gauge)
+  rt::Counter occupied_cells;
+  std::atomic<std::int64_t> last_update_ns{-1};
   rt::LatencyHistogram update_ns;
 
   template <class V>
   void visit(V& v) const {
-    v.counter("mapper", "updates", updates.load(), "slices", "map updates");
-    v.counter("mapper", "updates_without_pose", updates_without_pose.load(), "slices",
+    v.counter("updates", updates, "slices", "map updates");
+    v.counter("updates_without_pose", updates_without_pose, "slices",
               "slices with no odometry yet");
-    v.counter("mapper", "published", published.load(), "maps", "maps handed to the planner");
-    v.counter("mapper", "published_telemetry", published_telemetry.load(), "maps",
-              "maps handed to telemetry");
-    v.counter("mapper", "slices_clock_mismatch", slices_clock_mismatch.load(), "slices",
+    v.counter("published", published, "maps", "maps handed to the planner");
+    v.counter("published_telemetry", published_telemetry, "maps", "maps handed to telemetry");
+    v.counter("slices_clock_mismatch", slices_clock_mismatch, "slices",
               "slices outside the odometry history (clocks disagree), not mapped");
-    v.counter("mapper", "slices_pose_clamped", slices_pose_clamped.load(), "slices",
+    v.counter("slices_pose_clamped", slices_pose_clamped, "slices",
               "slices partly past the newest odometry (held pose)");
-    v.counter("mapper", "pose_read_contended", pose_read_contended.load(), "reads",
+    v.counter("pose_read_contended", pose_read_contended, "reads",
               "pose history lapped the mapper");
-    v.counter("mapper", "free_cells", free_cells.load(), "cells", "known free, last map");
-    v.counter("mapper", "occupied_cells", occupied_cells.load(), "cells", "occupied, last map");
-    v.counter("mapper", "points_ground", points_ground.load(), "points", "ground points");
-    v.counter("mapper", "points_obstacle", points_obstacle.load(), "points", "obstacle points");
+    v.counter("free_cells", free_cells, "cells", "known free, last map");
+    v.counter("occupied_cells", occupied_cells, "cells", "occupied, last map");
+  }
+};
+
+// The map update's own counters (core::MapCounters, plain fields of the
+// mapper thread), copied into single-writer counters after each update.
+struct MapUpdateCounters {
+  rt::Counter points_in, points_nonfinite, points_too_close, points_over_capacity,
+      points_out_of_map, points_pose_clamped, points_ground, points_obstacle, points_other,
+      rays_traced, updates_time_backwards;
+
+  void mirror(const core::MapCounters& c) noexcept {
+    points_in.set(c.points_in);
+    points_nonfinite.set(c.points_nonfinite);
+    points_too_close.set(c.points_too_close);
+    points_over_capacity.set(c.points_over_capacity);
+    points_out_of_map.set(c.points_out_of_map);
+    points_pose_clamped.set(c.points_pose_clamped);
+    points_ground.set(c.points_ground);
+    points_obstacle.set(c.points_obstacle);
+    points_other.set(c.points_other);
+    rays_traced.set(c.rays_traced);
+    updates_time_backwards.set(c.updates_time_backwards);
+  }
+  template <class V>
+  void visit(V& v) const {
+    v.counter("points_in", points_in, "points", "points offered to the map");
+    v.counter("points_nonfinite", points_nonfinite, "points", "NaN / inf coordinate or time");
+    v.counter("points_too_close", points_too_close, "points", "within min_range_m (self-hits)");
+    v.counter("points_over_capacity", points_over_capacity, "points",
+              "beyond map.max_points in one update");
+    v.counter("points_out_of_map", points_out_of_map, "points", "outside the rolling window");
+    v.counter("points_pose_clamped", points_pose_clamped, "points",
+              "stamp outside the pose history: nearest pose used");
+    v.counter("points_ground", points_ground, "points", "ground points");
+    v.counter("points_obstacle", points_obstacle, "points", "obstacle points");
+    v.counter("points_other", points_other, "points", "below or above the obstacle band");
+    v.counter("rays_traced", rays_traced, "rays", "rays traced (raytracing baseline)");
+    v.counter("updates_time_backwards", updates_time_backwards, "updates",
+              "slice older than the last update: window reset");
   }
 };
 
@@ -63,11 +99,12 @@ struct MapperCounters {
 struct MapperIo {
   const PoseHistory& poses;              // base_link in odom
   const std::atomic<bool>& static_pose;  // one pose for every time
-  rt::Mailbox<core::TerrainMap>& map_out;
+  rt::Mailbox<MapSnapshot>& map_out;
   rt::Mailbox<core::TerrainMap>* map_telemetry;  // null: no telemetry copy
   double telemetry_period_s;
   std::atomic<std::int64_t>& clock_mismatch_ns;
   std::atomic<double>& last_scan_stamp_s;
+  SliceArrivals* arrivals = nullptr;  // null: no end-to-end timing
 };
 
 class MapperTask {
@@ -81,6 +118,17 @@ class MapperTask {
   void process(const SliceBuffer& slice) noexcept;
 
   [[nodiscard]] const MapperCounters& counters() const noexcept { return counters_; }
+
+  template <class V>
+  void visit(V& v) const {
+    v.section("", counters_);
+    v.section("update", map_counters_);
+  }
+  template <class V>
+  void visit_timings(V& v) const {
+    v.timing("map", counters_.update_ns, counters_.last_update_ns.load(std::memory_order_relaxed),
+             "one slice: deskew, classify, inflate, memory, terrain, export");
+  }
 
  private:
   // The sensor poses over the slice into sensor_poses_; how many, or -1 when
@@ -99,6 +147,7 @@ class MapperTask {
   std::int64_t last_telemetry_ns_ = 0;
   std::array<core::StampedPose, kMaxPoses> sensor_poses_;
   MapperCounters counters_;
+  MapUpdateCounters map_counters_;
 };
 
 }  // namespace ramp::app

@@ -15,8 +15,10 @@ struct SliceBuffer {
   std::vector<core::LidarPoint> points;  // capacity fixed at construction
   std::size_t count = 0;
   double scan_start_s = 0.0;
-  std::int64_t received_ns = 0;  // CLOCK_MONOTONIC when handed over
-  bool closes_scan = false;      // the last slice of a turn
+  std::int64_t received_ns = 0;     // CLOCK_MONOTONIC when handed over
+  std::int64_t last_packet_ns = 0;  // CLOCK_MONOTONIC when its last packet left the source
+  std::uint64_t seq = 0;            // slice number (1, 2, ...; dropped slices count too)
+  bool closes_scan = false;         // the last slice of a turn
 
   [[nodiscard]] core::ScanSlice slice() const noexcept {
     return {points.data(), count, scan_start_s};

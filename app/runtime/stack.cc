@@ -1,10 +1,11 @@
 #include "app/runtime/stack.hpp"
 
+#include <csignal>
 #include <cstdio>
-#include <sstream>
 #include <stdexcept>
 #include <thread>
 
+#include "app/runtime/exit_code.hpp"
 #include "app/runtime/pose_provider.hpp"
 #include "ramp/rt/monotonic_clock.hpp"
 #include "ramp/rt/shutdown_signal.hpp"
@@ -30,6 +31,22 @@ std::size_t pool_buffers(const Settings& s) {
   return static_cast<std::size_t>(2.0 * 360.0 / s.lidar.slice_deg) + 4;
 }
 
+// SIGUSR1: the operator asks to clear a drive fault (can.fault_reset: operator).
+std::atomic<bool> fault_reset_signal{false};
+extern "C" void on_sigusr1(int /*sig*/) { fault_reset_signal.store(true); }
+
+rt::WorkerAttrs planner_worker_attrs(const RuntimeParams& r) {
+  rt::WorkerAttrs a;
+  a.name = "ramp-plan-w";
+  a.fifo_priority = r.planner_workers_priority;
+  if (r.planner_workers_cpu_first >= 0) {
+    for (int i = 0; i < r.planner_workers_cpu_count; ++i) {
+      a.cpus.push_back(r.planner_workers_cpu_first + i);
+    }
+  }
+  return a;
+}
+
 }  // namespace
 
 Stack::Stack(const Settings& settings, const StackOptions& options)
@@ -45,22 +62,28 @@ Stack::Stack(const Settings& settings, const StackOptions& options)
         "(wheels off the ground) or use --no-can");
   }
   gate_ = std::make_unique<InputGate>(settings_, inputs_.poses, inputs_.goal, inputs_.static_pose);
-  lidar_ = std::make_unique<LidarInput>(hal::LidarDriver::create(settings_.lidar), pool_,
-                                        inputs_.last_scan_ns);
+  lidar_ = std::make_unique<LidarInput>(settings_.lidar, pool_, inputs_.last_scan_ns,
+                                        options_.loop_recording);
   const double telemetry_period_s =
       options_.telemetry && settings_.dds.map_rate_hz > 0.0 ? 1.0 / settings_.dds.map_rate_hz : 0.0;
   mapper_ = std::make_unique<MapperTask>(
       settings_, pool_,
       MapperIo{inputs_.poses, inputs_.static_pose, inputs_.map,
                options_.telemetry ? &inputs_.map_telemetry : nullptr, telemetry_period_s,
-               inputs_.clock_mismatch_ns, inputs_.last_scan_stamp_s});
+               inputs_.clock_mismatch_ns, inputs_.last_scan_stamp_s, &inputs_.arrivals});
   planner_ = std::make_unique<core::Planner>(settings_.planner, settings_.vehicle, settings_.risk);
+  // The arena's workers take their priority and CPU set as they join it
+  // (the planner's first plan; planner.threads is the arena size).
+  planner_workers_ = std::make_unique<rt::TbbWorkerSetup>(
+      planner_->arena(), planner_worker_attrs(settings_.runtime), mode_);
   {
     const int cells =
         static_cast<int>(std::lround(settings_.map.size_m / settings_.map.resolution_m));
     planner_->reserve_map(cells, cells);
   }
-  if (options_.use_can) wheels_ = hal::make_wheel_command_sink(settings_.can);
+  // The reconnecting driver: no peer at start-up is "waiting for the drives"
+  // (link recovery with back-off), never an exception.
+  if (options_.use_can) wheels_ = hal::make_wheel_driver(settings_.can);
   control_ = std::make_unique<ControlTask>(settings_, inputs_, *planner_, wheels_.get());
   const auto period_ns = static_cast<std::int64_t>(1e9 / settings_.planner.rate_hz);
   control_thread_ = std::make_unique<rt::CyclicThread>(
@@ -88,6 +111,13 @@ Stack::~Stack() { stop(); }
 
 void Stack::start() {
   (void)rt::setup_process_memory(mode_);
+  if (settings_.runtime.cpu_dma_latency_us >= 0 && mode_ != rt::SetupMode::kOff) {
+    dma_latency_.emplace(settings_.runtime.cpu_dma_latency_us, mode_);
+  }
+  struct sigaction sa {};
+  sa.sa_handler = on_sigusr1;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGUSR1, &sa, nullptr);
   mapper_thread_ = std::make_unique<rt::RtThread>(
       rt::ThreadAttrs{.name = "ramp-map",
                       .cpu = settings_.runtime.mapper_cpu,
@@ -106,39 +136,57 @@ void Stack::stop() {
   if (!started_) return;
   control_thread_->request_stop();
   control_thread_->join();
-  if (wheels_) wheels_->stop(static_cast<double>(rt::monotonic_now_ns()) * 1e-9);
+  // Zero velocity, drives disabled (the master heartbeat stops with us).
+  if (wheels_) wheels_->deactivate(static_cast<double>(rt::monotonic_now_ns()) * 1e-9);
   stop_inputs_.store(true, std::memory_order_release);
   lidar_thread_->join();
   mapper_thread_->join();
   started_ = false;
 }
 
-std::string Stack::status_line() const {
-  const auto& s = control_->status();
-  const auto& m = mapper_->counters();
-  const auto& l = lidar_->counters();
-  char line[320];
-  std::snprintf(line, sizeof(line),
-                "%-32s L %+5.2f R %+5.2f m/s | scans %llu slices %llu | map upd %llu free %llu "
-                "occ %llu | plans %llu (%d feasible) | overruns %llu",
-                drive_state_name(s.state.load()), s.left_mps.load(), s.right_mps.load(),
-                static_cast<unsigned long long>(l.scans.load()),
-                static_cast<unsigned long long>(l.slices.load()),
-                static_cast<unsigned long long>(m.updates.load()),
-                static_cast<unsigned long long>(m.free_cells.load()),
-                static_cast<unsigned long long>(m.occupied_cells.load()),
-                static_cast<unsigned long long>(s.plans.load()), s.feasible_samples.load(),
-                static_cast<unsigned long long>(control_thread_->stats().overruns.load()));
-  return line;
+void Stack::refresh_runtime_counters() noexcept {
+  runtime_counters_.planner_workers_configured.set(planner_workers_->workers_configured());
+  runtime_counters_.planner_worker_refusals.set(planner_workers_->refusals());
+  runtime_counters_.cpu_dma_latency_granted.set(dma_latency_ && dma_latency_->granted() ? 1 : 0);
+}
+
+// Main thread, every 10 ms: what ends the run with a failure.
+int Stack::check_failures() {
+  if (lidar_->counters().read_error.load(std::memory_order_acquire)) {
+    failure_ = "LiDAR read error: " + lidar_->error();
+    return kExitLidarError;
+  }
+  if (wheels_) {
+    if (fault_reset_signal.exchange(false)) {
+      std::fprintf(stderr, "ramp: SIGUSR1: drive fault reset %s\n",
+                   wheels_->request_fault_reset() ? "requested" : "refused by can.fault_reset");
+    }
+    // A fault the policy will not clear keeps the robot stopped for good:
+    // exit, so the supervisor restarts us (and a person hears of it).
+    const bool standing = wheels_->wheel_phase() == hal::WheelPhase::kFault &&
+                          wheels_->counters().fault_resets_refused.load() > 0 &&
+                          settings_.can.fault_reset != hal::FaultResetPolicy::kOperator;
+    if (standing) {
+      failure_ = "CAN failure: " + wheel_text() + " (can.fault_reset leaves it standing)";
+      return kExitCanFailure;
+    }
+  }
+  // Strict: a TBB worker refused its set-up fails the run like a thread would.
+  if (mode_ == rt::SetupMode::kStrict) planner_workers_->throw_if_refused();
+  return kExitOk;
 }
 
 int Stack::run_until_shutdown(double duration_s, double status_period_s) {
   const std::int64_t start = rt::monotonic_now_ns();
   std::int64_t next_status = start + static_cast<std::int64_t>(status_period_s * 1e9);
   std::int64_t ended_at = 0;
+  int rc = kExitOk;
   while (!rt::shutdown_requested()) {
     const std::int64_t now = rt::monotonic_now_ns();
+    refresh_runtime_counters();
     if (duration_s > 0 && now - start >= static_cast<std::int64_t>(duration_s * 1e9)) break;
+    rc = check_failures();
+    if (rc != kExitOk) break;
     if (options_.stop_at_end_of_recording && lidar_->counters().ended.load()) {
       // Let the mapper drain and the planner see the last map for a few cycles.
       if (ended_at == 0) ended_at = now;
@@ -151,43 +199,8 @@ int Stack::run_until_shutdown(double duration_s, double status_period_s) {
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
-  return 0;
-}
-
-std::string Stack::final_report() const {
-  std::ostringstream out;
-  const auto& st = control_thread_->stats();
-  const auto& c = control_->status();
-  const auto& m = mapper_->counters();
-  const auto& l = lidar_->counters();
-  const auto& lc = lidar_->driver().counters();
-  out << status_line() << "\n"
-      << "lidar: " << l.scans.load() << " scans, " << l.slices.load() << " slices, "
-      << l.points.load() << " points; slices dropped " << l.slices_dropped.load()
-      << ", points truncated " << l.points_truncated.load() << "\n"
-      << "lidar packets: " << lc.packets << " decoded, " << lc.wrong_size << " wrong size, "
-      << lc.wrong_source << " wrong source, " << lc.bad_block_flag << " bad block flag, "
-      << lc.product_mismatch << " product mismatch, " << lc.azimuth_gaps << " gaps\n"
-      << "mapper: " << m.updates.load() << " updates, median "
-      << m.update_ns.percentile_ns(0.5) / 1e6 << " ms, max " << m.update_ns.max_ns() / 1e6
-      << " ms; ground points " << m.points_ground.load() << ", obstacle points "
-      << m.points_obstacle.load() << "\n"
-      << "planner: " << c.plans.load() << " plans (" << c.plans_infeasible.load()
-      << " infeasible), median " << c.plan_ns.percentile_ns(0.5) / 1e6 << " ms, max "
-      << c.plan_ns.max_ns() / 1e6 << " ms; commands unsent (no CAN) " << c.unsent_commands.load()
-      << "\n"
-      << "control: " << st.cycles.load() << " cycles, overruns " << st.overruns.load()
-      << ", skipped periods " << st.skipped_periods.load() << "; wake-up latency p50 "
-      << st.wakeup_latency_ns.percentile_ns(0.5) / 1e3 << " us, p99 "
-      << st.wakeup_latency_ns.percentile_ns(0.99) / 1e3 << " us, max "
-      << st.wakeup_latency_ns.max_ns() / 1e3 << " us\n";
-  if (wheels_) {
-    const auto& w = wheels_->counters();
-    out << "wheels: " << hal::to_string(wheels_->state()) << ", sent " << w.commands_sent
-        << ", clamped " << w.clamped << ", non-finite " << w.non_finite << ", send failures "
-        << w.send_failures << "\n";
-  }
-  return out.str();
+  refresh_runtime_counters();
+  return rc;
 }
 
 }  // namespace ramp::app

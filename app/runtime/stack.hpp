@@ -3,9 +3,10 @@
 // time); after start() the control path only passes data through rt
 // mailboxes and rings.
 //
-//   lidar thread --slice pool--> mapper thread --map mailbox--> control thread --> CAN
-//   (UDP / pcap)                 (RollingTerrainMap)            (MPPI, 20 Hz)
-//            odometry --input gate--> pose history --^-------------------^   ^ goal mailbox
+//   lidar thread --slice pool--> mapper thread --map mailbox--> control thread <--CAN--> drives
+//   (UDP / pcap)                 (RollingTerrainMap)            (read feedback, MPPI in a TBB
+//            odometry --input gate--> pose history --^-----------^  arena, write, 20 Hz)
+//                                                       goal mailbox ^
 //   control cycle --snapshot mailbox--> telemetry (app/dds, its own thread)
 #pragma once
 
@@ -13,6 +14,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "app/config/settings.hpp"
 #include "app/runtime/control_task.hpp"
@@ -22,7 +24,10 @@
 #include "app/runtime/slice_pool.hpp"
 #include "ramp/core/plan/planner.hpp"
 #include "ramp/hal/can/wheel_command.hpp"
+#include "ramp/rt/counter.hpp"
+#include "ramp/rt/cpu_dma_latency.hpp"
 #include "ramp/rt/cyclic_thread.hpp"
+#include "ramp/rt/tbb_worker_setup.hpp"
 #include "ramp/rt/thread_setup.hpp"
 
 namespace ramp::app {
@@ -36,7 +41,25 @@ struct StackOptions {
   std::optional<PlanarPose> static_pose;  // a parked robot (replay, bench): fixed odometry
   std::optional<Goal> goal;               // set at start (else from the goal input)
   bool stop_at_end_of_recording = true;   // replay: return once the pcap is drained
-  bool telemetry = false;  // the mapper also exports maps for telemetry (dds.map_rate_hz)
+  bool telemetry = false;       // the mapper also exports maps for telemetry (dds.map_rate_hz)
+  bool loop_recording = false;  // replay: start the pcap again at its end (benches)
+};
+
+// The real-time set-up's outcome, as counters (written by the main thread).
+struct RuntimeCounters {
+  rt::Counter planner_workers_configured;
+  rt::Counter planner_worker_refusals;
+  rt::Counter cpu_dma_latency_granted;  // 1 while /dev/cpu_dma_latency is held
+
+  template <class V>
+  void visit(V& v) const {
+    v.counter("planner_workers_configured", planner_workers_configured, "threads",
+              "TBB workers given the planner workers' priority and CPU set");
+    v.counter("planner_worker_refusals", planner_worker_refusals, "refusals",
+              "TBB worker set-up steps the machine refused");
+    v.counter("cpu_dma_latency_granted", cpu_dma_latency_granted, "",
+              "1: /dev/cpu_dma_latency held at runtime.cpu_dma_latency_us");
+  }
 };
 
 class Stack {
@@ -46,14 +69,44 @@ class Stack {
   Stack(const Stack&) = delete;
   Stack& operator=(const Stack&) = delete;
 
+  // Throws rt::SetupError when --rt strict set-up fails.
   void start();
   // Main thread: prints a status line every status_period_s until SIGINT /
-  // SIGTERM, duration_s (0: forever) or the end of a recording. Returns the
-  // exit status.
+  // SIGTERM, duration_s (0: forever), the end of a recording, a LiDAR read
+  // error or a drive fault that stays. Returns the exit status (exit_code.hpp).
   int run_until_shutdown(double duration_s, double status_period_s);
   void stop();
-  [[nodiscard]] std::string status_line() const;
+  // Main thread (they remember the counters of the previous line).
+  [[nodiscard]] std::string status_line();
   [[nodiscard]] std::string final_report() const;
+  // Why run_until_shutdown returned non-zero ("" otherwise).
+  [[nodiscard]] const std::string& failure() const noexcept { return failure_; }
+
+  // Every counter struct the stack keeps, as one visit() description
+  // (rt/counter_schema.hpp walks it): v.section(name, struct) per component.
+  template <class V>
+  void visit(V& v) const {
+    v.section("lidar", *lidar_);
+    v.section("mapper", *mapper_);
+    v.section("control", control_->status());
+    v.section("cycle", control_thread_->stats());
+    gate_->counters().visit(v);  // sections odom, goal
+    if (wheels_) {
+      v.section("can", wheels_->counters());
+      if (const auto* bus = wheels_->transport_counters()) v.section("can.bus", *bus);
+    }
+    v.section("runtime", runtime_counters_);
+  }
+  // Every timed stage: v.timing(name, histogram, last_ns, meaning).
+  template <class V>
+  void visit_timings(V& v) const {
+    lidar_->visit_timings(v);
+    mapper_->visit_timings(v);
+    control_->status().visit_timings(v);
+    const auto& cs = control_thread_->stats();
+    v.timing("wakeup", cs.wakeup_latency_ns, -1, "control cycle wake-up lateness");
+    v.timing("loop", cs.loop_time_ns, -1, "control cycle loop time");
+  }
 
   ControlInputs& inputs() noexcept { return inputs_; }
   [[nodiscard]] const ControlInputs& inputs_view() const noexcept { return inputs_; }
@@ -73,8 +126,13 @@ class Stack {
   [[nodiscard]] const LidarInputCounters& lidar_counters() const noexcept {
     return lidar_->counters();
   }
+  // "left drive (node 1): fault, error 0x2310 (current)", the link state, or "".
+  [[nodiscard]] std::string wheel_text() const;
 
  private:
+  [[nodiscard]] int check_failures();
+  void refresh_runtime_counters() noexcept;
+
   Settings settings_;
   StackOptions options_;
   rt::SetupMode mode_;
@@ -84,10 +142,15 @@ class Stack {
   std::unique_ptr<LidarInput> lidar_;
   std::unique_ptr<MapperTask> mapper_;
   std::unique_ptr<core::Planner> planner_;
+  std::unique_ptr<rt::TbbWorkerSetup> planner_workers_;
   std::unique_ptr<hal::WheelCommandSink> wheels_;
   std::unique_ptr<ControlTask> control_;
   std::unique_ptr<rt::CyclicThread> control_thread_;
   std::unique_ptr<rt::RtThread> lidar_thread_, mapper_thread_;
+  std::optional<rt::CpuDmaLatency> dma_latency_;
+  RuntimeCounters runtime_counters_;
+  std::vector<std::uint64_t> last_values_;  // status line: counters at the previous line
+  std::string failure_;
   std::atomic<bool> stop_inputs_{false};
   bool started_ = false;
 };

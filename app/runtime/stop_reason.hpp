@@ -17,6 +17,9 @@ enum class DriveState : std::uint8_t {
   kBadInput,        // NaN pose or goal
   kShutdown,
   kClockMismatch,  // LiDAR slices fall outside the odometry history (clocks disagree)
+  kDriveFault,     // a drive reports a fault (or lost its heartbeat): status names it
+  kCanStarting,    // the drives are not up yet (no peer, bring-up): waiting
+  kGoalExpired,    // the goal was older than watchdog.goal_timeout_s
 };
 
 constexpr const char* drive_state_name(DriveState s) noexcept {
@@ -34,7 +37,7 @@ constexpr const char* drive_state_name(DriveState s) noexcept {
     case DriveState::kNoMap:
       return "stopping: no map yet";
     case DriveState::kCanDown:
-      return "stopping: CAN down";
+      return "stopping: CAN link down, retrying";
     case DriveState::kPlanInfeasible:
       return "stopping: every plan infeasible";
     case DriveState::kBadInput:
@@ -43,6 +46,12 @@ constexpr const char* drive_state_name(DriveState s) noexcept {
       return "stopped: shutdown";
     case DriveState::kClockMismatch:
       return "stopping: lidar and odometry clocks disagree";
+    case DriveState::kDriveFault:
+      return "stopping: drive fault";
+    case DriveState::kCanStarting:
+      return "stopped: waiting for the drives";
+    case DriveState::kGoalExpired:
+      return "stopped: goal expired";
   }
   return "?";
 }

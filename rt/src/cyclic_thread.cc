@@ -5,14 +5,6 @@
 #include "ramp/rt/monotonic_clock.hpp"
 
 namespace ramp::rt {
-namespace {
-
-void add(std::atomic<std::uint64_t>& a, std::uint64_t n) noexcept {
-  a.store(a.load(std::memory_order_relaxed) + n, std::memory_order_relaxed);
-}
-
-}  // namespace
-
 void run_cyclic_loop(std::int64_t period_ns, CyclicTask& task, CyclicStats& stats,
                      const std::atomic<bool>& stop, std::int64_t start_ns) noexcept {
   std::int64_t deadline = start_ns > 0 ? start_ns : monotonic_now_ns() + period_ns;
@@ -27,7 +19,7 @@ void run_cyclic_loop(std::int64_t period_ns, CyclicTask& task, CyclicStats& stat
     const std::int64_t end = monotonic_now_ns();
     stats.wakeup_latency_ns.record(wake - deadline);
     stats.loop_time_ns.record(end - wake);
-    add(stats.cycles, 1);
+    ++stats.cycles;
     ++info.cycle;
 
     deadline += period_ns;
@@ -35,8 +27,8 @@ void run_cyclic_loop(std::int64_t period_ns, CyclicTask& task, CyclicStats& stat
       // Overrun: skip every grid point already in the past, stay on the grid.
       const std::int64_t missed = (end - deadline) / period_ns + 1;
       deadline += missed * period_ns;
-      add(stats.overruns, 1);
-      add(stats.skipped_periods, static_cast<std::uint64_t>(missed));
+      ++stats.overruns;
+      stats.skipped_periods += static_cast<std::uint64_t>(missed);
     }
   }
 }

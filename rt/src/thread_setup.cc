@@ -39,8 +39,9 @@ SetupReport setup_process_memory(SetupMode mode, std::size_t heap_prefault_bytes
   mallopt(M_TRIM_THRESHOLD, -1);
   mallopt(M_MMAP_MAX, 0);
   if (mlockall(MCL_CURRENT | MCL_FUTURE) != 0) {
-    refuse(mode, report, "mlockall(MCL_CURRENT|MCL_FUTURE) failed: " + errno_text(errno) +
-                             " (raise RLIMIT_MEMLOCK or grant CAP_IPC_LOCK)");
+    refuse(mode, report,
+           "mlockall(MCL_CURRENT|MCL_FUTURE) failed: " + errno_text(errno) +
+               " (raise RLIMIT_MEMLOCK or grant CAP_IPC_LOCK)");
   } else {
     report.memory_locked = true;
   }
@@ -115,7 +116,8 @@ RtThread::RtThread(ThreadAttrs attrs, SetupMode mode, std::function<void()> body
   close(setup_pipe_[0]);
   close(setup_pipe_[1]);
   setup_ok_ = verdict == 'y';
-  if (mode_ != SetupMode::kOff) {
+  // Strict mode fails below: it must not claim to continue first.
+  if (mode_ == SetupMode::kBestEffort) {
     for (const auto& w : report_.warnings) {
       std::fprintf(stderr, "ramp: warning: %s; continuing without it (use --rt strict to fail)\n",
                    w.c_str());

@@ -65,3 +65,18 @@ if(NOT RAMP_SANITIZE MATCHES "thread")
     target_compile_definitions(${t} PRIVATE RAMP_COUNTS_ALLOCATIONS=1)
   endforeach()
 endif()
+
+# Drives stop when ramp dies (issue 11): fake CiA 402 drives in their own
+# process on the seqpacket CAN transport, `kill -9` of a driving ramp.
+add_executable(fake_drives fake_drives.cc)
+target_link_libraries(fake_drives PRIVATE ramp_app ramp_options)
+set_target_properties(fake_drives PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+add_test(NAME cli_kill_standstill
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_kill_standstill.sh $<TARGET_FILE:ramp>
+                 $<TARGET_FILE:fake_drives> ${PROJECT_SOURCE_DIR} ${RAMP_SHARED_DIR})
+set_tests_properties(cli_kill_standstill PROPERTIES LABELS "unit;e2e" TIMEOUT 90
+                     SKIP_RETURN_CODE 77)
+# scripts/bench e2e / soak: the whole stack on a looped capture (not a test).
+add_executable(bench_e2e bench_e2e.cc)
+target_link_libraries(bench_e2e PRIVATE ramp_app ramp_options)
+set_target_properties(bench_e2e PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)

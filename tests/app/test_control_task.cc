@@ -150,7 +150,7 @@ TEST_F(ControlTaskTest, DeadCanStopsPlanning) {
   inputs_.last_scan_ns = rt::monotonic_now_ns();
   wheels_.state_ = hal::WheelState::kFault;
   cycle(rt::monotonic_now_ns());
-  EXPECT_EQ(state(), DriveState::kCanDown);
+  EXPECT_EQ(state(), DriveState::kDriveFault);
   EXPECT_EQ(task_->status().plans.load(), 0u);
 }
 

@@ -440,4 +440,6 @@ std::int64_t Planner::sample_steps() const noexcept {
   return static_cast<std::int64_t>(impl_->steps) * impl_->samples;
 }
 
+tbb::task_arena& Planner::arena() noexcept { return impl_->arena; }
+
 }  // namespace ramp::core

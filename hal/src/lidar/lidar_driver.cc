@@ -8,6 +8,10 @@
 namespace ramp::hal {
 
 std::unique_ptr<LidarDriver> LidarDriver::create(const LidarParams& params) {
+  return std::make_unique<LidarDriver>(params, make_source(params));
+}
+
+std::unique_ptr<PacketSource> LidarDriver::make_source(const LidarParams& params) {
   std::unique_ptr<PacketSource> source;
   if (params.source == LidarSourceKind::kPcap) {
     if (params.pcap_file.empty()) throw std::invalid_argument("lidar: source pcap needs pcap_file");
@@ -22,7 +26,7 @@ std::unique_ptr<LidarDriver> LidarDriver::create(const LidarParams& params) {
     c.poll_timeout_ms = params.poll_timeout_ms;
     source = std::make_unique<UdpReceiver>(c);
   }
-  return std::make_unique<LidarDriver>(params, std::move(source));
+  return source;
 }
 
 LidarDriver::LidarDriver(const LidarParams& params, std::unique_ptr<PacketSource> source)

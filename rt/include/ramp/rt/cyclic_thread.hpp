@@ -11,15 +11,16 @@
 #include <cstdint>
 #include <memory>
 
+#include "ramp/rt/counter.hpp"
 #include "ramp/rt/latency_histogram.hpp"
 #include "ramp/rt/thread_setup.hpp"
 
 namespace ramp::rt {
 
 struct CycleInfo {
-  std::uint64_t cycle = 0;         // cycles run so far (0 first)
-  std::int64_t deadline_ns = 0;    // this cycle's grid point (CLOCK_MONOTONIC)
-  std::int64_t wake_ns = 0;        // when the thread actually woke
+  std::uint64_t cycle = 0;       // cycles run so far (0 first)
+  std::int64_t deadline_ns = 0;  // this cycle's grid point (CLOCK_MONOTONIC)
+  std::int64_t wake_ns = 0;      // when the thread actually woke
   std::int64_t period_ns = 0;
 };
 
@@ -35,9 +36,16 @@ class CyclicTask {
 struct CyclicStats {
   LatencyHistogram wakeup_latency_ns;
   LatencyHistogram loop_time_ns;
-  std::atomic<std::uint64_t> cycles{0};
-  std::atomic<std::uint64_t> overruns{0};
-  std::atomic<std::uint64_t> skipped_periods{0};
+  Counter cycles;
+  Counter overruns;
+  Counter skipped_periods;
+
+  template <class V>
+  void visit(V& v) const {
+    v.counter("cycles", cycles, "cycles", "cycles run");
+    v.counter("overruns", overruns, "cycles", "cycles that ended after the next deadline");
+    v.counter("skipped_periods", skipped_periods, "periods", "periods skipped after overruns");
+  }
 };
 
 // The loop itself, on the calling thread, until `stop` becomes true. The

@@ -7,6 +7,8 @@
 // plan() and evaluate() allocate nothing, take no lock, log nothing and throw nothing.
 #pragma once
 
+#include <oneapi/tbb/task_arena.h>
+
 #include <cstdint>
 #include <memory>
 
@@ -52,6 +54,9 @@ class Planner {
   [[nodiscard]] int samples() const noexcept;  // K, rounded up to the lane block
   // Sample-steps per iteration, for throughput figures.
   [[nodiscard]] std::int64_t sample_steps() const noexcept;
+  // The arena plan() runs in, for the caller's worker set-up (priority, CPU
+  // set: a tbb::task_scheduler_observer). Configuration time.
+  [[nodiscard]] tbb::task_arena& arena() noexcept;
 
  private:
   struct Impl;

@@ -46,6 +46,9 @@ class LidarDriver {
   // Builds the source from params (UDP receiver or pcap replay) and the
   // decoder (calibration_file / metadata_file loaded here). Throws on error.
   static std::unique_ptr<LidarDriver> create(const LidarParams& params);
+  // The source create() would use (UDP receiver or pcap replay), for callers
+  // that wrap it (the runtime times the waits in next()). Throws on error.
+  static std::unique_ptr<PacketSource> make_source(const LidarParams& params);
   // Same with an explicit source (tests, benchmarks).
   LidarDriver(const LidarParams& params, std::unique_ptr<PacketSource> source);
 

@@ -1,0 +1,56 @@
+// The body of `ramp run` and `ramp replay` once their arguments are parsed:
+// build the stack, start DDS and the threads, run until shutdown, stop, print
+// the final report. The exit status says what happened (exit_code.hpp).
+#include <cstdio>
+#include <memory>
+
+#include "app/cli/run_options.hpp"
+#include "app/dds/dds_node.hpp"
+#include "app/runtime/exit_code.hpp"
+#include "ramp/rt/shutdown_signal.hpp"
+
+namespace ramp::app {
+
+int run_stack(const Settings& settings, const RunArgs& args) {
+  rt::install_shutdown_handlers();
+  std::unique_ptr<Stack> stack;
+  std::unique_ptr<dds::DdsNode> node;
+  try {
+    StackOptions options = args.stack;
+    options.telemetry = settings.dds.enabled;
+    stack = std::make_unique<Stack>(settings, options);
+    // DDS threads start first (odometry may arrive as soon as the stack runs)
+    // and stop last; the control threads never call DDS.
+    if (settings.dds.enabled) {
+      node = std::make_unique<dds::DdsNode>(*stack);
+      node->start();
+    }
+    stack->start();
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "ramp: start-up failed: %s\n", e.what());
+    return kExitStartupFailure;
+  }
+  std::fprintf(
+      stderr, "ramp: running (platform %s, pipeline %s); Ctrl-C stops\n", settings.platform.c_str(),
+      std::string(core::choice_name(core::kPipelineNames, settings.planner.pipeline)).c_str());
+  int rc = kExitOk;
+  try {
+    rc = stack->run_until_shutdown(args.duration_s, args.status_period_s);
+  } catch (const std::exception& e) {  // --rt strict: a TBB worker refused its set-up
+    std::fprintf(stderr, "ramp: %s\n", e.what());
+    rc = kExitStartupFailure;
+  }
+  stack->stop();
+  if (node) node->stop();
+  std::printf("%s", stack->final_report().c_str());
+  if (rc == kExitOk) {
+    std::fprintf(stderr, "ramp: stopped cleanly\n");
+  } else {
+    std::fprintf(stderr, "ramp: stopped: %s (exit status %d)\n",
+                 stack->failure().empty() ? "real-time set-up refused" : stack->failure().c_str(),
+                 rc);
+  }
+  return rc;
+}
+
+}  // namespace ramp::app

@@ -1,0 +1,61 @@
+#include "app/runtime/timed_source.hpp"
+
+#include "ramp/rt/monotonic_clock.hpp"
+
+namespace ramp::app {
+
+TimedSource::TimedSource(std::unique_ptr<hal::PacketSource> inner, Reopen reopen)
+    : inner_(std::move(inner)), reopen_(std::move(reopen)) {}
+
+hal::PacketSource::Status TimedSource::next(hal::Datagram& out) noexcept {
+  const std::int64_t t0 = rt::monotonic_now_ns();
+  Status st = inner_->next(out);
+  if (st == Status::kEnd && reopen_) {
+    // Loop: the next pass starts one packet gap after this one ended.
+    std::unique_ptr<hal::PacketSource> again;
+    try {
+      again = reopen_();
+    } catch (...) {
+      again.reset();
+    }
+    if (again) {
+      const hal::SourceCounters c = inner_->counters();
+      earlier_.datagrams += c.datagrams;
+      earlier_.batches += c.batches;
+      earlier_.truncated += c.truncated;
+      earlier_.errors += c.errors;
+      earlier_.kernel_drops += c.kernel_drops;
+      earlier_.idle_polls += c.idle_polls;
+      inner_ = std::move(again);
+      shift_s_ += last_stamp_s_ - first_stamp_s_ + 1e-3;
+      have_first_ = false;
+      ++loops_;
+      st = inner_->next(out);
+    }
+  }
+  const std::int64_t t1 = rt::monotonic_now_ns();
+  wait_ns_ += t1 - t0;
+  if (st == Status::kPacket) {
+    if (!have_first_) {
+      have_first_ = true;
+      first_stamp_s_ = out.stamp_s;
+    }
+    last_stamp_s_ = out.stamp_s;
+    out.stamp_s += shift_s_;
+    last_packet_ns_ = t1;
+  }
+  return st;
+}
+
+hal::SourceCounters TimedSource::counters() const noexcept {
+  hal::SourceCounters c = inner_->counters();
+  c.datagrams += earlier_.datagrams;
+  c.batches += earlier_.batches;
+  c.truncated += earlier_.truncated;
+  c.errors += earlier_.errors;
+  c.kernel_drops += earlier_.kernel_drops;
+  c.idle_polls += earlier_.idle_polls;
+  return c;
+}
+
+}  // namespace ramp::app

@@ -1,0 +1,97 @@
+// End-to-end figures of the onboard stack (scripts/bench e2e): a real capture
+// replayed in a loop at its recorded rate through the whole Stack (LiDAR
+// thread, mapper, control cycle with the planner), wheel commands over the
+// seqpacket CAN transport to fake CiA 402 drives in another process
+// (tests/app/fake_drives, started by the script). Prints LiDAR packet ->
+// CAN write latency, wake-up lateness, loop time, overruns, RSS.
+//
+//   bench_e2e CONFIG PCAP MODEL DURATION_S SOCKET_PATH
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <string>
+
+#include "app/runtime/stack.hpp"
+#include "ramp/rt/shutdown_signal.hpp"
+
+namespace {
+
+double rss_mib() {
+  std::ifstream f("/proc/self/statm");
+  long pages = 0, resident = 0;
+  f >> pages >> resident;
+  return static_cast<double>(resident) * static_cast<double>(sysconf(_SC_PAGESIZE)) / (1 << 20);
+}
+
+double ms(std::uint64_t ns) { return static_cast<double>(ns) * 1e-6; }
+
+void print_hist(const char* name, const ramp::rt::LatencyHistogram& h) {
+  std::printf("%-34s n %8llu  p50 %8.3f  p99 %8.3f  max %8.3f ms\n", name,
+              static_cast<unsigned long long>(h.count()), ms(h.percentile_ns(0.5)),
+              ms(h.percentile_ns(0.99)), ms(h.max_ns()));
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace ramp;
+  if (argc != 6) {
+    std::fprintf(stderr, "usage: bench_e2e CONFIG PCAP MODEL DURATION_S SOCKET_PATH\n");
+    return 2;
+  }
+  app::Settings s = app::load_settings_file(argv[1]);
+  // The command-line overrides `ramp replay` applies, through the same validation.
+  const app::Settings o = app::load_settings_text(
+      std::string("lidar:\n  source: pcap\n  pcap_file: \"") + argv[2] + "\"\n  model: " + argv[3] +
+          "\ncan:\n  transport: seqpacket\n  socket_path: \"" + argv[5] + "\"\n",
+      "bench_e2e");
+  s.lidar.source = o.lidar.source;
+  s.lidar.pcap_file = o.lidar.pcap_file;
+  s.lidar.model = o.lidar.model;
+  s.lidar.allowed_sources.clear();
+  s.can.transport = o.can.transport;
+  s.can.socket_path = o.can.socket_path;
+  s.watchdog.on_bench = true;  // a parked robot driving its wheels: the bench
+  s.dds.enabled = false;
+  const double duration_s = std::atof(argv[4]);
+  rt::install_shutdown_handlers();
+  app::StackOptions opt;
+  opt.static_pose = app::PlanarPose{};
+  opt.goal = app::Goal{20.0, 0.0};
+  opt.stop_at_end_of_recording = false;
+  opt.loop_recording = true;
+  app::Stack stack(s, opt);
+  const double rss0 = rss_mib();
+  stack.start();
+  const double rss_start = rss_mib();
+  const int rc = stack.run_until_shutdown(duration_s, 0.0);
+  const double rss_end = rss_mib();
+  stack.stop();
+  const auto& c = stack.control_status();
+  const auto& cs = stack.control_cycle_stats();
+  std::printf("bench_e2e: %s (%s), %.0f s, config %s, rt_mode %s\n", argv[2], argv[3], duration_s,
+              argv[1],
+              std::string(core::choice_name(app::kRtModeNames, s.runtime.rt_mode)).c_str());
+  print_hist("e2e packet -> CAN write", c.e2e_ns);
+  print_hist("control wake-up lateness", cs.wakeup_latency_ns);
+  print_hist("control loop time", cs.loop_time_ns);
+  print_hist("plan", c.plan_ns);
+  print_hist("map update", stack.mapper_counters().update_ns);
+  print_hist("CAN read + write", c.can_write_ns);
+  std::printf(
+      "cycles %llu overruns %llu skipped %llu; slices timed %llu unmatched %llu; "
+      "recording passes %llu; slices dropped %llu\n",
+      static_cast<unsigned long long>(cs.cycles.load()),
+      static_cast<unsigned long long>(cs.overruns.load()),
+      static_cast<unsigned long long>(cs.skipped_periods.load()),
+      static_cast<unsigned long long>(c.e2e_slices.load()),
+      static_cast<unsigned long long>(c.e2e_unmatched.load()),
+      static_cast<unsigned long long>(stack.lidar_counters().loops.load()),
+      static_cast<unsigned long long>(stack.lidar_counters().slices_dropped.load()));
+  std::printf("RSS before start %.1f MiB, after start %.1f MiB, at end %.1f MiB\n", rss0, rss_start,
+              rss_end);
+  std::printf("%s", stack.final_report().c_str());
+  return rc;
+}

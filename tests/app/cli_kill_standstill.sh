@@ -1,0 +1,45 @@
+#!/usr/bin/env bash
+# Drives stop by themselves when ramp dies: `kill -9` of a driving ramp
+# against fake CiA 402 drives (own process, seqpacket CAN transport) must
+# leave them standing still within can.consumer_heartbeat_timeout_s (plus one
+# step of the fake) after ramp's last NMT master heartbeat. The drives' own
+# command watchdog is set to 10 s, so only the heartbeat can stop them in time.
+#   cli_kill_standstill.sh RAMP FAKE_DRIVES SOURCE_DIR SHARED_DIR
+set -euo pipefail
+ramp=$1 fake=$2 src=$3 shared=$4
+pcap=$shared/data/lidar/nebula_vlp16_from_db3.pcap
+[ -f "$pcap" ] || { echo "SKIP: $pcap absent (../shared/data)"; exit 77; }
+work=$(mktemp -d)
+pids=()
+cleanup() { for p in "${pids[@]}"; do kill -9 "$p" 2>/dev/null || true; done; rm -rf "$work"; }
+trap cleanup EXIT
+sed -e "s|transport: socketcan|transport: seqpacket|" \
+    -e "s|socket_path: /tmp/ramp-can.sock|socket_path: $work/can.sock|" \
+    -e "s|on_bench: false|on_bench: true|" \
+    -e '/^dds:/,/^$/ s/enabled: true/enabled: false/' \
+    "$src/config/sim.yaml" > "$work/bench.yaml"
+"$fake" "$work/bench.yaml" --moving-file "$work/moving" --command-timeout-s 10 \
+  > "$work/fake.txt" 2>&1 &
+fake_pid=$!
+pids+=("$fake_pid")
+"$ramp" replay --config "$work/bench.yaml" --pcap "$pcap" --sensor vlp16 --can --rate 0.2 \
+  --static-pose 0,0,0 --goal 10,0 --status-period-s 0.5 > "$work/ramp.txt" 2>&1 &
+ramp_pid=$!
+pids+=("$ramp_pid")
+for _ in $(seq 600); do
+  [ -f "$work/moving" ] && break
+  kill -0 "$ramp_pid" 2>/dev/null || break
+  sleep 0.05
+done
+[ -f "$work/moving" ] || { cat "$work/ramp.txt" "$work/fake.txt"; echo "FAIL: the drives never moved"; exit 1; }
+kill -9 "$ramp_pid"
+rc=0
+wait "$fake_pid" || rc=$?
+cat "$work/fake.txt"
+[ "$rc" -eq 0 ] || { tail -5 "$work/ramp.txt"; echo "FAIL: fake drives exit $rc"; exit 1; }
+timeout=$(sed -n 's/^  consumer_heartbeat_timeout_s: \([0-9.]*\).*/\1/p' "$work/bench.yaml")
+took=$(sed -n 's/^standstill: \([0-9.]*\) s after.*/\1/p' "$work/fake.txt")
+# One fake step (2 ms) plus scheduling slack on a loaded 2-core box.
+awk -v t="$took" -v lim="$timeout" 'BEGIN { exit !(t <= lim + 0.05) }' ||
+  { echo "FAIL: standstill after $took s, allowed $timeout s + 0.05 s"; exit 1; }
+echo "PASS: standstill $took s after ramp's last heartbeat (timeout $timeout s)"
