@@ -107,8 +107,9 @@ DriveState ControlTask::check_wheels() noexcept {
       ++status_.drive_fault_cycles;
       return DriveState::kDriveFault;
     case hal::WheelPhase::kRecovering:
+      // Never up yet: no peer at start-up is waiting, not a lost link.
       ++status_.can_down_cycles;
-      return DriveState::kCanDown;
+      return wheels_up_once_ ? DriveState::kCanDown : DriveState::kCanStarting;
     case hal::WheelPhase::kInactive:
     case hal::WheelPhase::kBringUp:
       ++status_.can_down_cycles;
@@ -209,7 +210,9 @@ void ControlTask::on_cycle(const rt::CycleInfo& info) noexcept {
       activated_ = true;
     }
     (void)wheels_->read(now_s, fb_);  // the phase says what the result would
-    status_.wheels.publish(fb_, wheels_->wheel_phase());
+    const hal::WheelPhase phase = wheels_->wheel_phase();
+    if (phase == hal::WheelPhase::kOperational) wheels_up_once_ = true;
+    status_.wheels.publish(fb_, phase);
   }
   DriveState state = check_inputs(info.wake_ns);
   WheelSpeeds cmd;

@@ -166,6 +166,7 @@ class ControlTask final : public rt::CyclicTask {
   std::int64_t goal_since_ns_ = 0;
   std::uint64_t timed_slice_ = 0;  // newest slice already timed end to end
   bool activated_ = false;
+  bool wheels_up_once_ = false;  // the drives were operational at least once
   bool goal_expired_ = false;
   bool have_pose_ = false;
   bool have_goal_ = false;

@@ -118,17 +118,25 @@ void Stack::start() {
   sa.sa_handler = on_sigusr1;
   sigemptyset(&sa.sa_mask);
   sigaction(SIGUSR1, &sa, nullptr);
-  mapper_thread_ = std::make_unique<rt::RtThread>(
-      rt::ThreadAttrs{.name = "ramp-map",
-                      .cpu = settings_.runtime.mapper_cpu,
-                      .fifo_priority = settings_.runtime.mapper_priority},
-      mode_, [this] { mapper_->run(stop_inputs_); });
-  lidar_thread_ = std::make_unique<rt::RtThread>(
-      rt::ThreadAttrs{.name = "ramp-lidar",
-                      .cpu = settings_.runtime.io_cpu,
-                      .fifo_priority = settings_.runtime.lidar_priority},
-      mode_, [this] { lidar_->run(stop_inputs_); });
-  control_thread_->start();
+  try {
+    mapper_thread_ = std::make_unique<rt::RtThread>(
+        rt::ThreadAttrs{.name = "ramp-map",
+                        .cpu = settings_.runtime.mapper_cpu,
+                        .fifo_priority = settings_.runtime.mapper_priority},
+        mode_, [this] { mapper_->run(stop_inputs_); });
+    lidar_thread_ = std::make_unique<rt::RtThread>(
+        rt::ThreadAttrs{.name = "ramp-lidar",
+                        .cpu = settings_.runtime.io_cpu,
+                        .fifo_priority = settings_.runtime.lidar_priority},
+        mode_, [this] { lidar_->run(stop_inputs_); });
+    control_thread_->start();
+  } catch (...) {
+    // A strict set-up refused: the threads already running must end too.
+    stop_inputs_.store(true, std::memory_order_release);
+    lidar_thread_.reset();
+    mapper_thread_.reset();
+    throw;
+  }
   started_ = true;
 }
 

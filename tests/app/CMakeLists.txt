@@ -80,3 +80,7 @@ set_tests_properties(cli_kill_standstill PROPERTIES LABELS "unit;e2e" TIMEOUT 90
 add_executable(bench_e2e bench_e2e.cc)
 target_link_libraries(bench_e2e PRIVATE ramp_app ramp_options)
 set_target_properties(bench_e2e PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+add_test(NAME cli_exit_codes
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_exit_codes.sh $<TARGET_FILE:ramp>
+                 $<TARGET_FILE:fake_drives> ${PROJECT_SOURCE_DIR} ${RAMP_SHARED_DIR})
+set_tests_properties(cli_exit_codes PROPERTIES LABELS "unit;e2e" TIMEOUT 120 SKIP_RETURN_CODE 77)

@@ -2,6 +2,7 @@
 // transport (this kernel has no AF_CAN), for the crash test and the e2e bench.
 //
 //   fake_drives CONFIG [--moving-file F] [--command-timeout-s S] [--run-s S]
+//               [--fault-after-s S]
 //
 // Listens at can.socket_path, accepts ramp, steps the drives every 2 ms.
 // Writes --moving-file once a drive runs a non-zero velocity. Without --run-s
@@ -10,7 +11,9 @@
 //   standstill: <s> s after the last master heartbeat (consumer timeout <s> s, ...)
 // and exits 0 (1 if that does not happen within 60 s). --command-timeout-s
 // sets the drives' own command watchdog (the crash test sets it long, so only
-// the heartbeat can stop them in time). With --run-s it just runs that long.
+// the heartbeat can stop them in time). With --run-s it just runs that long;
+// --fault-after-s faults the left drive (error 0x2310, an emergency) that
+// long after the drives first moved.
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -36,6 +39,7 @@ int main(int argc, char** argv) {
   }
   std::string moving_file;
   double run_s = 0.0;
+  double fault_after_s = -1.0;
   app::Settings s = app::load_settings_file(argv[1]);
   for (int i = 2; i + 1 < argc; i += 2) {
     if (std::strcmp(argv[i], "--moving-file") == 0) moving_file = argv[i + 1];
@@ -43,6 +47,7 @@ int main(int argc, char** argv) {
       s.can.command_timeout_s = std::atof(argv[i + 1]);
     }
     if (std::strcmp(argv[i], "--run-s") == 0) run_s = std::atof(argv[i + 1]);
+    if (std::strcmp(argv[i], "--fault-after-s") == 0) fault_after_s = std::atof(argv[i + 1]);
   }
   auto transport = hal::accept_seqpacket(s.can.socket_path, 60.0);
   if (!transport) {
@@ -52,6 +57,7 @@ int main(int argc, char** argv) {
   hal::FakeCia402Drives drives(s.can, std::move(transport));
   const double t0 = now_s();
   bool moving = false;
+  double moving_since_s = 0.0;
   while (now_s() - t0 < (run_s > 0.0 ? run_s : 60.0)) {
     const double t = now_s();
     drives.step(t);
@@ -59,9 +65,14 @@ int main(int argc, char** argv) {
     const auto& r = drives.drive(1);
     if (!moving && (l.target_velocity != 0 || r.target_velocity != 0)) {
       moving = true;
+      moving_since_s = t;
       if (!moving_file.empty()) {
         if (std::FILE* f = std::fopen(moving_file.c_str(), "w")) std::fclose(f);
       }
+    }
+    if (fault_after_s >= 0.0 && moving && t - moving_since_s >= fault_after_s) {
+      drives.inject_fault(0, 0x2310);
+      fault_after_s = -1.0;  // once
     }
     if (run_s <= 0.0 && moving && l.master_lost && r.master_lost && l.target_velocity == 0 &&
         r.target_velocity == 0) {

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <optional>
 
 #include "app/runtime/control_task.hpp"
 #include "app/runtime/pose_provider.hpp"
@@ -24,8 +25,19 @@ class FakeWheels final : public hal::WheelCommandSink {
   void stop(double) noexcept override {}
   const hal::WheelCounters& counters() const noexcept override { return counters_; }
   hal::WheelState state() const noexcept override { return state_; }
+  // The lifecycle's read(): what the test says the drives report.
+  hal::WheelIo read(double now_s, hal::WheelFeedback& out) noexcept override {
+    out = feedback_;
+    out.stamp_s = now_s;
+    return io_of(state_);
+  }
+  hal::WheelPhase wheel_phase() const noexcept override {
+    return phase_ ? *phase_ : WheelCommandSink::wheel_phase();
+  }
 
   hal::WheelState state_ = hal::WheelState::kOperational;
+  std::optional<hal::WheelPhase> phase_;
+  hal::WheelFeedback feedback_;
   double last_left = 0, last_right = 0;
   int calls = 0;
   hal::WheelCounters counters_;
@@ -152,6 +164,123 @@ TEST_F(ControlTaskTest, DeadCanStopsPlanning) {
   cycle(rt::monotonic_now_ns());
   EXPECT_EQ(state(), DriveState::kDriveFault);
   EXPECT_EQ(task_->status().plans.load(), 0u);
+}
+
+TEST_F(ControlTaskTest, PlansFromMeasuredWheelSpeedsWhenFeedbackIsFresh) {
+  inputs_.static_pose = true;
+  publish_pose(0, 0, 0);
+  publish_goal(15, 0);
+  publish_map();
+  const std::int64_t t0 = rt::monotonic_now_ns();
+  inputs_.last_scan_ns = t0;
+  auto& d = wheels_.feedback_.drives;
+  d[0].velocity_mps = 1.25;
+  d[1].velocity_mps = 0.75;
+  d[0].velocity_fresh = d[1].velocity_fresh = true;
+  cycle(t0);
+  ASSERT_EQ(state(), DriveState::kDriving);
+  // The rollouts start from what the wheels do (the last command was 0).
+  EXPECT_FLOAT_EQ(planner_->trajectory().points[0].v_left_mps, 1.25f);
+  EXPECT_FLOAT_EQ(planner_->trajectory().points[0].v_right_mps, 0.75f);
+  EXPECT_EQ(task_->status().feedback_used.load(), 1u);
+  // Stale feedback: from the last command instead.
+  const double left_cmd = wheels_.last_left, right_cmd = wheels_.last_right;
+  d[1].velocity_fresh = false;
+  cycle(t0 + 1'000'000);
+  EXPECT_EQ(task_->status().feedback_missing.load(), 1u);
+  EXPECT_FLOAT_EQ(planner_->trajectory().points[0].v_left_mps, static_cast<float>(left_cmd));
+  EXPECT_FLOAT_EQ(planner_->trajectory().points[0].v_right_mps, static_cast<float>(right_cmd));
+}
+
+TEST_F(ControlTaskTest, DriveFaultStopsAtTheStopDecelerationAndNamesTheDrive) {
+  inputs_.static_pose = true;
+  publish_pose(0, 0, 0);
+  publish_goal(15, 0);
+  publish_map();
+  const std::int64_t t0 = rt::monotonic_now_ns();
+  inputs_.last_scan_ns = t0;
+  for (int i = 0; i < 10; ++i) cycle(t0 + i * 1'000'000);
+  ASSERT_EQ(state(), DriveState::kDriving);
+  const WheelSpeeds before{wheels_.last_left, wheels_.last_right};
+  wheels_.phase_ = hal::WheelPhase::kFault;
+  auto& fb = wheels_.feedback_;
+  fb.faulted_drive = 0;
+  fb.drives[0].state = hal::cia402::DriveState::kFault;
+  fb.drives[0].error_code = 0x2310;
+  fb.drives[0].heartbeat_fresh = true;
+  cycle(t0 + 10'000'000);
+  EXPECT_EQ(state(), DriveState::kDriveFault);
+  const WheelSpeeds want = controlled_stop_step(before, settings_.watchdog.stop_decel_mps2,
+                                                1.0 / settings_.planner.rate_hz);
+  EXPECT_DOUBLE_EQ(wheels_.last_left, want.left_mps);
+  EXPECT_DOUBLE_EQ(wheels_.last_right, want.right_mps);
+  char text[128];
+  hal::format_wheel_fault(task_->status().wheels.feedback(), settings_.can, text, sizeof text);
+  EXPECT_STREQ(text, "left drive (node 1): fault, error 0x2310 (current)");
+}
+
+TEST_F(ControlTaskTest, WaitsForDrivesThatNeverCameUpAndRetriesALostLink) {
+  inputs_.static_pose = true;
+  publish_pose(0, 0, 0);
+  publish_goal(15, 0);
+  publish_map();
+  const std::int64_t t0 = rt::monotonic_now_ns();
+  inputs_.last_scan_ns = t0;
+  wheels_.phase_ = hal::WheelPhase::kRecovering;  // no peer yet
+  cycle(t0);
+  EXPECT_EQ(state(), DriveState::kCanStarting);
+  wheels_.phase_ = hal::WheelPhase::kOperational;
+  cycle(t0 + 1'000'000);
+  EXPECT_EQ(state(), DriveState::kDriving);
+  wheels_.phase_ = hal::WheelPhase::kRecovering;  // up once, then lost
+  cycle(t0 + 2'000'000);
+  EXPECT_EQ(state(), DriveState::kCanDown);
+  EXPECT_EQ(task_->status().can_down_cycles.load(), 2u);
+}
+
+// README: an infeasible plan stops at watchdog.stop_decel_mps2, as a stale
+// input does (not at the planner's wheel acceleration limit).
+TEST_F(ControlTaskTest, InfeasiblePlanStopsAtTheStopDeceleration) {
+  inputs_.static_pose = true;
+  publish_pose(0, 0, 0);
+  publish_goal(15, 0);
+  publish_map();
+  const std::int64_t t0 = rt::monotonic_now_ns();
+  inputs_.last_scan_ns = t0;
+  for (int i = 0; i < 20; ++i) cycle(t0 + i * 1'000'000);
+  ASSERT_EQ(state(), DriveState::kDriving);
+  const WheelSpeeds before{wheels_.last_left, wheels_.last_right};
+  ASSERT_GT(std::abs(before.left_mps) + std::abs(before.right_mps), 0.0);
+  // Walls everywhere: every rollout collides.
+  auto& m = inputs_.map.back();
+  std::fill(m.state.begin(), m.state.end(), core::CellState::kOccupied);
+  publish_map();
+  cycle(t0 + 20'000'000);
+  ASSERT_EQ(state(), DriveState::kPlanInfeasible);
+  const WheelSpeeds want = controlled_stop_step(before, settings_.watchdog.stop_decel_mps2,
+                                                1.0 / settings_.planner.rate_hz);
+  EXPECT_DOUBLE_EQ(wheels_.last_left, want.left_mps);
+  EXPECT_DOUBLE_EQ(wheels_.last_right, want.right_mps);
+}
+
+TEST_F(ControlTaskTest, GoalExpiresAfterTheGoalTimeout) {
+  settings_.watchdog.goal_timeout_s = 1.0;
+  task_ = std::make_unique<ControlTask>(settings_, inputs_, *planner_, &wheels_);
+  inputs_.static_pose = true;
+  publish_pose(0, 0, 0);
+  publish_goal(15, 0);
+  publish_map();
+  const std::int64_t t0 = rt::monotonic_now_ns();
+  inputs_.last_scan_ns = t0;
+  cycle(t0);
+  EXPECT_EQ(state(), DriveState::kDriving);
+  inputs_.last_scan_ns = t0 + 1'100'000'000;
+  cycle(t0 + 1'100'000'000);
+  EXPECT_EQ(state(), DriveState::kGoalExpired);
+  EXPECT_EQ(task_->status().goals_expired.load(), 1u);
+  publish_goal(15, 0);  // a new goal drives again
+  cycle(t0 + 1'150'000'000);
+  EXPECT_EQ(state(), DriveState::kDriving);
 }
 
 TEST_F(ControlTaskTest, GoalReachedStops) {

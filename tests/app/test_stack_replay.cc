@@ -1,12 +1,12 @@
 // The whole stack on a real recording: every thread, every hand-off (run
 // under TSan in the suite). The robot is parked; the replay ends, the LiDAR
 // watchdog fires and the control cycle stops the robot.
-#include "app/runtime/stack.hpp"
-
 #include <gtest/gtest.h>
 
 #include <thread>
 
+#include "app/runtime/stack.hpp"
+#include "ramp/rt/counter_schema.hpp"
 #include "ramp/rt/monotonic_clock.hpp"
 #include "shared_data.hpp"
 
@@ -32,8 +32,8 @@ TEST(StackReplay, Vlp16CaptureFlowsFromPacketsToWheelCommands) {
   stack.start();
   ASSERT_EQ(stack.run_until_shutdown(/*duration_s=*/20.0, /*status_period_s=*/0.0), 0);
   // The lidar watchdog fires after the recording ends.
-  const std::int64_t until = rt::monotonic_now_ns() +
-                             static_cast<std::int64_t>((s.watchdog.lidar_timeout_s + 0.3) * 1e9);
+  const std::int64_t until =
+      rt::monotonic_now_ns() + static_cast<std::int64_t>((s.watchdog.lidar_timeout_s + 0.3) * 1e9);
   while (rt::monotonic_now_ns() < until) std::this_thread::sleep_for(std::chrono::milliseconds(10));
   stack.stop();
 
@@ -44,6 +44,24 @@ TEST(StackReplay, Vlp16CaptureFlowsFromPacketsToWheelCommands) {
   EXPECT_GT(stack.mapper_counters().free_cells.load(), 0u);
   EXPECT_GT(stack.control_status().plans.load(), 0u) << stack.final_report();
   EXPECT_EQ(stack.control_status().state.load(), DriveState::kNoLidar) << stack.final_report();
+
+  // The final report and the status line come from walking Stack::visit:
+  // every counter the stack describes is in the report with its value, and
+  // every stage with samples is in the status line.
+  const std::string report = stack.final_report();
+  std::size_t counters = 0;
+  rt::for_each_counter(stack, [&](const rt::CounterInfo& c) {
+    ++counters;
+    EXPECT_NE(report.find(std::string(c.name) + " "), std::string::npos) << c.name;
+  });
+  EXPECT_GE(counters, 80u);  // no CAN here
+  const std::string line = stack.status_line();
+  for (const char* stage : {"decode", "map", "plan", "wakeup", "loop"}) {
+    EXPECT_NE(line.find(std::string(" ") + stage + " "), std::string::npos)
+        << stage << ": " << line;
+  }
+  EXPECT_NE(line.find("lidar.slices+"), std::string::npos) << "first line: every counter moved";
+  EXPECT_EQ(stack.status_line().find("lidar.slices+"), std::string::npos) << "nothing moved since";
 }
 
 }  // namespace
