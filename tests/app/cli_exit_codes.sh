@@ -6,20 +6,11 @@
 # missing CAN peer at start-up is waited for, not a failure.
 #   cli_exit_codes.sh RAMP FAKE_DRIVES SOURCE_DIR SHARED_DIR
 set -euo pipefail
-ramp=$1 fake=$2 src=$3 shared=$4
-pcap=$shared/data/lidar/nebula_vlp16_from_db3.pcap
-[ -f "$pcap" ] || { echo "SKIP: $pcap absent (../shared/data)"; exit 77; }
-work=$(mktemp -d)
-pids=()
-cleanup() { for p in "${pids[@]}"; do kill -9 "$p" 2>/dev/null || true; done; rm -rf "$work"; }
-trap cleanup EXIT
-sed -e "s|transport: socketcan|transport: seqpacket|" \
-    -e "s|socket_path: /tmp/ramp-can.sock|socket_path: $work/can.sock|" \
-    -e "s|on_bench: false|on_bench: true|" \
-    -e "s|fault_reset: automatic|fault_reset: never|" \
-    -e "s|recovery_backoff_max_s: 5.0|recovery_backoff_max_s: 0.4|" \
-    -e '/^dds:/,/^$/ s/enabled: true/enabled: false/' \
-    "$src/config/sim.yaml" > "$work/bench.yaml"
+ramp=$1 fake=$2
+# shellcheck source=can_bench_env.sh
+source "$(dirname "$0")/can_bench_env.sh" "$3" "$4" \
+  -e "s|fault_reset: automatic|fault_reset: never|" \
+  -e "s|recovery_backoff_max_s: 5.0|recovery_backoff_max_s: 0.4|"
 expect() {  # expect CODE TEXT: the last run's status and a line of its output
   [ "$rc" -eq "$1" ] || { cat "$work/out.txt"; echo "FAIL: exit status $rc, expected $1"; exit 1; }
   grep -q -- "$2" "$work/out.txt" || { cat "$work/out.txt"; echo "FAIL: no '$2'"; exit 1; }

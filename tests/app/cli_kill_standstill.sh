@@ -6,18 +6,9 @@
 # command watchdog is set to 10 s, so only the heartbeat can stop them in time.
 #   cli_kill_standstill.sh RAMP FAKE_DRIVES SOURCE_DIR SHARED_DIR
 set -euo pipefail
-ramp=$1 fake=$2 src=$3 shared=$4
-pcap=$shared/data/lidar/nebula_vlp16_from_db3.pcap
-[ -f "$pcap" ] || { echo "SKIP: $pcap absent (../shared/data)"; exit 77; }
-work=$(mktemp -d)
-pids=()
-cleanup() { for p in "${pids[@]}"; do kill -9 "$p" 2>/dev/null || true; done; rm -rf "$work"; }
-trap cleanup EXIT
-sed -e "s|transport: socketcan|transport: seqpacket|" \
-    -e "s|socket_path: /tmp/ramp-can.sock|socket_path: $work/can.sock|" \
-    -e "s|on_bench: false|on_bench: true|" \
-    -e '/^dds:/,/^$/ s/enabled: true/enabled: false/' \
-    "$src/config/sim.yaml" > "$work/bench.yaml"
+ramp=$1 fake=$2
+# shellcheck source=can_bench_env.sh
+source "$(dirname "$0")/can_bench_env.sh" "$3" "$4"
 "$fake" "$work/bench.yaml" --moving-file "$work/moving" --command-timeout-s 10 \
   > "$work/fake.txt" 2>&1 &
 fake_pid=$!

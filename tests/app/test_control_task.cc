@@ -85,6 +85,17 @@ class ControlTaskTest : public ::testing::Test {
     task_->on_cycle(info);
   }
   DriveState state() const { return task_->status().state.load(); }
+  // A parked robot with a goal 15 m ahead, a free map and a fresh scan: the
+  // next cycle drives. Returns the scan's time.
+  std::int64_t park_with_goal() {
+    inputs_.static_pose = true;
+    publish_pose(0, 0, 0);
+    publish_goal(15, 0);
+    publish_map();
+    const std::int64_t t0 = rt::monotonic_now_ns();
+    inputs_.last_scan_ns = t0;
+    return t0;
+  }
 
   Settings settings_;
   std::unique_ptr<core::Planner> planner_;
@@ -167,12 +178,7 @@ TEST_F(ControlTaskTest, DeadCanStopsPlanning) {
 }
 
 TEST_F(ControlTaskTest, PlansFromMeasuredWheelSpeedsWhenFeedbackIsFresh) {
-  inputs_.static_pose = true;
-  publish_pose(0, 0, 0);
-  publish_goal(15, 0);
-  publish_map();
-  const std::int64_t t0 = rt::monotonic_now_ns();
-  inputs_.last_scan_ns = t0;
+  const std::int64_t t0 = park_with_goal();
   auto& d = wheels_.feedback_.drives;
   d[0].velocity_mps = 1.25;
   d[1].velocity_mps = 0.75;
@@ -193,12 +199,7 @@ TEST_F(ControlTaskTest, PlansFromMeasuredWheelSpeedsWhenFeedbackIsFresh) {
 }
 
 TEST_F(ControlTaskTest, DriveFaultStopsAtTheStopDecelerationAndNamesTheDrive) {
-  inputs_.static_pose = true;
-  publish_pose(0, 0, 0);
-  publish_goal(15, 0);
-  publish_map();
-  const std::int64_t t0 = rt::monotonic_now_ns();
-  inputs_.last_scan_ns = t0;
+  const std::int64_t t0 = park_with_goal();
   for (int i = 0; i < 10; ++i) cycle(t0 + i * 1'000'000);
   ASSERT_EQ(state(), DriveState::kDriving);
   const WheelSpeeds before{wheels_.last_left, wheels_.last_right};
@@ -220,12 +221,7 @@ TEST_F(ControlTaskTest, DriveFaultStopsAtTheStopDecelerationAndNamesTheDrive) {
 }
 
 TEST_F(ControlTaskTest, WaitsForDrivesThatNeverCameUpAndRetriesALostLink) {
-  inputs_.static_pose = true;
-  publish_pose(0, 0, 0);
-  publish_goal(15, 0);
-  publish_map();
-  const std::int64_t t0 = rt::monotonic_now_ns();
-  inputs_.last_scan_ns = t0;
+  const std::int64_t t0 = park_with_goal();
   wheels_.phase_ = hal::WheelPhase::kRecovering;  // no peer yet
   cycle(t0);
   EXPECT_EQ(state(), DriveState::kCanStarting);
@@ -241,12 +237,7 @@ TEST_F(ControlTaskTest, WaitsForDrivesThatNeverCameUpAndRetriesALostLink) {
 // README: an infeasible plan stops at watchdog.stop_decel_mps2, as a stale
 // input does (not at the planner's wheel acceleration limit).
 TEST_F(ControlTaskTest, InfeasiblePlanStopsAtTheStopDeceleration) {
-  inputs_.static_pose = true;
-  publish_pose(0, 0, 0);
-  publish_goal(15, 0);
-  publish_map();
-  const std::int64_t t0 = rt::monotonic_now_ns();
-  inputs_.last_scan_ns = t0;
+  const std::int64_t t0 = park_with_goal();
   for (int i = 0; i < 20; ++i) cycle(t0 + i * 1'000'000);
   ASSERT_EQ(state(), DriveState::kDriving);
   const WheelSpeeds before{wheels_.last_left, wheels_.last_right};
@@ -266,12 +257,7 @@ TEST_F(ControlTaskTest, InfeasiblePlanStopsAtTheStopDeceleration) {
 TEST_F(ControlTaskTest, GoalExpiresAfterTheGoalTimeout) {
   settings_.watchdog.goal_timeout_s = 1.0;
   task_ = std::make_unique<ControlTask>(settings_, inputs_, *planner_, &wheels_);
-  inputs_.static_pose = true;
-  publish_pose(0, 0, 0);
-  publish_goal(15, 0);
-  publish_map();
-  const std::int64_t t0 = rt::monotonic_now_ns();
-  inputs_.last_scan_ns = t0;
+  const std::int64_t t0 = park_with_goal();
   cycle(t0);
   EXPECT_EQ(state(), DriveState::kDriving);
   inputs_.last_scan_ns = t0 + 1'100'000'000;
