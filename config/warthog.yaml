@@ -32,7 +32,7 @@ planner:
   threads: 2
   noise_std_mps: 0.8
   temperature: 0.02         # relative to the cost spread (docs/planner.md)
-  reading: speed_squared      # reading of equation (1); see docs/planner.md "Readings of equation (1)"
+  reading: linear_ttr         # reading of equation (1); see docs/planner.md "Readings of equation (1)"
   alpha: 60.0                # the paper's alpha (25-75): weight of speed in unknown space
   beta: 0.99
   gamma: 50.0

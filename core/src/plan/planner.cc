@@ -119,7 +119,6 @@ struct Planner::Impl {
     set_reading(in);
     in.alpha = static_cast<float>(params.alpha);
     in.beta = static_cast<float>(params.beta);
-    in.gamma = static_cast<float>(params.gamma);
     if (params.risk_constraints) {
       in.tip_limit = static_cast<float>(risk.tip_safety_factor * vehicle.track_width_m * kGravity /
                                         (2.0 * vehicle.cog_height_m));
@@ -142,7 +141,16 @@ struct Planner::Impl {
     const CostReading r = params.reading;
     in.phi_time_to_go = (r == CostReading::kLiteral || r == CostReading::kLiteralTtr) ? 0 : 1;
     in.cut_at_ttr = (r == CostReading::kLiteral || r == CostReading::kTimeToGo) ? 0 : 1;
-    const bool squared = r == CostReading::kSpeedSquared;
+    const bool linear_ttr = r == CostReading::kLinearTtr;
+    const bool squared = r == CostReading::kSpeedSquared || linear_ttr;
+    const auto gamma = static_cast<float>(params.gamma);
+    in.stretch_price = {0.0f, gamma};
+    // Reaching the goal a second earlier is worth beta gamma, not 2 beta gamma
+    // TTR: about what a second of progress at full speed is worth to a rollout
+    // that does not reach it (beta v_max / s_default), so alpha prices the
+    // unknown speed on the way to a goal inside unknown space too.
+    in.ttr_price =
+        linear_ttr ? plan_detail::TimePrice{gamma, 0.0f} : plan_detail::TimePrice{0.0f, gamma};
     in.speed_linear = squared ? 0.0f : 1.0f;
     in.speed_quadratic = squared ? static_cast<float>(1.0 / vehicle.max_wheel_speed_mps) : 0.0f;
     // A rollout that stays in known space has one known stretch, [0, TTR]: it
@@ -426,9 +434,11 @@ RolloutCost Planner::evaluate(const TerrainMap& map, const VehicleState& state,
                               const GoalPoint& goal, const float* v_left_mps,
                               const float* v_right_mps) noexcept {
   RolloutCost out;
-  if (!finite_state(state) || !impl_->build_map(map)) {
+  // Bad input is not a blocked rollout: say so, and cost nothing.
+  if (!finite_state(state) || !std::isfinite(goal.x_m) || !std::isfinite(goal.y_m) ||
+      v_left_mps == nullptr || v_right_mps == nullptr || !impl_->build_map(map)) {
+    out.status = PlanStatus::kBadInput;
     out.total = plan_detail::kInfCost;
-    out.violations = kViolationBlocked;
     return out;
   }
   return impl_->run_one<false>(impl_->input(state, goal), v_left_mps, v_right_mps);

@@ -37,6 +37,11 @@ inline constexpr float kPif = 3.14159265358979f;
 inline constexpr float kInfCost = INFINITY;
 inline constexpr std::uint32_t kNoiseStream = 0x52414D50u;  // "RAMP": fourth counter word
 
+// t (linear + squared t): gamma t^2 with {0, gamma}, gamma t with {gamma, 0}.
+struct TimePrice {
+  float linear = 0.0f, squared = 0.0f;
+};
+
 // Everything one iteration's rollouts read. Positions are relative to the
 // start state, in float; map coordinates are padded-grid cell units.
 struct KernelInput {
@@ -65,7 +70,11 @@ struct KernelInput {
   float speed_quadratic = 0.0f;     // 1 / v_max for the squared reading, else 0
   float known_only_first_term = 0.0f;  // 1: m = 0 pays (1 - beta) (gamma TTR^2 + phi(x_TTR))
   float max_unknown_steps = 0.0f;      // > 0: the third term's denominator is capped at this
-  float alpha = 0.0f, beta = 1.0f, gamma = 0.0f;
+  float alpha = 0.0f, beta = 1.0f;
+  // Price of a time: gamma t^2 as printed, or gamma t. One for the known
+  // stretches t_i - t'_{i-1} of the first term (and m = 0's [0, TTR]), one for
+  // TTR in the second term and the min-time baseline.
+  TimePrice stretch_price, ttr_price;
   float tip_limit = INFINITY;  // |v omega| bound, +inf when risk constraints are off
   float heading_limit_rad = 0.0f;
   float yaw0 = 0.0f, cos0 = 1.0f, sin0 = 0.0f;
@@ -104,6 +113,10 @@ inline float phi_of(const KernelInput& in, float d2) noexcept {
   return in.phi_time_to_go ? time_to_go : squared;
 }
 
+inline float time_price(const TimePrice& p, float t_s) noexcept {
+  return t_s * (p.linear + p.squared * t_s);
+}
+
 // What one unknown state's speed adds to the third term's numerator.
 inline float unknown_speed_cost(const KernelInput& in, float v) noexcept {
   const float a = fabsf(v);
@@ -137,21 +150,21 @@ struct CostLanes {
 
 // State t of lane i is observed: unknown-space transitions, speed, goal.
 template <int L>
-inline void observe(CostLanes<L>& c, int i, std::int32_t t, float t_s, std::int32_t unknown,
-                    float speed, float d2, float phi, float goal_r2, float gamma) noexcept {
+inline void observe(const KernelInput& in, CostLanes<L>& c, int i, std::int32_t t, float t_s,
+                    std::int32_t unknown, float speed, float d2, float phi) noexcept {
   const std::int32_t before = 1 - c.reached[i];  // t <= TTR
   const std::int32_t enter = unknown & (1 - c.in_unknown[i]);
   const std::int32_t leave = c.in_unknown[i] & (1 - unknown);
   const float since_exit_s = t_s - c.last_exit_s[i];
   c.transitions[i] += enter;
-  c.transition_sum[i] += (enter & before) ? gamma * since_exit_s * since_exit_s + phi : 0.0f;
+  c.transition_sum[i] += (enter & before) ? time_price(in.stretch_price, since_exit_s) + phi : 0.0f;
   c.unknown_steps[i] += leave ? t - c.enter_step[i] : 0;
   c.enter_step[i] = enter ? t : c.enter_step[i];
   c.last_exit_s[i] = leave ? t_s : c.last_exit_s[i];
   c.unknown_speed_sum[i] += (unknown & before) ? speed : 0.0f;
   c.unknown_ttr[i] += unknown & before;
   c.in_unknown[i] = unknown;
-  const std::int32_t arrive = before & (d2 <= goal_r2 ? 1 : 0);
+  const std::int32_t arrive = before & (d2 <= in.goal_r2 ? 1 : 0);
   c.ttr_s[i] = arrive ? t_s : c.ttr_s[i];
   c.phi_ttr[i] = arrive ? phi : c.phi_ttr[i];
   c.reached[i] |= arrive;
@@ -214,8 +227,7 @@ void rollout_block(const KernelInput& in, int k0, float* __restrict cost_out,
     cl.phi_ttr[i] = 0.0f;
     cl.violations[i] = 0;  // the current state is not judged: nothing can change it
     if constexpr (kCost == CostKind::kRamp) {
-      observe(cl, i, 0, 0.0f, start_unknown, start_speed, start_d2, start_phi, in.goal_r2,
-              in.gamma);
+      observe(in, cl, i, 0, 0.0f, start_unknown, start_speed, start_d2, start_phi);
     } else {
       cl.reached[i] = start_d2 <= in.goal_r2 ? 1 : 0;
     }
@@ -320,8 +332,7 @@ void rollout_block(const KernelInput& in, int k0, float* __restrict cost_out,
       const float d2 = dx * dx + dy * dy;
       if constexpr (kCost == CostKind::kRamp) {
         const std::int32_t unknown = kind == static_cast<std::uint32_t>(CellKind::kUnknown) ? 1 : 0;
-        observe(cl, i, state_t, t_s, unknown, unknown_speed_cost(in, v), d2, phi_of(in, d2),
-                in.goal_r2, in.gamma);
+        observe(in, cl, i, state_t, t_s, unknown, unknown_speed_cost(in, v), d2, phi_of(in, d2));
       } else {
         const std::int32_t arrive = (1 - cl.reached[i]) & (d2 <= in.goal_r2 ? 1 : 0);
         cl.ttr_s[i] = arrive ? t_s : cl.ttr_s[i];
@@ -372,15 +383,16 @@ void rollout_block(const KernelInput& in, int k0, float* __restrict cost_out,
       const float phi_ttr = cl.reached[i] ? cl.phi_ttr[i] : phi_end;
       first = cl.transitions[i] > 0
                   ? (1.0f - in.beta) * cl.transition_sum[i] / static_cast<float>(cl.transitions[i])
-                  : in.known_only_first_term * (1.0f - in.beta) * (in.gamma * ttr * ttr + phi_ttr);
-      second = in.beta * (in.gamma * ttr * ttr + phi_ttr);
+                  : in.known_only_first_term * (1.0f - in.beta) *
+                        (time_price(in.stretch_price, ttr) + phi_ttr);
+      second = in.beta * (time_price(in.ttr_price, ttr) + phi_ttr);
       const float steps_f = static_cast<float>(unknown_steps);
       const float denominator =
           in.max_unknown_steps > 0.0f ? fminf(steps_f, in.max_unknown_steps) : steps_f;
       third = unknown_steps > 0 ? in.alpha * cl.unknown_speed_sum[i] / denominator : 0.0f;
     } else {
       // Fixed horizon: time to reach plus the cost-to-go from the end of the horizon.
-      second = in.gamma * ttr * ttr + phi_end;
+      second = time_price(in.ttr_price, ttr) + phi_end;
     }
     const float total = first + second + third;
     cost_out[i] = cl.violations[i] == 0u ? total : kInfCost;

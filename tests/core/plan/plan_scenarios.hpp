@@ -32,10 +32,19 @@ struct Scenario {
   GoalPoint goal;
 };
 
-enum class ScenarioId { kEdge, kEdgeGoalFar, kCorridor, kPatches, kGoalInUnknown, kGoalInKnown };
-inline constexpr std::array<ScenarioId, 6> kAllScenarios{
-    ScenarioId::kEdge,    ScenarioId::kEdgeGoalFar,   ScenarioId::kCorridor,
-    ScenarioId::kPatches, ScenarioId::kGoalInUnknown, ScenarioId::kGoalInKnown};
+enum class ScenarioId {
+  kEdge,
+  kEdgeUnknownBehind,
+  kEdgeGoalFar,
+  kCorridor,
+  kPatches,
+  kGoalInUnknown,
+  kGoalInKnown
+};
+inline constexpr std::array<ScenarioId, 7> kAllScenarios{
+    ScenarioId::kEdge,       ScenarioId::kEdgeUnknownBehind, ScenarioId::kEdgeGoalFar,
+    ScenarioId::kCorridor,   ScenarioId::kPatches,           ScenarioId::kGoalInUnknown,
+    ScenarioId::kGoalInKnown};
 
 inline Scenario make_scenario(ScenarioId id) {
   TerrainMap map = flat_map(kScenarioWidth, kScenarioHeight, kScenarioRes, CellState::kFree);
@@ -46,6 +55,10 @@ inline Scenario make_scenario(ScenarioId id) {
     case ScenarioId::kEdge:  // an edge across the path, the goal 64 m ahead (beyond the horizon)
       paint(map, beyond_edge, CellState::kUnknown);
       return {"edge", map, start, {65.0, kLineY}};
+    case ScenarioId::kEdgeUnknownBehind:  // the map: unknown from 0.5 m behind the robot
+      paint(
+          map, [](double x, double) { return x < 0.5 || x >= kEdgeX; }, CellState::kUnknown);
+      return {"edge, unknown behind", map, start, {65.0, kLineY}};
     case ScenarioId::kEdgeGoalFar:  // the same, the goal 200 m ahead (off the map)
       paint(map, beyond_edge, CellState::kUnknown);
       return {"edge, goal 200 m", map, start, {201.0, kLineY}};

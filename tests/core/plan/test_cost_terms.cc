@@ -47,6 +47,11 @@ struct Corridor {
     unknown_columns(20, 24);
     return run(2.0, 0.05, 0.0, GoalPoint{2.05, 1.05});
   }
+  // States 10..14 unknown (t_1 = 0.5 s, t'_1 = 0.75 s), 2 m/s, goal not reached.
+  RolloutCost run_stretch_at_0_5_s() {
+    unknown_columns(10, 14);
+    return run(2.0);
+  }
   void unknown_columns(int first, int last) {
     for (int r = 0; r < map.height; ++r) {
       for (int c = first; c <= last; ++c) map.state[map.index(c, r)] = CellState::kUnknown;
@@ -163,8 +168,7 @@ TEST(MinTimeCost, FixedHorizonTimeToReachPlusCostToGoFromTheEnd) {
 // d(x_T) = 25.95 m and time-to-go phi(x_T) = 25.95 / 0.1 = 259.5.
 TEST(ReadingTimeToGo, PhiIsTheDistanceOverSDefault) {
   Corridor c(CostReading::kTimeToGo);
-  c.unknown_columns(10, 14);  // states 10..14 unknown: t_1 = 0.5 s
-  const RolloutCost r = c.run(2.0);
+  const RolloutCost r = c.run_stretch_at_0_5_s();
   ASSERT_TRUE(r.feasible());
   // (1 - beta) [gamma 0.5^2 + 28.95 / 0.1] = 0.01 * (12.5 + 289.5).
   EXPECT_NEAR(r.transition_term, 3.02, 1e-3);
@@ -238,6 +242,79 @@ TEST(ReadingSpeedSquared, GoalReachedCutsAtTtr) {
   ASSERT_TRUE(r.reaches_goal);
   EXPECT_NEAR(r.unknown_speed_term, 60.0 * 5.0 * 0.8 / 5.0, 1e-3);
   EXPECT_NEAR(r.time_to_reach_term, 0.99 * 42.5, 1e-3);
+}
+
+// Shipped: speed_squared with TTR priced gamma TTR instead of gamma TTR^2.
+// The known stretches of the first term stay squared.
+TEST(ReadingLinearTtr, NotReachedPaysGammaTPlusPhi) {
+  Corridor c(CostReading::kLinearTtr);
+  const RolloutCost r = c.run_stretch_at_0_5_s();
+  ASSERT_TRUE(r.feasible());
+  // beta (gamma T + phi(x_T)) = 0.99 (50 * 2 + 259.5).
+  EXPECT_NEAR(r.time_to_reach_term, 355.905, 1e-2);
+  // (1 - beta) [gamma 0.5^2 + 28.95 / 0.1]: squared, as for speed_squared.
+  EXPECT_NEAR(r.transition_term, 3.02, 1e-3);
+  EXPECT_NEAR(r.unknown_speed_term, 60.0 * 0.8, 1e-3);  // 2 m/s: 4 / 5
+  EXPECT_NEAR(r.total, 355.905 + 3.02 + 48.0, 2e-2);
+}
+
+TEST(ReadingLinearTtr, KnownOnlyRolloutKeepsItsSquaredKnownStretch) {
+  Corridor c(CostReading::kLinearTtr);
+  const RolloutCost r = c.run(2.0);
+  EXPECT_EQ(r.transitions, 0);
+  // (1 - beta) (gamma T^2 + phi(x_T)) = 0.01 (200 + 259.5).
+  EXPECT_NEAR(r.transition_term, 4.595, 1e-3);
+  EXPECT_NEAR(r.time_to_reach_term, 355.905, 1e-2);
+}
+
+TEST(ReadingLinearTtr, GoalReachedPaysGammaTtr) {
+  Corridor c(CostReading::kLinearTtr);
+  const RolloutCost r = c.run_goal_reached_at_0_9_s();
+  ASSERT_TRUE(r.reaches_goal);
+  // beta (gamma TTR + phi(x_TTR)) = 0.99 (50 * 0.9 + 0.2 / 0.1) = 0.99 * 47.
+  EXPECT_NEAR(r.time_to_reach_term, 46.53, 1e-3);
+  // t_1 = 0.5 <= TTR only: 0.01 / 2 [50 * 0.25 + 1.0 / 0.1].
+  EXPECT_NEAR(r.transition_term, 0.1125, 1e-4);
+  // States 10..14 at 2 m/s, cut at TTR: the mean of 4 / 5.
+  EXPECT_NEAR(r.unknown_speed_term, 48.0, 1e-3);
+}
+
+TEST(ReadingLinearTtr, MinTimeBaselineUsesTheSameTtrPriceAndPhi) {
+  Corridor c(CostReading::kLinearTtr);
+  c.params.cost = CostKind::kMinTime;
+  c.params.unknown_space = UnknownSpace::kFree;
+  EXPECT_NEAR(c.run(2.0).total, 50.0 * 2.0 + 259.5, 1e-2);
+  c.params.goal_radius_m = 0.25;
+  // Reaches at 0.9 s, ends at x_T = 4.05: gamma 0.9 + |2.05 - 4.05| / 0.1.
+  EXPECT_NEAR(c.run(2.0, 0.05, 0.0, GoalPoint{2.05, 1.05}).total, 45.0 + 20.0, 1e-2);
+}
+
+// Bad input is reported as such (status), not as a blocked rollout.
+TEST(Evaluate, BadInputIsAStatusNotAViolation) {
+  Corridor c(CostReading::kLinearTtr);
+  Planner planner(c.params, c.vehicle, c.risk);
+  std::vector<float> u(planner.steps(), 1.0f);
+  const auto check = [](const RolloutCost& r) {
+    EXPECT_EQ(r.status, PlanStatus::kBadInput);
+    EXPECT_EQ(r.violations, 0u);
+    EXPECT_FALSE(r.feasible());
+    EXPECT_EQ(r.total, INFINITY);
+  };
+  const VehicleState ok{1.0, 1.05, 0.0, 1.0, 1.0};
+  const GoalPoint goal{30.0, 1.05};
+  check(planner.evaluate(c.map, VehicleState{NAN, 1.05, 0.0, 1.0, 1.0}, goal, u.data(), u.data()));
+  check(planner.evaluate(c.map, ok, GoalPoint{1.0, NAN}, u.data(), u.data()));
+  check(planner.evaluate(c.map, ok, goal, nullptr, u.data()));
+  check(planner.evaluate(TerrainMap{}, ok, goal, u.data(), u.data()));
+  // The same planner still costs good input, and a blocked rollout is a violation.
+  const RolloutCost good = planner.evaluate(c.map, ok, goal, u.data(), u.data());
+  EXPECT_EQ(good.status, PlanStatus::kOk);
+  EXPECT_TRUE(good.feasible());
+  TerrainMap wall = c.map;
+  for (int r = 0; r < wall.height; ++r) wall.state[wall.index(15, r)] = CellState::kOccupied;
+  const RolloutCost blocked = planner.evaluate(wall, ok, goal, u.data(), u.data());
+  EXPECT_EQ(blocked.status, PlanStatus::kOk);
+  EXPECT_EQ(blocked.violations & kViolationBlocked, kViolationBlocked);
 }
 
 TEST(MinTimeCost, ImpenetrableUnknownIsInfeasible) {

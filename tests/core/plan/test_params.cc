@@ -93,14 +93,14 @@ TEST(PipelinePreset, StructDefaultsAreRamp) {
 
 // The reading that behaves as the paper describes is the default, and no
 // preset changes it (P1-P3 share its phi).
-TEST(PipelinePreset, ShippedReadingIsSpeedSquaredForEveryPipeline) {
-  EXPECT_EQ(PlannerParams{}.reading, CostReading::kSpeedSquared);
+TEST(PipelinePreset, ShippedReadingIsLinearTtrForEveryPipeline) {
+  EXPECT_EQ(PlannerParams{}.reading, CostReading::kLinearTtr);
   EXPECT_EQ(PlannerParams{}.alpha, 60.0);
   for (Pipeline pl : {Pipeline::kP1, Pipeline::kP2, Pipeline::kP3, Pipeline::kRamp}) {
     MapParams map;
     PlannerParams p;
     apply_pipeline_preset(pl, map, p);
-    EXPECT_EQ(p.reading, CostReading::kSpeedSquared);
+    EXPECT_EQ(p.reading, CostReading::kLinearTtr);
   }
 }
 

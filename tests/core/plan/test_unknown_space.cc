@@ -19,16 +19,26 @@ using test::make_scenario;
 using test::ScenarioId;
 using test::SpeedStats;
 
-constexpr CostReading kShipped = CostReading::kSpeedSquared;
+constexpr CostReading kShipped = CostReading::kLinearTtr;
 
-SpeedStats plan(ScenarioId id, Pipeline pipeline, double alpha, bool cruising = kCruising) {
+// `ramp plan`'s settings (config/sim.yaml): K = 8192, 50 iterations. From rest
+// the K = 1024 / 40 plans of the other tests are not converged (docs/planner.md).
+constexpr int kCliSamples = 8192;
+constexpr int kCliIterations = 50;
+
+SpeedStats plan(ScenarioId id, Pipeline pipeline, double alpha, bool cruising = kCruising,
+                int samples = 0) {
   const test::Scenario sc = make_scenario(id);
-  const SpeedStats s =
-      test::plan_scenario(sc, test::scenario_params(pipeline, kShipped, alpha), cruising);
-  std::printf("%-16s %-4s alpha %2.0f %s: known %.2f (%d) unknown %.2f (%d) goal %s\n", sc.name,
-              pipeline == Pipeline::kP1 ? "p1" : "ramp", alpha, cruising ? "cruising" : "rest",
-              s.mean_known_mps, s.known, s.mean_unknown_mps, s.unknown,
-              s.reaches_goal ? "reached" : "not reached");
+  PlannerParams p = test::scenario_params(pipeline, kShipped, alpha);
+  if (samples > 0) {
+    p.samples = samples;
+    p.iterations = kCliIterations;
+  }
+  const SpeedStats s = test::plan_scenario(sc, p, cruising);
+  std::printf("%-20s %-4s alpha %2.0f %s K %d: known %.2f (%d) unknown %.2f (%d) goal %s\n",
+              sc.name, pipeline == Pipeline::kP1 ? "p1" : "ramp", alpha,
+              cruising ? "cruising" : "rest", p.samples, s.mean_known_mps, s.known,
+              s.mean_unknown_mps, s.unknown, s.reaches_goal ? "reached" : "not reached");
   return s;
 }
 
@@ -85,6 +95,47 @@ TEST(UnknownSpace, GoalInsideUnknownSpaceIsReached) {
           << "alpha " << alpha << (cruising ? " cruising" : " from rest");
     }
   }
+}
+
+// The goal 6 m inside the unknown space: fast to the edge, then slow to the
+// goal, slower as alpha rises, and reached (the TTR price is linear, so alpha
+// weighs against beta gamma per second, not 2 beta gamma TTR).
+void expect_goal_in_unknown_approached_slowly(bool cruising, int samples) {
+  const SpeedStats p1 = plan(ScenarioId::kGoalInUnknown, Pipeline::kP1, 60.0, cruising, samples);
+  const SpeedStats a25 = plan(ScenarioId::kGoalInUnknown, Pipeline::kRamp, 25.0, cruising, samples);
+  const SpeedStats a60 = plan(ScenarioId::kGoalInUnknown, Pipeline::kRamp, 60.0, cruising, samples);
+  const SpeedStats a75 = plan(ScenarioId::kGoalInUnknown, Pipeline::kRamp, 75.0, cruising, samples);
+  EXPECT_GT(p1.mean_unknown_mps, 4.5f);
+  for (const SpeedStats* s : {&a25, &a60, &a75}) {
+    EXPECT_TRUE(s->reaches_goal);
+    EXPECT_GE(s->mean_known_mps, 0.8f * p1.mean_known_mps);
+    EXPECT_GT(s->unknown, 20);
+  }
+  EXPECT_LE(a60.mean_unknown_mps, 0.6f * a60.mean_known_mps);
+  EXPECT_GT(a60.mean_unknown_mps, 1.0f);
+  EXPECT_GT(a25.mean_unknown_mps, a60.mean_unknown_mps + 0.4f);
+  EXPECT_GT(a60.mean_unknown_mps, a75.mean_unknown_mps + 0.05f);
+}
+
+TEST(UnknownSpace, GoalInsideUnknownSpaceIsApproachedSlowlyCruising) {
+  expect_goal_in_unknown_approached_slowly(kCruising, 0);
+}
+
+TEST(UnknownSpace, GoalInsideUnknownSpaceIsApproachedSlowlyFromRest) {
+  expect_goal_in_unknown_approached_slowly(!kCruising, kCliSamples);
+}
+
+// The map: at rest, unknown space 0.5 m behind the robot and from
+// 24 m ahead, goal 64 m ahead; `ramp plan`'s settings. RAMP at alpha 60 is as
+// fast as P1 in the known space (within 20%) and slow in the unknown.
+TEST(UnknownSpace, FromRestWithUnknownSpaceBehind) {
+  const SpeedStats p1 =
+      plan(ScenarioId::kEdgeUnknownBehind, Pipeline::kP1, 60.0, !kCruising, kCliSamples);
+  const SpeedStats ramp =
+      plan(ScenarioId::kEdgeUnknownBehind, Pipeline::kRamp, 60.0, !kCruising, kCliSamples);
+  EXPECT_GT(p1.mean_known_mps, 4.5f);
+  EXPECT_GE(ramp.mean_known_mps, 0.8f * p1.mean_known_mps);
+  EXPECT_LE(ramp.mean_unknown_mps, 0.6f * ramp.mean_known_mps);
 }
 
 TEST(UnknownSpace, GoalInKnownSpaceIsReachedAsFastAsP1) {

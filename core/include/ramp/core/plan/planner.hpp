@@ -44,7 +44,9 @@ class Planner {
   void reset() noexcept;
 
   // Cost of one given control sequence (steps() values per wheel), exactly as
-  // the rollouts compute it. For tests and tools.
+  // the rollouts compute it. For tests and tools. Bad input (non-finite state
+  // or goal, null controls, empty or malformed map) gives status kBadInput,
+  // total +inf and no violation bits.
   RolloutCost evaluate(const TerrainMap& map, const VehicleState& state, const GoalPoint& goal,
                        const float* v_left_mps, const float* v_right_mps) noexcept;
 

@@ -23,16 +23,26 @@ inline constexpr ChoiceNames<CostKind, 2> kCostKindNames{
 // of equation (1)"). phi: squared as printed, or the time-to-go d / s_default.
 // The third term: the printed denominator (all unknown time, not cut at TTR),
 // or the unknown time up to TTR (a true mean); speeds linear as printed, or
-// squared over the speed limit (shipped: convex, so the unknown speed is graded
-// by alpha instead of jumping between full speed and a stop). The min-time
-// baseline uses the same phi, so P1-P3 stay comparable with RAMP.
-enum class CostReading { kLiteral, kLiteralTtr, kTimeToGo, kTimeToGoTtr, kSpeedSquared };
-inline constexpr ChoiceNames<CostReading, 5> kCostReadingNames{
+// squared over the speed limit (convex, so the unknown speed is graded by
+// alpha instead of jumping between full speed and a stop); TTR priced gamma
+// TTR^2 as printed or gamma TTR (linear_ttr, shipped: alpha then also slows the
+// robot on its way to a goal inside unknown space). The min-time baseline uses
+// the same phi and TTR price, so P1-P3 stay comparable with RAMP.
+enum class CostReading {
+  kLiteral,
+  kLiteralTtr,
+  kTimeToGo,
+  kTimeToGoTtr,
+  kSpeedSquared,
+  kLinearTtr
+};
+inline constexpr ChoiceNames<CostReading, 6> kCostReadingNames{
     {{"literal", CostReading::kLiteral},
      {"literal_ttr", CostReading::kLiteralTtr},
      {"time_to_go", CostReading::kTimeToGo},
      {"time_to_go_ttr", CostReading::kTimeToGoTtr},
-     {"speed_squared", CostReading::kSpeedSquared}}};
+     {"speed_squared", CostReading::kSpeedSquared},
+     {"linear_ttr", CostReading::kLinearTtr}}};
 
 // How rollouts treat unknown cells: as free space (pipeline 1), as obstacles
 // (pipelines 2, 3) or as traversable space the cost function prices (RAMP).
@@ -87,7 +97,7 @@ struct PlannerParams {
   Pipeline pipeline = Pipeline::kRamp;
   // Set by apply_pipeline_preset() from `pipeline`; the struct defaults are RAMP's.
   CostKind cost = CostKind::kRamp;
-  CostReading reading = CostReading::kSpeedSquared;
+  CostReading reading = CostReading::kLinearTtr;
   UnknownSpace unknown_space = UnknownSpace::kCosted;
   bool risk_constraints = true;
   double horizon_s = 10.0;
@@ -116,7 +126,8 @@ struct PlannerParams {
              "(set by the pipeline preset)");
     v.choice("reading", reading, kCostReadingNames,
              "reading of equation (1): phi squared or time-to-go, third term over all unknown "
-             "time or up to TTR, speeds linear or squared (docs/planner.md)");
+             "time or up to TTR, speeds linear or squared, TTR squared or linear "
+             "(docs/planner.md)");
     v.choice("unknown_space", unknown_space, kUnknownSpaceNames,
              "unknown cells: free, impenetrable, or costed by the objective "
              "(set by the pipeline preset)");

@@ -65,7 +65,10 @@ struct Trajectory {
 
 // The objective of one rollout, term by term (equation (1) for kRamp).
 struct RolloutCost {
-  float total = 0.0f;               // +inf when infeasible
+  // kOk: costed (feasible or not, see violations). kBadInput: nothing was run
+  // (non-finite state or goal, no controls, empty or malformed map); total = +inf.
+  PlanStatus status = PlanStatus::kOk;
+  float total = 0.0f;               // +inf when infeasible or bad input
   float transition_term = 0.0f;     // (1 - beta) / m * sum [...]
   float time_to_reach_term = 0.0f;  // beta (gamma TTR^2 + phi(x_TTR)), or the min-time cost
   float unknown_speed_term = 0.0f;  // alpha * mean speed in unknown space
@@ -73,7 +76,9 @@ struct RolloutCost {
   float time_to_reach_s = 0.0f;     // TTR
   bool reaches_goal = false;
   std::uint32_t violations = 0;  // RolloutViolation bits
-  [[nodiscard]] bool feasible() const noexcept { return violations == 0; }
+  [[nodiscard]] bool feasible() const noexcept {
+    return status == PlanStatus::kOk && violations == 0;
+  }
 };
 
 }  // namespace ramp::core
