@@ -54,6 +54,7 @@ struct Planner::Impl {
   std::vector<float> applied_left, applied_right;            // [t * samples + k]
   std::vector<float> cost, weight;                           // samples
   std::vector<float> rec_x, rec_y, rec_yaw, rec_vl, rec_vr;  // steps + 1
+  std::vector<float> seed;                                   // steps: a cold-start candidate
   plan_detail::SavitzkyGolay smoother;
   Trajectory trajectory;
   tbb::task_arena arena;
@@ -82,6 +83,7 @@ struct Planner::Impl {
     cost.assign(static_cast<std::size_t>(samples), 0.0f);
     weight.assign(static_cast<std::size_t>(samples), 0.0f);
     for (auto* b : {&rec_x, &rec_y, &rec_yaw, &rec_vl, &rec_vr}) b->assign(n + 1, 0.0f);
+    seed.assign(n, 0.0f);
     trajectory.points.assign(n + 1, TrajectoryPoint{});
     trajectory.dt_s = dt_s;
   }
@@ -293,6 +295,37 @@ struct Planner::Impl {
     return true;
   }
 
+  // Cold start: the mean is the cheapest of "hold the current wheel speeds"
+  // and the straight two-speed sequences "speed a until t_b, then speed b"
+  // (a, b in 0, 1/4 .. 1 of the speed limit, t_b every second of the horizon;
+  // the kernel applies the acceleration limit). From a standing mean the
+  // sampled rollouts converge to plans that cost several percent more than
+  // the best straight one (backing into unknown space behind the robot first:
+  // docs/planner.md); the noise then only has to refine a good plan.
+  void cold_start(const KernelInput& in) noexcept {
+    std::fill(mean_left.begin(), mean_left.end(), in.v_left0);
+    std::fill(mean_right.begin(), mean_right.end(), in.v_right0);
+    float best = run_one<false>(in, mean_left.data(), mean_right.data()).total;
+    constexpr int kLevels = 5;
+    const int knot = std::max(1, static_cast<int>(std::lround(params.rate_hz)));
+    for (int a = 0; a < kLevels; ++a) {
+      for (int b = 0; b < kLevels; ++b) {
+        for (int switch_step = knot; switch_step < steps + (a == b ? 0 : knot);
+             switch_step += a == b ? steps : knot) {
+          const float va = in.max_wheel_mps * static_cast<float>(a) / (kLevels - 1);
+          const float vb = in.max_wheel_mps * static_cast<float>(b) / (kLevels - 1);
+          for (int t = 0; t < steps; ++t) seed[t] = t < switch_step ? va : vb;
+          const float c = run_one<false>(in, seed.data(), seed.data()).total;
+          if (c < best) {
+            best = c;
+            std::copy(seed.begin(), seed.end(), mean_left.begin());
+            std::copy(seed.begin(), seed.end(), mean_right.begin());
+          }
+        }
+      }
+    }
+  }
+
   void shift() noexcept {
     std::copy(mean_left.begin() + 1, mean_left.end(), mean_left.begin());
     std::copy(mean_right.begin() + 1, mean_right.end(), mean_right.begin());
@@ -376,9 +409,7 @@ struct Planner::Impl {
     if (warm) {
       shift();
     } else {
-      // Cold start: hold the current wheel speeds.
-      std::fill(mean_left.begin(), mean_left.end(), in.v_left0);
-      std::fill(mean_right.begin(), mean_right.end(), in.v_right0);
+      cold_start(in);
     }
     bool any = false;
     int feasible = 0;

@@ -55,6 +55,25 @@ BENCHMARK(BM_PlannerIteration)
     ->MeasureProcessCPUTime()
     ->UseRealTime();
 
+// A cold plan() (first cycle, or after reset()): the cold start is evaluated
+// before the iteration. K = 8192, 1 iteration, 1 thread.
+void BM_PlannerColdStart(benchmark::State& state) {
+  PlannerParams p;
+  p.samples = 8192;
+  p.threads = 1;
+  p.iterations = 1;
+  Planner planner(p, VehicleParams{}, RiskParams{});
+  const TerrainMap map = bench_map();
+  const VehicleState start{50.0, 50.0, 0.2, 0.0, 0.0};
+  const GoalPoint goal{90.0, 60.0};
+  planner.plan(map, start, goal);
+  for (auto _ : state) {
+    planner.reset();
+    benchmark::DoNotOptimize(planner.plan(map, start, goal));
+  }
+}
+BENCHMARK(BM_PlannerColdStart)->Unit(benchmark::kMillisecond)->UseRealTime();
+
 void BM_PlannerMapPack(benchmark::State& state) {
   const TerrainMap map = bench_map();
   PlannerMap packed;

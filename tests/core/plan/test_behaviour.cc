@@ -129,7 +129,7 @@ TEST(PlannerBehaviour, ImpenetrableUnknownGivesSlowCurvingPlansInKnownSpace) {
   }
   const double chord = std::hypot(s3.final_x_m - start.x_m, s3.final_y_m - start.y_m);
   // The paper's P3 also curves (with the time-to-go phi of the shipped reading
-  // this one does: 19.1 m for a 14.2 m chord); only report it.
+  // this one does: 16.5 m for a 14.2 m chord); only report it.
   std::printf("p3 path %.1f m, chord %.1f m\n", path_m, chord);
   // RAMP's rollouts may run on into the unknown (slowly), so they need not fit
   // in the disc: fast in the known space (Fig. 7d against 7c).

@@ -25,7 +25,11 @@ TEST(PlannerNoAlloc, PlanAllocatesNothingAfterTheFirstCycle) {
     (void)planner.plan(map, s, goal);
     (void)planner.evaluate(map, s, goal, controls.data(), controls.data());
   }
+  // A cold start (after reset()) evaluates its straight candidates in place.
+  planner.reset();
+  EXPECT_EQ(planner.plan(map, s, goal), PlanStatus::kOk);
   // Bad input and an all-infeasible cycle take the stop paths: no allocation either.
+  EXPECT_EQ(planner.evaluate(map, s, goal, nullptr, nullptr).status, PlanStatus::kBadInput);
   EXPECT_EQ(planner.plan(map, VehicleState{NAN, 0.0, 0.0, 0.0, 0.0}, goal), PlanStatus::kBadInput);
   EXPECT_EQ(planner.plan(walls, s, goal), PlanStatus::kAllInfeasible);
   EXPECT_EQ(static_cast<long>(rt::allocations_total()) - before, 0);

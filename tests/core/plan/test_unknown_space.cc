@@ -76,10 +76,13 @@ TEST(UnknownSpace, GoalBeyondTheHorizonDoesNotChangeKnownSpaceSpeed) {
 
 // Unknown patches with known space around them: RAMP either drives round
 // them in known space or crosses them slowly; never at known-space speed.
+// (From rest with `ramp plan`'s settings: at K = 1024 / 40 the crossing is not
+// converged, 2.83 m/s against 2.30 at K = 8192 / 50.)
 TEST(UnknownSpace, UnknownPatchesInsideKnownSpace) {
   for (bool cruising : {true, false}) {
-    const SpeedStats p1 = plan(ScenarioId::kPatches, Pipeline::kP1, 60.0, cruising);
-    const SpeedStats ramp = plan(ScenarioId::kPatches, Pipeline::kRamp, 60.0, cruising);
+    const int samples = cruising ? 0 : kCliSamples;
+    const SpeedStats p1 = plan(ScenarioId::kPatches, Pipeline::kP1, 60.0, cruising, samples);
+    const SpeedStats ramp = plan(ScenarioId::kPatches, Pipeline::kRamp, 60.0, cruising, samples);
     EXPECT_GE(ramp.mean_known_mps, 0.8f * p1.mean_known_mps);
     if (ramp.unknown > 0) EXPECT_LE(ramp.mean_unknown_mps, 0.6f * ramp.mean_known_mps);
     EXPECT_GT(p1.unknown, 20);  // P1 drives straight through them
