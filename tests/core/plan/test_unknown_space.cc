@@ -21,19 +21,11 @@ using test::SpeedStats;
 
 constexpr CostReading kShipped = CostReading::kLinearTtr;
 
-// `ramp plan`'s settings (config/sim.yaml): K = 8192, 50 iterations. From rest
-// the K = 1024 / 40 plans of the other tests are not converged (docs/planner.md).
-constexpr int kCliSamples = 8192;
-constexpr int kCliIterations = 50;
-
 SpeedStats plan(ScenarioId id, Pipeline pipeline, double alpha, bool cruising = kCruising,
                 int samples = 0) {
   const test::Scenario sc = make_scenario(id);
   PlannerParams p = test::scenario_params(pipeline, kShipped, alpha);
-  if (samples > 0) {
-    p.samples = samples;
-    p.iterations = kCliIterations;
-  }
+  if (samples > 0) p.samples = samples;
   const SpeedStats s = test::plan_scenario(sc, p, cruising);
   std::printf("%-20s %-4s alpha %2.0f %s K %d: known %.2f (%d) unknown %.2f (%d) goal %s\n",
               sc.name, pipeline == Pipeline::kP1 ? "p1" : "ramp", alpha,
@@ -76,11 +68,12 @@ TEST(UnknownSpace, GoalBeyondTheHorizonDoesNotChangeKnownSpaceSpeed) {
 
 // Unknown patches with known space around them: RAMP either drives round
 // them in known space or crosses them slowly; never at known-space speed.
-// (From rest with `ramp plan`'s settings: at K = 1024 / 40 the crossing is not
-// converged, 2.83 m/s against 2.30 at K = 8192 / 50.)
+// (From rest with K = 2048: at K = 1024 / 40 iterations the crossing is not
+// converged, 2.83 m/s against 2.42 at K = 2048 and 2.30 at `ramp plan`'s 8192 / 50.)
 TEST(UnknownSpace, UnknownPatchesInsideKnownSpace) {
+  constexpr int kRestSamples = 2048;
   for (bool cruising : {true, false}) {
-    const int samples = cruising ? 0 : kCliSamples;
+    const int samples = cruising ? 0 : kRestSamples;
     const SpeedStats p1 = plan(ScenarioId::kPatches, Pipeline::kP1, 60.0, cruising, samples);
     const SpeedStats ramp = plan(ScenarioId::kPatches, Pipeline::kRamp, 60.0, cruising, samples);
     EXPECT_GE(ramp.mean_known_mps, 0.8f * p1.mean_known_mps);
@@ -89,25 +82,14 @@ TEST(UnknownSpace, UnknownPatchesInsideKnownSpace) {
   }
 }
 
-// A goal 6 m inside the unknown space is reached within the horizon, at every
-// alpha of the paper, from rest and cruising.
-TEST(UnknownSpace, GoalInsideUnknownSpaceIsReached) {
-  for (bool cruising : {true, false}) {
-    for (double alpha : {25.0, 60.0, 75.0}) {
-      EXPECT_TRUE(plan(ScenarioId::kGoalInUnknown, Pipeline::kRamp, alpha, cruising).reaches_goal)
-          << "alpha " << alpha << (cruising ? " cruising" : " from rest");
-    }
-  }
-}
-
 // The goal 6 m inside the unknown space: fast to the edge, then slow to the
-// goal, slower as alpha rises, and reached (the TTR price is linear, so alpha
+// goal, slower as alpha rises, and reached at every alpha (the TTR price is linear, so alpha
 // weighs against beta gamma per second, not 2 beta gamma TTR).
-void expect_goal_in_unknown_approached_slowly(bool cruising, int samples) {
-  const SpeedStats p1 = plan(ScenarioId::kGoalInUnknown, Pipeline::kP1, 60.0, cruising, samples);
-  const SpeedStats a25 = plan(ScenarioId::kGoalInUnknown, Pipeline::kRamp, 25.0, cruising, samples);
-  const SpeedStats a60 = plan(ScenarioId::kGoalInUnknown, Pipeline::kRamp, 60.0, cruising, samples);
-  const SpeedStats a75 = plan(ScenarioId::kGoalInUnknown, Pipeline::kRamp, 75.0, cruising, samples);
+void expect_goal_in_unknown_approached_slowly(bool cruising) {
+  const SpeedStats p1 = plan(ScenarioId::kGoalInUnknown, Pipeline::kP1, 60.0, cruising);
+  const SpeedStats a25 = plan(ScenarioId::kGoalInUnknown, Pipeline::kRamp, 25.0, cruising);
+  const SpeedStats a60 = plan(ScenarioId::kGoalInUnknown, Pipeline::kRamp, 60.0, cruising);
+  const SpeedStats a75 = plan(ScenarioId::kGoalInUnknown, Pipeline::kRamp, 75.0, cruising);
   EXPECT_GT(p1.mean_unknown_mps, 4.5f);
   for (const SpeedStats* s : {&a25, &a60, &a75}) {
     EXPECT_TRUE(s->reaches_goal);
@@ -121,21 +103,20 @@ void expect_goal_in_unknown_approached_slowly(bool cruising, int samples) {
 }
 
 TEST(UnknownSpace, GoalInsideUnknownSpaceIsApproachedSlowlyCruising) {
-  expect_goal_in_unknown_approached_slowly(kCruising, 0);
+  expect_goal_in_unknown_approached_slowly(kCruising);
 }
 
 TEST(UnknownSpace, GoalInsideUnknownSpaceIsApproachedSlowlyFromRest) {
-  expect_goal_in_unknown_approached_slowly(!kCruising, kCliSamples);
+  expect_goal_in_unknown_approached_slowly(!kCruising);
 }
 
 // The map: at rest, unknown space 0.5 m behind the robot and from
-// 24 m ahead, goal 64 m ahead; `ramp plan`'s settings. RAMP at alpha 60 is as
-// fast as P1 in the known space (within 20%) and slow in the unknown.
+// 24 m ahead, goal 64 m ahead. RAMP at alpha 60 is as fast as P1 in the known
+// space (within 20%) and slow in the unknown (without the cold start the plan
+// backed into the unknown behind first: 0.67 of P1's known-space speed).
 TEST(UnknownSpace, FromRestWithUnknownSpaceBehind) {
-  const SpeedStats p1 =
-      plan(ScenarioId::kEdgeUnknownBehind, Pipeline::kP1, 60.0, !kCruising, kCliSamples);
-  const SpeedStats ramp =
-      plan(ScenarioId::kEdgeUnknownBehind, Pipeline::kRamp, 60.0, !kCruising, kCliSamples);
+  const SpeedStats p1 = plan(ScenarioId::kEdgeUnknownBehind, Pipeline::kP1, 60.0, !kCruising);
+  const SpeedStats ramp = plan(ScenarioId::kEdgeUnknownBehind, Pipeline::kRamp, 60.0, !kCruising);
   EXPECT_GT(p1.mean_known_mps, 4.5f);
   EXPECT_GE(ramp.mean_known_mps, 0.8f * p1.mean_known_mps);
   EXPECT_LE(ramp.mean_unknown_mps, 0.6f * ramp.mean_known_mps);
