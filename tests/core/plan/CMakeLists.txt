@@ -5,8 +5,9 @@ ramp_add_test(NAME test_plan_cost_terms SOURCES test_cost_terms.cc LIBS ramp_cor
 # rollouts there): hence the long timeout.
 ramp_add_test(NAME test_plan_behaviour SOURCES test_behaviour.cc LIBS ramp_core_plan
               LABELS "cross" TIMEOUT 1200)
-# The unknown-space behaviour of the shipped reading (docs/planner.md): ~7 s native,
-# ~5.5 min under qemu-aarch64.
+# The unknown-space behaviour of the shipped reading (docs/planner.md): 9 tests, 9-15 s
+# native, 650 s under qemu-aarch64 measured on the shared 2-core box at load 12 (the same
+# values as native, to the printed digit).
 ramp_add_test(NAME test_plan_unknown_space SOURCES test_unknown_space.cc LIBS ramp_core_plan
               LABELS "cross" TIMEOUT 1200)
 # Not labelled tsan: Debian's libtbb is not instrumented, so TSan reports false races
