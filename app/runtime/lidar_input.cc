@@ -25,7 +25,8 @@ LidarInput::LidarInput(const hal::LidarParams& params, SlicePool& pool,
     : source_(nullptr),
       driver_(make_driver(params, loop_recording, source_)),
       pool_(pool),
-      last_scan_ns_(last_scan_ns) {}
+      last_scan_ns_(last_scan_ns),
+      settings_pcap_(params.source == hal::LidarSourceKind::kPcap) {}
 
 LidarInput::LidarInput(std::unique_ptr<hal::LidarDriver> driver, SlicePool& pool,
                        std::atomic<std::int64_t>& last_scan_ns)
@@ -44,7 +45,10 @@ void LidarInput::run(const std::atomic<bool>& stop) noexcept {
     const std::int64_t waited = source_ != nullptr ? source_->wait_ns() - wait0 : 0;
     if (r == hal::LidarDriver::Poll::kPackets) decode_.record((t1 - t0) - waited);
     source_counters_.mirror(driver_->source_counters());
-    if (source_ != nullptr) counters_.loops.set(source_->loops());
+    if (source_ != nullptr) {
+      counters_.loops.set(source_->loops());
+      if (settings_pcap_) pcap_counters_.mirror(source_->pcap_counters());
+    }
     if (r == hal::LidarDriver::Poll::kEnd || r == hal::LidarDriver::Poll::kError) {
       if (r == hal::LidarDriver::Poll::kError) {
         counters_.read_error.store(true, std::memory_order_release);

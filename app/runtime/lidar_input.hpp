@@ -61,6 +61,32 @@ struct LidarSourceCounters {
   }
 };
 
+// A recording's counters (pcap replay), mirrored like the source's.
+struct LidarPcapCounters {
+  rt::Counter frames, datagrams, not_udp, truncated, fragments, reassembled, length_mismatch;
+
+  void mirror(const hal::PcapCounters& c) noexcept {
+    frames.set(c.frames);
+    datagrams.set(c.datagrams);
+    not_udp.set(c.not_udp);
+    truncated.set(c.truncated);
+    fragments.set(c.fragments);
+    reassembled.set(c.reassembled);
+    length_mismatch.set(c.length_mismatch);
+  }
+  template <class V>
+  void visit(V& v) const {
+    v.counter("frames", frames, "records", "capture records read");
+    v.counter("datagrams", datagrams, "datagrams", "UDP datagrams handed out");
+    v.counter("not_udp", not_udp, "records", "other link / network / transport protocols");
+    v.counter("truncated", truncated, "records", "header or length past the captured bytes");
+    v.counter("fragments", fragments, "fragments", "IP fragments fed to the reassembler");
+    v.counter("reassembled", reassembled, "datagrams", "datagrams rebuilt from fragments");
+    v.counter("length_mismatch", length_mismatch, "datagrams",
+              "IP total length disagrees with the UDP length (kept)");
+  }
+};
+
 class LidarInput final : public hal::LidarConsumer {
  public:
   // loop_recording: a pcap source starts again at its end (benches).
@@ -89,6 +115,7 @@ class LidarInput final : public hal::LidarConsumer {
     const hal::LidarCounters decoder = driver_->counters();  // rt::Counter snapshot
     v.section("decoder", decoder);
     v.section("source", source_counters_);
+    if (settings_pcap_) v.section("pcap", pcap_counters_);
   }
   template <class V>
   void visit_timings(V& v) const {
@@ -104,6 +131,8 @@ class LidarInput final : public hal::LidarConsumer {
   std::uint64_t next_seq_ = 0;
   LidarInputCounters counters_;
   LidarSourceCounters source_counters_;
+  LidarPcapCounters pcap_counters_;
+  bool settings_pcap_ = false;  // the source is a recording
   StageTiming decode_;
 };
 

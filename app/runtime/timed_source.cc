@@ -1,8 +1,22 @@
 #include "app/runtime/timed_source.hpp"
 
+#include "ramp/hal/net/pcap_source.hpp"
 #include "ramp/rt/monotonic_clock.hpp"
 
 namespace ramp::app {
+namespace {
+
+void add(hal::PcapCounters& a, const hal::PcapCounters& b) noexcept {
+  a.frames += b.frames;
+  a.datagrams += b.datagrams;
+  a.not_udp += b.not_udp;
+  a.truncated += b.truncated;
+  a.fragments += b.fragments;
+  a.reassembled += b.reassembled;
+  a.length_mismatch += b.length_mismatch;
+}
+
+}  // namespace
 
 TimedSource::TimedSource(std::unique_ptr<hal::PacketSource> inner, Reopen reopen)
     : inner_(std::move(inner)), reopen_(std::move(reopen)) {}
@@ -26,6 +40,9 @@ hal::PacketSource::Status TimedSource::next(hal::Datagram& out) noexcept {
       earlier_.errors += c.errors;
       earlier_.kernel_drops += c.kernel_drops;
       earlier_.idle_polls += c.idle_polls;
+      if (const auto* p = dynamic_cast<const hal::PcapSource*>(inner_.get())) {
+        add(earlier_pcap_, p->pcap_counters());
+      }
       inner_ = std::move(again);
       shift_s_ += last_stamp_s_ - first_stamp_s_ + 1e-3;
       have_first_ = false;
@@ -45,6 +62,13 @@ hal::PacketSource::Status TimedSource::next(hal::Datagram& out) noexcept {
     last_packet_ns_ = t1;
   }
   return st;
+}
+
+hal::PcapCounters TimedSource::pcap_counters() const noexcept {
+  hal::PcapCounters c = earlier_pcap_;
+  if (const auto* p = dynamic_cast<const hal::PcapSource*>(inner_.get()))
+    add(c, p->pcap_counters());
+  return c;
 }
 
 hal::SourceCounters TimedSource::counters() const noexcept {

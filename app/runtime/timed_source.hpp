@@ -13,6 +13,7 @@
 #include <string>
 
 #include "ramp/hal/net/packet_source.hpp"
+#include "ramp/hal/net/pcap_reader.hpp"
 
 namespace ramp::app {
 
@@ -30,11 +31,14 @@ class TimedSource final : public hal::PacketSource {
   [[nodiscard]] std::int64_t wait_ns() const noexcept { return wait_ns_; }
   [[nodiscard]] std::int64_t last_packet_ns() const noexcept { return last_packet_ns_; }
   [[nodiscard]] std::uint64_t loops() const noexcept { return loops_; }
+  // The recording's own counters (all passes); zeros for a live source.
+  [[nodiscard]] hal::PcapCounters pcap_counters() const noexcept;
 
  private:
   std::unique_ptr<hal::PacketSource> inner_;
   Reopen reopen_;
   hal::SourceCounters earlier_;  // counters of the recordings already looped
+  hal::PcapCounters earlier_pcap_;
   std::int64_t wait_ns_ = 0;
   std::int64_t last_packet_ns_ = 0;
   std::uint64_t loops_ = 0;
