@@ -12,15 +12,20 @@ constexpr double kPi = 3.14159265358979323846;
 // Ground band in a cell that also holds a tall object: range noise of the
 // floor returns (HDL-64 / OS1: ~2 cm), not the object's base.
 constexpr float kTallFloorBand = 0.05f;
+// support_ of a cell supported as part of a genuine slope (above the gentle cone,
+// with steep neighbours above and below).
+constexpr std::uint8_t kSlopeSupport = 2;
+// Empty cells a slope run may skip between supported cells (classifier cells).
+constexpr int kRiseGap = 1;
 
 // Per-point decision, branch-free and vectorised (gathers): the classes of
 // neighbouring returns are close to random for the branch predictor (ground,
 // wall foot, grass). Points with cell < 0 keep cls and get a NaN height.
 void decide_points(const std::int32_t* __restrict point_cell, std::size_t n,
                    const float* __restrict z_m, const float* __restrict allowance,
-                   const float* __restrict ref, const float* __restrict envelope, float step,
-                   float band_lo, float band_hi, PointClass* __restrict cls,
-                   float* __restrict height_m) noexcept {
+                   const float* __restrict ref, const float* __restrict envelope,
+                   const float* __restrict lift, float step, float band_lo, float band_hi,
+                   PointClass* __restrict cls, float* __restrict height_m) noexcept {
   for (std::size_t i = 0; i < n; ++i) {
     const int cell = point_cell[i];
     const bool in = cell >= 0;
@@ -29,7 +34,8 @@ void decide_points(const std::int32_t* __restrict point_cell, std::size_t n,
     const bool has_ground = allow >= 0.0f;
     const float h = z_m[i] - (has_ground ? ref[k] : envelope[k]);
     const bool ground = has_ground && h <= allow && h >= -step;
-    const bool obstacle = h >= band_lo && h <= band_hi;
+    const float above_rise = h - lift[k];
+    const bool obstacle = above_rise >= band_lo && h <= band_hi;
     const PointClass c =
         ground ? PointClass::kGround : (obstacle ? PointClass::kObstacle : PointClass::kOther);
     height_m[i] = in ? h : NAN;  // no cell (dropped, or off the grid): no height
@@ -51,8 +57,8 @@ void lower_envelopes(float* a, float* b, int side, float a1, float a2, float b1,
     row[0] = std::min(row[0], other[0] + d1);
     if (n > 1) row[0] = std::min(row[0], other[1] + d2);
     for (std::ptrdiff_t c = 1; c + 1 < n; ++c) {
-      row[c] = std::min(std::min(row[c], other[c] + d1),
-                        std::min(other[c - 1] + d2, other[c + 1] + d2));
+      row[c] =
+          std::min(std::min(row[c], other[c] + d1), std::min(other[c - 1] + d2, other[c + 1] + d2));
     }
     if (n > 1) row[n - 1] = std::min(std::min(row[n - 1], other[n - 1] + d1), other[n - 2] + d2);
   };
@@ -109,6 +115,7 @@ GroundClassifier::GroundClassifier(const GroundClassifierParams& params, double 
   gentle_.assign(cells, kInf);
   support_.assign(cells, 0);
   allowance_.assign(cells, -1.0f);
+  lift_.assign(cells, 0.0f);
   point_cell_.assign(max_points, -1);
 }
 
@@ -209,7 +216,8 @@ void GroundClassifier::classify(const float* x_m, const float* y_m, const float*
     for (int c = 0; c < side_; ++c) {
       const int k = r * side_ + c;
       bool ok = steep(k);
-      if (ok && ref_[k] > gentle_[k] + step) {
+      const bool on_slope = ok && ref_[k] > gentle_[k] + step;
+      if (on_slope) {
         bool above = false, below = false;
         if (r > 0 && c > 0 && r + 1 < side_ && c + 1 < side_) {
           for (int dr = -1; dr <= 1; ++dr) {
@@ -223,13 +231,44 @@ void GroundClassifier::classify(const float* x_m, const float* y_m, const float*
         }
         ok = above && below;
       }
-      support_[static_cast<std::size_t>(k)] = ok ? 1 : 0;
+      support_[static_cast<std::size_t>(k)] = ok ? (on_slope ? kSlopeSupport : 1) : 0;
     }
   }
 
   const float band_lo = static_cast<float>(params_.obstacle_min_height_m);
   // Supported cells and their tolerance: a step plus the terrain's rise across a cell.
   auto supported = [&](int k) { return support_[static_cast<std::size_t>(k)] != 0; };
+  // Rise per cell along one axis (s: the stride, i the cell's index along the axis)
+  // where the supported cells on a line through k keep rising (or falling) over two
+  // steps: k between its nearest supported cells on either side (inside a ramp), or
+  // k, its nearest supported cell on one side and the next one beyond it (the foot
+  // or the crest of a ramp). Steps may skip up to kRiseGap empty cells: on a slope
+  // the rings of a 16-beam LiDAR are about a cell apart. The smaller of the two
+  // rates; 0 where the heights do not run one way.
+  auto axis_rise = [&](int k, int i, int s) {
+    auto next = [&](int from, int dir, float& rate) {  // nearest supported cell past `from`
+      for (int d = 1; d <= kRiseGap + 1; ++d) {
+        const int j = from + dir * d;
+        if (j < 0 || j >= side_) return -1;
+        const int cell = k + (j - i) * s;
+        if (supported(cell)) {
+          rate = (ref_[cell] - ref_[k + (from - i) * s]) / static_cast<float>(d);
+          return j;
+        }
+      }
+      return -1;
+    };
+    auto same_way = [](float a, float b) {
+      return (a > 0.0f) == (b > 0.0f) ? std::min(std::fabs(a), std::fabs(b)) : 0.0f;
+    };
+    float best = 0.0f, lo1 = 0, lo2 = 0, hi1 = 0, hi2 = 0;
+    const int l1 = next(i, -1, lo1);
+    const int h1 = next(i, 1, hi1);
+    if (l1 >= 0 && h1 >= 0) best = std::max(best, same_way(-lo1, hi1));
+    if (h1 >= 0 && next(h1, 1, hi2) >= 0) best = std::max(best, same_way(hi1, hi2));
+    if (l1 >= 0 && next(l1, -1, lo2) >= 0) best = std::max(best, same_way(lo1, lo2));
+    return best;
+  };
   for (int r = 0; r < side_; ++r) {
     for (int c = 0; c < side_; ++c) {
       const int k = r * side_ + c;
@@ -237,6 +276,7 @@ void GroundClassifier::classify(const float* x_m, const float* y_m, const float*
         allowance_[k] = -1.0f;
         continue;
       }
+      float up8 = 0.0f, down8 = 0.0f;  // to the highest / lowest supported 8-neighbour
       if (r > 0 && c > 0 && r + 1 < side_ && c + 1 < side_) {
         // A rise with nothing higher behind it is the flank of an object, not a slope.
         float lo = kInf;
@@ -247,6 +287,8 @@ void GroundClassifier::classify(const float* x_m, const float* y_m, const float*
             if (j == k || !supported(j)) continue;
             lo = std::min(lo, ref_[j]);
             higher = higher || ref_[j] > ref_[k] + 0.5f * step;
+            up8 = std::max(up8, ref_[j] - ref_[k]);
+            down8 = std::max(down8, ref_[k] - ref_[j]);
           }
         }
         if (lo != kInf && ref_[k] - lo > step && !higher) {
@@ -254,29 +296,57 @@ void GroundClassifier::classify(const float* x_m, const float* y_m, const float*
           continue;
         }
       }
-      // Terrain rise across one cell, counted only where the cell sits on a slope
-      // (a lower and a higher neighbour): the far side of a ramp cell is ground, the
-      // top of a curb or an object flank is not.
-      float up = 0.0f, down = 0.0f;
+      // Terrain rise across one cell: the reference is the cell's lowest return, so on
+      // a slope the far side of the cell lies up to a cell's rise higher (0.29 m at
+      // 30 deg on 0.5 m cells: inside the obstacle band). Along each axis the cell is
+      // on a slope where the supported cells on a line through it keep rising (or
+      // falling) over two steps: its two neighbours (inside a ramp), or one neighbour
+      // and the next cell beyond it (the foot and the crest of a ramp, which have the
+      // slope on one side only). A curb's top and an object's flank have a flat
+      // neighbour, or none supported, on the far side, so they get no rise. A slope
+      // diagonal to the grid rises along both axes across the cell.
+      const float rise_x = std::min(axis_rise(k, c, 1), d1);
+      const float rise_y = std::min(axis_rise(k, r, side_), d1);
+      const float rise = std::min(rise_x + rise_y, d2);
+      // Rise the slope may bring into the cell, not counted as obstacle height. In a cell supported
+      // as part of a slope, the references (lowest returns) lie anywhere in their cells, with rings
+      // about a cell apart, so neighbour differences underestimate the rise; the
+      // terrain in it stays below the cells uphill and above those downhill, which
+      // bound it. A cell next to such a slope cell (the foot or the crest of a ramp)
+      // may hold the slope's first or last stretch: up to its height difference to
+      // that cell. At most a cell's rise at the slope limit.
+      float slope_rise =
+          support_[static_cast<std::size_t>(k)] == kSlopeSupport ? std::min(up8, down8) : 0.0f;
       const int nb[4] = {c > 0 ? k - 1 : -1, c + 1 < side_ ? k + 1 : -1, r > 0 ? k - side_ : -1,
                          r + 1 < side_ ? k + side_ : -1};
       for (int j : nb) {
-        if (j < 0 || !supported(j)) continue;
-        up = std::max(up, ref_[j] - ref_[k]);
-        down = std::max(down, ref_[k] - ref_[j]);
+        if (j >= 0 && support_[static_cast<std::size_t>(j)] == kSlopeSupport) {
+          slope_rise = std::max(slope_rise, std::fabs(ref_[j] - ref_[k]));
+        }
       }
-      const float rise = std::min({up, down, d1});
+      const float lift = std::max(rise, std::min(slope_rise, d1));
       // A cell that also holds something tall (wall, trunk, car side): only the
       // returns hugging its floor are ground; the base of the object is not.
       const bool tall = stats_[static_cast<std::size_t>(k)].high - ref_[k] > band_lo + rise;
       allowance_[k] = tall ? kTallFloorBand : step + rise;
+      lift_[k] = lift;
     }
+  }
+
+  // An unsupported cell measures its returns' height above the steep envelope, the
+  // highest ground the slope limit allows at the cell. Where the cell's own lowest
+  // return is within that limit (the last ring seen on a slope, whose neighbour
+  // uphill is out of sight, or the ring below it), the ground may rise on across the
+  // cell: its far side lies up to a cell's rise at the slope limit higher, and on a
+  // 30 deg slope that rise (0.29 m on 0.5 m cells) alone reaches the obstacle band.
+  for (std::size_t k = 0; k < cells; ++k) {
+    if (allowance_[k] < 0.0f) lift_[k] = steep(static_cast<int>(k)) ? d1 : 0.0f;
   }
 
   // 3. Per-point decision.
   const float band_hi = static_cast<float>(params_.obstacle_max_height_m);
-  decide_points(point_cell_.data(), n, z_m, allowance_.data(), ref_.data(), envelope_.data(), step,
-                band_lo, band_hi, cls, height_m);
+  decide_points(point_cell_.data(), n, z_m, allowance_.data(), ref_.data(), envelope_.data(),
+                lift_.data(), step, band_lo, band_hi, cls, height_m);
 }
 
 }  // namespace ramp::core

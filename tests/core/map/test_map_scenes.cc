@@ -214,5 +214,78 @@ TEST(MapScenes, MemoryWindowAggregatesAndOccupiedClearsOnlyWhenSeenFree) {
   EXPECT_EQ(map.state_at(8.1, 0.1), CellState::kFree);
 }
 
+// The paper's hill as the simulator's Warthog meets it: a level VLP-16 (16 beams,
+// -15..+15 deg) 0.85 m over the ground, driving at 5 m/s from the run-up onto
+// a 30 deg, 6 m slope, the body pitched with the ground. The rings fall on the
+// slope about a classifier cell apart. Before, the foot and crest cells (slope on
+// one side only) and the cells of the last rings seen put the slope's own rise in
+// the obstacle band: occupied lines across the slope that stopped every plan.
+test::Scene vlp16_hill(double rock_height_m) {
+  test::Scene s;
+  const double k = std::tan(30.0 * M_PI / 180.0);
+  s.ground_z = [k](double x, double) { return std::clamp((x - 15.0) * k, 0.0, 6.0); };
+  s.max_slope_tan = k;
+  const double crest = 15.0 + 6.0 / k;
+  if (rock_height_m > 0.0)
+    s.boxes.push_back({crest + 3.0, crest + 3.8, -0.4, 0.4, 5.9, 6.0 + rock_height_m});
+  return s;
+}
+
+Pose3 on_ground(const test::Scene& s, double x) {
+  const double pitch = -std::atan2(s.ground_z(x + 0.5, 0) - s.ground_z(x - 0.5, 0), 1.0);
+  return pose_xyz(x, 0, s.ground_z(x, 0) + 0.85, pitch);
+}
+
+test::LidarModel vlp16() {
+  test::LidarModel m;
+  m.beams = 16;
+  m.lowest_deg = -15.0;
+  m.highest_deg = 15.0;
+  m.columns = 1800;
+  m.max_range_m = 100.0;
+  return m;
+}
+
+TEST(MapScenes, SixteenBeamClimbOfTheThirtyDegreeHillMarksNothingOnTheSlope) {
+  MapParams p = small_params();
+  p.size_m = 80.0;
+  RollingTerrainMap map(p);
+  const auto scene = vlp16_hill(0.0);
+  const double crest = 15.0 + 6.0 / std::tan(30.0 * M_PI / 180.0);
+  int ahead = 0, ahead_free = 0;
+  for (int i = 0; i <= 30; ++i) {
+    const double x = 9.0 + 0.5 * i;  // 5 m/s, a scan every 0.1 s
+    scan_into(map, scene, on_ground(scene, x), 0.1 * i, vlp16());
+    for (double u = 14.0; u < crest; u += 0.2) {
+      for (double v = -3.0; v < 3.0; v += 0.2) {
+        ASSERT_NE(map.state_at(u + 0.1, v + 0.1), CellState::kOccupied)
+            << "slope cell " << u << "," << v << " with the robot at x = " << x;
+      }
+    }
+    // On the slope, the stretch 2-3.4 m up it is known free (the lowest ring meets
+    // the slope 3.2 m ahead; the gaps between the rings beyond are left to memory).
+    if (x < 16.0) continue;
+    for (double u = x + 2.0; u < std::min(x + 3.4, crest); u += 0.2) {
+      ++ahead;
+      ahead_free += map.state_at(u + 0.1, 0.1) == CellState::kFree;
+    }
+  }
+  ASSERT_GT(ahead, 50);
+  // Measured 99 of 110: where a ring's cell is the last one seen it is not ground.
+  EXPECT_GE(ahead_free * 100, ahead * 85);
+}
+
+TEST(MapScenes, SixteenBeamSeesARockPastTheCrestOnceOverIt) {
+  MapParams p = small_params();
+  p.size_m = 80.0;
+  RollingTerrainMap map(p);
+  const auto scene = vlp16_hill(0.6);
+  const double crest = 15.0 + 6.0 / std::tan(30.0 * M_PI / 180.0);
+  for (int i = 0; i <= 10; ++i) {  // over the crest to 1 m past it
+    scan_into(map, scene, on_ground(scene, crest - 1.5 + 0.25 * i), 0.05 * i, vlp16());
+  }
+  EXPECT_EQ(map.state_at(crest + 3.1, 0.1), CellState::kOccupied);
+}
+
 }  // namespace
 }  // namespace ramp::core

@@ -59,6 +59,7 @@ class GroundClassifier {
   std::vector<float> gentle_;     // lower envelope at flat_slope_deg
   std::vector<std::uint8_t> support_;
   std::vector<float> allowance_;  // ground tolerance above ref; < 0: unsupported
+  std::vector<float> lift_;       // terrain rise across the cell: not obstacle height
   std::vector<std::int32_t> point_cell_;
 };
 
