@@ -220,12 +220,14 @@ TEST(MapScenes, MemoryWindowAggregatesAndOccupiedClearsOnlyWhenSeenFree) {
 // slope about a classifier cell apart. Before, the foot and crest cells (slope on
 // one side only) and the cells of the last rings seen put the slope's own rise in
 // the obstacle band: occupied lines across the slope that stopped every plan.
+const double kHillCrest_m = 15.0 + 6.0 / std::tan(30.0 * M_PI / 180.0);
+
 test::Scene vlp16_hill(double rock_height_m) {
   test::Scene s;
   const double k = std::tan(30.0 * M_PI / 180.0);
   s.ground_z = [k](double x, double) { return std::clamp((x - 15.0) * k, 0.0, 6.0); };
   s.max_slope_tan = k;
-  const double crest = 15.0 + 6.0 / k;
+  const double crest = kHillCrest_m;
   if (rock_height_m > 0.0)
     s.boxes.push_back({crest + 3.0, crest + 3.8, -0.4, 0.4, 5.9, 6.0 + rock_height_m});
   return s;
@@ -234,6 +236,12 @@ test::Scene vlp16_hill(double rock_height_m) {
 Pose3 on_ground(const test::Scene& s, double x) {
   const double pitch = -std::atan2(s.ground_z(x + 0.5, 0) - s.ground_z(x - 0.5, 0), 1.0);
   return pose_xyz(x, 0, s.ground_z(x, 0) + 0.85, pitch);
+}
+
+MapParams hill_map_params() {
+  MapParams p = small_params();
+  p.size_m = 80.0;
+  return p;
 }
 
 test::LidarModel vlp16() {
@@ -247,11 +255,9 @@ test::LidarModel vlp16() {
 }
 
 TEST(MapScenes, SixteenBeamClimbOfTheThirtyDegreeHillMarksNothingOnTheSlope) {
-  MapParams p = small_params();
-  p.size_m = 80.0;
-  RollingTerrainMap map(p);
+  RollingTerrainMap map(hill_map_params());
   const auto scene = vlp16_hill(0.0);
-  const double crest = 15.0 + 6.0 / std::tan(30.0 * M_PI / 180.0);
+  const double crest = kHillCrest_m;
   int ahead = 0, ahead_free = 0;
   for (int i = 0; i <= 30; ++i) {
     const double x = 9.0 + 0.5 * i;  // 5 m/s, a scan every 0.1 s
@@ -276,15 +282,42 @@ TEST(MapScenes, SixteenBeamClimbOfTheThirtyDegreeHillMarksNothingOnTheSlope) {
 }
 
 TEST(MapScenes, SixteenBeamSeesARockPastTheCrestOnceOverIt) {
-  MapParams p = small_params();
-  p.size_m = 80.0;
-  RollingTerrainMap map(p);
+  RollingTerrainMap map(hill_map_params());
   const auto scene = vlp16_hill(0.6);
-  const double crest = 15.0 + 6.0 / std::tan(30.0 * M_PI / 180.0);
+  const double crest = kHillCrest_m;
   for (int i = 0; i <= 10; ++i) {  // over the crest to 1 m past it
     scan_into(map, scene, on_ground(scene, crest - 1.5 + 0.25 * i), 0.05 * i, vlp16());
   }
   EXPECT_EQ(map.state_at(crest + 3.1, 0.1), CellState::kOccupied);
+}
+
+// The simulator's boulders: a sphere of radius 0.7 m, its centre 0.35 m above
+// the ground, approximated by 0.1 m layers of boxes; seen by the VLP-16 from
+// 8 m down to 3 m. Its flank rises like a slope: the slope's rise must not hide it.
+TEST(MapScenes, SixteenBeamSeesASphereRockOnFlatGround) {
+  test::Scene s;
+  const double r = 0.7, cz = 0.35, cx = 10.0;
+  for (double z = 0.0; z < cz + r; z += 0.1) {
+    const double zm = std::max(std::fabs(z + 0.05 - cz), 0.0);
+    const double w = std::sqrt(std::max(0.0, r * r - zm * zm));
+    s.boxes.push_back({cx - w, cx + w, -w, w, z - 0.01, z + 0.1});
+  }
+  RollingTerrainMap map(hill_map_params());
+  for (int i = 0; i <= 10; ++i)
+    scan_into(map, s, pose_xyz(2.0 + 0.5 * i, 0, 0.85), 0.1 * i, vlp16());
+  int occupied = 0, cells = 0;
+  for (double u = cx - 0.6; u < cx + 0.6; u += 0.2) {
+    for (double v = -0.6; v < 0.6; v += 0.2) {
+      ++cells;
+      occupied += map.state_at(u + 0.1, v + 0.1) == CellState::kOccupied;
+    }
+  }
+  // 13 of the 42 cells, as before the slope's rise was taken out of obstacle height
+  // (the rest is the rock's top and back, unseen, and its lowest flank, ground).
+  ASSERT_EQ(cells, 42);
+  EXPECT_GE(occupied, 12);
+  // The front of the rock, facing the robot, is occupied.
+  EXPECT_EQ(map.state_at(cx - 0.55, 0.1), CellState::kOccupied);
 }
 
 }  // namespace
