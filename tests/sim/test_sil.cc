@@ -18,17 +18,19 @@ app::Settings robot_for(const Scenario& s, const std::string& pipeline) {
 }
 
 // The closed loop drives: the robot's own planner, on the robot's own map
-// of the simulated scans, takes the Warthog to the foot of the hill at speed.
-// (Whole hill30 trials do not reach the goal with the current planner: see
-// docs/sim.md "Measured"; the experiment reports that, this test does not
-// hide it behind a chosen seed.)
-TEST(SimSil, PipelineDrivesTheWarthogTowardsTheHill) {
+// of the simulated scans, takes the Warthog at speed up the 30 deg slope and
+// over the crest (x = 25.4 m) in 10 s. Before the ground classifier stopped
+// counting the slope's rise as obstacle height, every rollout turned
+// infeasible on the first metre of the slope. (Whole hill30 trials mostly end
+// in a rock on the plateau: docs/sim.md "Measured"; the experiment reports
+// that, this test does not hide it behind a chosen seed.)
+TEST(SimSil, PipelineDrivesTheWarthogUpTheHill) {
   Scenario s = test::shipped("hill30");
-  s.outcome.time_limit_s = 8.0;
+  s.outcome.time_limit_s = 10.0;
   const TrialResult r = run_trial(s, robot_for(s, "ramp60"), 1, "ramp60", RAMP_SOURCE_DIR);
   std::printf("%s\n", trial_line(r).c_str());
   EXPECT_EQ(r.report.outcome, Outcome::kTimeout);
-  EXPECT_GT(r.trace.back().x_m, 10.0);
+  EXPECT_GT(r.trace.back().x_m, 26.5);  // on the plateau
   EXPECT_GT(r.max_speed_mps, 3.0);
   EXPECT_GT(r.map_ms_median, 0.0);  // the mapper ran on the decoded packets
   EXPECT_GT(r.plan_ms_median, 0.0);
