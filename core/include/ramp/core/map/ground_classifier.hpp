@@ -17,7 +17,9 @@
 //    on a slope above its supported cell's reference (only 5 cm when the cell
 //    also holds something tall: the base of a wall is not ground); otherwise it
 //    is an obstacle if its height above the local ground (the reference, or the
-//    steep envelope where there is no support) is inside the obstacle band.
+//    steep envelope where there is no support), less the rise a slope can bring
+//    into the cell (a 30 deg slope rises 0.29 m across a 0.5 m cell), is inside
+//    the obstacle band.
 // Preallocated at construction; classify() is real-time safe.
 #pragma once
 
