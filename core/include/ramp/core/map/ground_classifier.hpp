@@ -17,7 +17,9 @@
 //    on a slope above its supported cell's reference (only 5 cm when the cell
 //    also holds something tall: the base of a wall is not ground); otherwise it
 //    is an obstacle if its height above the local ground (the reference, or the
-//    steep envelope where there is no support) is inside the obstacle band.
+//    steep envelope where there is no support), less the rise a slope can bring
+//    into the cell (a 30 deg slope rises 0.29 m across a 0.5 m cell), is inside
+//    the obstacle band.
 // Preallocated at construction; classify() is real-time safe.
 #pragma once
 
@@ -59,6 +61,7 @@ class GroundClassifier {
   std::vector<float> gentle_;     // lower envelope at flat_slope_deg
   std::vector<std::uint8_t> support_;
   std::vector<float> allowance_;  // ground tolerance above ref; < 0: unsupported
+  std::vector<float> lift_;       // terrain rise across the cell: not obstacle height
   std::vector<std::int32_t> point_cell_;
 };
 
