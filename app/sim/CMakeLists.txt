@@ -14,8 +14,10 @@ list(REMOVE_ITEM RAMP_SIM_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/main.cc)
 add_library(ramp_sim STATIC ${RAMP_SIM_SOURCES})
 target_link_libraries(ramp_sim PUBLIC ramp_app PRIVATE mujoco::mujoco ramp_options)
 target_compile_definitions(ramp_sim PUBLIC
-  RAMP_SIM_FIGURES_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/figures.py")
+  RAMP_SIM_FIGURES_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/figures.py"
+  RAMP_SIM_RAMP_BINARY="$<TARGET_FILE:ramp>")  # what `ramp-sim hil` runs by default
 
 add_executable(ramp-sim main.cc)
 target_link_libraries(ramp-sim PRIVATE ramp_sim ramp_options)
 set_target_properties(ramp-sim PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+add_dependencies(ramp-sim ramp)  # ramp-sim hil runs the onboard binary

@@ -44,6 +44,7 @@ int dispatch(const std::vector<std::string>& args) {
     return args.empty() ? 2 : 0;
   }
   if (args[0] == "check-scenario") return check_scenario(args);
+  if (args[0] == "hil") return run_hil_command(args);
   const Options o = parse_options(args);
   if (args[0] == "run") return run(o);
   if (args[0] == "experiment") return run_experiment(o);

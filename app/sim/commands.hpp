@@ -13,9 +13,13 @@ inline constexpr const char* kUsage =
     "ramp-sim experiment --scenario FILE [--config F] --pipelines p1,p2,p3,ramp25,ramp60,ramp75\n"
     "             --trials N --seed S --out DIR [--jobs J] [--shard I/N] [--alpha-scale S]\n"
     "             [--no-figures]\n"
-    "ramp-sim merge --out DIR PART_DIR...   # summary and figures from --shard parts\n";
+    "ramp-sim merge --out DIR PART_DIR...   # summary and figures from --shard parts\n"
+    "ramp-sim hil --scenario FILE [--config F] [--pipeline P] [--seed N] [--out DIR]\n"
+    "             [--ramp BINARY] [--no-sil]   # real time, ramp run as its own process\n";
 
 // Returns the exit status.
 int dispatch(const std::vector<std::string>& args);
+// ramp-sim hil (cmd_hil.cc).
+int run_hil_command(const std::vector<std::string>& args);
 
 }  // namespace ramp::sim

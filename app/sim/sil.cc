@@ -2,15 +2,14 @@
 
 #include <chrono>
 #include <cmath>
-#include <deque>
 #include <memory>
-#include <numbers>
 
 #include "app/runtime/control_task.hpp"
 #include "app/runtime/lidar_input.hpp"
 #include "app/runtime/mapper_task.hpp"
 #include "app/runtime/pose_provider.hpp"
 #include "app/sim/lidar_sim.hpp"
+#include "app/sim/odometry_sim.hpp"
 #include "app/sim/raycast.hpp"
 #include "app/sim/sim_packet_source.hpp"
 #include "app/sim/sim_wheels.hpp"
@@ -22,60 +21,8 @@ namespace ramp::sim {
 namespace {
 
 constexpr double kTracePeriod_s = 0.1;
-constexpr double kDegToRad = std::numbers::pi / 180.0;
 
 std::int64_t to_ns(double t_s) { return static_cast<std::int64_t>(std::llround(t_s * 1e9)); }
-
-// Odometry as the robot's state estimator would give it: sampled, noisy,
-// delivered late into the robot's pose history. The odom frame is the world
-// frame; the twist is in base_link.
-class Odometry {
- public:
-  Odometry(const OdometryParams& p, std::uint64_t seed) : p_(p), rng_(seed ^ 0x0D0ull) {}
-  void sample(const VehicleState& s) {
-    if (s.t_s + 1e-9 < next_s_) return;
-    next_s_ += 1.0 / p_.rate_hz;
-    app::OdomSample o;
-    o.stamp_s = s.t_s;
-    o.pose = {s.position_m, s.rotation};
-    const Eigen::Vector3d body_v = s.rotation.conjugate() * s.velocity_mps;
-    o.vx_mps = body_v.x();
-    o.vy_mps = body_v.y();
-    const double yaw = app::yaw_of(o.pose);
-    if (have_last_) {
-      o.wz_radps = std::remainder(yaw - last_yaw_, 2 * std::numbers::pi) / (s.t_s - last_t_s_);
-    }
-    have_last_ = true;
-    last_yaw_ = yaw;
-    last_t_s_ = s.t_s;
-    if (p_.position_noise_m > 0.0) {
-      o.pose.translation_m.x() += p_.position_noise_m * rng_.normal();
-      o.pose.translation_m.y() += p_.position_noise_m * rng_.normal();
-    }
-    if (p_.yaw_noise_deg > 0.0) {
-      o.pose.rotation = Eigen::AngleAxisd(p_.yaw_noise_deg * kDegToRad * rng_.normal(),
-                                          Eigen::Vector3d::UnitZ()) *
-                        o.pose.rotation;
-    }
-    pending_.push_back(o);
-  }
-  void deliver(double now_s, app::ControlInputs& in) {
-    while (!pending_.empty() && pending_.front().stamp_s + p_.latency_s <= now_s + 1e-9) {
-      app::OdomSample o = pending_.front();
-      o.received_ns = to_ns(now_s);  // the watchdog's clock is the simulated one
-      (void)in.poses.push(o);
-      pending_.pop_front();
-    }
-  }
-
- private:
-  OdometryParams p_;
-  SplitMix64 rng_;
-  double next_s_ = 0.0;
-  bool have_last_ = false;
-  double last_yaw_ = 0.0, last_t_s_ = 0.0;
-  std::deque<app::OdomSample> pending_;
-};
 
 bool known_at(const core::TerrainMap& m, double x_m, double y_m) {
   if (m.width == 0) return false;
@@ -84,7 +31,9 @@ bool known_at(const core::TerrainMap& m, double x_m, double y_m) {
   return m.contains(c, r) && m.state[m.index(c, r)] == core::CellState::kFree;
 }
 
-void summarise(TrialResult& r) {
+}  // namespace
+
+void summarise_trace(TrialResult& r) {
   double sum = 0, known = 0, unknown = 0;
   int n_known = 0, n_unknown = 0;
   for (const auto& p : r.trace) {
@@ -98,8 +47,6 @@ void summarise(TrialResult& r) {
   r.avg_known_mps = n_known > 0 ? known / n_known : NAN;
   r.avg_unknown_mps = n_unknown > 0 ? unknown / n_unknown : NAN;
 }
-
-}  // namespace
 
 app::Settings sil_settings(const app::Settings& robot, const Scenario& s, std::uint64_t seed) {
   app::Settings out = robot;
@@ -122,7 +69,7 @@ TrialResult run_trial(const Scenario& scenario, const app::Settings& robot, std:
   auto vehicle = make_mujoco_vehicle(world, scenario, settings.vehicle.max_wheel_speed_mps);
   LidarSim lidar(scenario.lidar, caster, seed);
   OutcomeDetector outcome(scenario, world);
-  Odometry odometry(scenario.odometry, seed);
+  OdometrySim odometry(scenario.odometry, seed);
 
   // The robot's side, wired as app::Stack wires it, minus the threads.
   app::ControlInputs inputs;
@@ -165,7 +112,10 @@ TrialResult run_trial(const Scenario& scenario, const app::Settings& robot, std:
     lidar.advance(prev, cur, wire);
     prev = cur;
     odometry.sample(st);
-    odometry.deliver(st.t_s, inputs);
+    odometry.deliver(st.t_s, [&](app::OdomSample o) {
+      o.received_ns = now_ns;  // the watchdog's clock is the simulated one
+      (void)inputs.poses.push(o);
+    });
     // The LiDAR input drains the wire through the robot's driver, then the
     // mapper takes every finished slice: in lockstep, as fast as needed.
     const std::uint64_t slices = lidar_input.counters().slices.load();
@@ -190,7 +140,7 @@ TrialResult run_trial(const Scenario& scenario, const app::Settings& robot, std:
     if (o != Outcome::kRunning) break;
   }
   result.report = outcome.report();
-  summarise(result);
+  summarise_trace(result);
   const auto& cs = control.status();
   result.plan_ms_median = static_cast<double>(cs.plan_ns.percentile_ns(0.5)) / 1e6;
   result.plan_ms_max = static_cast<double>(cs.plan_ns.max_ns()) / 1e6;

@@ -43,6 +43,9 @@ struct TrialResult {
 // from the trial. Configuration time.
 app::Settings sil_settings(const app::Settings& robot, const Scenario& s, std::uint64_t seed);
 
+// Speeds over the trace: average, maximum, in known and unknown cells.
+void summarise_trace(TrialResult& r);
+
 // Runs one trial to its outcome. Configuration errors throw; the loop does not.
 TrialResult run_trial(const Scenario& scenario, const app::Settings& robot, std::uint64_t seed,
                       const std::string& pipeline_label, const std::string& base_dir = ".");

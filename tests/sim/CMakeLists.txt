@@ -12,3 +12,10 @@ ramp_add_test(NAME test_sim_experiment SOURCES test_experiment.cc LIBS ramp_sim 
 # the shipped scenarios (corpus in fuzz/corpus/fuzz_sim_scenario/).
 ramp_add_fuzzer(NAME fuzz_sim_scenario SOURCES fuzz/fuzz_scenario.cc LIBS ramp_sim RUNS 20000
                 MAX_LEN 8192 SEEDS ${PROJECT_SOURCE_DIR}/config/scenarios)
+# Hardware in the loop: ramp run as a child process, real time, on loopback
+# (UDP, the CAN socket transport, DDS). Native build only (skips itself under
+# sanitizers). A trial under a minute.
+ramp_add_test(NAME test_sim_hil SOURCES test_hil.cc LIBS ramp_sim LABELS e2e hil TIMEOUT 180)
+if(TARGET test_sim_hil)
+  add_dependencies(test_sim_hil ramp)
+endif()

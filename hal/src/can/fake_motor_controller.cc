@@ -14,6 +14,10 @@ FakeCia402Drives::FakeCia402Drives(const CanParams& params, std::unique_ptr<CanT
   drives_[1].id = static_cast<std::uint8_t>(params.right_node_id);
 }
 
+std::int32_t FakeCia402Drives::actual_of(const Drive& d) noexcept {
+  return d.measured ? d.velocity_actual : d.target_velocity;
+}
+
 void FakeCia402Drives::send_status(const Drive& d) noexcept {
   if (faults_.silent) return;
   const auto status_id = static_cast<std::uint32_t>(params_.tpdo_status_base) + d.id;
@@ -21,7 +25,7 @@ void FakeCia402Drives::send_status(const Drive& d) noexcept {
   std::uint8_t b[8] = {};
   put_le(b, cia402::statusword_of(d.state), 2);
   if (status_id == velocity_id) {  // one TPDO carries both
-    put_le(b + params_.tpdo_velocity_offset_B, static_cast<std::uint32_t>(d.target_velocity), 4);
+    put_le(b + params_.tpdo_velocity_offset_B, static_cast<std::uint32_t>(actual_of(d)), 4);
     transport_->send(make_frame(status_id, b, 8));
     return;
   }
@@ -29,11 +33,12 @@ void FakeCia402Drives::send_status(const Drive& d) noexcept {
   send_velocity(d);
 }
 
-// Velocity actual value 0x606C: this drive follows its target at once.
+// Velocity actual value 0x606C: the owner's measurement, else the target
+// (a drive that follows its target at once).
 void FakeCia402Drives::send_velocity(const Drive& d) noexcept {
   if (faults_.silent || faults_.no_velocity) return;
   std::uint8_t b[8] = {};
-  put_le(b + params_.tpdo_velocity_offset_B, static_cast<std::uint32_t>(d.target_velocity), 4);
+  put_le(b + params_.tpdo_velocity_offset_B, static_cast<std::uint32_t>(actual_of(d)), 4);
   transport_->send(make_frame(static_cast<std::uint32_t>(params_.tpdo_velocity_base) + d.id, b,
                               static_cast<std::uint8_t>(params_.tpdo_velocity_offset_B + 4)));
 }
@@ -218,6 +223,12 @@ void FakeCia402Drives::reboot(int wheel) noexcept {
   d = Drive{d.id};
   d.boot_pending = true;
   last_heartbeat_s_ = -1e9;  // boot-up message on the next step
+}
+
+void FakeCia402Drives::set_velocity_actual(int wheel, std::int32_t counts) noexcept {
+  Drive& d = drives_[static_cast<std::size_t>(wheel)];
+  d.measured = true;
+  d.velocity_actual = counts;
 }
 
 void FakeCia402Drives::send_error_frame(bool bus_off) noexcept {

@@ -34,6 +34,9 @@ class FakeCia402Drives {
   // Drive goes to Fault and sends an emergency with error_code.
   void inject_fault(int wheel, std::uint16_t error_code = 0x2310) noexcept;
   void reboot(int wheel) noexcept;  // boot-up message, back to pre-operational
+  // Velocity actual value 0x606C from now on, in drive units (a simulator's
+  // measured wheel speed); until called, the drive reports its target.
+  void set_velocity_actual(int wheel, std::int32_t counts) noexcept;
   void send_error_frame(bool bus_off) noexcept;
   FakeFaults& faults() noexcept { return faults_; }
 
@@ -44,6 +47,8 @@ class FakeCia402Drives {
     std::uint16_t last_controlword = 0;
     int mode = 0;
     std::int32_t target_velocity = 0;  // as applied (0 unless Operation Enabled)
+    bool measured = false;             // velocity_actual set by the owner
+    std::int32_t velocity_actual = 0;
     double last_command_s = -1.0;
     std::uint64_t velocity_frames = 0;
     bool boot_pending = false;
@@ -65,6 +70,7 @@ class FakeCia402Drives {
   void send_status(const Drive& d) noexcept;
   void send_velocity(const Drive& d) noexcept;
   void send_emergency(const Drive& d, std::uint16_t code) noexcept;
+  static std::int32_t actual_of(const Drive& d) noexcept;
   void watch_master(Drive& d, double now_s) noexcept;
 
   CanParams params_;

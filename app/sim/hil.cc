@@ -1,0 +1,228 @@
+#include "app/sim/hil.hpp"
+
+#include <time.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <future>
+#include <memory>
+#include <stdexcept>
+#include <thread>
+
+#include "app/sim/can_drives.hpp"
+#include "app/sim/child_process.hpp"
+#include "app/sim/lidar_sim.hpp"
+#include "app/sim/odometry_sim.hpp"
+#include "app/sim/outcome.hpp"
+#include "app/sim/raycast.hpp"
+#include "app/sim/settings_yaml.hpp"
+#include "app/sim/udp_packet_sink.hpp"
+#include "app/sim/vehicle.hpp"
+
+namespace ramp::sim {
+namespace {
+
+constexpr double kTracePeriod_s = 0.1;
+constexpr double kGoalRepeat_s = 1.0;  // until the status shows the goal taken
+constexpr int kStatusPollSteps = 10;   // rt/ramp/status is taken every 10 ms
+
+double clock_s(clockid_t id) noexcept {
+  timespec ts{};
+  clock_gettime(id, &ts);
+  return static_cast<double>(ts.tv_sec) + static_cast<double>(ts.tv_nsec) * 1e-9;
+}
+
+void sleep_until(double mono_s) noexcept {
+  timespec ts{};
+  ts.tv_sec = static_cast<time_t>(std::floor(mono_s));
+  ts.tv_nsec = static_cast<long>((mono_s - std::floor(mono_s)) * 1e9);
+  while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) != 0) {
+  }
+}
+
+RealTimeStats real_time_stats(std::vector<float>& late_ms, double sim_s, double wall_s) {
+  RealTimeStats r;
+  r.steps = late_ms.size();
+  r.late_steps = static_cast<std::uint64_t>(
+      std::count_if(late_ms.begin(), late_ms.end(), [](float v) { return v > 1.0f; }));
+  if (!late_ms.empty()) {
+    std::sort(late_ms.begin(), late_ms.end());
+    r.lateness_median_ms = late_ms[late_ms.size() / 2];
+    r.lateness_p99_ms = late_ms[static_cast<std::size_t>(0.99 * (late_ms.size() - 1))];
+    r.lateness_max_ms = late_ms.back();
+  }
+  r.sim_per_wall = wall_s > 0 ? sim_s / wall_s : 0.0;
+  return r;
+}
+
+// The robot is ready for the goal: its status shows odometry accepted and a
+// LiDAR slice, and it talks to the drives.
+bool robot_ready(const RobotStatus& s, const CanDrives& drives) noexcept {
+  return s.samples > 0 && s.odom_accepted > 0 && s.lidar_stamp_s > 0.0 &&
+         drives.drives().frames_received() > 0;
+}
+
+}  // namespace
+
+app::Settings hil_settings(const app::Settings& robot, const Scenario& s, std::uint64_t seed,
+                           const std::string& out_dir) {
+  app::Settings h = sil_settings(robot, s, seed);
+  h.lidar.bind_address = "127.0.0.1";
+  h.lidar.source = hal::LidarSourceKind::kUdp;
+  h.lidar.data_port = free_udp_port();
+  do {
+    h.lidar.position_port = free_udp_port();
+  } while (h.lidar.position_port == h.lidar.data_port);
+  h.can.transport = hal::CanTransportKind::kSeqpacket;
+  h.can.protocol = hal::CanProtocol::kCia402;
+  h.can.socket_path = out_dir + "/can.sock";
+  if (h.can.socket_path.size() > 100) {  // sun_path holds 108 bytes
+    h.can.socket_path = "/tmp/ramp-hil-" + std::to_string(getpid()) + ".sock";
+  }
+  h.dds.enabled = true;
+  // A domain per bench process: parallel benches and tests never meet.
+  h.dds.domain_id = 200 + static_cast<int>(getpid() % 30);
+  return h;
+}
+
+HilResult run_hil(const Scenario& scenario, const app::Settings& hil, std::uint64_t seed,
+                  const std::string& pipeline_label, const std::string& base_dir,
+                  const HilOptions& opt) {
+  const World world = build_world(scenario, seed, base_dir);
+  const RayCaster caster(world);
+  auto vehicle = make_mujoco_vehicle(world, scenario, hil.vehicle.max_wheel_speed_mps);
+  LidarSim lidar(scenario.lidar, caster, seed);
+  OutcomeDetector outcome(scenario, world);
+  OdometrySim odometry(scenario.odometry, seed);
+  UdpPacketSink wire(static_cast<std::uint16_t>(hil.lidar.data_port));
+  HilDds dds(hil, opt.cyclone_uri);
+
+  // The robot gets these settings as a file, as on the robot; reading it
+  // back must give them unchanged.
+  const std::string config_path = opt.out_dir + "/ramp.yaml";
+  std::ofstream(config_path) << settings_to_yaml(hil);
+  if (app::describe_settings(app::load_settings_file(config_path)) != app::describe_settings(hil)) {
+    throw std::runtime_error(config_path + " does not read back as the settings it was made of");
+  }
+  // The drives listen before the robot starts: `ramp run` connects once at
+  // start-up.
+  std::filesystem::remove(hil.can.socket_path);
+  auto accepted = std::async(std::launch::async, hal::accept_seqpacket, hil.can.socket_path,
+                             opt.ready_timeout_s);
+  while (!std::filesystem::exists(hil.can.socket_path) &&
+         accepted.wait_for(std::chrono::milliseconds(5)) != std::future_status::ready) {
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(20));  // bind() to listen()
+  const double spawn_wall_s = clock_s(CLOCK_MONOTONIC);
+  std::vector<std::string> argv = {opt.ramp_binary,     "run", "--config", config_path,
+                                   "--status-period-s", "5"};
+  argv.insert(argv.end(), opt.ramp_args.begin(), opt.ramp_args.end());
+  ChildProcess ramp(argv, opt.out_dir + "/ramp.log");
+  CanDrives drives(hil.can, accepted.get());  // throws when the robot never connected
+
+  HilResult out;
+  TrialResult& result = out.trial;
+  result.scenario = scenario.name;
+  result.pipeline = pipeline_label;
+  result.seed = seed;
+  result.obstacles = world.obstacles;
+  RobotStatus& robot = out.robot;
+
+  const double dt = vehicle->step_s();
+  const double mono0 = clock_s(CLOCK_MONOTONIC);
+  // Simulated time t is system time realtime0 + t: the clock the robot's
+  // UDP receiver stamps LiDAR packets with, so odometry is stamped in it.
+  const double realtime0 = clock_s(CLOCK_REALTIME) - (clock_s(CLOCK_MONOTONIC) - mono0);
+  std::vector<float> late_ms;
+  late_ms.reserve(
+      static_cast<std::size_t>((scenario.outcome.time_limit_s + opt.ready_timeout_s) / dt) + 16);
+  bool odometry_stopped = false, end_trial = false;
+  double start_s = -1.0, next_goal_s = 0.0, next_trace_s = 0.0, start_wall_s = 0.0;
+  VehicleState st = vehicle->state();
+  TimedPose prev = sensor_pose(st.t_s, st.position_m, st.rotation, scenario.lidar);
+  for (std::uint64_t k = 1;; ++k) {
+    const double deadline_s = mono0 + static_cast<double>(k) * dt;
+    sleep_until(deadline_s);
+    late_ms.push_back(static_cast<float>((clock_s(CLOCK_MONOTONIC) - deadline_s) * 1e3));
+
+    drives.step(st.t_s, 0.5 * (st.wheel_mps[0] + st.wheel_mps[2]),
+                0.5 * (st.wheel_mps[1] + st.wheel_mps[3]));
+    vehicle->set_wheel_targets(drives.left_mps(), drives.right_mps());
+    vehicle->step();
+    st = vehicle->state();
+    const TimedPose cur = sensor_pose(st.t_s, st.position_m, st.rotation, scenario.lidar);
+    lidar.advance(prev, cur, wire);
+    prev = cur;
+    odometry.sample(st);
+    odometry.deliver(st.t_s, [&](const app::OdomSample& o) {
+      if (!odometry_stopped) dds.publish_odometry(o, realtime0 + o.stamp_s);
+    });
+    if (k % kStatusPollSteps == 0 && dds.take_status(robot)) {
+      if (out.robot_states.empty() || out.robot_states.back().second != robot.state) {
+        out.robot_states.emplace_back(start_s < 0 ? 0.0 : st.t_s - start_s, robot.state);
+      }
+    }
+    (void)ramp.alive();
+
+    if (start_s < 0.0) {  // the robot's start-up: it stands, the goal waits
+      if (robot_ready(robot, drives)) {
+        start_s = next_goal_s = st.t_s;
+        start_wall_s = clock_s(CLOCK_MONOTONIC);
+        out.ready = true;
+        out.startup_s = start_wall_s - spawn_wall_s;
+      } else if (clock_s(CLOCK_MONOTONIC) - spawn_wall_s > opt.ready_timeout_s ||
+                 ramp.exit_status() >= 0) {
+        break;
+      } else {
+        continue;
+      }
+    }
+    if (!robot.goal_active && st.t_s >= next_goal_s) {
+      dds.publish_goal(scenario.goal.x_m, scenario.goal.y_m, realtime0 + st.t_s);
+      next_goal_s += kGoalRepeat_s;
+    }
+    VehicleState trial_state = st;  // the outcome detector's clock is the trial's
+    trial_state.t_s -= start_s;
+    const Outcome o = outcome.update(trial_state, vehicle->contacts(),
+                                     0.5 * (drives.left_mps() + drives.right_mps()));
+    if (trial_state.t_s + 1e-9 >= next_trace_s || o != Outcome::kRunning) {
+      next_trace_s += kTracePeriod_s;
+      result.trace.push_back(
+          {trial_state.t_s, st.position_m.x(), st.position_m.y(), st.velocity_mps.norm(), false});
+    }
+    if (opt.drill) {
+      HilStep step{trial_state.t_s, st, ramp, wire, drives, odometry_stopped, end_trial};
+      opt.drill(step);
+    }
+    if (o != Outcome::kRunning || end_trial) break;
+  }
+  const double end_wall_s = clock_s(CLOCK_MONOTONIC);
+  out.ramp_exit = ramp.stop(10.0);
+
+  result.report = outcome.report();
+  summarise_trace(result);
+  // The map lives in the robot's process: known / unknown speeds are not
+  // observed here.
+  result.avg_known_mps = result.avg_unknown_mps = NAN;
+  result.plan_ms_median = robot.plan_ms_median;
+  result.plan_ms_max = robot.plan_ms_max;
+  result.map_ms_median = robot.map_ms_median;
+  result.map_ms_max = robot.map_ms_max;
+  result.wall_s = out.ready ? end_wall_s - start_wall_s : 0.0;
+  out.real_time = real_time_stats(late_ms, st.t_s, end_wall_s - mono0);
+  out.packets_sent = wire.sent();
+  out.packets_failed = wire.failed();
+  out.odometry_published = dds.odometry_published();
+  out.can_frames_received = drives.drives().frames_received();
+  out.drive_watchdog_stops = drives.drives().watchdog_stops();
+  for (int w = 0; w < 2; ++w) {
+    out.master_loss_reactions += drives.drives().drive(w).master_loss_reactions;
+  }
+  return out;
+}
+
+}  // namespace ramp::sim

@@ -1,0 +1,84 @@
+// Hardware in the loop: the unmodified `ramp run` binary as its own process,
+// driven by the simulated vehicle through the robot's real interfaces only:
+//   - Velodyne data packets over UDP to 127.0.0.1 (LidarSim, UdpPacketSink),
+//     sent as the simulated lasers complete them;
+//   - the CAN wheel protocol over the seqpacket socket transport, the
+//     simulator being the two CiA 402 drives (CanDrives);
+//   - odometry on rt/odom and the goal on rt/goal_pose over DDS, the robot's
+//     rt/ramp/status read back (HilDds).
+// Physics steps 1 ms at a time paced to the wall clock (CLOCK_MONOTONIC,
+// absolute deadlines); lateness is measured, never skipped over. The trial
+// clock starts when the robot is ready (drives enabled, odometry and LiDAR
+// seen in its status) and the goal is published; the outcome detector and
+// the trial result are SIL's.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "app/config/settings.hpp"
+#include "app/sim/hil_dds.hpp"
+#include "app/sim/scenario.hpp"
+#include "app/sim/sil.hpp"
+
+namespace ramp::sim {
+
+class CanDrives;
+class ChildProcess;
+class UdpPacketSink;
+struct VehicleState;
+
+// What a fault drill sees and may break, once per physics step of the trial.
+struct HilStep {
+  double t_s;                 // trial time
+  const VehicleState& state;  // the physics
+  ChildProcess& ramp;         // e.g. send(SIGKILL)
+  UdpPacketSink& lidar;       // set_muted(): the LiDAR goes silent
+  CanDrives& drives;          // drives().inject_fault(), faults().silent
+  bool& odometry_stopped;     // true: nothing is published on rt/odom
+  bool& end_trial;            // true: the trial ends after this step
+};
+
+struct HilOptions {
+  std::string ramp_binary;              // the onboard binary
+  std::string out_dir;                  // ramp.yaml, ramp.log, can.sock
+  std::string cyclone_uri;              // CYCLONEDDS_URI for both processes (loopback)
+  double ready_timeout_s = 30.0;        // start-up of the robot, wall clock
+  std::vector<std::string> ramp_args;   // more `ramp run` options
+  std::function<void(HilStep&)> drill;  // called every trial step when set
+};
+
+struct RealTimeStats {
+  std::uint64_t steps = 0;
+  std::uint64_t late_steps = 0;  // started more than one step (1 ms) after their deadline
+  double lateness_median_ms = 0.0, lateness_p99_ms = 0.0, lateness_max_ms = 0.0;
+  double sim_per_wall = 0.0;  // simulated seconds per wall second over the run
+};
+
+struct HilResult {
+  TrialResult trial;
+  RealTimeStats real_time;
+  bool ready = false;      // the robot came up and took the goal
+  double startup_s = 0.0;  // wall time from spawning ramp to the trial start
+  RobotStatus robot;       // its last rt/ramp/status
+  std::vector<std::pair<double, std::string>> robot_states;  // trial time, each new state
+  int ramp_exit = -1;  // exit status (128 + signal when killed)
+  std::uint64_t packets_sent = 0, packets_failed = 0, odometry_published = 0;
+  std::uint64_t can_frames_received = 0, drive_watchdog_stops = 0, master_loss_reactions = 0;
+};
+
+// Settings as the HIL robot runs them: sil_settings() plus free loopback
+// ports, the CAN socket in out_dir and a DDS domain of this process's own.
+app::Settings hil_settings(const app::Settings& robot, const Scenario& s, std::uint64_t seed,
+                           const std::string& out_dir);
+
+// One real-time trial. Configuration errors throw; a robot that never comes
+// up gives ready = false and the outcome at the moment it gave up.
+HilResult run_hil(const Scenario& scenario, const app::Settings& hil, std::uint64_t seed,
+                  const std::string& pipeline_label, const std::string& base_dir,
+                  const HilOptions& opt);
+
+}  // namespace ramp::sim

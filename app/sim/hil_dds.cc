@@ -1,0 +1,108 @@
+#include "app/sim/hil_dds.hpp"
+
+#include <string_view>
+
+#include "app/dds/ros_convert.hpp"
+#include "geometry_msgs.h"
+#include "nav_msgs.h"
+#include "ramp_msgs.h"
+
+namespace ramp::sim {
+namespace {
+
+std::string_view view(const char* s) noexcept { return s == nullptr ? std::string_view{} : s; }
+
+void read_status(const ramp_msgs_msg_dds__Status_& m, RobotStatus& s) {
+  ++s.samples;
+  s.health = m.health;
+  s.state_code = m.state_code;
+  s.state = std::string(view(m.state));
+  s.goal_active = m.goal_active;
+  s.x_m = m.x_m;
+  s.y_m = m.y_m;
+  s.odom_stamp_s = m.odom_stamp_s;
+  s.lidar_stamp_s = m.lidar_stamp_s;
+  s.cycles = m.cycles;
+  s.overruns = m.overruns;
+  for (std::uint32_t i = 0; i < m.stages._length; ++i) {
+    const auto& st = m.stages._buffer[i];
+    if (view(st.name) == "plan") {
+      s.plan_ms_median = st.p50_ms;
+      s.plan_ms_max = st.max_ms;
+    } else if (view(st.name) == "map") {
+      s.map_ms_median = st.p50_ms;
+      s.map_ms_max = st.max_ms;
+    }
+  }
+  for (std::uint32_t i = 0; i < m.counters._length; ++i) {
+    if (view(m.counters._buffer[i].name) == "odom.accepted") {
+      s.odom_accepted = m.counters._buffer[i].value;
+    }
+  }
+}
+
+}  // namespace
+
+HilDds::HilDds(const app::Settings& robot, const std::string& cyclone_uri)
+    : participant_(robot.dds.domain_id, cyclone_uri, robot.dds.config_uri),
+      odom_frame_(robot.dds.odom_frame_id),
+      base_frame_(robot.dds.base_frame_id) {
+  using app::dds::make_reader;
+  using app::dds::make_writer;
+  const int depth = robot.dds.qos_depth;
+  // An estimator's stream: best effort, as sensor QoS publishes it.
+  odom_ = make_writer(participant_, &nav_msgs_msg_dds__Odometry__desc, robot.dds.odom_topic,
+                      {.reliable = false, .transient_local = false, .depth = depth});
+  goal_ = make_writer(participant_, &geometry_msgs_msg_dds__PoseStamped__desc, robot.dds.goal_topic,
+                      {.reliable = true, .transient_local = false, .depth = depth});
+  status_ = make_reader(participant_, &ramp_msgs_msg_dds__Status__desc,
+                        app::dds::join_topic(robot.dds.topic_prefix, "status"),
+                        {.reliable = true, .transient_local = false, .depth = depth});
+}
+
+void HilDds::publish_odometry(const app::OdomSample& o, double stamp_s) noexcept {
+  nav_msgs_msg_dds__Odometry_ m{};
+  m.header.stamp = app::dds::to_time(stamp_s);
+  m.header.frame_id = odom_frame_.data();
+  m.child_frame_id = base_frame_.data();
+  const auto& t = o.pose.translation_m;
+  const auto& q = o.pose.rotation;
+  m.pose.pose.position = {t.x(), t.y(), t.z()};
+  m.pose.pose.orientation = {q.x(), q.y(), q.z(), q.w()};
+  m.twist.twist.linear = {o.vx_mps, o.vy_mps, 0.0};
+  m.twist.twist.angular = {0.0, 0.0, o.wz_radps};
+  if (dds_write(odom_.entity, &m) < 0) {
+    ++failures_;
+  } else {
+    ++odom_sent_;
+  }
+}
+
+void HilDds::publish_goal(double x_m, double y_m, double stamp_s) noexcept {
+  geometry_msgs_msg_dds__PoseStamped_ g{};
+  g.header.stamp = app::dds::to_time(stamp_s);
+  g.header.frame_id = odom_frame_.data();
+  g.pose.position = {x_m, y_m, 0.0};
+  g.pose.orientation = {0.0, 0.0, 0.0, 1.0};
+  if (dds_write(goal_.entity, &g) < 0) ++failures_;
+}
+
+bool HilDds::take_status(RobotStatus& s) {
+  constexpr int kBatch = 8;
+  void* samples[kBatch] = {};
+  dds_sample_info_t infos[kBatch];
+  bool any = false;
+  for (;;) {
+    const dds_return_t n = dds_take(status_.entity, samples, infos, kBatch, kBatch);
+    if (n <= 0) return any;
+    for (dds_return_t i = 0; i < n; ++i) {
+      if (!infos[i].valid_data) continue;
+      read_status(*static_cast<const ramp_msgs_msg_dds__Status_*>(samples[i]), s);
+      any = true;
+    }
+    (void)dds_return_loan(status_.entity, samples, n);
+    if (n < kBatch) return any;
+  }
+}
+
+}  // namespace ramp::sim
