@@ -134,9 +134,6 @@ HilResult run_hil(const Scenario& scenario, const app::Settings& hil, std::uint6
 
   const double dt = vehicle->step_s();
   const double mono0 = clock_s(CLOCK_MONOTONIC);
-  // Simulated time t is system time realtime0 + t: the clock the robot's
-  // UDP receiver stamps LiDAR packets with, so odometry is stamped in it.
-  const double realtime0 = clock_s(CLOCK_REALTIME) - (clock_s(CLOCK_MONOTONIC) - mono0);
   std::vector<float> late_ms;
   late_ms.reserve(
       static_cast<std::size_t>((scenario.outcome.time_limit_s + opt.ready_timeout_s) / dt) + 16);
@@ -158,8 +155,13 @@ HilResult run_hil(const Scenario& scenario, const app::Settings& hil, std::uint6
     lidar.advance(prev, cur, wire);
     prev = cur;
     odometry.sample(st);
+    // Stamped in the clock the robot's UDP receiver stamps the packets of
+    // this step with: now, less the sample's age. When physics runs late the
+    // two stay together (stamping the start's system time + t put odometry
+    // the lateness behind the LiDAR: "lidar and odometry clocks disagree").
+    const double sensor_now_s = clock_s(CLOCK_REALTIME);
     odometry.deliver(st.t_s, [&](const app::OdomSample& o) {
-      if (!odometry_stopped) dds.publish_odometry(o, realtime0 + o.stamp_s);
+      if (!odometry_stopped) dds.publish_odometry(o, sensor_now_s - (st.t_s - o.stamp_s));
     });
     if (k % kStatusPollSteps == 0 && dds.take_status(robot)) {
       if (out.robot_states.empty() || out.robot_states.back().second != robot.state) {
@@ -182,7 +184,7 @@ HilResult run_hil(const Scenario& scenario, const app::Settings& hil, std::uint6
       }
     }
     if (!robot.goal_active && st.t_s >= next_goal_s) {
-      dds.publish_goal(scenario.goal.x_m, scenario.goal.y_m, realtime0 + st.t_s);
+      dds.publish_goal(scenario.goal.x_m, scenario.goal.y_m, clock_s(CLOCK_REALTIME));
       next_goal_s += kGoalRepeat_s;
     }
     VehicleState trial_state = st;  // the outcome detector's clock is the trial's

@@ -7,6 +7,7 @@
 #include <signal.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -17,6 +18,7 @@
 #include "app/sim/hil.hpp"
 #include "app/sim/pipeline.hpp"
 #include "app/sim/settings_yaml.hpp"
+#include "app/sim/udp_packet_sink.hpp"
 #include "app/sim/vehicle.hpp"
 #include "sim_fixture.hpp"
 
@@ -85,6 +87,148 @@ TEST(SimHil, RampBinaryDrivesTheSimulatedWarthogToTheGoal) {
   EXPECT_EQ(r.trial.report.outcome, Outcome::kGoal) << "robot: " << r.robot.state;
   EXPECT_GT(r.trial.max_speed_mps, 1.0);
   EXPECT_EQ(r.ramp_exit, 0) << "ramp run did not shut down cleanly on SIGINT";
+}
+
+// Fault drills: on a longer gentle10 (goal 40 m out on the plateau), once
+// the robot drives at speed the drill breaks one input; the physics shows
+// how it stopped. (RAMP does not climb hill30 yet: docs/sim.md "Measured".)
+struct DrillProbe {
+  double trigger_mps = 2.5;  // break the input once this fast
+  double at_s = -1.0, speed_at_mps = 0.0;
+  double stopped_after_s = -1.0;     // below 0.2 m/s, from the break
+  double max_decel_mps2 = 0.0;       // ground speed over 200 ms windows, after the break
+  double resumed_after_s = -1.0;     // above 1.5 m/s again, from the restore
+  double restore_after_s = 2.0;      // how long the input stays broken (< 0: for good)
+  double end_after_s = 6.0;          // trial ends this long after the break
+  std::array<double, 200> window{};  // one speed a 1 ms step
+  std::uint64_t n = 0;
+  bool restored = false;
+  // Returns +1 at the step to break, -1 at the step to restore, else 0.
+  int step(HilStep& s) {
+    const double v = s.state.velocity_mps.head<2>().norm();  // horizontal: not the pitching
+    const double v_window = window[n % window.size()];
+    window[n++ % window.size()] = v;
+    if (at_s < 0.0) {
+      if (v < trigger_mps) return 0;
+      at_s = s.t_s;
+      speed_at_mps = v;
+      return 1;
+    }
+    const double since = s.t_s - at_s;
+    if (n > window.size()) max_decel_mps2 = std::max(max_decel_mps2, (v_window - v) / 0.2);
+    if (stopped_after_s < 0.0 && v < 0.2) stopped_after_s = since;
+    s.end_trial = since > end_after_s;
+    if (restore_after_s >= 0.0 && since >= restore_after_s) {
+      if (resumed_after_s < 0.0 && v > 1.5) resumed_after_s = since - restore_after_s;
+      if (!restored) {
+        restored = true;
+        return -1;
+      }
+    }
+    return 0;
+  }
+  void print(const char* drill) const {
+    std::printf(
+        "drill %s: at %.2f s, %.2f m/s; below 0.2 m/s after %.2f s; max decel %.2f m/s^2; "
+        "resumed %.2f s after the restore\n",
+        drill, at_s, speed_at_mps, stopped_after_s, max_decel_mps2, resumed_after_s);
+  }
+};
+
+Bench drill_bench(const std::string& name) {
+  Bench b(name);
+  b.scenario.terrain.plateau_m = 40.0;
+  b.scenario.goal.x_m = 40.0;
+  b.scenario.outcome.time_limit_s = 40.0;
+  return b;
+}
+
+bool said(const HilResult& r, const std::string& state) {
+  return std::any_of(r.robot_states.begin(), r.robot_states.end(),
+                     [&](const auto& s) { return s.second == state; });
+}
+
+void expect_no_accident(const HilResult& r) {
+  const Outcome o = r.trial.report.outcome;
+  EXPECT_TRUE(o == Outcome::kRunning || o == Outcome::kGoal) << trial_line(r.trial);
+}
+
+TEST(SimHilDrill, RampKilledTheDrivesStopOnTheLostHeartbeat) {
+  if (kSanitized) GTEST_SKIP() << "real-time HIL trial: native build only";
+  Bench b = drill_bench("sigkill");
+  DrillProbe p;
+  p.restore_after_s = -1.0;
+  p.end_after_s = 3.0;
+  b.options.drill = [&](HilStep& s) {
+    if (p.step(s) == 1) s.ramp.send(SIGKILL);
+  };
+  const HilResult r = b.run();
+  p.print("SIGKILL");
+  ASSERT_GE(p.at_s, 0.0) << "never drove at " << p.trigger_mps << " m/s";
+  EXPECT_EQ(r.ramp_exit, 128 + SIGKILL);
+  EXPECT_GE(r.master_loss_reactions + r.drive_watchdog_stops, 1u);
+  // Heartbeat consumer timeout, then the drives' quick stop.
+  EXPECT_GE(p.stopped_after_s, 0.0) << "still moving " << p.end_after_s << " s after the kill";
+  EXPECT_LT(p.stopped_after_s, b.settings.can.consumer_heartbeat_timeout_s + 2.0);
+  expect_no_accident(r);
+}
+
+TEST(SimHilDrill, LidarSilentForTwoSecondsControlledStopThenResumes) {
+  if (kSanitized) GTEST_SKIP() << "real-time HIL trial: native build only";
+  Bench b = drill_bench("lidar");
+  DrillProbe p;
+  b.options.drill = [&](HilStep& s) {
+    const int e = p.step(s);
+    if (e != 0) s.lidar.set_muted(e == 1);
+  };
+  const HilResult r = b.run();
+  p.print("LiDAR silent 2 s");
+  ASSERT_GE(p.at_s, 0.0);
+  EXPECT_TRUE(said(r, "stopping: lidar stale"));
+  // The robot's own controlled stop (watchdog.stop_decel_mps2 on the
+  // command): within the platform's limit, vehicle.max_wheel_accel_mps2, in
+  // the physics (1 m/s^2 of margin for differencing the simulated speed).
+  EXPECT_LT(p.max_decel_mps2, b.settings.vehicle.max_wheel_accel_mps2 + 1.0);
+  EXPECT_GE(p.resumed_after_s, 0.0) << "did not drive on after the LiDAR came back";
+  expect_no_accident(r);
+}
+
+TEST(SimHilDrill, OdometryStoppedControlledStopThenResumes) {
+  if (kSanitized) GTEST_SKIP() << "real-time HIL trial: native build only";
+  Bench b = drill_bench("odom");
+  DrillProbe p;
+  b.options.drill = [&](HilStep& s) {
+    const int e = p.step(s);
+    if (e != 0) s.odometry_stopped = e == 1;
+  };
+  const HilResult r = b.run();
+  p.print("odometry stopped 2 s");
+  ASSERT_GE(p.at_s, 0.0);
+  EXPECT_TRUE(said(r, "stopping: odometry stale"));
+  EXPECT_LT(p.max_decel_mps2, b.settings.vehicle.max_wheel_accel_mps2 + 1.0);
+  EXPECT_GE(p.resumed_after_s, 0.0) << "did not drive on after odometry came back";
+  expect_no_accident(r);
+}
+
+TEST(SimHilDrill, CanPeerGoneTheDrivesStopOnTheirCommandTimeout) {
+  if (kSanitized) GTEST_SKIP() << "real-time HIL trial: native build only";
+  Bench b = drill_bench("can");
+  DrillProbe p;
+  p.restore_after_s = -1.0;
+  p.end_after_s = 3.0;
+  b.options.drill = [&](HilStep& s) {
+    if (p.step(s) != 1) return;
+    s.drives.drives().faults().silent = true;   // nothing from the drives
+    s.drives.drives().faults().drop_every = 1;  // nothing reaches them
+  };
+  const HilResult r = b.run();
+  p.print("CAN peer gone");
+  ASSERT_GE(p.at_s, 0.0);
+  EXPECT_GE(p.stopped_after_s, 0.0);
+  EXPECT_LT(p.stopped_after_s, b.settings.can.command_timeout_s + 2.0);
+  EXPECT_GE(r.master_loss_reactions + r.drive_watchdog_stops, 1u);
+  EXPECT_TRUE(said(r, "stopping: CAN down"));
+  expect_no_accident(r);
 }
 
 }  // namespace
