@@ -37,6 +37,14 @@ double time_to_goal(const TrialResult& r) {
   return r.report.outcome == Outcome::kGoal ? r.report.t_s : NAN;
 }
 
+// First trace time at walking pace: how long the goal took to become motion.
+double starts_moving(const TrialResult& r) {
+  for (const auto& p : r.trace) {
+    if (p.speed_mps > 0.2) return p.t_s;
+  }
+  return NAN;
+}
+
 const char* name_of(Outcome o) { return kOutcomeNames[static_cast<std::size_t>(o)].first.data(); }
 
 std::string comparison_table(const TrialResult& sil, const TrialResult& hil) {
@@ -56,6 +64,9 @@ std::string comparison_table(const TrialResult& sil, const TrialResult& hil) {
     << (so.outcome == ho.outcome ? "same" : "different") << " |\n";
   t << "| time to goal [s] | " << fixed(time_to_goal(sil)) << " | " << fixed(time_to_goal(hil))
     << " | " << difference(time_to_goal(hil), time_to_goal(sil)) << " |\n";
+  t << "| moving (> 0.2 m/s) after [s] | " << fixed(starts_moving(sil), 1) << " | "
+    << fixed(starts_moving(hil), 1) << " | " << difference(starts_moving(hil), starts_moving(sil))
+    << " |\n";
   t << "| average speed [m/s] | " << fixed(sil.avg_speed_mps) << " | " << fixed(hil.avg_speed_mps)
     << " | " << difference(hil.avg_speed_mps, sil.avg_speed_mps) << " |\n";
   t << "| max speed [m/s] | " << fixed(sil.max_speed_mps) << " | " << fixed(hil.max_speed_mps)
@@ -72,10 +83,10 @@ std::string hil_report(const HilResult& h) {
   std::ostringstream s;
   const auto& rt = h.real_time;
   s << "HIL: robot " << (h.ready ? "ready" : "NOT ready") << " after " << fixed(h.startup_s)
-    << " s; " << rt.steps << " physics steps, " << rt.late_steps
-    << " started > 1 ms late; lateness median " << fixed(rt.lateness_median_ms, 3) << " ms, p99 "
-    << fixed(rt.lateness_p99_ms, 3) << " ms, max " << fixed(rt.lateness_max_ms, 1) << " ms; "
-    << fixed(rt.sim_per_wall, 3) << " simulated s per wall s\n";
+    << " s; " << rt.steps << " physics steps, " << rt.late_steps << " started > 1 ms late in "
+    << rt.stalls << " stalls (> 10 ms); lateness median " << fixed(rt.lateness_median_ms, 3)
+    << " ms, p99 " << fixed(rt.lateness_p99_ms, 3) << " ms, max " << fixed(rt.lateness_max_ms, 1)
+    << " ms; " << fixed(rt.sim_per_wall, 3) << " simulated s per wall s\n";
   s << "HIL wires: " << h.packets_sent << " LiDAR packets sent (" << h.packets_failed
     << " failed), " << h.odometry_published << " odometry samples, " << h.can_frames_received
     << " CAN frames from the robot; drive command-timeout stops " << h.drive_watchdog_stops

@@ -49,6 +49,9 @@ RealTimeStats real_time_stats(std::vector<float>& late_ms, double sim_s, double 
   r.steps = late_ms.size();
   r.late_steps = static_cast<std::uint64_t>(
       std::count_if(late_ms.begin(), late_ms.end(), [](float v) { return v > 1.0f; }));
+  for (std::size_t i = 0; i < late_ms.size(); ++i) {
+    r.stalls += late_ms[i] > 10.0f && (i == 0 || late_ms[i - 1] <= 10.0f);
+  }
   if (!late_ms.empty()) {
     std::sort(late_ms.begin(), late_ms.end());
     r.lateness_median_ms = late_ms[late_ms.size() / 2];

@@ -54,6 +54,7 @@ struct HilOptions {
 struct RealTimeStats {
   std::uint64_t steps = 0;
   std::uint64_t late_steps = 0;  // started more than one step (1 ms) after their deadline
+  std::uint64_t stalls = 0;      // episodes of more than 10 ms behind the wall clock
   double lateness_median_ms = 0.0, lateness_p99_ms = 0.0, lateness_max_ms = 0.0;
   double sim_per_wall = 0.0;  // simulated seconds per wall second over the run
 };

@@ -19,3 +19,7 @@ ramp_add_test(NAME test_sim_hil SOURCES test_hil.cc LIBS ramp_sim LABELS e2e hil
 if(TARGET test_sim_hil)
   add_dependencies(test_sim_hil ramp)
 endif()
+if(TEST test_sim_hil)
+  # Real time: alone on the machine, so other tests do not make it late.
+  set_tests_properties(test_sim_hil PROPERTIES RUN_SERIAL TRUE)
+endif()

@@ -173,41 +173,38 @@ TEST(SimHilDrill, RampKilledTheDrivesStopOnTheLostHeartbeat) {
   expect_no_accident(r);
 }
 
-TEST(SimHilDrill, LidarSilentForTwoSecondsControlledStopThenResumes) {
-  if (kSanitized) GTEST_SKIP() << "real-time HIL trial: native build only";
-  Bench b = drill_bench("lidar");
+// An input broken for 2 s at speed: the status names the reason, the
+// robot's own controlled stop (watchdog.stop_decel_mps2 on the command) stays
+// within the platform's limit, vehicle.max_wheel_accel_mps2, in the physics
+// (1 m/s^2 of margin for differencing the simulated speed), and it drives on
+// once the input is back.
+void expect_controlled_stop_and_resume(const std::string& name, const std::string& reason,
+                                       void (*set_broken)(HilStep&, bool)) {
+  Bench b = drill_bench(name);
   DrillProbe p;
   b.options.drill = [&](HilStep& s) {
     const int e = p.step(s);
-    if (e != 0) s.lidar.set_muted(e == 1);
+    if (e != 0) set_broken(s, e == 1);
   };
   const HilResult r = b.run();
-  p.print("LiDAR silent 2 s");
-  ASSERT_GE(p.at_s, 0.0);
-  EXPECT_TRUE(said(r, "stopping: lidar stale"));
-  // The robot's own controlled stop (watchdog.stop_decel_mps2 on the
-  // command): within the platform's limit, vehicle.max_wheel_accel_mps2, in
-  // the physics (1 m/s^2 of margin for differencing the simulated speed).
+  p.print((name + " broken 2 s").c_str());
+  ASSERT_GE(p.at_s, 0.0) << "never drove at " << p.trigger_mps << " m/s";
+  EXPECT_TRUE(said(r, reason)) << "the status never said '" << reason << "'";
   EXPECT_LT(p.max_decel_mps2, b.settings.vehicle.max_wheel_accel_mps2 + 1.0);
-  EXPECT_GE(p.resumed_after_s, 0.0) << "did not drive on after the LiDAR came back";
+  EXPECT_GE(p.resumed_after_s, 0.0) << "did not drive on after the input came back";
   expect_no_accident(r);
 }
 
-TEST(SimHilDrill, OdometryStoppedControlledStopThenResumes) {
+TEST(SimHilDrill, LidarSilentForTwoSecondsControlledStopThenResumes) {
   if (kSanitized) GTEST_SKIP() << "real-time HIL trial: native build only";
-  Bench b = drill_bench("odom");
-  DrillProbe p;
-  b.options.drill = [&](HilStep& s) {
-    const int e = p.step(s);
-    if (e != 0) s.odometry_stopped = e == 1;
-  };
-  const HilResult r = b.run();
-  p.print("odometry stopped 2 s");
-  ASSERT_GE(p.at_s, 0.0);
-  EXPECT_TRUE(said(r, "stopping: odometry stale"));
-  EXPECT_LT(p.max_decel_mps2, b.settings.vehicle.max_wheel_accel_mps2 + 1.0);
-  EXPECT_GE(p.resumed_after_s, 0.0) << "did not drive on after odometry came back";
-  expect_no_accident(r);
+  expect_controlled_stop_and_resume("lidar", "stopping: lidar stale",
+                                    [](HilStep& s, bool broken) { s.lidar.set_muted(broken); });
+}
+
+TEST(SimHilDrill, OdometryStoppedForTwoSecondsControlledStopThenResumes) {
+  if (kSanitized) GTEST_SKIP() << "real-time HIL trial: native build only";
+  expect_controlled_stop_and_resume("odometry", "stopping: odometry stale",
+                                    [](HilStep& s, bool broken) { s.odometry_stopped = broken; });
 }
 
 TEST(SimHilDrill, CanPeerGoneTheDrivesStopOnTheirCommandTimeout) {
