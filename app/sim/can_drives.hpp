@@ -3,7 +3,10 @@
 // controlword state machine, heartbeat producer and consumer with the 0x6007
 // reaction, command timeout, statusword and velocity actual value TPDOs,
 // faults), here reporting the physics' measured wheel speeds. The robot's
-// binary drives them exactly as it drives the real ones. Single-threaded.
+// binary drives them exactly as it drives the real ones. A drive that stops
+// on its own (quick stop, fault, disabled, its command timeout) brings the
+// wheel down at its quick stop deceleration (0x6085) instead of at once;
+// commanded speeds are applied as given, as SIL's drives do. Single-threaded.
 #pragma once
 
 #include <memory>
@@ -15,23 +18,29 @@ namespace ramp::sim {
 
 class CanDrives {
  public:
-  CanDrives(const hal::CanParams& params, std::unique_ptr<hal::CanTransport> transport);
+  // quick_stop_decel_mps2: the drives' 0x6085, rim deceleration.
+  CanDrives(const hal::CanParams& params, std::unique_ptr<hal::CanTransport> transport,
+            double quick_stop_decel_mps2);
   // Handles the frames that arrived and sends what is due at now_s, with the
   // measured side rim speeds as velocity actual value.
   void step(double now_s, double left_measured_mps, double right_measured_mps) noexcept;
-  // Side speeds the drives regulate to (0 unless Operation Enabled).
-  [[nodiscard]] double left_mps() const noexcept { return target_mps(0); }
-  [[nodiscard]] double right_mps() const noexcept { return target_mps(1); }
+  // Side speeds the drives regulate to now.
+  [[nodiscard]] double left_mps() const noexcept { return applied_mps_[0]; }
+  [[nodiscard]] double right_mps() const noexcept { return applied_mps_[1]; }
   [[nodiscard]] bool operational() const noexcept;
   hal::FakeCia402Drives& drives() noexcept { return drives_; }
   const hal::FakeCia402Drives& drives() const noexcept { return drives_; }
 
  private:
   [[nodiscard]] double target_mps(int wheel) const noexcept;
+  [[nodiscard]] bool stopping_on_its_own(int wheel, double now_s) const noexcept;
   [[nodiscard]] double sign(int wheel) const noexcept;
 
   hal::CanParams params_;
   hal::FakeCia402Drives drives_;
+  double quick_stop_decel_mps2_;
+  double applied_mps_[2] = {0.0, 0.0};
+  double last_s_ = 0.0;
 };
 
 }  // namespace ramp::sim

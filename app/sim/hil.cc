@@ -125,7 +125,9 @@ HilResult run_hil(const Scenario& scenario, const app::Settings& hil, std::uint6
                                    "--status-period-s", "5"};
   argv.insert(argv.end(), opt.ramp_args.begin(), opt.ramp_args.end());
   ChildProcess ramp(argv, opt.out_dir + "/ramp.log");
-  CanDrives drives(hil.can, accepted.get());  // throws when the robot never connected
+  // The drives are commissioned to the platform's limit for their own stops.
+  CanDrives drives(hil.can, accepted.get(),  // throws when the robot never connected
+                   hil.vehicle.max_wheel_accel_mps2);
 
   HilResult out;
   TrialResult& result = out.trial;

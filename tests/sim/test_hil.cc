@@ -97,6 +97,7 @@ struct DrillProbe {
   double at_s = -1.0, speed_at_mps = 0.0;
   double stopped_after_s = -1.0;     // below 0.2 m/s, from the break
   double max_decel_mps2 = 0.0;       // ground speed over 200 ms windows, after the break
+  double min_speed_mps = 1e9;        // lowest ground speed from the break to the restore
   double resumed_after_s = -1.0;     // above 1.5 m/s again, from the restore
   double restore_after_s = 2.0;      // how long the input stays broken (< 0: for good)
   double end_after_s = 6.0;          // trial ends this long after the break
@@ -117,6 +118,7 @@ struct DrillProbe {
     const double since = s.t_s - at_s;
     if (n > window.size()) max_decel_mps2 = std::max(max_decel_mps2, (v_window - v) / 0.2);
     if (stopped_after_s < 0.0 && v < 0.2) stopped_after_s = since;
+    if (!restored) min_speed_mps = std::min(min_speed_mps, v);
     s.end_trial = since > end_after_s;
     if (restore_after_s >= 0.0 && since >= restore_after_s) {
       if (resumed_after_s < 0.0 && v > 1.5) resumed_after_s = since - restore_after_s;
@@ -170,6 +172,8 @@ TEST(SimHilDrill, RampKilledTheDrivesStopOnTheLostHeartbeat) {
   // Heartbeat consumer timeout, then the drives' quick stop.
   EXPECT_GE(p.stopped_after_s, 0.0) << "still moving " << p.end_after_s << " s after the kill";
   EXPECT_LT(p.stopped_after_s, b.settings.can.consumer_heartbeat_timeout_s + 2.0);
+  // The drives' quick stop (0x6085 = the platform limit, vehicle.max_wheel_accel_mps2).
+  EXPECT_LT(p.max_decel_mps2, b.settings.vehicle.max_wheel_accel_mps2 + 1.0);
   expect_no_accident(r);
 }
 
@@ -223,8 +227,35 @@ TEST(SimHilDrill, CanPeerGoneTheDrivesStopOnTheirCommandTimeout) {
   ASSERT_GE(p.at_s, 0.0);
   EXPECT_GE(p.stopped_after_s, 0.0);
   EXPECT_LT(p.stopped_after_s, b.settings.can.command_timeout_s + 2.0);
+  EXPECT_LT(p.max_decel_mps2, b.settings.vehicle.max_wheel_accel_mps2 + 1.0);
   EXPECT_GE(r.master_loss_reactions + r.drive_watchdog_stops, 1u);
   EXPECT_TRUE(said(r, "stopping: CAN down"));
+  expect_no_accident(r);
+}
+
+// A drive faults (EMCY 0x2310, over-current) and stops its wheel on its own:
+// ramp's automatic fault reset (can.fault_reset) must bring it back to
+// Operation Enabled and the robot drive on, with no accident. One side
+// braking alone is no controlled stop: its deceleration is printed only.
+TEST(SimHilDrill, DriveFaultResetByRampAndDrivesOn) {
+  if (kSanitized) GTEST_SKIP() << "real-time HIL trial: native build only";
+  Bench b = drill_bench("fault");
+  DrillProbe p;
+  p.restore_after_s = 1.0;  // "resumed": above 1.5 m/s from 1 s after the fault
+  double reset_after_s = -1.0;
+  b.options.drill = [&](HilStep& s) {
+    if (p.step(s) == 1) s.drives.drives().inject_fault(0, 0x2310);
+    if (p.at_s >= 0.0 && reset_after_s < 0.0 && s.drives.operational()) {
+      reset_after_s = s.t_s - p.at_s;
+    }
+  };
+  const HilResult r = b.run();
+  p.print("drive fault");
+  std::printf("faulted drive back in Operation Enabled after %.3f s\n", reset_after_s);
+  ASSERT_GE(p.at_s, 0.0);
+  EXPECT_GE(reset_after_s, 0.0) << "ramp never cleared the drive fault";
+  EXPECT_LT(reset_after_s, 2.0);
+  EXPECT_GE(p.resumed_after_s, 0.0) << "did not drive on after the fault reset";
   expect_no_accident(r);
 }
 
