@@ -131,9 +131,9 @@ struct DrillProbe {
   }
   void print(const char* drill) const {
     std::printf(
-        "drill %s: at %.2f s, %.2f m/s; below 0.2 m/s after %.2f s; max decel %.2f m/s^2; "
-        "resumed %.2f s after the restore\n",
-        drill, at_s, speed_at_mps, stopped_after_s, max_decel_mps2, resumed_after_s);
+        "drill %s: at %.2f s, %.2f m/s; below 0.2 m/s after %.2f s; lowest %.2f m/s until the "
+        "restore; max decel %.2f m/s^2; resumed %.2f s after the restore\n",
+        drill, at_s, speed_at_mps, stopped_after_s, min_speed_mps, max_decel_mps2, resumed_after_s);
   }
 };
 
