@@ -13,13 +13,16 @@ ramp_add_test(NAME test_sim_experiment SOURCES test_experiment.cc LIBS ramp_sim 
 ramp_add_fuzzer(NAME fuzz_sim_scenario SOURCES fuzz/fuzz_scenario.cc LIBS ramp_sim RUNS 20000
                 MAX_LEN 8192 SEEDS ${PROJECT_SOURCE_DIR}/config/scenarios)
 # Hardware in the loop: ramp run as a child process, real time, on loopback
-# (UDP, the CAN socket transport, DDS). Native build only (skips itself under
-# sanitizers). A trial under a minute.
+# (UDP, the CAN socket transport, DDS). Native build only (the real-time
+# tests skip themselves under sanitizers). test_sim_hil: one trial (~10 s);
+# test_sim_hil_drills: the fault drills from the same binary (~60 s). Both
+# run alone, so other tests do not make them late.
 ramp_add_test(NAME test_sim_hil SOURCES test_hil.cc LIBS ramp_sim LABELS e2e hil TIMEOUT 180)
-if(TARGET test_sim_hil)
-  add_dependencies(test_sim_hil ramp)
-endif()
 if(TEST test_sim_hil)
-  # Real time: alone on the machine, so other tests do not make it late.
-  set_tests_properties(test_sim_hil PROPERTIES RUN_SERIAL TRUE)
+  add_dependencies(test_sim_hil ramp)
+  set_property(TEST test_sim_hil APPEND PROPERTY ENVIRONMENT "GTEST_FILTER=SimHil.*")
+  add_test(NAME test_sim_hil_drills COMMAND test_sim_hil)
+  set_tests_properties(test_sim_hil_drills PROPERTIES LABELS "unit;e2e;hil;drill" TIMEOUT 300
+    ENVIRONMENT "CYCLONEDDS_URI=file://${PROJECT_SOURCE_DIR}/config/cyclonedds-loopback.xml;GTEST_FILTER=SimHilDrill.*")
+  set_tests_properties(test_sim_hil test_sim_hil_drills PROPERTIES RUN_SERIAL TRUE)
 endif()
