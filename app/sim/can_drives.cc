@@ -33,7 +33,8 @@ bool CanDrives::stopping_on_its_own(int wheel, double now_s) const noexcept {
   return d.last_command_s >= 0.0 && now_s - d.last_command_s > params_.command_timeout_s;
 }
 
-void CanDrives::step(double now_s, double left_measured_mps, double right_measured_mps) noexcept {
+void CanDrives::step(double link_s, double dt_s, double left_measured_mps,
+                     double right_measured_mps) noexcept {
   const double fb_counts = params_.feedback_counts_per_mps > 0 ? params_.feedback_counts_per_mps
                                                                : params_.counts_per_mps;
   const double measured[2] = {left_measured_mps, right_measured_mps};
@@ -41,12 +42,11 @@ void CanDrives::step(double now_s, double left_measured_mps, double right_measur
     drives_.set_velocity_actual(
         w, static_cast<std::int32_t>(std::lround(sign(w) * measured[w] * fb_counts)));
   }
-  drives_.step(now_s);
-  const double dv = quick_stop_decel_mps2_ * std::max(0.0, now_s - last_s_);
-  last_s_ = now_s;
+  drives_.step(link_s);
+  const double dv = quick_stop_decel_mps2_ * dt_s;
   for (int w = 0; w < 2; ++w) {
     double& v = applied_mps_[w];
-    v = stopping_on_its_own(w, now_s) ? std::clamp(0.0, v - dv, v + dv) : target_mps(w);
+    v = stopping_on_its_own(w, link_s) ? std::clamp(0.0, v - dv, v + dv) : target_mps(w);
   }
 }
 

@@ -21,9 +21,14 @@ class CanDrives {
   // quick_stop_decel_mps2: the drives' 0x6085, rim deceleration.
   CanDrives(const hal::CanParams& params, std::unique_ptr<hal::CanTransport> transport,
             double quick_stop_decel_mps2);
-  // Handles the frames that arrived and sends what is due at now_s, with the
-  // measured side rim speeds as velocity actual value.
-  void step(double now_s, double left_measured_mps, double right_measured_mps) noexcept;
+  // Handles the frames that arrived and sends what is due at link_s, with the
+  // measured side rim speeds as velocity actual value; a drive stopping on
+  // its own slows its wheel by its deceleration over dt_s of physics. The
+  // link's clock (timeouts, heartbeats) is the wall clock: when physics
+  // catches up after a stall, simulated time runs faster than the robot's
+  // frames can arrive.
+  void step(double link_s, double dt_s, double left_measured_mps,
+            double right_measured_mps) noexcept;
   // Side speeds the drives regulate to now.
   [[nodiscard]] double left_mps() const noexcept { return applied_mps_[0]; }
   [[nodiscard]] double right_mps() const noexcept { return applied_mps_[1]; }
@@ -40,7 +45,6 @@ class CanDrives {
   hal::FakeCia402Drives drives_;
   double quick_stop_decel_mps2_;
   double applied_mps_[2] = {0.0, 0.0};
-  double last_s_ = 0.0;
 };
 
 }  // namespace ramp::sim

@@ -151,7 +151,7 @@ HilResult run_hil(const Scenario& scenario, const app::Settings& hil, std::uint6
     sleep_until(deadline_s);
     late_ms.push_back(static_cast<float>((clock_s(CLOCK_MONOTONIC) - deadline_s) * 1e3));
 
-    drives.step(st.t_s, 0.5 * (st.wheel_mps[0] + st.wheel_mps[2]),
+    drives.step(clock_s(CLOCK_MONOTONIC) - mono0, dt, 0.5 * (st.wheel_mps[0] + st.wheel_mps[2]),
                 0.5 * (st.wheel_mps[1] + st.wheel_mps[3]));
     vehicle->set_wheel_targets(drives.left_mps(), drives.right_mps());
     vehicle->step();
