@@ -12,6 +12,7 @@
 #include <cstdio>
 #include <filesystem>
 
+#include "app/runtime/stop_reason.hpp"
 #include "app/sim/can_drives.hpp"
 #include "app/sim/child_process.hpp"
 #include "app/sim/experiment.hpp"
@@ -201,13 +202,13 @@ void expect_controlled_stop_and_resume(const std::string& name, const std::strin
 
 TEST(SimHilDrill, LidarSilentForTwoSecondsControlledStopThenResumes) {
   if (kSanitized) GTEST_SKIP() << "real-time HIL trial: native build only";
-  expect_controlled_stop_and_resume("lidar", "stopping: lidar stale",
+  expect_controlled_stop_and_resume("lidar", app::drive_state_name(app::DriveState::kNoLidar),
                                     [](HilStep& s, bool broken) { s.lidar.set_muted(broken); });
 }
 
 TEST(SimHilDrill, OdometryStoppedForTwoSecondsControlledStopThenResumes) {
   if (kSanitized) GTEST_SKIP() << "real-time HIL trial: native build only";
-  expect_controlled_stop_and_resume("odometry", "stopping: odometry stale",
+  expect_controlled_stop_and_resume("odometry", app::drive_state_name(app::DriveState::kNoPose),
                                     [](HilStep& s, bool broken) { s.odometry_stopped = broken; });
 }
 
@@ -229,7 +230,8 @@ TEST(SimHilDrill, CanPeerGoneTheDrivesStopOnTheirCommandTimeout) {
   EXPECT_LT(p.stopped_after_s, b.settings.can.command_timeout_s + 2.0);
   EXPECT_LT(p.max_decel_mps2, b.settings.vehicle.max_wheel_accel_mps2 + 1.0);
   EXPECT_GE(r.master_loss_reactions + r.drive_watchdog_stops, 1u);
-  EXPECT_TRUE(said(r, "stopping: CAN down"));
+  // The reason comes from the runtime's own table (stop_reason.hpp).
+  EXPECT_TRUE(said(r, app::drive_state_name(app::DriveState::kCanDown)));
   expect_no_accident(r);
 }
 
