@@ -108,6 +108,8 @@ std::vector<std::string> hil_flags(std::vector<std::string> args, HilOptions& h,
       h.ramp_binary = args[++i];
     } else if (args[i] == "--no-sil") {
       sil = false;
+    } else if (args[i] == "--frames") {
+      h.frames_dir = "frames";  // under the output directory, made absolute below
     } else {
       rest.push_back(args[i]);
     }
@@ -131,6 +133,8 @@ int run_hil_command(const std::vector<std::string>& args) {
   h.out_dir = o.out.empty() ? "/tmp/ramp-hil-" + std::to_string(getpid()) : o.out;
   h.out_dir = std::filesystem::absolute(h.out_dir).string();
   std::filesystem::create_directories(h.out_dir);
+  if (!h.frames_dir.empty()) h.frames_dir = h.out_dir + "/hil/frames";
+  h.progress = true;
   // Both processes on the loopback configuration, never Cyclone's default.
   const char* env_uri = std::getenv("CYCLONEDDS_URI");
   h.cyclone_uri = env_uri != nullptr && *env_uri != '\0'

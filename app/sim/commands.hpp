@@ -15,7 +15,8 @@ inline constexpr const char* kUsage =
     "             [--no-figures]\n"
     "ramp-sim merge --out DIR PART_DIR...   # summary and figures from --shard parts\n"
     "ramp-sim hil --scenario FILE [--config F] [--pipeline P] [--seed N] [--out DIR]\n"
-    "             [--ramp BINARY] [--no-sil]   # real time, ramp run as its own process\n";
+    "             [--ramp BINARY] [--no-sil] [--frames]   # real time, ramp run as its own "
+    "process\n";
 
 // Returns the exit status.
 int dispatch(const std::vector<std::string>& args);

@@ -4,7 +4,8 @@ matplotlib (Debian python3-matplotlib):
   success_vs_speed.png  success rate vs average speed of successful trials (paper Fig. 9)
   collisions.png        rock collision rate, raytracing (p1, p2) vs inflation (p3, ramp*) (Fig. 8)
   trial_<pipeline>.png  one representative trial per pipeline, top-down (Fig. 7)
-Usage: figures.py DIR"""
+Usage: figures.py DIR
+       figures.py trial DIR   one trial's DIR/trace.csv (ramp-sim hil) -> DIR/trial.png"""
 import csv
 import math
 import os
@@ -89,8 +90,32 @@ def read_trace(path):
                 obstacles.append((kind, float(x), float(y), float(r)))
             elif line and line[0].isdigit():
                 t, x, y, v, known = line.split(",")
-                pts.append((float(x), float(y), float(v), known == "1"))
+                pts.append((float(x), float(y), float(v), known == "1", float(t)))
     return pts, obstacles, outcome
+
+
+def draw_obstacles(ax, obstacles):
+    for kind, x, y, rad in obstacles:
+        ax.add_patch(plt.Circle((x, y), rad, color="grey" if kind == "rock" else "black"))
+
+
+def draw_trial(trace_path, label, png_path):
+    """Top-down picture of one trial: obstacles, the path coloured by speed, the end."""
+    pts, obstacles, outcome = read_trace(trace_path)
+    fig, ax = plt.subplots(figsize=(8, 4))
+    draw_obstacles(ax, obstacles)
+    sc = ax.scatter([q[0] for q in pts], [q[1] for q in pts], c=[q[2] for q in pts], cmap="viridis",
+                    s=[10 if q[3] else 4 for q in pts])
+    if pts:
+        ax.plot(pts[-1][0], pts[-1][1], "rx", markersize=12, mew=3)
+    fig.colorbar(sc, ax=ax, label="speed [m/s] (large dots: robot in known free space)")
+    ax.set_aspect("equal")
+    ax.set_xlabel("x [m] (up the hill)")
+    ax.set_ylabel("y [m]")
+    ax.set_title("%s: %s" % (label, outcome))
+    fig.tight_layout()
+    fig.savefig(png_path, dpi=110)
+    plt.close(fig)
 
 
 def trial_picture(d, rows, order):
@@ -105,25 +130,14 @@ def trial_picture(d, rows, order):
         path = os.path.join(d, "traces", "%s_%s.csv" % (p, r["seed"]))
         if not os.path.exists(path):
             continue
-        pts, obstacles, outcome = read_trace(path)
-        fig, ax = plt.subplots(figsize=(8, 4))
-        for kind, x, y, rad in obstacles:
-            ax.add_patch(plt.Circle((x, y), rad, color="grey" if kind == "rock" else "black"))
-        sc = ax.scatter([q[0] for q in pts], [q[1] for q in pts], c=[q[2] for q in pts], cmap="viridis",
-                        s=[10 if q[3] else 4 for q in pts])
-        if pts:
-            ax.plot(pts[-1][0], pts[-1][1], "rx", markersize=12, mew=3)
-        fig.colorbar(sc, ax=ax, label="speed [m/s] (large dots: robot in known free space)")
-        ax.set_aspect("equal")
-        ax.set_xlabel("x [m] (up the hill)")
-        ax.set_ylabel("y [m]")
-        ax.set_title("%s seed %s: %s" % (p, r["seed"], outcome))
-        fig.tight_layout()
-        fig.savefig(os.path.join(d, "trial_%s.png" % p), dpi=110)
-        plt.close(fig)
+        draw_trial(path, "%s seed %s" % (p, r["seed"]), os.path.join(d, "trial_%s.png" % p))
 
 
 def main():
+    if len(sys.argv) == 3 and sys.argv[1] == "trial":
+        d = sys.argv[2]
+        draw_trial(os.path.join(d, "trace.csv"), "HIL trial", os.path.join(d, "trial.png"))
+        return
     d = sys.argv[1]
     rows, order = load(d)
     success_vs_speed(d, rows, order)

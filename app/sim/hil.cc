@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <future>
@@ -15,6 +16,7 @@
 
 #include "app/sim/can_drives.hpp"
 #include "app/sim/child_process.hpp"
+#include "app/sim/hil_frames.hpp"
 #include "app/sim/lidar_sim.hpp"
 #include "app/sim/odometry_sim.hpp"
 #include "app/sim/outcome.hpp"
@@ -27,8 +29,10 @@ namespace ramp::sim {
 namespace {
 
 constexpr double kTracePeriod_s = 0.1;
-constexpr double kGoalRepeat_s = 1.0;  // until the status shows the goal taken
-constexpr int kStatusPollSteps = 10;   // rt/ramp/status is taken every 10 ms
+constexpr double kGoalRepeat_s = 1.0;   // until the status shows the goal taken
+constexpr int kStatusPollSteps = 10;    // rt/ramp/status is taken every 10 ms
+constexpr double kFramePeriod_s = 0.5;  // the robot publishes its map at 2 Hz
+constexpr double kProgressPeriod_s = 1.0;
 
 double clock_s(clockid_t id) noexcept {
   timespec ts{};
@@ -69,6 +73,29 @@ bool robot_ready(const RobotStatus& s, const CanDrives& drives) noexcept {
          drives.drives().frames_received() > 0;
 }
 
+// One line per simulated second; on a terminal the line is rewritten in place.
+class ProgressLine {
+ public:
+  explicit ProgressLine(bool on) : on_(on), tty_(on && isatty(STDOUT_FILENO) == 1) {}
+  ~ProgressLine() {
+    if (tty_ && printed_) std::printf("\n");
+  }
+  void offer(double t_s, const VehicleState& st, const RobotStatus& robot) {
+    if (!on_ || t_s + 1e-9 < next_s_) return;
+    next_s_ += kProgressPeriod_s;
+    printed_ = true;
+    std::printf("%st %5.1f s  x %6.2f m  y %6.2f m  speed %4.2f m/s  robot: %s%s", tty_ ? "\r" : "",
+                t_s, st.position_m.x(), st.position_m.y(), st.velocity_mps.norm(),
+                robot.state.empty() ? "(no status yet)" : robot.state.c_str(),
+                tty_ ? "\033[K" : "\n");
+    std::fflush(stdout);
+  }
+
+ private:
+  bool on_, tty_, printed_ = false;
+  double next_s_ = 0.0;
+};
+
 }  // namespace
 
 app::Settings hil_settings(const app::Settings& robot, const Scenario& s, std::uint64_t seed,
@@ -102,7 +129,13 @@ HilResult run_hil(const Scenario& scenario, const app::Settings& hil, std::uint6
   OutcomeDetector outcome(scenario, world);
   OdometrySim odometry(scenario.odometry, seed);
   UdpPacketSink wire(static_cast<std::uint16_t>(hil.lidar.data_port));
-  HilDds dds(hil, opt.cyclone_uri);
+  const bool record = !opt.frames_dir.empty();
+  HilDds dds(hil, opt.cyclone_uri, record);
+  std::unique_ptr<HilFrameRecorder> frames;
+  if (record) frames = std::make_unique<HilFrameRecorder>(opt.frames_dir, kFramePeriod_s);
+  RobotMap robot_map;
+  RobotPlan robot_plan;
+  ProgressLine progress(opt.progress);
 
   // The robot gets these settings as a file, as on the robot; reading it
   // back must give them unchanged.
@@ -168,6 +201,10 @@ HilResult run_hil(const Scenario& scenario, const app::Settings& hil, std::uint6
     odometry.deliver(st.t_s, [&](const app::OdomSample& o) {
       if (!odometry_stopped) dds.publish_odometry(o, sensor_now_s - (st.t_s - o.stamp_s));
     });
+    if (record && k % kStatusPollSteps == 0) {
+      (void)dds.take_map(robot_map);
+      (void)dds.take_plan(robot_plan);
+    }
     if (k % kStatusPollSteps == 0 && dds.take_status(robot)) {
       if (out.robot_states.empty() || out.robot_states.back().second != robot.state) {
         out.robot_states.emplace_back(start_s < 0 ? 0.0 : st.t_s - start_s, robot.state);
@@ -201,6 +238,8 @@ HilResult run_hil(const Scenario& scenario, const app::Settings& hil, std::uint6
       result.trace.push_back(
           {trial_state.t_s, st.position_m.x(), st.position_m.y(), st.velocity_mps.norm(), false});
     }
+    if (frames) (void)frames->offer(trial_state.t_s, st, robot_map, robot_plan);
+    progress.offer(trial_state.t_s, st, robot);
     if (opt.drill) {
       HilStep step{trial_state.t_s, st, ramp, wire, drives, odometry_stopped, end_trial};
       opt.drill(step);

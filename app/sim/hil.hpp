@@ -49,6 +49,8 @@ struct HilOptions {
   double ready_timeout_s = 30.0;        // start-up of the robot, wall clock
   std::vector<std::string> ramp_args;   // more `ramp run` options
   std::function<void(HilStep&)> drill;  // called every trial step when set
+  std::string frames_dir;  // set: the robot's map and plan every 0.5 s (hil_frames.hpp)
+  bool progress = false;   // a progress line per simulated second on stdout
 };
 
 struct RealTimeStats {

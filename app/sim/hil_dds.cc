@@ -41,9 +41,50 @@ void read_status(const ramp_msgs_msg_dds__Status_& m, RobotStatus& s) {
   }
 }
 
+void read_map(const nav_msgs_msg_dds__OccupancyGrid_& g, RobotMap& m) {
+  ++m.samples;
+  m.origin_x_m = g.info.origin.position.x;
+  m.origin_y_m = g.info.origin.position.y;
+  m.resolution_m = g.info.resolution;
+  m.cols = static_cast<int>(g.info.width);
+  m.rows = static_cast<int>(g.info.height);
+  m.cells.assign(g.data._buffer, g.data._buffer + g.data._length);
+}
+
+void read_plan(const nav_msgs_msg_dds__Path_& p, RobotPlan& out) {
+  ++out.samples;
+  out.xy_m.clear();
+  for (std::uint32_t i = 0; i < p.poses._length; ++i) {
+    const auto& q = p.poses._buffer[i].pose.position;
+    out.xy_m.emplace_back(q.x, q.y);
+  }
+}
+
+// Takes every waiting sample of `reader` (type T) into `read`; true when one
+// arrived.
+template <typename T, typename Read>
+bool take_all(const app::dds::Endpoint& reader, Read read) {
+  if (reader.entity == 0) return false;
+  constexpr int kBatch = 8;
+  void* samples[kBatch] = {};
+  dds_sample_info_t infos[kBatch];
+  bool any = false;
+  for (;;) {
+    const dds_return_t n = dds_take(reader.entity, samples, infos, kBatch, kBatch);
+    if (n <= 0) return any;
+    for (dds_return_t i = 0; i < n; ++i) {
+      if (!infos[i].valid_data) continue;
+      read(*static_cast<const T*>(samples[i]));
+      any = true;
+    }
+    (void)dds_return_loan(reader.entity, samples, n);
+    if (n < kBatch) return any;
+  }
+}
+
 }  // namespace
 
-HilDds::HilDds(const app::Settings& robot, const std::string& cyclone_uri)
+HilDds::HilDds(const app::Settings& robot, const std::string& cyclone_uri, bool with_map_and_plan)
     : participant_(robot.dds.domain_id, cyclone_uri, robot.dds.config_uri),
       odom_frame_(robot.dds.odom_frame_id),
       base_frame_(robot.dds.base_frame_id) {
@@ -58,6 +99,14 @@ HilDds::HilDds(const app::Settings& robot, const std::string& cyclone_uri)
   status_ = make_reader(participant_, &ramp_msgs_msg_dds__Status__desc,
                         app::dds::join_topic(robot.dds.topic_prefix, "status"),
                         {.reliable = true, .transient_local = false, .depth = depth});
+  if (with_map_and_plan) {  // only the newest of each is drawn
+    map_ = make_reader(participant_, &nav_msgs_msg_dds__OccupancyGrid__desc,
+                       app::dds::join_topic(robot.dds.topic_prefix, "map"),
+                       {.reliable = true, .transient_local = true, .depth = 1});
+    plan_ = make_reader(participant_, &nav_msgs_msg_dds__Path__desc,
+                        app::dds::join_topic(robot.dds.topic_prefix, "plan"),
+                        {.reliable = true, .transient_local = true, .depth = 1});
+  }
 }
 
 void HilDds::publish_odometry(const app::OdomSample& o, double stamp_s) noexcept {
@@ -88,21 +137,18 @@ void HilDds::publish_goal(double x_m, double y_m, double stamp_s) noexcept {
 }
 
 bool HilDds::take_status(RobotStatus& s) {
-  constexpr int kBatch = 8;
-  void* samples[kBatch] = {};
-  dds_sample_info_t infos[kBatch];
-  bool any = false;
-  for (;;) {
-    const dds_return_t n = dds_take(status_.entity, samples, infos, kBatch, kBatch);
-    if (n <= 0) return any;
-    for (dds_return_t i = 0; i < n; ++i) {
-      if (!infos[i].valid_data) continue;
-      read_status(*static_cast<const ramp_msgs_msg_dds__Status_*>(samples[i]), s);
-      any = true;
-    }
-    (void)dds_return_loan(status_.entity, samples, n);
-    if (n < kBatch) return any;
-  }
+  return take_all<ramp_msgs_msg_dds__Status_>(
+      status_, [&](const ramp_msgs_msg_dds__Status_& m) { read_status(m, s); });
+}
+
+bool HilDds::take_map(RobotMap& m) {
+  return take_all<nav_msgs_msg_dds__OccupancyGrid_>(
+      map_, [&](const nav_msgs_msg_dds__OccupancyGrid_& g) { read_map(g, m); });
+}
+
+bool HilDds::take_plan(RobotPlan& p) {
+  return take_all<nav_msgs_msg_dds__Path_>(
+      plan_, [&](const nav_msgs_msg_dds__Path_& m) { read_plan(m, p); });
 }
 
 }  // namespace ramp::sim

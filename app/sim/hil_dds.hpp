@@ -7,6 +7,7 @@
 
 #include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "app/config/settings.hpp"
@@ -28,22 +29,42 @@ struct RobotStatus {
   std::uint64_t odom_accepted = 0, cycles = 0, overruns = 0;
 };
 
+// The newest rt/ramp/map (nav_msgs/OccupancyGrid): row-major, row 0 at the
+// lowest y; cells as published (-1 unknown, 0 free, 100 occupied).
+struct RobotMap {
+  std::uint64_t samples = 0;
+  double origin_x_m = 0.0, origin_y_m = 0.0, resolution_m = 0.0;
+  int cols = 0, rows = 0;
+  std::vector<std::int8_t> cells;
+};
+
+// The newest rt/ramp/plan (nav_msgs/Path), odom frame.
+struct RobotPlan {
+  std::uint64_t samples = 0;
+  std::vector<std::pair<double, double>> xy_m;
+};
+
 class HilDds {
  public:
   // Configuration time: throws app::dds::DdsError.
-  HilDds(const app::Settings& robot, const std::string& cyclone_uri);
+  HilDds(const app::Settings& robot, const std::string& cyclone_uri,
+         bool with_map_and_plan = false);
   // The sample as the estimator publishes it, stamped stamp_s (system clock).
   void publish_odometry(const app::OdomSample& o, double stamp_s) noexcept;
   void publish_goal(double x_m, double y_m, double stamp_s) noexcept;
   // Takes every waiting status; true when one arrived.
   bool take_status(RobotStatus& s);
+  // The same for the map and the plan; their readers exist only when asked
+  // for (with_map_and_plan), else these return false.
+  bool take_map(RobotMap& m);
+  bool take_plan(RobotPlan& p);
 
   [[nodiscard]] std::uint64_t odometry_published() const noexcept { return odom_sent_; }
   [[nodiscard]] std::uint64_t write_failures() const noexcept { return failures_; }
 
  private:
   app::dds::Participant participant_;
-  app::dds::Endpoint odom_, goal_, status_;
+  app::dds::Endpoint odom_, goal_, status_, map_, plan_;
   std::string odom_frame_, base_frame_;
   std::uint64_t odom_sent_ = 0, failures_ = 0;
 };

@@ -1,5 +1,12 @@
 # ramp-sim, the MuJoCo test bench: scenarios, physics and outcomes, the
 # simulated LiDAR read back by the robot's own decoder, and whole SIL trials.
+# The demo's picture and animation scripts on a tiny recording (Python, Debian's
+# interpreter where python3-matplotlib installs; needs no MuJoCo): seconds, in
+# the plain build only (no C++ of ours runs in it).
+if(NOT RAMP_SANITIZE AND NOT CMAKE_CROSSCOMPILING)
+  add_test(NAME test_sim_animate COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_animate.py)
+  set_tests_properties(test_sim_animate PROPERTIES LABELS "unit" SKIP_RETURN_CODE 77 TIMEOUT 120)
+endif()
 if(NOT TARGET ramp_sim)
   return()
 endif()
