@@ -68,23 +68,23 @@ def animate(d):
         if layer is not None:
             ax.imshow(layer[0], origin="lower", extent=layer[1], cmap=MAP_COLOURS, vmin=0, vmax=1,
                       interpolation="nearest", zorder=1)
-        figures.draw_obstacles(ax, obstacles)
+        figures.draw_obstacles(ax, obstacles, fill=False)  # the map shows through
         done = [p for p in pts if p[4] <= t]
         if done:
             ax.plot([p[0] for p in done], [p[1] for p in done], "k-", lw=1.5, zorder=3, label="path")
         plan = plans.get(int(fr["frame"]), [])
         if plan:
-            ax.plot([p[0] for p in plan], [p[1] for p in plan], "b-", lw=2, zorder=4, label="plan")
+            ax.plot([p[0] for p in plan], [p[1] for p in plan], "b-", lw=2, zorder=6, label="plan")
         x, y, yaw = float(fr["x_m"]), float(fr["y_m"]), float(fr["yaw_rad"])
         ax.plot(x, y, "o", color="orange", markersize=8, zorder=5)
-        ax.arrow(x, y, 2.0 * np.cos(yaw), 2.0 * np.sin(yaw), width=0.3, color="orange", zorder=5)
+        ax.arrow(x, y, 1.5 * np.cos(yaw), 1.5 * np.sin(yaw), width=0.12, color="orange", zorder=5)
         ax.set_xlim(x0, x1)
         ax.set_ylim(y0, y1)
         ax.set_aspect("equal")
         ax.set_xlabel("x [m] (up the hill)")
         ax.set_ylabel("y [m]")
         last = i == len(frames) - 1
-        ax.set_title("t = %.1f s%s   map: green free, red occupied; blue plan; grey rocks"
+        ax.set_title("t = %.1f s%s   map: green free, red occupied; blue plan; grey circles rocks"
                      % (t, ("   " + outcome) if last and outcome else ""), fontsize=9)
 
     anim = animation.FuncAnimation(fig, draw, frames=len(frames), interval=1000 // FPS)

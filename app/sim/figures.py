@@ -94,9 +94,10 @@ def read_trace(path):
     return pts, obstacles, outcome
 
 
-def draw_obstacles(ax, obstacles):
+def draw_obstacles(ax, obstacles, fill=True):
     for kind, x, y, rad in obstacles:
-        ax.add_patch(plt.Circle((x, y), rad, color="grey" if kind == "rock" else "black"))
+        ax.add_patch(plt.Circle((x, y), rad, color="grey" if kind == "rock" else "black", fill=fill,
+                                lw=1.5, zorder=2))
 
 
 def draw_trial(trace_path, label, png_path):
