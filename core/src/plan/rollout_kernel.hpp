@@ -131,6 +131,24 @@ inline std::uint32_t cell_at(const KernelInput& in, float x, float y) noexcept {
       .cells[static_cast<std::ptrdiff_t>(static_cast<int>(fr)) * in.stride + static_cast<int>(fc)];
 }
 
+// kViolationNoStop when the straight braking path from (x, y) at speed v along
+// (c, s), v^2 / 2a at the wheel acceleration limit, probed at four points,
+// meets a blocked or too steep cell.
+inline std::uint32_t stop_violation(const KernelInput& in, float x, float y, float c, float s,
+                                    float v) noexcept {
+  const float quarter = v * fabsf(v) * in.inv_two_decel * 0.25f;
+  std::uint32_t viol = 0u;
+  for (int q = 1; q <= 4; ++q) {
+    const float d = quarter * static_cast<float>(q);
+    const std::uint32_t kind = cell_at(in, x + d * c, y + d * s) & kCellKindMask;
+    viol |= kind >= static_cast<std::uint32_t>(CellKind::kBlocked) ? kViolationNoStop : 0u;
+  }
+  return viol;
+}
+
+// States between two braking-path probes along a rollout (0.2 s at 20 Hz).
+inline constexpr int kStopProbeSteps = 4;
+
 // Per-lane bookkeeping of equation (1) and of the min-time baseline.
 template <int L>
 struct CostLanes {
@@ -271,6 +289,7 @@ void rollout_block(const KernelInput& in, int k0, float* __restrict cost_out,
         kStore ? store_left + static_cast<std::ptrdiff_t>(t) * in.samples + k0 : nullptr;
     [[maybe_unused]] float* const out_r =
         kStore ? store_right + static_cast<std::ptrdiff_t>(t) * in.samples + k0 : nullptr;
+    const bool probe_stop = t % kStopProbeSteps == kStopProbeSteps - 1;
     RAMP_LANE_LOOP
     for (int i = 0; i < L; ++i) {
       float noise_l = 0.0f, noise_r = 0.0f;
@@ -325,6 +344,10 @@ void rollout_block(const KernelInput& in, int k0, float* __restrict cost_out,
       viol |= ((cell & kCellHeadingBit) != 0u && fabsf(dev) > in.heading_limit_rad)
                   ? kViolationHeading
                   : 0u;
+      // Every few states, the robot must still be able to brake to a stop
+      // short of what the map shows blocked: a rock seen late (its near face
+      // turning occupied cycle after cycle) is then passed slowly enough to stop.
+      if (probe_stop) viol |= stop_violation(in, x[i], y[i], c[i], s[i], v);
       cl.violations[i] |= viol;
 
       const float dx = in.goal_x - x[i];
@@ -356,15 +379,7 @@ void rollout_block(const KernelInput& in, int k0, float* __restrict cost_out,
   // the rollout infeasible, so no plan ends at speed in front of a wall.
   RAMP_LANE_LOOP
   for (int i = 0; i < L; ++i) {
-    const float v = 0.5f * (vl[i] + vr[i]);
-    const float quarter = v * fabsf(v) * in.inv_two_decel * 0.25f;
-    std::uint32_t viol = 0u;
-    for (int q = 1; q <= 4; ++q) {
-      const float d = quarter * static_cast<float>(q);
-      const std::uint32_t kind = cell_at(in, x[i] + d * c[i], y[i] + d * s[i]) & kCellKindMask;
-      viol |= kind >= static_cast<std::uint32_t>(CellKind::kBlocked) ? kViolationNoStop : 0u;
-    }
-    cl.violations[i] |= viol;
+    cl.violations[i] |= stop_violation(in, x[i], y[i], c[i], s[i], 0.5f * (vl[i] + vr[i]));
   }
 
   const float horizon_s = static_cast<float>(in.steps) * dt;

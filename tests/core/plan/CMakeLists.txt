@@ -30,3 +30,6 @@ if(NOT CMAKE_CROSSCOMPILING)
   add_executable(plan_reading_table plan_reading_table.cc)
   target_link_libraries(plan_reading_table PRIVATE ramp_core_plan ramp_options)
 endif()
+# A rock seen late ahead of a fast robot, driven cycle by cycle (docs/planner.md "Rocks seen late").
+ramp_add_test(NAME test_plan_rock_ahead SOURCES test_rock_ahead.cc LIBS ramp_core_plan
+              LABELS "cross")
