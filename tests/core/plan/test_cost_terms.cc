@@ -324,14 +324,16 @@ TEST(MinTimeCost, ImpenetrableUnknownIsInfeasible) {
   c.unknown_columns(10, 14);
   const RolloutCost r = c.run(2.0);
   EXPECT_FALSE(r.feasible());
-  EXPECT_EQ(r.violations, kViolationBlocked);
+  // Driving into it: also no stop short of it on the way (the stop probes along the rollout).
+  EXPECT_EQ(r.violations, kViolationBlocked | kViolationNoStop);
   EXPECT_TRUE(std::isinf(r.total));
 }
 
 TEST(HardConstraints, OccupiedCellIsInfeasibleButTheStartCellIsNotJudged) {
   Corridor c;
   c.map.state[c.map.index(20, 10)] = CellState::kOccupied;
-  EXPECT_EQ(c.run(2.0).violations, kViolationBlocked);
+  // On the path: driven into, and (probed along the rollout) no stop short of it.
+  EXPECT_EQ(c.run(2.0).violations, kViolationBlocked | kViolationNoStop);
   Corridor s;
   s.map.state[s.map.index(0, 10)] = CellState::kOccupied;  // under the robot now
   EXPECT_TRUE(s.run(2.0).feasible());
@@ -377,7 +379,7 @@ TEST(HardConstraints, BlockedCellsGrowByTheFootprintRadius) {
   c.params.footprint_radius_m = 0.25;  // 2 cells
   EXPECT_TRUE(c.run(2.0).feasible());
   c.params.footprint_radius_m = 0.3;  // 3 cells
-  EXPECT_EQ(c.run(2.0).violations, kViolationBlocked);
+  EXPECT_EQ(c.run(2.0).violations, kViolationBlocked | kViolationNoStop);
 }
 
 TEST(HardConstraints, HorizonMustEndWhereTheRobotCanStop) {
