@@ -61,5 +61,46 @@ TEST(RockAhead, PassesOrStopsWithoutAnInfeasibleCommand) {
   EXPECT_GT(closest_m, p.footprint_radius_m - 0.2);  // the footprint, less a cell
 }
 
+// As on ramp-sim's hill30: the rock is first a known-free island in unknown
+// space (its top taken for ground), then its near face turns occupied 3 m ahead
+// and grows 0.2 m deeper each cycle.
+TEST(RockAhead, RockRevealedFaceByFaceIsPassedOrStoppedFor) {
+  constexpr double kX = 12.0, kY = 30.3, kR = 0.7;
+  TerrainMap map = test::flat_map(300, 300, 0.2, CellState::kFree);
+  test::paint(
+      map, [](double x, double) { return x > 8.0; }, CellState::kUnknown);
+  test::paint(
+      map, [&](double x, double y) { return std::hypot(x - kX, y - kY) < kR + 0.4; },
+      CellState::kFree);
+  PlannerParams p = test::test_params(1024, 2);
+  MapParams mp;
+  apply_pipeline_preset(Pipeline::kRamp, mp, p);
+  p.iterations = 2;
+  Planner planner(p, VehicleParams{}, RiskParams{});
+  VehicleState s{5.0, 30.0, 0.0, 3.0, 3.0};
+  const GoalPoint goal{55.0, 30.0};
+  double closest_m = 1e9;
+  int infeasible = 0, revealed = 0;
+  for (int cycle = 0; cycle < 80; ++cycle) {
+    const double face_x = kX - kR + 0.2 * revealed;
+    if (revealed > 0 || kX - kR - s.x_m < 3.0) {
+      ++revealed;
+      test::paint(
+          map, [&](double x, double y) { return x <= face_x && std::hypot(x - kX, y - kY) < kR; },
+          CellState::kOccupied);
+    }
+    const PlanStatus st = planner.plan(map, s, goal);
+    ASSERT_NE(st, PlanStatus::kBadInput);
+    infeasible += st == PlanStatus::kAllInfeasible ? 1 : 0;
+    const TrajectoryPoint& n = planner.trajectory().points[1];
+    s = VehicleState{n.x_m, n.y_m, n.yaw_rad, n.v_left_mps, n.v_right_mps};
+    closest_m = std::min(closest_m, std::hypot(s.x_m - kX, s.y_m - kY) - kR);
+  }
+  std::printf("rock revealed: end x %.2f y %.2f v %.2f, closest %.2f m, %d infeasible cycles\n",
+              s.x_m, s.y_m, 0.5 * (s.v_left_mps + s.v_right_mps), closest_m, infeasible);
+  EXPECT_EQ(infeasible, 0);
+  EXPECT_GT(closest_m, p.footprint_radius_m - 0.2);
+}
+
 }  // namespace
 }  // namespace ramp::core
