@@ -289,7 +289,6 @@ void rollout_block(const KernelInput& in, int k0, float* __restrict cost_out,
         kStore ? store_left + static_cast<std::ptrdiff_t>(t) * in.samples + k0 : nullptr;
     [[maybe_unused]] float* const out_r =
         kStore ? store_right + static_cast<std::ptrdiff_t>(t) * in.samples + k0 : nullptr;
-    const bool probe_stop = t % kStopProbeSteps == kStopProbeSteps - 1;
     RAMP_LANE_LOOP
     for (int i = 0; i < L; ++i) {
       float noise_l = 0.0f, noise_r = 0.0f;
@@ -344,10 +343,6 @@ void rollout_block(const KernelInput& in, int k0, float* __restrict cost_out,
       viol |= ((cell & kCellHeadingBit) != 0u && fabsf(dev) > in.heading_limit_rad)
                   ? kViolationHeading
                   : 0u;
-      // Every few states, the robot must still be able to brake to a stop
-      // short of what the map shows blocked: a rock seen late (its near face
-      // turning occupied cycle after cycle) is then passed slowly enough to stop.
-      if (probe_stop) viol |= stop_violation(in, x[i], y[i], c[i], s[i], v);
       cl.violations[i] |= viol;
 
       const float dx = in.goal_x - x[i];
@@ -360,6 +355,16 @@ void rollout_block(const KernelInput& in, int k0, float* __restrict cost_out,
         const std::int32_t arrive = (1 - cl.reached[i]) & (d2 <= in.goal_r2 ? 1 : 0);
         cl.ttr_s[i] = arrive ? t_s : cl.ttr_s[i];
         cl.reached[i] |= arrive;
+      }
+    }
+    // Every few states the robot must still be able to brake to a stop short
+    // of what the map shows blocked: a rock seen late (its near face turning
+    // occupied cycle after cycle) is then passed slowly enough to stop. Its own
+    // lane loop, so the step loop above stays branch-free.
+    if (t % kStopProbeSteps == kStopProbeSteps - 1) {
+      RAMP_LANE_LOOP
+      for (int i = 0; i < L; ++i) {
+        cl.violations[i] |= stop_violation(in, x[i], y[i], c[i], s[i], 0.5f * (vl[i] + vr[i]));
       }
     }
     if constexpr (L == 1) {
