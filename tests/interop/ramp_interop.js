@@ -382,8 +382,10 @@ function report(published, baseAccepted, kPoses, stdout, stderr, exitCode, phase
   check(d != undefined && d.status.map((c) => c.name).join(",") === got.diagnostics[0].status.map((c) => c.name).join(","),
         `the same components every time: ${d?.status.map((c) => c.name).join(", ")}`);
   // The final report (stdout) counts at least what the last status did.
-  const cycles = Number(/control: (\d+) cycles/.exec(stdout)?.[1]);
-  const plans = Number(/planner: (\d+) plans/.exec(stdout)?.[1]);
+  // The report walks the counter descriptions: "  control.cycles   83 cycles   ...".
+  const reported = (name) => Number(new RegExp(`^\\s*${name.replace(".", "\\.")}\\s+(\\d+) `, "m").exec(stdout)?.[1]);
+  const cycles = reported("control.cycles");
+  const plans = reported("control.plans");
   check(cycles >= Number(counter(s, "control.cycles")) && Number(counter(s, "control.cycles")) > 0,
         `final report ${cycles} control cycles >= last status ${counter(s, "control.cycles")}`);
   const distinctPlans = new Set(got.plans.map((p) => ns(p.header.stamp))).size;
