@@ -157,6 +157,12 @@ dds:
   cmd_rate_hz: 20.0             # [Hz] wheel command + TwistStamped
   status_rate_hz: 2.0           # [Hz] status + diagnostics
   qos_depth: 10                 # [samples] keep-last depth
+  scan_rate_hz: 0.0             # [Hz] PointCloud2 of the assembled scan, odom frame (0: off)
+  scan_decimation: 10           # keep every n-th scan point
+  scan_max_points: 20000        # [points] per scan message; the rest is counted, not sent
+  rollouts_rate_hz: 0.0         # [Hz] PointCloud2 of sampled MPPI rollouts (0: off)
+  rollouts_count: 32            # rollouts per message, evenly spaced over the samples
+  rollouts_step_stride: 5       # keep every n-th state of each rollout
 
 watchdog:
   pose_timeout_s: 0.2

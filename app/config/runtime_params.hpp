@@ -30,6 +30,12 @@ struct DdsParams {
   double cmd_rate_hz = 20.0;
   double status_rate_hz = 2.0;
   int qos_depth = 10;
+  double scan_rate_hz = 0.0;  // 0: rt/ramp/scan off
+  int scan_decimation = 10;
+  int scan_max_points = 20000;
+  double rollouts_rate_hz = 0.0;  // 0: rt/ramp/rollouts off
+  int rollouts_count = 32;
+  int rollouts_step_stride = 5;
 
   template <class V>
   void visit(V& v) {
@@ -58,6 +64,18 @@ struct DdsParams {
     v.value("cmd_rate_hz", cmd_rate_hz, 0.0, 100.0, "Hz", "wheel command and Twist rate (0: off)");
     v.value("status_rate_hz", status_rate_hz, 0.0, 50.0, "Hz", "status and diagnostics rate");
     v.value("qos_depth", qos_depth, 1, 1000, "samples", "keep-last depth of every topic");
+    v.value("scan_rate_hz", scan_rate_hz, 0.0, 20.0, "Hz",
+            "PointCloud2 of the latest assembled scan, odom frame (0: off)");
+    v.value("scan_decimation", scan_decimation, 1, 1000, "points",
+            "keep every n-th point of the scan");
+    v.value("scan_max_points", scan_max_points, 1, 1000000, "points",
+            "points per scan message at most (the rest is dropped and counted)");
+    v.value("rollouts_rate_hz", rollouts_rate_hz, 0.0, 20.0, "Hz",
+            "PointCloud2 of sampled MPPI rollouts, odom frame (0: off)");
+    v.value("rollouts_count", rollouts_count, 1, 4096, "rollouts",
+            "rollouts per message, evenly spaced over the samples (at most planner.samples)");
+    v.value("rollouts_step_stride", rollouts_step_stride, 1, 1000, "steps",
+            "keep every n-th state of each rollout (and its start)");
   }
 };
 

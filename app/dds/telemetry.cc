@@ -1,6 +1,7 @@
 #include "app/dds/telemetry.hpp"
 
 #include <cmath>
+#include <cstring>
 
 #include "app/dds/ros_convert.hpp"
 #include "ramp/rt/monotonic_clock.hpp"
@@ -18,6 +19,43 @@ void point_seq(Seq& seq, T* buffer, std::size_t capacity) noexcept {
   seq._maximum = static_cast<std::uint32_t>(capacity);
   seq._length = 0;
   seq._release = false;
+}
+
+// PointCloud2 layouts (little-endian, height 1). FLOAT32 = 7, UINT32 = 6.
+sensor_msgs_msg_dds__PointField_ kScanFields[] = {{const_cast<char*>("x"), 0, 7, 1},
+                                                  {const_cast<char*>("y"), 4, 7, 1},
+                                                  {const_cast<char*>("z"), 8, 7, 1},
+                                                  {const_cast<char*>("intensity"), 12, 7, 1}};
+constexpr std::uint32_t kScanStep = 16;
+static_assert(sizeof(ScanPoint) == kScanStep, "ScanPoint is the scan cloud's point layout");
+// cost: the rollout's total, -1 for an infeasible one (a colour map needs finite values).
+sensor_msgs_msg_dds__PointField_ kRolloutFields[] = {
+    {const_cast<char*>("x"), 0, 7, 1},
+    {const_cast<char*>("y"), 4, 7, 1},
+    {const_cast<char*>("z"), 8, 7, 1},
+    {const_cast<char*>("cost"), 12, 7, 1},
+    {const_cast<char*>("rollout_index"), 16, 6, 1}};
+constexpr std::uint32_t kRolloutStep = 20;
+
+// Accounts for the publications since the last take: all but the one taken were overwritten.
+void count_drops(std::uint64_t published, std::uint64_t& seen, rt::Counter& dropped) noexcept {
+  if (published > seen + 1) dropped += published - seen - 1;
+  seen = published;
+}
+
+template <std::size_t N>
+void cloud(sensor_msgs_msg_dds__PointCloud2_& c, sensor_msgs_msg_dds__PointField_ (&fields)[N],
+           std::uint32_t step, std::vector<std::uint8_t>& bytes, std::size_t points) noexcept {
+  c.height = 1;
+  c.width = static_cast<std::uint32_t>(points);
+  point_seq(c.fields, fields, N);
+  c.fields._length = N;
+  c.is_bigendian = false;
+  c.point_step = step;
+  c.row_step = step * c.width;
+  point_seq(c.data, bytes.data(), bytes.size());
+  c.data._length = c.row_step;
+  c.is_dense = true;
 }
 
 }  // namespace
@@ -61,6 +99,15 @@ Telemetry::Telemetry(const Participant& p, Stack& stack) : stack_(stack) {
   occupancy_.resize(n);
   elevation_.resize(n);
   slope_.resize(n);
+  if (d.scan_rate_hz > 0.0) {
+    scan_ = make_writer(p, &sensor_msgs_msg_dds__PointCloud2__desc, out("scan"), latched);
+    scan_bytes_.resize(static_cast<std::size_t>(d.scan_max_points) * kScanStep);
+  }
+  if (d.rollouts_rate_hz > 0.0) {
+    rollouts_ = make_writer(p, &sensor_msgs_msg_dds__PointCloud2__desc, out("rollouts"), latched);
+    // The control task sized the slots (planner.samples may cap rollouts_count).
+    rollout_bytes_.resize(stack.inputs().rollouts.front().points.size() * kRolloutStep);
+  }
   path_poses_.resize(ControlSnapshot::kMaxPlanSteps);
   plan_steps_buf_.resize(ControlSnapshot::kMaxPlanSteps);
 }
@@ -107,6 +154,39 @@ void Telemetry::step(std::int64_t now_ns) noexcept {
   // The mapper already limits its copies to dds.map_rate_hz.
   if (in.map_telemetry.try_take()) publish_map(in.map_telemetry.front(), now_ns);
   if (last_cycle_ != 0 && status_.due(now_ns)) publish_status(snap, now_ns);
+  if (scan_.entity > 0 && in.scan.try_take()) {
+    count_drops(in.scan.published(), scans_seen_, counters_.scans_dropped);
+    publish_scan(in.scan.front(), now_ns);
+  }
+  if (rollouts_.entity > 0 && in.rollouts.try_take()) {
+    count_drops(in.rollouts.published(), rollouts_seen_, counters_.rollouts_dropped);
+    publish_rollouts(in.rollouts.front());
+  }
+}
+
+void Telemetry::publish_scan(const ScanSnapshot& s, std::int64_t now_ns) noexcept {
+  const std::size_t n = std::min(s.count, scan_bytes_.size() / kScanStep);
+  std::memcpy(scan_bytes_.data(), s.points.data(), n * kScanStep);
+  sensor_msgs_msg_dds__PointCloud2_ c{};
+  c.header = {to_time_ns(now_ns), frame_.data()};
+  cloud(c, kScanFields, kScanStep, scan_bytes_, n);
+  write(scan_, &c);
+  ++counters_.scans_written;
+}
+
+void Telemetry::publish_rollouts(const RolloutSnapshot& r) noexcept {
+  const std::size_t n = std::min(r.count, rollout_bytes_.size() / kRolloutStep);
+  for (std::size_t i = 0; i < n; ++i) {
+    const core::RolloutPoint& p = r.points[i];
+    const float v[4] = {p.x_m, p.y_m, 0.0f, std::isfinite(p.cost) ? p.cost : -1.0f};
+    std::memcpy(rollout_bytes_.data() + i * kRolloutStep, v, sizeof v);
+    std::memcpy(rollout_bytes_.data() + i * kRolloutStep + sizeof v, &p.rollout, 4);
+  }
+  sensor_msgs_msg_dds__PointCloud2_ c{};
+  c.header = {to_time_ns(r.wake_ns), frame_.data()};
+  cloud(c, kRolloutFields, kRolloutStep, rollout_bytes_, n);
+  write(rollouts_, &c);
+  ++counters_.rollouts_written;
 }
 
 void Telemetry::publish_map(const core::TerrainMap& map, std::int64_t now_ns) noexcept {

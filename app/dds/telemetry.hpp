@@ -10,6 +10,8 @@
 //   <prefix>/cmd_twist   geometry_msgs/TwistStamped
 //   <prefix>/status      ramp_msgs/Status
 //   diagnostics          diagnostic_msgs/DiagnosticArray
+//   <prefix>/scan        sensor_msgs/PointCloud2  depth 1, dds.scan_rate_hz (0: off)
+//   <prefix>/rollouts    sensor_msgs/PointCloud2  depth 1, dds.rollouts_rate_hz (0: off)
 // every one reliable and transient-local (Foxglove's reader asks for it).
 // Snapshots the thread never took are counted as dropped.
 #pragma once
@@ -24,6 +26,7 @@
 #include "geometry_msgs.h"
 #include "nav_msgs.h"
 #include "ramp_msgs.h"
+#include "sensor_msgs.h"
 
 namespace ramp::app::dds {
 
@@ -55,15 +58,20 @@ class Telemetry {
   void publish_cmd(const ControlSnapshot& s) noexcept;
   void publish_plan(const ControlSnapshot& s) noexcept;
   void publish_status(const ControlSnapshot& s, std::int64_t now_ns) noexcept;
+  void publish_scan(const ScanSnapshot& s, std::int64_t now_ns) noexcept;
+  void publish_rollouts(const RolloutSnapshot& r) noexcept;
 
   Stack& stack_;
   std::string frame_;
   Stream map_, terrain_, plan_, plan_steps_, cmd_, twist_, status_, diagnostics_;
+  Endpoint scan_, rollouts_;  // rate-limited by their writers (mapper, control cycle)
   // Message storage, sized once.
   std::vector<std::int8_t> occupancy_;
   std::vector<float> elevation_, slope_;
   std::vector<geometry_msgs_msg_dds__PoseStamped_> path_poses_;
   std::vector<ramp_msgs_msg_dds__PlanStep_> plan_steps_buf_;
+  std::vector<std::uint8_t> scan_bytes_, rollout_bytes_;
+  std::uint64_t scans_seen_ = 0, rollouts_seen_ = 0;  // mailbox publications accounted for
   StatusReport report_;
   std::uint64_t last_cycle_ = 0;  // of the newest snapshot taken (0: none yet)
   TelemetryCounters counters_;

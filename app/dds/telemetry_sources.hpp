@@ -20,6 +20,10 @@ struct TelemetryCounters {
   rt::Counter writes;
   rt::Counter write_failures;  // dds_write returned an error
   rt::Counter inputs_invalid;  // from DdsInputs
+  rt::Counter scans_written;
+  rt::Counter scans_dropped;  // overwritten before telemetry took them
+  rt::Counter rollouts_written;
+  rt::Counter rollouts_dropped;
 
   template <class V>
   void visit(V& v) const {
@@ -31,6 +35,13 @@ struct TelemetryCounters {
     v.counter("write_failures", write_failures, "samples", "dds_write errors");
     v.counter("inputs_invalid", inputs_invalid, "samples",
               "input samples without data, take errors");
+    v.counter("scans_written", scans_written, "scans", "scan PointCloud2 samples written");
+    v.counter("scans_dropped", scans_dropped, "scans",
+              "scans overwritten before telemetry took them");
+    v.counter("rollouts_written", rollouts_written, "samples",
+              "rollout PointCloud2 samples written");
+    v.counter("rollouts_dropped", rollouts_dropped, "samples",
+              "rollout sets overwritten before telemetry took them");
   }
 };
 

@@ -34,13 +34,23 @@ hal::WheelFeedback WheelReport::feedback() const noexcept {
 }
 
 ControlTask::ControlTask(const Settings& settings, ControlInputs& inputs, core::Planner& planner,
-                         hal::WheelCommandSink* wheels)
+                         hal::WheelCommandSink* wheels, bool telemetry)
     : watchdog_(settings.watchdog),
       period_s_(1.0 / settings.planner.rate_hz),
       goal_radius_m_(settings.planner.goal_radius_m),
+      rollouts_period_ns_(telemetry && settings.dds.rollouts_rate_hz > 0.0
+                              ? static_cast<std::int64_t>(1e9 / settings.dds.rollouts_rate_hz)
+                              : 0),
+      rollouts_count_(std::min(settings.dds.rollouts_count, planner.samples())),
+      rollouts_step_stride_(settings.dds.rollouts_step_stride),
       inputs_(inputs),
       planner_(planner),
-      wheels_(wheels) {}
+      wheels_(wheels) {
+  if (rollouts_period_ns_ == 0) return;
+  const auto n = static_cast<std::size_t>(rollouts_count_) *
+                 static_cast<std::size_t>(planner.rollout_points(rollouts_step_stride_));
+  inputs_.rollouts.init([n](RolloutSnapshot& r) { r.points.resize(n); });
+}
 
 DriveState ControlTask::check_inputs(std::int64_t now_ns) noexcept {
   // The pose history rejected non-finite and backwards samples at the input;
@@ -230,6 +240,21 @@ void ControlTask::on_cycle(const rt::CycleInfo& info) noexcept {
   status_.state.store(state, std::memory_order_relaxed);
   ++status_.cycles;
   publish_snapshot(info, state, cmd, planned);
+  if (planned) publish_rollouts(info);
+}
+
+// At dds.rollouts_rate_hz only: re-integrating count x steps states is the
+// control cycle's cost (tens of us at the defaults), into a slot sized at start-up.
+void ControlTask::publish_rollouts(const rt::CycleInfo& info) noexcept {
+  if (rollouts_period_ns_ == 0 || info.wake_ns < next_rollouts_ns_) return;
+  next_rollouts_ns_ = info.wake_ns + rollouts_period_ns_;
+  RolloutSnapshot& r = inputs_.rollouts.back();
+  r.count = planner_.copy_rollouts(r.points, rollouts_count_, rollouts_step_stride_);
+  if (r.count == 0) return;
+  r.points_per_rollout = planner_.rollout_points(rollouts_step_stride_);
+  r.cycle = status_.cycles.load();
+  r.wake_ns = info.wake_ns;
+  inputs_.rollouts.publish();
 }
 
 // A copy into the telemetry slot (a few kB, no allocation, no DDS): the

@@ -15,6 +15,7 @@
 #include "app/runtime/map_snapshot.hpp"
 #include "app/runtime/pose_history.hpp"
 #include "app/runtime/stop_reason.hpp"
+#include "app/runtime/view_snapshots.hpp"
 #include "ramp/core/plan/planner.hpp"
 #include "ramp/core/terrain_map.hpp"
 #include "ramp/core/types.hpp"
@@ -43,6 +44,8 @@ struct ControlInputs {
   rt::Mailbox<MapSnapshot> map;                 // mapper -> control cycle
   rt::Mailbox<core::TerrainMap> map_telemetry;  // mapper -> telemetry, at dds.map_rate_hz
   rt::Mailbox<ControlSnapshot> telemetry;       // control cycle -> telemetry
+  rt::Mailbox<ScanSnapshot> scan;               // mapper -> telemetry, at dds.scan_rate_hz
+  rt::Mailbox<RolloutSnapshot> rollouts;        // control cycle -> telemetry, dds.rollouts_rate_hz
   SliceArrivals arrivals;                       // mapper -> control cycle: e2e timing
   std::atomic<std::int64_t> last_scan_ns{0};    // CLOCK_MONOTONIC of the newest slice
   std::atomic<double> last_scan_stamp_s{0.0};   // its start, LiDAR clock
@@ -139,9 +142,10 @@ struct ControlStatus {
 class ControlTask final : public rt::CyclicTask {
  public:
   // `wheels` may be null (a replay without CAN): commands are then counted as
-  // unsent. Planner and wheels outlive the task.
+  // unsent. Planner and wheels outlive the task. `telemetry`: also hand
+  // rollouts to telemetry at dds.rollouts_rate_hz (sizes inputs.rollouts).
   ControlTask(const Settings& settings, ControlInputs& inputs, core::Planner& planner,
-              hal::WheelCommandSink* wheels);
+              hal::WheelCommandSink* wheels, bool telemetry = false);
   void on_cycle(const rt::CycleInfo& info) noexcept override;
   [[nodiscard]] const ControlStatus& status() const noexcept { return status_; }
 
@@ -153,10 +157,14 @@ class ControlTask final : public rt::CyclicTask {
   void time_end_to_end(std::int64_t written_ns) noexcept;
   void publish_snapshot(const rt::CycleInfo& info, DriveState state, WheelSpeeds cmd,
                         bool planned) noexcept;
+  void publish_rollouts(const rt::CycleInfo& info) noexcept;
 
   const WatchdogParams watchdog_;
   const double period_s_;
   const double goal_radius_m_;
+  const std::int64_t rollouts_period_ns_;  // 0: off
+  const int rollouts_count_, rollouts_step_stride_;
+  std::int64_t next_rollouts_ns_ = 0;
   ControlInputs& inputs_;
   core::Planner& planner_;
   hal::WheelCommandSink* wheels_;

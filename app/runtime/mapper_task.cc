@@ -21,6 +21,9 @@ MapperTask::MapperTask(const Settings& settings, SlicePool& pool, const MapperIo
   if (io_.map_telemetry != nullptr) {
     io_.map_telemetry->init([this](core::TerrainMap& m) { map_.prepare(m); });
   }
+  if (io_.scan != nullptr) {
+    io_.scan->init([&](ScanSnapshot& s) { s.points.resize(io.scan_max_points); });
+  }
 }
 
 void MapperTask::run(const std::atomic<bool>& stop) noexcept {
@@ -73,6 +76,7 @@ void MapperTask::process(const SliceBuffer& slice) noexcept {
     io_.clock_mismatch_ns.store(rt::monotonic_now_ns(), std::memory_order_release);
     return;
   }
+  collect_scan(slice, n);
   const std::int64_t t0 = rt::monotonic_now_ns();
   const auto status =
       map_.update(slice.slice(), std::span<const core::StampedPose>(sensor_poses_.data(), n));
@@ -111,6 +115,61 @@ void MapperTask::publish_telemetry(std::int64_t now_ns) noexcept {
   io_.map_telemetry->publish();
   last_telemetry_ns_ = now_ns;
   ++counters_.published_telemetry;
+}
+
+// Viewing only: each kept point takes the sensor pose nearest its own time
+// (the map interpolates; a scan for the eye does not need to).
+void MapperTask::collect_scan(const SliceBuffer& slice, int poses) noexcept {
+  if (io_.scan == nullptr || io_.scan_period_s <= 0.0) return;
+  ScanSnapshot& s = io_.scan->back();
+  if (!scan_open_) {
+    const std::int64_t now_ns = rt::monotonic_now_ns();
+    scan_collecting_ = now_ns >= next_scan_ns_;
+    s.count = 0;
+    s.truncated = false;
+    s.scan_start_s = slice.scan_start_s;
+    scan_phase_ = 0;
+    scan_open_ = true;
+  }
+  const auto step = static_cast<std::size_t>(io_.scan_decimation);
+  std::size_t i = scan_phase_;
+  if (scan_collecting_ && poses > 0) {
+    std::size_t j = 0;
+    const auto n = static_cast<std::size_t>(poses);
+    for (; i < slice.count; i += step) {
+      const core::LidarPoint& p = slice.points[i];
+      const double t = slice.scan_start_s + p.time_s;
+      while (j + 1 < n &&
+             std::abs(sensor_poses_[j + 1].stamp_s - t) <= std::abs(sensor_poses_[j].stamp_s - t)) {
+        ++j;
+      }
+      while (j > 0 &&
+             std::abs(sensor_poses_[j - 1].stamp_s - t) < std::abs(sensor_poses_[j].stamp_s - t)) {
+        --j;
+      }
+      const core::Pose3& pose = sensor_poses_[j].pose;
+      const Eigen::Vector3d q =
+          pose.rotation * Eigen::Vector3d(p.x_m, p.y_m, p.z_m) + pose.translation_m;
+      if (!q.allFinite() || !std::isfinite(p.intensity)) continue;
+      if (s.count >= s.points.size()) {
+        s.truncated = true;
+        ++counters_.scan_points_dropped;
+        continue;
+      }
+      s.points[s.count++] = {static_cast<float>(q.x()), static_cast<float>(q.y()),
+                             static_cast<float>(q.z()), p.intensity};
+    }
+  } else {
+    while (i < slice.count) i += step;
+  }
+  scan_phase_ = i - slice.count;
+  s.newest_slice = slice.seq;
+  if (!slice.closes_scan) return;
+  scan_open_ = false;
+  if (!scan_collecting_ || s.count == 0) return;
+  io_.scan->publish();
+  ++counters_.published_scans;
+  next_scan_ns_ = rt::monotonic_now_ns() + static_cast<std::int64_t>(io_.scan_period_s * 1e9);
 }
 
 }  // namespace ramp::app

@@ -18,6 +18,7 @@
 #include "app/runtime/map_snapshot.hpp"
 #include "app/runtime/pose_history.hpp"
 #include "app/runtime/slice_pool.hpp"
+#include "app/runtime/view_snapshots.hpp"
 #include "ramp/core/map/rolling_terrain_map.hpp"
 #include "ramp/rt/counter.hpp"
 #include "ramp/rt/latency_histogram.hpp"
@@ -30,6 +31,8 @@ struct MapperCounters {
   rt::Counter updates_without_pose;
   rt::Counter published;
   rt::Counter published_telemetry;
+  rt::Counter published_scans;
+  rt::Counter scan_points_dropped;    // kept by the decimation, beyond dds.scan_max_points
   rt::Counter slices_clock_mismatch;  // outside the pose history: not mapped
   rt::Counter slices_pose_clamped;    // partly outside, within tolerance
   rt::Counter pose_read_contended;
@@ -45,6 +48,9 @@ struct MapperCounters {
               "slices with no odometry yet");
     v.counter("published", published, "maps", "maps handed to the planner");
     v.counter("published_telemetry", published_telemetry, "maps", "maps handed to telemetry");
+    v.counter("published_scans", published_scans, "scans", "decimated scans handed to telemetry");
+    v.counter("scan_points_dropped", scan_points_dropped, "points",
+              "decimated scan points beyond dds.scan_max_points");
     v.counter("slices_clock_mismatch", slices_clock_mismatch, "slices",
               "slices outside the odometry history (clocks disagree), not mapped");
     v.counter("slices_pose_clamped", slices_pose_clamped, "slices",
@@ -105,6 +111,11 @@ struct MapperIo {
   std::atomic<std::int64_t>& clock_mismatch_ns;
   std::atomic<double>& last_scan_stamp_s;
   SliceArrivals* arrivals = nullptr;  // null: no end-to-end timing
+  // rt/ramp/scan: every n-th point of a whole scan, at most once per period.
+  rt::Mailbox<ScanSnapshot>* scan = nullptr;  // null: no scan output
+  double scan_period_s = 0.0;
+  int scan_decimation = 1;
+  std::size_t scan_max_points = 0;
 };
 
 class MapperTask {
@@ -135,6 +146,9 @@ class MapperTask {
   // the slice is outside the history (clock mismatch).
   [[nodiscard]] int sensor_poses_for(const SliceBuffer& slice) noexcept;
   void publish_telemetry(std::int64_t now_ns) noexcept;
+  // The slice's decimated points into the scan slot, in the odom frame; the
+  // slice that closes a scan publishes it. `poses`: sensor_poses_ in use.
+  void collect_scan(const SliceBuffer& slice, int poses) noexcept;
 
   static constexpr std::size_t kMaxPoses = 128;  // odometry samples over one slice
 
@@ -145,6 +159,10 @@ class MapperTask {
   double tolerance_s_;
   std::int64_t telemetry_period_ns_;
   std::int64_t last_telemetry_ns_ = 0;
+  std::int64_t next_scan_ns_ = 0;
+  std::size_t scan_phase_ = 0;  // index of the next kept point in the next slice
+  bool scan_collecting_ = false;
+  bool scan_open_ = false;  // a scan is being assembled in the slot
   std::array<core::StampedPose, kMaxPoses> sensor_poses_;
   MapperCounters counters_;
   MapUpdateCounters map_counters_;

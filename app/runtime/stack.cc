@@ -66,11 +66,15 @@ Stack::Stack(const Settings& settings, const StackOptions& options)
                                         options_.loop_recording);
   const double telemetry_period_s =
       options_.telemetry && settings_.dds.map_rate_hz > 0.0 ? 1.0 / settings_.dds.map_rate_hz : 0.0;
+  const bool scan_on = options_.telemetry && settings_.dds.scan_rate_hz > 0.0;
   mapper_ = std::make_unique<MapperTask>(
       settings_, pool_,
       MapperIo{inputs_.poses, inputs_.static_pose, inputs_.map,
                options_.telemetry ? &inputs_.map_telemetry : nullptr, telemetry_period_s,
-               inputs_.clock_mismatch_ns, inputs_.last_scan_stamp_s, &inputs_.arrivals});
+               inputs_.clock_mismatch_ns, inputs_.last_scan_stamp_s, &inputs_.arrivals,
+               scan_on ? &inputs_.scan : nullptr, scan_on ? 1.0 / settings_.dds.scan_rate_hz : 0.0,
+               settings_.dds.scan_decimation,
+               static_cast<std::size_t>(settings_.dds.scan_max_points)});
   planner_ = std::make_unique<core::Planner>(settings_.planner, settings_.vehicle, settings_.risk);
   // The arena's workers take their priority and CPU set as they join it
   // (the planner's first plan; planner.threads is the arena size).
@@ -84,7 +88,8 @@ Stack::Stack(const Settings& settings, const StackOptions& options)
   // The reconnecting driver: no peer at start-up is "waiting for the drives"
   // (link recovery with back-off), never an exception.
   if (options_.use_can) wheels_ = hal::make_wheel_driver(settings_.can);
-  control_ = std::make_unique<ControlTask>(settings_, inputs_, *planner_, wheels_.get());
+  control_ = std::make_unique<ControlTask>(settings_, inputs_, *planner_, wheels_.get(),
+                                           options_.telemetry);
   const auto period_ns = static_cast<std::int64_t>(1e9 / settings_.planner.rate_hz);
   control_thread_ = std::make_unique<rt::CyclicThread>(
       rt::ThreadAttrs{.name = "ramp-plan",

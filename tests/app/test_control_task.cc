@@ -315,6 +315,46 @@ TEST_F(ControlTaskTest, TelemetrySnapshotCarriesThePlanAndAllocatesNothing) {
       snap.plan_steps, outside_plan_ns / 1e3 / kCycles, kCycles);
 }
 
+// dds.rollouts_*: the control cycle copies a decimated set of the sampled
+// rollouts into its mailbox slot at the configured rate, without allocating.
+TEST_F(ControlTaskTest, RolloutsHandOffStartsAtTheRobotAndAllocatesNothing) {
+  settings_.dds.rollouts_rate_hz = 20.0;
+  settings_.dds.rollouts_count = 8;
+  settings_.dds.rollouts_step_stride = 10;
+  task_ = std::make_unique<ControlTask>(settings_, inputs_, *planner_, &wheels_, true);
+  const std::int64_t t0 = park_with_goal();
+  publish_pose(2.0, 1.0, 0.3);  // the static pose is the newest sample
+  cycle(t0);                    // warm-up: the first plan
+  ASSERT_TRUE(inputs_.rollouts.try_take());
+  constexpr int kCycles = 5;
+#if RAMP_COUNTS_ALLOCATIONS
+  const rt::AllocationScope scope;
+#endif
+  for (int i = 1; i <= kCycles; ++i) cycle(t0 + i * 50'000'000);  // one period apart
+#if RAMP_COUNTS_ALLOCATIONS
+  EXPECT_EQ(scope.count(), 0u);
+#endif
+  EXPECT_EQ(inputs_.rollouts.published(), static_cast<std::uint64_t>(kCycles + 1));
+  ASSERT_TRUE(inputs_.rollouts.try_take());
+  const RolloutSnapshot& r = inputs_.rollouts.front();
+  const int per = planner_->steps() / 10 + 1;
+  EXPECT_EQ(r.cycle, static_cast<std::uint64_t>(kCycles + 1));
+  ASSERT_EQ(r.points_per_rollout, per);
+  ASSERT_EQ(r.count, 8u * static_cast<std::size_t>(per));
+  std::uint32_t last_k = 0;
+  for (std::size_t j = 0; j < 8; ++j) {
+    const core::RolloutPoint* q = r.points.data() + j * static_cast<std::size_t>(per);
+    EXPECT_NEAR(q[0].x_m, 2.0f, 1e-5f);
+    EXPECT_NEAR(q[0].y_m, 1.0f, 1e-5f);
+    if (j > 0) EXPECT_GT(q[0].rollout, last_k);  // distinct samples, in order
+    last_k = q[0].rollout;
+    for (int i = 0; i < per; ++i) {
+      EXPECT_EQ(q[i].rollout, q[0].rollout);
+      EXPECT_TRUE(std::isfinite(q[i].x_m) && std::isfinite(q[i].y_m));
+    }
+  }
+}
+
 TEST(ControlledStop, RampsToZeroAtTheDecelerationLimit) {
   WheelSpeeds w{2.0, -1.0};
   w = controlled_stop_step(w, 2.0, 0.05);

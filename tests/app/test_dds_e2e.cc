@@ -3,7 +3,8 @@
 // publishes odometry (stamped in the LiDAR's clock, as a simulator would) and
 // a goal, and must receive the map, the plan, the wheel commands, the status
 // and the diagnostics, and see its inputs acted on (the status shows the goal
-// and the published pose). CYCLONEDDS_URI (set by ctest) keeps it on lo.
+// and the published pose). The optional scan and rollout clouds are switched
+// on and checked too. CYCLONEDDS_URI (set by ctest) keeps it on lo.
 #include <fcntl.h>
 #include <gtest/gtest.h>
 #include <signal.h>
@@ -16,6 +17,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <ctime>
 #include <fstream>
 #include <sstream>
@@ -29,6 +31,7 @@
 #include "geometry_msgs.h"
 #include "nav_msgs.h"
 #include "ramp_msgs.h"
+#include "sensor_msgs.h"
 #include "shared_data.hpp"
 
 extern char** environ;
@@ -66,6 +69,80 @@ void print_latency(const char* what, std::vector<std::int64_t> v) {
               v.size(), v[v.size() / 2] * 1e-6, v.back() * 1e-6);
 }
 
+// A PointCloud2 field's byte offset, or -1 when absent or not of `datatype`.
+int field_offset(const sensor_msgs_msg_dds__PointCloud2_& c, const char* name, int datatype) {
+  for (std::uint32_t i = 0; i < c.fields._length; ++i) {
+    const auto& f = c.fields._buffer[i];
+    if (std::string(f.name) == name && f.datatype == datatype && f.count == 1) {
+      return static_cast<int>(f.offset);
+    }
+  }
+  return -1;
+}
+float float_at(const sensor_msgs_msg_dds__PointCloud2_& c, std::uint32_t point, int offset) {
+  float v = 0.0f;
+  std::memcpy(&v, c.data._buffer + point * c.point_step + offset, sizeof v);
+  return v;
+}
+
+// What the scan and rollout clouds showed, checked after the run.
+struct CloudChecks {
+  std::uint32_t scans = 0, scan_max_width = 0;
+  bool scan_layout_ok = true;
+  std::uint32_t rollout_sets = 0;
+  bool rollouts_ok = true;
+  std::string why;  // the first problem seen
+
+  void fail(bool& flag, const std::string& what) {
+    if (flag && why.empty()) why = what;
+    flag = false;
+  }
+  void scan(const sensor_msgs_msg_dds__PointCloud2_& c) {
+    ++scans;
+    scan_max_width = std::max(scan_max_width, c.width);
+    const int x = field_offset(c, "x", 7), y = field_offset(c, "y", 7), z = field_offset(c, "z", 7);
+    if (std::string(c.header.frame_id) != "odom" || c.height != 1 || x < 0 || y < 0 || z < 0 ||
+        c.data._length != c.width * c.point_step || c.width == 0) {
+      fail(scan_layout_ok, "scan layout");
+      return;
+    }
+    for (std::uint32_t i = 0; i < c.width; ++i) {
+      if (!std::isfinite(float_at(c, i, x)) || !std::isfinite(float_at(c, i, y)) ||
+          !std::isfinite(float_at(c, i, z))) {
+        fail(scan_layout_ok, "non-finite scan point");
+      }
+    }
+  }
+  // Rollouts of `per` points each, from the robot's pose (x0, y0).
+  void rollouts(const sensor_msgs_msg_dds__PointCloud2_& c, std::uint32_t count, std::uint32_t per,
+                double x0, double y0) {
+    ++rollout_sets;
+    const int x = field_offset(c, "x", 7), y = field_offset(c, "y", 7);
+    const int cost = field_offset(c, "cost", 7), k = field_offset(c, "rollout_index", 6);
+    if (std::string(c.header.frame_id) != "odom" || x < 0 || y < 0 || cost < 0 || k < 0 ||
+        c.width != count * per || c.data._length != c.width * c.point_step) {
+      fail(rollouts_ok, "rollout layout: width " + std::to_string(c.width));
+      return;
+    }
+    for (std::uint32_t r = 0; r < count; ++r) {
+      const std::uint32_t first = r * per;
+      if (std::abs(float_at(c, first, x) - x0) > 1e-3 ||
+          std::abs(float_at(c, first, y) - y0) > 1e-3) {
+        fail(rollouts_ok, "a rollout does not start at the robot");
+      }
+      std::uint32_t k0 = 0, ki = 0;
+      std::memcpy(&k0, c.data._buffer + first * c.point_step + k, 4);
+      for (std::uint32_t i = first; i < first + per; ++i) {
+        std::memcpy(&ki, c.data._buffer + i * c.point_step + k, 4);
+        if (ki != k0 || !std::isfinite(float_at(c, i, x)) || !std::isfinite(float_at(c, i, y)) ||
+            !std::isfinite(float_at(c, i, cost))) {
+          fail(rollouts_ok, "rollout points mixed or non-finite");
+        }
+      }
+    }
+  }
+};
+
 template <class Msg, class F>
 void take_all(dds_entity_t reader, F&& f) {
   void* samples[8] = {};
@@ -87,6 +164,13 @@ TEST(DdsLoopback, OdometryAndGoalInMapPlanCmdStatusAndDiagnosticsOut) {
   replace(cfg, "  domain_id: 0", "  domain_id: " + std::to_string(domain));
   replace(cfg, "  samples: 8192", "  samples: 1024");      // light: the machine is shared
   replace(cfg, "  slice_deg: 90.0", "  slice_deg: 30.0");  // slices well inside lidar_timeout_s
+  // 1024 samples, 10 s at 20 Hz = 200 steps: 8 rollouts of 200 / 20 + 1 = 11 points.
+  constexpr std::uint32_t kRollouts = 8, kRolloutPoints = 11, kScanDecimation = 10;
+  replace(cfg, "  scan_rate_hz: 0.0", "  scan_rate_hz: 5.0");
+  replace(cfg, "  scan_decimation: 10", "  scan_decimation: " + std::to_string(kScanDecimation));
+  replace(cfg, "  rollouts_rate_hz: 0.0", "  rollouts_rate_hz: 5.0");
+  replace(cfg, "  rollouts_count: 32", "  rollouts_count: " + std::to_string(kRollouts));
+  replace(cfg, "  rollouts_step_stride: 5", "  rollouts_step_stride: 20");
   const std::string dir = ::testing::TempDir();
   const std::string cfg_path = dir + "/ramp_dds_e2e.yaml", log_path = dir + "/ramp_dds_e2e.log";
   std::ofstream(cfg_path) << cfg;
@@ -100,6 +184,10 @@ TEST(DdsLoopback, OdometryAndGoalInMapPlanCmdStatusAndDiagnosticsOut) {
   const auto cmd = make_reader(p, &ramp_msgs_msg_dds__WheelCommand__desc, "ramp/cmd", q);
   const auto diag =
       make_reader(p, &diagnostic_msgs_msg_dds__DiagnosticArray__desc, "diagnostics", q);
+  const auto scan = make_reader(p, &sensor_msgs_msg_dds__PointCloud2__desc, "ramp/scan", latched);
+  const auto rollouts =
+      make_reader(p, &sensor_msgs_msg_dds__PointCloud2__desc, "ramp/rollouts", latched);
+  CloudChecks clouds;
   const auto odom = make_writer(p, &nav_msgs_msg_dds__Odometry__desc, "odom", q);
   const auto goal = make_writer(p, &geometry_msgs_msg_dds__PoseStamped__desc, "goal_pose", q);
 
@@ -150,6 +238,11 @@ TEST(DdsLoopback, OdometryAndGoalInMapPlanCmdStatusAndDiagnosticsOut) {
     take_all<ramp_msgs_msg_dds__WheelCommand_>(cmd.entity, [&](const auto&) { ++cmds; });
     take_all<diagnostic_msgs_msg_dds__DiagnosticArray_>(
         diag.entity, [&](const auto& m) { diag_ok |= m.status._length >= 5; });
+    take_all<sensor_msgs_msg_dds__PointCloud2_>(scan.entity,
+                                                [&](const auto& c) { clouds.scan(c); });
+    take_all<sensor_msgs_msg_dds__PointCloud2_>(rollouts.entity, [&](const auto& c) {
+      clouds.rollouts(c, kRollouts, kRolloutPoints, 0.5, 0.0);
+    });
 
     // Odometry in the LiDAR's clock (what the status says it is at), ~20 Hz.
     if (lidar_stamp_s > 0.0 && tick % 10 == 0) {
@@ -170,7 +263,8 @@ TEST(DdsLoopback, OdometryAndGoalInMapPlanCmdStatusAndDiagnosticsOut) {
       }
     }
     const bool done = goal_seen && map_ok && plan_ok && diag_ok && cmds > 0 && odom_accepted > 0 &&
-                      std::abs(status_x_m - 0.5) < 1e-9;
+                      std::abs(status_x_m - 0.5) < 1e-9 && clouds.scans > 0 &&
+                      clouds.rollout_sets > 0;
     if (done) break;
     exited = waitpid(pid, &child_status, WNOHANG);
     if (exited == pid) break;
@@ -192,6 +286,12 @@ TEST(DdsLoopback, OdometryAndGoalInMapPlanCmdStatusAndDiagnosticsOut) {
   EXPECT_GT(cmds, 0u) << log;
   EXPECT_TRUE(plan_ok) << "no Path\n" << log;
   EXPECT_TRUE(diag_ok) << log;
+  // A VLP-16 turn has at most 16 lasers x 1808 firings x 2 returns.
+  EXPECT_GT(clouds.scans, 0u) << "no scan PointCloud2\n" << log;
+  EXPECT_LE(clouds.scan_max_width, 16u * 1808u * 2u / kScanDecimation + 1u);
+  EXPECT_TRUE(clouds.scan_layout_ok) << clouds.why;
+  EXPECT_GT(clouds.rollout_sets, 0u) << "no rollouts PointCloud2\n" << log;
+  EXPECT_TRUE(clouds.rollouts_ok) << clouds.why;
 }
 
 }  // namespace

@@ -483,4 +483,42 @@ std::int64_t Planner::sample_steps() const noexcept {
 
 tbb::task_arena& Planner::arena() noexcept { return impl_->arena; }
 
+int Planner::rollout_points(int step_stride) const noexcept {
+  return step_stride < 1 ? 0 : impl_->steps / step_stride + 1;
+}
+
+// The kernel's motion model (midpoint heading rule) with exact sin / cos:
+// for viewing, not costing, so the few ulps from its Taylor series do not matter.
+std::size_t Planner::copy_rollouts(std::span<RolloutPoint> out, int count,
+                                   int step_stride) const noexcept {
+  const Impl& m = *impl_;
+  const int per = rollout_points(step_stride);
+  if (per == 0 || count < 1 || m.iteration == 0 || m.trajectory.status == PlanStatus::kBadInput) {
+    return 0;
+  }
+  count =
+      std::min({count, m.samples, static_cast<int>(out.size() / static_cast<std::size_t>(per))});
+  const TrajectoryPoint& p0 = m.trajectory.points[0];
+  const float half_dt = 0.5f * m.dt_s, inv_track = 1.0f / m.track_eff_m;
+  std::size_t n = 0;
+  for (int r = 0; r < count; ++r) {
+    const int k = static_cast<int>(static_cast<std::int64_t>(r) * m.samples / count);
+    double x = p0.x_m, y = p0.y_m, yaw = p0.yaw_rad;
+    const float c = m.cost[static_cast<std::size_t>(k)];
+    out[n++] = {static_cast<float>(x), static_cast<float>(y), c, static_cast<std::uint32_t>(k)};
+    for (int t = 0; t < m.steps; ++t) {
+      const std::size_t i = static_cast<std::size_t>(t) * m.samples + k;
+      const float vl = m.applied_left[i], vr = m.applied_right[i];
+      const double v = 0.5 * (vl + vr), w = (vr - vl) * inv_track;
+      x += v * m.dt_s * std::cos(yaw + w * half_dt);
+      y += v * m.dt_s * std::sin(yaw + w * half_dt);
+      yaw += w * m.dt_s;
+      if ((t + 1) % step_stride == 0) {
+        out[n++] = {static_cast<float>(x), static_cast<float>(y), c, static_cast<std::uint32_t>(k)};
+      }
+    }
+  }
+  return n;
+}
+
 }  // namespace ramp::core

@@ -11,12 +11,20 @@
 
 #include <cstdint>
 #include <memory>
+#include <span>
 
 #include "ramp/core/plan/planner_params.hpp"
 #include "ramp/core/plan/trajectory.hpp"
 #include "ramp/core/terrain_map.hpp"
 
 namespace ramp::core {
+
+// One state of a sampled rollout as exported for viewing (copy_rollouts).
+struct RolloutPoint {
+  float x_m = 0.0f, y_m = 0.0f;  // map frame
+  float cost = 0.0f;             // the rollout's total; +inf when infeasible
+  std::uint32_t rollout = 0;     // sample index k
+};
 
 class Planner {
  public:
@@ -51,6 +59,14 @@ class Planner {
   // total +inf and no violation bits.
   RolloutCost evaluate(const TerrainMap& map, const VehicleState& state, const GoalPoint& goal,
                        const float* v_left_mps, const float* v_right_mps) noexcept;
+
+  // Viewing: `count` of the last iteration's sampled rollouts, evenly spaced
+  // over the samples, each as its states 0, step_stride, 2 step_stride, ...
+  // (rollout_points() of them), re-integrated from the wheel speeds the
+  // kernel applied. Whole rollouts only; returns the points written (0 before
+  // the first plan and after bad input). No allocation: caller's buffer.
+  std::size_t copy_rollouts(std::span<RolloutPoint> out, int count, int step_stride) const noexcept;
+  [[nodiscard]] int rollout_points(int step_stride) const noexcept;
 
   [[nodiscard]] int steps() const noexcept;    // rollout steps N = horizon * rate
   [[nodiscard]] int samples() const noexcept;  // K, rounded up to the lane block
