@@ -118,13 +118,15 @@ void MapperTask::publish_telemetry(std::int64_t now_ns) noexcept {
 }
 
 // Viewing only: each kept point takes the sensor pose nearest its own time
-// (the map interpolates; a scan for the eye does not need to).
+// (the map interpolates; a scan for the eye does not need to). A scan is
+// whole when a slice of the next one (another scan_start_s) arrives, or when
+// a slice says it closes the turn.
 void MapperTask::collect_scan(const SliceBuffer& slice, int poses) noexcept {
   if (io_.scan == nullptr || io_.scan_period_s <= 0.0) return;
+  if (scan_open_ && slice.scan_start_s != io_.scan->back().scan_start_s) close_scan();
   ScanSnapshot& s = io_.scan->back();
   if (!scan_open_) {
-    const std::int64_t now_ns = rt::monotonic_now_ns();
-    scan_collecting_ = now_ns >= next_scan_ns_;
+    scan_collecting_ = rt::monotonic_now_ns() >= next_scan_ns_;
     s.count = 0;
     s.truncated = false;
     s.scan_start_s = slice.scan_start_s;
@@ -164,9 +166,12 @@ void MapperTask::collect_scan(const SliceBuffer& slice, int poses) noexcept {
   }
   scan_phase_ = i - slice.count;
   s.newest_slice = slice.seq;
-  if (!slice.closes_scan) return;
+  if (slice.closes_scan) close_scan();
+}
+
+void MapperTask::close_scan() noexcept {
   scan_open_ = false;
-  if (!scan_collecting_ || s.count == 0) return;
+  if (!scan_collecting_ || io_.scan->back().count == 0) return;
   io_.scan->publish();
   ++counters_.published_scans;
   next_scan_ns_ = rt::monotonic_now_ns() + static_cast<std::int64_t>(io_.scan_period_s * 1e9);

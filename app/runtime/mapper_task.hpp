@@ -146,9 +146,10 @@ class MapperTask {
   // the slice is outside the history (clock mismatch).
   [[nodiscard]] int sensor_poses_for(const SliceBuffer& slice) noexcept;
   void publish_telemetry(std::int64_t now_ns) noexcept;
-  // The slice's decimated points into the scan slot, in the odom frame; the
-  // slice that closes a scan publishes it. `poses`: sensor_poses_ in use.
+  // The slice's decimated points into the scan slot, in the odom frame; a
+  // whole scan is published. `poses`: sensor_poses_ in use.
   void collect_scan(const SliceBuffer& slice, int poses) noexcept;
+  void close_scan() noexcept;  // publishes the open scan when it was collected
 
   static constexpr std::size_t kMaxPoses = 128;  // odometry samples over one slice
 
