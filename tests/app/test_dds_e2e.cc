@@ -277,6 +277,8 @@ TEST(DdsLoopback, OdometryAndGoalInMapPlanCmdStatusAndDiagnosticsOut) {
   // Includes up to one 5 ms poll period of this loop: an upper bound.
   print_latency("status", status_latency);
   print_latency("map", map_latency);
+  std::printf("scan clouds %u (widest %u points), rollout clouds %u\n", clouds.scans,
+              clouds.scan_max_width, clouds.rollout_sets);
   const std::string log = read_file(log_path);
   EXPECT_TRUE(WIFEXITED(child_status) && WEXITSTATUS(child_status) == 0) << log;
   EXPECT_TRUE(map_ok) << "no OccupancyGrid with free cells\n" << log;
