@@ -244,7 +244,8 @@ void ControlTask::on_cycle(const rt::CycleInfo& info) noexcept {
 }
 
 // At dds.rollouts_rate_hz only: re-integrating count x steps states is the
-// control cycle's cost (tens of us at the defaults), into a slot sized at start-up.
+// control cycle's cost (median 0.19 ms CPU at the defaults, bench_dds
+// BM_RolloutsHandOff), into a slot sized at start-up.
 void ControlTask::publish_rollouts(const rt::CycleInfo& info) noexcept {
   if (rollouts_period_ns_ == 0 || info.wake_ns < next_rollouts_ns_) return;
   next_rollouts_ns_ = info.wake_ns + rollouts_period_ns_;

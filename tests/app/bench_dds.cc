@@ -2,6 +2,8 @@
 //   - the control side's hand-off of a status snapshot to the telemetry
 //     thread (fill the triple-buffer slot with a 10 s plan, publish), with its
 //     heap allocations counted;
+//   - the control side's hand-off of the rollouts (Planner::copy_rollouts
+//     into the rt/ramp/rollouts slot at the shipped dds.rollouts_* defaults);
 //   - publish-to-receive latency of rt/ramp/map and rt/ramp/status on
 //     loopback: ramp's own Telemetry::step() (encode + dds_write) in this
 //     process, a Cyclone reader in a forked second process (its own
@@ -94,6 +96,38 @@ void BM_StatusSnapshotHandOff(benchmark::State& state) {
   state.counters["plan_steps"] = static_cast<double>(t.points.size());
 }
 BENCHMARK(BM_StatusSnapshotHandOff);
+
+// What ControlTask::publish_rollouts does at dds.rollouts_rate_hz: the
+// shipped default planner after one plan on a free 40 m map, its sampled
+// rollouts re-integrated into the slot at the default count and stride.
+void BM_RolloutsHandOff(benchmark::State& state) {
+  const Settings s = default_settings();
+  core::Planner planner(s.planner, s.vehicle, s.risk);
+  core::TerrainMap map;
+  map.resize(200, 200);
+  map.origin_x_m = map.origin_y_m = -20.0;
+  map.resolution_m = 0.2;
+  std::fill(map.state.begin(), map.state.end(), core::CellState::kFree);
+  std::fill(map.slope_rad.begin(), map.slope_rad.end(), 0.0f);
+  std::fill(map.ascent_yaw_rad.begin(), map.ascent_yaw_rad.end(), 0.0f);
+  std::fill(map.elevation_m.begin(), map.elevation_m.end(), 0.0f);
+  (void)planner.plan(map, core::VehicleState{}, core::GoalPoint{15.0, 0.0});
+  const int count = s.dds.rollouts_count, stride = s.dds.rollouts_step_stride;
+  const auto n =
+      static_cast<std::size_t>(count) * static_cast<std::size_t>(planner.rollout_points(stride));
+  auto box = std::make_unique<rt::Mailbox<RolloutSnapshot>>();
+  box->init([n](RolloutSnapshot& r) { r.points.resize(n); });
+  const rt::AllocationScope allocations;
+  std::size_t written = 0;
+  for (auto _ : state) {
+    RolloutSnapshot& r = box->back();
+    r.count = written = planner.copy_rollouts(r.points, count, stride);
+    box->publish();
+  }
+  state.counters["allocations"] = static_cast<double>(allocations.count());
+  state.counters["points"] = static_cast<double>(written);
+}
+BENCHMARK(BM_RolloutsHandOff)->Unit(benchmark::kMicrosecond);
 
 // ---- publish-to-receive ----
 
