@@ -17,6 +17,10 @@ constexpr float kTallFloorBand = 0.05f;
 constexpr std::uint8_t kSlopeSupport = 2;
 // Empty cells a slope run may skip between supported cells (classifier cells).
 constexpr int kRiseGap = 1;
+// Largest group of supported cells checked as an island: 4 m^2 on 0.5 m cells,
+// the top of the largest simulated boulder (1.8 m across). Larger groups (the
+// ground around the robot, a far ring's arc) seed the reach envelope.
+constexpr std::size_t kIslandMaxCells = 16;
 
 // Per-point decision, branch-free and vectorised (gathers): the classes of
 // neighbouring returns are close to random for the branch predictor (ground,
@@ -108,12 +112,16 @@ GroundClassifier::GroundClassifier(const GroundClassifierParams& params, double 
   inv_cell_m_ = 1.0f / cell_m_;
   slope_tan_ = static_cast<float>(std::tan(params.max_ground_slope_deg * kPi / 180.0));
   flat_tan_ = static_cast<float>(std::tan(params.flat_slope_deg * kPi / 180.0));
+  island_tan_ = static_cast<float>(std::tan(params.island_slope_deg * kPi / 180.0));
   const auto cells = static_cast<std::size_t>(side_) * static_cast<std::size_t>(side_);
   stats_.assign(cells, CellStats{kInf, kInf, -kInf});
   ref_.assign(cells, kInf);
   envelope_.assign(cells, kInf);
   gentle_.assign(cells, kInf);
   support_.assign(cells, 0);
+  island_.assign(cells, 0);
+  seen_.assign(cells, 0);
+  reach_.assign(cells, kInf);
   allowance_.assign(cells, -1.0f);
   lift_.assign(cells, 0.0f);
   point_cell_.assign(max_points, -1);
@@ -235,6 +243,8 @@ void GroundClassifier::classify(const float* x_m, const float* y_m, const float*
     }
   }
 
+  drop_islands(step);
+
   const float band_lo = static_cast<float>(params_.obstacle_min_height_m);
   // Supported cells and their tolerance: a step plus the terrain's rise across a cell.
   auto supported = [&](int k) { return support_[static_cast<std::size_t>(k)] != 0; };
@@ -347,6 +357,71 @@ void GroundClassifier::classify(const float* x_m, const float* y_m, const float*
   const float band_hi = static_cast<float>(params_.obstacle_max_height_m);
   decide_points(point_cell_.data(), n, z_m, allowance_.data(), ref_.data(), envelope_.data(),
                 lift_.data(), step, band_lo, band_hi, cls, height_m);
+}
+
+// Groups of supported cells (a gap of up to kRiseGap empty cells joins them, as
+// on a slope seen by a 16-beam LiDAR). A small group is an island: its support
+// came from the gentle cone across unseen space, which at 15 deg lets a rock top
+// 1 m up count as ground 3.7 m past the last ground seen. It keeps its support
+// only if its lowest cell is within a step of the envelope from the large groups
+// at island_slope_deg; otherwise it is left unsupported (unknown, or an obstacle
+// by its height above the steep envelope).
+std::size_t GroundClassifier::group_from(int start) noexcept {
+  std::size_t head = 0, tail = 0;
+  island_[tail++] = start;
+  seen_[static_cast<std::size_t>(start)] = 1;
+  constexpr int reach = kRiseGap + 1;
+  while (head < tail) {
+    const int k = island_[head++];
+    const int r = k / side_, c = k % side_;
+    for (int rr = std::max(0, r - reach); rr <= std::min(side_ - 1, r + reach); ++rr) {
+      for (int cc = std::max(0, c - reach); cc <= std::min(side_ - 1, c + reach); ++cc) {
+        const auto j = static_cast<std::size_t>(rr * side_ + cc);
+        if (seen_[j] || support_[j] == 0) continue;
+        seen_[j] = 1;
+        island_[tail++] = static_cast<std::int32_t>(j);
+      }
+    }
+  }
+  return tail;
+}
+
+void GroundClassifier::drop_islands(float step) noexcept {
+  const auto cells = static_cast<int>(support_.size());
+  // Pass 1: the large groups seed the reach envelope.
+  std::fill(seen_.begin(), seen_.end(), std::uint8_t{0});
+  std::fill(reach_.begin(), reach_.end(), kInf);
+  bool any_island = false;
+  for (int k = 0; k < cells; ++k) {
+    if (seen_[static_cast<std::size_t>(k)] || support_[static_cast<std::size_t>(k)] == 0) continue;
+    const std::size_t n = group_from(k);
+    if (n <= kIslandMaxCells) {
+      any_island = true;
+      continue;
+    }
+    for (std::size_t i = 0; i < n; ++i) {
+      const auto j = static_cast<std::size_t>(island_[i]);
+      reach_[j] = ref_[j];
+    }
+  }
+  if (!any_island) return;
+  const float i1 = island_tan_ * cell_m_;
+  // The same passes as the two envelopes, on one grid (the second is the same one).
+  lower_envelopes(reach_.data(), reach_.data(), side_, i1, i1 * 1.41421356f, i1, i1 * 1.41421356f);
+  // Pass 2: each island against the reach envelope.
+  std::fill(seen_.begin(), seen_.end(), std::uint8_t{0});
+  for (int k = 0; k < cells; ++k) {
+    if (seen_[static_cast<std::size_t>(k)] || support_[static_cast<std::size_t>(k)] == 0) continue;
+    const std::size_t n = group_from(k);
+    if (n > kIslandMaxCells) continue;
+    float excess = kInf;  // lowest height of the island above the reach envelope
+    for (std::size_t i = 0; i < n; ++i) {
+      const auto j = static_cast<std::size_t>(island_[i]);
+      excess = std::min(excess, ref_[j] - reach_[j]);
+    }
+    if (excess <= step) continue;  // no large group: reach is +inf, excess -inf
+    for (std::size_t i = 0; i < n; ++i) support_[static_cast<std::size_t>(island_[i])] = 0;
+  }
 }
 
 }  // namespace ramp::core

@@ -291,17 +291,48 @@ TEST(MapScenes, SixteenBeamSeesARockPastTheCrestOnceOverIt) {
   EXPECT_EQ(map.state_at(crest + 3.1, 0.1), CellState::kOccupied);
 }
 
-// The simulator's boulders: a sphere of radius 0.7 m, its centre 0.35 m above
-// the ground, approximated by 0.1 m layers of boxes; seen by the VLP-16 from
+// A simulator boulder (sphere of radius 0.7 m, centre 0.35 m above the ground, in
+// 0.1 m layers of boxes) standing at (x, 0) on ground of height z0.
+void add_sphere_rock(test::Scene& s, double x, double z0) {
+  const double r = 0.7, cz = 0.35;
+  for (double z = 0.0; z < cz + r; z += 0.1) {
+    const double zm = std::fabs(z + 0.05 - cz);
+    const double w = std::sqrt(std::max(0.0, r * r - zm * zm));
+    s.boxes.push_back({x - w, x + w, -w, w, z0 + z - 0.01, z0 + z + 0.1});
+  }
+}
+
+// Issue 12: climbing to the crest, the first the VLP-16 sees of a boulder 3.7 m past
+// it is its top, with the plateau around it out of sight. Its top rises less than
+// the gentle cone allows from the crest, so it was ground: known free cells in the
+// middle of unknown space, which the planner headed for. No ground support around it:
+// not known free, however the scans go.
+TEST(MapScenes, SixteenBeamRockTopSeenOverTheCrestIsNotKnownFree) {
+  RollingTerrainMap map(hill_map_params());
+  auto scene = vlp16_hill(0.0);
+  const double crest = kHillCrest_m, rock_x = crest + 3.7;
+  add_sphere_rock(scene, rock_x, 6.0);
+  for (int i = 0; i <= 20; ++i) {  // from 4 m below the crest to 1 m past it
+    const double x = crest - 4.0 + 0.25 * i;
+    scan_into(map, scene, on_ground(scene, x), 0.05 * i, vlp16());
+    // Cells 0.3 m from the rock's centre and closer: the ground around its base,
+    // once seen, inflates 0.4 m into its 0.6 m footprint.
+    for (double u = -0.3; u <= 0.3; u += 0.1) {
+      for (double v = -0.3; v <= 0.3; v += 0.1) {
+        if (std::hypot(u, v) > 0.3) continue;
+        ASSERT_NE(map.state_at(rock_x + u, v), CellState::kFree)
+            << "rock cell " << u << "," << v << " from its centre, the robot at x = " << x;
+      }
+    }
+  }
+}
+
+// A simulator boulder (add_sphere_rock) seen by the VLP-16 from
 // 8 m down to 3 m. Its flank rises like a slope: the slope's rise must not hide it.
 TEST(MapScenes, SixteenBeamSeesASphereRockOnFlatGround) {
   test::Scene s;
-  const double r = 0.7, cz = 0.35, cx = 10.0;
-  for (double z = 0.0; z < cz + r; z += 0.1) {
-    const double zm = std::max(std::fabs(z + 0.05 - cz), 0.0);
-    const double w = std::sqrt(std::max(0.0, r * r - zm * zm));
-    s.boxes.push_back({cx - w, cx + w, -w, w, z - 0.01, z + 0.1});
-  }
+  const double cx = 10.0;
+  add_sphere_rock(s, cx, 0.0);
   RollingTerrainMap map(hill_map_params());
   for (int i = 0; i <= 10; ++i)
     scan_into(map, s, pose_xyz(2.0 + 0.5 * i, 0, 0.85), 0.1 * i, vlp16());

@@ -13,6 +13,11 @@
 //    a ramp). Car roofs, truck tops and wall tops are flat and far above the
 //    gentle cone; object flanks have nothing supported above them. This is what
 //    the paper's "sharp increase in height" rule and a plain per-cell jump miss.
+//    A small group of supported cells with only unseen space around it (a rock
+//    top seen over a crest, the plateau behind it out of sight) keeps its support
+//    only if it lies within a step of the ground seen around it plus
+//    island_slope_deg across the unseen gap: ground with no ground support
+//    around it is not known free (the paper's ground point inflation).
 // 3. A point is ground if it is within max_step_height_m plus the cell's rise
 //    on a slope above its supported cell's reference (only 5 cm when the cell
 //    also holds something tall: the base of a wall is not ground); otherwise it
@@ -45,12 +50,17 @@ class GroundClassifier {
                 float centre_x_m, float centre_y_m, PointClass* cls, float* height_m) noexcept;
 
  private:
+  // Marks and collects (in island_) the group of supported cells around start; its size.
+  std::size_t group_from(int start) noexcept;
+  void drop_islands(float step) noexcept;
+
   GroundClassifierParams params_;
   int side_;
   float cell_m_;
   float inv_cell_m_;
   float slope_tan_;
   float flat_tan_;
+  float island_tan_;
   struct CellStats {
     float low1, low2;  // two lowest returns
     float high;        // highest return
@@ -60,8 +70,11 @@ class GroundClassifier {
   std::vector<float> envelope_;   // lower envelope at max_ground_slope_deg
   std::vector<float> gentle_;     // lower envelope at flat_slope_deg
   std::vector<std::uint8_t> support_;
-  std::vector<float> allowance_;  // ground tolerance above ref; < 0: unsupported
-  std::vector<float> lift_;       // terrain rise across the cell: not obstacle height
+  std::vector<std::int32_t> island_;  // cells of one group of supported cells (BFS queue)
+  std::vector<std::uint8_t> seen_;    // cell already in a group
+  std::vector<float> reach_;          // lower envelope from the large groups, island_slope_deg
+  std::vector<float> allowance_;      // ground tolerance above ref; < 0: unsupported
+  std::vector<float> lift_;           // terrain rise across the cell: not obstacle height
   std::vector<std::int32_t> point_cell_;
 };
 

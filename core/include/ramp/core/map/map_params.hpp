@@ -18,6 +18,7 @@ struct GroundClassifierParams {
   double obstacle_max_height_m = 2.0;   // above this (overhangs, branches) it does not matter
   double cell_size_m = 0.5;             // classifier grid (coarser than the map: sparse scans)
   double flat_slope_deg = 15.0;         // steeper only where the cell is on a genuine slope
+  double island_slope_deg = 5.0;  // ground rise assumed across unseen space to a ground island
 
   template <class V>
   void visit(V& v) {
@@ -34,6 +35,10 @@ struct GroundClassifierParams {
     v.value("flat_slope_deg", flat_slope_deg, 1.0, 60.0, "deg",
             "ground rising faster than this from visible ground needs slope neighbours above "
             "and below (an object top has none)");
+    v.value("island_slope_deg", island_slope_deg, 0.0, 45.0, "deg",
+            "a small patch of ground surrounded by unseen space is ground only within a step "
+            "of the ground seen around it plus this slope across the gap (a rock top seen over "
+            "a crest is not)");
   }
 };
 
