@@ -120,6 +120,7 @@ GroundClassifier::GroundClassifier(const GroundClassifierParams& params, double 
   gentle_.assign(cells, kInf);
   support_.assign(cells, 0);
   island_.assign(cells, 0);
+  groups_.assign(cells, {0, 0});
   seen_.assign(cells, 0);
   reach_.assign(cells, kInf);
   allowance_.assign(cells, -1.0f);
@@ -366,8 +367,8 @@ void GroundClassifier::classify(const float* x_m, const float* y_m, const float*
 // only if its lowest cell is within a step of the envelope from the large groups
 // at island_slope_deg; otherwise it is left unsupported (unknown, or an obstacle
 // by its height above the steep envelope).
-std::size_t GroundClassifier::group_from(int start) noexcept {
-  std::size_t head = 0, tail = 0;
+std::size_t GroundClassifier::group_from(int start, std::size_t tail) noexcept {
+  std::size_t head = tail;
   island_[tail++] = start;
   seen_[static_cast<std::size_t>(start)] = 1;
   constexpr int reach = kRiseGap + 1;
@@ -388,39 +389,39 @@ std::size_t GroundClassifier::group_from(int start) noexcept {
 
 void GroundClassifier::drop_islands(float step) noexcept {
   const auto cells = static_cast<int>(support_.size());
-  // Pass 1: the large groups seed the reach envelope.
+  // The groups, one after another in island_; the small ones' ranges in groups_.
+  // The large groups seed the reach envelope.
   std::fill(seen_.begin(), seen_.end(), std::uint8_t{0});
   std::fill(reach_.begin(), reach_.end(), kInf);
-  bool any_island = false;
+  std::size_t tail = 0, n_small = 0;
   for (int k = 0; k < cells; ++k) {
     if (seen_[static_cast<std::size_t>(k)] || support_[static_cast<std::size_t>(k)] == 0) continue;
-    const std::size_t n = group_from(k);
-    if (n <= kIslandMaxCells) {
-      any_island = true;
+    const std::size_t begin = tail;
+    tail = group_from(k, begin);
+    if (tail - begin <= kIslandMaxCells) {
+      groups_[n_small++] = {static_cast<std::int32_t>(begin), static_cast<std::int32_t>(tail)};
       continue;
     }
-    for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t i = begin; i < tail; ++i) {
       const auto j = static_cast<std::size_t>(island_[i]);
       reach_[j] = ref_[j];
     }
   }
-  if (!any_island) return;
+  if (n_small == 0) return;
   const float i1 = island_tan_ * cell_m_;
   // The same passes as the two envelopes, on one grid (the second is the same one).
   lower_envelopes(reach_.data(), reach_.data(), side_, i1, i1 * 1.41421356f, i1, i1 * 1.41421356f);
-  // Pass 2: each island against the reach envelope.
-  std::fill(seen_.begin(), seen_.end(), std::uint8_t{0});
-  for (int k = 0; k < cells; ++k) {
-    if (seen_[static_cast<std::size_t>(k)] || support_[static_cast<std::size_t>(k)] == 0) continue;
-    const std::size_t n = group_from(k);
-    if (n > kIslandMaxCells) continue;
+  // Each island against the reach envelope.
+  for (std::size_t g = 0; g < n_small; ++g) {
+    const auto begin = static_cast<std::size_t>(groups_[g].first);
+    const auto end = static_cast<std::size_t>(groups_[g].second);
     float excess = kInf;  // lowest height of the island above the reach envelope
-    for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t i = begin; i < end; ++i) {
       const auto j = static_cast<std::size_t>(island_[i]);
       excess = std::min(excess, ref_[j] - reach_[j]);
     }
     if (excess <= step) continue;  // no large group: reach is +inf, excess -inf
-    for (std::size_t i = 0; i < n; ++i) support_[static_cast<std::size_t>(island_[i])] = 0;
+    for (std::size_t i = begin; i < end; ++i) support_[static_cast<std::size_t>(island_[i])] = 0;
   }
 }
 

@@ -30,6 +30,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include "ramp/core/map/map_params.hpp"
@@ -50,8 +51,9 @@ class GroundClassifier {
                 float centre_x_m, float centre_y_m, PointClass* cls, float* height_m) noexcept;
 
  private:
-  // Marks and collects (in island_) the group of supported cells around start; its size.
-  std::size_t group_from(int start) noexcept;
+  // Marks and appends to island_ from `tail` the group of supported cells around
+  // start (breadth first); the new tail.
+  std::size_t group_from(int start, std::size_t tail) noexcept;
   void drop_islands(float step) noexcept;
 
   GroundClassifierParams params_;
@@ -70,11 +72,12 @@ class GroundClassifier {
   std::vector<float> envelope_;   // lower envelope at max_ground_slope_deg
   std::vector<float> gentle_;     // lower envelope at flat_slope_deg
   std::vector<std::uint8_t> support_;
-  std::vector<std::int32_t> island_;  // cells of one group of supported cells (BFS queue)
-  std::vector<std::uint8_t> seen_;    // cell already in a group
-  std::vector<float> reach_;          // lower envelope from the large groups, island_slope_deg
-  std::vector<float> allowance_;      // ground tolerance above ref; < 0: unsupported
-  std::vector<float> lift_;           // terrain rise across the cell: not obstacle height
+  std::vector<std::int32_t> island_;  // the groups of supported cells, one after another
+  std::vector<std::pair<std::int32_t, std::int32_t>> groups_;  // small groups' [begin, end)
+  std::vector<std::uint8_t> seen_;                             // cell already in a group
+  std::vector<float> reach_;      // lower envelope from the large groups, island_slope_deg
+  std::vector<float> allowance_;  // ground tolerance above ref; < 0: unsupported
+  std::vector<float> lift_;       // terrain rise across the cell: not obstacle height
   std::vector<std::int32_t> point_cell_;
 };
 
