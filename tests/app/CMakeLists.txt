@@ -94,16 +94,25 @@ set_tests_properties(interop_foxglove_ros2 PROPERTIES LABELS "unit;e2e" TIMEOUT 
 add_executable(fake_drives fake_drives.cc)
 target_link_libraries(fake_drives PRIVATE ramp_app ramp_options)
 set_target_properties(fake_drives PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
-add_test(NAME cli_kill_standstill
-         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_kill_standstill.sh $<TARGET_FILE:ramp>
-                 $<TARGET_FILE:fake_drives> ${PROJECT_SOURCE_DIR} ${RAMP_SHARED_DIR})
-set_tests_properties(cli_kill_standstill PROPERTIES LABELS "unit;e2e" TIMEOUT 90
-                     SKIP_RETURN_CODE 77)
+# Whole-binary real-time runs: the robot must drive for a few seconds of a
+# replay. Under the sanitizers a plan takes ~0.6 s (measured, ASan -O1), so
+# the robot never drives and the checks mean nothing: native build only,
+# as the HIL tests.
+if(NOT RAMP_SANITIZE)
+  add_test(NAME cli_kill_standstill
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_kill_standstill.sh $<TARGET_FILE:ramp>
+                   $<TARGET_FILE:fake_drives> ${PROJECT_SOURCE_DIR} ${RAMP_SHARED_DIR})
+  set_tests_properties(cli_kill_standstill PROPERTIES LABELS "unit;e2e" TIMEOUT 90
+                       SKIP_RETURN_CODE 77)
+endif()
 # scripts/bench e2e / soak: the whole stack on a looped capture (not a test).
 add_executable(bench_e2e bench_e2e.cc)
 target_link_libraries(bench_e2e PRIVATE ramp_app ramp_options)
 set_target_properties(bench_e2e PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
-add_test(NAME cli_exit_codes
-         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_exit_codes.sh $<TARGET_FILE:ramp>
-                 $<TARGET_FILE:fake_drives> ${PROJECT_SOURCE_DIR} ${RAMP_SHARED_DIR})
-set_tests_properties(cli_exit_codes PROPERTIES LABELS "unit;e2e" TIMEOUT 120 SKIP_RETURN_CODE 77)
+# Native build only, as cli_kill_standstill above.
+if(NOT RAMP_SANITIZE)
+  add_test(NAME cli_exit_codes
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_exit_codes.sh $<TARGET_FILE:ramp>
+                   $<TARGET_FILE:fake_drives> ${PROJECT_SOURCE_DIR} ${RAMP_SHARED_DIR})
+  set_tests_properties(cli_exit_codes PROPERTIES LABELS "unit;e2e" TIMEOUT 120 SKIP_RETURN_CODE 77)
+endif()
