@@ -19,6 +19,7 @@ map:
     obstacle_max_height_m: 2.0
     cell_size_m: 0.5  # [m] cell of the classifier's ground-height grid
     flat_slope_deg: 15  # [deg] ground rising faster than this from visible ground needs slope neighbours above and below (an object top has none)
+    island_slope_deg: 5  # [deg] a small ground patch with unseen space around it is ground only within a step of the ground seen around it plus this slope across the gap (a rock top seen over a crest is not)
   normal_min_cells: 6  # supported cells needed within normal_radius_m for a normal (else NaN)
   min_range_m: 1  # [m] returns closer to the sensor than this are dropped (self-hits)
   max_points: 262144  # most points one update takes (buffers are sized for it at start)
