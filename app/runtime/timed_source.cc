@@ -16,6 +16,15 @@ void add(hal::PcapCounters& a, const hal::PcapCounters& b) noexcept {
   a.length_mismatch += b.length_mismatch;
 }
 
+void add(hal::SourceCounters& a, const hal::SourceCounters& b) noexcept {
+  a.datagrams += b.datagrams;
+  a.batches += b.batches;
+  a.truncated += b.truncated;
+  a.errors += b.errors;
+  a.kernel_drops += b.kernel_drops;
+  a.idle_polls += b.idle_polls;
+}
+
 }  // namespace
 
 TimedSource::TimedSource(std::unique_ptr<hal::PacketSource> inner, Reopen reopen)
@@ -33,13 +42,7 @@ hal::PacketSource::Status TimedSource::next(hal::Datagram& out) noexcept {
       again.reset();
     }
     if (again) {
-      const hal::SourceCounters c = inner_->counters();
-      earlier_.datagrams += c.datagrams;
-      earlier_.batches += c.batches;
-      earlier_.truncated += c.truncated;
-      earlier_.errors += c.errors;
-      earlier_.kernel_drops += c.kernel_drops;
-      earlier_.idle_polls += c.idle_polls;
+      add(earlier_, inner_->counters());
       if (const auto* p = dynamic_cast<const hal::PcapSource*>(inner_.get())) {
         add(earlier_pcap_, p->pcap_counters());
       }
@@ -73,12 +76,7 @@ hal::PcapCounters TimedSource::pcap_counters() const noexcept {
 
 hal::SourceCounters TimedSource::counters() const noexcept {
   hal::SourceCounters c = inner_->counters();
-  c.datagrams += earlier_.datagrams;
-  c.batches += earlier_.batches;
-  c.truncated += earlier_.truncated;
-  c.errors += earlier_.errors;
-  c.kernel_drops += earlier_.kernel_drops;
-  c.idle_polls += earlier_.idle_polls;
+  add(c, earlier_);
   return c;
 }
 
