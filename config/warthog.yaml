@@ -170,6 +170,8 @@ watchdog:
   lidar_timeout_s: 0.5
   goal_timeout_s: 0.0  # [s] drop a goal not reached this long after it arrived (0: never)
   stop_decel_mps2: 2.0  # [m/s^2] controlled stop: stale input, CAN or drive fault, no feasible plan
+  odom_jump_m: 0.5  # [m] pose farther than the wheel speeds allow + this: odometry jump, controlled stop (0: off)
+  odom_jump_resume_s: 0.5  # [s] odometry consistent this long after a jump: map cleared, drive on (0: never)
   on_bench: false  # true only with the wheels off the ground: allows --static-pose with CAN
 
 runtime:

@@ -84,6 +84,8 @@ struct WatchdogParams {
   double lidar_timeout_s = 0.5;
   double goal_timeout_s = 0.0;  // 0: goals do not expire
   double stop_decel_mps2 = 2.0;
+  double odom_jump_m = 0.5;         // 0: no jump check
+  double odom_jump_resume_s = 0.5;  // 0: a jump holds the robot until restart
   bool on_bench = false;
 
   template <class V>
@@ -95,6 +97,12 @@ struct WatchdogParams {
     v.value("stop_decel_mps2", stop_decel_mps2, 0.1, 20.0, "m/s^2",
             "deceleration of the controlled stop (stale input, CAN or drive fault, no feasible "
             "plan)");
+    v.value("odom_jump_m", odom_jump_m, 0.0, 10.0, "m",
+            "a pose this much farther from the previous one than the wheel speeds allow is an "
+            "odometry jump: controlled stop (0: no check)");
+    v.value("odom_jump_resume_s", odom_jump_resume_s, 0.0, 60.0, "s",
+            "after a jump, odometry consistent this long clears the map and drives on (0: stay "
+            "stopped until restart)");
     v.value("on_bench", on_bench, false, true, "",
             "the robot is on a bench, wheels off the ground: allows --static-pose with CAN");
   }

@@ -36,7 +36,7 @@ struct StageCollector {
 bool stale_input(DriveState s) noexcept {
   return s == DriveState::kNoPose || s == DriveState::kNoLidar || s == DriveState::kCanDown ||
          s == DriveState::kBadInput || s == DriveState::kClockMismatch ||
-         s == DriveState::kDriveFault;
+         s == DriveState::kDriveFault || s == DriveState::kOdomJump;
 }
 
 std::string num(double v) {
@@ -159,8 +159,10 @@ void StatusReport::build_diagnostics(const Stack& stack, const TelemetryCounters
       s == DriveState::kNoLidar ? "stale" : "ok");
   add("mapper", s == DriveState::kClockMismatch ? kError : kOk,
       s == DriveState::kClockMismatch ? "slices outside the odometry history" : "ok");
-  add("odom", s == DriveState::kNoPose ? kError : kOk,
-      s == DriveState::kNoPose ? "stale or missing" : "ok");
+  add("odom", s == DriveState::kNoPose || s == DriveState::kOdomJump ? kError : kOk,
+      s == DriveState::kNoPose     ? "stale or missing"
+      : s == DriveState::kOdomJump ? "jumped: farther than the wheels allow"
+                                   : "ok");
   const GoalVerdict gv = stack.input_counters().last_goal_verdict.load();
   add("goal", gv == GoalVerdict::kAccepted ? kOk : kWarn,
       gv == GoalVerdict::kAccepted ? (snap.goal_active ? "active" : "none")

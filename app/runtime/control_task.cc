@@ -45,7 +45,11 @@ ControlTask::ControlTask(const Settings& settings, ControlInputs& inputs, core::
       rollouts_step_stride_(settings.dds.rollouts_step_stride),
       inputs_(inputs),
       planner_(planner),
-      wheels_(wheels) {
+      wheels_(wheels),
+      odom_jump_({.margin_m = settings.watchdog.odom_jump_m,
+                  .resume_s = settings.watchdog.odom_jump_resume_s,
+                  .max_speed_mps = settings.vehicle.max_wheel_speed_mps,
+                  .max_accel_mps2 = settings.vehicle.max_wheel_accel_mps2}) {
   if (rollouts_period_ns_ == 0) return;
   const auto n = static_cast<std::size_t>(rollouts_count_) *
                  static_cast<std::size_t>(planner.rollout_points(rollouts_step_stride_));
@@ -74,6 +78,7 @@ DriveState ControlTask::check_inputs(std::int64_t now_ns) noexcept {
     planner_.reset();  // a new goal: the old warm start points elsewhere
   }
   if (inputs_.map.try_take()) have_map_ = true;
+  const bool jumped = odom_jumped();
 
   const auto stale = [now_ns](std::int64_t t_ns, double timeout_s) {
     return t_ns == 0 || static_cast<double>(now_ns - t_ns) > timeout_s * 1e9;
@@ -89,6 +94,7 @@ DriveState ControlTask::check_inputs(std::int64_t now_ns) noexcept {
                       stale(pose_.received_ns, watchdog_.pose_timeout_s))) {
     return DriveState::kNoPose;
   }
+  if (jumped) return DriveState::kOdomJump;
   if (stale(inputs_.last_scan_ns.load(std::memory_order_acquire), watchdog_.lidar_timeout_s)) {
     return DriveState::kNoLidar;
   }
@@ -105,6 +111,26 @@ DriveState ControlTask::check_inputs(std::int64_t now_ns) noexcept {
     return DriveState::kGoalReached;
   }
   return DriveState::kDriving;
+}
+
+bool ControlTask::odom_jumped() noexcept {
+  // A parked robot's one pose cannot jump.
+  if (!have_pose_ || inputs_.static_pose.load(std::memory_order_acquire)) return false;
+  double speed_mps = std::max(std::abs(last_cmd_.left_mps), std::abs(last_cmd_.right_mps));
+  if (fb_.velocity_fresh()) {
+    speed_mps = std::max({speed_mps, std::abs(fb_.left_mps()), std::abs(fb_.right_mps())});
+  }
+  if (odom_jump_.offer(pose_, speed_mps) == PoseStep::kJump) ++status_.odom_jumps;
+  if (odom_jump_.holding()) return true;
+  if (odom_jump_.releases() > map_clears_asked_) {
+    // Consistent again: the old map and warm start are in the frame before
+    // the jump. Drive on once the mapper shows a map built after its clear.
+    map_clears_asked_ = odom_jump_.releases();
+    inputs_.map_clears.store(map_clears_asked_, std::memory_order_release);
+    planner_.reset();
+    ++status_.odom_jump_resumes;
+  }
+  return map_clears_asked_ > 0 && (!have_map_ || inputs_.map.front().clears < map_clears_asked_);
 }
 
 // The drives as read() left them: only operational drives are driven.

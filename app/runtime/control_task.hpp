@@ -13,6 +13,7 @@
 #include "app/runtime/control_snapshot.hpp"
 #include "app/runtime/controlled_stop.hpp"
 #include "app/runtime/map_snapshot.hpp"
+#include "app/runtime/odom_jump.hpp"
 #include "app/runtime/pose_history.hpp"
 #include "app/runtime/stop_reason.hpp"
 #include "app/runtime/view_snapshots.hpp"
@@ -55,6 +56,9 @@ struct ControlInputs {
   // A parked robot / bench: the one pose never goes stale. Cleared by the
   // odometry input when real odometry arrives.
   std::atomic<bool> static_pose{false};
+  // Control cycle -> mapper: map clears asked for (after an odometry jump);
+  // the mapper answers with MapSnapshot::clears.
+  std::atomic<std::uint64_t> map_clears{0};
 };
 
 // What the drives reported last (control thread writes, anyone reads): enough
@@ -91,6 +95,10 @@ struct ControlStatus {
   rt::Counter can_down_cycles;  // link down or drives not up: held stopped
   rt::Counter e2e_slices;       // slices whose latency to the wheels was measured
   rt::Counter e2e_unmatched;    // slices reached the wheels but their arrival was overwritten
+
+  // odom_jump.hpp: jumps seen, and holds released (map cleared, driving on).
+  rt::Counter odom_jumps;
+  rt::Counter odom_jump_resumes;
   std::atomic<double> left_mps{0.0};
   std::atomic<double> right_mps{0.0};
   std::atomic<int> feasible_samples{0};
@@ -127,6 +135,10 @@ struct ControlStatus {
     v.counter("e2e_slices", e2e_slices, "slices", "slices timed from packet to wheels");
     v.counter("e2e_unmatched", e2e_unmatched, "slices",
               "slices that reached the wheels without a recorded arrival");
+    v.counter("odom_jumps", odom_jumps, "samples",
+              "odometry jumps: farther than the wheel speeds allow + watchdog.odom_jump_m");
+    v.counter("odom_jump_resumes", odom_jump_resumes, "holds",
+              "odometry consistent again after a jump: map cleared, driving on");
   }
   template <class V>
   void visit_timings(V& v) const {
@@ -152,6 +164,9 @@ class ControlTask final : public rt::CyclicTask {
  private:
   [[nodiscard]] DriveState check_inputs(std::int64_t now_ns) noexcept;
   [[nodiscard]] DriveState check_wheels() noexcept;
+  // The newest pose against the previous one (odom_jump.hpp); true while the
+  // robot must stand for a jump (held, or waiting for the cleared map).
+  [[nodiscard]] bool odom_jumped() noexcept;
   [[nodiscard]] WheelSpeeds plan(DriveState& state) noexcept;
   void command_wheels(WheelSpeeds& cmd, bool planned) noexcept;
   void time_end_to_end(std::int64_t written_ns) noexcept;
@@ -181,6 +196,8 @@ class ControlTask final : public rt::CyclicTask {
   bool have_map_ = false;
   bool sent_ = false;
   OdomSample pose_;  // the newest sample taken from the history
+  OdomJumpMonitor odom_jump_;
+  std::uint64_t map_clears_asked_ = 0;
 };
 
 }  // namespace ramp::app

@@ -15,6 +15,7 @@ namespace ramp::app {
 
 struct MapSnapshot : core::TerrainMap {
   std::uint64_t newest_slice = 0;  // LidarInput slice number of the newest slice mapped (0: none)
+  std::uint64_t clears = 0;        // ControlInputs::map_clears the map had applied
 };
 
 // When each recent slice's last packet arrived, by slice number: written by

@@ -38,6 +38,25 @@ void MapperTask::run(const std::atomic<bool>& stop) noexcept {
   }
 }
 
+// A clear is answered (MapSnapshot::clears) once a whole turn after it is in
+// the map, as at start-up the robot never plans on a part of a turn: the
+// third turn (scan_start_s) seen after the clear has begun, so the second
+// one is complete.
+void MapperTask::apply_clear(const SliceBuffer& slice) noexcept {
+  if (io_.map_clears == nullptr) return;
+  const std::uint64_t asked = io_.map_clears->load(std::memory_order_acquire);
+  if (asked != clears_) {
+    map_.clear();
+    clears_ = asked;
+    turns_since_clear_ = 0;
+    clear_turn_s_ = NAN;  // the first slice after the clear starts a turn
+    ++counters_.map_clears;
+  }
+  if (clears_answered_ == clears_ || slice.scan_start_s == clear_turn_s_) return;
+  clear_turn_s_ = slice.scan_start_s;
+  if (++turns_since_clear_ >= 3) clears_answered_ = clears_;
+}
+
 int MapperTask::sensor_poses_for(const SliceBuffer& slice) noexcept {
   std::size_t n = 0;
   std::span<core::StampedPose> out(sensor_poses_);
@@ -69,6 +88,7 @@ int MapperTask::sensor_poses_for(const SliceBuffer& slice) noexcept {
 }
 
 void MapperTask::process(const SliceBuffer& slice) noexcept {
+  apply_clear(slice);
   io_.last_scan_stamp_s.store(slice.scan_start_s, std::memory_order_relaxed);
   const int n = sensor_poses_for(slice);
   if (n < 0) {
@@ -90,6 +110,7 @@ void MapperTask::process(const SliceBuffer& slice) noexcept {
   MapSnapshot& out = io_.map_out.back();
   if (map_.export_to(out)) {
     out.newest_slice = slice.seq;
+    out.clears = clears_answered_;
     std::uint64_t free_cells = 0, occupied = 0;
     for (const auto s : out.state) {
       free_cells += s == core::CellState::kFree;

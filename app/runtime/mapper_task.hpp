@@ -36,6 +36,7 @@ struct MapperCounters {
   rt::Counter slices_clock_mismatch;  // outside the pose history: not mapped
   rt::Counter slices_pose_clamped;    // partly outside, within tolerance
   rt::Counter pose_read_contended;
+  rt::Counter map_clears;  // after odometry jumps
   rt::Counter free_cells;  // of the last published map (gauge)
   rt::Counter occupied_cells;
   std::atomic<std::int64_t> last_update_ns{-1};
@@ -57,6 +58,7 @@ struct MapperCounters {
               "slices partly past the newest odometry (held pose)");
     v.counter("pose_read_contended", pose_read_contended, "reads",
               "pose history lapped the mapper");
+    v.counter("map_clears", map_clears, "clears", "map cleared after an odometry jump");
     v.counter("free_cells", free_cells, "cells", "known free, last map");
     v.counter("occupied_cells", occupied_cells, "cells", "occupied, last map");
   }
@@ -116,6 +118,10 @@ struct MapperIo {
   double scan_period_s = 0.0;
   int scan_decimation = 1;
   std::size_t scan_max_points = 0;
+  // ControlInputs::map_clears: the map is cleared before the next slice when
+  // it grows (an odometry jump). Null: never cleared, and a control cycle
+  // that asked waits for ever (stands): wire it wherever jumps can happen.
+  const std::atomic<std::uint64_t>* map_clears = nullptr;
 };
 
 class MapperTask {
@@ -146,6 +152,8 @@ class MapperTask {
   // the slice is outside the history (clock mismatch).
   [[nodiscard]] int sensor_poses_for(const SliceBuffer& slice) noexcept;
   void publish_telemetry(std::int64_t now_ns) noexcept;
+  // Clears the map when the control cycle asked (an odometry jump).
+  void apply_clear(const SliceBuffer& slice) noexcept;
   // The slice's decimated points into the scan slot, in the odom frame; a
   // whole scan is published. `poses`: sensor_poses_ in use.
   void collect_scan(const SliceBuffer& slice, int poses) noexcept;
@@ -164,6 +172,11 @@ class MapperTask {
   std::size_t scan_phase_ = 0;  // index of the next kept point in the next slice
   bool scan_collecting_ = false;
   bool scan_open_ = false;  // a scan is being assembled in the slot
+
+  std::uint64_t clears_ = 0;           // map_clears applied
+  std::uint64_t clears_answered_ = 0;  // applied and a whole turn mapped since
+  int turns_since_clear_ = 0;
+  double clear_turn_s_ = 0.0;  // scan_start_s of the turn last counted
   std::array<core::StampedPose, kMaxPoses> sensor_poses_;
   MapperCounters counters_;
   MapUpdateCounters map_counters_;

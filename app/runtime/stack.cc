@@ -74,7 +74,7 @@ Stack::Stack(const Settings& settings, const StackOptions& options)
                inputs_.clock_mismatch_ns, inputs_.last_scan_stamp_s, &inputs_.arrivals,
                scan_on ? &inputs_.scan : nullptr, scan_on ? 1.0 / settings_.dds.scan_rate_hz : 0.0,
                settings_.dds.scan_decimation,
-               static_cast<std::size_t>(settings_.dds.scan_max_points)});
+               static_cast<std::size_t>(settings_.dds.scan_max_points), &inputs_.map_clears});
   planner_ = std::make_unique<core::Planner>(settings_.planner, settings_.vehicle, settings_.risk);
   // The arena's workers take their priority and CPU set as they join it
   // (the planner's first plan; planner.threads is the arena size).

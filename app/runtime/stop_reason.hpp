@@ -20,6 +20,7 @@ enum class DriveState : std::uint8_t {
   kDriveFault,     // a drive reports a fault (or lost its heartbeat): status names it
   kCanStarting,    // the drives are not up yet (no peer, bring-up): waiting
   kGoalExpired,    // the goal was older than watchdog.goal_timeout_s
+  kOdomJump,       // the pose moved farther than the wheels could (odom_jump.hpp)
 };
 
 constexpr const char* drive_state_name(DriveState s) noexcept {
@@ -52,6 +53,8 @@ constexpr const char* drive_state_name(DriveState s) noexcept {
       return "stopped: waiting for the drives";
     case DriveState::kGoalExpired:
       return "stopped: goal expired";
+    case DriveState::kOdomJump:
+      return "stopping: odometry jump";
   }
   return "?";
 }

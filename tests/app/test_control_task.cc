@@ -154,6 +154,56 @@ TEST_F(ControlTaskTest, StaleOdometryBringsAControlledStop) {
   EXPECT_STREQ(drive_state_name(state()), "stopping: odometry stale");
 }
 
+// watchdog.odom_jump_m: a pose 1 m from the previous one of a robot that
+// barely moves is a jump: controlled stop, "odometry jump", counted. After
+// watchdog.odom_jump_resume_s of consistent odometry the map is asked to be
+// cleared, and the robot drives on only on a map built after that clear.
+TEST_F(ControlTaskTest, OdometryJumpStopsThenDrivesOnAClearedMap) {
+  const auto now = [this] {
+    const std::int64_t t = rt::monotonic_now_ns();
+    inputs_.last_scan_ns = t;
+    return t;
+  };
+  publish_pose(0, 0, 0);
+  publish_goal(15, 0);
+  publish_map();
+  cycle(now());
+  ASSERT_EQ(state(), DriveState::kDriving);
+#if RAMP_COUNTS_ALLOCATIONS
+  const rt::AllocationScope scope;
+#endif
+  const double before = std::abs(wheels_.last_left) + std::abs(wheels_.last_right);
+  publish_pose(0, 1.0, 0);
+  cycle(now());
+  EXPECT_EQ(state(), DriveState::kOdomJump);
+  EXPECT_STREQ(drive_state_name(state()), "stopping: odometry jump");
+  EXPECT_EQ(task_->status().odom_jumps.load(), 1u);
+  EXPECT_LE(std::abs(wheels_.last_left) + std::abs(wheels_.last_right), before + 1e-12);
+  // 0.05 s a sample: the hold lasts until 0.5 s of them (10) are consistent.
+  for (int i = 1; i < 10; ++i) {
+    publish_pose(0, 1.0, 0);
+    cycle(now());
+    ASSERT_EQ(state(), DriveState::kOdomJump) << i;
+  }
+  EXPECT_EQ(inputs_.map_clears.load(), 0u);
+  publish_pose(0, 1.0, 0);
+  cycle(now());
+  EXPECT_EQ(inputs_.map_clears.load(), 1u) << "released: the mapper is asked to clear";
+  EXPECT_EQ(task_->status().odom_jump_resumes.load(), 1u);
+  EXPECT_EQ(state(), DriveState::kOdomJump) << "the map from before the jump is not used";
+  publish_map();  // a map the mapper made before it saw the request
+  cycle(now());
+  EXPECT_EQ(state(), DriveState::kOdomJump);
+  inputs_.map.back().clears = 1;  // the mapper's answer: built after the clear
+  publish_map();
+  cycle(now());
+  EXPECT_EQ(state(), DriveState::kDriving);
+  EXPECT_EQ(task_->status().odom_jumps.load(), 1u);
+#if RAMP_COUNTS_ALLOCATIONS
+  EXPECT_EQ(scope.count(), 0u);
+#endif
+}
+
 TEST_F(ControlTaskTest, NonFinitePoseIsRejectedAndCounted) {
   publish_goal(15, 0);
   publish_map();

@@ -79,6 +79,10 @@ void RollingTerrainMap::clear_slot(std::size_t s) noexcept {
   mean_w_[s] = mean_dx_m_[s] = mean_dy_m_[s] = mean_z_m_[s] = 0.0f;
 }
 
+void RollingTerrainMap::clear() noexcept {
+  for (std::size_t s = 0; s < window_.cell_count(); ++s) clear_slot(s);
+}
+
 void RollingTerrainMap::recentre(double x_m, double y_m) noexcept {
   const int side = window_.side();
   const int col0 = window_.col_of(x_m) - side / 2;
@@ -93,7 +97,7 @@ void RollingTerrainMap::recentre(double x_m, double y_m) noexcept {
   const int dc = col0 - old_col0;
   const int dr = row0 - old_row0;
   if (std::abs(dc) >= side || std::abs(dr) >= side) {
-    for (std::size_t s = 0; s < window_.cell_count(); ++s) clear_slot(s);
+    clear();
     return;
   }
   // Only the slots of cells that enter are reused: clear them (nothing moves).

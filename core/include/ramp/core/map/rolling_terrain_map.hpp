@@ -70,6 +70,9 @@ class RollingTerrainMap {
   // unknown. update() calls it; exposed for tests and for callers that move
   // the map without a scan.
   void recentre(double x_m, double y_m) noexcept;
+  // Every cell unknown again, memory included (the window stays where it is):
+  // for a caller whose pose frame jumped, so what the map holds is misplaced.
+  void clear() noexcept;
 
   [[nodiscard]] const MapCounters& counters() const noexcept { return counters_; }
   [[nodiscard]] const MapParams& params() const noexcept { return params_; }

@@ -1,0 +1,214 @@
+// The odometry jump check (app/runtime/odom_jump.hpp): what the speed allows
+// between two samples, jumps held until the stream is consistent again, and
+// bad samples (NaN, out of order) that must neither count nor move the
+// reference.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "app/runtime/control_task.hpp"
+#include "app/runtime/mapper_task.hpp"
+#include "app/runtime/odom_jump.hpp"
+#include "app/runtime/pose_provider.hpp"
+
+namespace ramp::app {
+namespace {
+
+OdomJumpParams params() {
+  return {.margin_m = 0.3, .resume_s = 0.5, .max_speed_mps = 5.0, .max_accel_mps2 = 3.0};
+}
+
+OdomSample sample(double t_s, double x_m, double y_m, double vx_mps = 0.0) {
+  OdomSample s;
+  s.stamp_s = t_s;
+  s.pose = planar_pose(x_m, y_m, 0.0);
+  s.vx_mps = vx_mps;
+  return s;
+}
+
+TEST(OdomJump, AllowanceIsSpeedTimesIntervalWithTheGainInAGapPlusTheMargin) {
+  const OdomJumpParams p = params();
+  // 2.5 m/s over 20 ms: 0.05 m, + 0.5 * 3 * 0.02^2 = 0.0006 m, + 0.3 m.
+  EXPECT_NEAR(odom_jump_allowance_m(0.02, 2.5, p), 0.05 + 0.0006 + 0.3, 1e-12);
+  // A 2 s gap from standstill: accelerating at 3 m/s^2 covers 0.5 * 3 * 4 =
+  // 6 m, under the top speed's 5 * 2 = 10 m.
+  EXPECT_NEAR(odom_jump_allowance_m(2.0, 0.0, p), 6.0 + 0.3, 1e-12);
+  // A longer gap is capped by the top speed.
+  EXPECT_NEAR(odom_jump_allowance_m(10.0, 0.0, p), 50.0 + 0.3, 1e-12);
+  // A faster claimed speed than the wheels can do counts as the top speed.
+  EXPECT_NEAR(odom_jump_allowance_m(0.1, 40.0, p), 0.5 + 0.3, 1e-12);
+}
+
+TEST(OdomJump, SteadyDrivingAtSpeedIsConsistent) {
+  OdomJumpMonitor m(params());
+  EXPECT_EQ(m.offer(sample(0.0, 0.0, 0.0, 2.5), 2.5), PoseStep::kFirst);
+  for (int i = 1; i <= 500; ++i) {
+    const double t = 0.02 * i;
+    ASSERT_EQ(m.offer(sample(t, 2.5 * t, 0.0, 2.5), 2.5), PoseStep::kConsistent) << t;
+  }
+  EXPECT_EQ(m.jumps(), 0u);
+  EXPECT_FALSE(m.holding());
+}
+
+TEST(OdomJump, OneMetreSidewaysIsAJumpHeldUntilConsistentForResumeSeconds) {
+  OdomJumpMonitor m(params());
+  (void)m.offer(sample(0.0, 0.0, 0.0, 2.5), 2.5);
+  ASSERT_EQ(m.offer(sample(0.02, 0.05, 0.0, 2.5), 2.5), PoseStep::kConsistent);
+  EXPECT_EQ(m.offer(sample(0.04, 0.10, 1.0, 2.5), 2.5), PoseStep::kJump);
+  EXPECT_EQ(m.jumps(), 1u);
+  EXPECT_TRUE(m.holding());
+  // 1.0012 m moved, 0.05 + 0.0006 + 0.3 allowed.
+  EXPECT_NEAR(m.last_excess_m(), std::hypot(0.05, 1.0) - 0.3506, 1e-9);
+  // The new frame is the reference: standing still in it is consistent, and
+  // after resume_s of it the hold is released once.
+  double t = 0.04;
+  for (int i = 0; i < 24; ++i) {
+    t += 0.02;
+    ASSERT_EQ(m.offer(sample(t, 0.10, 1.0), 0.0), PoseStep::kConsistent);
+    ASSERT_TRUE(m.holding()) << "released after " << t - 0.04 << " s";
+  }
+  t += 0.02;  // 0.5 s after the jump's sample
+  EXPECT_EQ(m.offer(sample(t, 0.10, 1.0), 0.0), PoseStep::kConsistent);
+  EXPECT_FALSE(m.holding());
+  EXPECT_EQ(m.releases(), 1u);
+}
+
+TEST(OdomJump, AJumpDuringTheHoldRestartsIt) {
+  OdomJumpMonitor m(params());
+  (void)m.offer(sample(0.0, 0.0, 0.0), 0.0);
+  ASSERT_EQ(m.offer(sample(0.1, 1.0, 0.0), 0.0), PoseStep::kJump);
+  ASSERT_EQ(m.offer(sample(0.4, 1.0, 0.0), 0.0), PoseStep::kConsistent);
+  ASSERT_EQ(m.offer(sample(0.5, 0.0, 0.0), 0.0), PoseStep::kJump);  // and back
+  EXPECT_EQ(m.offer(sample(0.7, 0.0, 0.0), 0.0), PoseStep::kConsistent);
+  EXPECT_TRUE(m.holding()) << "0.5 s after the first jump, 0.2 s after the second";
+  EXPECT_EQ(m.offer(sample(1.0, 0.0, 0.0), 0.0), PoseStep::kConsistent);
+  EXPECT_FALSE(m.holding());
+  EXPECT_EQ(m.jumps(), 2u);
+  EXPECT_EQ(m.releases(), 1u);
+}
+
+TEST(OdomJump, NonFinitePosesAreIgnoredAndKeepTheReference) {
+  OdomJumpMonitor m(params());
+  EXPECT_EQ(m.offer(sample(NAN, 0.0, 0.0), 0.0), PoseStep::kNonFinite) << "no NaN reference";
+  EXPECT_EQ(m.offer(sample(0.0, 0.0, 0.0), 0.0), PoseStep::kFirst);
+  EXPECT_EQ(m.offer(sample(0.02, NAN, 0.0), 0.0), PoseStep::kNonFinite);
+  EXPECT_EQ(m.offer(sample(0.04, 0.0, INFINITY), 0.0), PoseStep::kNonFinite);
+  EXPECT_EQ(m.offer(sample(0.06, 0.0, 0.0, NAN), 0.0), PoseStep::kNonFinite);
+  EXPECT_EQ(m.offer(sample(0.08, 0.0, 0.0), NAN), PoseStep::kNonFinite);
+  // Compared with the last good sample, not with a NaN one.
+  EXPECT_EQ(m.offer(sample(0.10, 0.01, 0.0), 0.0), PoseStep::kConsistent);
+  EXPECT_EQ(m.offer(sample(0.12, 1.5, 0.0), 0.0), PoseStep::kJump);
+  EXPECT_EQ(m.jumps(), 1u);
+}
+
+TEST(OdomJump, OutOfOrderAndRepeatedStampsNeitherCountNorMoveTheReference) {
+  OdomJumpMonitor m(params());
+  (void)m.offer(sample(1.0, 0.0, 0.0), 0.0);
+  // The control cycle reads the newest sample every cycle: odometry slower
+  // than the cycle gives the same sample again.
+  EXPECT_EQ(m.offer(sample(1.0, 0.0, 0.0), 0.0), PoseStep::kNotNewer);
+  // Older, and 5 m away: not compared (its interval would be negative).
+  EXPECT_EQ(m.offer(sample(0.9, 5.0, 0.0), 0.0), PoseStep::kNotNewer);
+  EXPECT_EQ(m.jumps(), 0u);
+  EXPECT_EQ(m.offer(sample(1.02, 0.01, 0.0), 0.0), PoseStep::kConsistent);
+}
+
+TEST(OdomJump, ZeroMarginTurnsTheCheckOffAndZeroResumeHoldsForEver) {
+  OdomJumpParams off = params();
+  off.margin_m = 0.0;
+  OdomJumpMonitor none(off);
+  (void)none.offer(sample(0.0, 0.0, 0.0), 0.0);
+  EXPECT_EQ(none.offer(sample(0.02, 10.0, 0.0), 0.0), PoseStep::kConsistent);
+  EXPECT_EQ(none.jumps(), 0u);
+
+  OdomJumpParams latch = params();
+  latch.resume_s = 0.0;
+  OdomJumpMonitor m(latch);
+  (void)m.offer(sample(0.0, 0.0, 0.0), 0.0);
+  ASSERT_EQ(m.offer(sample(0.02, 1.0, 0.0), 0.0), PoseStep::kJump);
+  for (int i = 2; i < 1000; ++i) (void)m.offer(sample(0.02 * i, 1.0, 0.0), 0.0);
+  EXPECT_TRUE(m.holding());
+  EXPECT_EQ(m.releases(), 0u);
+}
+
+TEST(OdomJump, TheFasterOfTheGivenSpeedAndTheTwistsCounts) {
+  // A replay has no wheels: the estimator's own twist allows the motion.
+  OdomJumpMonitor m(params());
+  (void)m.offer(sample(0.0, 0.0, 0.0, 4.0), 0.0);
+  EXPECT_EQ(m.offer(sample(0.1, 0.4, 0.0, 4.0), 0.0), PoseStep::kConsistent);
+  // 0.4 m in 0.1 s from standstill with a standing twist: 0.015 + 0.3 allowed.
+  OdomJumpMonitor still(params());
+  (void)still.offer(sample(0.0, 0.0, 0.0), 0.0);
+  EXPECT_EQ(still.offer(sample(0.1, 0.4, 0.0), 0.0), PoseStep::kJump);
+  // On a slope the distance is 3D: 0.3 m up in 20 ms at 2 m/s is a jump.
+  OdomJumpMonitor slope(params());
+  OdomSample a = sample(0.0, 0.0, 0.0, 2.0), b = sample(0.02, 0.04, 0.0, 2.0);
+  b.pose.translation_m.z() = 0.4;
+  (void)slope.offer(a, 2.0);
+  EXPECT_EQ(slope.offer(b, 2.0), PoseStep::kJump);
+}
+
+// The mapper's side: a clear asked for (ControlInputs::map_clears) empties
+// the map before the next slice, and MapSnapshot::clears answers it only
+// once a whole turn after the clear is in the map.
+TEST(OdomJumpMapClear, TheMapIsClearedAndAnsweredAfterAWholeTurn) {
+  Settings s = default_settings();
+  s.map.size_m = 20.0;
+  ControlInputs inputs;
+  for (int i = 0; i <= 100; ++i) {
+    OdomSample o;
+    o.stamp_s = 0.01 * i;
+    ASSERT_EQ(inputs.poses.push(o), PushStatus::kOk);
+  }
+  SlicePool pool(2, 64);
+  MapperIo io{inputs.poses,
+              inputs.static_pose,
+              inputs.map,
+              nullptr,
+              0.0,
+              inputs.clock_mismatch_ns,
+              inputs.last_scan_stamp_s};
+  io.map_clears = &inputs.map_clears;
+  MapperTask mapper(s, pool, io);
+  SliceBuffer b;
+  // A ring of ground points around the sensor, 3 m out.
+  for (int k = 0; k < 64; ++k) {
+    const double a = 2.0 * std::numbers::pi * k / 64.0;
+    b.points.push_back({static_cast<float>(3.0 * std::cos(a)),
+                        static_cast<float>(3.0 * std::sin(a)), -0.5f, 1.0f, 0.0f, 0, 0, 0});
+  }
+  b.count = b.points.size();
+  const auto known_cells = [&] {
+    EXPECT_TRUE(inputs.map.try_take());
+    const MapSnapshot& m = inputs.map.front();
+    return std::count_if(m.state.begin(), m.state.end(),
+                         [](core::CellState c) { return c != core::CellState::kUnknown; });
+  };
+  b.scan_start_s = 0.1;
+  mapper.process(b);
+  const auto before = known_cells();
+  ASSERT_GT(before, 0);
+  EXPECT_EQ(inputs.map.front().clears, 0u);
+
+  inputs.map_clears = 1;
+  b.count = 0;  // an empty slice of the same turn: the map is empty after it
+  mapper.process(b);
+  EXPECT_EQ(known_cells(), 0);
+  EXPECT_EQ(mapper.counters().map_clears.load(), 1u);
+  EXPECT_EQ(inputs.map.front().clears, 0u) << "nothing of a whole turn in it yet";
+  b.count = b.points.size();
+  b.scan_start_s = 0.2;  // the next turn: the first one whole after the clear
+  mapper.process(b);
+  EXPECT_EQ(inputs.map.front().clears, 0u);
+  (void)inputs.map.try_take();
+  b.scan_start_s = 0.3;  // the turn from 0.2 s is complete
+  mapper.process(b);
+  EXPECT_GT(known_cells(), 0);
+  EXPECT_EQ(inputs.map.front().clears, 1u);
+  EXPECT_EQ(mapper.counters().map_clears.load(), 1u);
+}
+
+}  // namespace
+}  // namespace ramp::app
