@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """Animation of one HIL trial (ramp-sim hil --frames): per frame, top-down, the
 scenario's rocks (from trace.csv), the map as the robot saw it (rt/ramp/map),
-its plan (rt/ramp/plan), the robot's path so far and its pose. Drawn with
+a sample of its rollouts (rt/ramp/rollouts: grey, red where infeasible), its
+plan (rt/ramp/plan), the robot's path so far and its pose. Drawn with
 matplotlib.animation's Pillow writer (Debian python3-matplotlib, python3-pil).
 Usage: animate.py DIR   (DIR holds trace.csv and frames/) -> DIR/run.gif"""
 import csv
@@ -28,7 +29,16 @@ def read_frames(d):
     with open(os.path.join(d, "frames", "plans.csv")) as f:
         for r in csv.DictReader(f):
             plans.setdefault(int(r["frame"]), []).append((float(r["x_m"]), float(r["y_m"])))
-    return frames, plans
+    rollouts = {}  # frame -> rollout -> ([x], [y], cost)
+    path = os.path.join(d, "frames", "rollouts.csv")
+    if os.path.exists(path):  # recordings from before rollouts were recorded have none
+        with open(path) as f:
+            for r in csv.DictReader(f):
+                one = rollouts.setdefault(int(r["frame"]), {}).setdefault(
+                    int(r["rollout"]), ([], [], float(r["cost"])))
+                one[0].append(float(r["x_m"]))
+                one[1].append(float(r["y_m"]))
+    return frames, plans, rollouts
 
 
 def map_layer(d, fr):
@@ -54,7 +64,7 @@ def bounds(pts, frames, obstacles):
 
 def animate(d):
     pts, obstacles, outcome = figures.read_trace(os.path.join(d, "trace.csv"))
-    frames, plans = read_frames(d)
+    frames, plans, rollouts = read_frames(d)
     if not frames:
         raise SystemExit("animate: %s/frames/frames.csv has no frames" % d)
     x0, x1, y0, y1 = bounds(pts, frames, obstacles)
@@ -72,6 +82,9 @@ def animate(d):
         done = [p for p in pts if p[4] <= t]
         if done:
             ax.plot([p[0] for p in done], [p[1] for p in done], "k-", lw=1.5, zorder=3, label="path")
+        for xs, ys, cost in rollouts.get(int(fr["frame"]), {}).values():
+            ax.plot(xs, ys, "-", lw=0.6, zorder=4, alpha=0.6,
+                    color=(0.85, 0.3, 0.3) if cost < 0 else (0.35, 0.35, 0.35))
         plan = plans.get(int(fr["frame"]), [])
         if plan:
             ax.plot([p[0] for p in plan], [p[1] for p in plan], "b-", lw=2, zorder=6, label="plan")
@@ -84,7 +97,8 @@ def animate(d):
         ax.set_xlabel("x [m] (up the hill)")
         ax.set_ylabel("y [m]")
         last = i == len(frames) - 1
-        ax.set_title("t = %.1f s%s   map: green free, red occupied; blue plan; grey circles rocks"
+        ax.set_title("t = %.1f s%s   map: green free, red occupied; rollouts grey (red: "
+                     "infeasible); blue plan; grey circles rocks"
                      % (t, ("   " + outcome) if last and outcome else ""), fontsize=9)
 
     anim = animation.FuncAnimation(fig, draw, frames=len(frames), interval=1000 // FPS)

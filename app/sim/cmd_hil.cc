@@ -146,8 +146,13 @@ int run_hil_command(const std::vector<std::string>& args) {
   const app::Settings robot = load_robot(o, s);
   const std::string label = o.pipelines.empty() ? "ramp" : o.pipelines.front();
   const double scale = o.alpha_scale > 0 ? o.alpha_scale : default_alpha_scale(robot);
-  const app::Settings settings =
+  app::Settings settings =
       hil_settings(pipeline_settings(robot, label, scale), s, o.seed, h.out_dir);
+  // The animation draws the robot's rollouts: it publishes them (off by
+  // default) at the frame rate, 2 Hz.
+  if (!h.frames_dir.empty() && settings.dds.rollouts_rate_hz == 0.0) {
+    settings.dds.rollouts_rate_hz = 2.0;
+  }
 
   const HilResult hil = run_hil(s, settings, o.seed, label, repo_root(), h);
   std::printf("HIL %s\n%s", trial_line(hil.trial).c_str(), hil_report(hil).c_str());

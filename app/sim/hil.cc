@@ -135,6 +135,7 @@ HilResult run_hil(const Scenario& scenario, const app::Settings& hil, std::uint6
   if (record) frames = std::make_unique<HilFrameRecorder>(opt.frames_dir, kFramePeriod_s);
   RobotMap robot_map;
   RobotPlan robot_plan;
+  RobotRollouts robot_rollouts;
   ProgressLine progress(opt.progress);
 
   // The robot gets these settings as a file, as on the robot; reading it
@@ -176,6 +177,7 @@ HilResult run_hil(const Scenario& scenario, const app::Settings& hil, std::uint6
   late_ms.reserve(
       static_cast<std::size_t>((scenario.outcome.time_limit_s + opt.ready_timeout_s) / dt) + 16);
   bool odometry_stopped = false, end_trial = false;
+  Eigen::Vector3d odometry_offset_m = Eigen::Vector3d::Zero();
   double start_s = -1.0, next_goal_s = 0.0, next_trace_s = 0.0, start_wall_s = 0.0;
   VehicleState st = vehicle->state();
   TimedPose prev = sensor_pose(st.t_s, st.position_m, st.rotation, scenario.lidar);
@@ -199,11 +201,15 @@ HilResult run_hil(const Scenario& scenario, const app::Settings& hil, std::uint6
     // the lateness behind the LiDAR: "lidar and odometry clocks disagree").
     const double sensor_now_s = clock_s(CLOCK_REALTIME);
     odometry.deliver(st.t_s, [&](const app::OdomSample& o) {
-      if (!odometry_stopped) dds.publish_odometry(o, sensor_now_s - (st.t_s - o.stamp_s));
+      if (odometry_stopped) return;
+      app::OdomSample published = o;
+      published.pose.translation_m += odometry_offset_m;
+      dds.publish_odometry(published, sensor_now_s - (st.t_s - o.stamp_s));
     });
     if (record && k % kStatusPollSteps == 0) {
       (void)dds.take_map(robot_map);
       (void)dds.take_plan(robot_plan);
+      (void)dds.take_rollouts(robot_rollouts);
     }
     if (k % kStatusPollSteps == 0 && dds.take_status(robot)) {
       if (out.robot_states.empty() || out.robot_states.back().second != robot.state) {
@@ -238,10 +244,11 @@ HilResult run_hil(const Scenario& scenario, const app::Settings& hil, std::uint6
       result.trace.push_back(
           {trial_state.t_s, st.position_m.x(), st.position_m.y(), st.velocity_mps.norm(), false});
     }
-    if (frames) (void)frames->offer(trial_state.t_s, st, robot_map, robot_plan);
+    if (frames) (void)frames->offer(trial_state.t_s, st, robot_map, robot_plan, robot_rollouts);
     progress.offer(trial_state.t_s, st, robot);
     if (opt.drill) {
-      HilStep step{trial_state.t_s, st, ramp, wire, drives, odometry_stopped, end_trial};
+      HilStep step{trial_state.t_s,  late_ms.back(),    st,       ramp, wire, drives,
+                   odometry_stopped, odometry_offset_m, end_trial};
       opt.drill(step);
     }
     if (o != Outcome::kRunning || end_trial) break;

@@ -13,6 +13,7 @@
 // the trial result are SIL's.
 #pragma once
 
+#include <Eigen/Core>
 #include <cstdint>
 #include <functional>
 #include <string>
@@ -33,13 +34,15 @@ struct VehicleState;
 
 // What a fault drill sees and may break, once per physics step of the trial.
 struct HilStep {
-  double t_s;                 // trial time
-  const VehicleState& state;  // the physics
-  ChildProcess& ramp;         // e.g. send(SIGKILL)
-  UdpPacketSink& lidar;       // set_muted(): the LiDAR goes silent
-  CanDrives& drives;          // drives().inject_fault(), faults().silent
-  bool& odometry_stopped;     // true: nothing is published on rt/odom
-  bool& end_trial;            // true: the trial ends after this step
+  double t_s;                          // trial time
+  double late_ms;                      // how late this step ran behind the wall clock
+  const VehicleState& state;           // the physics
+  ChildProcess& ramp;                  // e.g. send(SIGKILL)
+  UdpPacketSink& lidar;                // set_muted(): the LiDAR goes silent
+  CanDrives& drives;                   // drives().inject_fault(), faults().silent
+  bool& odometry_stopped;              // true: nothing is published on rt/odom
+  Eigen::Vector3d& odometry_offset_m;  // added to every published pose (a jumped estimator)
+  bool& end_trial;                     // true: the trial ends after this step
 };
 
 struct HilOptions {

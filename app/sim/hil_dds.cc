@@ -1,11 +1,14 @@
 #include "app/sim/hil_dds.hpp"
 
+#include <algorithm>
+#include <cstring>
 #include <string_view>
 
 #include "app/dds/ros_convert.hpp"
 #include "geometry_msgs.h"
 #include "nav_msgs.h"
 #include "ramp_msgs.h"
+#include "sensor_msgs.h"
 
 namespace ramp::sim {
 namespace {
@@ -60,6 +63,33 @@ void read_plan(const nav_msgs_msg_dds__Path_& p, RobotPlan& out) {
   }
 }
 
+// The fields by name (the layout is the robot's, not assumed here); a cloud
+// without them reads as no rollouts.
+void read_rollouts(const sensor_msgs_msg_dds__PointCloud2_& c, RobotRollouts& out) {
+  ++out.samples;
+  out.points.clear();
+  std::int64_t off[4] = {-1, -1, -1, -1};  // x, y, cost, rollout_index
+  constexpr const char* kNames[4] = {"x", "y", "cost", "rollout_index"};
+  for (std::uint32_t i = 0; i < c.fields._length; ++i) {
+    for (int k = 0; k < 4; ++k) {
+      if (view(c.fields._buffer[i].name) == kNames[k]) off[k] = c.fields._buffer[i].offset;
+    }
+  }
+  for (const std::int64_t o : off) {
+    if (o < 0 || o + 4 > static_cast<std::int64_t>(c.point_step)) return;
+  }
+  const std::size_t n = std::min<std::size_t>(c.width, c.data._length / c.point_step);
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::uint8_t* p = c.data._buffer + i * c.point_step;
+    RobotRollouts::Point q{};
+    std::memcpy(&q.x_m, p + off[0], 4);
+    std::memcpy(&q.y_m, p + off[1], 4);
+    std::memcpy(&q.cost, p + off[2], 4);
+    std::memcpy(&q.rollout, p + off[3], 4);
+    out.points.push_back(q);
+  }
+}
+
 // Takes every waiting sample of `reader` (type T) into `read`; true when one
 // arrived.
 template <typename T, typename Read>
@@ -106,6 +136,9 @@ HilDds::HilDds(const app::Settings& robot, const std::string& cyclone_uri, bool 
     plan_ = make_reader(participant_, &nav_msgs_msg_dds__Path__desc,
                         app::dds::join_topic(robot.dds.topic_prefix, "plan"),
                         {.reliable = true, .transient_local = true, .depth = 1});
+    rollouts_ = make_reader(participant_, &sensor_msgs_msg_dds__PointCloud2__desc,
+                            app::dds::join_topic(robot.dds.topic_prefix, "rollouts"),
+                            {.reliable = true, .transient_local = true, .depth = 1});
   }
 }
 
@@ -149,6 +182,11 @@ bool HilDds::take_map(RobotMap& m) {
 bool HilDds::take_plan(RobotPlan& p) {
   return take_all<nav_msgs_msg_dds__Path_>(
       plan_, [&](const nav_msgs_msg_dds__Path_& m) { read_plan(m, p); });
+}
+
+bool HilDds::take_rollouts(RobotRollouts& r) {
+  return take_all<sensor_msgs_msg_dds__PointCloud2_>(
+      rollouts_, [&](const sensor_msgs_msg_dds__PointCloud2_& c) { read_rollouts(c, r); });
 }
 
 }  // namespace ramp::sim

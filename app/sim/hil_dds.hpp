@@ -44,6 +44,18 @@ struct RobotPlan {
   std::vector<std::pair<double, double>> xy_m;
 };
 
+// The newest rt/ramp/rollouts (sensor_msgs/PointCloud2, app/dds/telemetry.cc):
+// a sample of the planner's rollouts, odom frame, one point a kept state.
+struct RobotRollouts {
+  std::uint64_t samples = 0;
+  struct Point {
+    std::uint32_t rollout;
+    float x_m, y_m;
+    float cost;  // the rollout's total; -1 for an infeasible one
+  };
+  std::vector<Point> points;
+};
+
 class HilDds {
  public:
   // Configuration time: throws app::dds::DdsError.
@@ -58,13 +70,14 @@ class HilDds {
   // for (with_map_and_plan), else these return false.
   bool take_map(RobotMap& m);
   bool take_plan(RobotPlan& p);
+  bool take_rollouts(RobotRollouts& r);
 
   [[nodiscard]] std::uint64_t odometry_published() const noexcept { return odom_sent_; }
   [[nodiscard]] std::uint64_t write_failures() const noexcept { return failures_; }
 
  private:
   app::dds::Participant participant_;
-  app::dds::Endpoint odom_, goal_, status_, map_, plan_;
+  app::dds::Endpoint odom_, goal_, status_, map_, plan_, rollouts_;
   std::string odom_frame_, base_frame_;
   std::uint64_t odom_sent_ = 0, failures_ = 0;
 };

@@ -40,13 +40,16 @@ HilFrameRecorder::HilFrameRecorder(const std::string& dir, double period_s)
   std::filesystem::create_directories(dir_);
   index_.open(dir_ + "/frames.csv");
   plans_.open(dir_ + "/plans.csv");
-  if (!index_ || !plans_) throw std::runtime_error("cannot write frames into " + dir_);
+  rollouts_.open(dir_ + "/rollouts.csv");
+  if (!index_ || !plans_ || !rollouts_)
+    throw std::runtime_error("cannot write frames into " + dir_);
   index_ << "frame,t_s,x_m,y_m,yaw_rad,map_file,origin_x_m,origin_y_m,resolution_m\n";
   plans_ << "frame,x_m,y_m\n";
+  rollouts_ << "frame,rollout,x_m,y_m,cost\n";
 }
 
 bool HilFrameRecorder::offer(double t_s, const VehicleState& st, const RobotMap& map,
-                             const RobotPlan& plan) {
+                             const RobotPlan& plan, const RobotRollouts& rollouts) {
   if (t_s + 1e-9 < next_s_) return false;
   next_s_ += period_s_;
   const Eigen::Vector3d heading = st.rotation * Eigen::Vector3d::UnitX();
@@ -73,6 +76,10 @@ bool HilFrameRecorder::offer(double t_s, const VehicleState& st, const RobotMap&
          << map.origin_x_m + box.col0 * map.resolution_m << ','
          << map.origin_y_m + box.row0 * map.resolution_m << ',' << map.resolution_m << '\n';
   for (const auto& [x, y] : plan.xy_m) plans_ << frame_ << ',' << x << ',' << y << '\n';
+  for (const auto& q : rollouts.points) {
+    rollouts_ << frame_ << ',' << q.rollout << ',' << q.x_m << ',' << q.y_m << ',' << q.cost
+              << '\n';
+  }
   ++frame_;
   return true;
 }

@@ -1,9 +1,9 @@
 #!/usr/bin/env python3
 """The demo's drawing scripts on a tiny HIL recording in the format ramp-sim hil
 --frames writes (app/sim/hil_frames.hpp, trace.csv from experiment.cc): three
-frames, a 12 x 10 map, a plan, two rocks. figures.py trial must write a PNG
-and animate.py a GIF (checked by their magic bytes). Exit 77 (skipped) when
-Debian's matplotlib / Pillow are absent."""
+frames, a 12 x 10 map, a plan, rollouts (one infeasible), two rocks.
+figures.py trial must write a PNG and animate.py a GIF (checked by their magic
+bytes). Exit 77 (skipped) when Debian's matplotlib / Pillow are absent."""
 import os
 import subprocess
 import sys
@@ -42,6 +42,13 @@ def write_run(d):
         for k in (1, 2):
             for j in range(5):
                 f.write("%d,%.2f,%.2f\n" % (k, 1.5 * k + j, 0.1 * j))
+    with open(os.path.join(d, "frames", "rollouts.csv"), "w") as f:
+        f.write("frame,rollout,x_m,y_m,cost\n")
+        for k in (1, 2):
+            for r, cost in ((0, 12.5), (7, -1.0)):
+                for j in range(4):
+                    y = 0.3 * (r - 3) * j / 3
+                    f.write("%d,%d,%.2f,%.2f,%.1f\n" % (k, r, 1.5 * k + j, y, cost))
 
 
 def check_magic(path, magic):

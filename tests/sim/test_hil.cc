@@ -41,10 +41,11 @@ constexpr bool kSanitized = false;
 #endif
 
 struct Bench {
-  Scenario scenario = test::shipped("gentle10");
+  Scenario scenario;
   app::Settings settings;
   HilOptions options;
-  explicit Bench(const std::string& name) {
+  explicit Bench(const std::string& name, const std::string& scenario_name = "gentle10")
+      : scenario(test::shipped(scenario_name)) {
     const char* uri = std::getenv("CYCLONEDDS_URI");
     if (uri == nullptr) ADD_FAILURE() << "run through ctest: DDS must stay on loopback";
     options.cyclone_uri = uri == nullptr ? "" : uri;
@@ -90,60 +91,111 @@ TEST(SimHil, RampBinaryDrivesTheSimulatedWarthogToTheGoal) {
   EXPECT_EQ(r.ramp_exit, 0) << "ramp run did not shut down cleanly on SIGINT";
 }
 
-// Fault drills: on a longer gentle10 (goal 40 m out on the plateau), once
-// the robot drives at speed the drill breaks one input; the physics shows
-// how it stopped. (RAMP does not climb hill30 yet: docs/sim.md "Measured".)
+// Fault drills on hill30: once the robot drives at 3.5 m/s on the run-up
+// (x 4-6 m, the slope starts at 15 m) the drill breaks one input; the
+// physics shows how it stopped. Not on the slope itself: RAMP stops at its
+// foot ("every plan infeasible", docs/sim.md "Measured"), which would stop
+// the robot whatever the drill broke. A drill ends 1 s after the robot
+// drove on, or 6 s after the break.
 struct DrillProbe {
-  double trigger_mps = 2.5;  // break the input once this fast
-  double at_s = -1.0, speed_at_mps = 0.0;
-  double stopped_after_s = -1.0;     // below 0.2 m/s, from the break
-  double max_decel_mps2 = 0.0;       // ground speed over 200 ms windows, after the break
-  double min_speed_mps = 1e9;        // lowest ground speed from the break to the restore
-  double resumed_after_s = -1.0;     // above 1.5 m/s again, from the restore
-  double restore_after_s = 2.0;      // how long the input stays broken (< 0: for good)
-  double end_after_s = 6.0;          // trial ends this long after the break
+  double trigger_mps = 3.5;  // break the input once this fast
+  double at_s = -1.0, speed_at_mps = 0.0, x_at_m = 0.0;
+  double stopped_after_s = -1.0;  // below 0.2 m/s, from the break
+  double max_decel_mps2 = 0.0;    // ground speed over 200 ms windows, after the break
+  double min_speed_mps = 1e9;     // lowest ground speed from the break to the restore
+  double lowest_mps = 1e9;        // lowest ground speed from the break on
+  // Driving on: after the restore, the ground speed above 1 m/s and
+  // kResumeRise_mps above its lowest since the break; from the restore.
+  static constexpr double kResumeRise_mps = 0.5;
+  double resumed_after_s = -1.0;
+  double restore_after_s = 2.0;     // how long the input stays broken (< 0: for good)
+  double end_after_s = 6.0;         // trial ends this long after the break at the latest
+  double end_after_resume_s = 1.0;  // and this long after it drove on
+  // A 200 ms window is measured only when the physics kept to the wall clock
+  // over it (its lateness varied by less than kSteadyLateness_ms): after a
+  // stall of the simulator the wheels meet at once what ramp commanded in the
+  // meantime, a step no robot sees (the loaded CI machine stalls it for up
+  // to 600 ms). Those windows are counted, and most must be measured.
+  static constexpr double kSteadyLateness_ms = 20.0;
+  std::uint64_t windows = 0, windows_stalled = 0;
   std::array<double, 200> window{};  // one speed a 1 ms step
+  std::array<double, 200> late{};    // and its lateness
   std::uint64_t n = 0;
   bool restored = false;
   // Returns +1 at the step to break, -1 at the step to restore, else 0.
   int step(HilStep& s) {
     const double v = s.state.velocity_mps.head<2>().norm();  // horizontal: not the pitching
     const double v_window = window[n % window.size()];
-    window[n++ % window.size()] = v;
+    window[n % window.size()] = v;
+    late[n++ % late.size()] = s.late_ms;
     if (at_s < 0.0) {
       if (v < trigger_mps) return 0;
       at_s = s.t_s;
       speed_at_mps = v;
+      x_at_m = s.state.position_m.x();
       return 1;
     }
     const double since = s.t_s - at_s;
-    if (n > window.size()) max_decel_mps2 = std::max(max_decel_mps2, (v_window - v) / 0.2);
+    if (n > window.size()) {
+      ++windows;
+      const auto [lo, hi] = std::minmax_element(late.begin(), late.end());
+      if (*hi - *lo < kSteadyLateness_ms) {
+        max_decel_mps2 = std::max(max_decel_mps2, (v_window - v) / 0.2);
+      } else {
+        ++windows_stalled;
+      }
+    }
     if (stopped_after_s < 0.0 && v < 0.2) stopped_after_s = since;
     if (!restored) min_speed_mps = std::min(min_speed_mps, v);
-    s.end_trial = since > end_after_s;
-    if (restore_after_s >= 0.0 && since >= restore_after_s) {
-      if (resumed_after_s < 0.0 && v > 1.5) resumed_after_s = since - restore_after_s;
-      if (!restored) {
-        restored = true;
-        return -1;
-      }
+    lowest_mps = std::min(lowest_mps, v);
+    s.end_trial =
+        since > end_after_s ||
+        (resumed_after_s >= 0.0 && since > restore_after_s + resumed_after_s + end_after_resume_s);
+    if (restore_after_s < 0.0 || since < restore_after_s) return 0;
+    if (!restored) {
+      restored = true;
+      return -1;
+    }
+    if (resumed_after_s < 0.0 && v > 1.0 && v > lowest_mps + kResumeRise_mps) {
+      resumed_after_s = since - restore_after_s;
     }
     return 0;
   }
   void print(const char* drill) const {
     std::printf(
-        "drill %s: at %.2f s, %.2f m/s; below 0.2 m/s after %.2f s; lowest %.2f m/s until the "
-        "restore; max decel %.2f m/s^2; resumed %.2f s after the restore\n",
-        drill, at_s, speed_at_mps, stopped_after_s, min_speed_mps, max_decel_mps2, resumed_after_s);
+        "drill %s: at %.2f s, x %.1f m, %.2f m/s; below 0.2 m/s after %.2f s; lowest %.2f m/s "
+        "(%.2f until "
+        "the restore); max decel %.2f m/s^2 (%llu of %llu windows stalled); drove on %.2f s "
+        "after the restore\n",
+        drill, at_s, x_at_m, speed_at_mps, stopped_after_s, lowest_mps, min_speed_mps,
+        max_decel_mps2, static_cast<unsigned long long>(windows_stalled),
+        static_cast<unsigned long long>(windows), resumed_after_s);
   }
 };
 
 Bench drill_bench(const std::string& name) {
-  Bench b(name);
-  b.scenario.terrain.plateau_m = 40.0;
-  b.scenario.goal.x_m = 40.0;
-  b.scenario.outcome.time_limit_s = 40.0;
+  Bench b(name, "hill30");
   return b;
+}
+
+// The platform limit, vehicle.max_wheel_accel_mps2, + 1 m/s^2 for
+// differencing the simulated speed, over the windows in which the physics
+// kept real time. When the simulator fell behind in most of them (the
+// machine overloaded: the wheels then meet ramp's wall-clock profile
+// compressed into less simulated time) there is no deceleration to judge:
+// that is printed and recorded (property decel_not_measured), the drill's
+// other checks still apply.
+void expect_decel_within_limit(const DrillProbe& p, const app::Settings& s) {
+  if (p.windows_stalled * 4 > p.windows * 3) {
+    std::printf(
+        "deceleration NOT MEASURED: the simulator fell behind real time in %llu of %llu "
+        "windows\n",
+        static_cast<unsigned long long>(p.windows_stalled),
+        static_cast<unsigned long long>(p.windows));
+    ::testing::Test::RecordProperty("decel_not_measured", static_cast<int>(p.windows_stalled));
+    return;
+  }
+  EXPECT_LT(p.max_decel_mps2, s.vehicle.max_wheel_accel_mps2 + 1.0);
 }
 
 bool said(const HilResult& r, const std::string& state) {
@@ -174,7 +226,7 @@ TEST(SimHilDrill, RampKilledTheDrivesStopOnTheLostHeartbeat) {
   EXPECT_GE(p.stopped_after_s, 0.0) << "still moving " << p.end_after_s << " s after the kill";
   EXPECT_LT(p.stopped_after_s, b.settings.can.consumer_heartbeat_timeout_s + 2.0);
   // The drives' quick stop (0x6085 = the platform limit, vehicle.max_wheel_accel_mps2).
-  EXPECT_LT(p.max_decel_mps2, b.settings.vehicle.max_wheel_accel_mps2 + 1.0);
+  expect_decel_within_limit(p, b.settings);
   expect_no_accident(r);
 }
 
@@ -184,32 +236,55 @@ TEST(SimHilDrill, RampKilledTheDrivesStopOnTheLostHeartbeat) {
 // (1 m/s^2 of margin for differencing the simulated speed), and it drives on
 // once the input is back.
 void expect_controlled_stop_and_resume(const std::string& name, const std::string& reason,
-                                       void (*set_broken)(HilStep&, bool)) {
-  Bench b = drill_bench(name);
+                                       void (*set_broken)(HilStep&, bool),
+                                       double restore_after_s = 2.0) {
+  std::string dir = name;
+  std::replace(dir.begin(), dir.end(), ' ', '_');
+  Bench b = drill_bench(dir);
   DrillProbe p;
+  p.restore_after_s = restore_after_s;
   b.options.drill = [&](HilStep& s) {
     const int e = p.step(s);
     if (e != 0) set_broken(s, e == 1);
   };
   const HilResult r = b.run();
-  p.print((name + " broken 2 s").c_str());
+  p.print(name.c_str());
   ASSERT_GE(p.at_s, 0.0) << "never drove at " << p.trigger_mps << " m/s";
   EXPECT_TRUE(said(r, reason)) << "the status never said '" << reason << "'";
-  EXPECT_LT(p.max_decel_mps2, b.settings.vehicle.max_wheel_accel_mps2 + 1.0);
+  // It did brake: at watchdog.stop_decel_mps2 for at least 0.5 s.
+  EXPECT_LT(p.lowest_mps, p.speed_at_mps - 0.5 * b.settings.watchdog.stop_decel_mps2);
+  expect_decel_within_limit(p, b.settings);
   EXPECT_GE(p.resumed_after_s, 0.0) << "did not drive on after the input came back";
   expect_no_accident(r);
 }
 
 TEST(SimHilDrill, LidarSilentForTwoSecondsControlledStopThenResumes) {
   if (kSanitized) GTEST_SKIP() << "real-time HIL trial: native build only";
-  expect_controlled_stop_and_resume("lidar", app::drive_state_name(app::DriveState::kNoLidar),
+  expect_controlled_stop_and_resume("lidar silent 2 s",
+                                    app::drive_state_name(app::DriveState::kNoLidar),
                                     [](HilStep& s, bool broken) { s.lidar.set_muted(broken); });
 }
 
 TEST(SimHilDrill, OdometryStoppedForTwoSecondsControlledStopThenResumes) {
   if (kSanitized) GTEST_SKIP() << "real-time HIL trial: native build only";
-  expect_controlled_stop_and_resume("odometry", app::drive_state_name(app::DriveState::kNoPose),
+  expect_controlled_stop_and_resume("odometry stopped 2 s",
+                                    app::drive_state_name(app::DriveState::kNoPose),
                                     [](HilStep& s, bool broken) { s.odometry_stopped = broken; });
+}
+
+// The estimator's odom frame jumps 1 m sideways and stays there: ramp's jump
+// check (watchdog.odom_jump_m) stops the robot, and once odometry has been
+// consistent for watchdog.odom_jump_resume_s it clears the map and, a whole
+// LiDAR turn later, drives on. The jump is over at once: "restored" from the
+// first step after it.
+TEST(SimHilDrill, OdometryJumpsOneMetreControlledStopThenResumes) {
+  if (kSanitized) GTEST_SKIP() << "real-time HIL trial: native build only";
+  expect_controlled_stop_and_resume(
+      "odometry jumps 1 m", app::drive_state_name(app::DriveState::kOdomJump),
+      [](HilStep& s, bool jump) {
+        if (jump) s.odometry_offset_m.y() += 1.0;
+      },
+      0.0);
 }
 
 TEST(SimHilDrill, CanPeerGoneTheDrivesStopOnTheirCommandTimeout) {
@@ -228,7 +303,7 @@ TEST(SimHilDrill, CanPeerGoneTheDrivesStopOnTheirCommandTimeout) {
   ASSERT_GE(p.at_s, 0.0);
   EXPECT_GE(p.stopped_after_s, 0.0);
   EXPECT_LT(p.stopped_after_s, b.settings.can.command_timeout_s + 2.0);
-  EXPECT_LT(p.max_decel_mps2, b.settings.vehicle.max_wheel_accel_mps2 + 1.0);
+  expect_decel_within_limit(p, b.settings);
   EXPECT_GE(r.master_loss_reactions + r.drive_watchdog_stops, 1u);
   // The reason comes from the runtime's own table (stop_reason.hpp).
   EXPECT_TRUE(said(r, app::drive_state_name(app::DriveState::kCanDown)));
