@@ -92,10 +92,10 @@ TEST(SimHil, RampBinaryDrivesTheSimulatedWarthogToTheGoal) {
 }
 
 // Fault drills on hill30: once the robot drives at 3.5 m/s on the run-up
-// (x 4-6 m, the slope starts at 15 m) the drill breaks one input; the
-// physics shows how it stopped. Not on the slope itself: RAMP stops at its
-// foot ("every plan infeasible", docs/sim.md "Measured"), which would stop
-// the robot whatever the drill broke. A drill ends 1 s after the robot
+// (x 3-5 m, the slope starts at 15 m) the drill breaks one input; the
+// physics shows how it stopped. Not on the slope itself: there the drills
+// depended on how fast RAMP happened to climb, and failed when it climbed
+// slowly (docs/hil.md "On the slope"). A drill ends 1 s after the robot
 // drove on, or 6 s after the break.
 struct DrillProbe {
   double trigger_mps = 3.5;  // break the input once this fast
