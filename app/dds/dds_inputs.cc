@@ -21,20 +21,20 @@ double realtime_now_s() noexcept {
 
 // Takes every waiting sample of `reader` on loan and calls f on the valid ones.
 template <class Msg, class F>
-void take_all(dds_entity_t reader, std::atomic<std::uint64_t>& invalid, F&& f) noexcept {
+void take_all(dds_entity_t reader, rt::Counter& invalid, F&& f) noexcept {
   void* samples[kBatch] = {};
   dds_sample_info_t infos[kBatch];
   for (;;) {
     const dds_return_t n = dds_take(reader, samples, infos, kBatch, kBatch);
     if (n <= 0) {
-      if (n < 0) invalid.fetch_add(1, std::memory_order_relaxed);
+      if (n < 0) ++invalid;
       return;
     }
     for (dds_return_t i = 0; i < n; ++i) {
       if (infos[i].valid_data) {
         f(*static_cast<const Msg*>(samples[i]));
       } else {
-        invalid.fetch_add(1, std::memory_order_relaxed);
+        ++invalid;
       }
     }
     (void)dds_return_loan(reader, samples, n);
@@ -44,8 +44,9 @@ void take_all(dds_entity_t reader, std::atomic<std::uint64_t>& invalid, F&& f) n
 
 }  // namespace
 
-DdsInputs::DdsInputs(const Participant& p, const Settings& settings, InputGate& gate)
-    : gate_(gate) {
+DdsInputs::DdsInputs(const Participant& p, const Settings& settings, InputGate& gate,
+                     rt::Counter& invalid)
+    : gate_(gate), invalid_(invalid) {
   const int depth = settings.dds.qos_depth;
   // Best effort matches reliable and best-effort (sensor QoS) publishers alike;
   // odometry is a stream where only the newest samples matter.
@@ -84,7 +85,7 @@ void DdsInputs::run() noexcept {
   while (!stop_.load(std::memory_order_acquire)) {
     // The timeout only bounds how long a stop request can go unseen.
     const dds_return_t n = dds_waitset_wait(waitset_, fired, 3, DDS_MSECS(200));
-    if (n < 0) invalid_.fetch_add(1, std::memory_order_relaxed);
+    if (n < 0) ++invalid_;
     take_odometry();
     take_goals();
     take_cancels();

@@ -11,6 +11,7 @@
 #include "app/config/settings.hpp"
 #include "app/dds/dds_entities.hpp"
 #include "app/runtime/input_gate.hpp"
+#include "ramp/rt/counter.hpp"
 
 namespace ramp::app::dds {
 
@@ -18,16 +19,16 @@ class DdsInputs {
  public:
   // Configuration time: creates the readers (the goal and cancel readers only
   // when dds.goals_enabled: a robot in a demo takes goals from no one).
-  DdsInputs(const Participant& participant, const Settings& settings, InputGate& gate);
+  // `invalid`: this thread is its only writer (samples Cyclone delivered with
+  // invalid_data, i.e. disposals, and take errors); anyone may read it live.
+  DdsInputs(const Participant& participant, const Settings& settings, InputGate& gate,
+            rt::Counter& invalid);
   ~DdsInputs();
   DdsInputs(const DdsInputs&) = delete;
   DdsInputs& operator=(const DdsInputs&) = delete;
 
   void start();
   void stop() noexcept;
-
-  // Samples Cyclone delivered with invalid_data (disposals), and take errors.
-  [[nodiscard]] std::uint64_t invalid_samples() const noexcept { return invalid_.load(); }
 
  private:
   void run() noexcept;
@@ -39,7 +40,7 @@ class DdsInputs {
   Endpoint odom_, goal_, cancel_;
   dds_entity_t waitset_ = 0;
   std::atomic<bool> stop_{false};
-  std::atomic<std::uint64_t> invalid_{0};
+  rt::Counter& invalid_;
   std::thread thread_;
 };
 

@@ -14,8 +14,9 @@ std::string env_uri() {
 
 DdsNode::DdsNode(Stack& stack)
     : participant_(stack.settings().dds.domain_id, env_uri(), stack.settings().dds.config_uri),
-      inputs_(participant_, stack.settings(), stack.input_gate()),
-      telemetry_(participant_, stack) {}
+      telemetry_(participant_, stack, stack.take_telemetry_ports()),
+      inputs_(participant_, stack.settings(), stack.input_gate(),
+              telemetry_.counters().inputs_invalid) {}
 
 DdsNode::~DdsNode() { stop(); }
 
@@ -26,7 +27,6 @@ void DdsNode::start() {
 
 void DdsNode::stop() noexcept {
   inputs_.stop();
-  telemetry_.counters().inputs_invalid.set(inputs_.invalid_samples());
   telemetry_.stop();
 }
 

@@ -29,8 +29,8 @@ class DdsNode {
 
  private:
   Participant participant_;
+  Telemetry telemetry_;  // before inputs_: the inputs count into its counters
   DdsInputs inputs_;
-  Telemetry telemetry_;
 };
 
 }  // namespace ramp::app::dds

@@ -87,8 +87,10 @@ void StatusReport::build_status(const Stack& stack, const TelemetryCounters& t,
   msg.yaw_rad = snap.yaw_rad;
   msg.left_mps = snap.left_mps;
   msg.right_mps = snap.right_mps;
-  msg.lidar_stamp_s = stack.inputs_view().last_scan_stamp_s.load();
-  msg.odom_stamp_s = stack.input_counters().newest_odom_stamp_s.load();
+  msg.lidar_stamp_s = stack.last_scan_stamp_s();
+  // The stamp of the sample x / y / yaw come from (the input's newest sample
+  // may already be one later).
+  msg.odom_stamp_s = snap.odom_stamp_s;
   const auto& cs = stack.control_cycle_stats();
   msg.cycles = cs.cycles.load();
   msg.overruns = cs.overruns.load();

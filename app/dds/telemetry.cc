@@ -66,7 +66,8 @@ bool Telemetry::Stream::due(std::int64_t now_ns) noexcept {
   return true;
 }
 
-Telemetry::Telemetry(const Participant& p, Stack& stack) : stack_(stack) {
+Telemetry::Telemetry(const Participant& p, const Stack& stack, TelemetryPorts ports)
+    : stack_(stack), in_(std::move(ports)) {
   const Settings& s = stack.settings();
   const auto& d = s.dds;
   frame_ = d.odom_frame_id;
@@ -99,14 +100,14 @@ Telemetry::Telemetry(const Participant& p, Stack& stack) : stack_(stack) {
   occupancy_.resize(n);
   elevation_.resize(n);
   slope_.resize(n);
-  if (d.scan_rate_hz > 0.0) {
+  if (in_.scan.connected()) {
     scan_ = make_writer(p, &sensor_msgs_msg_dds__PointCloud2__desc, out("scan"), latched);
     scan_bytes_.resize(static_cast<std::size_t>(d.scan_max_points) * kScanStep);
   }
-  if (d.rollouts_rate_hz > 0.0) {
+  if (in_.rollouts.connected()) {
     rollouts_ = make_writer(p, &sensor_msgs_msg_dds__PointCloud2__desc, out("rollouts"), latched);
     // The control task sized the slots (planner.samples may cap rollouts_count).
-    rollout_bytes_.resize(stack.inputs().rollouts.front().points.size() * kRolloutStep);
+    rollout_bytes_.resize(in_.rollouts.front().points.size() * kRolloutStep);
   }
   path_poses_.resize(ControlSnapshot::kMaxPlanSteps);
   plan_steps_buf_.resize(ControlSnapshot::kMaxPlanSteps);
@@ -135,10 +136,9 @@ void Telemetry::write(const Endpoint& ep, const void* msg) noexcept {
 }
 
 void Telemetry::step(std::int64_t now_ns) noexcept {
-  ControlInputs& in = stack_.inputs();
   bool fresh = false;
-  if (in.telemetry.try_take()) {
-    const std::uint64_t cycle = in.telemetry.front().cycle;
+  if (in_.control.try_take()) {
+    const std::uint64_t cycle = in_.control.front().cycle;
     if (last_cycle_ != 0 && cycle > last_cycle_ + 1) {
       counters_.snapshots_dropped += cycle - last_cycle_ - 1;
     }
@@ -146,21 +146,21 @@ void Telemetry::step(std::int64_t now_ns) noexcept {
     ++counters_.snapshots_taken;
     fresh = true;
   }
-  const ControlSnapshot& snap = in.telemetry.front();
+  const ControlSnapshot& snap = in_.control.front();
   if (fresh) {
     if (cmd_.due(now_ns)) publish_cmd(snap);
     if (snap.plan_steps > 0 && plan_.due(now_ns)) publish_plan(snap);
   }
   // The mapper already limits its copies to dds.map_rate_hz.
-  if (in.map_telemetry.try_take()) publish_map(in.map_telemetry.front(), now_ns);
+  if (in_.map.connected() && in_.map.try_take()) publish_map(in_.map.front(), now_ns);
   if (last_cycle_ != 0 && status_.due(now_ns)) publish_status(snap, now_ns);
-  if (scan_.entity > 0 && in.scan.try_take()) {
-    count_drops(in.scan.published(), scans_seen_, counters_.scans_dropped);
-    publish_scan(in.scan.front(), now_ns);
+  if (scan_.entity > 0 && in_.scan.try_take()) {
+    count_drops(in_.scan.published(), scans_seen_, counters_.scans_dropped);
+    publish_scan(in_.scan.front(), now_ns);
   }
-  if (rollouts_.entity > 0 && in.rollouts.try_take()) {
-    count_drops(in.rollouts.published(), rollouts_seen_, counters_.rollouts_dropped);
-    publish_rollouts(in.rollouts.front());
+  if (rollouts_.entity > 0 && in_.rollouts.try_take()) {
+    count_drops(in_.rollouts.published(), rollouts_seen_, counters_.rollouts_dropped);
+    publish_rollouts(in_.rollouts.front());
   }
 }
 

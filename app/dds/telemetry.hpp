@@ -33,8 +33,9 @@ namespace ramp::app::dds {
 class Telemetry {
  public:
   // Configuration time: writers and every message buffer, sized for the map
-  // and the plan. The stack outlives this object.
-  Telemetry(const Participant& participant, Stack& stack);
+  // and the plan. Reads the views through `ports` (its only channels) and
+  // the stack's counters for the status; the stack outlives this object.
+  Telemetry(const Participant& participant, const Stack& stack, TelemetryPorts ports);
   ~Telemetry();
   Telemetry(const Telemetry&) = delete;
   Telemetry& operator=(const Telemetry&) = delete;
@@ -61,7 +62,8 @@ class Telemetry {
   void publish_scan(const ScanSnapshot& s, std::int64_t now_ns) noexcept;
   void publish_rollouts(const RolloutSnapshot& r) noexcept;
 
-  Stack& stack_;
+  const Stack& stack_;
+  TelemetryPorts in_;
   std::string frame_;
   Stream map_, terrain_, plan_, plan_steps_, cmd_, twist_, status_, diagnostics_;
   Endpoint scan_, rollouts_;  // rate-limited by their writers (mapper, control cycle)

@@ -19,7 +19,7 @@ struct TelemetryCounters {
   rt::Counter maps_written;
   rt::Counter writes;
   rt::Counter write_failures;  // dds_write returned an error
-  rt::Counter inputs_invalid;  // from DdsInputs
+  rt::Counter inputs_invalid;  // written by the DDS input thread (DdsInputs), live
   rt::Counter scans_written;
   rt::Counter scans_dropped;  // overwritten before telemetry took them
   rt::Counter rollouts_written;

@@ -33,29 +33,33 @@ hal::WheelFeedback WheelReport::feedback() const noexcept {
   return fb;
 }
 
-ControlTask::ControlTask(const Settings& settings, ControlInputs& inputs, core::Planner& planner,
-                         hal::WheelCommandSink* wheels, bool telemetry)
+ControlTask::ControlTask(const Settings& settings, ControlPorts ports, core::Planner& planner,
+                         hal::WheelCommandSink* wheels)
     : watchdog_(settings.watchdog),
       period_s_(1.0 / settings.planner.rate_hz),
       goal_radius_m_(settings.planner.goal_radius_m),
-      rollouts_period_ns_(telemetry && settings.dds.rollouts_rate_hz > 0.0
+      rollouts_period_ns_(ports.rollouts.connected() && settings.dds.rollouts_rate_hz > 0.0
                               ? static_cast<std::int64_t>(1e9 / settings.dds.rollouts_rate_hz)
                               : 0),
       rollouts_count_(std::min(settings.dds.rollouts_count, planner.samples())),
       rollouts_step_stride_(settings.dds.rollouts_step_stride),
-      inputs_(inputs),
+      ports_(std::move(ports)),
+      thread_{.name = "ramp-plan",
+              .cpu = settings.runtime.planner_cpu,
+              .fifo_priority = settings.runtime.planner_priority},
+      period_ns_(static_cast<std::int64_t>(1e9 / settings.planner.rate_hz)),
       planner_(planner),
       wheels_(wheels) {
   if (rollouts_period_ns_ == 0) return;
   const auto n = static_cast<std::size_t>(rollouts_count_) *
                  static_cast<std::size_t>(planner.rollout_points(rollouts_step_stride_));
-  inputs_.rollouts.init([n](RolloutSnapshot& r) { r.points.resize(n); });
+  ports_.rollouts.init([n](RolloutSnapshot& r) { r.points.resize(n); });
 }
 
 DriveState ControlTask::check_inputs(std::int64_t now_ns) noexcept {
   // The pose history rejected non-finite and backwards samples at the input;
   // here only the newest one matters.
-  switch (inputs_.poses.latest(pose_)) {
+  switch (ports_.poses.latest(pose_)) {
     case ReadStatus::kOk:
       have_pose_ = true;
       break;
@@ -65,15 +69,15 @@ DriveState ControlTask::check_inputs(std::int64_t now_ns) noexcept {
     default:
       break;
   }
-  if (inputs_.goal.try_take()) {
-    const auto& g = inputs_.goal.front();
+  if (ports_.goal.try_take()) {
+    const auto& g = ports_.goal.front();
     have_goal_ = g.active && std::isfinite(g.x_m) && std::isfinite(g.y_m);
     if (g.active && !have_goal_) ++status_.rejected_inputs;
     goal_since_ns_ = now_ns;
     goal_expired_ = false;
     planner_.reset();  // a new goal: the old warm start points elsewhere
   }
-  if (inputs_.map.try_take()) have_map_ = true;
+  if (ports_.map.try_take()) have_map_ = true;
 
   const auto stale = [now_ns](std::int64_t t_ns, double timeout_s) {
     return t_ns == 0 || static_cast<double>(now_ns - t_ns) > timeout_s * 1e9;
@@ -85,14 +89,14 @@ DriveState ControlTask::check_inputs(std::int64_t now_ns) noexcept {
     ++status_.goals_expired;
   }
   if (!have_goal_) return goal_expired_ ? DriveState::kGoalExpired : DriveState::kNoGoal;
-  if (!have_pose_ || (!inputs_.static_pose.load(std::memory_order_acquire) &&
-                      stale(pose_.received_ns, watchdog_.pose_timeout_s))) {
+  if (!have_pose_ ||
+      (!ports_.static_pose.load() && stale(pose_.received_ns, watchdog_.pose_timeout_s))) {
     return DriveState::kNoPose;
   }
-  if (stale(inputs_.last_scan_ns.load(std::memory_order_acquire), watchdog_.lidar_timeout_s)) {
+  if (stale(ports_.last_scan_ns.load(), watchdog_.lidar_timeout_s)) {
     return DriveState::kNoLidar;
   }
-  const std::int64_t mismatch_ns = inputs_.clock_mismatch_ns.load(std::memory_order_acquire);
+  const std::int64_t mismatch_ns = ports_.clock_mismatch_ns.load();
   if (mismatch_ns != 0 && !stale(mismatch_ns, watchdog_.lidar_timeout_s)) {
     return DriveState::kClockMismatch;
   }
@@ -100,7 +104,7 @@ DriveState ControlTask::check_inputs(std::int64_t now_ns) noexcept {
   const DriveState w = check_wheels();
   if (w != DriveState::kDriving) return w;
   const auto& pos = pose_.pose.translation_m;
-  const auto& g = inputs_.goal.front();
+  const auto& g = ports_.goal.front();
   if (std::hypot(g.x_m - pos.x(), g.y_m - pos.y()) <= goal_radius_m_) {
     return DriveState::kGoalReached;
   }
@@ -144,9 +148,9 @@ WheelSpeeds ControlTask::plan(DriveState& state) noexcept {
     vs.v_right_mps = last_cmd_.right_mps;
     ++status_.feedback_missing;
   }
-  const auto& g = inputs_.goal.front();
+  const auto& g = ports_.goal.front();
   const std::int64_t t0 = rt::monotonic_now_ns();
-  const core::PlanStatus ps = planner_.plan(inputs_.map.front(), vs, {g.x_m, g.y_m});
+  const core::PlanStatus ps = planner_.plan(ports_.map.front(), vs, {g.x_m, g.y_m});
   const std::int64_t plan_ns = rt::monotonic_now_ns() - t0;
   status_.plan_ns.record(plan_ns);
   status_.last_plan_ns.store(plan_ns, std::memory_order_relaxed);
@@ -170,7 +174,8 @@ WheelSpeeds ControlTask::plan(DriveState& state) noexcept {
 // For every slice newly in the map this command was planned on: from its
 // last packet to now (the CAN write just returned).
 void ControlTask::time_end_to_end(std::int64_t written_ns) noexcept {
-  const std::uint64_t newest = inputs_.map.front().newest_slice;
+  if (!ports_.arrivals.connected()) return;
+  const std::uint64_t newest = ports_.map.front().newest_slice;
   if (newest <= timed_slice_) return;
   // A reader far behind the ring only times what is still there.
   std::uint64_t first = timed_slice_ + 1;
@@ -179,7 +184,7 @@ void ControlTask::time_end_to_end(std::int64_t written_ns) noexcept {
     first = newest - SliceArrivals::kSlots + 1;
   }
   for (std::uint64_t s = first; s <= newest; ++s) {
-    const std::int64_t at = inputs_.arrivals.arrival_ns(s);
+    const std::int64_t at = ports_.arrivals.arrival_ns(s);
     if (at <= 0) {
       ++status_.e2e_unmatched;  // dropped by the LiDAR thread, or not mapped
       continue;
@@ -208,7 +213,7 @@ void ControlTask::command_wheels(WheelSpeeds& cmd, bool planned) noexcept {
     time_end_to_end(t1);
   } else {
     // Slices mapped while not driving never reach the wheels by a plan.
-    timed_slice_ = inputs_.map.front().newest_slice;
+    timed_slice_ = ports_.map.front().newest_slice;
   }
 }
 
@@ -249,20 +254,21 @@ void ControlTask::on_cycle(const rt::CycleInfo& info) noexcept {
 void ControlTask::publish_rollouts(const rt::CycleInfo& info) noexcept {
   if (rollouts_period_ns_ == 0 || info.wake_ns < next_rollouts_ns_) return;
   next_rollouts_ns_ = info.wake_ns + rollouts_period_ns_;
-  RolloutSnapshot& r = inputs_.rollouts.back();
+  RolloutSnapshot& r = ports_.rollouts.back();
   r.count = planner_.copy_rollouts(r.points, rollouts_count_, rollouts_step_stride_);
   if (r.count == 0) return;
   r.points_per_rollout = planner_.rollout_points(rollouts_step_stride_);
   r.cycle = status_.cycles.load();
   r.wake_ns = info.wake_ns;
-  inputs_.rollouts.publish();
+  ports_.rollouts.publish();
 }
 
 // A copy into the telemetry slot (a few kB, no allocation, no DDS): the
 // telemetry thread takes it whenever it runs.
 void ControlTask::publish_snapshot(const rt::CycleInfo& info, DriveState state, WheelSpeeds cmd,
                                    bool planned) noexcept {
-  ControlSnapshot& s = inputs_.telemetry.back();
+  if (!ports_.telemetry.connected()) return;
+  ControlSnapshot& s = ports_.telemetry.back();
   s.cycle = status_.cycles.load();
   s.wake_ns = info.wake_ns;
   s.state = state;
@@ -278,8 +284,8 @@ void ControlTask::publish_snapshot(const rt::CycleInfo& info, DriveState state, 
   s.wz_radps = pose_.wz_radps;
   s.odom_stamp_s = pose_.stamp_s;
   s.goal_active = have_goal_;
-  s.goal_x_m = inputs_.goal.front().x_m;
-  s.goal_y_m = inputs_.goal.front().y_m;
+  s.goal_x_m = ports_.goal.front().x_m;
+  s.goal_y_m = ports_.goal.front().y_m;
   s.plan_steps = 0;
   s.plan_status = 255;
   if (planned) {
@@ -296,7 +302,7 @@ void ControlTask::publish_snapshot(const rt::CycleInfo& info, DriveState state, 
     }
     s.plan_steps = static_cast<std::uint32_t>(n);
   }
-  inputs_.telemetry.publish();
+  ports_.telemetry.publish();
 }
 
 }  // namespace ramp::app

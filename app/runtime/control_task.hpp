@@ -20,10 +20,11 @@
 #include "ramp/core/terrain_map.hpp"
 #include "ramp/core/types.hpp"
 #include "ramp/hal/can/wheel_command.hpp"
+#include "ramp/rt/channel.hpp"
 #include "ramp/rt/counter.hpp"
 #include "ramp/rt/cyclic_thread.hpp"
 #include "ramp/rt/latency_histogram.hpp"
-#include "ramp/rt/mailbox.hpp"
+#include "ramp/rt/thread_setup.hpp"
 
 namespace ramp::app {
 
@@ -33,28 +34,17 @@ struct Goal {
   bool active = true;  // false: a cancellation
 };
 
-// The data between the threads. Single writer each: the odometry input
-// (poses), the goal input (goal), the mapper (map, map_telemetry, arrivals
-// and the scan fields), the control cycle (telemetry).
-struct ControlInputs {
-  explicit ControlInputs(std::size_t pose_history_size = 256) : poses(pose_history_size) {}
-
-  PoseHistory poses;  // odometry: base_link in odom; read by the mapper and the control cycle
-  rt::Mailbox<Goal> goal;
-  rt::Mailbox<MapSnapshot> map;                 // mapper -> control cycle
-  rt::Mailbox<core::TerrainMap> map_telemetry;  // mapper -> telemetry, at dds.map_rate_hz
-  rt::Mailbox<ControlSnapshot> telemetry;       // control cycle -> telemetry
-  rt::Mailbox<ScanSnapshot> scan;               // mapper -> telemetry, at dds.scan_rate_hz
-  rt::Mailbox<RolloutSnapshot> rollouts;        // control cycle -> telemetry, dds.rollouts_rate_hz
-  SliceArrivals arrivals;                       // mapper -> control cycle: e2e timing
-  std::atomic<std::int64_t> last_scan_ns{0};    // CLOCK_MONOTONIC of the newest slice
-  std::atomic<double> last_scan_stamp_s{0.0};   // its start, LiDAR clock
-  // CLOCK_MONOTONIC when the mapper last refused a slice outside the pose
-  // history (0: never): the LiDAR and odometry clocks disagree.
-  std::atomic<std::int64_t> clock_mismatch_ns{0};
-  // A parked robot / bench: the one pose never goes stale. Cleared by the
-  // odometry input when real odometry arrives.
-  std::atomic<bool> static_pose{false};
+// What the control cycle reads and writes: its place in the data flow.
+struct ControlPorts {
+  PoseReader poses;                                 // from odometry: base_link in odom
+  rt::ValueReader<bool> static_pose;                // a parked robot: the pose never ages
+  rt::MailboxReader<Goal> goal;                     // from the goal input
+  rt::MailboxReader<MapSnapshot> map;               // from the mapper
+  rt::ValueReader<std::int64_t> last_scan_ns;       // newest slice (CLOCK_MONOTONIC), LiDAR input
+  rt::ValueReader<std::int64_t> clock_mismatch_ns;  // mapper: LiDAR vs odometry clocks (0: never)
+  ArrivalReader arrivals;                           // mapper; unconnected: no end-to-end timing
+  rt::MailboxWriter<ControlSnapshot> telemetry;     // to telemetry; unconnected: none
+  rt::MailboxWriter<RolloutSnapshot> rollouts;      // to telemetry (dds.rollouts_rate_hz)
 };
 
 // What the drives reported last (control thread writes, anyone reads): enough
@@ -142,12 +132,18 @@ struct ControlStatus {
 class ControlTask final : public rt::CyclicTask {
  public:
   // `wheels` may be null (a replay without CAN): commands are then counted as
-  // unsent. Planner and wheels outlive the task. `telemetry`: also hand
-  // rollouts to telemetry at dds.rollouts_rate_hz (sizes inputs.rollouts).
-  ControlTask(const Settings& settings, ControlInputs& inputs, core::Planner& planner,
-              hal::WheelCommandSink* wheels, bool telemetry = false);
+  // unsent. Planner and wheels outlive the task. A connected rollouts end is
+  // sized here and fed at dds.rollouts_rate_hz.
+  ControlTask(const Settings& settings, ControlPorts ports, core::Planner& planner,
+              hal::WheelCommandSink* wheels);
   void on_cycle(const rt::CycleInfo& info) noexcept override;
   [[nodiscard]] const ControlStatus& status() const noexcept { return status_; }
+  // Its cyclic thread: runtime.planner_priority on runtime.planner_cpu, at planner.rate_hz.
+  [[nodiscard]] const rt::ThreadAttrs& thread_attrs() const noexcept { return thread_; }
+  [[nodiscard]] std::int64_t period_ns() const noexcept { return period_ns_; }
+  // The map the last cycle took (its mailbox end's value): the control
+  // thread's, or a lockstep caller's between cycles (the simulator).
+  [[nodiscard]] const MapSnapshot& map_in_use() const noexcept { return ports_.map.front(); }
 
  private:
   [[nodiscard]] DriveState check_inputs(std::int64_t now_ns) noexcept;
@@ -165,7 +161,9 @@ class ControlTask final : public rt::CyclicTask {
   const std::int64_t rollouts_period_ns_;  // 0: off
   const int rollouts_count_, rollouts_step_stride_;
   std::int64_t next_rollouts_ns_ = 0;
-  ControlInputs& inputs_;
+  ControlPorts ports_;
+  rt::ThreadAttrs thread_;
+  std::int64_t period_ns_;
   core::Planner& planner_;
   hal::WheelCommandSink* wheels_;
   ControlStatus status_;

@@ -15,6 +15,7 @@
 #include "app/runtime/control_task.hpp"
 #include "app/runtime/input_checks.hpp"
 #include "app/runtime/pose_history.hpp"
+#include "ramp/rt/channel.hpp"
 #include "ramp/rt/counter.hpp"
 
 namespace ramp::app {
@@ -44,6 +45,26 @@ struct GoalSection {
   }
 };
 
+// The goal verdicts as counter names (dotted identifiers; goal_verdict_name
+// is the text the status gives an operator).
+constexpr const char* goal_verdict_counter(GoalVerdict v) noexcept {
+  switch (v) {
+    case GoalVerdict::kAccepted:
+      return "accepted";
+    case GoalVerdict::kDisabled:
+      return "disabled";
+    case GoalVerdict::kWrongFrame:
+      return "wrong_frame";
+    case GoalVerdict::kNonFinite:
+      return "non_finite";
+    case GoalVerdict::kTooFar:
+      return "too_far";
+    case GoalVerdict::kCount:
+      break;
+  }
+  return "unknown";
+}
+
 struct InputCounters {
   static constexpr std::size_t kOdom = static_cast<std::size_t>(OdomVerdict::kCount);
   static constexpr std::size_t kGoal = static_cast<std::size_t>(GoalVerdict::kCount);
@@ -59,18 +80,26 @@ struct InputCounters {
         odom, [](int i) { return odom_verdict_name(static_cast<OdomVerdict>(i)); }, "samples",
         "odometry samples by verdict"};
     const VerdictCounters<kGoal> g{
-        goal, [](int i) { return goal_verdict_name(static_cast<GoalVerdict>(i)); }, "goals",
+        goal, [](int i) { return goal_verdict_counter(static_cast<GoalVerdict>(i)); }, "goals",
         "goals by verdict"};
     v.section("odom", o);
     v.section("goal", GoalSection<kGoal>{g, cancels});
   }
 };
 
+// Writes: the pose history, the static-pose flag, the goal mailbox (the
+// gate is their only writer). Reads: nothing of the stack's.
 class InputGate {
  public:
-  // Configuration time. All references outlive the gate.
-  InputGate(const Settings& settings, PoseHistory& poses, rt::Mailbox<Goal>& goal_out,
-            std::atomic<bool>& static_pose);
+  // Configuration time.
+  InputGate(const Settings& settings, PoseWriter poses, rt::MailboxWriter<Goal> goal,
+            rt::ValueWriter<bool> static_pose);
+
+  // Configuration time (a parked robot, a bench): one sample at stamp 0 that
+  // never ages, until real odometry replaces it.
+  void preset_static_pose(const OdomSample& s) noexcept;
+  // Configuration time: a goal given on the command line (taken as is).
+  void preset_goal(const Goal& g) noexcept;
 
   // now_s: the receiver's clock in the estimator's time base (see
   // OdomRules); the sample's received_ns must be set by the caller.
@@ -83,9 +112,12 @@ class InputGate {
  private:
   OdomRules odom_rules_;
   GoalRules goal_rules_;
-  PoseHistory& poses_;
-  rt::Mailbox<Goal>& goal_out_;
-  std::atomic<bool>& static_pose_;
+  PoseWriter poses_;
+  rt::MailboxWriter<Goal> goal_out_;
+  rt::ValueWriter<bool> static_pose_;
+  bool static_ = false;       // what static_pose_ holds (this is its only writer)
+  bool have_newest_ = false;  // newest_ holds a sample taken
+  OdomSample newest_;         // the newest sample pushed (goal distance check)
   double newest_stamp_s_;
   InputCounters counters_;
 };

@@ -20,17 +20,22 @@ std::unique_ptr<hal::LidarDriver> make_driver(const hal::LidarParams& params, bo
 
 }  // namespace
 
-LidarInput::LidarInput(const hal::LidarParams& params, SlicePool& pool,
-                       std::atomic<std::int64_t>& last_scan_ns, bool loop_recording)
+LidarInput::LidarInput(const hal::LidarParams& params, const RuntimeParams& runtime,
+                       SliceWriter slices, rt::ValueWriter<std::int64_t> last_scan_ns,
+                       bool loop_recording)
     : source_(nullptr),
       driver_(make_driver(params, loop_recording, source_)),
-      pool_(pool),
-      last_scan_ns_(last_scan_ns),
+      slices_(std::move(slices)),
+      last_scan_ns_(std::move(last_scan_ns)),
+      thread_{.name = "ramp-lidar", .cpu = runtime.io_cpu, .fifo_priority = runtime.lidar_priority},
       settings_pcap_(params.source == hal::LidarSourceKind::kPcap) {}
 
-LidarInput::LidarInput(std::unique_ptr<hal::LidarDriver> driver, SlicePool& pool,
-                       std::atomic<std::int64_t>& last_scan_ns)
-    : source_(nullptr), driver_(std::move(driver)), pool_(pool), last_scan_ns_(last_scan_ns) {}
+LidarInput::LidarInput(std::unique_ptr<hal::LidarDriver> driver, SliceWriter slices,
+                       rt::ValueWriter<std::int64_t> last_scan_ns)
+    : source_(nullptr),
+      driver_(std::move(driver)),
+      slices_(std::move(slices)),
+      last_scan_ns_(std::move(last_scan_ns)) {}
 
 std::string LidarInput::error() const {
   return source_ != nullptr ? source_->error() : std::string("LiDAR source error");
@@ -44,10 +49,10 @@ void LidarInput::run(const std::atomic<bool>& stop) noexcept {
     const std::int64_t t1 = rt::monotonic_now_ns();
     const std::int64_t waited = source_ != nullptr ? source_->wait_ns() - wait0 : 0;
     if (r == hal::LidarDriver::Poll::kPackets) decode_.record((t1 - t0) - waited);
-    source_counters_.mirror(driver_->source_counters());
+    source_counters_ = driver_->source_counters();
     if (source_ != nullptr) {
       counters_.loops.set(source_->loops());
-      if (settings_pcap_) pcap_counters_.mirror(source_->pcap_counters());
+      if (settings_pcap_) pcap_counters_ = source_->pcap_counters();
     }
     if (r == hal::LidarDriver::Poll::kEnd || r == hal::LidarDriver::Poll::kError) {
       if (r == hal::LidarDriver::Poll::kError) {
@@ -63,7 +68,7 @@ void LidarInput::on_slice(const core::ScanSlice& slice) noexcept {
   ++counters_.slices;
   counters_.points += slice.count;
   const std::uint64_t seq = ++next_seq_;
-  SliceBuffer* b = pool_.acquire();
+  SliceBuffer* b = slices_.acquire();
   if (b == nullptr) {
     ++counters_.slices_dropped;
     return;
@@ -78,8 +83,8 @@ void LidarInput::on_slice(const core::ScanSlice& slice) noexcept {
   b->last_packet_ns = source_ != nullptr ? source_->last_packet_ns() : b->received_ns;
   b->seq = seq;
   b->closes_scan = false;
-  pool_.submit(b);
-  last_scan_ns_.store(b->received_ns, std::memory_order_release);
+  slices_.submit(b);
+  if (last_scan_ns_.connected()) last_scan_ns_.store(b->received_ns);
 }
 
 void LidarInput::on_scan(const core::ScanSlice& /*scan*/, const hal::ScanInfo& /*info*/) noexcept {

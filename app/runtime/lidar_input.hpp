@@ -8,11 +8,14 @@
 #include <cstdint>
 #include <memory>
 
+#include "app/config/runtime_params.hpp"
 #include "app/runtime/slice_pool.hpp"
 #include "app/runtime/stage_timing.hpp"
 #include "app/runtime/timed_source.hpp"
 #include "ramp/hal/lidar/lidar_driver.hpp"
+#include "ramp/rt/channel.hpp"
 #include "ramp/rt/counter.hpp"
+#include "ramp/rt/thread_setup.hpp"
 
 namespace ramp::app {
 
@@ -37,65 +40,16 @@ struct LidarInputCounters {
   }
 };
 
-// The packet source's counters (receiver or pcap), copied into single-writer
-// counters by the LiDAR thread after each poll, so any thread may read them.
-struct LidarSourceCounters {
-  rt::Counter datagrams, batches, truncated, errors, kernel_drops, idle_polls;
-
-  void mirror(const hal::SourceCounters& c) noexcept {
-    datagrams.set(c.datagrams);
-    batches.set(c.batches);
-    truncated.set(c.truncated);
-    errors.set(c.errors);
-    kernel_drops.set(c.kernel_drops);
-    idle_polls.set(c.idle_polls);
-  }
-  template <class V>
-  void visit(V& v) const {
-    v.counter("datagrams", datagrams, "datagrams", "datagrams from the receiver / recording");
-    v.counter("batches", batches, "calls", "recvmmsg calls that returned data");
-    v.counter("truncated", truncated, "datagrams", "larger than the receive buffer");
-    v.counter("errors", errors, "calls", "receive / read errors");
-    v.counter("kernel_drops", kernel_drops, "datagrams", "dropped by the kernel (buffer full)");
-    v.counter("idle_polls", idle_polls, "polls", "nothing arrived within the poll timeout");
-  }
-};
-
-// A recording's counters (pcap replay), mirrored like the source's.
-struct LidarPcapCounters {
-  rt::Counter frames, datagrams, not_udp, truncated, fragments, reassembled, length_mismatch;
-
-  void mirror(const hal::PcapCounters& c) noexcept {
-    frames.set(c.frames);
-    datagrams.set(c.datagrams);
-    not_udp.set(c.not_udp);
-    truncated.set(c.truncated);
-    fragments.set(c.fragments);
-    reassembled.set(c.reassembled);
-    length_mismatch.set(c.length_mismatch);
-  }
-  template <class V>
-  void visit(V& v) const {
-    v.counter("frames", frames, "records", "capture records read");
-    v.counter("datagrams", datagrams, "datagrams", "UDP datagrams handed out");
-    v.counter("not_udp", not_udp, "records", "other link / network / transport protocols");
-    v.counter("truncated", truncated, "records", "header or length past the captured bytes");
-    v.counter("fragments", fragments, "fragments", "IP fragments fed to the reassembler");
-    v.counter("reassembled", reassembled, "datagrams", "datagrams rebuilt from fragments");
-    v.counter("length_mismatch", length_mismatch, "datagrams",
-              "IP total length disagrees with the UDP length (kept)");
-  }
-};
-
 class LidarInput final : public hal::LidarConsumer {
  public:
   // loop_recording: a pcap source starts again at its end (benches).
-  LidarInput(const hal::LidarParams& params, SlicePool& pool,
-             std::atomic<std::int64_t>& last_scan_ns, bool loop_recording = false);
+  LidarInput(const hal::LidarParams& params, const RuntimeParams& runtime, SliceWriter slices,
+             rt::ValueWriter<std::int64_t> last_scan_ns, bool loop_recording = false);
   // Any driver (the simulator's packets): decode times then include the
   // source's waits, and a slice's last packet is taken as its hand-over.
-  LidarInput(std::unique_ptr<hal::LidarDriver> driver, SlicePool& pool,
-             std::atomic<std::int64_t>& last_scan_ns);
+  // An unconnected last_scan_ns: the caller keeps the watchdog's clock.
+  LidarInput(std::unique_ptr<hal::LidarDriver> driver, SliceWriter slices,
+             rt::ValueWriter<std::int64_t> last_scan_ns);
 
   // Thread body: polls until stop is set, the recording ends or the source
   // fails (read_error).
@@ -105,6 +59,8 @@ class LidarInput final : public hal::LidarConsumer {
   void on_scan(const core::ScanSlice& scan, const hal::ScanInfo& info) noexcept override;
 
   [[nodiscard]] const LidarInputCounters& counters() const noexcept { return counters_; }
+  // Its thread: runtime.lidar_priority on runtime.io_cpu.
+  [[nodiscard]] const rt::ThreadAttrs& thread_attrs() const noexcept { return thread_; }
   [[nodiscard]] const hal::LidarDriver& driver() const noexcept { return *driver_; }
   // After the thread ended with read_error: what failed (main thread).
   [[nodiscard]] std::string error() const;
@@ -126,12 +82,15 @@ class LidarInput final : public hal::LidarConsumer {
  private:
   TimedSource* source_;  // owned by driver_; null for a driver given whole
   std::unique_ptr<hal::LidarDriver> driver_;
-  SlicePool& pool_;
-  std::atomic<std::int64_t>& last_scan_ns_;
+  SliceWriter slices_;
+  rt::ValueWriter<std::int64_t> last_scan_ns_;
+  rt::ThreadAttrs thread_;
   std::uint64_t next_seq_ = 0;
   LidarInputCounters counters_;
-  LidarSourceCounters source_counters_;
-  LidarPcapCounters pcap_counters_;
+  // The source's counters, copied by the LiDAR thread after each poll (a
+  // snapshot into its own single-writer counters), so any thread may read them.
+  hal::SourceCounters source_counters_;
+  hal::PcapCounters pcap_counters_;
   bool settings_pcap_ = false;  // the source is a recording
   StageTiming decode_;
 };

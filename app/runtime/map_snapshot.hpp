@@ -10,6 +10,7 @@
 #include <cstdint>
 
 #include "ramp/core/terrain_map.hpp"
+#include "ramp/rt/channel.hpp"
 
 namespace ramp::app {
 
@@ -47,5 +48,26 @@ class SliceArrivals {
   };
   std::array<Slot, kSlots> slots_{};
 };
+
+// The mapper's end of the arrivals and the control cycle's.
+class ArrivalWriter : public rt::ChannelEnd<SliceArrivals> {
+ public:
+  using rt::ChannelEnd<SliceArrivals>::ChannelEnd;
+  void record(std::uint64_t slice, std::int64_t last_packet_ns) const noexcept {
+    state().record(slice, last_packet_ns);
+  }
+};
+class ArrivalReader : public rt::ChannelEnd<SliceArrivals> {
+ public:
+  using rt::ChannelEnd<SliceArrivals>::ChannelEnd;
+  [[nodiscard]] std::int64_t arrival_ns(std::uint64_t slice) const noexcept {
+    return state().arrival_ns(slice);
+  }
+};
+
+[[nodiscard]] inline rt::Ends<ArrivalWriter, ArrivalReader> make_slice_arrivals() {
+  auto a = std::make_shared<SliceArrivals>();
+  return {ArrivalWriter(a), ArrivalReader(a)};
+}
 
 }  // namespace ramp::app

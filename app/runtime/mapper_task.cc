@@ -8,42 +8,56 @@
 #include "ramp/rt/monotonic_clock.hpp"
 
 namespace ramp::app {
-MapperTask::MapperTask(const Settings& settings, SlicePool& pool, const MapperIo& io)
+namespace {
+// A rate in Hz as a period, 0 (off) when the output is not connected.
+std::int64_t period_ns_if(bool connected, double rate_hz) {
+  return connected && rate_hz > 0.0 ? static_cast<std::int64_t>(1e9 / rate_hz) : 0;
+}
+}  // namespace
+
+MapperTask::MapperTask(const Settings& settings, MapperPorts ports)
     : map_(settings.map),
-      pool_(pool),
-      io_(io),
+      ports_(std::move(ports)),
+      thread_{.name = "ramp-map",
+              .cpu = settings.runtime.mapper_cpu,
+              .fifo_priority = settings.runtime.mapper_priority},
       sensor_in_base_(extrinsics_pose(settings.lidar.extrinsics)),
       tolerance_s_(settings.watchdog.pose_timeout_s),
-      telemetry_period_ns_(io.telemetry_period_s > 0.0
-                               ? static_cast<std::int64_t>(io.telemetry_period_s * 1e9)
-                               : 0) {
-  io_.map_out.init([this](MapSnapshot& m) { map_.prepare(m); });
-  if (io_.map_telemetry != nullptr) {
-    io_.map_telemetry->init([this](core::TerrainMap& m) { map_.prepare(m); });
+      telemetry_period_ns_(
+          period_ns_if(ports_.map_telemetry.connected(), settings.dds.map_rate_hz)),
+      scan_period_ns_(period_ns_if(ports_.scan.connected(), settings.dds.scan_rate_hz)),
+      scan_decimation_(static_cast<std::size_t>(settings.dds.scan_decimation)) {
+  ports_.map.init([this](MapSnapshot& m) { map_.prepare(m); });
+  if (telemetry_period_ns_ != 0) {
+    ports_.map_telemetry.init([this](core::TerrainMap& m) { map_.prepare(m); });
   }
-  if (io_.scan != nullptr) {
-    io_.scan->init([&](ScanSnapshot& s) { s.points.resize(io.scan_max_points); });
+  if (scan_period_ns_ != 0) {
+    const auto n = static_cast<std::size_t>(settings.dds.scan_max_points);
+    ports_.scan.init([n](ScanSnapshot& s) { s.points.resize(n); });
   }
+}
+
+std::size_t MapperTask::drain() noexcept {
+  std::size_t n = 0;
+  for (SliceBuffer* b = ports_.slices.take(); b != nullptr; b = ports_.slices.take(), ++n) {
+    process(*b);
+    ports_.slices.release(b);
+  }
+  return n;
 }
 
 void MapperTask::run(const std::atomic<bool>& stop) noexcept {
   while (!stop.load(std::memory_order_acquire)) {
-    SliceBuffer* b = pool_.take();
-    if (b == nullptr) {
-      rt::sleep_until_ns(rt::monotonic_now_ns() + 1'000'000);
-      continue;
-    }
-    process(*b);
-    pool_.release(b);
+    if (drain() == 0) rt::sleep_until_ns(rt::monotonic_now_ns() + 1'000'000);
   }
 }
 
 int MapperTask::sensor_poses_for(const SliceBuffer& slice) noexcept {
   std::size_t n = 0;
   std::span<core::StampedPose> out(sensor_poses_);
-  if (io_.static_pose.load(std::memory_order_acquire)) {
+  if (ports_.static_pose.load()) {
     OdomSample s;
-    if (io_.poses.latest(s) == ReadStatus::kOk) out[n++] = {slice.scan_start_s, s.pose};
+    if (ports_.poses.latest(s) == ReadStatus::kOk) out[n++] = {slice.scan_start_s, s.pose};
   } else {
     float lo = INFINITY, hi = -INFINITY;
     for (std::size_t i = 0; i < slice.count; ++i) {
@@ -52,7 +66,7 @@ int MapperTask::sensor_poses_for(const SliceBuffer& slice) noexcept {
     }
     if (slice.count == 0) lo = hi = 0.0f;
     const double t0 = slice.scan_start_s + lo, t1 = slice.scan_start_s + hi;
-    const ReadStatus st = io_.poses.window(t0, t1, out, n);
+    const ReadStatus st = ports_.poses.window(t0, t1, out, n);
     if (st == ReadStatus::kContended) {
       ++counters_.pose_read_contended;
     }
@@ -69,11 +83,11 @@ int MapperTask::sensor_poses_for(const SliceBuffer& slice) noexcept {
 }
 
 void MapperTask::process(const SliceBuffer& slice) noexcept {
-  io_.last_scan_stamp_s.store(slice.scan_start_s, std::memory_order_relaxed);
+  ports_.last_scan_stamp_s.store(slice.scan_start_s, std::memory_order_relaxed);
   const int n = sensor_poses_for(slice);
   if (n < 0) {
     ++counters_.slices_clock_mismatch;
-    io_.clock_mismatch_ns.store(rt::monotonic_now_ns(), std::memory_order_release);
+    ports_.clock_mismatch_ns.store(rt::monotonic_now_ns());
     return;
   }
   collect_scan(slice, n);
@@ -86,8 +100,8 @@ void MapperTask::process(const SliceBuffer& slice) noexcept {
     ++counters_.updates_without_pose;
     return;
   }
-  if (io_.arrivals != nullptr) io_.arrivals->record(slice.seq, slice.last_packet_ns);
-  MapSnapshot& out = io_.map_out.back();
+  if (ports_.arrivals.connected()) ports_.arrivals.record(slice.seq, slice.last_packet_ns);
+  MapSnapshot& out = ports_.map.back();
   if (map_.export_to(out)) {
     out.newest_slice = slice.seq;
     std::uint64_t free_cells = 0, occupied = 0;
@@ -95,7 +109,7 @@ void MapperTask::process(const SliceBuffer& slice) noexcept {
       free_cells += s == core::CellState::kFree;
       occupied += s == core::CellState::kOccupied;
     }
-    io_.map_out.publish();
+    ports_.map.publish();
     ++counters_.published;
     counters_.free_cells.set(free_cells);
     counters_.occupied_cells.set(occupied);
@@ -109,10 +123,10 @@ void MapperTask::process(const SliceBuffer& slice) noexcept {
 // A second export, at the telemetry rate only: the map copy is the mapper's
 // cost, never the control cycle's, and the DDS write happens elsewhere.
 void MapperTask::publish_telemetry(std::int64_t now_ns) noexcept {
-  if (io_.map_telemetry == nullptr || telemetry_period_ns_ == 0) return;
+  if (telemetry_period_ns_ == 0) return;
   if (last_telemetry_ns_ != 0 && now_ns - last_telemetry_ns_ < telemetry_period_ns_) return;
-  if (!map_.export_to(io_.map_telemetry->back())) return;
-  io_.map_telemetry->publish();
+  if (!map_.export_to(ports_.map_telemetry.back())) return;
+  ports_.map_telemetry.publish();
   last_telemetry_ns_ = now_ns;
   ++counters_.published_telemetry;
 }
@@ -122,9 +136,9 @@ void MapperTask::publish_telemetry(std::int64_t now_ns) noexcept {
 // whole when a slice of the next one (another scan_start_s) arrives, or when
 // a slice says it closes the turn.
 void MapperTask::collect_scan(const SliceBuffer& slice, int poses) noexcept {
-  if (io_.scan == nullptr || io_.scan_period_s <= 0.0) return;
-  if (scan_open_ && slice.scan_start_s != io_.scan->back().scan_start_s) close_scan();
-  ScanSnapshot& s = io_.scan->back();
+  if (scan_period_ns_ == 0) return;
+  if (scan_open_ && slice.scan_start_s != ports_.scan.back().scan_start_s) close_scan();
+  ScanSnapshot& s = ports_.scan.back();
   if (!scan_open_) {
     scan_collecting_ = rt::monotonic_now_ns() >= next_scan_ns_;
     s.count = 0;
@@ -133,7 +147,7 @@ void MapperTask::collect_scan(const SliceBuffer& slice, int poses) noexcept {
     scan_phase_ = 0;
     scan_open_ = true;
   }
-  const auto step = static_cast<std::size_t>(io_.scan_decimation);
+  const auto step = scan_decimation_;
   std::size_t i = scan_phase_;
   if (scan_collecting_ && poses > 0) {
     std::size_t j = 0;
@@ -171,10 +185,10 @@ void MapperTask::collect_scan(const SliceBuffer& slice, int poses) noexcept {
 
 void MapperTask::close_scan() noexcept {
   scan_open_ = false;
-  if (!scan_collecting_ || io_.scan->back().count == 0) return;
-  io_.scan->publish();
+  if (!scan_collecting_ || ports_.scan.back().count == 0) return;
+  ports_.scan.publish();
   ++counters_.published_scans;
-  next_scan_ns_ = rt::monotonic_now_ns() + static_cast<std::int64_t>(io_.scan_period_s * 1e9);
+  next_scan_ns_ = rt::monotonic_now_ns() + scan_period_ns_;
 }
 
 }  // namespace ramp::app

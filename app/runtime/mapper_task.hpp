@@ -20,9 +20,10 @@
 #include "app/runtime/slice_pool.hpp"
 #include "app/runtime/view_snapshots.hpp"
 #include "ramp/core/map/rolling_terrain_map.hpp"
+#include "ramp/rt/channel.hpp"
 #include "ramp/rt/counter.hpp"
 #include "ramp/rt/latency_histogram.hpp"
-#include "ramp/rt/mailbox.hpp"
+#include "ramp/rt/thread_setup.hpp"
 
 namespace ramp::app {
 
@@ -101,34 +102,37 @@ struct MapUpdateCounters {
   }
 };
 
-// What the mapper reads and writes besides the slice pool.
-struct MapperIo {
-  const PoseHistory& poses;              // base_link in odom
-  const std::atomic<bool>& static_pose;  // one pose for every time
-  rt::Mailbox<MapSnapshot>& map_out;
-  rt::Mailbox<core::TerrainMap>* map_telemetry;  // null: no telemetry copy
-  double telemetry_period_s;
-  std::atomic<std::int64_t>& clock_mismatch_ns;
-  std::atomic<double>& last_scan_stamp_s;
-  SliceArrivals* arrivals = nullptr;  // null: no end-to-end timing
-  // rt/ramp/scan: every n-th point of a whole scan, at most once per period.
-  rt::Mailbox<ScanSnapshot>* scan = nullptr;  // null: no scan output
-  double scan_period_s = 0.0;
-  int scan_decimation = 1;
-  std::size_t scan_max_points = 0;
+// What the mapper reads and writes: its place in the data flow.
+struct MapperPorts {
+  SliceReader slices;                               // from the LiDAR input
+  PoseReader poses;                                 // base_link in odom, from odometry
+  rt::ValueReader<bool> static_pose;                // one pose for every time
+  rt::MailboxWriter<MapSnapshot> map;               // to the control cycle
+  rt::ValueWriter<std::int64_t> clock_mismatch_ns;  // to the control cycle's watchdog
+  rt::ValueWriter<double> last_scan_stamp_s;        // to the status (LiDAR clock)
+  ArrivalWriter arrivals;  // to the control cycle; unconnected: no end-to-end timing
+  // To telemetry; unconnected: no copy. At dds.map_rate_hz / dds.scan_rate_hz
+  // (rt/ramp/scan: every n-th point of a whole scan).
+  rt::MailboxWriter<core::TerrainMap> map_telemetry;
+  rt::MailboxWriter<ScanSnapshot> scan;
 };
 
 class MapperTask {
  public:
   // Configuration time: sizes the map and the snapshot buffers.
-  MapperTask(const Settings& settings, SlicePool& pool, const MapperIo& io);
+  MapperTask(const Settings& settings, MapperPorts ports);
 
   // Thread body: until stop; idles 1 ms when no slice is waiting.
   void run(const std::atomic<bool>& stop) noexcept;
+  // Every slice waiting, processed and given back; how many (a lockstep
+  // simulation calls this instead of run()). Real-time safe.
+  std::size_t drain() noexcept;
   // One slice (exposed for tests). Real-time safe.
   void process(const SliceBuffer& slice) noexcept;
 
   [[nodiscard]] const MapperCounters& counters() const noexcept { return counters_; }
+  // Its thread: runtime.mapper_priority on runtime.mapper_cpu.
+  [[nodiscard]] const rt::ThreadAttrs& thread_attrs() const noexcept { return thread_; }
 
   template <class V>
   void visit(V& v) const {
@@ -154,11 +158,13 @@ class MapperTask {
   static constexpr std::size_t kMaxPoses = 128;  // odometry samples over one slice
 
   core::RollingTerrainMap map_;
-  SlicePool& pool_;
-  MapperIo io_;
+  MapperPorts ports_;
+  rt::ThreadAttrs thread_;
   core::Pose3 sensor_in_base_;
   double tolerance_s_;
-  std::int64_t telemetry_period_ns_;
+  std::int64_t telemetry_period_ns_;  // 0: off
+  std::int64_t scan_period_ns_;       // 0: off
+  std::size_t scan_decimation_;
   std::int64_t last_telemetry_ns_ = 0;
   std::int64_t next_scan_ns_ = 0;
   std::size_t scan_phase_ = 0;  // index of the next kept point in the next slice

@@ -17,6 +17,7 @@
 #include <span>
 
 #include "ramp/core/types.hpp"
+#include "ramp/rt/channel.hpp"
 
 namespace ramp::app {
 
@@ -92,5 +93,35 @@ class PoseHistory {
   alignas(64) std::atomic<std::uint64_t> count_{0};  // samples pushed
   double newest_stamp_s_ = 0.0;                      // writer's own copy
 };
+
+// The odometry input's end: the only one that pushes.
+class PoseWriter : public rt::ChannelEnd<PoseHistory> {
+ public:
+  using rt::ChannelEnd<PoseHistory>::ChannelEnd;
+  [[nodiscard]] PushStatus push(const OdomSample& s) const noexcept { return state().push(s); }
+};
+
+// A reader's end (the mapper's, the control cycle's): reads only. The history
+// has several readers: another() makes one more end, at configuration time.
+class PoseReader : public rt::ChannelEnd<PoseHistory> {
+ public:
+  using rt::ChannelEnd<PoseHistory>::ChannelEnd;
+  [[nodiscard]] ReadStatus latest(OdomSample& out) const noexcept { return state().latest(out); }
+  [[nodiscard]] ReadStatus window(double t0_s, double t1_s, std::span<core::StampedPose> out,
+                                  std::size_t& n) const noexcept {
+    return state().window(t0_s, t1_s, out, n);
+  }
+  [[nodiscard]] ReadStatus at(double t_s, core::Pose3& out) const noexcept {
+    return state().at(t_s, out);
+  }
+  [[nodiscard]] std::uint64_t pushed() const noexcept { return state().pushed(); }
+  [[nodiscard]] PoseReader another() const { return PoseReader(shared()); }
+};
+
+// Configuration time: a history of `capacity` samples and its two ends.
+[[nodiscard]] inline rt::Ends<PoseWriter, PoseReader> make_pose_history(std::size_t capacity) {
+  auto h = std::make_shared<PoseHistory>(capacity);
+  return {PoseWriter(h), PoseReader(h)};
+}
 
 }  // namespace ramp::app

@@ -1,13 +1,13 @@
 // Hands LiDAR slices from the LiDAR thread to the mapper thread without
-// allocating: a fixed pool of point buffers travels around two SPSC rings
-// (free -> LiDAR thread fills -> full -> mapper consumes -> free).
+// allocating: a fixed pool of point buffers travels between them
+// (rt::make_pool: free -> LiDAR thread fills -> full -> mapper consumes -> free).
 #pragma once
 
 #include <cstdint>
 #include <vector>
 
 #include "ramp/core/types.hpp"
-#include "ramp/rt/spsc_ring.hpp"
+#include "ramp/rt/channel.hpp"
 
 namespace ramp::app {
 
@@ -25,43 +25,14 @@ struct SliceBuffer {
   }
 };
 
-class SlicePool {
- public:
-  // Configuration time: `buffers` buffers of `max_points` points each.
-  SlicePool(std::size_t buffers, std::size_t max_points)
-      : storage_(buffers), free_(buffers), full_(buffers) {
-    for (auto& b : storage_) {
-      b.points.resize(max_points);
-      (void)free_.try_push(&b);
-    }
-  }
-  SlicePool(const SlicePool&) = delete;
-  SlicePool& operator=(const SlicePool&) = delete;
+using SliceWriter = rt::PoolWriter<SliceBuffer>;  // the LiDAR thread's end
+using SliceReader = rt::PoolReader<SliceBuffer>;  // the mapper's end
 
-  // LiDAR thread: a buffer to fill, or nullptr when the mapper is behind.
-  [[nodiscard]] SliceBuffer* acquire() noexcept {
-    SliceBuffer* b = nullptr;
-    return free_.try_pop(b) ? b : nullptr;
-  }
-  // LiDAR thread: hands a filled buffer to the mapper (never fails: at most
-  // `buffers` exist, and the full ring holds them all).
-  void submit(SliceBuffer* b) noexcept { (void)full_.try_push(b); }
-  // Mapper thread: the oldest filled buffer, or nullptr.
-  [[nodiscard]] SliceBuffer* take() noexcept {
-    SliceBuffer* b = nullptr;
-    return full_.try_pop(b) ? b : nullptr;
-  }
-  // Mapper thread: gives a consumed buffer back.
-  void release(SliceBuffer* b) noexcept { (void)free_.try_push(b); }
-
-  [[nodiscard]] std::size_t max_points() const noexcept {
-    return storage_.empty() ? 0 : storage_.front().points.size();
-  }
-
- private:
-  std::vector<SliceBuffer> storage_;
-  rt::SpscRing<SliceBuffer*> free_;
-  rt::SpscRing<SliceBuffer*> full_;
-};
+// Configuration time: `buffers` buffers of `max_points` points each.
+[[nodiscard]] inline rt::PoolEnds<SliceBuffer> make_slice_pool(std::size_t buffers,
+                                                               std::size_t max_points) {
+  return rt::make_pool<SliceBuffer>(buffers,
+                                    [max_points](SliceBuffer& b) { b.points.resize(max_points); });
+}
 
 }  // namespace ramp::app

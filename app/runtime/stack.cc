@@ -47,34 +47,57 @@ rt::WorkerAttrs planner_worker_attrs(const RuntimeParams& r) {
   return a;
 }
 
+// Both ends of a viewing output, or two unconnected ends when it is off.
+template <class T>
+rt::MailboxEnds<T> mailbox_if(bool on) {
+  return on ? rt::make_mailbox<T>() : rt::MailboxEnds<T>{};
+}
+
 }  // namespace
 
 Stack::Stack(const Settings& settings, const StackOptions& options)
-    : settings_(settings),
-      options_(options),
-      mode_(to_setup_mode(settings.runtime.rt_mode)),
-      inputs_(static_cast<std::size_t>(settings.dds.pose_history_size)),
-      pool_(pool_buffers(settings), static_cast<std::size_t>(settings.map.max_points)) {
+    : settings_(settings), options_(options), mode_(to_setup_mode(settings.runtime.rt_mode)) {
   // A static pose with live drives is open-loop driving: only on a bench.
   if (options_.static_pose && options_.use_can && !settings_.watchdog.on_bench) {
     throw std::runtime_error(
         "--static-pose with CAN enabled drives open-loop; set watchdog.on_bench: true "
         "(wheels off the ground) or use --no-can");
   }
-  gate_ = std::make_unique<InputGate>(settings_, inputs_.poses, inputs_.goal, inputs_.static_pose);
-  lidar_ = std::make_unique<LidarInput>(settings_.lidar, pool_, inputs_.last_scan_ns,
-                                        options_.loop_recording);
-  const double telemetry_period_s =
-      options_.telemetry && settings_.dds.map_rate_hz > 0.0 ? 1.0 / settings_.dds.map_rate_hz : 0.0;
-  const bool scan_on = options_.telemetry && settings_.dds.scan_rate_hz > 0.0;
+  const DdsParams& dds = settings_.dds;
+  const bool views = options_.telemetry;
+  // The channels, one line each: writer -> reader(s).
+  auto slices = make_slice_pool(pool_buffers(settings_),  // LiDAR -> mapper
+                                static_cast<std::size_t>(settings_.map.max_points));
+  auto scan_ns = rt::make_value<std::int64_t>(0);  // LiDAR -> control (LiDAR watchdog)
+  auto poses = make_pose_history(                  // odometry -> mapper, control
+      static_cast<std::size_t>(dds.pose_history_size));
+  auto static_pose = rt::make_value<bool>(false);      // odometry -> mapper, control
+  auto goal = rt::make_mailbox<Goal>();                // goal input -> control
+  auto map = rt::make_mailbox<MapSnapshot>();          // mapper -> control
+  auto mismatch_ns = rt::make_value<std::int64_t>(0);  // mapper -> control (clock watchdog)
+  auto arrivals = make_slice_arrivals();               // mapper -> control (e2e timing)
+  auto scan_stamp = rt::make_value<double>(0.0);       // mapper -> status
+  auto map_view = mailbox_if<core::TerrainMap>(views && dds.map_rate_hz > 0.0);  // -> telemetry
+  auto scan_view = mailbox_if<ScanSnapshot>(views && dds.scan_rate_hz > 0.0);    // -> telemetry
+  auto control_view = mailbox_if<ControlSnapshot>(views);                        // -> telemetry
+  auto rollouts_view = mailbox_if<RolloutSnapshot>(views && dds.rollouts_rate_hz > 0.0);
+
+  // The tasks, each given exactly its ends.
+  gate_ = std::make_unique<InputGate>(settings_, std::move(poses.writer), std::move(goal.writer),
+                                      std::move(static_pose.writer));
+  lidar_ =
+      std::make_unique<LidarInput>(settings_.lidar, settings_.runtime, std::move(slices.writer),
+                                   std::move(scan_ns.writer), options_.loop_recording);
   mapper_ = std::make_unique<MapperTask>(
-      settings_, pool_,
-      MapperIo{inputs_.poses, inputs_.static_pose, inputs_.map,
-               options_.telemetry ? &inputs_.map_telemetry : nullptr, telemetry_period_s,
-               inputs_.clock_mismatch_ns, inputs_.last_scan_stamp_s, &inputs_.arrivals,
-               scan_on ? &inputs_.scan : nullptr, scan_on ? 1.0 / settings_.dds.scan_rate_hz : 0.0,
-               settings_.dds.scan_decimation,
-               static_cast<std::size_t>(settings_.dds.scan_max_points)});
+      settings_, MapperPorts{.slices = std::move(slices.reader),
+                             .poses = poses.reader.another(),
+                             .static_pose = static_pose.reader.another(),
+                             .map = std::move(map.writer),
+                             .clock_mismatch_ns = std::move(mismatch_ns.writer),
+                             .last_scan_stamp_s = std::move(scan_stamp.writer),
+                             .arrivals = std::move(arrivals.writer),
+                             .map_telemetry = std::move(map_view.writer),
+                             .scan = std::move(scan_view.writer)});
   planner_ = std::make_unique<core::Planner>(settings_.planner, settings_.vehicle, settings_.risk);
   // The arena's workers take their priority and CPU set as they join it
   // (the planner's first plan; planner.threads is the arena size).
@@ -88,28 +111,40 @@ Stack::Stack(const Settings& settings, const StackOptions& options)
   // The reconnecting driver: no peer at start-up is "waiting for the drives"
   // (link recovery with back-off), never an exception.
   if (options_.use_can) wheels_ = hal::make_wheel_driver(settings_.can);
-  control_ = std::make_unique<ControlTask>(settings_, inputs_, *planner_, wheels_.get(),
-                                           options_.telemetry);
-  const auto period_ns = static_cast<std::int64_t>(1e9 / settings_.planner.rate_hz);
-  control_thread_ = std::make_unique<rt::CyclicThread>(
-      rt::ThreadAttrs{.name = "ramp-plan",
-                      .cpu = settings_.runtime.planner_cpu,
-                      .fifo_priority = settings_.runtime.planner_priority},
-      mode_, period_ns, *control_);
+  control_ =
+      std::make_unique<ControlTask>(settings_,
+                                    ControlPorts{.poses = std::move(poses.reader),
+                                                 .static_pose = std::move(static_pose.reader),
+                                                 .goal = std::move(goal.reader),
+                                                 .map = std::move(map.reader),
+                                                 .last_scan_ns = std::move(scan_ns.reader),
+                                                 .clock_mismatch_ns = std::move(mismatch_ns.reader),
+                                                 .arrivals = std::move(arrivals.reader),
+                                                 .telemetry = std::move(control_view.writer),
+                                                 .rollouts = std::move(rollouts_view.writer)},
+                                    *planner_, wheels_.get());
+  control_thread_ = std::make_unique<rt::CyclicThread>(control_->thread_attrs(), mode_,
+                                                       control_->period_ns(), *control_);
+  last_scan_stamp_s_ = std::move(scan_stamp.reader);
+  telemetry_ports_ = TelemetryPorts{std::move(control_view.reader), std::move(map_view.reader),
+                                    std::move(scan_view.reader), std::move(rollouts_view.reader)};
 
   if (options_.static_pose) {
-    // One sample at stamp 0 that never ages; real odometry replaces it.
-    inputs_.static_pose.store(true);
     const auto& p = *options_.static_pose;
     OdomSample sp;
     sp.pose = planar_pose(p.x_m, p.y_m, p.yaw_rad);
     sp.received_ns = rt::monotonic_now_ns();
-    (void)inputs_.poses.push(sp);
+    gate_->preset_static_pose(sp);
   }
-  if (options_.goal) {
-    inputs_.goal.back() = *options_.goal;
-    inputs_.goal.publish();
-  }
+  if (options_.goal) gate_->preset_goal(*options_.goal);
+}
+
+TelemetryPorts Stack::take_telemetry_ports() {
+  if (!options_.telemetry) throw std::logic_error("the stack was built without telemetry");
+  if (!telemetry_ports_) throw std::logic_error("the telemetry ends were handed out already");
+  TelemetryPorts p = std::move(*telemetry_ports_);
+  telemetry_ports_.reset();
+  return p;
 }
 
 Stack::~Stack() { stop(); }
@@ -124,16 +159,10 @@ void Stack::start() {
   sigemptyset(&sa.sa_mask);
   sigaction(SIGUSR1, &sa, nullptr);
   try {
-    mapper_thread_ = std::make_unique<rt::RtThread>(
-        rt::ThreadAttrs{.name = "ramp-map",
-                        .cpu = settings_.runtime.mapper_cpu,
-                        .fifo_priority = settings_.runtime.mapper_priority},
-        mode_, [this] { mapper_->run(stop_inputs_); });
-    lidar_thread_ = std::make_unique<rt::RtThread>(
-        rt::ThreadAttrs{.name = "ramp-lidar",
-                        .cpu = settings_.runtime.io_cpu,
-                        .fifo_priority = settings_.runtime.lidar_priority},
-        mode_, [this] { lidar_->run(stop_inputs_); });
+    mapper_thread_ = std::make_unique<rt::RtThread>(mapper_->thread_attrs(), mode_,
+                                                    [this] { mapper_->run(stop_inputs_); });
+    lidar_thread_ = std::make_unique<rt::RtThread>(lidar_->thread_attrs(), mode_,
+                                                   [this] { lidar_->run(stop_inputs_); });
     control_thread_->start();
   } catch (...) {
     // A strict set-up refused: the threads already running must end too.

@@ -1,13 +1,16 @@
 // The running robot stack: every thread of `ramp run` / `ramp replay` and the
-// data between them. Construction allocates and may throw (configuration
-// time); after start() the control path only passes data through rt
-// mailboxes and rings.
+// channels between them. Construction allocates and may throw (configuration
+// time); after start() the control path only passes data through the
+// channels' one-direction ends (rt/channel.hpp).
 //
-//   lidar thread --slice pool--> mapper thread --map mailbox--> control thread <--CAN--> drives
-//   (UDP / pcap)                 (RollingTerrainMap)            (read feedback, MPPI in a TBB
-//            odometry --input gate--> pose history --^-----------^  arena, write, 20 Hz)
-//                                                       goal mailbox ^
-//   control cycle --snapshot mailbox--> telemetry (app/dds, its own thread)
+//   LiDAR input --slices--> mapper --map--> control cycle --write/read--> CAN drives
+//   (UDP / pcap)            (RollingTerrainMap)  (MPPI in a TBB arena, 20 Hz)
+//   odometry/goal input --poses--> mapper, control cycle;  --goal--> control cycle
+//   mapper, control cycle --views--> telemetry (app/dds, its own thread)
+//
+// Each task takes exactly the ends it uses in its constructor (LidarInput,
+// MapperPorts, ControlPorts, InputGate, TelemetryPorts): the wiring table in
+// stack.cc is the picture above, one line per channel.
 #pragma once
 
 #include <atomic>
@@ -24,6 +27,7 @@
 #include "app/runtime/slice_pool.hpp"
 #include "ramp/core/plan/planner.hpp"
 #include "ramp/hal/can/wheel_command.hpp"
+#include "ramp/rt/channel.hpp"
 #include "ramp/rt/counter.hpp"
 #include "ramp/rt/cpu_dma_latency.hpp"
 #include "ramp/rt/cyclic_thread.hpp"
@@ -60,6 +64,15 @@ struct RuntimeCounters {
     v.counter("cpu_dma_latency_granted", cpu_dma_latency_granted, "",
               "1: /dev/cpu_dma_latency held at runtime.cpu_dma_latency_us");
   }
+};
+
+// The telemetry thread's ends (app/dds): the views the mapper and the control
+// cycle publish. Unconnected when the stack runs without telemetry.
+struct TelemetryPorts {
+  rt::MailboxReader<ControlSnapshot> control;   // every control cycle
+  rt::MailboxReader<core::TerrainMap> map;      // at dds.map_rate_hz
+  rt::MailboxReader<ScanSnapshot> scan;         // at dds.scan_rate_hz (unconnected: 0)
+  rt::MailboxReader<RolloutSnapshot> rollouts;  // at dds.rollouts_rate_hz (unconnected: 0)
 };
 
 class Stack {
@@ -108,8 +121,10 @@ class Stack {
     v.timing("loop", cs.loop_time_ns, -1, "control cycle loop time");
   }
 
-  ControlInputs& inputs() noexcept { return inputs_; }
-  [[nodiscard]] const ControlInputs& inputs_view() const noexcept { return inputs_; }
+  // The telemetry ends, handed out once (options.telemetry); a second call throws.
+  [[nodiscard]] TelemetryPorts take_telemetry_ports();
+  // The newest slice's start, LiDAR clock (any thread).
+  [[nodiscard]] double last_scan_stamp_s() const noexcept { return last_scan_stamp_s_.load(); }
   // The odometry/goal input's end: one input thread only (see input_gate.hpp).
   InputGate& input_gate() noexcept { return *gate_; }
   [[nodiscard]] const InputCounters& input_counters() const noexcept { return gate_->counters(); }
@@ -136,9 +151,7 @@ class Stack {
   Settings settings_;
   StackOptions options_;
   rt::SetupMode mode_;
-  ControlInputs inputs_;
   std::unique_ptr<InputGate> gate_;
-  SlicePool pool_;
   std::unique_ptr<LidarInput> lidar_;
   std::unique_ptr<MapperTask> mapper_;
   std::unique_ptr<core::Planner> planner_;
@@ -149,6 +162,8 @@ class Stack {
   std::unique_ptr<rt::RtThread> lidar_thread_, mapper_thread_;
   std::optional<rt::CpuDmaLatency> dma_latency_;
   RuntimeCounters runtime_counters_;
+  rt::ValueReader<double> last_scan_stamp_s_;
+  std::optional<TelemetryPorts> telemetry_ports_;
   std::vector<std::uint64_t> last_values_;  // status line: counters at the previous line
   std::string failure_;
   std::atomic<bool> stop_inputs_{false};

@@ -1,31 +1,10 @@
 #include "app/runtime/timed_source.hpp"
 
 #include "ramp/hal/net/pcap_source.hpp"
+#include "ramp/rt/counter_schema.hpp"
 #include "ramp/rt/monotonic_clock.hpp"
 
 namespace ramp::app {
-namespace {
-
-void add(hal::PcapCounters& a, const hal::PcapCounters& b) noexcept {
-  a.frames += b.frames;
-  a.datagrams += b.datagrams;
-  a.not_udp += b.not_udp;
-  a.truncated += b.truncated;
-  a.fragments += b.fragments;
-  a.reassembled += b.reassembled;
-  a.length_mismatch += b.length_mismatch;
-}
-
-void add(hal::SourceCounters& a, const hal::SourceCounters& b) noexcept {
-  a.datagrams += b.datagrams;
-  a.batches += b.batches;
-  a.truncated += b.truncated;
-  a.errors += b.errors;
-  a.kernel_drops += b.kernel_drops;
-  a.idle_polls += b.idle_polls;
-}
-
-}  // namespace
 
 TimedSource::TimedSource(std::unique_ptr<hal::PacketSource> inner, Reopen reopen)
     : inner_(std::move(inner)), reopen_(std::move(reopen)) {}
@@ -42,9 +21,9 @@ hal::PacketSource::Status TimedSource::next(hal::Datagram& out) noexcept {
       again.reset();
     }
     if (again) {
-      add(earlier_, inner_->counters());
+      rt::add_counters(earlier_, inner_->counters());
       if (const auto* p = dynamic_cast<const hal::PcapSource*>(inner_.get())) {
-        add(earlier_pcap_, p->pcap_counters());
+        rt::add_counters(earlier_pcap_, p->pcap_counters());
       }
       inner_ = std::move(again);
       shift_s_ += last_stamp_s_ - first_stamp_s_ + 1e-3;
@@ -70,13 +49,13 @@ hal::PacketSource::Status TimedSource::next(hal::Datagram& out) noexcept {
 hal::PcapCounters TimedSource::pcap_counters() const noexcept {
   hal::PcapCounters c = earlier_pcap_;
   if (const auto* p = dynamic_cast<const hal::PcapSource*>(inner_.get()))
-    add(c, p->pcap_counters());
+    rt::add_counters(c, p->pcap_counters());
   return c;
 }
 
 hal::SourceCounters TimedSource::counters() const noexcept {
   hal::SourceCounters c = inner_->counters();
-  add(c, earlier_);
+  rt::add_counters(c, earlier_);
   return c;
 }
 

@@ -71,26 +71,45 @@ TrialResult run_trial(const Scenario& scenario, const app::Settings& robot, std:
   OutcomeDetector outcome(scenario, world);
   OdometrySim odometry(scenario.odometry, seed);
 
-  // The robot's side, wired as app::Stack wires it, minus the threads.
-  app::ControlInputs inputs;
-  app::SlicePool pool(static_cast<std::size_t>(2.0 * 360.0 / settings.lidar.slice_deg) + 4,
-                      static_cast<std::size_t>(settings.map.max_points));
+  // The robot's side, wired as app::Stack wires it, minus the threads (and
+  // the watchdog's LiDAR clock, which is the simulated one: kept here).
+  auto slice_pool =
+      app::make_slice_pool(static_cast<std::size_t>(2.0 * 360.0 / settings.lidar.slice_deg) + 4,
+                           static_cast<std::size_t>(settings.map.max_points));
+  auto poses = app::make_pose_history(256);
+  auto static_pose = rt::make_value<bool>(false);
+  auto goal = rt::make_mailbox<app::Goal>();
+  auto map = rt::make_mailbox<app::MapSnapshot>();
+  auto scan_ns = rt::make_value<std::int64_t>(0);
+  auto mismatch_ns = rt::make_value<std::int64_t>(0);
+  auto scan_stamp = rt::make_value<double>(0.0);
   std::atomic<bool> drained{false};
   auto source = std::make_unique<SimPacketSource>(
       static_cast<std::uint16_t>(settings.lidar.data_port), drained);
   SimPacketSource& wire = *source;
   app::LidarInput lidar_input(std::make_unique<hal::LidarDriver>(settings.lidar, std::move(source)),
-                              pool, inputs.last_scan_ns);
-  app::MapperTask mapper(settings, pool,
-                         app::MapperIo{inputs.poses, inputs.static_pose, inputs.map, nullptr, 1.0,
-                                       inputs.clock_mismatch_ns, inputs.last_scan_stamp_s});
+                              std::move(slice_pool.writer), {});
+  app::MapperTask mapper(settings,
+                         app::MapperPorts{.slices = std::move(slice_pool.reader),
+                                          .poses = poses.reader.another(),
+                                          .static_pose = static_pose.reader.another(),
+                                          .map = std::move(map.writer),
+                                          .clock_mismatch_ns = std::move(mismatch_ns.writer),
+                                          .last_scan_stamp_s = std::move(scan_stamp.writer)});
   core::Planner planner(settings.planner, settings.vehicle, settings.risk);
   const int cells = static_cast<int>(std::lround(settings.map.size_m / settings.map.resolution_m));
   planner.reserve_map(cells, cells);
   SimWheels wheels(settings.can.max_wheel_mps);
-  app::ControlTask control(settings, inputs, planner, &wheels);
-  inputs.goal.back() = {scenario.goal.x_m, scenario.goal.y_m, true};
-  inputs.goal.publish();
+  app::ControlTask control(settings,
+                           app::ControlPorts{.poses = std::move(poses.reader),
+                                             .static_pose = std::move(static_pose.reader),
+                                             .goal = std::move(goal.reader),
+                                             .map = std::move(map.reader),
+                                             .last_scan_ns = std::move(scan_ns.reader),
+                                             .clock_mismatch_ns = std::move(mismatch_ns.reader)},
+                           planner, &wheels);
+  goal.writer.back() = {scenario.goal.x_m, scenario.goal.y_m, true};
+  goal.writer.publish();
 
   TrialResult result;
   result.scenario = scenario.name;
@@ -114,18 +133,15 @@ TrialResult run_trial(const Scenario& scenario, const app::Settings& robot, std:
     odometry.sample(st);
     odometry.deliver(st.t_s, [&](app::OdomSample o) {
       o.received_ns = now_ns;  // the watchdog's clock is the simulated one
-      (void)inputs.poses.push(o);
+      (void)poses.writer.push(o);
     });
     // The LiDAR input drains the wire through the robot's driver, then the
     // mapper takes every finished slice: in lockstep, as fast as needed.
     const std::uint64_t slices = lidar_input.counters().slices.load();
     drained = false;
     lidar_input.run(drained);
-    for (app::SliceBuffer* b = pool.take(); b != nullptr; b = pool.take()) {
-      mapper.process(*b);
-      pool.release(b);
-    }
-    if (lidar_input.counters().slices.load() != slices) inputs.last_scan_ns.store(now_ns);
+    (void)mapper.drain();
+    if (lidar_input.counters().slices.load() != slices) scan_ns.writer.store(now_ns);
     if (now_ns >= next_cycle_ns) {
       control.on_cycle({cycle++, next_cycle_ns, now_ns, period_ns});
       next_cycle_ns += period_ns;
@@ -134,8 +150,9 @@ TrialResult run_trial(const Scenario& scenario, const app::Settings& robot, std:
         outcome.update(st, vehicle->contacts(), 0.5 * (wheels.left_mps() + wheels.right_mps()));
     if (st.t_s + 1e-9 >= next_trace_s || o != Outcome::kRunning) {
       next_trace_s += kTracePeriod_s;
-      result.trace.push_back({st.t_s, st.position_m.x(), st.position_m.y(), st.velocity_mps.norm(),
-                              known_at(inputs.map.front(), st.position_m.x(), st.position_m.y())});
+      result.trace.push_back(
+          {st.t_s, st.position_m.x(), st.position_m.y(), st.velocity_mps.norm(),
+           known_at(control.map_in_use(), st.position_m.x(), st.position_m.y())});
     }
     if (o != Outcome::kRunning) break;
   }

@@ -55,7 +55,7 @@ core::Trajectory ten_second_plan() {
 // snapshot and the plan's states into the writer's slot, then one exchange.
 // A telemetry thread takes slots every 10 ms, as Telemetry's loop does.
 void BM_StatusSnapshotHandOff(benchmark::State& state) {
-  auto box = std::make_unique<rt::Mailbox<ControlSnapshot>>();
+  auto box = std::make_unique<rt::Mailbox<ControlSnapshot>>();  // as the stack's ends share it
   const core::Trajectory t = ten_second_plan();
   std::atomic<bool> done{false};
   std::thread telemetry([&] {
@@ -115,7 +115,7 @@ void BM_RolloutsHandOff(benchmark::State& state) {
   const int count = s.dds.rollouts_count, stride = s.dds.rollouts_step_stride;
   const auto n =
       static_cast<std::size_t>(count) * static_cast<std::size_t>(planner.rollout_points(stride));
-  auto box = std::make_unique<rt::Mailbox<RolloutSnapshot>>();
+  auto box = std::make_unique<rt::Mailbox<RolloutSnapshot>>();  // as the stack's ends share it
   box->init([n](RolloutSnapshot& r) { r.points.resize(n); });
   const rt::AllocationScope allocations;
   std::size_t written = 0;
@@ -215,6 +215,10 @@ struct Rig {
   std::unique_ptr<Stack> stack;
   std::unique_ptr<Participant> participant;
   std::unique_ptr<Telemetry> telemetry;
+  // The bench stands in for the mapper and the control cycle: it holds the
+  // writer ends of the telemetry's two views.
+  rt::MailboxWriter<core::TerrainMap> map_out;
+  rt::MailboxWriter<ControlSnapshot> control_out;
   Rig() {
     settings = load_settings_file(std::string(RAMP_SOURCE_DIR) + "/config/sim.yaml");
     settings.dds.domain_id = g_domain;
@@ -227,7 +231,20 @@ struct Rig {
     o.telemetry = true;
     stack = std::make_unique<Stack>(settings, o);
     participant = std::make_unique<Participant>(g_domain, std::getenv("CYCLONEDDS_URI"), "");
-    telemetry = std::make_unique<Telemetry>(*participant, *stack);
+    auto map = rt::make_mailbox<core::TerrainMap>();
+    auto control = rt::make_mailbox<ControlSnapshot>();
+    const int cells =
+        static_cast<int>(std::lround(settings.map.size_m / settings.map.resolution_m));
+    map.writer.init([&](core::TerrainMap& m) {
+      m.resize(cells, cells);
+      m.resolution_m = settings.map.resolution_m;
+    });
+    TelemetryPorts ports;
+    ports.map = std::move(map.reader);
+    ports.control = std::move(control.reader);
+    telemetry = std::make_unique<Telemetry>(*participant, *stack, std::move(ports));
+    map_out = std::move(map.writer);
+    control_out = std::move(control.writer);
   }
 };
 
@@ -240,7 +257,7 @@ void fill_map(core::TerrainMap& m, std::uint64_t k) {
 
 void BM_MapPublishToReceive(benchmark::State& state) {
   Rig rig;
-  auto& box = rig.stack->inputs().map_telemetry;
+  auto& box = rig.map_out;
   std::vector<std::int64_t> latencies;
   latencies.reserve(static_cast<std::size_t>(state.max_iterations));
   std::uint64_t k = 0;
@@ -257,13 +274,13 @@ void BM_MapPublishToReceive(benchmark::State& state) {
     latencies.push_back(latency_ns);
   }
   report_latencies(state, latencies);
-  state.counters["cells"] = static_cast<double>(box.front().state.size());
+  state.counters["cells"] = static_cast<double>(box.back().state.size());
 }
 BENCHMARK(BM_MapPublishToReceive)->UseManualTime()->Iterations(200)->Unit(benchmark::kMicrosecond);
 
 void BM_StatusPublishToReceive(benchmark::State& state) {
   Rig rig;
-  auto& box = rig.stack->inputs().telemetry;
+  auto& box = rig.control_out;
   const std::int64_t period_ns = static_cast<std::int64_t>(1e9 / rig.settings.dds.status_rate_hz);
   std::uint64_t cycle = 0;
   std::int64_t latency_ns = 0;

@@ -51,7 +51,22 @@ class ControlTaskTest : public ::testing::Test {
     settings_.planner.threads = 1;
     planner_ =
         std::make_unique<core::Planner>(settings_.planner, settings_.vehicle, settings_.risk);
-    inputs_.map.init([](core::TerrainMap& m) {
+    make_task();
+  }
+
+  // A task on fresh channels, the test holding the other end of each.
+  void make_task(bool rollouts = false) {
+    auto poses = make_pose_history(256);
+    auto static_pose = rt::make_value<bool>(false);
+    auto goal = rt::make_mailbox<Goal>();
+    auto map = rt::make_mailbox<MapSnapshot>();
+    auto scan_ns = rt::make_value<std::int64_t>(0);
+    auto mismatch_ns = rt::make_value<std::int64_t>(0);
+    auto arrivals = make_slice_arrivals();
+    auto telemetry = rt::make_mailbox<ControlSnapshot>();
+    auto rollout_box =
+        rollouts ? rt::make_mailbox<RolloutSnapshot>() : rt::MailboxEnds<RolloutSnapshot>{};
+    map.writer.init([](core::TerrainMap& m) {
       m.resize(200, 200);
       m.origin_x_m = -20.0;
       m.origin_y_m = -20.0;
@@ -61,7 +76,22 @@ class ControlTaskTest : public ::testing::Test {
       std::fill(m.ascent_yaw_rad.begin(), m.ascent_yaw_rad.end(), 0.0f);
       std::fill(m.elevation_m.begin(), m.elevation_m.end(), 0.0f);
     });
-    task_ = std::make_unique<ControlTask>(settings_, inputs_, *planner_, &wheels_);
+    task_ = std::make_unique<ControlTask>(
+        settings_,
+        ControlPorts{.poses = std::move(poses.reader),
+                     .static_pose = std::move(static_pose.reader),
+                     .goal = std::move(goal.reader),
+                     .map = std::move(map.reader),
+                     .last_scan_ns = std::move(scan_ns.reader),
+                     .clock_mismatch_ns = std::move(mismatch_ns.reader),
+                     .arrivals = std::move(arrivals.reader),
+                     .telemetry = std::move(telemetry.writer),
+                     .rollouts = std::move(rollout_box.writer)},
+        *planner_, &wheels_);
+    peer_ = Peer{std::move(poses.writer),      std::move(static_pose.writer),
+                 std::move(goal.writer),       std::move(map.writer),
+                 std::move(scan_ns.writer),    std::move(telemetry.reader),
+                 std::move(rollout_box.reader)};
   }
 
   // Odometry as the input gate would push it: increasing stamps, received now.
@@ -71,13 +101,13 @@ class ControlTaskTest : public ::testing::Test {
     s.stamp_s = stamp_s_;
     s.received_ns = rt::monotonic_now_ns();
     s.pose = planar_pose(x, y, yaw);
-    return inputs_.poses.push(s);
+    return peer_.poses.push(s);
   }
   void publish_goal(double x, double y) {
-    inputs_.goal.back() = {x, y};
-    inputs_.goal.publish();
+    peer_.goal.back() = {x, y};
+    peer_.goal.publish();
   }
-  void publish_map() { inputs_.map.publish(); }
+  void publish_map() { peer_.map.publish(); }
   void cycle(std::int64_t now_ns) {
     rt::CycleInfo info;
     info.wake_ns = now_ns;
@@ -88,18 +118,28 @@ class ControlTaskTest : public ::testing::Test {
   // A parked robot with a goal 15 m ahead, a free map and a fresh scan: the
   // next cycle drives. Returns the scan's time.
   std::int64_t park_with_goal() {
-    inputs_.static_pose = true;
+    peer_.static_pose.store(true);
     publish_pose(0, 0, 0);
     publish_goal(15, 0);
     publish_map();
     const std::int64_t t0 = rt::monotonic_now_ns();
-    inputs_.last_scan_ns = t0;
+    peer_.last_scan_ns.store(t0);
     return t0;
   }
 
   Settings settings_;
   std::unique_ptr<core::Planner> planner_;
-  ControlInputs inputs_;
+  // The ends the task does not hold: what the other threads would write and read.
+  struct Peer {
+    PoseWriter poses;
+    rt::ValueWriter<bool> static_pose;
+    rt::MailboxWriter<Goal> goal;
+    rt::MailboxWriter<MapSnapshot> map;
+    rt::ValueWriter<std::int64_t> last_scan_ns;
+    rt::MailboxReader<ControlSnapshot> telemetry;
+    rt::MailboxReader<RolloutSnapshot> rollouts;
+  };
+  Peer peer_;
   double stamp_s_ = 0.0;
   FakeWheels wheels_;
   std::unique_ptr<ControlTask> task_;
@@ -114,11 +154,11 @@ TEST_F(ControlTaskTest, IdleWithoutGoal) {
 
 TEST_F(ControlTaskTest, PlansWhenEveryInputIsFreshThenStopsWhenLidarGoesStale) {
   const std::int64_t t0 = rt::monotonic_now_ns();
-  inputs_.static_pose = true;  // a parked robot: only the LiDAR can go stale here
+  peer_.static_pose.store(true);  // a parked robot: only the LiDAR can go stale here
   publish_pose(0, 0, 0);
   publish_goal(15, 0);
   publish_map();
-  inputs_.last_scan_ns = t0;
+  peer_.last_scan_ns.store(t0);
   for (int i = 0; i < 20; ++i) cycle(t0 + i * 50'000'000);
   // 20 cycles of 50 ms, but the last scan is 1 s old > lidar_timeout_s (0.5 s).
   EXPECT_EQ(state(), DriveState::kNoLidar);
@@ -126,7 +166,7 @@ TEST_F(ControlTaskTest, PlansWhenEveryInputIsFreshThenStopsWhenLidarGoesStale) {
   EXPECT_GE(task_->status().stops_commanded.load(), 1u);
 
   // Driving again with a fresh scan: the planner accelerates towards the goal.
-  inputs_.last_scan_ns = t0 + 20 * 50'000'000;
+  peer_.last_scan_ns.store(t0 + 20 * 50'000'000);
   publish_pose(0, 0, 0);
   cycle(t0 + 20 * 50'000'000);
   EXPECT_EQ(state(), DriveState::kDriving);
@@ -139,13 +179,13 @@ TEST_F(ControlTaskTest, StaleOdometryBringsAControlledStop) {
   publish_pose(0, 0, 0);
   publish_goal(15, 0);
   publish_map();
-  inputs_.last_scan_ns = t0;
+  peer_.last_scan_ns.store(t0);
   cycle(t0);
   ASSERT_EQ(state(), DriveState::kDriving);
   // No new pose for longer than pose_timeout_s: stop, decelerating at the limit.
   const std::int64_t later =
       t0 + static_cast<std::int64_t>((settings_.watchdog.pose_timeout_s + 0.05) * 1e9);
-  inputs_.last_scan_ns = later;
+  peer_.last_scan_ns.store(later);
   const double before = std::abs(wheels_.last_left) + std::abs(wheels_.last_right);
   cycle(later);
   EXPECT_EQ(state(), DriveState::kNoPose);
@@ -157,7 +197,7 @@ TEST_F(ControlTaskTest, StaleOdometryBringsAControlledStop) {
 TEST_F(ControlTaskTest, NonFinitePoseIsRejectedAndCounted) {
   publish_goal(15, 0);
   publish_map();
-  inputs_.last_scan_ns = rt::monotonic_now_ns();
+  peer_.last_scan_ns.store(rt::monotonic_now_ns());
   // The pose history refuses it at the input (the gate counts it): the
   // control cycle never sees a NaN pose and stops for want of odometry.
   EXPECT_EQ(publish_pose(NAN, 0, 0), PushStatus::kNonFinite);
@@ -170,7 +210,7 @@ TEST_F(ControlTaskTest, DeadCanStopsPlanning) {
   publish_pose(0, 0, 0);
   publish_goal(15, 0);
   publish_map();
-  inputs_.last_scan_ns = rt::monotonic_now_ns();
+  peer_.last_scan_ns.store(rt::monotonic_now_ns());
   wheels_.state_ = hal::WheelState::kFault;
   cycle(rt::monotonic_now_ns());
   EXPECT_EQ(state(), DriveState::kDriveFault);
@@ -243,7 +283,7 @@ TEST_F(ControlTaskTest, InfeasiblePlanStopsAtTheStopDeceleration) {
   const WheelSpeeds before{wheels_.last_left, wheels_.last_right};
   ASSERT_GT(std::abs(before.left_mps) + std::abs(before.right_mps), 0.0);
   // Walls everywhere: every rollout collides.
-  auto& m = inputs_.map.back();
+  auto& m = peer_.map.back();
   std::fill(m.state.begin(), m.state.end(), core::CellState::kOccupied);
   publish_map();
   cycle(t0 + 20'000'000);
@@ -256,11 +296,11 @@ TEST_F(ControlTaskTest, InfeasiblePlanStopsAtTheStopDeceleration) {
 
 TEST_F(ControlTaskTest, GoalExpiresAfterTheGoalTimeout) {
   settings_.watchdog.goal_timeout_s = 1.0;
-  task_ = std::make_unique<ControlTask>(settings_, inputs_, *planner_, &wheels_);
+  make_task();
   const std::int64_t t0 = park_with_goal();
   cycle(t0);
   EXPECT_EQ(state(), DriveState::kDriving);
-  inputs_.last_scan_ns = t0 + 1'100'000'000;
+  peer_.last_scan_ns.store(t0 + 1'100'000'000);
   cycle(t0 + 1'100'000'000);
   EXPECT_EQ(state(), DriveState::kGoalExpired);
   EXPECT_EQ(task_->status().goals_expired.load(), 1u);
@@ -273,7 +313,7 @@ TEST_F(ControlTaskTest, GoalReachedStops) {
   publish_pose(10, 0, 0);
   publish_goal(10.2, 0);
   publish_map();
-  inputs_.last_scan_ns = rt::monotonic_now_ns();
+  peer_.last_scan_ns.store(rt::monotonic_now_ns());
   cycle(rt::monotonic_now_ns());
   EXPECT_EQ(state(), DriveState::kGoalReached);
 }
@@ -283,11 +323,11 @@ TEST_F(ControlTaskTest, GoalReachedStops) {
 // outside the planner is printed (not asserted): it bounds the hand-off cost.
 TEST_F(ControlTaskTest, TelemetrySnapshotCarriesThePlanAndAllocatesNothing) {
   const std::int64_t t0 = rt::monotonic_now_ns();
-  inputs_.static_pose = true;
+  peer_.static_pose.store(true);
   publish_pose(0, 0, 0);
   publish_goal(15, 0);
   publish_map();
-  inputs_.last_scan_ns = t0;
+  peer_.last_scan_ns.store(t0);
   cycle(t0);  // warm-up
   std::int64_t outside_plan_ns = 0;
   constexpr int kCycles = 200;
@@ -302,8 +342,8 @@ TEST_F(ControlTaskTest, TelemetrySnapshotCarriesThePlanAndAllocatesNothing) {
 #if RAMP_COUNTS_ALLOCATIONS
   EXPECT_EQ(scope.count(), 0u);
 #endif
-  ASSERT_TRUE(inputs_.telemetry.try_take());
-  const ControlSnapshot& snap = inputs_.telemetry.front();
+  ASSERT_TRUE(peer_.telemetry.try_take());
+  const ControlSnapshot& snap = peer_.telemetry.front();
   EXPECT_EQ(snap.state, DriveState::kDriving);
   EXPECT_EQ(snap.cycle, static_cast<std::uint64_t>(kCycles + 1));
   EXPECT_EQ(snap.plan_steps, planner_->trajectory().points.size());
@@ -321,11 +361,11 @@ TEST_F(ControlTaskTest, RolloutsHandOffStartsAtTheRobotAndAllocatesNothing) {
   settings_.dds.rollouts_rate_hz = 20.0;
   settings_.dds.rollouts_count = 8;
   settings_.dds.rollouts_step_stride = 10;
-  task_ = std::make_unique<ControlTask>(settings_, inputs_, *planner_, &wheels_, true);
+  make_task(true);
   const std::int64_t t0 = park_with_goal();
   publish_pose(2.0, 1.0, 0.3);  // the static pose is the newest sample
   cycle(t0);                    // warm-up: the first plan
-  ASSERT_TRUE(inputs_.rollouts.try_take());
+  ASSERT_TRUE(peer_.rollouts.try_take());
   constexpr int kCycles = 5;
 #if RAMP_COUNTS_ALLOCATIONS
   const rt::AllocationScope scope;
@@ -334,9 +374,9 @@ TEST_F(ControlTaskTest, RolloutsHandOffStartsAtTheRobotAndAllocatesNothing) {
 #if RAMP_COUNTS_ALLOCATIONS
   EXPECT_EQ(scope.count(), 0u);
 #endif
-  EXPECT_EQ(inputs_.rollouts.published(), static_cast<std::uint64_t>(kCycles + 1));
-  ASSERT_TRUE(inputs_.rollouts.try_take());
-  const RolloutSnapshot& r = inputs_.rollouts.front();
+  EXPECT_EQ(peer_.rollouts.published(), static_cast<std::uint64_t>(kCycles + 1));
+  ASSERT_TRUE(peer_.rollouts.try_take());
+  const RolloutSnapshot& r = peer_.rollouts.front();
   const int per = planner_->steps() / 10 + 1;
   EXPECT_EQ(r.cycle, static_cast<std::uint64_t>(kCycles + 1));
   ASSERT_EQ(r.points_per_rollout, per);

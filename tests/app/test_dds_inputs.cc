@@ -10,6 +10,7 @@
 #include "app/runtime/input_gate.hpp"
 #include "app/runtime/mapper_task.hpp"
 #include "app/runtime/pose_provider.hpp"
+#include "gate_rig.hpp"
 
 namespace ramp::app {
 namespace {
@@ -78,12 +79,10 @@ TEST(GoalCheck, VerdictsForEachReason) {
 
 class InputGateTest : public ::testing::Test {
  protected:
-  InputGateTest()
-      : settings_(default_settings()),
-        gate_(settings_, inputs_.poses, inputs_.goal, inputs_.static_pose) {}
+  InputGateTest() : settings_(default_settings()), rig_(settings_), gate_(rig_.gate) {}
   Settings settings_;
-  ControlInputs inputs_;
-  InputGate gate_;
+  GateRig rig_;
+  InputGate& gate_;
 };
 
 TEST_F(InputGateTest, CountsEveryVerdictAndStoresOnlyAcceptedSamples) {
@@ -97,17 +96,17 @@ TEST_F(InputGateTest, CountsEveryVerdictAndStoresOnlyAcceptedSamples) {
   EXPECT_EQ(c.odom[static_cast<int>(OdomVerdict::kAccepted)].load(), 2u);
   EXPECT_EQ(c.odom[static_cast<int>(OdomVerdict::kBackwards)].load(), 1u);
   EXPECT_EQ(c.odom[static_cast<int>(OdomVerdict::kWrongFrame)].load(), 1u);
-  EXPECT_EQ(inputs_.poses.pushed(), 2u);
+  EXPECT_EQ(rig_.poses.pushed(), 2u);
   OdomSample s;
-  ASSERT_EQ(inputs_.poses.latest(s), ReadStatus::kOk);
+  ASSERT_EQ(rig_.poses.latest(s), ReadStatus::kOk);
   EXPECT_DOUBLE_EQ(s.pose.translation_m.x(), 3.0);
 }
 
 TEST_F(InputGateTest, RealOdometryReplacesAStaticPose) {
-  inputs_.static_pose.store(true);
-  ASSERT_EQ(inputs_.poses.push(OdomSample{}), PushStatus::kOk);  // stamp 0, as Stack does
+  gate_.preset_static_pose(OdomSample{});  // stamp 0, as Stack does
+  EXPECT_TRUE(rig_.static_pose.load());
   EXPECT_EQ(gate_.on_odometry(odom(1234.5), 0.0), OdomVerdict::kAccepted);
-  EXPECT_FALSE(inputs_.static_pose.load());
+  EXPECT_FALSE(rig_.static_pose.load());
 }
 
 TEST_F(InputGateTest, GoalsTooFarAreRefusedWithAReasonAndCancelClearsTheGoal) {
@@ -115,23 +114,22 @@ TEST_F(InputGateTest, GoalsTooFarAreRefusedWithAReasonAndCancelClearsTheGoal) {
   const double far = settings_.map.size_m;  // default limit: half the map size
   EXPECT_EQ(gate_.on_goal({"odom", far, 0.0}), GoalVerdict::kTooFar);
   EXPECT_EQ(gate_.counters().last_goal_verdict.load(), GoalVerdict::kTooFar);
-  EXPECT_FALSE(inputs_.goal.try_take());
+  EXPECT_FALSE(rig_.goal.try_take());
   EXPECT_EQ(gate_.on_goal({"odom", 5.0, 1.0}), GoalVerdict::kAccepted);
-  ASSERT_TRUE(inputs_.goal.try_take());
-  EXPECT_TRUE(inputs_.goal.front().active);
-  EXPECT_DOUBLE_EQ(inputs_.goal.front().x_m, 5.0);
+  ASSERT_TRUE(rig_.goal.try_take());
+  EXPECT_TRUE(rig_.goal.front().active);
+  EXPECT_DOUBLE_EQ(rig_.goal.front().x_m, 5.0);
   gate_.on_cancel();
-  ASSERT_TRUE(inputs_.goal.try_take());
-  EXPECT_FALSE(inputs_.goal.front().active);
+  ASSERT_TRUE(rig_.goal.try_take());
+  EXPECT_FALSE(rig_.goal.front().active);
 }
 
 TEST(InputGateConfig, GoalsSwitchedOffInConfigAreRefused) {
   Settings s = default_settings();
   s.dds.goals_enabled = false;
-  ControlInputs inputs;
-  InputGate gate(s, inputs.poses, inputs.goal, inputs.static_pose);
-  EXPECT_EQ(gate.on_goal({"odom", 1.0, 0.0}), GoalVerdict::kDisabled);
-  EXPECT_FALSE(inputs.goal.try_take());
+  GateRig rig(s);
+  EXPECT_EQ(rig.gate.on_goal({"odom", 1.0, 0.0}), GoalVerdict::kDisabled);
+  EXPECT_FALSE(rig.goal.try_take());
 }
 
 TEST(DdsConfig, OdometryFrameMustDifferFromTheBaseFrame) {
@@ -177,16 +175,23 @@ TEST(RosEncode, OccupancyValuesAndTimeRoundTrip) {
 TEST(MapperClock, SlicesOutsideThePoseHistoryAreCountedNotMapped) {
   Settings s = default_settings();
   s.map.size_m = 20.0;
-  ControlInputs inputs;
+  auto poses = make_pose_history(256);
   for (int i = 1; i <= 20; ++i) {
     OdomSample o;
     o.stamp_s = 100.0 + 0.01 * i;  // the estimator's clock: t = 100 s
-    ASSERT_EQ(inputs.poses.push(o), PushStatus::kOk);
+    ASSERT_EQ(poses.writer.push(o), PushStatus::kOk);
   }
-  SlicePool pool(2, 16);
-  MapperTask mapper(s, pool,
-                    MapperIo{inputs.poses, inputs.static_pose, inputs.map, nullptr, 0.0,
-                             inputs.clock_mismatch_ns, inputs.last_scan_stamp_s});
+  auto pool = make_slice_pool(2, 16);
+  auto static_pose = rt::make_value<bool>(false);
+  auto map = rt::make_mailbox<MapSnapshot>();
+  auto mismatch_ns = rt::make_value<std::int64_t>(0);
+  auto scan_stamp = rt::make_value<double>(0.0);
+  MapperTask mapper(s, MapperPorts{.slices = std::move(pool.reader),
+                                   .poses = std::move(poses.reader),
+                                   .static_pose = std::move(static_pose.reader),
+                                   .map = std::move(map.writer),
+                                   .clock_mismatch_ns = std::move(mismatch_ns.writer),
+                                   .last_scan_stamp_s = std::move(scan_stamp.writer)});
   SliceBuffer b;
   b.points.assign(16, core::LidarPoint{5.0f, 0.0f, -0.5f, 1.0f, 0.0f, 0, 0, 0});
   b.count = 16;
@@ -194,7 +199,7 @@ TEST(MapperClock, SlicesOutsideThePoseHistoryAreCountedNotMapped) {
   mapper.process(b);
   EXPECT_EQ(mapper.counters().slices_clock_mismatch.load(), 1u);
   EXPECT_EQ(mapper.counters().updates.load(), 0u);
-  EXPECT_NE(inputs.clock_mismatch_ns.load(), 0);
+  EXPECT_NE(mismatch_ns.reader.load(), 0);
   b.scan_start_s = 100.1;  // within the history: mapped
   mapper.process(b);
   EXPECT_EQ(mapper.counters().updates.load(), 1u);

@@ -3,8 +3,10 @@
 // watchdog fires and the control cycle stops the robot.
 #include <gtest/gtest.h>
 
+#include <regex>
 #include <thread>
 
+#include "app/dds/telemetry_sources.hpp"
 #include "app/runtime/stack.hpp"
 #include "ramp/rt/counter_schema.hpp"
 #include "ramp/rt/monotonic_clock.hpp"
@@ -62,6 +64,33 @@ TEST(StackReplay, Vlp16CaptureFlowsFromPacketsToWheelCommands) {
   }
   EXPECT_NE(line.find("lidar.slices+"), std::string::npos) << "first line: every counter moved";
   EXPECT_EQ(stack.status_line().find("lidar.slices+"), std::string::npos) << "nothing moved since";
+}
+
+// Counter names are dotted identifiers (status lines, the DDS status and
+// tools key on them): every counter of the stack, of the CAN driver and of
+// telemetry. The stack is built, not started (a UDP source on an ephemeral
+// port: nothing is received).
+TEST(CounterNames, EveryRegisteredCounterIsADottedIdentifier) {
+  Settings s = load_settings_file(std::string(RAMP_SOURCE_DIR) + "/config/sim.yaml");
+  s.lidar.source = hal::LidarSourceKind::kUdp;
+  s.lidar.data_port = 0;
+  s.runtime.rt_mode = RtMode::kOff;
+  s.planner.samples = 64;
+  s.planner.threads = 1;
+  StackOptions o;
+  o.use_can = false;
+  const Stack stack(s, o);
+  const std::regex dotted("[a-z0-9_.]+");
+  std::size_t n = 0;
+  const auto check = [&](const rt::CounterInfo& c) {
+    ++n;
+    EXPECT_TRUE(std::regex_match(c.name, dotted)) << '"' << c.name << '"';
+  };
+  rt::for_each_counter(stack, check);
+  rt::for_each_counter(hal::WheelCounters{}, check, "can");
+  rt::for_each_counter(hal::CanTransportCounters{}, check, "can.bus");
+  rt::for_each_counter(dds::TelemetryCounters{}, check, "dds");
+  EXPECT_GE(n, 100u);
 }
 
 }  // namespace

@@ -154,6 +154,34 @@ TEST(Cia402Heartbeat, DrivesQuickStopWhenRampStopsBeatingAndComeBack) {
   EXPECT_EQ(b.fake->drive(0).target_velocity, 400);
 }
 
+// The master heartbeat keeps its configured period whatever the caller's
+// tick: the control cycle (here 20 ms, and 50 ms with +-0.5 ms of jitter, in
+// virtual time) calls read() and each beat goes out at the first call past
+// its deadline, so over 10 s the count is 10 s / period (measuring from the
+// previous beat would give one beat per 60 ms, or per 100 ms with jitter).
+TEST(Cia402Heartbeat, MasterHeartbeatKeepsItsPeriodOnACoarseTick) {
+  for (const double tick_s : {0.02, 0.05}) {
+    Cia402Bench b;
+    ASSERT_GE(b.rw_cycles_until(WheelPhase::kOperational, 100), 0);
+    const double period_s = b.p.master_heartbeat_period_s;
+    ASSERT_GT(period_s, 0.0);
+    const std::uint64_t before = b.driver->counters().master_heartbeats;
+    const double start_s = b.t;
+    constexpr double kRun_s = 10.0;
+    for (int i = 0; b.t - start_s < kRun_s; ++i) {
+      b.fake->step(b.t);
+      (void)b.driver->read(b.t, b.fb);
+      WheelStatus st;
+      (void)b.driver->write(0.0, 0.0, b.t, st);
+      // Deterministic jitter: early, late, on time.
+      const double jitter_s = tick_s == 0.05 ? 0.0005 * ((i % 3) - 1) : 0.0;
+      b.t += tick_s + jitter_s;
+    }
+    const auto beats = static_cast<double>(b.driver->counters().master_heartbeats - before);
+    EXPECT_NEAR(beats, kRun_s / period_s, 1.0) << "tick " << tick_s << " s";
+  }
+}
+
 TEST(Cia402Heartbeat, InconsistentTimeoutsAreRejectedAtConfiguration) {
   CanParams p;
   p.consumer_heartbeat_timeout_s = 0.08;  // < 2 x 50 ms

@@ -357,7 +357,7 @@ function report(published, baseAccepted, kPoses, stdout, stderr, exitCode, phase
         `${foreign.map((x) => `: (${x.x_m}, ${x.y_m}) at ${x.odom_stamp_s}`).join("")})`);
   const refused = got.statuses.find((x) => x.goal_rejection !== "");
   check(refused != undefined && refused.goal_rejection === "wrong frame" &&
-        counter(s, "goal.wrong frame") === 1n,
+        counter(s, "goal.wrong_frame") === 1n,
         `the goal in frame 'map' was refused: "${refused?.goal_rejection}"`);
   check(s.goal_active && s.goal_x_m === 8.0 && s.goal_y_m === 0.0,
         `status shows the published goal (${s.goal_active}, ${s.goal_x_m}, ${s.goal_y_m})`);

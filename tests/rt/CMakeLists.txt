@@ -1,6 +1,7 @@
 set(rt_libs ramp_rt)
 ramp_add_test(NAME test_spsc_ring SOURCES test_spsc_ring.cc LIBS ${rt_libs} LABELS "tsan;cross")
 ramp_add_test(NAME test_mailbox SOURCES test_mailbox.cc LIBS ${rt_libs} LABELS "tsan;cross")
+ramp_add_test(NAME test_channel SOURCES test_channel.cc LIBS ${rt_libs} LABELS "tsan;cross")
 ramp_add_test(NAME test_latency_histogram SOURCES test_latency_histogram.cc LIBS ${rt_libs}
               LABELS "tsan;cross")
 ramp_add_test(NAME test_cyclic_thread SOURCES test_cyclic_thread.cc LIBS ${rt_libs}

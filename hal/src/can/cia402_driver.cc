@@ -250,10 +250,22 @@ void Cia402WheelDriver::recover(double now_s) noexcept {
   restart_nodes(now_s);
 }
 
+// On absolute deadlines (next += period), not "period since the last beat":
+// the caller's tick (the control cycle) is coarse, and measuring from the beat
+// stretched a 50 ms period to ~78 ms with a 50 ms tick and a little jitter. A
+// beat now waits at most one tick past its deadline and the mean period is the
+// configured one. Deadlines missed entirely (a long cycle, the link down) are
+// skipped on the grid, not sent as a burst.
 void Cia402WheelDriver::beat(double now_s) noexcept {
-  if (params_.master_heartbeat_period_s <= 0.0 || closed_) return;
-  if (now_s - last_master_beat_s_ < params_.master_heartbeat_period_s) return;
-  last_master_beat_s_ = now_s;
+  const double period_s = params_.master_heartbeat_period_s;
+  if (period_s <= 0.0 || closed_ || now_s < next_master_beat_s_) return;
+  if (!std::isfinite(next_master_beat_s_) || now_s - next_master_beat_s_ >= period_s) {
+    next_master_beat_s_ =
+        std::isfinite(next_master_beat_s_)
+            ? next_master_beat_s_ + period_s * std::floor((now_s - next_master_beat_s_) / period_s)
+            : now_s;
+  }
+  next_master_beat_s_ += period_s;
   const std::uint8_t s = cia402::kNmtOperational;
   if (send(make_frame(cia402::kHeartbeatBase + static_cast<std::uint32_t>(params_.master_node_id),
                       &s, 1))) {

@@ -13,6 +13,7 @@
 
 #include "app/dds/ros_convert.hpp"
 #include "app/runtime/input_gate.hpp"
+#include "gate_rig.hpp"
 
 namespace {
 
@@ -41,7 +42,7 @@ struct Reader {
   }
 };
 
-void check_history(const PoseHistory& h) {
+void check_history(const PoseReader& h) {
   ramp::core::StampedPose out[64];
   std::size_t n = 0;
   (void)h.window(-INFINITY, INFINITY, out, n);
@@ -55,8 +56,8 @@ void check_history(const PoseHistory& h) {
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   static const Settings settings = default_settings();
-  ControlInputs inputs(64);
-  InputGate gate(settings, inputs.poses, inputs.goal, inputs.static_pose);
+  GateRig rig(settings, 64);
+  InputGate& gate = rig.gate;
   Reader r{data, size};
   for (int records = 0; r.n > 0 && records < 64; ++records) {
     const std::uint8_t kind = r.take<std::uint8_t>() % 3;
@@ -86,9 +87,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       gate.on_cancel();
     }
   }
-  check_history(inputs.poses);
-  if (inputs.goal.try_take() && inputs.goal.front().active &&
-      !(std::isfinite(inputs.goal.front().x_m) && std::isfinite(inputs.goal.front().y_m))) {
+  check_history(rig.poses);
+  if (rig.goal.try_take() && rig.goal.front().active &&
+      !(std::isfinite(rig.goal.front().x_m) && std::isfinite(rig.goal.front().y_m))) {
     std::abort();
   }
   return 0;

@@ -138,4 +138,32 @@ std::string counters_to_string(const S& s, const CounterFormat& fmt = {}) {
   return out;
 }
 
+// a += b, counter by counter (one struct type: one visit() order), e.g. the
+// counters of passes already finished plus the current pass's. Real-time
+// safe; `a`'s writer thread only. Structs of up to kMaxSummed counters.
+inline constexpr std::size_t kMaxSummed = 64;
+namespace detail {
+struct CounterList {
+  const Counter* c[kMaxSummed] = {};
+  std::size_t n = 0;
+  void counter(const char*, const Counter& x, const char*, const char*) noexcept {
+    if (n < kMaxSummed) c[n++] = &x;
+  }
+  template <class S>
+  void section(const char*, const S& s) {
+    s.visit(*this);
+  }
+};
+}  // namespace detail
+template <class S>
+void add_counters(S& a, const S& b) noexcept {
+  detail::CounterList to, from;
+  a.visit(to);
+  b.visit(from);
+  // `a` is not const: its counters may be written through the description.
+  for (std::size_t i = 0; i < to.n && i < from.n; ++i) {
+    const_cast<Counter*>(to.c[i])->add(from.c[i]->load());
+  }
+}
+
 }  // namespace ramp::rt

@@ -25,6 +25,7 @@
 
 #include <array>
 #include <atomic>
+#include <cmath>
 #include <memory>
 
 #include "ramp/hal/can/cia402.hpp"
@@ -128,7 +129,9 @@ class Cia402WheelDriver final : public WheelCommandSink {
   bool reset_now_ = false;         // operator fault reset taken for this write()
   bool heard_while_down_ = false;  // a heartbeat arrived while recovering: retry now
   int automatic_resets_ = 0;
-  double last_master_beat_s_ = -1e9;
+  // The next master heartbeat's deadline, on the period's grid (-inf: the
+  // first read() beats and starts the grid).
+  double next_master_beat_s_ = -INFINITY;
   std::uint64_t last_bus_errors_ = 0, last_bus_off_ = 0;
   bool bus_off_now_ = false;
 };

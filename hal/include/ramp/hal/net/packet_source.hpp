@@ -7,16 +7,24 @@
 #include <string>
 
 #include "ramp/hal/net/datagram.hpp"
+#include "ramp/rt/counter.hpp"
 
 namespace ramp::hal {
 
+// Single writer (the reading thread); a copy is a snapshot (rt/counter.hpp).
 struct SourceCounters {
-  std::uint64_t datagrams = 0;
-  std::uint64_t batches = 0;       // recvmmsg calls that returned data
-  std::uint64_t truncated = 0;     // datagram larger than the buffer (MSG_TRUNC)
-  std::uint64_t errors = 0;        // recv errors other than EAGAIN
-  std::uint64_t kernel_drops = 0;  // SO_RXQ_OVFL: dropped by the kernel (receive buffer full)
-  std::uint64_t idle_polls = 0;    // next() returned kIdle
+  rt::Counter datagrams, batches, truncated, errors, kernel_drops, idle_polls;
+
+  template <class V>
+  void visit(V& v) const {
+    v.counter("datagrams", datagrams, "datagrams", "datagrams from the receiver / recording");
+    v.counter("batches", batches, "calls", "recvmmsg calls that returned data");
+    v.counter("truncated", truncated, "datagrams", "larger than the receive buffer (MSG_TRUNC)");
+    v.counter("errors", errors, "calls", "receive / read errors other than EAGAIN");
+    v.counter("kernel_drops", kernel_drops, "datagrams",
+              "dropped by the kernel (SO_RXQ_OVFL: receive buffer full)");
+    v.counter("idle_polls", idle_polls, "polls", "nothing arrived within the poll timeout");
+  }
 };
 
 class PacketSource {

@@ -11,17 +11,25 @@
 
 #include "ramp/hal/net/datagram.hpp"
 #include "ramp/hal/net/ip_reassembler.hpp"
+#include "ramp/rt/counter.hpp"
 
 namespace ramp::hal {
 
+// Single writer (the reading thread); a copy is a snapshot (rt/counter.hpp).
 struct PcapCounters {
-  std::uint64_t frames = 0;           // records read
-  std::uint64_t datagrams = 0;        // UDP datagrams handed out
-  std::uint64_t not_udp = 0;          // other link / network / transport protocols
-  std::uint64_t truncated = 0;        // header or length past the captured bytes
-  std::uint64_t fragments = 0;        // IP fragments fed to the reassembler
-  std::uint64_t reassembled = 0;      // datagrams rebuilt from fragments
-  std::uint64_t length_mismatch = 0;  // IP total length disagrees with the UDP length (kept)
+  rt::Counter frames, datagrams, not_udp, truncated, fragments, reassembled, length_mismatch;
+
+  template <class V>
+  void visit(V& v) const {
+    v.counter("frames", frames, "records", "capture records read");
+    v.counter("datagrams", datagrams, "datagrams", "UDP datagrams handed out");
+    v.counter("not_udp", not_udp, "records", "other link / network / transport protocols");
+    v.counter("truncated", truncated, "records", "header or length past the captured bytes");
+    v.counter("fragments", fragments, "fragments", "IP fragments fed to the reassembler");
+    v.counter("reassembled", reassembled, "datagrams", "datagrams rebuilt from fragments");
+    v.counter("length_mismatch", length_mismatch, "datagrams",
+              "IP total length disagrees with the UDP length (kept)");
+  }
 };
 
 class PcapReader {
