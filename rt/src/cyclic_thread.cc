@@ -29,6 +29,10 @@ void run_cyclic_loop(std::int64_t period_ns, CyclicTask& task, CyclicStats& stat
       deadline += missed * period_ns;
       ++stats.overruns;
       stats.skipped_periods += static_cast<std::uint64_t>(missed);
+      const std::int64_t late_ns = wake - info.deadline_ns, loop_ns = end - wake;
+      ++(late_ns > loop_ns ? stats.overruns_late_wakeup : stats.overruns_long_loop);
+      stats.last_overrun_wakeup_us.set(static_cast<std::uint64_t>(late_ns / 1000));
+      stats.last_overrun_loop_us.set(static_cast<std::uint64_t>(loop_ns / 1000));
     }
   }
 }

@@ -90,6 +90,13 @@ int main(int argc, char** argv) {
       static_cast<unsigned long long>(c.e2e_unmatched.load()),
       static_cast<unsigned long long>(stack.lidar_counters().loops.load()),
       static_cast<unsigned long long>(stack.lidar_counters().slices_dropped.load()));
+  std::printf(
+      "overruns by cause: late wake-up %llu, long loop %llu (last: woke %llu us late, "
+      "loop %llu us)\n",
+      static_cast<unsigned long long>(cs.overruns_late_wakeup.load()),
+      static_cast<unsigned long long>(cs.overruns_long_loop.load()),
+      static_cast<unsigned long long>(cs.last_overrun_wakeup_us.load()),
+      static_cast<unsigned long long>(cs.last_overrun_loop_us.load()));
   std::printf("RSS before start %.1f MiB, after start %.1f MiB, at end %.1f MiB\n", rss0, rss_start,
               rss_end);
   std::printf("%s", stack.final_report().c_str());

@@ -162,6 +162,7 @@ TEST(Cia402Heartbeat, DrivesQuickStopWhenRampStopsBeatingAndComeBack) {
 TEST(Cia402Heartbeat, MasterHeartbeatKeepsItsPeriodOnACoarseTick) {
   for (const double tick_s : {0.02, 0.05}) {
     Cia402Bench b;
+    b.driver->activate(b.t);
     ASSERT_GE(b.rw_cycles_until(WheelPhase::kOperational, 100), 0);
     const double period_s = b.p.master_heartbeat_period_s;
     ASSERT_GT(period_s, 0.0);

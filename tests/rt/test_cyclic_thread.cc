@@ -1,9 +1,8 @@
-#include "ramp/rt/cyclic_thread.hpp"
-
 #include <gtest/gtest.h>
 
 #include <vector>
 
+#include "ramp/rt/cyclic_thread.hpp"
 #include "ramp/rt/monotonic_clock.hpp"
 
 namespace ramp::rt {
@@ -55,6 +54,10 @@ TEST(CyclicLoop, KeepsTheGridAfterAnInjectedOverrun) {
   // 2.5 periods of work from the overrun cycle's wake-up: at least the two
   // grid points inside it are skipped (more if the machine was busy).
   EXPECT_GE(stats.skipped_periods.load(), 2u);
+  // Each overrun is put down to its cause; the injected one to the loop.
+  EXPECT_EQ(stats.overruns_late_wakeup.load() + stats.overruns_long_loop.load(),
+            stats.overruns.load());
+  EXPECT_GE(stats.overruns_long_loop.load(), 1u);
   EXPECT_EQ(static_cast<std::uint64_t>(last_k) + 1,
             stats.cycles.load() + stats.skipped_periods.load())
       << "every grid point is either run or counted as skipped";
@@ -73,8 +76,7 @@ class CountingTask final : public CyclicTask {
 
 TEST(CyclicThread, RunsOnItsOwnThreadAndStopsOnRequest) {
   CountingTask task;
-  CyclicThread thread(ThreadAttrs{.name = "test-cyclic"}, SetupMode::kBestEffort, 1'000'000,
-                      task);
+  CyclicThread thread(ThreadAttrs{.name = "test-cyclic"}, SetupMode::kBestEffort, 1'000'000, task);
   thread.start();
   while (task.cycles.load() < 10) sleep_until_ns(monotonic_now_ns() + 1'000'000);
   // A reader on another thread while the loop runs (TSan checks the counters).

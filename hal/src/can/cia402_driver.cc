@@ -253,19 +253,18 @@ void Cia402WheelDriver::recover(double now_s) noexcept {
 // On absolute deadlines (next += period), not "period since the last beat":
 // the caller's tick (the control cycle) is coarse, and measuring from the beat
 // stretched a 50 ms period to ~78 ms with a 50 ms tick and a little jitter. A
-// beat now waits at most one tick past its deadline and the mean period is the
-// configured one. Deadlines missed entirely (a long cycle, the link down) are
-// skipped on the grid, not sent as a burst.
+// beat goes out at the first call past its deadline, one per call, so a beat
+// late by up to a period is caught up by the next call and the mean period
+// is the configured one. Two or more periods behind (a long cycle, the link
+// down) skips the missed deadlines on the grid instead of sending a burst.
 void Cia402WheelDriver::beat(double now_s) noexcept {
   const double period_s = params_.master_heartbeat_period_s;
   if (period_s <= 0.0 || closed_ || now_s < next_master_beat_s_) return;
-  if (!std::isfinite(next_master_beat_s_) || now_s - next_master_beat_s_ >= period_s) {
-    next_master_beat_s_ =
-        std::isfinite(next_master_beat_s_)
-            ? next_master_beat_s_ + period_s * std::floor((now_s - next_master_beat_s_) / period_s)
-            : now_s;
+  next_master_beat_s_ =
+      std::isfinite(next_master_beat_s_) ? next_master_beat_s_ + period_s : now_s + period_s;
+  if (now_s - next_master_beat_s_ >= period_s) {
+    next_master_beat_s_ += period_s * (std::floor((now_s - next_master_beat_s_) / period_s) + 1.0);
   }
-  next_master_beat_s_ += period_s;
   const std::uint8_t s = cia402::kNmtOperational;
   if (send(make_frame(cia402::kHeartbeatBase + static_cast<std::uint32_t>(params_.master_node_id),
                       &s, 1))) {

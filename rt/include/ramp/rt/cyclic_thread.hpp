@@ -39,12 +39,26 @@ struct CyclicStats {
   Counter cycles;
   Counter overruns;
   Counter skipped_periods;
+  // What made each overrun: the thread woke late (it did not get the CPU:
+  // another thread, the kernel, the hypervisor) or the cycle's own work was
+  // long. The larger of the two names it; the last one's figures are kept.
+  Counter overruns_late_wakeup;
+  Counter overruns_long_loop;
+  Counter last_overrun_wakeup_us;  // gauge
+  Counter last_overrun_loop_us;    // gauge
 
   template <class V>
   void visit(V& v) const {
     v.counter("cycles", cycles, "cycles", "cycles run");
     v.counter("overruns", overruns, "cycles", "cycles that ended after the next deadline");
     v.counter("skipped_periods", skipped_periods, "periods", "periods skipped after overruns");
+    v.counter("overruns_late_wakeup", overruns_late_wakeup, "cycles",
+              "overruns mostly from waking late (the CPU was elsewhere)");
+    v.counter("overruns_long_loop", overruns_long_loop, "cycles",
+              "overruns mostly from the cycle's own work");
+    v.counter("last_overrun_wakeup_us", last_overrun_wakeup_us, "us",
+              "wake-up lateness of the last overrun");
+    v.counter("last_overrun_loop_us", last_overrun_loop_us, "us", "loop time of the last overrun");
   }
 };
 
