@@ -98,19 +98,7 @@ Stack::Stack(const Settings& settings, const StackOptions& options)
                              .arrivals = std::move(arrivals.writer),
                              .map_telemetry = std::move(map_view.writer),
                              .scan = std::move(scan_view.writer)});
-  planner_ = std::make_unique<core::Planner>(settings_.planner, settings_.vehicle, settings_.risk);
-  // The arena's workers take their priority and CPU set as they join it
-  // (the planner's first plan; planner.threads is the arena size).
-  planner_workers_ = std::make_unique<rt::TbbWorkerSetup>(
-      planner_->arena(), planner_worker_attrs(settings_.runtime), mode_);
-  {
-    const int cells =
-        static_cast<int>(std::lround(settings_.map.size_m / settings_.map.resolution_m));
-    planner_->reserve_map(cells, cells);
-  }
-  // The reconnecting driver: no peer at start-up is "waiting for the drives"
-  // (link recovery with back-off), never an exception.
-  if (options_.use_can) wheels_ = hal::make_wheel_driver(settings_.can);
+  make_planner_and_wheels();
   control_ =
       std::make_unique<ControlTask>(settings_,
                                     ControlPorts{.poses = std::move(poses.reader),
@@ -129,6 +117,26 @@ Stack::Stack(const Settings& settings, const StackOptions& options)
   telemetry_ports_ = TelemetryPorts{std::move(control_view.reader), std::move(map_view.reader),
                                     std::move(scan_view.reader), std::move(rollouts_view.reader)};
 
+  apply_presets();
+}
+
+void Stack::make_planner_and_wheels() {
+  planner_ = std::make_unique<core::Planner>(settings_.planner, settings_.vehicle, settings_.risk);
+  // The arena's workers take their priority and CPU set as they join it
+  // (the planner's first plan; planner.threads is the arena size).
+  planner_workers_ = std::make_unique<rt::TbbWorkerSetup>(
+      planner_->arena(), planner_worker_attrs(settings_.runtime), mode_);
+  const int cells =
+      static_cast<int>(std::lround(settings_.map.size_m / settings_.map.resolution_m));
+  planner_->reserve_map(cells, cells);
+  // The reconnecting driver: no peer at start-up is "waiting for the drives"
+  // (link recovery with back-off), never an exception.
+  if (options_.use_can) wheels_ = hal::make_wheel_driver(settings_.can);
+}
+
+// A parked robot (replay, bench): one sample at stamp 0 that never ages; a
+// goal from the command line.
+void Stack::apply_presets() {
   if (options_.static_pose) {
     const auto& p = *options_.static_pose;
     OdomSample sp;

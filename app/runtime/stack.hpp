@@ -145,6 +145,8 @@ class Stack {
   [[nodiscard]] std::string wheel_text() const;
 
  private:
+  void make_planner_and_wheels();
+  void apply_presets();
   [[nodiscard]] int check_failures();
   void refresh_runtime_counters() noexcept;
 

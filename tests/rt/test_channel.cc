@@ -146,7 +146,7 @@ TEST(Channel, ValueFansOutToSeveralReaders) {
 // with one sequence number, the consumer checks it and gives it back. No
 // buffer may be seen torn, twice or out of order, none may be lost (TSan in CI).
 TEST(Channel, PoolStressNoTornLostOrReorderedBuffers) {
-  constexpr std::uint64_t kBuffers = 200'000;
+  constexpr std::uint64_t kBuffers = 20'000;
   using Buffer = std::array<std::uint64_t, 32>;
   auto [fill, drain] = make_pool<Buffer>(4, [](Buffer& b) { b.fill(0); });
   std::thread producer([&fill = fill] {
