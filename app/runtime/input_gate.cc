@@ -43,7 +43,6 @@ OdomVerdict InputGate::on_odometry(const OdomInput& in, double now_s) noexcept {
     newest_stamp_s_ = in.sample.stamp_s;
     newest_ = in.sample;
     have_newest_ = true;
-    counters_.newest_odom_stamp_s.store(newest_stamp_s_, std::memory_order_relaxed);
     if (was_static) {
       static_ = false;
       static_pose_.store(false);

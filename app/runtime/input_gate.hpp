@@ -72,7 +72,6 @@ struct InputCounters {
   std::array<rt::Counter, kGoal> goal{};
   rt::Counter cancels;
   std::atomic<GoalVerdict> last_goal_verdict{GoalVerdict::kAccepted};
-  std::atomic<double> newest_odom_stamp_s{0.0};
 
   template <class V>
   void visit(V& v) const {
