@@ -150,28 +150,31 @@ TEST(OdomJump, TheFasterOfTheGivenSpeedAndTheTwistsCounts) {
   EXPECT_EQ(slope.offer(b, 2.0), PoseStep::kJump);
 }
 
-// The mapper's side: a clear asked for (ControlInputs::map_clears) empties
+// The mapper's side: a clear asked for (ControlPorts::map_clears) empties
 // the map before the next slice, and MapSnapshot::clears answers it only
 // once a whole turn after the clear is in the map.
 TEST(OdomJumpMapClear, TheMapIsClearedAndAnsweredAfterAWholeTurn) {
   Settings s = default_settings();
   s.map.size_m = 20.0;
-  ControlInputs inputs;
+  auto poses = make_pose_history(256);
   for (int i = 0; i <= 100; ++i) {
     OdomSample o;
     o.stamp_s = 0.01 * i;
-    ASSERT_EQ(inputs.poses.push(o), PushStatus::kOk);
+    ASSERT_EQ(poses.writer.push(o), PushStatus::kOk);
   }
-  SlicePool pool(2, 64);
-  MapperIo io{inputs.poses,
-              inputs.static_pose,
-              inputs.map,
-              nullptr,
-              0.0,
-              inputs.clock_mismatch_ns,
-              inputs.last_scan_stamp_s};
-  io.map_clears = &inputs.map_clears;
-  MapperTask mapper(s, pool, io);
+  auto pool = make_slice_pool(2, 64);
+  auto static_pose = rt::make_value<bool>(false);
+  auto map = rt::make_mailbox<MapSnapshot>();
+  auto mismatch_ns = rt::make_value<std::int64_t>(0);
+  auto scan_stamp = rt::make_value<double>(0.0);
+  auto clears = rt::make_value<std::uint64_t>(0);
+  MapperTask mapper(s, MapperPorts{.slices = std::move(pool.reader),
+                                   .poses = std::move(poses.reader),
+                                   .static_pose = std::move(static_pose.reader),
+                                   .map = std::move(map.writer),
+                                   .clock_mismatch_ns = std::move(mismatch_ns.writer),
+                                   .last_scan_stamp_s = std::move(scan_stamp.writer),
+                                   .map_clears = std::move(clears.reader)});
   SliceBuffer b;
   // A ring of ground points around the sensor, 3 m out.
   for (int k = 0; k < 64; ++k) {
@@ -181,8 +184,8 @@ TEST(OdomJumpMapClear, TheMapIsClearedAndAnsweredAfterAWholeTurn) {
   }
   b.count = b.points.size();
   const auto known_cells = [&] {
-    EXPECT_TRUE(inputs.map.try_take());
-    const MapSnapshot& m = inputs.map.front();
+    EXPECT_TRUE(map.reader.try_take());
+    const MapSnapshot& m = map.reader.front();
     return std::count_if(m.state.begin(), m.state.end(),
                          [](core::CellState c) { return c != core::CellState::kUnknown; });
   };
@@ -190,23 +193,23 @@ TEST(OdomJumpMapClear, TheMapIsClearedAndAnsweredAfterAWholeTurn) {
   mapper.process(b);
   const auto before = known_cells();
   ASSERT_GT(before, 0);
-  EXPECT_EQ(inputs.map.front().clears, 0u);
+  EXPECT_EQ(map.reader.front().clears, 0u);
 
-  inputs.map_clears = 1;
+  clears.writer.store(1);
   b.count = 0;  // an empty slice of the same turn: the map is empty after it
   mapper.process(b);
   EXPECT_EQ(known_cells(), 0);
   EXPECT_EQ(mapper.counters().map_clears.load(), 1u);
-  EXPECT_EQ(inputs.map.front().clears, 0u) << "nothing of a whole turn in it yet";
+  EXPECT_EQ(map.reader.front().clears, 0u) << "nothing of a whole turn in it yet";
   b.count = b.points.size();
   b.scan_start_s = 0.2;  // the next turn: the first one whole after the clear
   mapper.process(b);
-  EXPECT_EQ(inputs.map.front().clears, 0u);
-  (void)inputs.map.try_take();
+  EXPECT_EQ(map.reader.front().clears, 0u);
+  (void)map.reader.try_take();
   b.scan_start_s = 0.3;  // the turn from 0.2 s is complete
   mapper.process(b);
   EXPECT_GT(known_cells(), 0);
-  EXPECT_EQ(inputs.map.front().clears, 1u);
+  EXPECT_EQ(map.reader.front().clears, 1u);
   EXPECT_EQ(mapper.counters().map_clears.load(), 1u);
 }
 
