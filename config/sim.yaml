@@ -50,7 +50,7 @@ vehicle:
   length_m: 1.52
   width_m: 1.38
   track_width_m: 1.1
-  track_slip_factor: 1.5
+  track_slip_factor: 10.0  # the simulated body (MuJoCo sphere wheels) turns at ~0.1 of (v_r - v_l) / track: tests/sim TurnsAsTheSimRobotConfigModels, docs/sim.md
   cog_height_m: 0.5
   max_wheel_speed_mps: 5.0
   max_wheel_accel_mps2: 3.0

@@ -5,6 +5,7 @@
 
 #include <cmath>
 
+#include "app/config/settings.hpp"
 #include "app/sim/outcome.hpp"
 #include "app/sim/vehicle.hpp"
 #include "sim_fixture.hpp"
@@ -126,6 +127,41 @@ TEST(SimVehicle, SameInputsSameTrajectory) {
   const World w = build_world(s, 1);
   const Drive a = drive(s, w, 3.0, 2.5, 6.0), b = drive(s, w, 3.0, 2.5, 6.0);
   EXPECT_EQ(a.last.position_m, b.last.position_m);
+}
+
+// The planner's skid-steer model (yaw rate = (v_r - v_l) / (track_slip_factor
+// x track width)) must describe the simulated body it drives: with the
+// paper-like 1.5 the body turned at a tenth of what the plans assumed, so every
+// swerve round a rock went nearly straight into it (docs/sim.md "Why the
+// robot hit the rocks it had mapped"). Steady turns on flat ground, 1 s after
+// 2 s of straight driving and 1 s of the turn command; measured 0.099, 0.124
+// and 0.074 (a spin) for these three, 0.098-0.114 for 2/1, 4.5/3.5, 2/2.5.
+TEST(SimVehicle, TurnsAsTheSimRobotConfigModels) {
+  const Scenario s = test::flat_ground();
+  const app::Settings robot =
+      app::load_settings_file(std::string(RAMP_SOURCE_DIR) + "/" + s.robot_config);
+  const double model_ratio = 1.0 / robot.vehicle.track_slip_factor;
+  const World w = build_world(s, 1);
+  const auto yaw = [](const VehicleState& st) {
+    const Eigen::Matrix3d r = st.rotation.toRotationMatrix();
+    return std::atan2(r(1, 0), r(0, 0));
+  };
+  for (const auto& [left, right] : {std::pair{3.0, 2.0}, {3.0, 1.0}, {-1.0, 1.0}}) {
+    auto v = make_mujoco_vehicle(w, s, robot.vehicle.max_wheel_speed_mps);
+    v->set_wheel_targets(0.5 * (left + right), 0.5 * (left + right));
+    for (int i = 0; i < 2000; ++i) v->step();
+    v->set_wheel_targets(left, right);
+    for (int i = 0; i < 1000; ++i) v->step();
+    const double yaw0 = yaw(v->state());
+    for (int i = 0; i < 1000; ++i) v->step();
+    const double rate = (yaw(v->state()) - yaw0) / (1000 * v->step_s());
+    const double kinematic = (right - left) / robot.vehicle.track_width_m;
+    const double ratio = rate / kinematic;
+    std::printf("sides %.1f / %.1f m/s: yaw rate %.3f rad/s, %.3f of (v_r - v_l) / track\n", left,
+                right, rate, ratio);
+    EXPECT_GT(ratio, 0.6 * model_ratio);
+    EXPECT_LT(ratio, 1.5 * model_ratio);
+  }
 }
 
 }  // namespace

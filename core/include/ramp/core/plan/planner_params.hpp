@@ -66,7 +66,7 @@ struct VehicleParams {
     v.value("length_m", length_m, 0.1, 10.0, "m", "footprint length");
     v.value("width_m", width_m, 0.1, 10.0, "m", "footprint width");
     v.value("track_width_m", track_width_m, 0.1, 5.0, "m", "left-right wheel distance W");
-    v.value("track_slip_factor", track_slip_factor, 1.0, 5.0, "",
+    v.value("track_slip_factor", track_slip_factor, 1.0, 20.0, "",
             "effective track width / geometric track width (skid-steer slip)");
     v.value("cog_height_m", cog_height_m, 0.05, 5.0, "m", "centre of gravity height h");
     v.value("max_wheel_speed_mps", max_wheel_speed_mps, 0.1, 20.0, "m/s", "wheel speed limit");
