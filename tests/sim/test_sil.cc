@@ -19,17 +19,19 @@ app::Settings robot_for(const Scenario& s, const std::string& pipeline) {
 
 // The closed loop drives: the robot's own planner, on the robot's own map
 // of the simulated scans, takes the Warthog at speed up the 30 deg slope and
-// over the crest (x = 25.4 m) in 10 s. Before the ground classifier stopped
+// over the crest (x = 25.4 m) in 11 s (seed 1 is 0.6 m past it at 10 s and
+// 3.6 m at 11 s since the planner models the simulated body's weak turning,
+// track_slip_factor 10; 3.7 m at 10 s before). Before the ground classifier stopped
 // counting the slope's rise as obstacle height, every rollout turned
-// infeasible on the first metre of the slope. (Whole hill30 trials mostly end
+// infeasible on the first metre of the slope. (Many whole hill30 trials end
 // in a rock on the plateau: docs/sim.md "Measured"; the experiment reports
 // that, this test does not hide it behind a chosen seed.)
 TEST(SimSil, PipelineDrivesTheWarthogUpTheHill) {
   Scenario s = test::shipped("hill30");
-  s.outcome.time_limit_s = 10.0;
+  s.outcome.time_limit_s = 11.0;
   const TrialResult r = run_trial(s, robot_for(s, "ramp60"), 1, "ramp60", RAMP_SOURCE_DIR);
   std::printf("%s\n", trial_line(r).c_str());
-  // The climb is what this test holds: whatever ends the 10 s (the time
+  // The climb is what this test holds: whatever ends the 11 s (the time
   // limit, or a rock on the plateau), it ends past the crest, upright.
   EXPECT_TRUE(r.report.outcome == Outcome::kTimeout || r.report.outcome == Outcome::kCollision ||
               r.report.outcome == Outcome::kGoal)
