@@ -133,9 +133,10 @@ TEST(SimVehicle, SameInputsSameTrajectory) {
 // x track width)) must describe the simulated body it drives: with the
 // paper-like 1.5 the body turned at a tenth of what the plans assumed, so every
 // swerve round a rock went nearly straight into it (docs/sim.md "Why the
-// robot hit the rocks it had mapped"). Steady turns on flat ground, 1 s after
-// 2 s of straight driving and 1 s of the turn command; measured 0.099, 0.124
-// and 0.074 (a spin) for these three, 0.098-0.114 for 2/1, 4.5/3.5, 2/2.5.
+// robot hit the rocks it had mapped"). Steady turns on flat ground, over
+// 0.5 s after 1 s of straight driving and 0.5 s of the turn command: measured
+// 0.099, 0.122 and 0.073 (a spin) for these three (0.099, 0.124, 0.074 over
+// 1 s after 2 s and 1 s; 0.098-0.114 for 2/1, 4.5/3.5, 2/2.5: docs/sim.md).
 TEST(SimVehicle, TurnsAsTheSimRobotConfigModels) {
   const Scenario s = test::flat_ground();
   const app::Settings robot =
@@ -149,12 +150,12 @@ TEST(SimVehicle, TurnsAsTheSimRobotConfigModels) {
   for (const auto& [left, right] : {std::pair{3.0, 2.0}, {3.0, 1.0}, {-1.0, 1.0}}) {
     auto v = make_mujoco_vehicle(w, s, robot.vehicle.max_wheel_speed_mps);
     v->set_wheel_targets(0.5 * (left + right), 0.5 * (left + right));
-    for (int i = 0; i < 2000; ++i) v->step();
+    for (int i = 0; i < 1000; ++i) v->step();
     v->set_wheel_targets(left, right);
-    for (int i = 0; i < 1000; ++i) v->step();
+    for (int i = 0; i < 500; ++i) v->step();
     const double yaw0 = yaw(v->state());
-    for (int i = 0; i < 1000; ++i) v->step();
-    const double rate = (yaw(v->state()) - yaw0) / (1000 * v->step_s());
+    for (int i = 0; i < 500; ++i) v->step();
+    const double rate = (yaw(v->state()) - yaw0) / (500 * v->step_s());
     const double kinematic = (right - left) / robot.vehicle.track_width_m;
     const double ratio = rate / kinematic;
     std::printf("sides %.1f / %.1f m/s: yaw rate %.3f rad/s, %.3f of (v_r - v_l) / track\n", left,
