@@ -8,10 +8,12 @@
 //   bench_e2e CONFIG PCAP MODEL DURATION_S SOCKET_PATH
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <string>
+#include <vector>
 
 #include "app/runtime/stack.hpp"
 #include "ramp/rt/shutdown_signal.hpp"
@@ -66,7 +68,16 @@ int main(int argc, char** argv) {
   const double rss0 = rss_mib();
   stack.start();
   const double rss_start = rss_mib();
-  const int rc = stack.run_until_shutdown(duration_s, 0.0);
+  // RSS once a minute: a leak grows with the run, a warm-up (pages of the
+  // preallocated buffers first touched, DDS and TBB start-up) does not.
+  std::vector<double> rss_by_minute;
+  int rc = 0;
+  for (double done_s = 0.0; done_s < duration_s && rc == 0 && !rt::shutdown_requested();) {
+    const double chunk_s = std::min(60.0, duration_s - done_s);
+    rc = stack.run_until_shutdown(chunk_s, 0.0);
+    done_s += chunk_s;
+    rss_by_minute.push_back(rss_mib());
+  }
   const double rss_end = rss_mib();
   stack.stop();
   const auto& c = stack.control_status();
@@ -99,6 +110,13 @@ int main(int argc, char** argv) {
       static_cast<unsigned long long>(cs.last_overrun_loop_us.load()));
   std::printf("RSS before start %.1f MiB, after start %.1f MiB, at end %.1f MiB\n", rss0, rss_start,
               rss_end);
+  std::printf("RSS each minute [MiB]:");
+  for (const double r : rss_by_minute) std::printf(" %.1f", r);
+  if (rss_by_minute.size() >= 2) {
+    const double half = rss_by_minute[(rss_by_minute.size() - 1) / 2];
+    std::printf("; second half of the run: %+.1f MiB", rss_end - half);
+  }
+  std::printf("\n");
   std::printf("%s", stack.final_report().c_str());
   return rc;
 }
