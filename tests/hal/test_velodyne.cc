@@ -345,6 +345,54 @@ TEST(Velodyne, GapsOutOfOrderAndLatePacketsAreCounted) {
   EXPECT_EQ(dec.counters().late_packets, 1u);
 }
 
+// A silence of exactly 20 turns (2 s at 10 Hz): the azimuth goes on where it
+// stopped, only the sensor clock jumps. The scan open before it ends there
+// (the points after it were seen from elsewhere: HIL LiDAR-silent drill).
+TEST(Velodyne, ASilenceEndsTheOpenScan) {
+  RAMP_REQUIRE_SHARED("data/lidar/mrpt_sample_velodyne_vlp16_gps.pcap");
+  PcapReader r(shared_path("data/lidar/mrpt_sample_velodyne_vlp16_gps.pcap").string());
+  Datagram d;
+  std::vector<std::vector<std::uint8_t>> pkts;
+  while (r.next(d) == PcapReader::Next::kDatagram) {
+    if (d.dst_port == 2368) pkts.emplace_back(d.payload, d.payload + d.size);
+  }
+  ASSERT_GT(pkts.size(), 150u);
+  VelodyneDecoder dec(params(LidarModel::kVlp16, 0.0, 0.5, 120.0),
+                      builtin_calibration(LidarModel::kVlp16));
+  const auto toh = [](const std::vector<std::uint8_t>& p) {
+    std::uint32_t t;
+    std::memcpy(&t, p.data() + 1200, 4);
+    return t;
+  };
+  for (std::size_t i = 0; i < 100; ++i) dec.decode(pkts[i].data(), pkts[i].size(), 0.0);
+  const std::uint64_t scans_before = dec.counters().scans;
+  for (std::size_t i = 100; i < pkts.size(); ++i) {
+    const std::uint32_t t = (toh(pkts[i]) + 2000000u) % 3600000000u;
+    std::memcpy(pkts[i].data() + 1200, &t, 4);
+    const auto st = dec.decode(pkts[i].data(), pkts[i].size(), 0.0);
+    EXPECT_EQ(st, DecodeStatus::kOk) << i;
+    if (i == 100) {
+      EXPECT_EQ(dec.counters().silences, 1u);
+      EXPECT_EQ(dec.counters().scans, scans_before + 1) << "the scan open at the silence ended";
+      // The scan just ended holds no point from after the silence: it spans
+      // at most a turn (0.1 s at 10 Hz), not 2 s.
+      const core::ScanSlice scan = dec.assembler().take_scan();
+      ASSERT_GT(scan.count, 0u);
+      for (std::size_t k = 0; k < scan.count; ++k) ASSERT_LT(scan.points[k].time_s, 0.11f) << k;
+    }
+  }
+  EXPECT_EQ(dec.counters().silences, 1u);
+  EXPECT_EQ(dec.counters().azimuth_gaps, 0u);
+  // The packets of one capture without a silence: none.
+  VelodyneDecoder quiet(params(LidarModel::kVlp16, 0.0, 0.5, 120.0),
+                        builtin_calibration(LidarModel::kVlp16));
+  PcapReader r2(shared_path("data/lidar/mrpt_sample_velodyne_vlp16_gps.pcap").string());
+  while (r2.next(d) == PcapReader::Next::kDatagram) {
+    if (d.dst_port == 2368) quiet.decode(d.payload, d.size, 0.0);
+  }
+  EXPECT_EQ(quiet.counters().silences, 0u);
+}
+
 TEST(VelodyneCalibration, BuiltinMatchesPublishedTables) {
   RAMP_REQUIRE_SHARED("data/lidar/ref/calib/cal_VeloView-VLP-32C.yaml");
   const std::pair<LidarModel, const char*> cases[] = {

@@ -113,6 +113,26 @@ void VelodyneDecoder::close_scan() noexcept {
   scan_open_ = false;
 }
 
+// Packets come every 0.55-1.33 ms (HDL-32E .. VLP-16) by the sensor's own
+// clock, so 20 ms without one is a silence, not jitter: the azimuth may go on
+// where it stopped (a silence of whole turns), and without this the scan open
+// before it would take the points after it, seen from wherever the robot has
+// got to, and one scan would span seconds (tests/hal ASilenceEndsTheOpenScan).
+// Backward jumps are the azimuth checks' business (late / out of order).
+bool VelodyneDecoder::end_scan_at_silence(std::uint32_t toh_us) noexcept {
+  constexpr std::uint32_t kHourUs = 3600000000u, kSilenceUs = 20000u;
+  const bool had = have_last_toh_;
+  const std::uint32_t gap_us = (toh_us + kHourUs - last_toh_us_) % kHourUs;
+  last_toh_us_ = toh_us;
+  have_last_toh_ = true;
+  if (!had || gap_us <= kSilenceUs || gap_us >= kHourUs / 2) return false;
+  ++counters_.silences;
+  flush();
+  prev_rel_cdeg_ = -1;  // nothing to cut against: the next firing opens a scan
+  last_block_az_ = -1;  // and is no azimuth gap
+  return true;
+}
+
 void VelodyneDecoder::flush() noexcept {
   if (scan_open_ && assembler_.open_count() > 0) close_scan();
   scan_open_ = false;
@@ -144,6 +164,7 @@ DecodeStatus VelodyneDecoder::decode(const std::uint8_t* data, std::size_t size,
   const int firings_per_block = lasers_per_firing_ == 16 ? 2 : 1;
   const double group_us = firings_per_block * firing_period_us_;
   const std::uint32_t toh_us = load_u32(data + 1200);
+  (void)end_scan_at_silence(toh_us);
 
   // Packet-level continuity: the first block should follow the previous
   // packet's last block by about one step.

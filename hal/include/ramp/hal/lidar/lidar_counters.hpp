@@ -17,6 +17,7 @@ struct LidarCounters {
   rt::Counter product_mismatch;     // product byte / profile not the configured model
   rt::Counter azimuth_gaps;         // missing packets seen as an azimuth / measurement_id jump
   rt::Counter out_of_order;         // azimuth / measurement_id went backwards inside a scan
+  rt::Counter silences;             // Velodyne: sensor clock jumped forward; the open scan ended
   rt::Counter late_packets;         // packets of a frame already handed out
   rt::Counter bad_column;           // Ouster column with invalid status / id out of range
   rt::Counter points_dropped_full;  // scan buffer full (should stay 0)
@@ -35,6 +36,7 @@ struct LidarCounters {
     v.counter("product_mismatch", product_mismatch, "packets", "not the configured model");
     v.counter("azimuth_gaps", azimuth_gaps, "gaps", "missing packets inside a scan");
     v.counter("out_of_order", out_of_order, "packets", "went backwards inside a scan");
+    v.counter("silences", silences, "gaps", "sensor silent > 20 ms: the open scan ended there");
     v.counter("late_packets", late_packets, "packets", "packets of a scan already handed out");
     v.counter("bad_column", bad_column, "columns", "Ouster column invalid or out of range");
     v.counter("points_dropped_full", points_dropped_full, "points", "scan buffer full");

@@ -55,6 +55,9 @@ class VelodyneDecoder {
     std::uint16_t ring;
   };
   void open_scan(std::uint32_t toh_us, double offset_us, double stamp_s) noexcept;
+  // A silence (sensor dropout, cable, switch) ends the open scan, so no scan
+  // or slice spans it; true when it did.
+  bool end_scan_at_silence(std::uint32_t toh_us) noexcept;
   void close_scan() noexcept;
 
   LidarModel model_;
@@ -84,6 +87,8 @@ class VelodyneDecoder {
   double coverage_cdeg_ = 0.0;
   int last_block_az_ = -1;  // azimuth of the previous packet's last block
   int last_diff_cdeg_ = 0;  // last plausible azimuth step between block groups
+  std::uint32_t last_toh_us_ = 0;
+  bool have_last_toh_ = false;
 };
 
 }  // namespace ramp::hal
