@@ -310,14 +310,20 @@ TEST(Velodyne, CorruptPacketsAreCountedNotFatal) {
   EXPECT_EQ(dec.counters().wrong_size, 2u);
 }
 
-TEST(Velodyne, GapsOutOfOrderAndLatePacketsAreCounted) {
-  RAMP_REQUIRE_SHARED("data/lidar/mrpt_sample_velodyne_vlp16_gps.pcap");
+// The data packets (port 2368) of the MRPT VLP-16 sample, in order.
+std::vector<std::vector<std::uint8_t>> mrpt_vlp16_data_packets() {
   PcapReader r(shared_path("data/lidar/mrpt_sample_velodyne_vlp16_gps.pcap").string());
   Datagram d;
   std::vector<std::vector<std::uint8_t>> pkts;
   while (r.next(d) == PcapReader::Next::kDatagram) {
     if (d.dst_port == 2368) pkts.emplace_back(d.payload, d.payload + d.size);
   }
+  return pkts;
+}
+
+TEST(Velodyne, GapsOutOfOrderAndLatePacketsAreCounted) {
+  RAMP_REQUIRE_SHARED("data/lidar/mrpt_sample_velodyne_vlp16_gps.pcap");
+  std::vector<std::vector<std::uint8_t>> pkts = mrpt_vlp16_data_packets();
   ASSERT_EQ(pkts.size(), 293u);
   VelodyneDecoder dec(params(LidarModel::kVlp16, 0.0, 0.5, 120.0),
                       builtin_calibration(LidarModel::kVlp16));
@@ -347,15 +353,10 @@ TEST(Velodyne, GapsOutOfOrderAndLatePacketsAreCounted) {
 
 // A silence of exactly 20 turns (2 s at 10 Hz): the azimuth goes on where it
 // stopped, only the sensor clock jumps. The scan open before it ends there
-// (the points after it were seen from elsewhere: HIL LiDAR-silent drill).
+// (the points after it were seen from elsewhere).
 TEST(Velodyne, ASilenceEndsTheOpenScan) {
   RAMP_REQUIRE_SHARED("data/lidar/mrpt_sample_velodyne_vlp16_gps.pcap");
-  PcapReader r(shared_path("data/lidar/mrpt_sample_velodyne_vlp16_gps.pcap").string());
-  Datagram d;
-  std::vector<std::vector<std::uint8_t>> pkts;
-  while (r.next(d) == PcapReader::Next::kDatagram) {
-    if (d.dst_port == 2368) pkts.emplace_back(d.payload, d.payload + d.size);
-  }
+  std::vector<std::vector<std::uint8_t>> pkts = mrpt_vlp16_data_packets();
   ASSERT_GT(pkts.size(), 150u);
   VelodyneDecoder dec(params(LidarModel::kVlp16, 0.0, 0.5, 120.0),
                       builtin_calibration(LidarModel::kVlp16));
@@ -386,10 +387,7 @@ TEST(Velodyne, ASilenceEndsTheOpenScan) {
   // The packets of one capture without a silence: none.
   VelodyneDecoder quiet(params(LidarModel::kVlp16, 0.0, 0.5, 120.0),
                         builtin_calibration(LidarModel::kVlp16));
-  PcapReader r2(shared_path("data/lidar/mrpt_sample_velodyne_vlp16_gps.pcap").string());
-  while (r2.next(d) == PcapReader::Next::kDatagram) {
-    if (d.dst_port == 2368) quiet.decode(d.payload, d.size, 0.0);
-  }
+  for (const auto& q : mrpt_vlp16_data_packets()) quiet.decode(q.data(), q.size(), 0.0);
   EXPECT_EQ(quiet.counters().silences, 0u);
 }
 
