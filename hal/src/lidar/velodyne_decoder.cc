@@ -114,13 +114,15 @@ void VelodyneDecoder::close_scan() noexcept {
 }
 
 // Packets come every 0.55-1.33 ms (HDL-32E .. VLP-16) by the sensor's own
-// clock, so 20 ms without one is a silence, not jitter: the azimuth may go on
+// clock; a gap longer than a whole turn at 10 Hz (100 ms) is a silence, not
+// lost packets (the nebula VLP-32C capture has four 50 ms gaps inside scans
+// that its reference driver keeps whole): the azimuth may go on
 // where it stopped (a silence of whole turns), and without this the scan open
 // before it would take the points after it, seen from wherever the robot has
 // got to, and one scan would span seconds (tests/hal ASilenceEndsTheOpenScan).
 // Backward jumps are the azimuth checks' business (late / out of order).
 bool VelodyneDecoder::end_scan_at_silence(std::uint32_t toh_us) noexcept {
-  constexpr std::uint32_t kHourUs = 3600000000u, kSilenceUs = 20000u;
+  constexpr std::uint32_t kHourUs = 3600000000u, kSilenceUs = 100000u;
   const bool had = have_last_toh_;
   const std::uint32_t gap_us = (toh_us + kHourUs - last_toh_us_) % kHourUs;
   last_toh_us_ = toh_us;

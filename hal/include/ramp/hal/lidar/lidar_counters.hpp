@@ -36,7 +36,7 @@ struct LidarCounters {
     v.counter("product_mismatch", product_mismatch, "packets", "not the configured model");
     v.counter("azimuth_gaps", azimuth_gaps, "gaps", "missing packets inside a scan");
     v.counter("out_of_order", out_of_order, "packets", "went backwards inside a scan");
-    v.counter("silences", silences, "gaps", "sensor silent > 20 ms: the open scan ended there");
+    v.counter("silences", silences, "gaps", "sensor silent > 100 ms: the open scan ended there");
     v.counter("late_packets", late_packets, "packets", "packets of a scan already handed out");
     v.counter("bad_column", bad_column, "columns", "Ouster column invalid or out of range");
     v.counter("points_dropped_full", points_dropped_full, "points", "scan buffer full");
