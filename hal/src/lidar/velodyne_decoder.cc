@@ -121,18 +121,17 @@ void VelodyneDecoder::close_scan() noexcept {
 // before it would take the points after it, seen from wherever the robot has
 // got to, and one scan would span seconds (tests/hal ASilenceEndsTheOpenScan).
 // Backward jumps are the azimuth checks' business (late / out of order).
-bool VelodyneDecoder::end_scan_at_silence(std::uint32_t toh_us) noexcept {
+void VelodyneDecoder::end_scan_at_silence(std::uint32_t toh_us) noexcept {
   constexpr std::uint32_t kHourUs = 3600000000u, kSilenceUs = 100000u;
   const bool had = have_last_toh_;
   const std::uint32_t gap_us = (toh_us + kHourUs - last_toh_us_) % kHourUs;
   last_toh_us_ = toh_us;
   have_last_toh_ = true;
-  if (!had || gap_us <= kSilenceUs || gap_us >= kHourUs / 2) return false;
+  if (!had || gap_us <= kSilenceUs || gap_us >= kHourUs / 2) return;
   ++counters_.silences;
   flush();
   prev_rel_cdeg_ = -1;  // nothing to cut against: the next firing opens a scan
   last_block_az_ = -1;  // and is no azimuth gap
-  return true;
 }
 
 void VelodyneDecoder::flush() noexcept {
@@ -166,7 +165,7 @@ DecodeStatus VelodyneDecoder::decode(const std::uint8_t* data, std::size_t size,
   const int firings_per_block = lasers_per_firing_ == 16 ? 2 : 1;
   const double group_us = firings_per_block * firing_period_us_;
   const std::uint32_t toh_us = load_u32(data + 1200);
-  (void)end_scan_at_silence(toh_us);
+  end_scan_at_silence(toh_us);
 
   // Packet-level continuity: the first block should follow the previous
   // packet's last block by about one step.

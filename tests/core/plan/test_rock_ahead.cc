@@ -29,12 +29,18 @@ void add_rock(TerrainMap& map) {
       CellState::kOccupied);
 }
 
-TEST(RockAhead, PassesOrStopsWithoutAnInfeasibleCommand) {
-  TerrainMap map = test::flat_map(300, 300, 0.2, CellState::kFree);
+// RAMP's preset on the test planner (K 1024, 2 threads, 2 iterations).
+PlannerParams ramp_params() {
   PlannerParams p = test::test_params(1024, 2);
   MapParams mp;
   apply_pipeline_preset(Pipeline::kRamp, mp, p);
   p.iterations = 2;
+  return p;
+}
+
+TEST(RockAhead, PassesOrStopsWithoutAnInfeasibleCommand) {
+  TerrainMap map = test::flat_map(300, 300, 0.2, CellState::kFree);
+  const PlannerParams p = ramp_params();
   Planner planner(p, VehicleParams{}, RiskParams{});
   VehicleState s{5.0, 30.0, 0.0, 4.5, 4.5};
   const GoalPoint goal{55.0, 30.0};
@@ -72,10 +78,7 @@ TEST(RockAhead, RockRevealedFaceByFaceIsPassedOrStoppedFor) {
   test::paint(
       map, [&](double x, double y) { return std::hypot(x - kX, y - kY) < kR + 0.4; },
       CellState::kFree);
-  PlannerParams p = test::test_params(1024, 2);
-  MapParams mp;
-  apply_pipeline_preset(Pipeline::kRamp, mp, p);
-  p.iterations = 2;
+  const PlannerParams p = ramp_params();
   Planner planner(p, VehicleParams{}, RiskParams{});
   VehicleState s{5.0, 30.0, 0.0, 3.0, 3.0};
   const GoalPoint goal{55.0, 30.0};

@@ -56,8 +56,8 @@ class VelodyneDecoder {
   };
   void open_scan(std::uint32_t toh_us, double offset_us, double stamp_s) noexcept;
   // A silence (sensor dropout, cable, switch) ends the open scan, so no scan
-  // or slice spans it; true when it did.
-  bool end_scan_at_silence(std::uint32_t toh_us) noexcept;
+  // or slice spans it.
+  void end_scan_at_silence(std::uint32_t toh_us) noexcept;
   void close_scan() noexcept;
 
   LidarModel model_;
