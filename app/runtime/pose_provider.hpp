@@ -9,6 +9,7 @@
 
 #include <Eigen/Geometry>
 #include <cmath>
+#include <numbers>
 
 #include "ramp/core/types.hpp"
 #include "ramp/hal/lidar/lidar_params.hpp"
@@ -16,7 +17,7 @@
 namespace ramp::app {
 
 inline core::Pose3 extrinsics_pose(const hal::Extrinsics& e) {
-  constexpr double kDeg = M_PI / 180.0;
+  constexpr double kDeg = std::numbers::pi / 180.0;
   core::Pose3 p;
   p.translation_m = {e.x_m, e.y_m, e.z_m};
   p.rotation = Eigen::AngleAxisd(e.yaw_deg * kDeg, Eigen::Vector3d::UnitZ()) *

@@ -1,11 +1,11 @@
 // Ouster decoder against the SDK's own test captures and field digests.
 #include <gtest/gtest.h>
 
-#include <nlohmann/json.hpp>
-
 #include <cmath>
+#include <cstring>
 #include <fstream>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "capture_util.hpp"
@@ -155,6 +155,59 @@ TEST(Ouster, LatePacketsAndWrongSizeAreCounted) {
   std::vector<std::uint8_t> big(24832, 0);
   EXPECT_EQ(dec.decode(big.data(), big.size(), 0.0), DecodeStatus::kWrongSize);
   EXPECT_EQ(dec.counters().wrong_size, 2u);
+}
+
+// The capture's one frame, its second half sent 2 s later by the sensor's
+// clock: once with the frame id the sensor would have reached (20 frames on),
+// once with the same id (a restart or a wrapped id). Either way the frame open
+// at the silence ends there with only the columns from before it, and the
+// columns after it make a frame of their own instead of being dropped as late.
+TEST(Ouster, ASilenceEndsTheOpenFrame) {
+  RAMP_REQUIRE_SHARED("data/lidar/ouster_OS-1-32-G_v2.1.1_1024x10_legacy.pcap");
+  const auto meta =
+      load_ouster_metadata(shared_path("data/lidar/ouster_OS-1-32-G_v2.1.1_1024x10_legacy.json"));
+  for (const int frame_step : {20, 0}) {
+    OusterDecoder dec(ouster_params(), meta);
+    PcapReader reader(
+        shared_path("data/lidar/ouster_OS-1-32-G_v2.1.1_1024x10_legacy.pcap").string());
+    Datagram d;
+    std::vector<std::vector<std::uint8_t>> pkts;
+    while (reader.next(d) == PcapReader::Next::kDatagram) {
+      pkts.emplace_back(d.payload, d.payload + d.size);
+    }
+    ASSERT_EQ(pkts.size(), 64u);
+    const ouster::Layout& l = dec.layout();
+    for (std::size_t i = 32; i < pkts.size(); ++i) {
+      for (int c = 0; c < l.columns_per_packet; ++c) {
+        std::uint8_t* col = pkts[i].data() + l.packet_header + c * l.column_bytes();
+        std::uint64_t ts;
+        std::uint16_t fid;
+        std::memcpy(&ts, col, 8);
+        std::memcpy(&fid, col + 10, 2);
+        ts += 2'000'000'000u;
+        fid = static_cast<std::uint16_t>(fid + frame_step);
+        std::memcpy(col, &ts, 8);
+        std::memcpy(col + 10, &fid, 2);
+      }
+    }
+    for (std::size_t i = 0; i < 32; ++i) dec.decode(pkts[i].data(), pkts[i].size(), 0.0);
+    EXPECT_EQ(dec.counters().silences, 0u);
+    EXPECT_EQ(dec.decode(pkts[32].data(), pkts[32].size(), 0.0), DecodeStatus::kOk);
+    EXPECT_EQ(dec.counters().silences, 1u) << frame_step;
+    ASSERT_TRUE(dec.assembler().scan_ready()) << frame_step;
+    EXPECT_FALSE(dec.assembler().completed_info().complete);
+    EXPECT_EQ(dec.last_frame_columns(), 512) << "only the columns from before the silence";
+    const core::ScanSlice first = dec.assembler().take_scan();
+    ASSERT_GT(first.count, 0u);
+    for (std::size_t k = 0; k < first.count; ++k) ASSERT_LT(first.points[k].time_s, 0.06f) << k;
+    for (std::size_t i = 33; i < pkts.size(); ++i) {
+      EXPECT_EQ(dec.decode(pkts[i].data(), pkts[i].size(), 0.0), DecodeStatus::kOk) << i;
+    }
+    dec.flush();
+    EXPECT_EQ(dec.counters().late_packets, 0u) << frame_step;
+    EXPECT_EQ(dec.last_frame_columns(), 512) << "the columns after the silence, a frame";
+    EXPECT_EQ(dec.counters().silences, 1u);
+  }
 }
 
 TEST(Ouster, SlicesEveryQuarterTurnThroughTheDriver) {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <numeric>
 #include <stdexcept>
 
@@ -31,10 +32,10 @@ OusterDecoder::OusterDecoder(const LidarParams& params, OusterMetadata metadata)
   const double n_mm = meta_.lidar_origin_to_beam_origin_mm;
   const auto& T = meta_.lidar_to_sensor;
   for (int m = 0; m < width_; ++m) {
-    const double enc = 2.0 * M_PI * (1.0 - static_cast<double>(m) / width_);
+    const double enc = 2.0 * std::numbers::pi * (1.0 - static_cast<double>(m) / width_);
     for (int r = 0; r < height_; ++r) {
-      const double az = -meta_.beam_azimuth_deg[r] * M_PI / 180.0;
-      const double alt = meta_.beam_altitude_deg[r] * M_PI / 180.0;
+      const double az = -meta_.beam_azimuth_deg[r] * std::numbers::pi / 180.0;
+      const double alt = meta_.beam_altitude_deg[r] * std::numbers::pi / 180.0;
       const double d[3] = {std::cos(enc + az) * std::cos(alt), std::sin(enc + az) * std::cos(alt),
                            std::sin(alt)};
       const double o[3] = {std::cos(enc) * n_mm - d[0] * n_mm, std::sin(enc) * n_mm - d[1] * n_mm,
@@ -64,6 +65,28 @@ void OusterDecoder::close_frame(bool complete) noexcept {
   std::fill(seen_.begin(), seen_.end(), 0);
 }
 
+// Columns come every 49-98 us (1024/2048 x 10/20 Hz) by the sensor's own
+// clock; a jump of more than a 10 Hz turn (100 ms) is a silence (dropout,
+// cable, switch). The frame id usually changes across one and closes the open
+// frame anyway, but that frame is then handed out incomplete and, after a
+// silence inside one frame id (a restart, a wrapped 16-bit id), the columns
+// after it would join points seen from wherever the robot has got to. Ending
+// the frame here makes both cases one and counts it, as the Velodyne decoder
+// does (tests/hal ASilenceEndsTheOpenFrame).
+void OusterDecoder::end_frame_at_silence(const ouster::PacketView& v) noexcept {
+  constexpr std::uint64_t kSilenceNs = 100'000'000u;
+  for (int c = 0; c < layout_.columns_per_packet; ++c) {
+    if (!v.column_valid(c)) continue;
+    const std::uint64_t ts = v.timestamp_ns(c);
+    if (last_ts_ns_ != 0 && ts > last_ts_ns_ + kSilenceNs) {
+      ++counters_.silences;
+      flush();
+      last_closed_frame_ = -1;  // the same frame id after a silence is new, not late
+    }
+    return;
+  }
+}
+
 void OusterDecoder::flush() noexcept {
   if (frame_id_ >= 0 && columns_ > 0) close_frame(columns_ == window_columns_);
 }
@@ -82,6 +105,7 @@ DecodeStatus OusterDecoder::decode(const std::uint8_t* data, std::size_t size,
     ++counters_.product_mismatch;
     if (check_product_) return DecodeStatus::kProductMismatch;
   }
+  end_frame_at_silence(v);
   const int fid = layout_.profile == ouster::Profile::kLegacy ? v.frame_id(0) : v.packet_frame_id();
   if (fid == last_closed_frame_) {
     ++counters_.late_packets;
@@ -117,6 +141,7 @@ DecodeStatus OusterDecoder::decode(const std::uint8_t* data, std::size_t size,
     seen_[mid] = 1;
     ++columns_;
     const std::uint64_t ts = v.timestamp_ns(c);
+    last_ts_ns_ = ts;
     const float time_s = ts > frame_t0_ns_ ? static_cast<float>((ts - frame_t0_ns_) * 1e-9) : 0.0f;
     const float* d = &dir_[static_cast<std::size_t>(mid) * height_ * 3];
     const float* o = &off_[static_cast<std::size_t>(mid) * height_ * 3];

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <numbers>
 #include <fstream>
 #include <numeric>
 #include <sstream>
@@ -11,7 +12,7 @@
 namespace ramp::hal {
 namespace {
 
-constexpr double kDegToRad = M_PI / 180.0;
+constexpr double kDegToRad = std::numbers::pi / 180.0;
 
 // Manual tables: elevation (deg) and azimuth offset (deg, positive = fires
 // later in azimuth) per laser id.

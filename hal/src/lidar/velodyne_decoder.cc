@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <numbers>
 #include <stdexcept>
 #include <utility>
 
@@ -22,7 +23,7 @@ struct TrigTable {
   float sin_v[kFullTurnCdeg];
   TrigTable() {
     for (int i = 0; i < kFullTurnCdeg; ++i) {
-      const double a = i * M_PI / 18000.0;
+      const double a = i * std::numbers::pi / 18000.0;
       cos_v[i] = static_cast<float>(std::cos(a));
       sin_v[i] = static_cast<float>(std::sin(a));
     }

@@ -17,7 +17,7 @@ struct LidarCounters {
   rt::Counter product_mismatch;     // product byte / profile not the configured model
   rt::Counter azimuth_gaps;         // missing packets seen as an azimuth / measurement_id jump
   rt::Counter out_of_order;         // azimuth / measurement_id went backwards inside a scan
-  rt::Counter silences;             // Velodyne: sensor clock jumped forward; the open scan ended
+  rt::Counter silences;             // sensor clock jumped forward > 100 ms; the open scan ended
   rt::Counter late_packets;         // packets of a frame already handed out
   rt::Counter bad_column;           // Ouster column with invalid status / id out of range
   rt::Counter points_dropped_full;  // scan buffer full (should stay 0)

@@ -4,7 +4,8 @@
 // per-pixel direction table and the scan buffers once). decode() is noexcept
 // and allocation-free. Columns are placed by measurement_id; a frame closes
 // when its column window is full or when frame_id changes (then marked
-// incomplete); packets of a frame already handed out are late and dropped.
+// incomplete) or at a silence of more than 100 ms in the column clock;
+// packets of a frame already handed out are late and dropped.
 // Slices are marked every slice_deg of columns.
 // Points: the SDK's xyz model (beam angles, lidar_origin_to_beam_origin,
 // lidar_to_sensor_transform) in the sensor frame; time from column stamps.
@@ -40,6 +41,8 @@ class OusterDecoder {
 
  private:
   void close_frame(bool complete) noexcept;
+  // A jump in the column clock of more than a turn ends the open frame.
+  void end_frame_at_silence(const ouster::PacketView& v) noexcept;
 
   OusterMetadata meta_;
   ouster::Layout layout_;
@@ -55,6 +58,7 @@ class OusterDecoder {
   int frame_id_ = -1, last_closed_frame_ = -1, last_closed_columns_ = 0;
   int columns_ = 0, last_mid_ = -1, last_slice_ = 0;
   std::uint64_t frame_t0_ns_ = 0;
+  std::uint64_t last_ts_ns_ = 0;  // stamp of the last column placed
   double frame_start_s_ = 0.0;
 };
 
