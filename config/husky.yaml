@@ -21,6 +21,7 @@ map:
     island_slope_deg: 5  # [deg] a small ground patch with unseen space around it is ground only within a step of the ground seen around it plus this slope across the gap (a rock top seen over a crest is not)
   normal_min_cells: 6  # supported cells needed within normal_radius_m for a normal (else NaN)
   min_range_m: 1  # [m] returns closer to the sensor than this are dropped (self-hits)
+  start_ground_radius_m: 2.4  # [m] known ground under the robot at a (re)start (VLP-16 lowest beam -15 deg, 0.6 m up: flat ground from 2.24 m)
   max_points: 262144  # most points one update takes (buffers are sized for it at start)
   deskew_step_s: 0.0005  # [s] time grid on which the pose is interpolated for deskewing
   threads: 1  # threads of the map update (1: serial, no TBB)

@@ -70,7 +70,7 @@ struct MapperCounters {
 struct MapUpdateCounters {
   rt::Counter points_in, points_nonfinite, points_too_close, points_over_capacity,
       points_out_of_map, points_pose_clamped, points_ground, points_obstacle, points_other,
-      rays_traced, updates_time_backwards;
+      rays_traced, updates_time_backwards, start_ground_cells;
 
   void mirror(const core::MapCounters& c) noexcept {
     points_in.set(c.points_in);
@@ -84,6 +84,7 @@ struct MapUpdateCounters {
     points_other.set(c.points_other);
     rays_traced.set(c.rays_traced);
     updates_time_backwards.set(c.updates_time_backwards);
+    start_ground_cells.set(c.start_ground_cells);
   }
   template <class V>
   void visit(V& v) const {
@@ -101,6 +102,8 @@ struct MapUpdateCounters {
     v.counter("rays_traced", rays_traced, "rays", "rays traced (raytracing baseline)");
     v.counter("updates_time_backwards", updates_time_backwards, "updates",
               "slice older than the last update: window reset");
+    v.counter("start_ground_cells", start_ground_cells, "cells",
+              "taken as known ground under the robot at a (re)start (map.start_ground_radius_m)");
   }
 };
 

@@ -81,6 +81,42 @@ void RollingTerrainMap::clear_slot(std::size_t s) noexcept {
 
 void RollingTerrainMap::clear() noexcept {
   for (std::size_t s = 0; s < window_.cell_count(); ++s) clear_slot(s);
+  started_ = false;
+}
+
+// A standing robot's LiDAR cannot see the ground under and around it (the
+// lowest beam of a VLP-32C 1.5 m up meets flat ground 3.2 m away), so at the
+// start that disc is unknown and a planner that treats unknown space as
+// impenetrable cannot move at all. The robot stands on that ground: take it
+// as known free, as elevation mappers initialise the ground under the robot.
+// Only cells in which this update has no return at all: an object in the
+// disc has its face seen by the higher beams, but with no ground seen around
+// it the classifier cannot tell an obstacle ("other"), so such a cell stays
+// unknown rather than free. No elevation either, so the slope constraints
+// have nothing to test there until ground lands. Memory then keeps the cells
+// until a scan says otherwise.
+void RollingTerrainMap::assume_start_ground(double x_m, double y_m) noexcept {
+  started_ = true;
+  const double r_m = params_.start_ground_radius_m;
+  if (!(r_m > 0.0)) return;
+  // Tag the cells holding a non-ground return this update (a ground cell is
+  // tagged already, and free).
+  const std::uint64_t returns_tag = static_cast<std::uint64_t>(seq_) << 32 | 0xFFFFFFFFu;
+  for (std::size_t i = 0; i < points_; ++i) {
+    if (pslot_[i] != kOutside && !has_ground_now(pslot_[i])) cell_tag_[pslot_[i]] = returns_tag;
+  }
+  const int rc = static_cast<int>(std::ceil(r_m / params_.resolution_m));
+  const int c0 = window_.col_of(x_m), r0 = window_.row_of(y_m);
+  for (int dr = -rc; dr <= rc; ++dr) {
+    for (int dc = -rc; dc <= rc; ++dc) {
+      const double dx = window_.centre_m(c0 + dc) - x_m, dy = window_.centre_m(r0 + dr) - y_m;
+      if (dx * dx + dy * dy > r_m * r_m || !window_.contains(c0 + dc, r0 + dr)) continue;
+      const std::size_t s = window_.index(c0 + dc, r0 + dr);
+      if (occ_seq_[s] != 0 || free_seq_[s] != 0 || has_ground_now(s)) continue;
+      free_seq_[s] = seq_;
+      ++counters_.start_ground_cells;
+    }
+  }
 }
 
 void RollingTerrainMap::recentre(double x_m, double y_m) noexcept {
@@ -189,6 +225,7 @@ MapUpdateStatus RollingTerrainMap::update(const ScanSlice& slice,
     inflate_ground();
   }
   update_terrain();
+  if (!started_) assume_start_ground(start.translation_m.x(), start.translation_m.y());
   apply_memory();
   ++counters_.updates;
   return MapUpdateStatus::kOk;

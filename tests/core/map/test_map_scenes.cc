@@ -165,6 +165,45 @@ TEST(MapScenes, ShadowRingIsFilledFromMemoryAfterTheRobotMoves) {
   EXPECT_EQ(map.state_at(3.1, 2.1), CellState::kFree);
 }
 
+// The lowest beam (-25 deg, 1.7 m up) meets flat ground 3.65 m away: at the
+// start the disc under the robot is unknown, unless the map takes the ground the
+// robot stands on as known (map.start_ground_radius_m). A box inside that disc
+// is seen by the higher beams, but with no ground seen round it the classifier
+// cannot call it an obstacle: its cells stay unknown, not free. Only the first
+// update after construction or clear() does this.
+TEST(MapScenes, StartGroundFillsTheShadowOfAStandingRobotButNotItsObstacles) {
+  test::Scene s;
+  s.boxes.push_back({1.6, 2.2, -0.5, 0.5, -0.1, 1.0});
+  MapParams p = small_params();
+  RollingTerrainMap off(p);
+  scan_into(off, s, pose_xyz(0, 0, 1.7), 0.0);
+  EXPECT_EQ(off.state_at(-1.1, 0.1), CellState::kUnknown);
+  EXPECT_EQ(off.counters().start_ground_cells, 0u);
+
+  p.start_ground_radius_m = 3.8;
+  RollingTerrainMap map(p);
+  scan_into(map, s, pose_xyz(0, 0, 1.7), 0.0);
+  for (const auto& [x, y] : {std::pair{-1.1, 0.1}, {0.1, 0.1}, {0.1, -3.1}, {-2.5, 2.5}}) {
+    EXPECT_EQ(map.state_at(x, y), CellState::kFree) << x << ", " << y;
+  }
+  EXPECT_EQ(off.state_at(1.7, 0.1), CellState::kUnknown);
+  EXPECT_EQ(map.state_at(1.7, 0.1), CellState::kUnknown) << "returns there: not assumed ground";
+  const std::uint64_t cells = map.counters().start_ground_cells;
+  // pi 3.8^2 / 0.2^2 = 1134 cells less the box's and what the scan itself saw.
+  EXPECT_GT(cells, 700u);
+  EXPECT_LT(cells, 1135u);
+  scan_into(map, s, pose_xyz(0, 0, 1.7), 0.5);
+  EXPECT_EQ(map.counters().start_ground_cells, cells) << "only at the start";
+  EXPECT_EQ(map.state_at(-1.1, 0.1), CellState::kFree) << "memory keeps it";
+
+  // After a clear (an odometry jump) the robot stands somewhere again.
+  map.clear();
+  scan_into(map, test::Scene{}, pose_xyz(20, 0, 1.7), 1.0);
+  EXPECT_EQ(map.state_at(19.1, 0.1), CellState::kFree);
+  EXPECT_EQ(map.state_at(1.7, 0.1), CellState::kFree) << "seen as ground in the new scan";
+  EXPECT_GT(map.counters().start_ground_cells, cells + 700u);
+}
+
 TEST(MapScenes, TiltedScanDoesNotForgetWhatWasKnown) {
   MapParams p = small_params();
   p.memory_window_s = 0.0;

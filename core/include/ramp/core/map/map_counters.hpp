@@ -20,6 +20,7 @@ struct MapCounters {
   std::uint64_t rays_traced = 0;   // raytracing baseline
   std::uint64_t updates_without_pose = 0;
   std::uint64_t updates_time_backwards = 0;  // stamp older than the last update: window reset
+  std::uint64_t start_ground_cells = 0;      // cells taken as known ground at a (re)start
 };
 
 }  // namespace ramp::core

@@ -50,11 +50,12 @@ struct MapParams {
   double memory_window_s = 2.0;
   double raytrace_range_m = 40.0;
   double normal_radius_m = 0.6;
-  int normal_min_cells = 6;       // fewer supported cells in the radius: no normal (NaN)
-  double min_range_m = 1.0;       // self-hits of the robot and the sensor mount
-  int max_points = 262144;        // per update; preallocated, the rest is counted and dropped
-  double deskew_step_s = 0.0005;  // poses are interpolated on this time grid
-  int threads = 1;                // 1: serial; >1: a TBB arena of this many threads
+  int normal_min_cells = 6;            // fewer supported cells in the radius: no normal (NaN)
+  double min_range_m = 1.0;            // self-hits of the robot and the sensor mount
+  double start_ground_radius_m = 0.0;  // 0: off; else the ground the robot starts on is known
+  int max_points = 262144;             // per update; preallocated, the rest is counted and dropped
+  double deskew_step_s = 0.0005;       // poses are interpolated on this time grid
+  int threads = 1;                     // 1: serial; >1: a TBB arena of this many threads
   GroundClassifierParams ground;
 
   template <class V>
@@ -73,6 +74,10 @@ struct MapParams {
             "supported cells needed within normal_radius_m for a normal (else NaN)");
     v.value("min_range_m", min_range_m, 0.0, 10.0, "m",
             "returns closer to the sensor than this are dropped (self-hits)");
+    v.value("start_ground_radius_m", start_ground_radius_m, 0.0, 10.0, "m",
+            "at the first update (and after a clear) cells this close to the sensor that it did "
+            "not see occupied are known free: the ground the robot stands on, which the LiDAR's "
+            "lowest beam cannot reach (0: off)");
     v.value("max_points", max_points, 1024, 4194304, "",
             "most points one update takes (buffers are sized for it at start)");
     v.value("deskew_step_s", deskew_step_s, 1e-5, 0.05, "s",

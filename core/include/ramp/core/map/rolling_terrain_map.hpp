@@ -72,6 +72,7 @@ class RollingTerrainMap {
   void recentre(double x_m, double y_m) noexcept;
   // Every cell unknown again, memory included (the window stays where it is):
   // for a caller whose pose frame jumped, so what the map holds is misplaced.
+  // The next update applies start_ground_radius_m again.
   void clear() noexcept;
 
   [[nodiscard]] const MapCounters& counters() const noexcept { return counters_; }
@@ -88,6 +89,7 @@ class RollingTerrainMap {
   void raytrace(std::size_t n) noexcept;
   void update_terrain() noexcept;
   void apply_memory() noexcept;
+  void assume_start_ground(double x_m, double y_m) noexcept;
   void clear_slot(std::size_t slot) noexcept;
   template <class Fn>
   void parallel_range(std::size_t n, std::size_t grain, const Fn& fn) const noexcept;
@@ -116,8 +118,8 @@ class RollingTerrainMap {
   // its own row within the radius; the rows within the radius are read back.
   static constexpr int kNormalBlock = 16;
   static constexpr int kMaxBlocks = 8192 / kNormalBlock;  // side <= 8192
-  std::vector<std::uint32_t> normal_dirty_;  // per storage row x column block
-  int normal_blocks_ = 0;                    // column blocks per row
+  std::vector<std::uint32_t> normal_dirty_;               // per storage row x column block
+  int normal_blocks_ = 0;                                 // column blocks per row
   void update_normals_block(int sr, int row, int b0, int first_col) noexcept;
   void update_normal_cell(int sr, int row, int sc, int first_col) noexcept;
   void set_normal(std::size_t s, float cnt, float sx, float sy, float sz, float sxx, float sxy,
@@ -155,6 +157,7 @@ class RollingTerrainMap {
   std::uint32_t seq_ = 0;
   std::uint32_t window_first_seq_ = 1;  // oldest update inside memory_window_s
   bool centred_ = false;
+  bool started_ = false;  // start_ground_radius_m applied since construction / clear()
 
   // Precomputed disc offsets (in cells).
   std::vector<std::int16_t> inflate_half_width_;  // per dy in [-R, R]
