@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <memory>
+#include <numbers>
 #include <stdexcept>
 #include <vector>
 
@@ -102,7 +103,7 @@ void write_plan_png(const std::string& path, const core::TerrainMap& map,
   to_px(goal.x_m, goal.y_m, gx, gy);
   const int goal_px = std::max(2, static_cast<int>(std::lround(goal_radius_m * px_per_m)));
   for (int a = 0; a < 360; ++a) {
-    const double t = a * 3.14159265358979 / 180.0;
+    const double t = a * std::numbers::pi / 180.0;
     cv.dot(gx + goal_px * std::cos(t), gy + goal_px * std::sin(t), 0, Rgb{220, 0, 220});
   }
   const int thick = std::max(1, cv.scale / 3);

@@ -3,12 +3,13 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numbers>
 #include <stdexcept>
 
 namespace ramp::core {
 namespace {
 constexpr float kInf = std::numeric_limits<float>::infinity();
-constexpr double kPi = 3.14159265358979323846;
+constexpr double kPi = std::numbers::pi;
 // Ground band in a cell that also holds a tall object: range noise of the
 // floor returns (HDL-64 / OS1: ~2 cm), not the object's base.
 constexpr float kTallFloorBand = 0.05f;

@@ -15,6 +15,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <numbers>
 
 #include "ramp/core/map/rolling_terrain_map.hpp"
 
@@ -58,12 +59,11 @@ inline float atan_unit(float a) noexcept {  // a in [0, 1]
   const bool hi = a > 0.41421356f;
   const float t = hi ? (a - 1.0f) / (a + 1.0f) : a;
   const float z = t * t;
-  const float p =
-      (((8.05374449538e-2f * z - 1.38776856032e-1f) * z + 1.99777106478e-1f) * z -
-       3.33329491539e-1f) *
-          z * t +
-      t;
-  return hi ? p + 0.78539816f : p;
+  const float p = (((8.05374449538e-2f * z - 1.38776856032e-1f) * z + 1.99777106478e-1f) * z -
+                   3.33329491539e-1f) *
+                      z * t +
+                  t;
+  return hi ? p + std::numbers::pi_v<float> / 4 : p;
 }
 // 1/sqrt(x) for x in [1, 4] without a library call (std::sqrt keeps its errno
 // path, which stops vectorisation): bit guess and three Newton steps, to float
@@ -85,8 +85,8 @@ inline float atan2_fast(float y, float x) noexcept {
   const float ax = std::fabs(x), ay = std::fabs(y);
   const float lo = std::min(ax, ay), hi = std::max(ax, ay);
   float r = atan_unit(hi > 0.0f ? lo / hi : 0.0f);
-  r = ay > ax ? 1.57079633f - r : r;
-  r = x < 0.0f ? 3.14159265f - r : r;
+  r = ay > ax ? std::numbers::pi_v<float> / 2 - r : r;
+  r = x < 0.0f ? std::numbers::pi_v<float> - r : r;
   return y < 0.0f ? -r : r;
 }
 
@@ -295,8 +295,8 @@ void RollingTerrainMap::update_terrain() noexcept {
     const int b_hi = window_.wrap_near(sc + nr) / kNormalBlock;
     if (sr == prev_sr && b_lo == prev_lo && b_hi == prev_hi) continue;
     prev_sr = sr, prev_lo = b_lo, prev_hi = b_hi;
-    std::uint32_t* flags = normal_dirty_.data() + static_cast<std::size_t>(sr) *
-                                                      static_cast<std::size_t>(nb);
+    std::uint32_t* flags =
+        normal_dirty_.data() + static_cast<std::size_t>(sr) * static_cast<std::size_t>(nb);
     if (b_lo <= b_hi) {
       for (int b = b_lo; b <= b_hi; ++b) flags[b] = seq_;
     } else {
@@ -320,8 +320,8 @@ void RollingTerrainMap::update_terrain() noexcept {
       if (!all_dirty) {
         for (int dr = -nr; dr <= nr; ++dr) {
           const std::uint32_t* flags =
-              normal_dirty_.data() + static_cast<std::size_t>(window_.wrap_near(sr + dr)) *
-                                         static_cast<std::size_t>(nb);
+              normal_dirty_.data() +
+              static_cast<std::size_t>(window_.wrap_near(sr + dr)) * static_cast<std::size_t>(nb);
           for (int b = 0; b < nb; ++b) dirty[b] = dirty[b] || flags[b] == seq_;
         }
       }
@@ -331,8 +331,8 @@ void RollingTerrainMap::update_terrain() noexcept {
         const int b1 = std::min(b0 + kNormalBlock, side);
         // The 16-lane path needs every tap inside the storage row and no
         // window seam (the slots first_col - 1 | first_col) among them.
-        const bool seam = first_col != 0 && b0 - nr <= first_col - 1 &&
-                          first_col <= b0 + kNormalBlock - 1 + nr;
+        const bool seam =
+            first_col != 0 && b0 - nr <= first_col - 1 && first_col <= b0 + kNormalBlock - 1 + nr;
         if (lanes_ok && b0 - nr >= 0 && b0 + kNormalBlock + nr <= side && !seam) {
           update_normals_block(sr, row, b0, first_col);
           continue;

@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <stdexcept>
 #include <vector>
 
@@ -26,7 +27,7 @@ using plan_detail::rollout_block;
 constexpr int kLanes = 64;        // samples per rollout block
 constexpr int kStepsPerTask = 8;  // steps per task of the weighted update
 constexpr double kGravity = 9.80665;
-constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
+constexpr double kDegToRad = std::numbers::pi / 180.0;
 
 bool finite_state(const VehicleState& s) noexcept {
   return std::isfinite(s.x_m) && std::isfinite(s.y_m) && std::isfinite(s.yaw_rad) &&
@@ -34,7 +35,7 @@ bool finite_state(const VehicleState& s) noexcept {
 }
 
 float wrap_pi(float a) noexcept {
-  const double w = std::remainder(static_cast<double>(a), 2.0 * 3.14159265358979323846);
+  const double w = std::remainder(static_cast<double>(a), 2.0 * std::numbers::pi);
   return static_cast<float>(w);
 }
 

@@ -14,6 +14,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <numbers>
 
 #include "philox.hpp"
 #include "ramp/core/plan/planner_map.hpp"
@@ -33,7 +34,7 @@ namespace ramp::core::plan_detail {
 #define RAMP_LANE_LOOP
 #endif
 
-inline constexpr float kPif = 3.14159265358979f;
+inline constexpr float kPif = std::numbers::pi_v<float>;
 inline constexpr float kInfCost = INFINITY;
 inline constexpr std::uint32_t kNoiseStream = 0x52414D50u;  // "RAMP": fourth counter word
 

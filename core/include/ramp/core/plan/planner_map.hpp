@@ -12,6 +12,7 @@
 #pragma once
 
 #include <cstdint>
+#include <numbers>
 #include <vector>
 
 #include "ramp/core/plan/planner_params.hpp"
@@ -29,7 +30,7 @@ enum class CellKind : std::uint32_t {
 inline constexpr std::uint32_t kCellKindMask = 0x3u;
 inline constexpr std::uint32_t kCellHeadingBit = 0x4u;
 inline constexpr int kCellYawShift = 16;
-inline constexpr float kCellYawUnitRad = 3.14159265358979f / 65536.0f;
+inline constexpr float kCellYawUnitRad = std::numbers::pi_v<float> / 65536.0f;
 
 class PlannerMap {
  public:
