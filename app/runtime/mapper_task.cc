@@ -23,6 +23,7 @@ MapperTask::MapperTask(const Settings& settings, MapperPorts ports)
               .fifo_priority = settings.runtime.mapper_priority},
       sensor_in_base_(extrinsics_pose(settings.lidar.extrinsics)),
       tolerance_s_(settings.watchdog.pose_timeout_s),
+      odometry_stale_ns_(static_cast<std::int64_t>(0.5 * settings.watchdog.pose_timeout_s * 1e9)),
       telemetry_period_ns_(
           period_ns_if(ports_.map_telemetry.connected(), settings.dds.map_rate_hz)),
       scan_period_ns_(period_ns_if(ports_.scan.connected(), settings.dds.scan_rate_hz)),
@@ -91,9 +92,10 @@ int MapperTask::sensor_poses_for(const SliceBuffer& slice) noexcept {
     }
     if (n > 0 && (st == ReadStatus::kBefore || st == ReadStatus::kAfter)) {
       // Odometry lags the LiDAR a little; much more means another clock.
-      const bool outside =
-          t0 < out[0].stamp_s - tolerance_s_ || t1 > out[n - 1].stamp_s + tolerance_s_;
-      if (outside) return -1;
+      if (t0 < out[0].stamp_s - tolerance_s_) return kClockMismatch;
+      if (t1 > out[n - 1].stamp_s + tolerance_s_) {
+        return odometry_stale_at(slice) ? kAfterStaleOdometry : kClockMismatch;
+      }
       ++counters_.slices_pose_clamped;
     }
   }
@@ -101,10 +103,21 @@ int MapperTask::sensor_poses_for(const SliceBuffer& slice) noexcept {
   return static_cast<int>(n);
 }
 
+bool MapperTask::odometry_stale_at(const SliceBuffer& slice) const noexcept {
+  OdomSample newest;
+  const ReadStatus st = ports_.poses.latest(newest);
+  if (st == ReadStatus::kContended) return false;  // being written: it is not stale
+  return st != ReadStatus::kOk || slice.received_ns - newest.received_ns > odometry_stale_ns_;
+}
+
 void MapperTask::process(const SliceBuffer& slice) noexcept {
   apply_clear(slice);
   ports_.last_scan_stamp_s.store(slice.scan_start_s, std::memory_order_relaxed);
   const int n = sensor_poses_for(slice);
+  if (n == kAfterStaleOdometry) {
+    ++counters_.slices_after_odometry;  // the control cycle already says "odometry stale"
+    return;
+  }
   if (n < 0) {
     ++counters_.slices_clock_mismatch;
     ports_.clock_mismatch_ns.store(rt::monotonic_now_ns());

@@ -8,6 +8,16 @@
 // clock. A slice outside the history by more than watchdog.pose_timeout_s is
 // not mapped: it is counted (slices_clock_mismatch) and the control cycle
 // stops with "lidar and odometry clocks disagree" instead of smearing the map.
+// Except a slice newer than the newest odometry while odometry is stale: that
+// is an odometry gap, not another clock. It is not mapped either (there is no
+// pose for it) but counted apart (slices_after_odometry), and the control
+// cycle keeps "odometry stale", during the gap and after it. Stale here: the
+// newest sample arrived more than half of pose_timeout_s before the slice did
+// (both arrival times CLOCK_MONOTONIC). Half: a slice is past the tolerance
+// once its stamps are pose_timeout_s ahead of the newest sample's, which, at
+// the start of a gap, is when the arrivals are pose_timeout_s less the
+// odometry's latency apart; a LiDAR on another clock arrives beside fresh
+// odometry.
 #pragma once
 
 #include <array>
@@ -35,6 +45,7 @@ struct MapperCounters {
   rt::Counter published_scans;
   rt::Counter scan_points_dropped;    // kept by the decimation, beyond dds.scan_max_points
   rt::Counter slices_clock_mismatch;  // outside the pose history: not mapped
+  rt::Counter slices_after_odometry;  // newer than odometry that is stale: not mapped
   rt::Counter slices_pose_clamped;    // partly outside, within tolerance
   rt::Counter pose_read_contended;
   rt::Counter map_clears;  // after odometry jumps
@@ -55,6 +66,9 @@ struct MapperCounters {
               "decimated scan points beyond dds.scan_max_points");
     v.counter("slices_clock_mismatch", slices_clock_mismatch, "slices",
               "slices outside the odometry history (clocks disagree), not mapped");
+    v.counter("slices_after_odometry", slices_after_odometry, "slices",
+              "slices newer than the newest odometry while it is stale (odometry gap), not "
+              "mapped");
     v.counter("slices_pose_clamped", slices_pose_clamped, "slices",
               "slices partly past the newest odometry (held pose)");
     v.counter("pose_read_contended", pose_read_contended, "reads",
@@ -152,9 +166,13 @@ class MapperTask {
   }
 
  private:
-  // The sensor poses over the slice into sensor_poses_; how many, or -1 when
-  // the slice is outside the history (clock mismatch).
+  // The sensor poses over the slice into sensor_poses_; how many, or
+  // kClockMismatch / kAfterStaleOdometry when the slice is outside the history.
+  static constexpr int kClockMismatch = -1, kAfterStaleOdometry = -2;
   [[nodiscard]] int sensor_poses_for(const SliceBuffer& slice) noexcept;
+  // A slice past the newest odometry: was that odometry stale when the slice
+  // arrived (both arrival times are the robot's CLOCK_MONOTONIC)?
+  [[nodiscard]] bool odometry_stale_at(const SliceBuffer& slice) const noexcept;
   void publish_telemetry(std::int64_t now_ns) noexcept;
   // Clears the map when the control cycle asked (an odometry jump).
   void apply_clear(const SliceBuffer& slice) noexcept;
@@ -170,6 +188,7 @@ class MapperTask {
   rt::ThreadAttrs thread_;
   core::Pose3 sensor_in_base_;
   double tolerance_s_;
+  std::int64_t odometry_stale_ns_;    // half of watchdog.pose_timeout_s
   std::int64_t telemetry_period_ns_;  // 0: off
   std::int64_t scan_period_ns_;       // 0: off
   std::size_t scan_decimation_;

@@ -50,6 +50,7 @@ ramp_add_test(NAME test_pose_history SOURCES test_pose_history.cc LIBS ramp_app 
 ramp_add_test(NAME test_dds_inputs SOURCES test_dds_inputs.cc LIBS ramp_app)
 # The odometry jump check: allowance, hold and release, NaN and out-of-order samples.
 ramp_add_test(NAME test_odom_jump SOURCES test_odom_jump.cc LIBS ramp_app)
+ramp_add_test(NAME test_mapper_gaps SOURCES test_mapper_gaps.cc LIBS ramp_app)
 # The binary now opens a DDS participant: keep its traffic on loopback.
 set_tests_properties(cli_signal_shutdown PROPERTIES ENVIRONMENT
                      "CYCLONEDDS_URI=file://${PROJECT_SOURCE_DIR}/config/cyclonedds-loopback.xml")

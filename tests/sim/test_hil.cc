@@ -108,6 +108,7 @@ struct DrillProbe {
   // kResumeRise_mps above its lowest since the break; from the restore.
   static constexpr double kResumeRise_mps = 0.5;
   double resumed_after_s = -1.0;
+  double x_restore_m = 0.0, speed_restore_mps = 0.0;  // where the input came back
   double restore_after_s = 2.0;     // how long the input stays broken (< 0: for good)
   double end_after_s = 6.0;         // trial ends this long after the break at the latest
   double end_after_resume_s = 1.0;  // and this long after it drove on
@@ -154,6 +155,8 @@ struct DrillProbe {
     if (restore_after_s < 0.0 || since < restore_after_s) return 0;
     if (!restored) {
       restored = true;
+      x_restore_m = s.state.position_m.x();
+      speed_restore_mps = v;
       return -1;
     }
     if (resumed_after_s < 0.0 && v > 1.0 && v > lowest_mps + kResumeRise_mps) {
@@ -166,10 +169,10 @@ struct DrillProbe {
         "drill %s: at %.2f s, x %.1f m, %.2f m/s; below 0.2 m/s after %.2f s; lowest %.2f m/s "
         "(%.2f until "
         "the restore); max decel %.2f m/s^2 (%llu of %llu windows stalled); drove on %.2f s "
-        "after the restore\n",
+        "after the restore (x %.1f m, %.2f m/s at the restore)\n",
         drill, at_s, x_at_m, speed_at_mps, stopped_after_s, lowest_mps, min_speed_mps,
         max_decel_mps2, static_cast<unsigned long long>(windows_stalled),
-        static_cast<unsigned long long>(windows), resumed_after_s);
+        static_cast<unsigned long long>(windows), resumed_after_s, x_restore_m, speed_restore_mps);
   }
 };
 
@@ -234,23 +237,27 @@ TEST(SimHilDrill, RampKilledTheDrivesStopOnTheLostHeartbeat) {
 // robot's own controlled stop (watchdog.stop_decel_mps2 on the command) stays
 // within the platform's limit, vehicle.max_wheel_accel_mps2, in the physics
 // (1 m/s^2 of margin for differencing the simulated speed), and it drives on
-// once the input is back.
-// How "drove on" is judged. kInPhysics: the ground speed rose again.
-// kStatusOnly: the status went back to "driving" after the restore (ramp's
-// watchdog released the stop); the ground speed is printed and recorded
-// (property no_physical_resume) but not judged -- for the LiDAR drill, whose
-// physical resume is an open defect (docs/hil.md "Slow resume").
-enum class ResumeCheck { kInPhysics, kStatusOnly };
+// once the input is back: the ground speed rises again.
+// The input comes back on the flat run-up, at least kFlatAhead_m before the
+// rounded foot of the slope: a restart from walking pace on the foot of a
+// 30 deg slope is a climb, not a resume (docs/hil.md "Slow resume").
+constexpr double kFlatAhead_m = 3.0;
+
+struct StopAndResume {
+  double restore_after_s = 2.0;  // 0: over at once (a jump)
+  double trigger_mps = 3.5;      // break once this fast
+  std::string never_says;        // a reason the status must not give (empty: none)
+};
 
 void expect_controlled_stop_and_resume(const std::string& name, const std::string& reason,
                                        void (*set_broken)(HilStep&, bool),
-                                       ResumeCheck resume = ResumeCheck::kInPhysics,
-                                       double restore_after_s = 2.0) {
+                                       StopAndResume drill = {}) {
   std::string dir = name;
   std::replace(dir.begin(), dir.end(), ' ', '_');
   Bench b = drill_bench(dir);
   DrillProbe p;
-  p.restore_after_s = restore_after_s;
+  p.restore_after_s = drill.restore_after_s;
+  p.trigger_mps = drill.trigger_mps;
   b.options.drill = [&](HilStep& s) {
     const int e = p.step(s);
     if (e != 0) set_broken(s, e == 1);
@@ -259,39 +266,40 @@ void expect_controlled_stop_and_resume(const std::string& name, const std::strin
   p.print(name.c_str());
   ASSERT_GE(p.at_s, 0.0) << "never drove at " << p.trigger_mps << " m/s";
   EXPECT_TRUE(said(r, reason)) << "the status never said '" << reason << "'";
+  if (!drill.never_says.empty()) {
+    EXPECT_FALSE(said(r, drill.never_says)) << "the status said '" << drill.never_says << "'";
+  }
   // It did brake: at watchdog.stop_decel_mps2 for at least 0.5 s.
   EXPECT_LT(p.lowest_mps, p.speed_at_mps - 0.5 * b.settings.watchdog.stop_decel_mps2);
   expect_decel_within_limit(p, b.settings);
-  if (resume == ResumeCheck::kInPhysics) {
-    EXPECT_GE(p.resumed_after_s, 0.0) << "did not drive on after the input came back";
-  } else {
-    const double restored_at_s = p.at_s + restore_after_s;
-    const bool released =
-        std::any_of(r.robot_states.begin(), r.robot_states.end(), [&](const auto& st) {
-          return st.first > restored_at_s &&
-                 st.second == app::drive_state_name(app::DriveState::kDriving);
-        });
-    EXPECT_TRUE(released) << "the status never said 'driving' after the input came back";
-    if (p.resumed_after_s < 0.0) {
-      std::printf("KNOWN DEFECT: status 'driving' but the robot did not drive on (docs/hil.md)\n");
-      ::testing::Test::RecordProperty("no_physical_resume", 1);
-    }
-  }
+  const TerrainParams& t = b.scenario.terrain;
+  EXPECT_LT(p.x_restore_m, t.runup_m - 0.5 * t.edge_round_m - kFlatAhead_m)
+      << "the input came back too near the slope to judge a resume";
+  EXPECT_GE(p.resumed_after_s, 0.0) << "did not drive on after the input came back";
   expect_no_accident(r);
 }
 
+// Broken at 2.5 m/s (x about 2.5-3 m), not 3.5: ramp keeps its last plan for
+// watchdog.lidar_timeout_s (0.5 s, still accelerating, to about 4 m/s) and
+// then stops at watchdog.stop_decel_mps2 (2 m/s^2), so from 3.5 m/s the 2 s
+// ended at x = 10.5-12.5 m at 1.2-1.9 m/s, on the foot of the slope, where
+// the restart sometimes stalled on the climb (docs/hil.md "Slow resume").
 TEST(SimHilDrill, LidarSilentForTwoSecondsControlledStopThenResumes) {
   if (kSanitized) GTEST_SKIP() << "real-time HIL trial: native build only";
-  expect_controlled_stop_and_resume(
-      "lidar silent 2 s", app::drive_state_name(app::DriveState::kNoLidar),
-      [](HilStep& s, bool broken) { s.lidar.set_muted(broken); }, ResumeCheck::kStatusOnly);
+  expect_controlled_stop_and_resume("lidar silent 2 s",
+                                    app::drive_state_name(app::DriveState::kNoLidar),
+                                    [](HilStep& s, bool broken) { s.lidar.set_muted(broken); },
+                                    {.restore_after_s = 2.0, .trigger_mps = 2.5});
 }
 
 TEST(SimHilDrill, OdometryStoppedForTwoSecondsControlledStopThenResumes) {
   if (kSanitized) GTEST_SKIP() << "real-time HIL trial: native build only";
-  expect_controlled_stop_and_resume("odometry stopped 2 s",
-                                    app::drive_state_name(app::DriveState::kNoPose),
-                                    [](HilStep& s, bool broken) { s.odometry_stopped = broken; });
+  // The slices of the gap have no pose: an odometry gap, not another clock
+  // (mapper.slices_after_odometry), so never "clocks disagree".
+  expect_controlled_stop_and_resume(
+      "odometry stopped 2 s", app::drive_state_name(app::DriveState::kNoPose),
+      [](HilStep& s, bool broken) { s.odometry_stopped = broken; },
+      {.never_says = app::drive_state_name(app::DriveState::kClockMismatch)});
 }
 
 // The estimator's odom frame jumps 1 m sideways and stays there: ramp's jump
@@ -301,12 +309,12 @@ TEST(SimHilDrill, OdometryStoppedForTwoSecondsControlledStopThenResumes) {
 // first step after it.
 TEST(SimHilDrill, OdometryJumpsOneMetreControlledStopThenResumes) {
   if (kSanitized) GTEST_SKIP() << "real-time HIL trial: native build only";
-  expect_controlled_stop_and_resume(
-      "odometry jumps 1 m", app::drive_state_name(app::DriveState::kOdomJump),
-      [](HilStep& s, bool jump) {
-        if (jump) s.odometry_offset_m.y() += 1.0;
-      },
-      ResumeCheck::kInPhysics, 0.0);
+  expect_controlled_stop_and_resume("odometry jumps 1 m",
+                                    app::drive_state_name(app::DriveState::kOdomJump),
+                                    [](HilStep& s, bool jump) {
+                                      if (jump) s.odometry_offset_m.y() += 1.0;
+                                    },
+                                    {.restore_after_s = 0.0});
 }
 
 TEST(SimHilDrill, CanPeerGoneTheDrivesStopOnTheirCommandTimeout) {
