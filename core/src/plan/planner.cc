@@ -143,7 +143,8 @@ struct Planner::Impl {
     const CostReading r = params.reading;
     in.phi_time_to_go = (r == CostReading::kLiteral || r == CostReading::kLiteralTtr) ? 0 : 1;
     in.cut_at_ttr = (r == CostReading::kLiteral || r == CostReading::kTimeToGo) ? 0 : 1;
-    const bool linear_ttr = r == CostReading::kLinearTtr;
+    const bool known_ttr = r == CostReading::kKnownTtr;
+    const bool linear_ttr = r == CostReading::kLinearTtr || known_ttr;
     const bool squared = r == CostReading::kSpeedSquared || linear_ttr;
     const auto gamma = static_cast<float>(params.gamma);
     in.stretch_price = {0.0f, gamma};
@@ -163,6 +164,12 @@ struct Planner::Impl {
     // stretches are then priced per second (the same speed whatever their
     // length), short ones as printed.
     in.max_unknown_steps = squared ? static_cast<float>(0.5 * steps) : 0.0f;
+    // Time to reach credited only along known space: with the goal within
+    // reach through unknown space, a second saved is worth beta gamma there
+    // against the beta v / s_default of progress it is worth otherwise, and
+    // the unknown speed jumped from alpha's ~2 m/s to ~4.5 m/s (hill30 crest,
+    // docs/planner.md "The goal within reach").
+    in.ttr_known_only = known_ttr ? 1 : 0;
   }
 
   // Runs one sequence (no noise) through the kernel.

@@ -70,6 +70,7 @@ struct KernelInput {
   float speed_quadratic = 0.0f;     // 1 / v_max for the squared reading, else 0
   float known_only_first_term = 0.0f;  // 1: m = 0 pays (1 - beta) (gamma TTR^2 + phi(x_TTR))
   float max_unknown_steps = 0.0f;      // > 0: the third term's denominator is capped at this
+  std::int32_t ttr_known_only = 0;     // 1: the goal is reached only before any unknown state
   float alpha = 0.0f, beta = 1.0f;
   // Price of a time: gamma t^2 as printed, or gamma t. One for the known
   // stretches t_i - t'_{i-1} of the first term (and m = 0's [0, TTR]), one for
@@ -182,7 +183,8 @@ inline void observe(const KernelInput& in, CostLanes<L>& c, int i, std::int32_t 
   c.unknown_speed_sum[i] += (unknown & before) ? speed : 0.0f;
   c.unknown_ttr[i] += unknown & before;
   c.in_unknown[i] = unknown;
-  const std::int32_t arrive = before & (d2 <= in.goal_r2 ? 1 : 0);
+  const std::int32_t via_unknown = in.ttr_known_only & (c.transitions[i] > 0 ? 1 : 0);
+  const std::int32_t arrive = before & (d2 <= in.goal_r2 ? 1 : 0) & (1 - via_unknown);
   c.ttr_s[i] = arrive ? t_s : c.ttr_s[i];
   c.phi_ttr[i] = arrive ? phi : c.phi_ttr[i];
   c.reached[i] |= arrive;

@@ -289,6 +289,44 @@ TEST(ReadingLinearTtr, MinTimeBaselineUsesTheSameTtrPriceAndPhi) {
   EXPECT_NEAR(c.run(2.0, 0.05, 0.0, GoalPoint{2.05, 1.05}).total, 45.0 + 20.0, 1e-2);
 }
 
+// known_ttr: linear_ttr, but a rollout that reaches the goal through unknown
+// space is priced as one that does not reach it (TTR = T, phi at x_T, every
+// unknown state in the third term), so the time it saves there is worth only
+// its progress (docs/planner.md "The goal within reach").
+TEST(ReadingKnownTtr, GoalReachedThroughUnknownSpaceIsNotReached) {
+  Corridor c(CostReading::kKnownTtr);
+  const RolloutCost r = c.run_goal_reached_at_0_9_s();
+  ASSERT_TRUE(r.feasible());
+  EXPECT_FALSE(r.reaches_goal);
+  EXPECT_FLOAT_EQ(r.time_to_reach_s, 2.0f);
+  EXPECT_EQ(r.transitions, 2);
+  // beta (gamma T + phi(x_T)): x_T = 4.05, 2.0 m past the goal: 0.99 (100 + 20).
+  EXPECT_NEAR(r.time_to_reach_term, 118.8, 1e-2);
+  // (1 - beta) / 2 [gamma 0.5^2 + 1.0 / 0.1 + gamma (1.0 - 0.75)^2 + 0 / 0.1]: both t_i <= T.
+  EXPECT_NEAR(r.transition_term, 0.128125, 1e-4);
+  // States 10..14 and 20..24 at 2 m/s, none cut: the mean of 4 / 5 over 10 states.
+  EXPECT_NEAR(r.unknown_speed_term, 48.0, 1e-3);
+}
+
+// A goal reached before any unknown state is reached as with linear_ttr,
+// term for term.
+TEST(ReadingKnownTtr, GoalReachedThroughKnownSpaceIsAsLinearTtr) {
+  const auto reached_before_unknown = [](CostReading reading) {
+    Corridor c(reading);
+    c.params.goal_radius_m = 0.25;
+    c.unknown_columns(20, 24);
+    return c.run(2.0, 0.05, 0.0, GoalPoint{2.05, 1.05});
+  };
+  const RolloutCost known = reached_before_unknown(CostReading::kKnownTtr);
+  const RolloutCost linear = reached_before_unknown(CostReading::kLinearTtr);
+  ASSERT_TRUE(known.reaches_goal);
+  EXPECT_FLOAT_EQ(known.time_to_reach_s, 0.9f);
+  EXPECT_FLOAT_EQ(known.total, linear.total);
+  EXPECT_FLOAT_EQ(known.time_to_reach_term, linear.time_to_reach_term);
+  EXPECT_FLOAT_EQ(known.transition_term, linear.transition_term);
+  EXPECT_FLOAT_EQ(known.unknown_speed_term, 0.0f);  // its unknown states come after TTR
+}
+
 // Bad input is reported as such (status), not as a blocked rollout.
 TEST(Evaluate, BadInputIsAStatusNotAViolation) {
   Corridor c(CostReading::kLinearTtr);

@@ -132,6 +132,37 @@ TEST(UnknownSpace, GoalInKnownSpaceIsReachedAsFastAsP1) {
   EXPECT_NEAR(ramp.time_to_reach_s, p1.time_to_reach_s, 0.5f);
 }
 
+// The robot cruising 10 m before the edge, the goal 25 m past it: within the
+// horizon's reach at speed, as on hill30's crest (the goal 25 m past it). With linear_ttr a rollout
+// that gets there earlier saves beta gamma per second, more than the progress the same second is
+// worth to one that does not get there, so the unknown speed jumps when the goal comes within
+// reach; known_ttr credits the time to reach only along known space, so the unknown speed stays
+// where it is with the goal beyond the horizon (docs/planner.md "The goal within reach").
+TEST(UnknownSpace, GoalWithinReachThroughUnknownSpaceKeepsTheUnknownSpeed) {
+  const auto plan_with = [](CostReading reading, double goal_x) {
+    test::Scenario sc = make_scenario(ScenarioId::kEdge);
+    sc.start.x_m = test::kEdgeX - 10.0;
+    sc.goal.x_m = goal_x;
+    const SpeedStats s =
+        test::plan_scenario(sc, test::scenario_params(Pipeline::kRamp, reading, 60.0), kCruising);
+    std::printf("goal x %.0f reading %d: known %.2f (%d) unknown %.2f (%d) goal %s\n", goal_x,
+                static_cast<int>(reading), s.mean_known_mps, s.known, s.mean_unknown_mps, s.unknown,
+                s.reaches_goal ? "reached" : "not reached");
+    return s;
+  };
+  constexpr double kWithinReach = test::kEdgeX + 25.0;
+  const SpeedStats linear = plan_with(CostReading::kLinearTtr, kWithinReach);
+  const SpeedStats known = plan_with(CostReading::kKnownTtr, kWithinReach);
+  const SpeedStats beyond = plan_with(CostReading::kKnownTtr, 200.0);
+  EXPECT_TRUE(linear.reaches_goal);
+  EXPECT_FALSE(known.reaches_goal);  // through unknown space: priced by progress
+  EXPECT_GT(linear.mean_unknown_mps, known.mean_unknown_mps + 1.0f);
+  EXPECT_NEAR(known.mean_unknown_mps, beyond.mean_unknown_mps, 0.3f);
+  EXPECT_LE(known.mean_unknown_mps, 0.6f * known.mean_known_mps);
+  EXPECT_GT(known.mean_unknown_mps, 1.0f);
+  EXPECT_GT(known.unknown, 20);
+}
+
 // P1 has no alpha in its cost: the same plan whatever alpha says.
 TEST(UnknownSpace, P1IsUnaffectedByAlpha) {
   const SpeedStats a = plan(ScenarioId::kEdge, Pipeline::kP1, 25.0);

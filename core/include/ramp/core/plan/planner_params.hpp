@@ -27,22 +27,28 @@ inline constexpr ChoiceNames<CostKind, 2> kCostKindNames{
 // alpha instead of jumping between full speed and a stop); TTR priced gamma
 // TTR^2 as printed or gamma TTR (linear_ttr, shipped: alpha then also slows the
 // robot on its way to a goal inside unknown space). The min-time baseline uses
-// the same phi and TTR price, so P1-P3 stay comparable with RAMP.
+// the same phi and TTR price, so P1-P3 stay comparable with RAMP. known_ttr:
+// linear_ttr, but only a rollout that reaches the goal without entering
+// unknown space on the way is "reached" (TTR < T); one that gets there through
+// unknown space is priced by its progress like one that does not get there,
+// so its unknown speed is alpha's whether or not the goal is within reach.
 enum class CostReading {
   kLiteral,
   kLiteralTtr,
   kTimeToGo,
   kTimeToGoTtr,
   kSpeedSquared,
-  kLinearTtr
+  kLinearTtr,
+  kKnownTtr
 };
-inline constexpr ChoiceNames<CostReading, 6> kCostReadingNames{
+inline constexpr ChoiceNames<CostReading, 7> kCostReadingNames{
     {{"literal", CostReading::kLiteral},
      {"literal_ttr", CostReading::kLiteralTtr},
      {"time_to_go", CostReading::kTimeToGo},
      {"time_to_go_ttr", CostReading::kTimeToGoTtr},
      {"speed_squared", CostReading::kSpeedSquared},
-     {"linear_ttr", CostReading::kLinearTtr}}};
+     {"linear_ttr", CostReading::kLinearTtr},
+     {"known_ttr", CostReading::kKnownTtr}}};
 
 // How rollouts treat unknown cells: as free space (pipeline 1), as obstacles
 // (pipelines 2, 3) or as traversable space the cost function prices (RAMP).
@@ -126,8 +132,8 @@ struct PlannerParams {
              "(set by the pipeline preset)");
     v.choice("reading", reading, kCostReadingNames,
              "reading of equation (1): phi squared or time-to-go, third term over all unknown "
-             "time or up to TTR, speeds linear or squared, TTR squared or linear "
-             "(docs/planner.md)");
+             "time or up to TTR, speeds linear or squared, TTR squared or linear, the goal "
+             "reached through unknown space or only through known space (docs/planner.md)");
     v.choice("unknown_space", unknown_space, kUnknownSpaceNames,
              "unknown cells: free, impenetrable, or costed by the objective "
              "(set by the pipeline preset)");
