@@ -60,6 +60,7 @@ risk:
   turn_slope_min_deg: 15.0   # xi_min
   max_heading_dev_deg: 30.0  # lambda2
   tip_safety_factor: 1.0     # lambda3
+  slope_max_side_diff_mps: 0  # [m/s] largest |v_r - v_l| where xi >= xi_min (no turning on slopes); 0: off, lambda2 alone
 
 lidar:
   model: vlp16

@@ -451,14 +451,32 @@ TEST_F(ControlTaskTest, RolloutsHandOffStartsAtTheRobotAndAllocatesNothing) {
 TEST(ControlledStop, RampsToZeroAtTheDecelerationLimit) {
   WheelSpeeds w{2.0, -1.0};
   w = controlled_stop_step(w, 2.0, 0.05);
-  EXPECT_DOUBLE_EQ(w.left_mps, 1.9);
-  EXPECT_DOUBLE_EQ(w.right_mps, -0.9);
+  EXPECT_DOUBLE_EQ(w.left_mps, 1.9);  // the faster side at the limit
+  EXPECT_DOUBLE_EQ(w.right_mps, -0.95);
   for (int i = 0; i < 100; ++i) w = controlled_stop_step(w, 2.0, 0.05);
   EXPECT_EQ(w.left_mps, 0.0);
   EXPECT_EQ(w.right_mps, 0.0);
   w = controlled_stop_step({NAN, INFINITY}, 2.0, 0.05);
   EXPECT_EQ(w.left_mps, 0.0);
   EXPECT_EQ(w.right_mps, 0.0);
+}
+
+// A stop from a curve keeps the curve and both sides stop in the same step:
+// no pivot at the end (the robot on hill30's slope turned 10 deg standing).
+TEST(ControlledStop, KeepsTheCurvatureAndStopsBothSidesTogether) {
+  WheelSpeeds w{3.87, 1.56};  // from the trace on the foot of hill30
+  const double ratio = w.right_mps / w.left_mps;
+  int steps = 0;
+  while ((w.left_mps != 0.0 || w.right_mps != 0.0) && steps < 100) {
+    const WheelSpeeds next = controlled_stop_step(w, 2.0, 0.05);
+    EXPECT_LE(w.left_mps - next.left_mps, 0.1 + 1e-12);
+    EXPECT_LE(w.right_mps - next.right_mps, 0.1 + 1e-12);
+    if (next.left_mps != 0.0) EXPECT_NEAR(next.right_mps / next.left_mps, ratio, 1e-12);
+    EXPECT_EQ(next.left_mps == 0.0, next.right_mps == 0.0);
+    w = next;
+    ++steps;
+  }
+  EXPECT_EQ(steps, 39);  // 3.87 m/s at 2 m/s^2 in 0.05 s steps
 }
 
 }  // namespace

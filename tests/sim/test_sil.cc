@@ -45,6 +45,34 @@ TEST(SimSil, PipelineDrivesTheWarthogUpTheHill) {
   EXPECT_GT(known, static_cast<int>(r.trace.size()) / 3);  // on mapped free ground once moving
 }
 
+// The restart up the slope (docs/hil.md "Restart on the slope"): the robot
+// starts from rest 3 m before the slope, on its rounded foot (x = 14.5 m)
+// and 1 m up the 30 deg slope, and climbs to within 2 m of the crest in 5 s
+// without rolling back. With the turn on the slope left to the heading band
+// alone (risk.slope_max_side_diff_mps 0) RAMP turned on the slope, the body
+// moved at its slower side's speed: from 12 m it stood at 15.7 m and rolled
+// back 2.8 m; from 14.5 and 16 m it was 2.8 and 2.0 s later at crest - 2 m.
+// The trial ends at the crest: what happens on the unseen plateau is issue 12's.
+TEST(SimSil, RestartsUpTheSlopeFromRest) {
+  Scenario s = test::shipped("hill30");
+  const double crest_m = crest_x_m(s.terrain);
+  for (const double start_m :
+       {s.terrain.runup_m - 3.0, s.terrain.runup_m - 0.5, s.terrain.runup_m + 1.0}) {
+    s.start.x_m = start_m;
+    s.outcome.time_limit_s = 5.0;
+    const TrialResult r = run_trial(s, robot_for(s, "ramp60"), 1, "ramp60", RAMP_SOURCE_DIR);
+    double farthest = start_m, rollback = 0.0;
+    for (const auto& p : r.trace) {
+      farthest = std::max(farthest, p.x_m);
+      rollback = std::max(rollback, farthest - p.x_m);
+    }
+    std::printf("from x = %.1f m: %s; farthest %.2f m, most rolled back %.2f m\n", start_m,
+                trial_line(r).c_str(), farthest, rollback);
+    EXPECT_GT(farthest, crest_m - 2.0) << start_m;
+    EXPECT_LT(rollback, 0.2) << start_m;
+  }
+}
+
 TEST(SimSil, SameSeedSameTrial) {
   Scenario s = test::shipped("hill30");
   s.outcome.time_limit_s = 5.0;  // the determinism check needs no whole trial

@@ -79,6 +79,43 @@ TEST(SimVehicle, SpinTurnOnTheSlopeSlidesOrTips) {
       << kOutcomeNames[static_cast<int>(d.outcome)].first;
 }
 
+// Restarting up the 30 deg slope from walking pace (the foot of hill30, where
+// the drills' robot stalled: docs/hil.md "Restart on the slope"): straight,
+// the wheels have the grip (320 kg: 1570 N of 0.5 m g against 2718 N of
+// friction, 3333 N of torque at 250 Nm per wheel); with the sides apart as a
+// skid-steer turn has them, the body moves at about the slower side's speed
+// (the faster side spins), and with that side near or below zero it stands or
+// rolls back. Figures: printed.
+TEST(SimVehicle, RestartsUpTheSlopeStraightButNotTurning) {
+  Scenario s = test::shipped("hill30");
+  s.rocks.count = 0;
+  s.start.x_m = s.terrain.runup_m + 1.0;  // past the rounded foot, on 30 deg
+  const World w = build_world(s, 1);
+  const auto climb = [&](double left_mps, double right_mps) {
+    auto v = make_mujoco_vehicle(w, s, 5.0);
+    for (int i = 0; i < 500; ++i) v->step();  // settle, holding
+    const double x0 = v->state().position_m.x();
+    v->set_wheel_targets(left_mps, right_mps);
+    double lowest_x = x0;
+    for (int i = 0; i < 3000; ++i) {
+      v->step();
+      lowest_x = std::min(lowest_x, v->state().position_m.x());
+    }
+    const VehicleState st = v->state();
+    std::printf(
+        "sides %.1f / %.1f m/s from rest on 30 deg: x %.2f -> %.2f m in 3 s (lowest %.2f), "
+        "speed %.2f m/s\n",
+        left_mps, right_mps, x0, st.position_m.x(), lowest_x, st.velocity_mps.norm());
+    return st.position_m.x() - x0;
+  };
+  // Measured: 1.5 / 1.5 +3.32 m; 1.0 / 1.0 +2.37 m; 2.2 / 0.5 +1.33 m at 0.51 m/s;
+  // 2.2 / 0.1 +0.43 m at 0.13 m/s; -0.4 / 3.35 rolls back 0.69 m.
+  EXPECT_GT(climb(1.5, 1.5), 3.0);
+  EXPECT_GT(climb(1.0, 1.0), 2.0);
+  EXPECT_LT(climb(2.2, 0.1), 0.6);    // the sides on the foot in the drills' stall
+  EXPECT_LT(climb(-0.4, 3.35), 0.0);  // what RAMP asked for after stopping on the slope
+}
+
 TEST(SimVehicle, HitsARockAtSpeed) {
   const Scenario s = test::flat_ground();
   World w = build_world(s, 1);

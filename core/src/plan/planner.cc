@@ -126,6 +126,9 @@ struct Planner::Impl {
       in.tip_limit = static_cast<float>(risk.tip_safety_factor * vehicle.track_width_m * kGravity /
                                         (2.0 * vehicle.cog_height_m));
       in.heading_limit_rad = static_cast<float>(risk.max_heading_dev_deg * kDegToRad);
+      if (risk.slope_max_side_diff_mps > 0.0) {
+        in.slope_side_diff_mps = static_cast<float>(risk.slope_max_side_diff_mps);
+      }
     }
     in.yaw0 = static_cast<float>(st.yaw_rad);
     in.cos0 = static_cast<float>(std::cos(st.yaw_rad));

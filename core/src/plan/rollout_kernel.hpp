@@ -78,6 +78,7 @@ struct KernelInput {
   TimePrice stretch_price, ttr_price;
   float tip_limit = INFINITY;  // |v omega| bound, +inf when risk constraints are off
   float heading_limit_rad = 0.0f;
+  float slope_side_diff_mps = INFINITY;  // |v_r - v_l| bound where xi >= xi_min (+inf: off)
   float yaw0 = 0.0f, cos0 = 1.0f, sin0 = 0.0f;
   float v_left0 = 0.0f, v_right0 = 0.0f;
   std::uint32_t key0 = 0, key1 = 0, iteration = 0;
@@ -341,9 +342,10 @@ void rollout_block(const KernelInput& in, int k0, float* __restrict cost_out,
           static_cast<float>(static_cast<std::int32_t>(cell >> kCellYawShift)) * kCellYawUnitRad;
       float dev = yaw[i] - ascent;
       dev -= kPif * floorf(dev * (1.0f / kPif) + 0.5f);
-      viol |= ((cell & kCellHeadingBit) != 0u && fabsf(dev) > in.heading_limit_rad)
-                  ? kViolationHeading
-                  : 0u;
+      // Turning on the slope: heading off the ascent, or the sides apart.
+      const bool turning =
+          fabsf(dev) > in.heading_limit_rad || fabsf(ur - ul) > in.slope_side_diff_mps;
+      viol |= ((cell & kCellHeadingBit) != 0u && turning) ? kViolationHeading : 0u;
       cl.violations[i] |= viol;
 
       const float dx = in.goal_x - x[i];

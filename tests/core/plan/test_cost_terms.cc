@@ -403,6 +403,33 @@ TEST(RiskConstraints, HeadingOnlyFromXiMin) {
   EXPECT_EQ(c.run(2.0, 20.0, 60.0 * kDeg).violations, kViolationHeading);
 }
 
+// Turning on slopes as the paper's text reads it (risk.slope_max_side_diff_mps):
+// where xi >= xi_min the sides may differ by at most the bound, within the
+// heading band or not; below xi_min, or with the bound 0, a turn is free.
+TEST(RiskConstraints, SidesApartOnSlope) {
+  Corridor c;
+  c.map = test::flat_map(400, 400, 0.1, CellState::kFree);
+  c.y0 = 20.0;
+  const GoalPoint goal{30.0, 20.0};
+  test::paint_slope(
+      c.map, [](double, double) { return true; }, 30.0 * kDeg, 0.0);
+  // A gentle curve from -15 deg: omega = 0.5 / (1.5 * 1.1) turns it to +19 deg
+  // in the 2 s horizon, within lambda2 all the way.
+  const double yaw0 = -15.0 * kDeg;
+  EXPECT_TRUE(c.run(0.0, 20.0, yaw0, goal, 1.75, 2.25).feasible());  // off: lambda2 alone
+  c.risk.slope_max_side_diff_mps = 0.4;
+  EXPECT_EQ(c.run(0.0, 20.0, yaw0, goal, 1.75, 2.25).violations, kViolationHeading);
+  EXPECT_TRUE(c.run(0.0, 20.0, yaw0, goal, 1.85, 2.15).feasible());  // 0.3 apart
+  EXPECT_TRUE(c.run(2.0, 20.0, 0.0, goal).feasible());               // straight up
+  test::paint_slope(
+      c.map, [](double, double) { return true; }, 14.5 * kDeg, 0.0);
+  EXPECT_TRUE(c.run(0.0, 20.0, yaw0, goal, 1.75, 2.25).feasible());  // below xi_min
+  c.params.risk_constraints = false;
+  test::paint_slope(
+      c.map, [](double, double) { return true; }, 30.0 * kDeg, 0.0);
+  EXPECT_TRUE(c.run(0.0, 20.0, yaw0, goal, 1.75, 2.25).feasible());
+}
+
 TEST(RiskConstraints, TipOver) {
   Corridor c;
   c.map = test::flat_map(400, 400, 0.1, CellState::kFree);

@@ -80,6 +80,13 @@ struct RiskParams {
   double turn_slope_min_deg = 15.0;   // xi_min
   double max_heading_dev_deg = 30.0;  // lambda2
   double tip_safety_factor = 1.0;     // lambda3
+  // Turning on slopes, as the paper's text asks for it ("to prevent turning
+  // on slopes at all times"): where xi >= xi_min the sides' speeds may differ
+  // by at most this. 0: off, the heading constraint (lambda2) alone. On a
+  // 30 deg slope a skid-steer body moves at about its slower side's speed, so
+  // a turn the heading band allows stalls the climb (docs/hil.md "Restart on
+  // the slope").
+  double slope_max_side_diff_mps = 0.0;
 
   template <class V>
   void visit(V& v) {
@@ -90,6 +97,8 @@ struct RiskParams {
             "lambda2: largest heading deviation from steepest ascent/descent on slopes");
     v.value("tip_safety_factor", tip_safety_factor, 0.01, 10.0, "",
             "lambda3 in v^2/R <= lambda3 W g / (2h)");
+    v.value("slope_max_side_diff_mps", slope_max_side_diff_mps, 0.0, 20.0, "m/s",
+            "largest |v_right - v_left| where xi >= xi_min (no turning on slopes); 0: off");
   }
 };
 

@@ -33,7 +33,7 @@ enum class PlanStatus : std::uint8_t {
 enum RolloutViolation : std::uint32_t {
   kViolationBlocked = 1u,   // occupied cell (or unknown, where impenetrable)
   kViolationTooSteep = 2u,  // xi > lambda1
-  kViolationHeading = 4u,   // theta > lambda2 where xi >= xi_min
+  kViolationHeading = 4u,   // theta > lambda2 or sides apart (risk) where xi >= xi_min
   kViolationTip = 8u,       // v^2 / R > lambda3 W g / (2 h)
   kViolationNoStop = 16u,   // braking from the last state would hit a blocked cell
 };
