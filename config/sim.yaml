@@ -61,7 +61,7 @@ risk:
   turn_slope_min_deg: 15.0   # xi_min
   max_heading_dev_deg: 30.0  # lambda2
   tip_safety_factor: 1.0     # lambda3
-  slope_max_side_diff_mps: 0.4  # [m/s] largest |v_r - v_l| where xi >= xi_min: the sim body moves at about its slower side on 30 deg (docs/hil.md "Restart on the slope"); 0: off
+  slope_max_side_diff_mps: 0.2  # [m/s] largest |v_r - v_l| where xi >= xi_min: the sim body moves at about its slower side on 30 deg (docs/hil.md "Restart on the slope"); 0: off
 
 lidar:
   model: vlp16

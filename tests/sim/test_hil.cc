@@ -11,6 +11,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <numbers>
 
 #include "app/runtime/stop_reason.hpp"
 #include "app/sim/can_drives.hpp"
@@ -91,14 +92,16 @@ TEST(SimHil, RampBinaryDrivesTheSimulatedWarthogToTheGoal) {
   EXPECT_EQ(r.ramp_exit, 0) << "ramp run did not shut down cleanly on SIGINT";
 }
 
-// Fault drills on hill30: once the robot drives at 3.5 m/s on the run-up
-// (x 3-5 m, the slope starts at 15 m) the drill breaks one input; the
-// physics shows how it stopped. Not on the slope itself: there the drills
-// depended on how fast RAMP happened to climb, and failed when it climbed
-// slowly (docs/hil.md "On the slope"). A drill ends 1 s after the robot
-// drove on, or 6 s after the break.
+// Fault drills on hill30, as the issue asks, while the robot climbs: once it
+// is past the rounded foot of the 30 deg slope (x >= 16.5 m) at 2.5 m/s or
+// more, the drill breaks one input; the physics shows how it stopped, with
+// the speed along the ground. (On the run-up before RAMP stopped turning on
+// the slope: the drills depended on how it happened to climb, docs/hil.md
+// "On the slope".) A drill ends 1 s after the robot drove on, or 6 s after
+// the break.
 struct DrillProbe {
-  double trigger_mps = 3.5;  // break the input once this fast
+  double trigger_mps = 2.5;  // break the input once this fast
+  double trigger_x_m = 0.0;  // and at least this far up (drill_probe: past the rounded foot)
   double at_s = -1.0, speed_at_mps = 0.0, x_at_m = 0.0;
   double stopped_after_s = -1.0;  // below 0.2 m/s, from the break
   double max_decel_mps2 = 0.0;    // ground speed over 200 ms windows, after the break
@@ -123,20 +126,30 @@ struct DrillProbe {
   std::array<double, 200> late{};    // and its lateness
   std::uint64_t n = 0;
   bool restored = false;
+  // x, ground speed and yaw every 0.5 s from the break, printed.
+  std::array<std::array<double, 3>, 16> track{};
+  std::size_t tracked = 0;
   // Returns +1 at the step to break, -1 at the step to restore, else 0.
   int step(HilStep& s) {
-    const double v = s.state.velocity_mps.head<2>().norm();  // horizontal: not the pitching
+    // Along the ground: over the rounded foot the horizontal speed alone drops
+    // by cos 30 deg, which differencing reads as braking.
+    const double v = s.state.velocity_mps.norm();
     const double v_window = window[n % window.size()];
     window[n % window.size()] = v;
     late[n++ % late.size()] = s.late_ms;
     if (at_s < 0.0) {
-      if (v < trigger_mps) return 0;
+      if (v < trigger_mps || s.state.position_m.x() < trigger_x_m) return 0;
       at_s = s.t_s;
       speed_at_mps = v;
       x_at_m = s.state.position_m.x();
       return 1;
     }
     const double since = s.t_s - at_s;
+    if (tracked < track.size() && since >= 0.5 * static_cast<double>(tracked)) {
+      const Eigen::Vector3d fwd = s.state.rotation * Eigen::Vector3d::UnitX();
+      track[tracked++] = {s.state.position_m.x(), v,
+                          std::atan2(fwd.y(), fwd.x()) * 180.0 / std::numbers::pi};
+    }
     if (n > window.size()) {
       ++windows;
       const auto [lo, hi] = std::minmax_element(late.begin(), late.end());
@@ -173,6 +186,11 @@ struct DrillProbe {
         drill, at_s, x_at_m, speed_at_mps, stopped_after_s, lowest_mps, min_speed_mps,
         max_decel_mps2, static_cast<unsigned long long>(windows_stalled),
         static_cast<unsigned long long>(windows), resumed_after_s, x_restore_m, speed_restore_mps);
+    std::printf("  every 0.5 s from the break (x m / m/s / yaw deg):");
+    for (std::size_t i = 0; i < tracked; ++i) {
+      std::printf(" %.1f/%.2f/%.0f", track[i][0], track[i][1], track[i][2]);
+    }
+    std::printf("\n");
   }
 };
 
@@ -180,6 +198,28 @@ Bench drill_bench(const std::string& name) {
   Bench b(name, "hill30");
   return b;
 }
+
+// On the 30 deg slope, past its rounded foot by half the rounding (x = 16.5 m
+// on hill30, the slope starts at 15 m): the drills break their input while
+// the robot climbs (docs/hil.md "Fault drills"). Three stay on the run-up
+// (x 2-6 m): the drive fault (one side stopped at once slews the robot off
+// the ascent, past lambda2, where only standing is feasible), and the 2 s
+// LiDAR and odometry gaps (they outlast the map's 2 s memory; stopped on the
+// slope the LiDAR sees 3.2 m ahead, to the crest, and RAMP crawled on at
+// 0.1-0.7 m/s: not judged a resume within 4 s in 2 of 5 and 1 of 3 runs).
+DrillProbe drill_probe(const Bench& b, bool on_slope = true, double run_up_mps = 3.5) {
+  DrillProbe p;
+  if (on_slope) {
+    p.trigger_x_m = b.scenario.terrain.runup_m + b.scenario.terrain.edge_round_m;
+  } else {
+    p.trigger_mps = run_up_mps;
+  }
+  return p;
+}
+
+// A resume on the run-up is judged with the input back at least this far
+// before the rounded foot: a restart on the foot is a climb.
+constexpr double kFlatAhead_m = 3.0;
 
 // The platform limit, vehicle.max_wheel_accel_mps2, + 1 m/s^2 for
 // differencing the simulated speed, over the windows in which the physics
@@ -214,7 +254,7 @@ void expect_no_accident(const HilResult& r) {
 TEST(SimHilDrill, RampKilledTheDrivesStopOnTheLostHeartbeat) {
   if (kSanitized) GTEST_SKIP() << "real-time HIL trial: native build only";
   Bench b = drill_bench("sigkill");
-  DrillProbe p;
+  DrillProbe p = drill_probe(b);
   p.restore_after_s = -1.0;
   p.end_after_s = 3.0;
   b.options.drill = [&](HilStep& s) {
@@ -222,7 +262,8 @@ TEST(SimHilDrill, RampKilledTheDrivesStopOnTheLostHeartbeat) {
   };
   const HilResult r = b.run();
   p.print("SIGKILL");
-  ASSERT_GE(p.at_s, 0.0) << "never drove at " << p.trigger_mps << " m/s";
+  ASSERT_GE(p.at_s, 0.0) << "never drove at " << p.trigger_mps << " m/s at x >= " << p.trigger_x_m
+                         << " m";
   EXPECT_EQ(r.ramp_exit, 128 + SIGKILL);
   EXPECT_GE(r.master_loss_reactions + r.drive_watchdog_stops, 1u);
   // Heartbeat consumer timeout, then the drives' quick stop.
@@ -238,15 +279,14 @@ TEST(SimHilDrill, RampKilledTheDrivesStopOnTheLostHeartbeat) {
 // within the platform's limit, vehicle.max_wheel_accel_mps2, in the physics
 // (1 m/s^2 of margin for differencing the simulated speed), and it drives on
 // once the input is back: the ground speed rises again.
-// The input comes back on the flat run-up, at least kFlatAhead_m before the
-// rounded foot of the slope: a restart from walking pace on the foot of a
-// 30 deg slope is a climb, not a resume (docs/hil.md "Slow resume").
-constexpr double kFlatAhead_m = 3.0;
-
+// Resuming is up the slope: the ground speed above 1 m/s and
+// DrillProbe::kResumeRise_mps above its lowest (a restart up 30 deg from rest
+// takes about a second: docs/hil.md "Restart on the slope").
 struct StopAndResume {
   double restore_after_s = 2.0;  // 0: over at once (a jump)
-  double trigger_mps = 3.5;      // break once this fast
-  std::string never_says;        // a reason the status must not give (empty: none)
+  bool on_slope = true;          // false: on the run-up, at run_up_mps
+  double run_up_mps = 3.5;
+  std::string never_says;  // a reason the status must not give (empty: none)
 };
 
 void expect_controlled_stop_and_resume(const std::string& name, const std::string& reason,
@@ -255,41 +295,48 @@ void expect_controlled_stop_and_resume(const std::string& name, const std::strin
   std::string dir = name;
   std::replace(dir.begin(), dir.end(), ' ', '_');
   Bench b = drill_bench(dir);
-  DrillProbe p;
+  DrillProbe p = drill_probe(b, drill.on_slope, drill.run_up_mps);
   p.restore_after_s = drill.restore_after_s;
-  p.trigger_mps = drill.trigger_mps;
   b.options.drill = [&](HilStep& s) {
     const int e = p.step(s);
     if (e != 0) set_broken(s, e == 1);
   };
   const HilResult r = b.run();
   p.print(name.c_str());
-  ASSERT_GE(p.at_s, 0.0) << "never drove at " << p.trigger_mps << " m/s";
+  ASSERT_GE(p.at_s, 0.0) << "never drove at " << p.trigger_mps << " m/s at x >= " << p.trigger_x_m
+                         << " m";
   EXPECT_TRUE(said(r, reason)) << "the status never said '" << reason << "'";
   if (!drill.never_says.empty()) {
     EXPECT_FALSE(said(r, drill.never_says)) << "the status said '" << drill.never_says << "'";
   }
-  // It did brake: at watchdog.stop_decel_mps2 for at least 0.5 s.
-  EXPECT_LT(p.lowest_mps, p.speed_at_mps - 0.5 * b.settings.watchdog.stop_decel_mps2);
+  // It did brake: at watchdog.stop_decel_mps2 for at least 0.4 s (the jump's
+  // hold is watchdog.odom_jump_resume_s, 0.5 s from the jump, less a control
+  // cycle to see it and the drive's response: on the slope 0.84-0.86 m/s).
+  EXPECT_LT(p.lowest_mps, p.speed_at_mps - 0.4 * b.settings.watchdog.stop_decel_mps2);
   expect_decel_within_limit(p, b.settings);
   const TerrainParams& t = b.scenario.terrain;
-  EXPECT_LT(p.x_restore_m, t.runup_m - 0.5 * t.edge_round_m - kFlatAhead_m)
-      << "the input came back too near the slope to judge a resume";
+  if (drill.on_slope) {
+    EXPECT_GT(p.x_at_m, t.runup_m + 0.5 * t.edge_round_m) << "broken before the slope";
+    EXPECT_LT(p.x_restore_m, crest_x_m(t) - 0.5 * t.edge_round_m)
+        << "the input came back past the slope";
+  } else {
+    EXPECT_LT(p.x_restore_m, t.runup_m - 0.5 * t.edge_round_m - kFlatAhead_m)
+        << "the input came back too near the slope to judge a resume";
+  }
   EXPECT_GE(p.resumed_after_s, 0.0) << "did not drive on after the input came back";
   expect_no_accident(r);
 }
 
-// Broken at 2.5 m/s (x about 2.5-3 m), not 3.5: ramp keeps its last plan for
-// watchdog.lidar_timeout_s (0.5 s, still accelerating, to about 4 m/s) and
-// then stops at watchdog.stop_decel_mps2 (2 m/s^2), so from 3.5 m/s the 2 s
-// ended at x = 10.5-12.5 m at 1.2-1.9 m/s, on the foot of the slope, where
-// the restart sometimes stalled on the climb (docs/hil.md "Slow resume").
+// On the run-up broken at 2.5 m/s (x about 2-4 m), not 3.5: ramp keeps its
+// last plan for watchdog.lidar_timeout_s (0.5 s, still accelerating) and then
+// stops at watchdog.stop_decel_mps2, so from 3.5 m/s the 2 s ended on the foot
+// of the slope (docs/hil.md "Slow resume").
 TEST(SimHilDrill, LidarSilentForTwoSecondsControlledStopThenResumes) {
   if (kSanitized) GTEST_SKIP() << "real-time HIL trial: native build only";
   expect_controlled_stop_and_resume("lidar silent 2 s",
                                     app::drive_state_name(app::DriveState::kNoLidar),
                                     [](HilStep& s, bool broken) { s.lidar.set_muted(broken); },
-                                    {.restore_after_s = 2.0, .trigger_mps = 2.5});
+                                    {.on_slope = false, .run_up_mps = 2.5});
 }
 
 TEST(SimHilDrill, OdometryStoppedForTwoSecondsControlledStopThenResumes) {
@@ -299,7 +346,7 @@ TEST(SimHilDrill, OdometryStoppedForTwoSecondsControlledStopThenResumes) {
   expect_controlled_stop_and_resume(
       "odometry stopped 2 s", app::drive_state_name(app::DriveState::kNoPose),
       [](HilStep& s, bool broken) { s.odometry_stopped = broken; },
-      {.never_says = app::drive_state_name(app::DriveState::kClockMismatch)});
+      {.on_slope = false, .never_says = app::drive_state_name(app::DriveState::kClockMismatch)});
 }
 
 // The estimator's odom frame jumps 1 m sideways and stays there: ramp's jump
@@ -320,7 +367,7 @@ TEST(SimHilDrill, OdometryJumpsOneMetreControlledStopThenResumes) {
 TEST(SimHilDrill, CanPeerGoneTheDrivesStopOnTheirCommandTimeout) {
   if (kSanitized) GTEST_SKIP() << "real-time HIL trial: native build only";
   Bench b = drill_bench("can");
-  DrillProbe p;
+  DrillProbe p = drill_probe(b);
   p.restore_after_s = -1.0;
   p.end_after_s = 3.0;
   b.options.drill = [&](HilStep& s) {
@@ -347,7 +394,7 @@ TEST(SimHilDrill, CanPeerGoneTheDrivesStopOnTheirCommandTimeout) {
 TEST(SimHilDrill, DriveFaultResetByRampAndDrivesOn) {
   if (kSanitized) GTEST_SKIP() << "real-time HIL trial: native build only";
   Bench b = drill_bench("fault");
-  DrillProbe p;
+  DrillProbe p = drill_probe(b, false);
   p.restore_after_s = 1.0;  // "resumed": above 1.5 m/s from 1 s after the fault
   double reset_after_s = -1.0;
   b.options.drill = [&](HilStep& s) {
