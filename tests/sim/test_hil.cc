@@ -311,7 +311,7 @@ void expect_controlled_stop_and_resume(const std::string& name, const std::strin
   }
   // It did brake: at watchdog.stop_decel_mps2 for at least 0.4 s (the jump's
   // hold is watchdog.odom_jump_resume_s, 0.5 s from the jump, less a control
-  // cycle to see it and the drive's response: on the slope 0.84-0.86 m/s).
+  // cycle to see it and the drive's response: on the slope 0.84 m/s once).
   EXPECT_LT(p.lowest_mps, p.speed_at_mps - 0.4 * b.settings.watchdog.stop_decel_mps2);
   expect_decel_within_limit(p, b.settings);
   const TerrainParams& t = b.scenario.terrain;
