@@ -127,17 +127,23 @@ INSTANTIATE_TEST_SUITE_P(Captures, OusterCapture,
                                                 "ouster_OS-2-128-U1_v2.3.0_1024x10_digest.json",
                                                 128}));
 
-TEST(Ouster, LatePacketsAndWrongSizeAreCounted) {
-  RAMP_REQUIRE_SHARED("data/lidar/ouster_OS-1-32-G_v2.1.1_1024x10_legacy.pcap");
-  const auto meta =
-      load_ouster_metadata(shared_path("data/lidar/ouster_OS-1-32-G_v2.1.1_1024x10_legacy.json"));
-  OusterDecoder dec(ouster_params(), meta);
+// The legacy capture's 64 data packets, in order.
+std::vector<std::vector<std::uint8_t>> legacy_packets() {
   PcapReader reader(shared_path("data/lidar/ouster_OS-1-32-G_v2.1.1_1024x10_legacy.pcap").string());
   Datagram d;
   std::vector<std::vector<std::uint8_t>> pkts;
   while (reader.next(d) == PcapReader::Next::kDatagram) {
     pkts.emplace_back(d.payload, d.payload + d.size);
   }
+  return pkts;
+}
+
+TEST(Ouster, LatePacketsAndWrongSizeAreCounted) {
+  RAMP_REQUIRE_SHARED("data/lidar/ouster_OS-1-32-G_v2.1.1_1024x10_legacy.pcap");
+  const auto meta =
+      load_ouster_metadata(shared_path("data/lidar/ouster_OS-1-32-G_v2.1.1_1024x10_legacy.json"));
+  OusterDecoder dec(ouster_params(), meta);
+  std::vector<std::vector<std::uint8_t>> pkts = legacy_packets();
   ASSERT_EQ(pkts.size(), 64u);
   // Skip packet 10: a gap of 16 measurement ids.
   for (std::size_t i = 0; i < pkts.size(); ++i) {
@@ -168,13 +174,7 @@ TEST(Ouster, ASilenceEndsTheOpenFrame) {
       load_ouster_metadata(shared_path("data/lidar/ouster_OS-1-32-G_v2.1.1_1024x10_legacy.json"));
   for (const int frame_step : {20, 0}) {
     OusterDecoder dec(ouster_params(), meta);
-    PcapReader reader(
-        shared_path("data/lidar/ouster_OS-1-32-G_v2.1.1_1024x10_legacy.pcap").string());
-    Datagram d;
-    std::vector<std::vector<std::uint8_t>> pkts;
-    while (reader.next(d) == PcapReader::Next::kDatagram) {
-      pkts.emplace_back(d.payload, d.payload + d.size);
-    }
+    std::vector<std::vector<std::uint8_t>> pkts = legacy_packets();
     ASSERT_EQ(pkts.size(), 64u);
     const ouster::Layout& l = dec.layout();
     for (std::size_t i = 32; i < pkts.size(); ++i) {

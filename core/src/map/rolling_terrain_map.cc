@@ -99,8 +99,9 @@ void RollingTerrainMap::assume_start_ground(double x_m, double y_m) noexcept {
   started_ = true;
   const double r_m = params_.start_ground_radius_m;
   if (!(r_m > 0.0)) return;
-  // Tag the cells holding a non-ground return this update (a ground cell is
-  // tagged already, and free).
+  // Give the cells holding a non-ground return this update the current tag
+  // too, so that has_ground_now() below reads "has a return now" (a ground
+  // cell is tagged already). Nothing after this reads the tags this update.
   const std::uint64_t returns_tag = static_cast<std::uint64_t>(seq_) << 32 | 0xFFFFFFFFu;
   for (std::size_t i = 0; i < points_; ++i) {
     if (pslot_[i] != kOutside && !has_ground_now(pslot_[i])) cell_tag_[pslot_[i]] = returns_tag;

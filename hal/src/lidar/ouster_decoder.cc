@@ -74,7 +74,7 @@ void OusterDecoder::close_frame(bool complete) noexcept {
 // the frame here makes both cases one and counts it, as the Velodyne decoder
 // does (tests/hal ASilenceEndsTheOpenFrame).
 void OusterDecoder::end_frame_at_silence(const ouster::PacketView& v) noexcept {
-  constexpr std::uint64_t kSilenceNs = 100'000'000u;
+  constexpr std::uint64_t kSilenceNs = kSensorSilenceUs * 1000u;
   for (int c = 0; c < layout_.columns_per_packet; ++c) {
     if (!v.column_valid(c)) continue;
     const std::uint64_t ts = v.timestamp_ns(c);

@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
-#include <numbers>
 #include <fstream>
+#include <numbers>
 #include <numeric>
 #include <sstream>
 #include <stdexcept>

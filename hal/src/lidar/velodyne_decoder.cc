@@ -123,12 +123,12 @@ void VelodyneDecoder::close_scan() noexcept {
 // got to, and one scan would span seconds (tests/hal ASilenceEndsTheOpenScan).
 // Backward jumps are the azimuth checks' business (late / out of order).
 void VelodyneDecoder::end_scan_at_silence(std::uint32_t toh_us) noexcept {
-  constexpr std::uint32_t kHourUs = 3600000000u, kSilenceUs = 100000u;
+  constexpr std::uint32_t kHourUs = 3600000000u;
   const bool had = have_last_toh_;
   const std::uint32_t gap_us = (toh_us + kHourUs - last_toh_us_) % kHourUs;
   last_toh_us_ = toh_us;
   have_last_toh_ = true;
-  if (!had || gap_us <= kSilenceUs || gap_us >= kHourUs / 2) return;
+  if (!had || gap_us <= kSensorSilenceUs || gap_us >= kHourUs / 2) return;
   ++counters_.silences;
   flush();
   prev_rel_cdeg_ = -1;  // nothing to cut against: the next firing opens a scan

@@ -75,8 +75,8 @@ struct MapParams {
     v.value("min_range_m", min_range_m, 0.0, 10.0, "m",
             "returns closer to the sensor than this are dropped (self-hits)");
     v.value("start_ground_radius_m", start_ground_radius_m, 0.0, 10.0, "m",
-            "at the first update (and after a clear) cells this close to the sensor that it did "
-            "not see occupied are known free: the ground the robot stands on, which the LiDAR's "
+            "at the first update (and after a clear) cells this close to the sensor that hold "
+            "no return of it are known free: the ground the robot stands on, which the LiDAR's "
             "lowest beam cannot reach (0: off)");
     v.value("max_points", max_points, 1024, 4194304, "",
             "most points one update takes (buffers are sized for it at start)");

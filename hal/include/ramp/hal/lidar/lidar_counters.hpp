@@ -4,9 +4,16 @@
 // copying the struct takes a snapshot. Never reset behind the decoder's back.
 #pragma once
 
+#include <cstdint>
+
 #include "ramp/rt/counter.hpp"
 
 namespace ramp::hal {
+
+// A gap in a sensor's own clock longer than a whole turn at 10 Hz is a
+// silence (dropout, cable, switch), not lost packets: both decoders end the
+// open scan there and count it in `silences`.
+inline constexpr std::uint64_t kSensorSilenceUs = 100'000;
 
 struct LidarCounters {
   rt::Counter packets;              // data packets offered to the decoder
