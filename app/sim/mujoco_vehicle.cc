@@ -70,7 +70,8 @@ std::string mjcf(const World& w, const Scenario& s, const PlatformSpec& p) {
     const double wx = (i < 2 ? 0.5 : -0.5) * p.wheelbase_m;
     const double wy = (i % 2 == 0 ? 0.5 : -0.5) * p.track_m;
     x << "<body name='" << kWheelNames[i] << "' pos='" << wx << " " << wy << " " << r << "'>"
-      << "<joint name='" << kWheelNames[i] << "' type='hinge' axis='0 1 0' damping='0.5'/>"
+      << "<joint name='" << kWheelNames[i] << "' type='hinge' axis='0 1 0' damping='0.5' armature='"
+      << s.drive.reflected_inertia_kgm2 << "'/>"
       << "<geom type='sphere' size='" << r << "' mass='" << p.wheel_mass_kg << "' friction='"
       << s.terrain.friction << " 0.005 0.0001'/></body>\n";
   }
@@ -124,9 +125,11 @@ class MujocoVehicle final : public VehicleSim {
       wheel_dof_[i] = model_->jnt_dofadr[j];
     }
     // Velocity loop per wheel: gain from the wheel's share of the vehicle's
-    // inertia, so both platforms respond alike; the integral holds a slope.
+    // inertia (and the drivetrain's, reflected), so both platforms respond
+    // alike; the integral holds a slope.
     const double share =
-        (spec_.mass_kg / 4 + spec_.wheel_mass_kg) * spec_.wheel_radius_m * spec_.wheel_radius_m;
+        (spec_.mass_kg / 4 + spec_.wheel_mass_kg) * spec_.wheel_radius_m * spec_.wheel_radius_m +
+        s.drive.reflected_inertia_kgm2;
     kp_ = share / kDriveTimeConstant_s;
     ki_ = kp_ / kDriveIntegral_s;
     mj_forward(model_.get(), data_.get());

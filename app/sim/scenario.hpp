@@ -192,10 +192,28 @@ struct OutcomeParams {
   }
 };
 
+// The simulated drivetrain. MuJoCo resolves a sliding contact's friction
+// direction in the inverse-inertia metric of the bodies involved, so a light
+// wheel grips weakly along its rim and the skid-steer body turns at ~0.1 of
+// (v_r - v_l) / track, where rigid Coulomb contacts give 1 / (1 + (L / B)^2)
+// (0.55 for the Warthog). The motors' and gearboxes' inertia reflected to each
+// wheel (a MuJoCo joint armature) moves it towards the Coulomb figure: 0.36 at
+// 5 kg m^2 (docs/sim.md "Turning and the wheels' inertia"). 0 = none.
+struct DriveParams {
+  double reflected_inertia_kgm2 = 0.0;
+
+  template <class V>
+  void visit(V& v) {
+    v.value("reflected_inertia_kgm2", reflected_inertia_kgm2, 0.0, 100.0, "kg m^2",
+            "drivetrain inertia reflected to each wheel (MuJoCo armature); 0: none");
+  }
+};
+
 struct Scenario {
   std::string name = "hill30";
   std::string robot_config = "config/sim.yaml";  // relative to the repository root
   Platform platform = Platform::kWarthog;
+  DriveParams drive;
   TerrainParams terrain;
   RockParams rocks;
   StructureParams structures;
@@ -210,6 +228,7 @@ struct Scenario {
     v.text("name", name, "scenario name (in trials.csv)");
     v.text("robot_config", robot_config, "robot config file the pipeline runs with");
     v.choice("platform", platform, kPlatformNames, "simulated vehicle");
+    v.section("drive", drive);
     v.section("terrain", terrain);
     v.section("rocks", rocks);
     v.section("structures", structures);

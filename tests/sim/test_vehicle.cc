@@ -166,39 +166,70 @@ TEST(SimVehicle, SameInputsSameTrajectory) {
   EXPECT_EQ(a.last.position_m, b.last.position_m);
 }
 
+// Yaw rate of a steady turn on flat ground over 0.5 s, after 1 s of straight
+// driving and 0.5 s of the turn command, over (v_r - v_l) / track.
+double turn_ratio(const Scenario& s, const World& w, double max_wheel_mps, double left,
+                  double right) {
+  const auto yaw = [](const VehicleState& st) {
+    const Eigen::Matrix3d r = st.rotation.toRotationMatrix();
+    return std::atan2(r(1, 0), r(0, 0));
+  };
+  auto v = make_mujoco_vehicle(w, s, max_wheel_mps);
+  v->set_wheel_targets(0.5 * (left + right), 0.5 * (left + right));
+  for (int i = 0; i < 1000; ++i) v->step();
+  v->set_wheel_targets(left, right);
+  for (int i = 0; i < 500; ++i) v->step();
+  const double yaw0 = yaw(v->state());
+  for (int i = 0; i < 500; ++i) v->step();
+  const double rate = (yaw(v->state()) - yaw0) / (500 * v->step_s());
+  return rate / ((right - left) / platform_spec(s.platform).track_m);
+}
+
+constexpr std::pair<double, double> kTurns[] = {{3.0, 2.0}, {3.0, 1.0}, {-1.0, 1.0}};
+
 // The planner's skid-steer model (yaw rate = (v_r - v_l) / (track_slip_factor
 // x track width)) must describe the simulated body it drives: with the
 // paper-like 1.5 the body turned at a tenth of what the plans assumed, so every
 // swerve round a rock went nearly straight into it (docs/sim.md "Why the
-// robot hit the rocks it had mapped"). Steady turns on flat ground, over
-// 0.5 s after 1 s of straight driving and 0.5 s of the turn command: measured
-// 0.099, 0.122 and 0.073 (a spin) for these three (0.099, 0.124, 0.074 over
-// 1 s after 2 s and 1 s; 0.098-0.114 for 2/1, 4.5/3.5, 2/2.5: docs/sim.md).
+// robot hit the rocks it had mapped"). Measured 0.099, 0.122 and 0.073 (a spin)
+// for these three (0.099, 0.124, 0.074 over 1 s after 2 s and 1 s; 0.098-0.114
+// for 2/1, 4.5/3.5, 2/2.5: docs/sim.md).
 TEST(SimVehicle, TurnsAsTheSimRobotConfigModels) {
   const Scenario s = test::flat_ground();
   const app::Settings robot =
       app::load_settings_file(std::string(RAMP_SOURCE_DIR) + "/" + s.robot_config);
   const double model_ratio = 1.0 / robot.vehicle.track_slip_factor;
+  ASSERT_DOUBLE_EQ(robot.vehicle.track_width_m, platform_spec(s.platform).track_m);
   const World w = build_world(s, 1);
-  const auto yaw = [](const VehicleState& st) {
-    const Eigen::Matrix3d r = st.rotation.toRotationMatrix();
-    return std::atan2(r(1, 0), r(0, 0));
-  };
-  for (const auto& [left, right] : {std::pair{3.0, 2.0}, {3.0, 1.0}, {-1.0, 1.0}}) {
-    auto v = make_mujoco_vehicle(w, s, robot.vehicle.max_wheel_speed_mps);
-    v->set_wheel_targets(0.5 * (left + right), 0.5 * (left + right));
-    for (int i = 0; i < 1000; ++i) v->step();
-    v->set_wheel_targets(left, right);
-    for (int i = 0; i < 500; ++i) v->step();
-    const double yaw0 = yaw(v->state());
-    for (int i = 0; i < 500; ++i) v->step();
-    const double rate = (yaw(v->state()) - yaw0) / (500 * v->step_s());
-    const double kinematic = (right - left) / robot.vehicle.track_width_m;
-    const double ratio = rate / kinematic;
-    std::printf("sides %.1f / %.1f m/s: yaw rate %.3f rad/s, %.3f of (v_r - v_l) / track\n", left,
-                right, rate, ratio);
+  for (const auto& [left, right] : kTurns) {
+    const double ratio = turn_ratio(s, w, robot.vehicle.max_wheel_speed_mps, left, right);
+    std::printf("sides %.1f / %.1f m/s: %.3f of (v_r - v_l) / track\n", left, right, ratio);
     EXPECT_GT(ratio, 0.6 * model_ratio);
     EXPECT_LT(ratio, 1.5 * model_ratio);
+  }
+}
+
+// Why the body turns so little: MuJoCo's friction at a sliding contact is
+// resolved in the bodies' inverse-inertia metric, and a 10 kg wheel is light
+// along its rim, so the wheels slip round and grip little. Inertia reflected
+// from the drivetrain (drive.reflected_inertia_kgm2) brings the turn towards
+// rigid Coulomb skid-steer, 1 / (1 + (L / B)^2) of kinematic (0.55 for the
+// Warthog's 1.0 m wheelbase and 1.1 m track), and never past it. Measured:
+// docs/sim.md "Turning and the wheels' inertia".
+TEST(SimVehicle, DrivetrainInertiaTurnsTheBodyTowardsCoulombSkidSteer) {
+  Scenario s = test::flat_ground();
+  const World w = build_world(s, 1);
+  const PlatformSpec p = platform_spec(s.platform);
+  const double coulomb = 1.0 / (1.0 + (p.wheelbase_m / p.track_m) * (p.wheelbase_m / p.track_m));
+  for (const auto& [left, right] : kTurns) {
+    s.drive.reflected_inertia_kgm2 = 0.0;
+    const double bare = turn_ratio(s, w, 5.0, left, right);
+    s.drive.reflected_inertia_kgm2 = 5.0;
+    const double geared = turn_ratio(s, w, 5.0, left, right);
+    std::printf("sides %.1f / %.1f m/s: %.3f bare, %.3f with 5 kg m^2 (Coulomb %.3f)\n", left,
+                right, bare, geared, coulomb);
+    EXPECT_GT(geared, 2.5 * bare);
+    EXPECT_LT(geared, 1.05 * coulomb);
   }
 }
 
