@@ -54,6 +54,7 @@ vehicle:
   cog_height_m: 0.25
   max_wheel_speed_mps: 1.0
   max_wheel_accel_mps2: 2.0
+  max_lateral_accel_mps2: 0.0  # [m/s^2] grip limit on |v omega| for every pipeline; 0: none (not measured on this robot; the bench's is 1.5: docs/sim.md "Grip: a lateral limit")
 
 risk:
   max_slope_deg: 45.0        # lambda1

@@ -35,7 +35,7 @@ planner:
   threads: 2
   noise_std_mps: 0.8
   temperature: 0.02         # relative to the cost spread (docs/planner.md)
-  reading: linear_ttr         # reading of equation (1); see docs/planner.md "Readings of equation (1)"
+  reading: known_ttr         # reading of equation (1): on this bench known_ttr 66% vs linear_ttr 48% (ramp60, 50 trials; docs/sim.md "Grip"); see docs/planner.md "Readings of equation (1)"
   alpha: 60.0                # the paper's alpha (25-75): weight of speed in unknown space
   beta: 0.99
   gamma: 50.0
@@ -51,10 +51,11 @@ vehicle:
   length_m: 1.52
   width_m: 1.38
   track_width_m: 1.1
-  track_slip_factor: 10.0  # the simulated body (MuJoCo sphere wheels) turns at ~0.1 of (v_r - v_l) / track: tests/sim TurnsAsTheSimRobotConfigModels, docs/sim.md
+  track_slip_factor: 2.7  # the simulated body (drive.reflected_inertia_kgm2 5 in the scenarios) turns at 0.36-0.40 of (v_r - v_l) / track: tests/sim TurnsAsTheSimRobotConfigModels, docs/sim.md "Turning and the wheels' inertia"
   cog_height_m: 0.5
   max_wheel_speed_mps: 5.0
   max_wheel_accel_mps2: 3.0
+  max_lateral_accel_mps2: 1.5  # [m/s^2] grip: the sim body slips sideways at 0.1-0.3 m/s at 1.5 m/s^2, 0.4-0.5 at 3, and spins out beyond (docs/sim.md "Grip: a lateral limit"); real robots: 0 (not measured)
 
 risk:
   max_slope_deg: 45.0        # lambda1

@@ -54,6 +54,7 @@ vehicle:
   cog_height_m: 0.5
   max_wheel_speed_mps: 3.0   # hardware limit used in the paper (platform: 5)
   max_wheel_accel_mps2: 3.0
+  max_lateral_accel_mps2: 0.0  # [m/s^2] grip limit on |v omega| for every pipeline; 0: none (not measured on this robot; the bench's is 1.5: docs/sim.md "Grip: a lateral limit")
 
 risk:
   max_slope_deg: 45.0        # lambda1

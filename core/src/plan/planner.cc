@@ -122,9 +122,15 @@ struct Planner::Impl {
     set_reading(in);
     in.alpha = static_cast<float>(params.alpha);
     in.beta = static_cast<float>(params.beta);
+    // One |v omega| bound: the ground's grip for every pipeline, the paper's
+    // tip limit (lambda3) for RAMP, whichever is lower.
+    if (vehicle.max_lateral_accel_mps2 > 0.0) {
+      in.tip_limit = static_cast<float>(vehicle.max_lateral_accel_mps2);
+    }
     if (params.risk_constraints) {
-      in.tip_limit = static_cast<float>(risk.tip_safety_factor * vehicle.track_width_m * kGravity /
-                                        (2.0 * vehicle.cog_height_m));
+      in.tip_limit =
+          std::min(in.tip_limit, static_cast<float>(risk.tip_safety_factor * vehicle.track_width_m *
+                                                    kGravity / (2.0 * vehicle.cog_height_m)));
       in.heading_limit_rad = static_cast<float>(risk.max_heading_dev_deg * kDegToRad);
       if (risk.slope_max_side_diff_mps > 0.0) {
         in.slope_side_diff_mps = static_cast<float>(risk.slope_max_side_diff_mps);

@@ -77,7 +77,7 @@ struct KernelInput {
   // stretches t_i - t'_{i-1} of the first term (and m = 0's [0, TTR]), one for
   // TTR in the second term and the min-time baseline.
   TimePrice stretch_price, ttr_price;
-  float tip_limit = INFINITY;  // |v omega| bound, +inf when risk constraints are off
+  float tip_limit = INFINITY;  // |v omega| bound (grip, tip): +inf when neither applies
   float heading_limit_rad = 0.0f;
   float slope_side_diff_mps = INFINITY;  // |v_r - v_l| bound where xi >= xi_min (+inf: off)
   float yaw0 = 0.0f, cos0 = 1.0f, sin0 = 0.0f;
@@ -127,6 +127,16 @@ inline float unknown_speed_cost(const KernelInput& in, float v) noexcept {
 }
 
 // Packed cell under a relative position (clamped into the padded grid).
+// theta = min(|yaw - a|, |yaw - pi - a|) folded: the distance of the heading to
+// the nearest multiple of pi from the cell's ascent yaw a.
+inline float heading_dev(float yaw, std::uint32_t cell) noexcept {
+  const float ascent =
+      static_cast<float>(static_cast<std::int32_t>(cell >> kCellYawShift)) * kCellYawUnitRad;
+  float dev = yaw - ascent;
+  dev -= kPif * floorf(dev * (1.0f / kPif) + 0.5f);
+  return fabsf(dev);
+}
+
 inline std::uint32_t cell_at(const KernelInput& in, float x, float y) noexcept {
   const float fc = clampf(x * in.inv_res + in.col0, 0.0f, in.col_max);
   const float fr = clampf(y * in.inv_res + in.row0, 0.0f, in.row_max);
@@ -217,11 +227,14 @@ void rollout_block(const KernelInput& in, int k0, float* __restrict cost_out,
                    float* __restrict store_left, float* __restrict store_right, RolloutCost* detail,
                    const Recorder* rec) noexcept {
   float x[L], y[L], c[L], s[L], yaw[L], vl[L], vr[L], sigma[L], mean_scale[L];
+  float dev_before[L];  // |heading deviation| of the state before, 0 off heading cells
   [[maybe_unused]] float knot_l0[L], knot_l1[L], knot_r0[L], knot_r1[L];
   CostLanes<L> cl;
   const std::uint32_t start_cell = cell_at(in, 0.0f, 0.0f);
   const std::int32_t start_unknown =
       (start_cell & kCellKindMask) == static_cast<std::uint32_t>(CellKind::kUnknown) ? 1 : 0;
+  const float start_dev =
+      (start_cell & kCellHeadingBit) != 0u ? heading_dev(in.yaw0, start_cell) : 0.0f;
   const float start_d2 = in.goal_x * in.goal_x + in.goal_y * in.goal_y;
   const float start_speed = unknown_speed_cost(in, 0.5f * (in.v_left0 + in.v_right0));
   const float start_phi = phi_of(in, start_d2);
@@ -231,6 +244,7 @@ void rollout_block(const KernelInput& in, int k0, float* __restrict cost_out,
     c[i] = in.cos0;
     s[i] = in.sin0;
     yaw[i] = in.yaw0;
+    dev_before[i] = start_dev;
     vl[i] = in.v_left0;
     vr[i] = in.v_right0;
     const int k = k0 + i;
@@ -339,15 +353,18 @@ void rollout_block(const KernelInput& in, int k0, float* __restrict cost_out,
       const std::uint32_t kind = cell & kCellKindMask;
       viol |= kind == static_cast<std::uint32_t>(CellKind::kBlocked) ? kViolationBlocked : 0u;
       viol |= kind == static_cast<std::uint32_t>(CellKind::kTooSteep) ? kViolationTooSteep : 0u;
-      // theta = min(|yaw - a|, |yaw - pi - a|) folded: distance to the nearest multiple of pi.
-      const float ascent =
-          static_cast<float>(static_cast<std::int32_t>(cell >> kCellYawShift)) * kCellYawUnitRad;
-      float dev = yaw[i] - ascent;
-      dev -= kPif * floorf(dev * (1.0f / kPif) + 0.5f);
-      // Turning on the slope: heading off the ascent, or the sides apart.
-      const bool turning =
-          fabsf(dev) > in.heading_limit_rad || fabsf(ur - ul) > in.slope_side_diff_mps;
-      viol |= ((cell & kCellHeadingBit) != 0u && turning) ? kViolationHeading : 0u;
+      // Turning on the slope: heading off the ascent, or the sides apart. A
+      // state outside the band that is turning back into it (its deviation
+      // smaller than the state before's) is not: when the ground has yawed the
+      // robot out of the band, every rollout would otherwise break the
+      // constraint at state 1 and the robot would stand on the slope for good.
+      const bool on_heading_cell = (cell & kCellHeadingBit) != 0u;
+      const float dev = on_heading_cell ? heading_dev(yaw[i], cell) : 0.0f;
+      const bool outside = dev > in.heading_limit_rad;
+      const bool recovering = outside && dev < dev_before[i];
+      dev_before[i] = dev;
+      const bool turning = (outside || fabsf(ur - ul) > in.slope_side_diff_mps) && !recovering;
+      viol |= (on_heading_cell && turning) ? kViolationHeading : 0u;
       cl.violations[i] |= viol;
 
       const float dx = in.goal_x - x[i];

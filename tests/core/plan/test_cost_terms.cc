@@ -441,16 +441,23 @@ TEST(RiskConstraints, HeadingOnlyFromXiMin) {
   EXPECT_EQ(c.run(2.0, 20.0, 60.0 * kDeg).violations, kViolationHeading);
 }
 
+// A free 40 m x 40 m map, all of it a 30 deg slope rising along +x; the robot
+// at y = 20 m, the goal 30 m up the slope.
+Corridor on_the_slope() {
+  Corridor c;
+  c.map = test::flat_map(400, 400, 0.1, CellState::kFree);
+  c.y0 = 20.0;
+  test::paint_slope(
+      c.map, [](double, double) { return true; }, 30.0 * kDeg, 0.0);
+  return c;
+}
+
 // Turning on slopes as the paper's text reads it (risk.slope_max_side_diff_mps):
 // where xi >= xi_min the sides may differ by at most the bound, within the
 // heading band or not; below xi_min, or with the bound 0, a turn is free.
 TEST(RiskConstraints, SidesApartOnSlope) {
-  Corridor c;
-  c.map = test::flat_map(400, 400, 0.1, CellState::kFree);
-  c.y0 = 20.0;
+  Corridor c = on_the_slope();
   const GoalPoint goal{30.0, 20.0};
-  test::paint_slope(
-      c.map, [](double, double) { return true; }, 30.0 * kDeg, 0.0);
   // A gentle curve from -15 deg: omega = 0.5 / (1.5 * 1.1) turns it to +19 deg
   // in the 2 s horizon, within lambda2 all the way.
   const double yaw0 = -15.0 * kDeg;
@@ -466,6 +473,35 @@ TEST(RiskConstraints, SidesApartOnSlope) {
   test::paint_slope(
       c.map, [](double, double) { return true; }, 30.0 * kDeg, 0.0);
   EXPECT_TRUE(c.run(0.0, 20.0, yaw0, goal, 1.75, 2.25).feasible());
+}
+
+// Out of the heading band (the ground yawed the robot to 40 deg off the ascent,
+// lambda2 30): a rollout turning back into the band is feasible, also with the
+// sides further apart than slope_max_side_diff_mps; one that holds or widens
+// the deviation is not. Without this every rollout broke the constraint at
+// state 1 and the robot stood on the slope (tests/sim RestartsUpTheSlopeFromRest).
+TEST(RiskConstraints, OutOfTheHeadingBandTurningBackIsAllowed) {
+  Corridor c = on_the_slope();
+  const GoalPoint goal{30.0, 20.0};
+  c.risk.slope_max_side_diff_mps = 0.4;
+  const double yaw0 = 40.0 * kDeg;
+  // 0.25 s with the sides up to 1 m/s apart (omega -1 / (1.5 * 1.1) = -0.61 rad/s: to 33 deg),
+  // then 0.3 m/s apart (0.4 allowed in the band) for the rest of the 2 s horizon.
+  const auto turn_back = [&](double left_mps, double right_mps) {
+    Planner planner(c.params, c.vehicle, c.risk);
+    std::vector<float> left(planner.steps(), 2.15f), right(planner.steps(), 1.85f);
+    for (int t = 0; t < 5; ++t) {
+      left[static_cast<std::size_t>(t)] = static_cast<float>(left_mps);
+      right[static_cast<std::size_t>(t)] = static_cast<float>(right_mps);
+    }
+    return planner.evaluate(c.map, VehicleState{0.0, 20.0, yaw0, 2.0, 2.0}, goal, left.data(),
+                            right.data());
+  };
+  EXPECT_TRUE(turn_back(2.5, 1.5).feasible());  // 1 m/s apart while out of the band
+  EXPECT_EQ(turn_back(1.5, 2.5).violations, kViolationHeading);           // turning away first
+  EXPECT_EQ(c.run(2.0, 20.0, yaw0, goal).violations, kViolationHeading);  // straight on
+  c.risk.slope_max_side_diff_mps = 0.0;
+  EXPECT_TRUE(turn_back(2.5, 1.5).feasible());
 }
 
 TEST(RiskConstraints, TipOver) {
@@ -484,6 +520,29 @@ TEST(RiskConstraints, TipOver) {
   EXPECT_EQ(outside.violations, kViolationTip);
   c.risk.tip_safety_factor = 1.05;
   EXPECT_TRUE(c.run(0.0, 20.0, 0.0, GoalPoint{30.0, 20.0}, left_for(1.01 * limit), 5.0).feasible());
+}
+
+// The ground's grip (vehicle.max_lateral_accel_mps2) bounds |v omega| for every
+// pipeline, risk constraints or not; RAMP's tip limit still applies where it is
+// the lower one. Same turn as above: v omega = (25 - left^2) / (2 B_eff).
+TEST(RiskConstraints, GripBoundsLateralAccelerationForEveryPipeline) {
+  Corridor c;
+  c.map = test::flat_map(400, 400, 0.1, CellState::kFree);
+  const double b_eff = 1.5 * 1.1;
+  const auto left_for = [&](double a) { return std::sqrt(25.0 - 2.0 * b_eff * a); };
+  const GoalPoint goal{30.0, 20.0};
+  c.params.risk_constraints = false;
+  EXPECT_TRUE(c.run(0.0, 20.0, 0.0, goal, left_for(2.0), 5.0).feasible());  // 0: no limit
+  c.vehicle.max_lateral_accel_mps2 = 1.5;
+  EXPECT_TRUE(c.run(0.0, 20.0, 0.0, goal, left_for(0.99 * 1.5), 5.0).feasible());
+  EXPECT_EQ(c.run(0.0, 20.0, 0.0, goal, left_for(1.01 * 1.5), 5.0).violations, kViolationTip);
+  c.params.risk_constraints = true;  // tip limit 10.8 m/s^2: the grip is the lower one
+  EXPECT_EQ(c.run(0.0, 20.0, 0.0, goal, left_for(1.01 * 1.5), 5.0).violations, kViolationTip);
+  c.vehicle.max_lateral_accel_mps2 = 20.0;  // now the tip limit binds
+  c.vehicle.cog_height_m = 1.0;             // 5.39 m/s^2, within the wheels' reach
+  const double tip = 1.1 * 9.80665 / (2.0 * c.vehicle.cog_height_m);
+  EXPECT_TRUE(c.run(0.0, 20.0, 0.0, goal, left_for(0.99 * tip), 5.0).feasible());
+  EXPECT_EQ(c.run(0.0, 20.0, 0.0, goal, left_for(1.01 * tip), 5.0).violations, kViolationTip);
 }
 
 }  // namespace

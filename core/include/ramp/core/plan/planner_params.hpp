@@ -66,6 +66,10 @@ struct VehicleParams {
   double cog_height_m = 0.5;       // h in the tip constraint
   double max_wheel_speed_mps = 5.0;
   double max_wheel_accel_mps2 = 4.0;
+  // Grip: the largest lateral acceleration |v omega| the ground holds before
+  // the body skids sideways, a limit of the platform on its terrain (every
+  // pipeline, like the wheel limits; the tip constraint is RAMP's). 0: none.
+  double max_lateral_accel_mps2 = 0.0;
 
   template <class V>
   void visit(V& v) {
@@ -78,6 +82,8 @@ struct VehicleParams {
     v.value("max_wheel_speed_mps", max_wheel_speed_mps, 0.1, 20.0, "m/s", "wheel speed limit");
     v.value("max_wheel_accel_mps2", max_wheel_accel_mps2, 0.1, 50.0, "m/s^2",
             "wheel acceleration limit");
+    v.value("max_lateral_accel_mps2", max_lateral_accel_mps2, 0.0, 50.0, "m/s^2",
+            "largest |v omega| before the body skids (every pipeline); 0: none");
   }
 };
 
