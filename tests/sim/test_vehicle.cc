@@ -191,9 +191,10 @@ constexpr std::pair<double, double> kTurns[] = {{3.0, 2.0}, {3.0, 1.0}, {-1.0, 1
 // x track width)) must describe the simulated body it drives: with the
 // paper-like 1.5 the body turned at a tenth of what the plans assumed, so every
 // swerve round a rock went nearly straight into it (docs/sim.md "Why the
-// robot hit the rocks it had mapped"). Measured 0.099, 0.122 and 0.073 (a spin)
-// for these three (0.099, 0.124, 0.074 over 1 s after 2 s and 1 s; 0.098-0.114
-// for 2/1, 4.5/3.5, 2/2.5: docs/sim.md).
+// robot hit the rocks it had mapped"). With hill30's drivetrain inertia
+// (drive.reflected_inertia_kgm2 5) measured 0.358, 0.399 and 0.356 (a spin) for
+// these three against config/sim.yaml's 1 / 2.7 = 0.370; the bare wheels gave
+// 0.099, 0.122 and 0.073 (docs/sim.md "Turning and the wheels' inertia").
 TEST(SimVehicle, TurnsAsTheSimRobotConfigModels) {
   const Scenario s = test::flat_ground();
   const app::Settings robot =

@@ -126,17 +126,18 @@ inline float unknown_speed_cost(const KernelInput& in, float v) noexcept {
   return a * (in.speed_linear + in.speed_quadratic * a);
 }
 
-// Packed cell under a relative position (clamped into the padded grid).
 // theta = min(|yaw - a|, |yaw - pi - a|) folded: the distance of the heading to
-// the nearest multiple of pi from the cell's ascent yaw a.
+// the nearest multiple of pi from the cell's ascent yaw a; 0 on a cell where the
+// heading constraint does not apply.
 inline float heading_dev(float yaw, std::uint32_t cell) noexcept {
   const float ascent =
       static_cast<float>(static_cast<std::int32_t>(cell >> kCellYawShift)) * kCellYawUnitRad;
   float dev = yaw - ascent;
   dev -= kPif * floorf(dev * (1.0f / kPif) + 0.5f);
-  return fabsf(dev);
+  return (cell & kCellHeadingBit) != 0u ? fabsf(dev) : 0.0f;
 }
 
+// Packed cell under a relative position (clamped into the padded grid).
 inline std::uint32_t cell_at(const KernelInput& in, float x, float y) noexcept {
   const float fc = clampf(x * in.inv_res + in.col0, 0.0f, in.col_max);
   const float fr = clampf(y * in.inv_res + in.row0, 0.0f, in.row_max);
@@ -233,8 +234,7 @@ void rollout_block(const KernelInput& in, int k0, float* __restrict cost_out,
   const std::uint32_t start_cell = cell_at(in, 0.0f, 0.0f);
   const std::int32_t start_unknown =
       (start_cell & kCellKindMask) == static_cast<std::uint32_t>(CellKind::kUnknown) ? 1 : 0;
-  const float start_dev =
-      (start_cell & kCellHeadingBit) != 0u ? heading_dev(in.yaw0, start_cell) : 0.0f;
+  const float start_dev = heading_dev(in.yaw0, start_cell);
   const float start_d2 = in.goal_x * in.goal_x + in.goal_y * in.goal_y;
   const float start_speed = unknown_speed_cost(in, 0.5f * (in.v_left0 + in.v_right0));
   const float start_phi = phi_of(in, start_d2);
@@ -359,7 +359,7 @@ void rollout_block(const KernelInput& in, int k0, float* __restrict cost_out,
       // robot out of the band, every rollout would otherwise break the
       // constraint at state 1 and the robot would stand on the slope for good.
       const bool on_heading_cell = (cell & kCellHeadingBit) != 0u;
-      const float dev = on_heading_cell ? heading_dev(yaw[i], cell) : 0.0f;
+      const float dev = heading_dev(yaw[i], cell);
       const bool outside = dev > in.heading_limit_rad;
       const bool recovering = outside && dev < dev_before[i];
       dev_before[i] = dev;
