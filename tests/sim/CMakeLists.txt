@@ -13,7 +13,19 @@ endif()
 ramp_add_test(NAME test_sim_scenario SOURCES test_scenario.cc LIBS ramp_sim)
 ramp_add_test(NAME test_sim_vehicle SOURCES test_vehicle.cc LIBS ramp_sim)
 ramp_add_test(NAME test_sim_lidar SOURCES test_lidar.cc LIBS ramp_sim)
+# test_sim_sil is split into one ctest entry a trial group: under ASan a
+# simulated second costs about 18 s of wall time, and the five trials together
+# (about 600 s) ran past one entry's timeout on CI's machine.
 ramp_add_test(NAME test_sim_sil SOURCES test_sil.cc LIBS ramp_sim LABELS e2e TIMEOUT 600)
+set_property(TEST test_sim_sil APPEND PROPERTY ENVIRONMENT "GTEST_FILTER=SimSil.PipelineDrives*")
+add_test(NAME test_sim_sil_determinism COMMAND test_sim_sil)
+set_tests_properties(test_sim_sil_determinism PROPERTIES LABELS "unit;e2e" TIMEOUT 600
+  ENVIRONMENT "CYCLONEDDS_URI=file://${PROJECT_SOURCE_DIR}/config/cyclonedds-loopback.xml;GTEST_FILTER=SimSil.SameSeedSameTrial")
+foreach(start 0 1 2)
+  add_test(NAME test_sim_sil_restart_${start} COMMAND test_sim_sil)
+  set_tests_properties(test_sim_sil_restart_${start} PROPERTIES LABELS "unit;e2e" TIMEOUT 600
+    ENVIRONMENT "CYCLONEDDS_URI=file://${PROJECT_SOURCE_DIR}/config/cyclonedds-loopback.xml;GTEST_FILTER=FromTheFoot/SimSilRestart.ClimbsUpTheSlopeFromRest/${start}")
+endforeach()
 ramp_add_test(NAME test_sim_experiment SOURCES test_experiment.cc LIBS ramp_sim LABELS e2e)
 # The scenario loader parses files a user writes: a fuzz target, seeded from
 # the shipped scenarios (corpus in fuzz/corpus/fuzz_sim_scenario/).

@@ -53,7 +53,12 @@ TEST(SimSil, PipelineDrivesTheWarthogUpTheHill) {
 // moved at its slower side's speed: from 12 m it stood at 15.7 m and rolled
 // back 2.8 m; from 14.5 and 16 m it was 2.8 and 2.0 s later at crest - 2 m.
 // The trial ends at the crest: what happens on the unseen plateau is issue 12's.
-TEST(SimSil, RestartsUpTheSlopeFromRest) {
+// Each start is its own test case (and ctest entry): under ASan a 5 s trial
+// takes 90-100 s of wall time, and three in one ctest entry came within a
+// few seconds of its timeout on CI's machine.
+class SimSilRestart : public ::testing::TestWithParam<double> {};
+
+TEST_P(SimSilRestart, ClimbsUpTheSlopeFromRest) {
   // With the drivetrain's reflected inertia (drive.reflected_inertia_kgm2 5)
   // the body turned off the ascent on its own from 16 m (to 38 deg, outside
   // lambda2) and stood at 23.2 m with every rollout infeasible, until the
@@ -61,24 +66,25 @@ TEST(SimSil, RestartsUpTheSlopeFromRest) {
   constexpr double kClimbLimit_s = 5.0;
   Scenario s = test::shipped("hill30");
   const double crest_m = crest_x_m(s.terrain);
-  for (const double start_m :
-       {s.terrain.runup_m - 3.0, s.terrain.runup_m - 0.5, s.terrain.runup_m + 1.0}) {
-    s.start.x_m = start_m;
-    s.outcome.time_limit_s = kClimbLimit_s;
-    const TrialResult r = run_trial(s, robot_for(s, "ramp60"), 1, "ramp60", RAMP_SOURCE_DIR);
-    double farthest = start_m, rollback = 0.0, near_crest_s = -1.0;
-    for (const auto& p : r.trace) {
-      farthest = std::max(farthest, p.x_m);
-      rollback = std::max(rollback, farthest - p.x_m);
-      if (near_crest_s < 0.0 && p.x_m > crest_m - 2.0) near_crest_s = p.t_s;
-    }
-    std::printf(
-        "from x = %.1f m: %s; farthest %.2f m, most rolled back %.2f m, crest - 2 m at %.2f s\n",
-        start_m, trial_line(r).c_str(), farthest, rollback, near_crest_s);
-    EXPECT_GT(near_crest_s, 0.0) << start_m;
-    EXPECT_LT(rollback, 0.2) << start_m;
+  const double start_m = s.terrain.runup_m + GetParam();
+  s.start.x_m = start_m;
+  s.outcome.time_limit_s = kClimbLimit_s;
+  const TrialResult r = run_trial(s, robot_for(s, "ramp60"), 1, "ramp60", RAMP_SOURCE_DIR);
+  double farthest = start_m, rollback = 0.0, near_crest_s = -1.0;
+  for (const auto& p : r.trace) {
+    farthest = std::max(farthest, p.x_m);
+    rollback = std::max(rollback, farthest - p.x_m);
+    if (near_crest_s < 0.0 && p.x_m > crest_m - 2.0) near_crest_s = p.t_s;
   }
+  std::printf(
+      "from x = %.1f m: %s; farthest %.2f m, most rolled back %.2f m, crest - 2 m at %.2f s\n",
+      start_m, trial_line(r).c_str(), farthest, rollback, near_crest_s);
+  EXPECT_GT(near_crest_s, 0.0) << start_m;
+  EXPECT_LT(rollback, 0.2) << start_m;
 }
+
+// Starts relative to the foot of the slope (the end of the run-up).
+INSTANTIATE_TEST_SUITE_P(FromTheFoot, SimSilRestart, ::testing::Values(-3.0, -0.5, 1.0));
 
 TEST(SimSil, SameSeedSameTrial) {
   Scenario s = test::shipped("hill30");

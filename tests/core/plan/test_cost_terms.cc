@@ -479,7 +479,7 @@ TEST(RiskConstraints, SidesApartOnSlope) {
 // lambda2 30): a rollout turning back into the band is feasible, also with the
 // sides further apart than slope_max_side_diff_mps; one that holds or widens
 // the deviation is not. Without this every rollout broke the constraint at
-// state 1 and the robot stood on the slope (tests/sim RestartsUpTheSlopeFromRest).
+// state 1 and the robot stood on the slope (tests/sim SimSilRestart.ClimbsUpTheSlopeFromRest).
 TEST(RiskConstraints, OutOfTheHeadingBandTurningBackIsAllowed) {
   Corridor c = on_the_slope();
   const GoalPoint goal{30.0, 20.0};
