@@ -45,7 +45,8 @@ planner:
   iterations: 1  # MPPI iterations per planning cycle
   noise_knot_s: 1  # [s] noise is drawn at knots this far apart and interpolated (0 = every step)
   smoothing_half_window: 4  # [steps] Savitzky-Golay half window n (window 2n+1) on the controls; 0 = off
-  footprint_radius_m: 0.8  # [m] blocked cells are grown by this radius: the rollouts check the robot centre
+  footprint_radius_m: 1.05  # [m] blocked cells are grown by this radius: the rollouts check the robot centre. The simulated body reaches 1.04 m from its centre (sphere wheels); at 0.8 its wheels clipped rocks the plan passed (docs/sim.md "The body's reach and braking in time")
+  stop_reaction_s: 0.3       # [s] the stop constraint brakes this long after each probed state: at 0 the plan eased into braking for rocks seen past the crest and met them at 1-2 m/s (docs/sim.md "The body's reach and braking in time"); real robots: 0 (not measured)
 
 vehicle:
   length_m: 1.52
@@ -173,7 +174,7 @@ watchdog:
   pose_timeout_s: 0.2
   lidar_timeout_s: 0.5
   goal_timeout_s: 0.0  # [s] drop a goal not reached this long after it arrived (0: never)
-  stop_decel_mps2: 2.0  # [m/s^2] controlled stop: stale input, CAN or drive fault, no feasible plan
+  stop_decel_mps2: 2.0  # [m/s^2] controlled stop: stale input, CAN or drive fault, odometry jump (no feasible plan: vehicle.max_wheel_accel_mps2)
   odom_jump_m: 0.5  # [m] pose farther than the wheel speeds allow + this: odometry jump, controlled stop (0: off)
   odom_jump_resume_s: 0.5  # [s] odometry consistent this long after a jump: map cleared, drive on (0: never)
   on_bench: false  # true only with the wheels off the ground: allows --static-pose with CAN

@@ -37,6 +37,7 @@ ControlTask::ControlTask(const Settings& settings, ControlPorts ports, core::Pla
                          hal::WheelCommandSink* wheels)
     : watchdog_(settings.watchdog),
       period_s_(1.0 / settings.planner.rate_hz),
+      infeasible_stop_decel_mps2_(settings.vehicle.max_wheel_accel_mps2),
       goal_radius_m_(settings.planner.goal_radius_m),
       rollouts_period_ns_(ports.rollouts.connected() && settings.dds.rollouts_rate_hz > 0.0
                               ? static_cast<std::int64_t>(1e9 / settings.dds.rollouts_rate_hz)
@@ -190,9 +191,15 @@ WheelSpeeds ControlTask::plan(DriveState& state) noexcept {
       state = DriveState::kBadInput;
       ++status_.plans_bad_input;
     }
-    // The same controlled stop as for a stale input (watchdog.stop_decel_mps2),
-    // not the planner's own stop trajectory (the wheel acceleration limit).
-    return controlled_stop_step(last_cmd_, watchdog_.stop_decel_mps2, period_s_);
+    // No rollout is feasible: usually something blocked has just come into
+    // view too close to pass. The stop brakes at the wheel limit, the
+    // deceleration the planner's stop constraint assumes; a stale input's
+    // gentler watchdog.stop_decel_mps2 let the Warthog reach rocks it could
+    // have stopped short of (docs/planner.md "Braking when nothing is
+    // feasible").
+    const double decel_mps2 = ps == core::PlanStatus::kAllInfeasible ? infeasible_stop_decel_mps2_
+                                                                     : watchdog_.stop_decel_mps2;
+    return controlled_stop_step(last_cmd_, decel_mps2, period_s_);
   }
   return {planner_.command_left_mps(), planner_.command_right_mps()};
 }

@@ -327,9 +327,10 @@ TEST_F(ControlTaskTest, WaitsForDrivesThatNeverCameUpAndRetriesALostLink) {
   EXPECT_EQ(task_->status().can_down_cycles.load(), 2u);
 }
 
-// README: an infeasible plan stops at watchdog.stop_decel_mps2, as a stale
-// input does (not at the planner's wheel acceleration limit).
-TEST_F(ControlTaskTest, InfeasiblePlanStopsAtTheStopDeceleration) {
+// README: an infeasible plan brakes at the wheel acceleration limit, the
+// deceleration the planner's stop constraint assumes (a stale input stops at
+// the gentler watchdog.stop_decel_mps2).
+TEST_F(ControlTaskTest, InfeasiblePlanBrakesAtTheWheelLimit) {
   const std::int64_t t0 = park_with_goal();
   for (int i = 0; i < 20; ++i) cycle(t0 + i * 1'000'000);
   ASSERT_EQ(state(), DriveState::kDriving);
@@ -341,7 +342,8 @@ TEST_F(ControlTaskTest, InfeasiblePlanStopsAtTheStopDeceleration) {
   publish_map();
   cycle(t0 + 20'000'000);
   ASSERT_EQ(state(), DriveState::kPlanInfeasible);
-  const WheelSpeeds want = controlled_stop_step(before, settings_.watchdog.stop_decel_mps2,
+  ASSERT_NE(settings_.vehicle.max_wheel_accel_mps2, settings_.watchdog.stop_decel_mps2);
+  const WheelSpeeds want = controlled_stop_step(before, settings_.vehicle.max_wheel_accel_mps2,
                                                 1.0 / settings_.planner.rate_hz);
   EXPECT_DOUBLE_EQ(wheels_.last_left, want.left_mps);
   EXPECT_DOUBLE_EQ(wheels_.last_right, want.right_mps);

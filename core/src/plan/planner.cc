@@ -104,6 +104,7 @@ struct Planner::Impl {
     in.max_dv_mps = static_cast<float>(vehicle.max_wheel_accel_mps2) * dt_s;
     in.inv_track_m = 1.0f / track_eff_m;
     in.inv_two_decel = static_cast<float>(0.5 / vehicle.max_wheel_accel_mps2);
+    in.stop_reaction_s = static_cast<float>(params.stop_reaction_s);
     in.noise_std_mps = static_cast<float>(params.noise_std_mps);
     in.noise_knot_steps = noise_knot_steps;
     in.cells = map.cells();

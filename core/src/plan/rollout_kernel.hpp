@@ -52,6 +52,7 @@ struct KernelInput {
   float max_wheel_mps = 5.0f;
   float max_dv_mps = 0.2f;       // wheel acceleration limit * dt
   float inv_two_decel = 0.125f;  // 1 / (2 * wheel acceleration limit)
+  float stop_reaction_s = 0.0f;  // braking starts this long after the probed state
   float inv_track_m = 1.0f;      // 1 / B_eff
   float noise_std_mps = 0.0f;
   int noise_knot_steps = 1;  // noise drawn every this many steps, linear in between
@@ -146,11 +147,11 @@ inline std::uint32_t cell_at(const KernelInput& in, float x, float y) noexcept {
 }
 
 // kViolationNoStop when the straight braking path from (x, y) at speed v along
-// (c, s), v^2 / 2a at the wheel acceleration limit, probed at four points,
-// meets a blocked or too steep cell.
+// (c, s), v t_reaction + v^2 / 2a at the wheel acceleration limit, probed at
+// four points, meets a blocked or too steep cell.
 inline std::uint32_t stop_violation(const KernelInput& in, float x, float y, float c, float s,
                                     float v) noexcept {
-  const float quarter = v * fabsf(v) * in.inv_two_decel * 0.25f;
+  const float quarter = (v * fabsf(v) * in.inv_two_decel + v * in.stop_reaction_s) * 0.25f;
   std::uint32_t viol = 0u;
   for (int q = 1; q <= 4; ++q) {
     const float d = quarter * static_cast<float>(q);

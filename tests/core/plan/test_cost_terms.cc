@@ -431,6 +431,22 @@ TEST(HardConstraints, HorizonMustEndWhereTheRobotCanStop) {
   EXPECT_TRUE(far.run(2.0).feasible());
 }
 
+// The braking path starts stop_reaction_s after the probed state, at its
+// speed: 2 m/s from x_T = 4.05 with 0.25 s is 0.5 m + 0.5 m, to x = 5.05
+// (column 50), past the wall at column 50 that braking at once stops short of.
+TEST(HardConstraints, StopPathStartsAfterTheReactionTime) {
+  Corridor c;
+  for (int r = 0; r < c.map.height; ++r) c.map.state[c.map.index(50, r)] = CellState::kOccupied;
+  EXPECT_TRUE(c.run(2.0).feasible());
+  c.params.stop_reaction_s = 0.25;
+  EXPECT_EQ(c.run(2.0).violations, kViolationNoStop);
+  Corridor far;
+  far.params.stop_reaction_s = 0.25;
+  for (int r = 0; r < far.map.height; ++r)
+    far.map.state[far.map.index(51, r)] = CellState::kOccupied;
+  EXPECT_TRUE(far.run(2.0).feasible());
+}
+
 TEST(RiskConstraints, HeadingOnlyFromXiMin) {
   Corridor c;
   test::paint_slope(

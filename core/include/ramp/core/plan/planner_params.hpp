@@ -136,6 +136,11 @@ struct PlannerParams {
   double s_default_mps = 0.1;
   double goal_radius_m = 1.0;
   double footprint_radius_m = 0.8;  // blocked cells grown by this much (>= half the width)
+  // The stop constraint's braking path starts this long after each probed
+  // state, at that state's speed: v t + v^2 / 2a. Covers what the rollouts do
+  // not model: the command's period, the drives' response, and MPPI easing
+  // into a brake over a few cycles. 0: braking at once.
+  double stop_reaction_s = 0.0;
   std::uint64_t seed = 1;
 
   template <class V>
@@ -174,6 +179,9 @@ struct PlannerParams {
     v.value("goal_radius_m", goal_radius_m, 0.1, 20.0, "m", "goal region radius");
     v.value("footprint_radius_m", footprint_radius_m, 0.0, 5.0, "m",
             "blocked cells are grown by this radius: the rollouts check the robot centre");
+    v.value("stop_reaction_s", stop_reaction_s, 0.0, 2.0, "s",
+            "the stop constraint brakes this long after each probed state (braking path "
+            "v t + v^2 / 2a): command period, drive response, MPPI easing into a brake");
     v.value("seed", seed, std::uint64_t{0}, ~std::uint64_t{0}, "", "noise generator seed");
   }
 };
