@@ -36,6 +36,14 @@ void cross_check(const Settings& s, std::vector<std::string>& problems) {
                        "', allowed: at most risk.max_slope_deg (" + show(s.risk.max_slope_deg) +
                        ")");
   }
+  // The rollouts check the robot's centre against cells grown by the
+  // footprint: a disc narrower than the robot lets its sides brush what the
+  // plan passes even driving straight.
+  if (s.planner.footprint_radius_m < 0.5 * s.vehicle.width_m) {
+    problems.push_back("planner.footprint_radius_m: found '" + show(s.planner.footprint_radius_m) +
+                       "', allowed: at least half of vehicle.width_m (" +
+                       show(0.5 * s.vehicle.width_m) + ")");
+  }
   const double steps = s.planner.horizon_s * s.planner.rate_hz;
   if (std::abs(steps - std::round(steps)) > 1e-6 || steps > 2000) {
     problems.push_back("planner.horizon_s: found '" + show(s.planner.horizon_s) +

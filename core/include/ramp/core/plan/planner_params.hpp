@@ -74,7 +74,8 @@ struct VehicleParams {
   template <class V>
   void visit(V& v) {
     v.value("length_m", length_m, 0.1, 10.0, "m", "footprint length");
-    v.value("width_m", width_m, 0.1, 10.0, "m", "footprint width");
+    v.value("width_m", width_m, 0.1, 10.0, "m",
+            "robot width: planner.footprint_radius_m must be at least half of it");
     v.value("track_width_m", track_width_m, 0.1, 5.0, "m", "left-right wheel distance W");
     v.value("track_slip_factor", track_slip_factor, 1.0, 20.0, "",
             "effective track width / geometric track width (skid-steer slip)");
