@@ -195,8 +195,8 @@ WheelSpeeds ControlTask::plan(DriveState& state) noexcept {
     // view too close to pass. The stop brakes at the wheel limit, the
     // deceleration the planner's stop constraint assumes; a stale input's
     // gentler watchdog.stop_decel_mps2 let the Warthog reach rocks it could
-    // have stopped short of (docs/planner.md "Braking when nothing is
-    // feasible").
+    // have stopped short of (docs/sim.md "The body's reach and braking in
+    // time").
     const double decel_mps2 = ps == core::PlanStatus::kAllInfeasible ? infeasible_stop_decel_mps2_
                                                                      : watchdog_.stop_decel_mps2;
     return controlled_stop_step(last_cmd_, decel_mps2, period_s_);

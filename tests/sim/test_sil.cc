@@ -54,8 +54,9 @@ TEST(SimSil, PipelineDrivesTheWarthogUpTheHill) {
 // back 2.8 m; from 14.5 and 16 m it was 2.8 and 2.0 s later at crest - 2 m.
 // The trial ends at the crest: what happens on the unseen plateau is issue 12's.
 // Each start is its own test case (and ctest entry): under ASan a 5 s trial
-// takes 90-100 s of wall time, and three in one ctest entry came within a
-// few seconds of its timeout on CI's machine.
+// takes 90-100 s of wall time, and the restarts with the climb and the
+// determinism pair in one ctest entry ran past its 600 s timeout on CI's
+// machine.
 class SimSilRestart : public ::testing::TestWithParam<double> {};
 
 TEST_P(SimSilRestart, ClimbsUpTheSlopeFromRest) {
