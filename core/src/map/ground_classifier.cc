@@ -288,7 +288,11 @@ void GroundClassifier::classify(const float* x_m, const float* y_m, const float*
         allowance_[k] = -1.0f;
         continue;
       }
-      float up8 = 0.0f, down8 = 0.0f;  // to the highest / lowest supported 8-neighbour
+      // To the highest / lowest 8-neighbour under the steep envelope: the cells the
+      // slope support was judged by. The last ring seen on a slope is among them
+      // though unsupported (nothing seen above it), and it bounds the terrain in
+      // the cell below it as well as a supported one would.
+      float up8 = 0.0f, down8 = 0.0f;
       if (r > 0 && c > 0 && r + 1 < side_ && c + 1 < side_) {
         // A rise with nothing higher behind it is the flank of an object, not a slope.
         float lo = kInf;
@@ -296,11 +300,14 @@ void GroundClassifier::classify(const float* x_m, const float* y_m, const float*
         for (int dr = -1; dr <= 1; ++dr) {
           for (int dc = -1; dc <= 1; ++dc) {
             const int j = k + dr * side_ + dc;
-            if (j == k || !supported(j)) continue;
+            if (j == k) continue;
+            if (steep(j)) {
+              up8 = std::max(up8, ref_[j] - ref_[k]);
+              down8 = std::max(down8, ref_[k] - ref_[j]);
+            }
+            if (!supported(j)) continue;
             lo = std::min(lo, ref_[j]);
             higher = higher || ref_[j] > ref_[k] + 0.5f * step;
-            up8 = std::max(up8, ref_[j] - ref_[k]);
-            down8 = std::max(down8, ref_[k] - ref_[j]);
           }
         }
         if (lo != kInf && ref_[k] - lo > step && !higher) {

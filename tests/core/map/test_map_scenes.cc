@@ -320,6 +320,73 @@ TEST(MapScenes, SixteenBeamClimbOfTheThirtyDegreeHillMarksNothingOnTheSlope) {
   EXPECT_GE(ahead_free * 100, ahead * 85);
 }
 
+// The simulator's hill30: foot and crest rounded over 1.5 m, the linear profile
+// averaged over that width as app/sim/world.cc does (here in closed form).
+test::Scene vlp16_rounded_hill() {
+  test::Scene s;
+  const double k = std::tan(30.0 * M_PI / 180.0), half = 0.75, top = 15.0 + 6.0 / k;
+  auto integral = [k, top](double x) {  // of the linear profile, from 0 to x
+    if (x <= 15.0) return 0.0;
+    if (x <= top) return 0.5 * k * (x - 15.0) * (x - 15.0);
+    return 0.5 * k * (top - 15.0) * (top - 15.0) + 6.0 * (x - top);
+  };
+  s.ground_z = [integral, half](double x, double) {
+    return (integral(x + half) - integral(x - half)) / (2.0 * half);
+  };
+  s.max_slope_tan = k;
+  return s;
+}
+
+// One static scan at `pose` into `map` as the robot's driver cuts it: four 90 deg
+// slices (lidar.slice_deg), one update each, with a slice edge straight ahead.
+void scan_slices_into(RollingTerrainMap& map, const test::Scene& scene, const Pose3& pose, double t,
+                      const test::LidarModel& model) {
+  const auto pts = test::simulate_scan(scene, model, [&](double) { return pose; });
+  std::vector<LidarPoint> quadrant[4];
+  for (const LidarPoint& p : pts) {
+    const double az = std::atan2(p.y_m, p.x_m) + (p.y_m < 0.0f ? 2.0 * M_PI : 0.0);
+    quadrant[std::min(3, static_cast<int>(az / (0.5 * M_PI)))].push_back(p);
+  }
+  for (int q = 0; q < 4; ++q) {
+    const ScanSlice slice{quadrant[q].data(), quadrant[q].size(), t + 0.025 * q};
+    const StampedPose sq{t + 0.025 * q, pose};
+    ASSERT_EQ(map.update(slice, {&sq, 1}), MapUpdateStatus::kOk);
+  }
+}
+
+// Issue 12 (hill30 seeds 21 and 27): on the rounded top of the slope, a classifier
+// cell at a slice's edge, whose uphill neighbour was the last ring seen (steep, but
+// unsupported: nothing seen above it), got none of the slope's rise, and the slope
+// rising across it (0.27 m, over the 0.25 m obstacle band) was an obstacle 3.5 m
+// ahead and 1 m to the side: inside the footprint, every plan infeasible on the slope.
+// The poses are seed 27's at 5.8 s: 1.55 deg off the fall line, rolled 0.8 deg, the
+// sensor 0.98 m over the ground (its mount plus the wheels' height).
+TEST(MapScenes, SixteenBeamClimbInSlicesMarksNothingOnTheRoundedSlope) {
+  const auto scene = vlp16_rounded_hill();
+  const double crest = kHillCrest_m;
+  for (const double yaw_deg : {-1.55, 1.55}) {
+    RollingTerrainMap map(hill_map_params());
+    const double yaw = yaw_deg * M_PI / 180.0;
+    for (int i = 0; i <= 24; ++i) {
+      const double x = 17.0 + 0.3 * i;  // 3 m/s, a scan every 0.1 s, to 1.2 m before the crest
+      Pose3 pose = on_ground(scene, x);
+      pose.translation_m.z() += 0.13;  // on_ground() puts the sensor 0.85 m up
+      const double roll = 0.8 * M_PI / 180.0;
+      pose.rotation = Eigen::Quaterniond(Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ())) *
+                      pose.rotation *
+                      Eigen::Quaterniond(Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX()));
+      scan_slices_into(map, scene, pose, 0.1 * i, vlp16());
+      for (double u = 14.0; u < crest + 0.75; u += 0.2) {
+        for (double v = -3.0; v < 3.0; v += 0.2) {
+          ASSERT_NE(map.state_at(u + 0.1, v + 0.1), CellState::kOccupied)
+              << "slope cell " << u << "," << v << " with the robot at x = " << x << ", yaw "
+              << yaw_deg << " deg";
+        }
+      }
+    }
+  }
+}
+
 TEST(MapScenes, SixteenBeamSeesARockPastTheCrestOnceOverIt) {
   RollingTerrainMap map(hill_map_params());
   const auto scene = vlp16_hill(0.6);
