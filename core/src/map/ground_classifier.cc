@@ -292,7 +292,9 @@ void GroundClassifier::classify(const float* x_m, const float* y_m, const float*
       // slope support was judged by. The last ring seen on a slope is among them
       // though unsupported (nothing seen above it), and it bounds the terrain in
       // the cell below it as well as a supported one would.
+      // Only a cell supported as part of a slope uses them.
       float up8 = 0.0f, down8 = 0.0f;
+      const bool slope_cell = support_[static_cast<std::size_t>(k)] == kSlopeSupport;
       if (r > 0 && c > 0 && r + 1 < side_ && c + 1 < side_) {
         // A rise with nothing higher behind it is the flank of an object, not a slope.
         float lo = kInf;
@@ -301,7 +303,7 @@ void GroundClassifier::classify(const float* x_m, const float* y_m, const float*
           for (int dc = -1; dc <= 1; ++dc) {
             const int j = k + dr * side_ + dc;
             if (j == k) continue;
-            if (steep(j)) {
+            if (slope_cell && steep(j)) {
               up8 = std::max(up8, ref_[j] - ref_[k]);
               down8 = std::max(down8, ref_[k] - ref_[j]);
             }
@@ -334,8 +336,7 @@ void GroundClassifier::classify(const float* x_m, const float* y_m, const float*
       // bound it. A cell next to such a slope cell (the foot or the crest of a ramp)
       // may hold the slope's first or last stretch: up to its height difference to
       // that cell. At most a cell's rise at the slope limit.
-      float slope_rise =
-          support_[static_cast<std::size_t>(k)] == kSlopeSupport ? std::min(up8, down8) : 0.0f;
+      float slope_rise = slope_cell ? std::min(up8, down8) : 0.0f;
       const int nb[4] = {c > 0 ? k - 1 : -1, c + 1 < side_ ? k + 1 : -1, r > 0 ? k - side_ : -1,
                          r + 1 < side_ ? k + side_ : -1};
       for (int j : nb) {
