@@ -45,7 +45,7 @@ planner:
   iterations: 1  # MPPI iterations per planning cycle
   noise_knot_s: 1  # [s] noise is drawn at knots this far apart and interpolated (0 = every step)
   smoothing_half_window: 4  # [steps] Savitzky-Golay half window n (window 2n+1) on the controls; 0 = off
-  footprint_radius_m: 1.05  # [m] blocked cells are grown by this radius: the rollouts check the robot centre. The simulated body reaches 1.04 m from its centre (sphere wheels); at 0.8 its wheels clipped rocks the plan passed (docs/sim.md "The body's reach and braking in time")
+  footprint_radius_m: 1.05  # [m] blocked cells are grown by this radius: the rollouts check the robot centre. The simulated body reaches 1.04 m from its centre (sphere wheels); at 0.8 its wheels clipped rocks the plan passed (docs/sim.md "The body's reach and braking in time"). Grown in whole cells: 5 on 0.2 m cells (1.0 m); the exact 1.05 m disc and 1.2 m did worse (docs/sim.md "The false obstacle at the top of the slope, and 100 trials")
   stop_reaction_s: 0.3       # [s] the stop constraint brakes this long after each probed state: at 0 the plan eased into braking for rocks seen past the crest and met them at 1-2 m/s (docs/sim.md "The body's reach and braking in time"); real robots: 0 (not measured)
 
 vehicle:
