@@ -355,12 +355,14 @@ void scan_slices_into(RollingTerrainMap& map, const test::Scene& scene, const Po
 }
 
 // Issue 12 (hill30 seeds 21 and 27): on the rounded top of the slope, a classifier
-// cell at a slice's edge, whose uphill neighbour was the last ring seen (steep, but
-// unsupported: nothing seen above it), got none of the slope's rise, and the slope
-// rising across it (0.27 m, over the 0.25 m obstacle band) was an obstacle 3.5 m
-// ahead and 1 m to the side: inside the footprint, every plan infeasible on the slope.
-// The poses are seed 27's at 5.8 s: 1.55 deg off the fall line, rolled 0.8 deg, the
-// sensor 0.98 m over the ground (its mount plus the wheels' height).
+// cell whose uphill neighbour was the last ring seen (steep, but unsupported: nothing
+// seen above it) got none of the slope's rise, and the slope rising across it (0.27 m,
+// over the 0.25 m obstacle band) was an obstacle 3.5 m ahead and 1 m to the side:
+// inside the footprint, every plan infeasible on the slope. The poses are seed 27's at
+// 5.8 s: 1.55 deg off the fall line, rolled 0.8 deg, the sensor 0.98 m over the ground
+// (its mount plus the wheels' height). With the sensor 0.85 m up and no roll the
+// rings missed the case at every yaw tried (-4 to 4 deg). Whole scans (scan_into)
+// fail the same way as the robot's slices.
 TEST(MapScenes, SixteenBeamClimbInSlicesMarksNothingOnTheRoundedSlope) {
   const auto scene = vlp16_rounded_hill();
   const double crest = kHillCrest_m;
