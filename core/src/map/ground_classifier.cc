@@ -288,11 +288,10 @@ void GroundClassifier::classify(const float* x_m, const float* y_m, const float*
         allowance_[k] = -1.0f;
         continue;
       }
-      // To the highest / lowest 8-neighbour under the steep envelope: the cells the
-      // slope support was judged by. The last ring seen on a slope is among them
-      // though unsupported (nothing seen above it), and it bounds the terrain in
-      // the cell below it as well as a supported one would.
-      // Only a cell supported as part of a slope uses them.
+      // A slope cell's rise to its highest / lowest 8-neighbour under the steep
+      // envelope: the cells its slope support was judged by. The last ring seen on
+      // a slope is among them though unsupported (nothing seen above it), and it
+      // bounds the terrain in the cell below it as well as a supported one would.
       float up8 = 0.0f, down8 = 0.0f;
       const bool slope_cell = support_[static_cast<std::size_t>(k)] == kSlopeSupport;
       if (r > 0 && c > 0 && r + 1 < side_ && c + 1 < side_) {

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <vector>
 
 #include "ramp/core/map/rolling_terrain_map.hpp"
@@ -12,6 +13,7 @@ namespace ramp::core {
 namespace {
 
 using test::pose_xyz;
+constexpr double kPi = std::numbers::pi;
 
 MapParams small_params(MapMethod method = MapMethod::kInflation) {
   MapParams p;
@@ -324,7 +326,7 @@ TEST(MapScenes, SixteenBeamClimbOfTheThirtyDegreeHillMarksNothingOnTheSlope) {
 // averaged over that width as app/sim/world.cc does (here in closed form).
 test::Scene vlp16_rounded_hill() {
   test::Scene s;
-  const double k = std::tan(30.0 * M_PI / 180.0), half = 0.75, top = 15.0 + 6.0 / k;
+  const double k = std::tan(30.0 * kPi / 180.0), half = 0.75, top = 15.0 + 6.0 / k;
   auto integral = [k, top](double x) {  // of the linear profile, from 0 to x
     if (x <= 15.0) return 0.0;
     if (x <= top) return 0.5 * k * (x - 15.0) * (x - 15.0);
@@ -344,8 +346,8 @@ void scan_slices_into(RollingTerrainMap& map, const test::Scene& scene, const Po
   const auto pts = test::simulate_scan(scene, model, [&](double) { return pose; });
   std::vector<LidarPoint> quadrant[4];
   for (const LidarPoint& p : pts) {
-    const double az = std::atan2(p.y_m, p.x_m) + (p.y_m < 0.0f ? 2.0 * M_PI : 0.0);
-    quadrant[std::min(3, static_cast<int>(az / (0.5 * M_PI)))].push_back(p);
+    const double az = std::atan2(p.y_m, p.x_m) + (p.y_m < 0.0f ? 2.0 * kPi : 0.0);
+    quadrant[std::min(3, static_cast<int>(az / (0.5 * kPi)))].push_back(p);
   }
   for (int q = 0; q < 4; ++q) {
     const ScanSlice slice{quadrant[q].data(), quadrant[q].size(), t + 0.025 * q};
@@ -366,14 +368,14 @@ void scan_slices_into(RollingTerrainMap& map, const test::Scene& scene, const Po
 TEST(MapScenes, SixteenBeamClimbInSlicesMarksNothingOnTheRoundedSlope) {
   const auto scene = vlp16_rounded_hill();
   const double crest = kHillCrest_m;
+  const double roll = 0.8 * kPi / 180.0;
   for (const double yaw_deg : {-1.55, 1.55}) {
     RollingTerrainMap map(hill_map_params());
-    const double yaw = yaw_deg * M_PI / 180.0;
+    const double yaw = yaw_deg * kPi / 180.0;
     for (int i = 0; i <= 24; ++i) {
       const double x = 17.0 + 0.3 * i;  // 3 m/s, a scan every 0.1 s, to 1.2 m before the crest
       Pose3 pose = on_ground(scene, x);
       pose.translation_m.z() += 0.13;  // on_ground() puts the sensor 0.85 m up
-      const double roll = 0.8 * M_PI / 180.0;
       pose.rotation = Eigen::Quaterniond(Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ())) *
                       pose.rotation *
                       Eigen::Quaterniond(Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX()));
