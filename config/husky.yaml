@@ -45,6 +45,9 @@ planner:
   noise_knot_s: 1  # [s] noise is drawn at knots this far apart and interpolated (0 = every step)
   smoothing_half_window: 4  # [steps] Savitzky-Golay half window n (window 2n+1) on the controls; 0 = off
   footprint_radius_m: 0.8  # [m] blocked cells are grown by this radius: the rollouts check the robot centre
+  footprint_corner_x_m: 0.0  # [m] corner circles' centres at +-x (the axles); see config/sim.yaml
+  footprint_corner_y_m: 0.0  # [m] corner circles' centres at +-y (the wheels)
+  footprint_corner_radius_m: 0.0  # [m] four circles that must keep clear of blocked cells (the wheels' sweep when turning); 0: off (the centre disc alone; not measured on the robot)
   stop_reaction_s: 0.0  # [s] the stop constraint brakes this long after each probed state (not measured on this robot; the bench's is 0.3: docs/sim.md "The body's reach and braking in time")
 
 vehicle:

@@ -45,12 +45,15 @@ planner:
   iterations: 1  # MPPI iterations per planning cycle
   noise_knot_s: 1  # [s] noise is drawn at knots this far apart and interpolated (0 = every step)
   smoothing_half_window: 4  # [steps] Savitzky-Golay half window n (window 2n+1) on the controls; 0 = off
-  footprint_radius_m: 1.05  # [m] blocked cells are grown by this radius: the rollouts check the robot centre. The simulated body reaches 1.04 m from its centre (sphere wheels); at 0.8 its wheels clipped rocks the plan passed (docs/sim.md "The body's reach and braking in time"). Grown in whole cells: 5 on 0.2 m cells (1.0 m); the exact 1.05 m disc and 1.2 m did worse (docs/sim.md "The false obstacle at the top of the slope, and 100 trials")
+  footprint_radius_m: 0.8  # [m] blocked cells are grown by this radius: the rollouts check the robot centre (4 cells at 0.2 m); it covers the simulated chassis (1.2 x 0.8 m) between the wheels
+  footprint_corner_x_m: 0.5  # [m] corner circles' centres at +-x: the simulated body's axles (wheelbase 1.0 m)
+  footprint_corner_y_m: 0.55  # [m] ... and +-y: its wheels (track 1.1 m)
+  footprint_corner_radius_m: 0.4  # [m] the wheels (0.3 m spheres) and half a cell: at every state and on the braking path the four circles keep clear of blocked cells, so a pivot or a turn beside a rock sees the wheels' sweep (the body reaches 1.04 m from its centre). Cell centre to cell centre (docs/planner.md "Footprint")
   stop_reaction_s: 0.3       # [s] the stop constraint brakes this long after each probed state: at 0 the plan eased into braking for rocks seen past the crest and met them at 1-2 m/s (docs/sim.md "The body's reach and braking in time"); real robots: 0 (not measured)
 
 vehicle:
-  length_m: 1.52
-  width_m: 1.38
+  length_m: 1.6  # [m] the simulated body's envelope: its wheels (0.3 m spheres at +-0.5, +-0.55 m)
+  width_m: 1.7
   track_width_m: 1.1
   track_slip_factor: 2.7  # the simulated body (drive.reflected_inertia_kgm2 5 in the scenarios) turns at 0.36-0.40 of (v_r - v_l) / track: tests/sim TurnsAsTheSimRobotConfigModels, docs/sim.md "Turning and the wheels' inertia"
   cog_height_m: 0.5

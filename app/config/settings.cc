@@ -37,12 +37,33 @@ void cross_check(const Settings& s, std::vector<std::string>& problems) {
                        ")");
   }
   // The rollouts check the robot's centre against cells grown by the
-  // footprint: a disc narrower than the robot lets its sides brush what the
-  // plan passes even driving straight.
-  if (s.planner.footprint_radius_m < 0.5 * s.vehicle.width_m) {
-    problems.push_back("planner.footprint_radius_m: found '" + show(s.planner.footprint_radius_m) +
+  // footprint, and the corner circles where they are on: a footprint narrower
+  // or shorter than the robot lets its sides brush what the plan passes even
+  // driving straight, or its front meet what it brakes for.
+  const auto& pl = s.planner;
+  const bool corners = pl.footprint_corner_radius_m > 0.0;
+  const double reach_y_m =
+      std::max(pl.footprint_radius_m,
+               corners ? pl.footprint_corner_y_m + pl.footprint_corner_radius_m : 0.0);
+  const double reach_x_m =
+      std::max(pl.footprint_radius_m,
+               corners ? pl.footprint_corner_x_m + pl.footprint_corner_radius_m : 0.0);
+  const std::string covered_by =
+      corners ? " (covered: " + show(reach_y_m) + " across, " + show(reach_x_m) +
+                    " along, the larger of footprint_radius_m and footprint_corner_y_m / _x_m + "
+                    "footprint_corner_radius_m)"
+              : "";
+  if (reach_y_m < 0.5 * s.vehicle.width_m) {
+    problems.push_back("planner.footprint_radius_m: found '" + show(pl.footprint_radius_m) +
                        "', allowed: at least half of vehicle.width_m (" +
-                       show(0.5 * s.vehicle.width_m) + ")");
+                       show(0.5 * s.vehicle.width_m) + "), or corner circles that reach it" +
+                       covered_by);
+  }
+  if (reach_x_m < 0.5 * s.vehicle.length_m) {
+    problems.push_back("planner.footprint_radius_m: found '" + show(pl.footprint_radius_m) +
+                       "', allowed: at least half of vehicle.length_m (" +
+                       show(0.5 * s.vehicle.length_m) + "), or corner circles that reach it" +
+                       covered_by);
   }
   const double steps = s.planner.horizon_s * s.planner.rate_hz;
   if (std::abs(steps - std::round(steps)) > 1e-6 || steps > 2000) {

@@ -1,9 +1,9 @@
-#include "app/config/settings.hpp"
-
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+
+#include "app/config/settings.hpp"
 
 namespace ramp::app {
 namespace {
@@ -101,8 +101,8 @@ TEST(Settings, WrongTypesAndChoices) {
   EXPECT_TRUE(any_contains(problems_of("dds:\n  enabled: maybe\n"), "dds.enabled"));
   EXPECT_TRUE(any_contains(problems_of("map: 3\n"), "map: found '3', allowed: a mapping"));
   EXPECT_TRUE(any_contains(problems_of("planner:\n  alpha: .nan\n"), "planner.alpha"));
-  EXPECT_TRUE(any_contains(problems_of("lidar:\n  allowed_sources: 1.2.3.4\n"),
-                           "lidar.allowed_sources"));
+  EXPECT_TRUE(
+      any_contains(problems_of("lidar:\n  allowed_sources: 1.2.3.4\n"), "lidar.allowed_sources"));
 }
 
 TEST(Settings, ReportsEveryProblemAtOnce) {
@@ -112,7 +112,8 @@ TEST(Settings, ReportsEveryProblemAtOnce) {
 
 TEST(Settings, CrossKeyRules) {
   EXPECT_TRUE(any_contains(
-      problems_of("map:\n  ground:\n    obstacle_min_height_m: 2.0\n    obstacle_max_height_m: 1.0\n"),
+      problems_of(
+          "map:\n  ground:\n    obstacle_min_height_m: 2.0\n    obstacle_max_height_m: 1.0\n"),
       "map.ground.obstacle_min_height_m"));
   EXPECT_TRUE(any_contains(problems_of("planner:\n  horizon_s: 10.01\n"), "planner.horizon_s"));
   EXPECT_TRUE(any_contains(problems_of("lidar:\n  min_range_m: 5\n  max_range_m: 2\n"),
@@ -121,7 +122,19 @@ TEST(Settings, CrossKeyRules) {
   EXPECT_TRUE(any_contains(problems_of("planner:\n  footprint_radius_m: 0.6\n"),
                            "planner.footprint_radius_m: found '0.6', allowed: at least half of "
                            "vehicle.width_m (0.69)"));
-  EXPECT_TRUE(problems_of("planner:\n  footprint_radius_m: 0.69\n").empty());
+  EXPECT_TRUE(problems_of("planner:\n  footprint_radius_m: 0.76\n").empty());
+  // ... and its length (1.52 m).
+  EXPECT_TRUE(any_contains(problems_of("planner:\n  footprint_radius_m: 0.7\n"),
+                           "planner.footprint_radius_m: found '0.7', allowed: at least half of "
+                           "vehicle.length_m (0.76)"));
+  // Corner circles can cover what the centre disc does not.
+  const std::string corners =
+      "planner:\n  footprint_radius_m: 0.5\n  footprint_corner_x_m: 0.5\n"
+      "  footprint_corner_y_m: 0.4\n  footprint_corner_radius_m: 0.3\n";
+  EXPECT_TRUE(problems_of(corners).empty());
+  EXPECT_TRUE(any_contains(problems_of(corners + "vehicle:\n  width_m: 1.6\n"),
+                           "allowed: at least half of vehicle.width_m (0.8), or corner circles "
+                           "that reach it (covered: 0.7 across, 0.8 along"));
 }
 
 TEST(Settings, SyntaxErrorIsAConfigError) {
@@ -129,9 +142,12 @@ TEST(Settings, SyntaxErrorIsAConfigError) {
 }
 
 TEST(Settings, PipelinePresetPicksTheMappingMethod) {
-  EXPECT_EQ(load_settings_text("planner:\n  pipeline: p1\n").map.method, core::MapMethod::kRaytrace);
-  EXPECT_EQ(load_settings_text("planner:\n  pipeline: p2\n").map.method, core::MapMethod::kRaytrace);
-  EXPECT_EQ(load_settings_text("planner:\n  pipeline: p3\n").map.method, core::MapMethod::kInflation);
+  EXPECT_EQ(load_settings_text("planner:\n  pipeline: p1\n").map.method,
+            core::MapMethod::kRaytrace);
+  EXPECT_EQ(load_settings_text("planner:\n  pipeline: p2\n").map.method,
+            core::MapMethod::kRaytrace);
+  EXPECT_EQ(load_settings_text("planner:\n  pipeline: p3\n").map.method,
+            core::MapMethod::kInflation);
   EXPECT_EQ(load_settings_text("planner:\n  pipeline: ramp\n").map.method,
             core::MapMethod::kInflation);
 }
@@ -140,8 +156,7 @@ TEST(Settings, ExplicitKeysOverrideThePreset) {
   const auto p3 = load_settings_text("planner:\n  pipeline: p3\n");
   EXPECT_EQ(p3.planner.unknown_space, core::UnknownSpace::kImpenetrable);
   EXPECT_FALSE(p3.planner.risk_constraints);
-  const auto p3_risk =
-      load_settings_text("planner:\n  pipeline: p3\n  risk_constraints: true\n");
+  const auto p3_risk = load_settings_text("planner:\n  pipeline: p3\n  risk_constraints: true\n");
   EXPECT_TRUE(p3_risk.planner.risk_constraints);
   EXPECT_EQ(p3_risk.map.method, core::MapMethod::kInflation);
 }

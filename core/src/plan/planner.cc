@@ -113,6 +113,13 @@ struct Planner::Impl {
     in.inv_res = static_cast<float>(inv_res);
     in.col0 = static_cast<float>((st.x_m - map.origin_x_m()) * inv_res + 1.0);
     in.row0 = static_cast<float>((st.y_m - map.origin_y_m()) * inv_res + 1.0);
+    if (params.footprint_corner_radius_m > 0.0) {
+      const double r_cells = params.footprint_corner_radius_m * inv_res;
+      in.corners = 1;
+      in.corner_x_m = static_cast<float>(params.footprint_corner_x_m);
+      in.corner_y_m = static_cast<float>(params.footprint_corner_y_m);
+      in.corner_d2_max = static_cast<float>(r_cells * r_cells + 1e-6);  // the circle's edge counts
+    }
     in.col_max = static_cast<float>(map.padded_width() - 1);
     in.row_max = static_cast<float>(map.padded_height() - 1);
     in.goal_x = static_cast<float>(goal.x_m - st.x_m);

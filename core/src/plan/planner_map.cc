@@ -64,28 +64,43 @@ bool PlannerMap::build(const TerrainMap& map, const PlannerParams& planner,
   } catch (const std::bad_alloc&) {
     return false;
   }
-  const int radius = static_cast<int>(
+  const int grow = static_cast<int>(
       std::floor(planner.footprint_radius_m / map.resolution_m + 1e-6));  // 0.3 / 0.1 is 2.999...
+  // The corner circles need distances up to their radius; one cell more tells
+  // "just outside" from "far" (the cap).
+  const int corner =
+      planner.footprint_corner_radius_m > 0.0
+          ? static_cast<int>(std::ceil(planner.footprint_corner_radius_m / map.resolution_m - 1e-6))
+          : -1;
+  const std::uint32_t cap =
+      corner >= 0 ? std::min<std::uint32_t>(kCellDistMax,
+                                            static_cast<std::uint32_t>((corner + 1) * (corner + 1)))
+                  : 0u;
+  const int search = std::max(grow, corner + 1);
   // Rows are independent in each phase: run them on the caller's TBB arena.
   tbb::parallel_for(tbb::blocked_range<int>(0, padded_height_, 16),
                     [&](const tbb::blocked_range<int>& rows) {
                       for (int r = rows.begin(); r < rows.end(); ++r) {
-                        pack_row(map, planner, risk, r);
-                        if (radius > 0) row_distances(r, radius);
+                        pack_row(map, planner, risk, r, cap);
+                        if (search > 0) row_distances(r, search);
                       }
                     });
-  if (radius > 0) {
+  if (search > 0) {
     tbb::parallel_for(tbb::blocked_range<int>(0, padded_height_, 16),
                       [&](const tbb::blocked_range<int>& rows) {
-                        for (int r = rows.begin(); r < rows.end(); ++r) grow_row(r, radius);
+                        for (int r = rows.begin(); r < rows.end(); ++r) {
+                          grow_row(r, search, grow, cap);
+                        }
                       });
   }
   return true;
 }
 
 void PlannerMap::pack_row(const TerrainMap& map, const PlannerParams& planner,
-                          const RiskParams& risk, int padded_row) noexcept {
-  const std::uint32_t outside = unknown_code(planner.unknown_space);
+                          const RiskParams& risk, int padded_row, std::uint32_t dist_cap) noexcept {
+  // Every cell starts "far" from blocked cells; grow_row lowers the near ones.
+  const std::uint32_t far = dist_cap << kCellDistShift;
+  const std::uint32_t outside = unknown_code(planner.unknown_space) | far;
   std::uint32_t* out = cells_.data() + static_cast<std::size_t>(padded_row) * padded_width_;
   if (padded_row == 0 || padded_row == padded_height_ - 1) {
     for (int c = 0; c < padded_width_; ++c) out[c] = outside;
@@ -124,7 +139,7 @@ void PlannerMap::pack_row(const TerrainMap& map, const PlannerParams& planner,
         code |= kCellHeadingBit | yaw_code(map.ascent_yaw_rad[i]);
       }
     }
-    out[col] = code;
+    out[col] = code | far;
   }
 }
 
@@ -157,11 +172,13 @@ void PlannerMap::row_distances(int row, int r) noexcept {
   }
 }
 
-void PlannerMap::grow_row(int row, int r) noexcept {
+void PlannerMap::grow_row(int row, int search, int grow, std::uint32_t dist_cap) noexcept {
   const int w = padded_width_, h = padded_height_;
-  const std::int32_t r2 = r * r;
+  const std::int32_t grow2 = grow > 0 ? grow * grow : -1;
   const auto blocked = static_cast<std::uint32_t>(CellKind::kBlocked);
-  const int lo = std::max(0, row - r), hi = std::min(h - 1, row + r);
+  const auto cap = static_cast<std::int32_t>(dist_cap);
+  const std::uint32_t keep = ~(kCellDistMax << kCellDistShift);
+  const int lo = std::max(0, row - search), hi = std::min(h - 1, row + search);
   bool near = false;
   for (int other = lo; other <= hi; ++other) near = near || row_blocked_[other] != 0;
   if (!near) return;
@@ -170,13 +187,17 @@ void PlannerMap::grow_row(int row, int r) noexcept {
   std::int32_t best[kChunk];
   for (int c0 = 0; c0 < w; c0 += kChunk) {
     const int len = std::min(kChunk, w - c0);
-    for (int i = 0; i < len; ++i) best[i] = r2 + 1;
+    for (int i = 0; i < len; ++i) best[i] = 2 * (search + 1) * (search + 1);
     for (int other = lo; other <= hi; ++other) {
       const std::int32_t dy2 = (other - row) * (other - row);
       const std::int32_t* d = row_distance_.data() + static_cast<std::size_t>(other) * w + c0;
       for (int i = 0; i < len; ++i) best[i] = std::min(best[i], d[i] + dy2);
     }
-    for (int i = 0; i < len; ++i) c[c0 + i] = best[i] <= r2 ? blocked : c[c0 + i];
+    for (int i = 0; i < len; ++i) {
+      const std::uint32_t code = best[i] <= grow2 ? blocked : c[c0 + i];
+      const auto dist = static_cast<std::uint32_t>(std::min(best[i], cap));
+      c[c0 + i] = (code & keep) | (dist << kCellDistShift);
+    }
   }
 }
 

@@ -61,6 +61,12 @@ struct KernelInput {
   float col0 = 0.0f, row0 = 0.0f;  // padded cell coordinates of the start
   float inv_res = 1.0f;
   float col_max = 0.0f, row_max = 0.0f;
+  // Corner circles (off: corners = 0): centres at (+-corner_x, +-corner_y) in
+  // the body frame; blocked when the cell's squared distance to a blocked cell
+  // (cells^2, PlannerMap bits 3-15) is at most corner_d2_max.
+  std::int32_t corners = 0;
+  float corner_x_m = 0.0f, corner_y_m = 0.0f;
+  float corner_d2_max = -1.0f;
   float goal_x = 0.0f, goal_y = 0.0f;  // relative to the start
   float goal_r2 = 1.0f;
   float inv_s2 = 1.0f;  // 1 / s_default^2
@@ -161,6 +167,56 @@ inline std::uint32_t stop_violation(const KernelInput& in, float x, float y, flo
   return viol;
 }
 
+// Squared distance (cells^2) from the cell under a relative position to the
+// nearest blocked cell, capped (PlannerMap bits 3-15).
+inline float blocked_d2_at(const KernelInput& in, float x, float y) noexcept {
+  return static_cast<float>((cell_at(in, x, y) >> kCellDistShift) & kCellDistMax);
+}
+
+// The corner circles' squared distances (cells^2) to the nearest blocked cell
+// for the robot at (x, y) heading (c, s): the front pair's minimum, and with
+// all_four the minimum over all four.
+struct CornerD2 {
+  float front, all;
+};
+inline CornerD2 corner_d2(const KernelInput& in, float x, float y, float c, float s,
+                          bool all_four) noexcept {
+  const float fx = in.corner_x_m * c, fy = in.corner_x_m * s;   // forward
+  const float lx = -in.corner_y_m * s, ly = in.corner_y_m * c;  // left
+  const float front = fminf(blocked_d2_at(in, x + fx + lx, y + fy + ly),
+                            blocked_d2_at(in, x + fx - lx, y + fy - ly));
+  float all = front;
+  if (all_four) {
+    all = fminf(all, fminf(blocked_d2_at(in, x - fx + lx, y - fy + ly),
+                           blocked_d2_at(in, x - fx - lx, y - fy - ly)));
+  }
+  return {front, all};
+}
+
+// A corner circle reaching a blocked cell (d2 <= corner_d2_max) breaks the
+// constraint unless it is no closer than `before`: a robot whose wheels are
+// already within the margin (it stopped there, or the body slid) may back or
+// turn away, as long as it does not come closer, instead of every rollout
+// being blocked from state 1 and the robot standing there for good.
+inline bool corner_closing(const KernelInput& in, float d2, float before) noexcept {
+  return d2 <= in.corner_d2_max && d2 < before;
+}
+
+// kViolationNoStop when braking from (x, y) at speed v along (c, s), probed at
+// the four points of stop_violation, brings a front corner within the margin
+// and closer than it is now (front_now).
+inline std::uint32_t stop_corner_violation(const KernelInput& in, float x, float y, float c,
+                                           float s, float v, float front_now) noexcept {
+  const float quarter = (v * fabsf(v) * in.inv_two_decel + v * in.stop_reaction_s) * 0.25f;
+  bool closing = false;
+  for (int q = 1; q <= 4; ++q) {
+    const float d = quarter * static_cast<float>(q);
+    closing |=
+        corner_closing(in, corner_d2(in, x + d * c, y + d * s, c, s, false).front, front_now);
+  }
+  return closing ? kViolationNoStop : 0u;
+}
+
 // States between two braking-path probes along a rollout (0.2 s at 20 Hz).
 inline constexpr int kStopProbeSteps = 4;
 
@@ -229,7 +285,9 @@ void rollout_block(const KernelInput& in, int k0, float* __restrict cost_out,
                    float* __restrict store_left, float* __restrict store_right, RolloutCost* detail,
                    const Recorder* rec) noexcept {
   float x[L], y[L], c[L], s[L], yaw[L], vl[L], vr[L], sigma[L], mean_scale[L];
-  float dev_before[L];  // |heading deviation| of the state before, 0 off heading cells
+  float dev_before[L];     // |heading deviation| of the state before, 0 off heading cells
+  float corner_before[L];  // the state before's corner distance (all four), cells^2
+  float corner_front[L];   // this state's front corners' distance, for the braking path
   [[maybe_unused]] float knot_l0[L], knot_l1[L], knot_r0[L], knot_r1[L];
   CostLanes<L> cl;
   const std::uint32_t start_cell = cell_at(in, 0.0f, 0.0f);
@@ -239,6 +297,8 @@ void rollout_block(const KernelInput& in, int k0, float* __restrict cost_out,
   const float start_d2 = in.goal_x * in.goal_x + in.goal_y * in.goal_y;
   const float start_speed = unknown_speed_cost(in, 0.5f * (in.v_left0 + in.v_right0));
   const float start_phi = phi_of(in, start_d2);
+  const CornerD2 start_corner =
+      in.corners != 0 ? corner_d2(in, 0.0f, 0.0f, in.cos0, in.sin0, true) : CornerD2{0.0f, 0.0f};
   for (int i = 0; i < L; ++i) {
     x[i] = 0.0f;
     y[i] = 0.0f;
@@ -246,6 +306,8 @@ void rollout_block(const KernelInput& in, int k0, float* __restrict cost_out,
     s[i] = in.sin0;
     yaw[i] = in.yaw0;
     dev_before[i] = start_dev;
+    corner_before[i] = start_corner.all;
+    corner_front[i] = start_corner.front;
     vl[i] = in.v_left0;
     vr[i] = in.v_right0;
     const int k = k0 + i;
@@ -380,6 +442,17 @@ void rollout_block(const KernelInput& in, int k0, float* __restrict cost_out,
         cl.reached[i] |= arrive;
       }
     }
+    // The corner circles (the wheels' sweep when turning): a lane loop of its
+    // own behind a uniform test, so a centre-disc footprint pays nothing.
+    if (in.corners != 0) {
+      RAMP_LANE_LOOP
+      for (int i = 0; i < L; ++i) {
+        const CornerD2 d = corner_d2(in, x[i], y[i], c[i], s[i], true);
+        cl.violations[i] |= corner_closing(in, d.all, corner_before[i]) ? kViolationBlocked : 0u;
+        corner_before[i] = d.all;
+        corner_front[i] = d.front;
+      }
+    }
     // Every few states the robot must still be able to brake to a stop short
     // of what the map shows blocked: a rock seen late (its near face turning
     // occupied cycle after cycle) is then passed slowly enough to stop. Its own
@@ -388,6 +461,13 @@ void rollout_block(const KernelInput& in, int k0, float* __restrict cost_out,
       RAMP_LANE_LOOP
       for (int i = 0; i < L; ++i) {
         cl.violations[i] |= stop_violation(in, x[i], y[i], c[i], s[i], 0.5f * (vl[i] + vr[i]));
+      }
+      if (in.corners != 0) {
+        RAMP_LANE_LOOP
+        for (int i = 0; i < L; ++i) {
+          cl.violations[i] |= stop_corner_violation(in, x[i], y[i], c[i], s[i],
+                                                    0.5f * (vl[i] + vr[i]), corner_front[i]);
+        }
       }
     }
     if constexpr (L == 1) {
@@ -408,6 +488,13 @@ void rollout_block(const KernelInput& in, int k0, float* __restrict cost_out,
   RAMP_LANE_LOOP
   for (int i = 0; i < L; ++i) {
     cl.violations[i] |= stop_violation(in, x[i], y[i], c[i], s[i], 0.5f * (vl[i] + vr[i]));
+  }
+  if (in.corners != 0) {
+    RAMP_LANE_LOOP
+    for (int i = 0; i < L; ++i) {
+      cl.violations[i] |= stop_corner_violation(in, x[i], y[i], c[i], s[i], 0.5f * (vl[i] + vr[i]),
+                                                corner_front[i]);
+    }
   }
 
   const float horizon_s = static_cast<float>(in.steps) * dt;

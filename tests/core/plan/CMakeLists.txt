@@ -33,3 +33,6 @@ endif()
 # A rock seen late ahead of a fast robot, driven cycle by cycle (docs/planner.md "Rocks seen late").
 ramp_add_test(NAME test_plan_rock_ahead SOURCES test_rock_ahead.cc LIBS ramp_core_plan
               LABELS "cross")
+# The footprint's corner circles: the distance field and the rollouts they stop.
+ramp_add_test(NAME test_plan_footprint_corners SOURCES test_footprint_corners.cc LIBS ramp_core_plan
+              LABELS "cross")

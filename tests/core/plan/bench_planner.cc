@@ -28,6 +28,11 @@ void BM_PlannerIteration(benchmark::State& state) {
   p.samples = static_cast<int>(state.range(0));
   p.threads = static_cast<int>(state.range(1));
   p.iterations = 1;
+  if (state.range(2) != 0) {  // config/sim.yaml's footprint: centre disc and four corner circles
+    p.footprint_corner_x_m = 0.5;
+    p.footprint_corner_y_m = 0.55;
+    p.footprint_corner_radius_m = 0.4;
+  }
   Planner planner(p, VehicleParams{}, RiskParams{});
   const TerrainMap map = bench_map();
   const VehicleState start{50.0, 50.0, 0.2, 3.0, 3.0};
@@ -41,16 +46,23 @@ void BM_PlannerIteration(benchmark::State& state) {
       benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_PlannerIteration)
-    ->ArgNames({"K", "threads"})
-    ->ArgsProduct({{1024, 4096, 8192, 16384}, {1, 2}})
+    ->ArgNames({"K", "threads", "corners"})
+    ->ArgsProduct({{1024, 4096, 8192, 16384}, {1, 2}, {0}})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+// The corner circles' price: K = 8192, alternating with and without.
+BENCHMARK(BM_PlannerIteration)
+    ->Name("BM_PlannerIterationCorners")
+    ->ArgNames({"K", "threads", "corners"})
+    ->ArgsProduct({{8192}, {1, 2}, {0, 1}})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 // The same with the CPU time of the whole process (all planner threads): on a
 // box shared with other jobs, wall time includes preemption, this does not.
 BENCHMARK(BM_PlannerIteration)
     ->Name("BM_PlannerIterationProcessCpu")
-    ->ArgNames({"K", "threads"})
-    ->ArgsProduct({{8192}, {1, 2}})
+    ->ArgNames({"K", "threads", "corners"})
+    ->ArgsProduct({{8192}, {1, 2}, {0}})
     ->Unit(benchmark::kMillisecond)
     ->MeasureProcessCPUTime()
     ->UseRealTime();

@@ -52,11 +52,14 @@ TEST(PlannerParams, SchemaListsEveryFieldWithinItsLimits) {
                           "s_default_mps",
                           "goal_radius_m",
                           "footprint_radius_m",
+                          "footprint_corner_x_m",
+                          "footprint_corner_y_m",
+                          "footprint_corner_radius_m",
                           "stop_reaction_s",
                           "seed"}) {
     EXPECT_EQ(c.keys.count(key), 1u) << key;
   }
-  EXPECT_EQ(c.keys.size(), 22u);  // a new field needs its visit() line and this list
+  EXPECT_EQ(c.keys.size(), 25u);  // a new field needs its visit() line and this list
 }
 
 TEST(PipelinePreset, TableOne) {

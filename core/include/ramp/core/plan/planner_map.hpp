@@ -7,6 +7,9 @@
 //              slope limit lambda1
 //   bit 2      heading constrained: xi_min <= slope <= lambda1 and the ascent
 //              direction is known
+//   bits 3-15  with corner circles on (PlannerParams::footprint_corner_radius_m):
+//              squared distance, in cells^2, from the cell's centre to the nearest
+//              blocked cell's centre, capped just past the corner radius
 //   bits 16-31 ascent yaw modulo pi, in units of pi / 65536 (the heading
 //              constraint does not tell ascent from descent)
 #pragma once
@@ -29,6 +32,8 @@ enum class CellKind : std::uint32_t {
 
 inline constexpr std::uint32_t kCellKindMask = 0x3u;
 inline constexpr std::uint32_t kCellHeadingBit = 0x4u;
+inline constexpr int kCellDistShift = 3;
+inline constexpr std::uint32_t kCellDistMax = 0x1FFFu;  // 13 bits
 inline constexpr int kCellYawShift = 16;
 inline constexpr float kCellYawUnitRad = std::numbers::pi_v<float> / 65536.0f;
 
@@ -38,7 +43,9 @@ class PlannerMap {
   void reserve(int width, int height);
 
   // Packs the snapshot and grows blocked cells by PlannerParams::footprint_radius_m
-  // (the rollouts check the robot's centre only). Allocates only when the map
+  // (the rollouts check the robot's centre against them) and, with corner circles
+  // on, records each cell's distance to the nearest blocked cell (the rollouts
+  // check the four corner circles against it). Allocates only when the map
   // has more cells than any before (so not at all after reserve() or the first
   // cycle); returns false when that allocation fails or the snapshot is malformed.
   // Runs its rows with tbb::parallel_for: call it inside the planner's arena.
@@ -55,9 +62,11 @@ class PlannerMap {
 
  private:
   void pack_row(const TerrainMap& map, const PlannerParams& planner, const RiskParams& risk,
-                int padded_row) noexcept;
+                int padded_row, std::uint32_t dist_cap) noexcept;
   void row_distances(int padded_row, int radius_cells) noexcept;
-  void grow_row(int padded_row, int radius_cells) noexcept;
+  // Grows blocked cells within grow_cells; with dist_cap > 0 also stores the
+  // squared distance (searched within search_cells, capped at dist_cap).
+  void grow_row(int padded_row, int search_cells, int grow_cells, std::uint32_t dist_cap) noexcept;
 
   std::vector<std::uint32_t> cells_;
   std::vector<std::int32_t>

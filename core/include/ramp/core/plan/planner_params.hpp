@@ -73,9 +73,10 @@ struct VehicleParams {
 
   template <class V>
   void visit(V& v) {
-    v.value("length_m", length_m, 0.1, 10.0, "m", "footprint length");
+    v.value("length_m", length_m, 0.1, 10.0, "m",
+            "robot length: the planner's footprint must reach at least half of it forward");
     v.value("width_m", width_m, 0.1, 10.0, "m",
-            "robot width: planner.footprint_radius_m must be at least half of it");
+            "robot width: the planner's footprint must reach at least half of it sideways");
     v.value("track_width_m", track_width_m, 0.1, 5.0, "m", "left-right wheel distance W");
     v.value("track_slip_factor", track_slip_factor, 1.0, 20.0, "",
             "effective track width / geometric track width (skid-steer slip)");
@@ -137,6 +138,13 @@ struct PlannerParams {
   double s_default_mps = 0.1;
   double goal_radius_m = 1.0;
   double footprint_radius_m = 0.8;  // blocked cells grown by this much (>= half the width)
+  // Corner circles: four discs of this radius at (+-x, +-y) in the body frame,
+  // checked at every state against the distance to the nearest blocked cell, so
+  // the wheels' sweep while turning is seen (a centre disc the size of the body
+  // would close the gaps a rectangle passes). Radius 0: off.
+  double footprint_corner_x_m = 0.0;
+  double footprint_corner_y_m = 0.0;
+  double footprint_corner_radius_m = 0.0;
   // The stop constraint's braking path starts this long after each probed
   // state, at that state's speed: v t + v^2 / 2a. Covers what the rollouts do
   // not model: the command's period, the drives' response, and MPPI easing
@@ -180,6 +188,13 @@ struct PlannerParams {
     v.value("goal_radius_m", goal_radius_m, 0.1, 20.0, "m", "goal region radius");
     v.value("footprint_radius_m", footprint_radius_m, 0.0, 5.0, "m",
             "blocked cells are grown by this radius: the rollouts check the robot centre");
+    v.value("footprint_corner_x_m", footprint_corner_x_m, 0.0, 5.0, "m",
+            "corner circles' centres at +-x forward of the robot centre (the axles)");
+    v.value("footprint_corner_y_m", footprint_corner_y_m, 0.0, 5.0, "m",
+            "corner circles' centres at +-y left of the robot centre (the wheels)");
+    v.value("footprint_corner_radius_m", footprint_corner_radius_m, 0.0, 2.0, "m",
+            "four circles of this radius at (+-x, +-y) must keep clear of blocked cells at "
+            "every state and on the braking path (cell centre to cell centre); 0: off");
     v.value("stop_reaction_s", stop_reaction_s, 0.0, 2.0, "s",
             "the stop constraint brakes this long after each probed state (braking path "
             "v t + v^2 / 2a): command period, drive response, MPPI easing into a brake");
