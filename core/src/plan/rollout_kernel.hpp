@@ -169,7 +169,8 @@ inline std::uint32_t stop_violation(const KernelInput& in, float x, float y, flo
 
 // Squared distance (cells^2) from the cell under a relative position to the
 // nearest blocked cell, capped (PlannerMap bits 3-15).
-inline float blocked_d2_at(const KernelInput& in, float x, float y) noexcept {
+[[gnu::always_inline]] inline float blocked_d2_at(const KernelInput& in, float x,
+                                                  float y) noexcept {
   return static_cast<float>((cell_at(in, x, y) >> kCellDistShift) & kCellDistMax);
 }
 
@@ -179,8 +180,8 @@ inline float blocked_d2_at(const KernelInput& in, float x, float y) noexcept {
 struct CornerD2 {
   float front, all;
 };
-inline CornerD2 corner_d2(const KernelInput& in, float x, float y, float c, float s,
-                          bool all_four) noexcept {
+[[gnu::always_inline]] inline CornerD2 corner_d2(const KernelInput& in, float x, float y, float c,
+                                                 float s, bool all_four) noexcept {
   const float fx = in.corner_x_m * c, fy = in.corner_x_m * s;   // forward
   const float lx = -in.corner_y_m * s, ly = in.corner_y_m * c;  // left
   const float front = fminf(blocked_d2_at(in, x + fx + lx, y + fy + ly),
@@ -198,23 +199,26 @@ inline CornerD2 corner_d2(const KernelInput& in, float x, float y, float c, floa
 // already within the margin (it stopped there, or the body slid) may back or
 // turn away, as long as it does not come closer, instead of every rollout
 // being blocked from state 1 and the robot standing there for good.
-inline bool corner_closing(const KernelInput& in, float d2, float before) noexcept {
+[[gnu::always_inline]] inline bool corner_closing(const KernelInput& in, float d2,
+                                                  float before) noexcept {
   return d2 <= in.corner_d2_max && d2 < before;
 }
 
 // kViolationNoStop when braking from (x, y) at speed v along (c, s), probed at
 // the four points of stop_violation, brings a front corner within the margin
 // and closer than it is now (front_now).
-inline std::uint32_t stop_corner_violation(const KernelInput& in, float x, float y, float c,
-                                           float s, float v, float front_now) noexcept {
+[[gnu::always_inline]] inline std::uint32_t stop_corner_violation(const KernelInput& in, float x,
+                                                                  float y, float c, float s,
+                                                                  float v,
+                                                                  float front_now) noexcept {
   const float quarter = (v * fabsf(v) * in.inv_two_decel + v * in.stop_reaction_s) * 0.25f;
-  bool closing = false;
-  for (int q = 1; q <= 4; ++q) {
-    const float d = quarter * static_cast<float>(q);
-    closing |=
-        corner_closing(in, corner_d2(in, x + d * c, y + d * s, c, s, false).front, front_now);
-  }
-  return closing ? kViolationNoStop : 0u;
+  // The four probes written out: a loop here kept clang from vectorising the lanes.
+  const float d1 = quarter, d2 = 2.0f * quarter, d3 = 3.0f * quarter, d4 = 4.0f * quarter;
+  const float m = fminf(fminf(corner_d2(in, x + d1 * c, y + d1 * s, c, s, false).front,
+                              corner_d2(in, x + d2 * c, y + d2 * s, c, s, false).front),
+                        fminf(corner_d2(in, x + d3 * c, y + d3 * s, c, s, false).front,
+                              corner_d2(in, x + d4 * c, y + d4 * s, c, s, false).front));
+  return corner_closing(in, m, front_now) ? kViolationNoStop : 0u;
 }
 
 // States between two braking-path probes along a rollout (0.2 s at 20 Hz).
