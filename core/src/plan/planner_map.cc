@@ -67,7 +67,8 @@ bool PlannerMap::build(const TerrainMap& map, const PlannerParams& planner,
   const int grow = static_cast<int>(
       std::floor(planner.footprint_radius_m / map.resolution_m + 1e-6));  // 0.3 / 0.1 is 2.999...
   // The corner circles need distances up to their radius; one cell more tells
-  // "just outside" from "far" (the cap).
+  // "just outside" from "far" (the cap). 13 bits hold radii up to 89 cells; the
+  // schema's limits (2 m on cells of at least 0.05 m) give at most 40.
   const int corner =
       planner.footprint_corner_radius_m > 0.0
           ? static_cast<int>(std::ceil(planner.footprint_corner_radius_m / map.resolution_m - 1e-6))
