@@ -110,6 +110,13 @@ struct DrillProbe {
   // Driving on: after the restore, the ground speed above 1 m/s and
   // kResumeRise_mps above its lowest since the break; from the restore.
   static constexpr double kResumeRise_mps = 0.5;
+  // Or, for a drill whose hold is short (the jump: a dip of 1-2 m/s, and with
+  // the crest ahead RAMP may not speed up again by 0.5 m/s), the ground speed
+  // still above 1 m/s at speed_at / stop_decel_mps2 after the break: a stop
+  // at that deceleration that never ended would have stood by then (0: not
+  // used; the slope's own pull only stops it sooner).
+  double stop_decel_mps2 = 0.0;
+  double moving_after_s = -1.0;  // speed_at / stop_decel_mps2, set at the break
   double resumed_after_s = -1.0;
   double x_restore_m = 0.0, speed_restore_mps = 0.0;  // where the input came back
   double restore_after_s = 2.0;     // how long the input stays broken (< 0: for good)
@@ -142,6 +149,7 @@ struct DrillProbe {
       at_s = s.t_s;
       speed_at_mps = v;
       x_at_m = s.state.position_m.x();
+      if (stop_decel_mps2 > 0.0) moving_after_s = v / stop_decel_mps2;
       return 1;
     }
     const double since = s.t_s - at_s;
@@ -172,7 +180,8 @@ struct DrillProbe {
       speed_restore_mps = v;
       return -1;
     }
-    if (resumed_after_s < 0.0 && v > 1.0 && v > lowest_mps + kResumeRise_mps) {
+    const bool still_moving = moving_after_s >= 0.0 && since >= moving_after_s;
+    if (resumed_after_s < 0.0 && v > 1.0 && (v > lowest_mps + kResumeRise_mps || still_moving)) {
       resumed_after_s = since - restore_after_s;
     }
     return 0;
@@ -286,7 +295,8 @@ struct StopAndResume {
   double restore_after_s = 2.0;  // 0: over at once (a jump)
   bool on_slope = true;          // false: on the run-up, at run_up_mps
   double run_up_mps = 3.5;
-  std::string never_says;  // a reason the status must not give (empty: none)
+  std::string never_says;           // a reason the status must not give (empty: none)
+  bool judge_still_moving = false;  // DrillProbe::stop_decel_mps2 from the config
 };
 
 void expect_controlled_stop_and_resume(const std::string& name, const std::string& reason,
@@ -297,6 +307,7 @@ void expect_controlled_stop_and_resume(const std::string& name, const std::strin
   Bench b = drill_bench(dir);
   DrillProbe p = drill_probe(b, drill.on_slope, drill.run_up_mps);
   p.restore_after_s = drill.restore_after_s;
+  if (drill.judge_still_moving) p.stop_decel_mps2 = b.settings.watchdog.stop_decel_mps2;
   b.options.drill = [&](HilStep& s) {
     const int e = p.step(s);
     if (e != 0) set_broken(s, e == 1);
@@ -339,6 +350,10 @@ TEST(SimHilDrill, LidarSilentForTwoSecondsControlledStopThenResumes) {
                                     {.on_slope = false, .run_up_mps = 2.5});
 }
 
+// At 3.0 m/s, not 3.5: where the run-up reaches 3.5 m/s varies with the real
+// clock (x 2.8-4.1 m idle, 6.5 m on a loaded machine, whose input then came
+// back 0.1 m inside kFlatAhead_m); 3.0 m/s is reached earlier and stops
+// 2.25 m sooner.
 TEST(SimHilDrill, OdometryStoppedForTwoSecondsControlledStopThenResumes) {
   if (kSanitized) GTEST_SKIP() << "real-time HIL trial: native build only";
   // The slices of the gap have no pose: an odometry gap, not another clock
@@ -346,14 +361,19 @@ TEST(SimHilDrill, OdometryStoppedForTwoSecondsControlledStopThenResumes) {
   expect_controlled_stop_and_resume(
       "odometry stopped 2 s", app::drive_state_name(app::DriveState::kNoPose),
       [](HilStep& s, bool broken) { s.odometry_stopped = broken; },
-      {.on_slope = false, .never_says = app::drive_state_name(app::DriveState::kClockMismatch)});
+      {.on_slope = false,
+       .run_up_mps = 3.0,
+       .never_says = app::drive_state_name(app::DriveState::kClockMismatch)});
 }
 
 // The estimator's odom frame jumps 1 m sideways and stays there: ramp's jump
 // check (watchdog.odom_jump_m) stops the robot, and once odometry has been
 // consistent for watchdog.odom_jump_resume_s it clears the map and, a whole
 // LiDAR turn later, drives on. The jump is over at once: "restored" from the
-// first step after it.
+// first step after it. Driving on is also judged by the robot still moving
+// when a stop that never ended would have stood (DrillProbe::stop_decel_mps2):
+// with the map cleared RAMP nears the crest slowly, and in 1 of 9 idle runs
+// its speed dipped only to 3.59 m/s and never rose 0.5 m/s above that.
 TEST(SimHilDrill, OdometryJumpsOneMetreControlledStopThenResumes) {
   if (kSanitized) GTEST_SKIP() << "real-time HIL trial: native build only";
   expect_controlled_stop_and_resume("odometry jumps 1 m",
@@ -361,7 +381,7 @@ TEST(SimHilDrill, OdometryJumpsOneMetreControlledStopThenResumes) {
                                     [](HilStep& s, bool jump) {
                                       if (jump) s.odometry_offset_m.y() += 1.0;
                                     },
-                                    {.restore_after_s = 0.0});
+                                    {.restore_after_s = 0.0, .judge_still_moving = true});
 }
 
 TEST(SimHilDrill, CanPeerGoneTheDrivesStopOnTheirCommandTimeout) {
