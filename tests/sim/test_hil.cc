@@ -203,6 +203,26 @@ struct DrillProbe {
   }
 };
 
+// A drill needs the robot at its trigger (on the slope at speed, or fast on
+// the run-up) before it breaks anything. The approach itself fails in real
+// time about 1 run in 20 (docs/hil.md "On the slope": stopped at the foot by
+// every plan infeasible, or stuck there): that is no fault reaction, and the
+// break never happened. Such a run is printed and run again, at most
+// kApproachTries times; the drill's checks then judge the run that broke.
+constexpr int kApproachTries = 3;
+
+HilResult run_drill(Bench& b, DrillProbe& p) {
+  const DrillProbe fresh = p;
+  HilResult r = b.run();
+  for (int attempt = 1; attempt < kApproachTries && p.at_s < 0.0; ++attempt) {
+    std::printf("approach %d never reached the trigger (%.1f m/s at x >= %.1f m): run again\n",
+                attempt, fresh.trigger_mps, fresh.trigger_x_m);
+    p = fresh;
+    r = b.run();
+  }
+  return r;
+}
+
 Bench drill_bench(const std::string& name) {
   Bench b(name, "hill30");
   return b;
@@ -269,7 +289,7 @@ TEST(SimHilDrill, RampKilledTheDrivesStopOnTheLostHeartbeat) {
   b.options.drill = [&](HilStep& s) {
     if (p.step(s) == 1) s.ramp.send(SIGKILL);
   };
-  const HilResult r = b.run();
+  const HilResult r = run_drill(b, p);
   p.print("SIGKILL");
   ASSERT_GE(p.at_s, 0.0) << "never drove at " << p.trigger_mps << " m/s at x >= " << p.trigger_x_m
                          << " m";
@@ -312,7 +332,7 @@ void expect_controlled_stop_and_resume(const std::string& name, const std::strin
     const int e = p.step(s);
     if (e != 0) set_broken(s, e == 1);
   };
-  const HilResult r = b.run();
+  const HilResult r = run_drill(b, p);
   p.print(name.c_str());
   ASSERT_GE(p.at_s, 0.0) << "never drove at " << p.trigger_mps << " m/s at x >= " << p.trigger_x_m
                          << " m";
@@ -395,7 +415,7 @@ TEST(SimHilDrill, CanPeerGoneTheDrivesStopOnTheirCommandTimeout) {
     s.drives.drives().faults().silent = true;   // nothing from the drives
     s.drives.drives().faults().drop_every = 1;  // nothing reaches them
   };
-  const HilResult r = b.run();
+  const HilResult r = run_drill(b, p);
   p.print("CAN peer gone");
   ASSERT_GE(p.at_s, 0.0);
   EXPECT_GE(p.stopped_after_s, 0.0);
@@ -423,7 +443,7 @@ TEST(SimHilDrill, DriveFaultResetByRampAndDrivesOn) {
       reset_after_s = s.t_s - p.at_s;
     }
   };
-  const HilResult r = b.run();
+  const HilResult r = run_drill(b, p);
   p.print("drive fault");
   std::printf("faulted drive back in Operation Enabled after %.3f s\n", reset_after_s);
   ASSERT_GE(p.at_s, 0.0);
