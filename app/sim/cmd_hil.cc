@@ -38,9 +38,13 @@ double time_to_goal(const TrialResult& r) {
 }
 
 // First trace time at walking pace: how long the goal took to become motion.
+// From when the body first stands: it settles onto the ground in the first
+// steps, and a HIL trace's first point read 0.59 m/s with the body at rest.
 double starts_moving(const TrialResult& r) {
+  bool stood = false;
   for (const auto& p : r.trace) {
-    if (p.speed_mps > 0.2) return p.t_s;
+    if (stood && p.speed_mps > 0.2) return p.t_s;
+    stood = stood || p.speed_mps <= 0.2;
   }
   return NAN;
 }
