@@ -116,7 +116,6 @@ struct DrillProbe {
   // at that deceleration that never ended would have stood by then (0: not
   // used; the slope's own pull only stops it sooner).
   double stop_decel_mps2 = 0.0;
-  double moving_after_s = -1.0;  // speed_at / stop_decel_mps2, set at the break
   double resumed_after_s = -1.0;
   double x_restore_m = 0.0, speed_restore_mps = 0.0;  // where the input came back
   double restore_after_s = 2.0;     // how long the input stays broken (< 0: for good)
@@ -149,7 +148,6 @@ struct DrillProbe {
       at_s = s.t_s;
       speed_at_mps = v;
       x_at_m = s.state.position_m.x();
-      if (stop_decel_mps2 > 0.0) moving_after_s = v / stop_decel_mps2;
       return 1;
     }
     const double since = s.t_s - at_s;
@@ -180,7 +178,7 @@ struct DrillProbe {
       speed_restore_mps = v;
       return -1;
     }
-    const bool still_moving = moving_after_s >= 0.0 && since >= moving_after_s;
+    const bool still_moving = stop_decel_mps2 > 0.0 && since >= speed_at_mps / stop_decel_mps2;
     if (resumed_after_s < 0.0 && v > 1.0 && (v > lowest_mps + kResumeRise_mps || still_moving)) {
       resumed_after_s = since - restore_after_s;
     }
