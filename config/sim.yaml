@@ -26,6 +26,7 @@ map:
   max_points: 262144  # most points one update takes (buffers are sized for it at start)
   deskew_step_s: 0.0005  # [s] time grid on which the pose is interpolated for deskewing
   threads: 1  # threads of the map update (1: serial, no TBB)
+  shadow_range_m: 0  # [m] the sensor's shadow for planner.unknown_stop_m; 0: off. At 25 with the three keys below, ramp60 on hill30 hit 1 rock in 100 trials (8 shipped) at the same success, but stood on the slope when restarted from rest (docs/sim.md "The crest: braking within sight")
 
 planner:
   pipeline: ramp             # p1 | p2 | p3 | ramp (Table I of the paper)
@@ -50,6 +51,8 @@ planner:
   footprint_corner_y_m: 0.55  # [m] ... and +-y: its wheels (track 1.1 m)
   footprint_corner_radius_m: 0.4  # [m] the wheels (0.3 m spheres) and half a cell: at every state and on the braking path the four circles keep clear of blocked cells, so a pivot or a turn beside a rock sees the wheels' sweep (the body reaches 1.04 m from its centre). Cell centre to cell centre (docs/planner.md "Footprint")
   stop_reaction_s: 0.3       # [s] the stop constraint brakes this long after each probed state: at 0 the plan eased into braking for rocks seen past the crest and met them at 1-2 m/s (docs/sim.md "The body's reach and braking in time"); real robots: 0 (not measured)
+  unknown_stop_m: 0  # [m] braking bound into the shadow; 0: off (1.0 measured, not shipped: docs/sim.md "The crest: braking within sight")
+  straight_noise_share: 0  # share of the rollouts driven straight at the mean's speed; 0: off (0.25 measured, not shipped)
 
 vehicle:
   length_m: 1.6  # [m] the simulated body's envelope: its wheels (0.3 m spheres at +-0.5, +-0.55 m)
@@ -67,6 +70,8 @@ risk:
   max_heading_dev_deg: 30.0  # lambda2
   tip_safety_factor: 1.0     # lambda3
   slope_max_side_diff_mps: 0.2  # [m/s] largest |v_r - v_l| where xi >= xi_min: the sim body moves at about its slower side on 30 deg (docs/hil.md "Restart on the slope"); 0: off
+  unknown_slope_reach_m: 0  # [m] unknown cells this near the robot take the slope it stands on; 0: off (1.5 measured, not shipped)
+  unknown_slope_rule: no_pivot  # what that slope forbids there: heading (every slope rule) or no_pivot
 
 lidar:
   model: vlp16

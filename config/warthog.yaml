@@ -25,6 +25,7 @@ map:
   max_points: 262144  # most points one update takes (buffers are sized for it at start)
   deskew_step_s: 0.0005  # [s] time grid on which the pose is interpolated for deskewing
   threads: 1  # threads of the map update (1: serial, no TBB)
+  shadow_range_m: 0  # [m] the sensor's shadow for planner.unknown_stop_m; 0: off (not measured on this robot; docs/mapping.md "The sensor's shadow")
 
 planner:
   pipeline: ramp             # p1 | p2 | p3 | ramp (Table I of the paper)
@@ -49,6 +50,8 @@ planner:
   footprint_corner_y_m: 0.0  # [m] corner circles' centres at +-y (the wheels)
   footprint_corner_radius_m: 0.0  # [m] four circles that must keep clear of blocked cells (the wheels' sweep when turning); 0: off (the centre disc alone; not measured on the robot)
   stop_reaction_s: 0.0  # [s] the stop constraint brakes this long after each probed state (not measured on this robot; the bench's is 0.3: docs/sim.md "The body's reach and braking in time")
+  unknown_stop_m: 0  # [m] braking bound into the sensor's shadow (map.shadow_range_m); 0: off (not measured on this robot; docs/sim.md "The crest: braking within sight")
+  straight_noise_share: 0  # share of the rollouts driven straight at the mean's speed; 0: each wheel on its own
 
 vehicle:
   length_m: 1.52
@@ -66,6 +69,8 @@ risk:
   max_heading_dev_deg: 30.0  # lambda2
   tip_safety_factor: 1.0     # lambda3
   slope_max_side_diff_mps: 0  # [m/s] largest |v_r - v_l| where xi >= xi_min (no turning on slopes); 0: off, lambda2 alone
+  unknown_slope_reach_m: 0  # [m] unknown cells this near the robot take the slope it stands on; 0: off (not measured on this robot)
+  unknown_slope_rule: no_pivot  # what that slope forbids there: heading (all the slope rules) or no_pivot
 
 lidar:
   model: vlp32c

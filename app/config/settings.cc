@@ -65,6 +65,13 @@ void cross_check(const Settings& s, std::vector<std::string>& problems) {
                        show(0.5 * s.vehicle.length_m) + "), or corner circles that reach it" +
                        covered_by);
   }
+  // The braking bound into the sensor's shadow reads the map's shadow layer.
+  if (pl.unknown_stop_m > 0.0 && !(s.map.shadow_range_m > 0.0)) {
+    problems.push_back("planner.unknown_stop_m: found '" + show(pl.unknown_stop_m) +
+                       "', allowed: 0 unless map.shadow_range_m > 0 (the shadow it bounds "
+                       "braking into; found '" +
+                       show(s.map.shadow_range_m) + "')");
+  }
   const double steps = s.planner.horizon_s * s.planner.rate_hz;
   if (std::abs(steps - std::round(steps)) > 1e-6 || steps > 2000) {
     problems.push_back("planner.horizon_s: found '" + show(s.planner.horizon_s) +

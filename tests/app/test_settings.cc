@@ -135,6 +135,11 @@ TEST(Settings, CrossKeyRules) {
   EXPECT_TRUE(any_contains(problems_of(corners + "vehicle:\n  width_m: 1.6\n"),
                            "allowed: at least half of vehicle.width_m (0.8), or corner circles "
                            "that reach it (covered: 0.7 across, 0.8 along"));
+  // The braking bound into the shadow needs the map's shadow layer.
+  EXPECT_TRUE(any_contains(problems_of("planner:\n  unknown_stop_m: 1.0\n"),
+                           "planner.unknown_stop_m: found '1', allowed: 0 unless "
+                           "map.shadow_range_m > 0"));
+  EXPECT_TRUE(problems_of("map:\n  shadow_range_m: 25\nplanner:\n  unknown_stop_m: 1.0\n").empty());
 }
 
 TEST(Settings, SyntaxErrorIsAConfigError) {

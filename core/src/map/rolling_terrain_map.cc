@@ -25,6 +25,10 @@ RollingTerrainMap::RollingTerrainMap(const MapParams& params)
   const std::size_t cells = window_.cell_count();
   free_seq_.assign(cells, 0);
   occ_seq_.assign(cells, 0);
+  shadow_seq_.assign(cells, 0);
+  fov_tan_.assign(kFovBins, INFINITY);
+  fov_min_.assign(kFovBins, INFINITY);
+  fov_stamp_s_.assign(kFovBins, -INFINITY);
   state_.assign(cells, CellState::kUnknown);
   for (auto* layer :
        {&elevation_m_, &normal_x_, &normal_y_, &normal_z_, &slope_rad_, &ascent_yaw_rad_}) {
@@ -228,6 +232,8 @@ MapUpdateStatus RollingTerrainMap::update(const ScanSlice& slice,
   update_terrain();
   if (!started_) assume_start_ground(start.translation_m.x(), start.translation_m.y());
   apply_memory();
+  update_fov(n, stamp);
+  update_shadow(start.translation_m.x(), start.translation_m.y(), start.translation_m.z(), stamp);
   ++counters_.updates;
   return MapUpdateStatus::kOk;
 }
@@ -242,7 +248,7 @@ bool RollingTerrainMap::export_to(TerrainMap& out) const noexcept {
   const std::size_t cells = window_.cell_count();
   if (out.width != side || out.height != side || out.state.size() != cells ||
       out.slope_rad.size() != cells || out.ascent_yaw_rad.size() != cells ||
-      out.elevation_m.size() != cells) {
+      out.elevation_m.size() != cells || out.hidden.size() != cells) {
     return false;
   }
   out.resolution_m = params_.resolution_m;
@@ -263,6 +269,10 @@ bool RollingTerrainMap::export_to(TerrainMap& out) const noexcept {
     copy_row(slope_rad_, out.slope_rad, r);
     copy_row(ascent_yaw_rad_, out.ascent_yaw_rad, r);
     copy_row(elevation_m_, out.elevation_m, r);
+    const std::size_t d = static_cast<std::size_t>(r) * static_cast<std::size_t>(side);
+    const std::size_t s = window_.slot_index(0, window_.wrap(window_.origin_row() + r));
+    for (std::size_t i = 0; i < head; ++i) out.hidden[d + i] = shadow_seq_[s + tail + i] == seq_;
+    for (std::size_t i = 0; i < tail; ++i) out.hidden[d + head + i] = shadow_seq_[s + i] == seq_;
   }
   return true;
 }

@@ -105,6 +105,9 @@ struct Planner::Impl {
     in.inv_track_m = 1.0f / track_eff_m;
     in.inv_two_decel = static_cast<float>(0.5 / vehicle.max_wheel_accel_mps2);
     in.stop_reaction_s = static_cast<float>(params.stop_reaction_s);
+    in.unknown_stop_m = static_cast<float>(params.unknown_stop_m);
+    in.straight_lanes_of_64 =
+        static_cast<std::int32_t>(std::lround(params.straight_noise_share * 64.0));
     in.noise_std_mps = static_cast<float>(params.noise_std_mps);
     in.noise_knot_steps = noise_knot_steps;
     in.cells = map.cells();
@@ -144,6 +147,7 @@ struct Planner::Impl {
         in.slope_side_diff_mps = static_cast<float>(risk.slope_max_side_diff_mps);
       }
     }
+    if (params.risk_constraints && risk.unknown_slope_reach_m > 0.0) set_ground_heading(in);
     in.yaw0 = static_cast<float>(st.yaw_rad);
     in.cos0 = static_cast<float>(std::cos(st.yaw_rad));
     in.sin0 = static_cast<float>(std::sin(st.yaw_rad));
@@ -188,6 +192,35 @@ struct Planner::Impl {
     // the unknown speed jumped from alpha's ~2 m/s to ~4.5 m/s (hill30 crest,
     // docs/planner.md "The goal within reach").
     in.ttr_known_only = known_ttr ? 1 : 0;
+  }
+
+  // The slope the robot stands on: the heading-constrained cell nearest the
+  // start within risk.unknown_slope_reach_m (none: the unknown cells there get
+  // no slope either, as without the key).
+  void set_ground_heading(KernelInput& in) const noexcept {
+    const double reach_cells = risk.unknown_slope_reach_m / map.resolution_m();
+    const int r = static_cast<int>(std::ceil(reach_cells));
+    const int c0 = static_cast<int>(in.col0), r0 = static_cast<int>(in.row0);
+    const std::uint32_t* cells = map.cells();
+    double best = reach_cells * reach_cells;
+    in.ground_heading = 0;
+    for (int dr = -r; dr <= r; ++dr) {
+      for (int dc = -r; dc <= r; ++dc) {
+        const int row = r0 + dr, col = c0 + dc;
+        if (row < 0 || col < 0 || row >= map.padded_height() || col >= map.padded_width()) continue;
+        const std::uint32_t cell = cells[static_cast<std::size_t>(row) * map.padded_width() + col];
+        const double d2 = static_cast<double>(dr * dr + dc * dc);
+        if ((cell & kCellHeadingBit) == 0u || d2 > best) continue;
+        best = d2;
+        in.ground_heading = cell & (kCellHeadingBit | (0xFFFFu << kCellYawShift));
+      }
+    }
+    // No slope near: no rule (a reach of -1 matches no state).
+    in.ground_reach2 =
+        in.ground_heading != 0u
+            ? static_cast<float>(risk.unknown_slope_reach_m * risk.unknown_slope_reach_m)
+            : -1.0f;
+    in.ground_no_pivot = risk.unknown_slope_rule == UnknownSlopeRule::kNoPivot ? 1 : 0;
   }
 
   // Runs one sequence (no noise) through the kernel.

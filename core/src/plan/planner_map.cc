@@ -67,7 +67,7 @@ bool PlannerMap::build(const TerrainMap& map, const PlannerParams& planner,
   const int grow = static_cast<int>(
       std::floor(planner.footprint_radius_m / map.resolution_m + 1e-6));  // 0.3 / 0.1 is 2.999...
   // The corner circles need distances up to their radius; one cell more tells
-  // "just outside" from "far" (the cap). 13 bits hold radii up to 89 cells; the
+  // "just outside" from "far" (the cap). 12 bits hold radii up to 62 cells; the
   // schema's limits (2 m on cells of at least 0.05 m) give at most 40.
   const int corner =
       planner.footprint_corner_radius_m > 0.0
@@ -111,6 +111,7 @@ void PlannerMap::pack_row(const TerrainMap& map, const PlannerParams& planner,
   const std::size_t n = map.state.size();
   const bool has_slope = map.slope_rad.size() == n;
   const bool has_yaw = map.ascent_yaw_rad.size() == n;
+  const bool has_hidden = map.hidden.size() == n && planner.unknown_space == UnknownSpace::kCosted;
   const bool risk_on = planner.risk_constraints;
   const float max_slope = static_cast<float>(risk.max_slope_deg * kDegToRad);
   const float turn_slope = static_cast<float>(risk.turn_slope_min_deg * kDegToRad);
@@ -129,6 +130,7 @@ void PlannerMap::pack_row(const TerrainMap& map, const PlannerParams& planner,
         break;
       default:
         code = outside;
+        if (has_hidden && map.hidden[i] != 0) code |= kCellHiddenBit;
         break;
     }
     // NaN slope = no ground support: the slope constraints have nothing to test.

@@ -67,6 +67,14 @@ struct KernelInput {
   std::int32_t corners = 0;
   float corner_x_m = 0.0f, corner_y_m = 0.0f;
   float corner_d2_max = -1.0f;
+  // Braking into the sensor's shadow (off: unknown_stop_m = 0): at most this far.
+  float unknown_stop_m = 0.0f;
+  // Unknown cells within sqrt(ground_reach2) of the start read as heading cells
+  // with this code (heading bit and ascent yaw; 0: none).
+  std::int32_t straight_lanes_of_64 = 0;  // samples k with k % 64 below this are driven straight
+  std::uint32_t ground_heading = 0;
+  float ground_reach2 = -1.0f;
+  std::int32_t ground_no_pivot = 0;    // 1: there only a pivot is forbidden (ground_heading set)
   float goal_x = 0.0f, goal_y = 0.0f;  // relative to the start
   float goal_r2 = 1.0f;
   float inv_s2 = 1.0f;  // 1 / s_default^2
@@ -165,6 +173,22 @@ inline std::uint32_t stop_violation(const KernelInput& in, float x, float y, flo
     viol |= kind >= static_cast<std::uint32_t>(CellKind::kBlocked) ? kViolationNoStop : 0u;
   }
   return viol;
+}
+
+// kViolationNoStop when the braking path from (x, y) at speed v along (c, s)
+// ends more than unknown_stop_m inside the sensor's shadow: the point that far
+// before its end and the end are both hidden cells (PlannerMap bit 15), so the
+// robot could not stop short of what may stand just past a crest. A path
+// shorter than unknown_stop_m is never judged: slow enough, the robot may
+// drive into the shadow.
+inline std::uint32_t unknown_stop_violation(const KernelInput& in, float x, float y, float c,
+                                            float s, float v) noexcept {
+  const float d = v * fabsf(v) * in.inv_two_decel + v * in.stop_reaction_s;
+  const float back = d - (d < 0.0f ? -in.unknown_stop_m : in.unknown_stop_m);
+  const bool far = fabsf(d) > in.unknown_stop_m;
+  const std::uint32_t end = cell_at(in, x + d * c, y + d * s);
+  const std::uint32_t before = cell_at(in, x + back * c, y + back * s);
+  return (far && (end & before & kCellHiddenBit) != 0u) ? kViolationNoStop : 0u;
 }
 
 // Squared distance (cells^2) from the cell under a relative position to the
@@ -274,7 +298,11 @@ inline void draw_knot(const KernelInput& in, int k0, int j, const float* sigma, 
     std::uint32_t r2 = in.iteration, r3 = kNoiseStream;
     philox4x32_10(r0, r1, r2, r3, in.key0, in.key1);
     left[i] = sigma[i] * irwin_hall4(r0, r1);
-    right[i] = sigma[i] * irwin_hall4(r2, r3);
+    // The straight share (rollout_block drives both wheels at the mean's speed
+    // there) takes one noise: where the sides may not differ (a slope) independent
+    // noise leaves almost no rollout feasible.
+    const bool straight = ((k0 + i) & 63) < in.straight_lanes_of_64;
+    right[i] = straight ? left[i] : sigma[i] * irwin_hall4(r2, r3);
   }
 }
 
@@ -288,13 +316,18 @@ template <CostKind kCost, int L, bool kNoise, bool kStore>
 void rollout_block(const KernelInput& in, int k0, float* __restrict cost_out,
                    float* __restrict store_left, float* __restrict store_right, RolloutCost* detail,
                    const Recorder* rec) noexcept {
-  float x[L], y[L], c[L], s[L], yaw[L], vl[L], vr[L], sigma[L], mean_scale[L];
+  float x[L], y[L], c[L], s[L], yaw[L], vl[L], vr[L], sigma[L], mean_scale[L], straight[L];
   float dev_before[L];     // |heading deviation| of the state before, 0 off heading cells
   float corner_before[L];  // the state before's corner distance (all four), cells^2
   float corner_front[L];   // this state's front corners' distance, for the braking path
   [[maybe_unused]] float knot_l0[L], knot_l1[L], knot_r0[L], knot_r1[L];
   CostLanes<L> cl;
-  const std::uint32_t start_cell = cell_at(in, 0.0f, 0.0f);
+  const std::uint32_t start_raw = cell_at(in, 0.0f, 0.0f);
+  const std::uint32_t start_cell =
+      (start_raw & kCellKindMask) == static_cast<std::uint32_t>(CellKind::kUnknown) &&
+              in.ground_reach2 >= 0.0f && in.ground_no_pivot == 0
+          ? (start_raw & 0xFFFFu) | in.ground_heading
+          : start_raw;
   const std::int32_t start_unknown =
       (start_cell & kCellKindMask) == static_cast<std::uint32_t>(CellKind::kUnknown) ? 1 : 0;
   const float start_dev = heading_dev(in.yaw0, start_cell);
@@ -317,6 +350,7 @@ void rollout_block(const KernelInput& in, int k0, float* __restrict cost_out,
     const int k = k0 + i;
     sigma[i] = (kNoise && k > 1) ? in.noise_std_mps : 0.0f;
     mean_scale[i] = (kNoise && k == 1) ? 0.0f : 1.0f;
+    straight[i] = (kNoise && k > 1 && (k & 63) < in.straight_lanes_of_64) ? 1.0f : 0.0f;
     cl.in_unknown[i] = 0;  // the robot comes from known space: starting in unknown is t_1 = 0
     cl.reached[i] = 0;
     cl.enter_step[i] = 0;
@@ -384,6 +418,11 @@ void rollout_block(const KernelInput& in, int k0, float* __restrict cost_out,
       // Wheel commands: mean + noise, then the acceleration and speed limits.
       float ul = mean_scale[i] * mean_l + noise_l;
       float ur = mean_scale[i] * mean_r + noise_r;
+      // A straight sample drives both wheels at their mean (its noise is the same
+      // on both): straight even where the mean turns, as a slope wants it.
+      const float both = 0.5f * (ul + ur);
+      ul += straight[i] * (both - ul);
+      ur += straight[i] * (both - ur);
       ul = clampf(clampf(ul, vl[i] - in.max_dv_mps, vl[i] + in.max_dv_mps), -in.max_wheel_mps,
                   in.max_wheel_mps);
       ur = clampf(clampf(ur, vr[i] - in.max_dv_mps, vr[i] + in.max_dv_mps), -in.max_wheel_mps,
@@ -416,8 +455,15 @@ void rollout_block(const KernelInput& in, int k0, float* __restrict cost_out,
       yaw[i] += w * dt;
 
       // One packed map read.
-      const std::uint32_t cell = cell_at(in, x[i], y[i]);
-      const std::uint32_t kind = cell & kCellKindMask;
+      const std::uint32_t raw = cell_at(in, x[i], y[i]);
+      const std::uint32_t kind = raw & kCellKindMask;
+      // Unknown ground near the robot: the slope it stands on (ground_heading).
+      const bool near_ground = kind == static_cast<std::uint32_t>(CellKind::kUnknown) &&
+                               x[i] * x[i] + y[i] * y[i] <= in.ground_reach2;
+      const std::uint32_t cell =
+          near_ground && in.ground_no_pivot == 0 ? (raw & 0xFFFFu) | in.ground_heading : raw;
+      const bool pivot = ul * ur < 0.0f && fabsf(ur - ul) > in.slope_side_diff_mps;
+      viol |= (near_ground && in.ground_no_pivot != 0 && pivot) ? kViolationHeading : 0u;
       viol |= kind == static_cast<std::uint32_t>(CellKind::kBlocked) ? kViolationBlocked : 0u;
       viol |= kind == static_cast<std::uint32_t>(CellKind::kTooSteep) ? kViolationTooSteep : 0u;
       // Turning on the slope: heading off the ascent, or the sides apart. A
@@ -473,6 +519,13 @@ void rollout_block(const KernelInput& in, int k0, float* __restrict cost_out,
                                                     0.5f * (vl[i] + vr[i]), corner_front[i]);
         }
       }
+      if (in.unknown_stop_m > 0.0f) {
+        RAMP_LANE_LOOP
+        for (int i = 0; i < L; ++i) {
+          cl.violations[i] |=
+              unknown_stop_violation(in, x[i], y[i], c[i], s[i], 0.5f * (vl[i] + vr[i]));
+        }
+      }
     }
     if constexpr (L == 1) {
       if (rec != nullptr) {
@@ -498,6 +551,13 @@ void rollout_block(const KernelInput& in, int k0, float* __restrict cost_out,
     for (int i = 0; i < L; ++i) {
       cl.violations[i] |= stop_corner_violation(in, x[i], y[i], c[i], s[i], 0.5f * (vl[i] + vr[i]),
                                                 corner_front[i]);
+    }
+  }
+  if (in.unknown_stop_m > 0.0f) {
+    RAMP_LANE_LOOP
+    for (int i = 0; i < L; ++i) {
+      cl.violations[i] |=
+          unknown_stop_violation(in, x[i], y[i], c[i], s[i], 0.5f * (vl[i] + vr[i]));
     }
   }
 

@@ -1,6 +1,7 @@
 # Mapping core tests (cross: also under qemu-aarch64), the CLI test and the benchmark.
 ramp_add_test(NAME test_map_core
-  SOURCES test_grid_window.cc test_map_scenes.cc test_map_robustness.cc test_map_alloc.cc
+  SOURCES test_grid_window.cc test_map_scenes.cc test_map_shadow.cc test_map_robustness.cc
+          test_map_alloc.cc
           test_ground_real.cc
   LIBS ramp_core_map ramp_rt_allocation_counter LABELS "cross")
 if(TARGET ramp_app)

@@ -34,7 +34,8 @@ const Frame* frame(int index) {
   return frames[index].points.empty() ? nullptr : &frames[index];
 }
 
-// Args: frame index (0: SemanticKITTI 000000, 3: RELLIS-3D), method, threads.
+// Args: frame index (0: SemanticKITTI 000000, 3: RELLIS-3D), method, threads,
+// shadow range (0: off; 25: config/sim.yaml's, docs/mapping.md "The sensor's shadow").
 void BM_MapUpdate(benchmark::State& state) {
   const Frame* f = frame(static_cast<int>(state.range(0)));
   if (!f) {
@@ -44,6 +45,8 @@ void BM_MapUpdate(benchmark::State& state) {
   core::MapParams p;
   p.method = state.range(1) ? core::MapMethod::kRaytrace : core::MapMethod::kInflation;
   p.threads = static_cast<int>(state.range(2));
+  p.shadow_range_m = static_cast<double>(state.range(3));
+  p.sensor_height_m = 1.7;
   core::RollingTerrainMap map(p);
   core::StampedPose pose;
   double t = 0.0;
@@ -58,8 +61,10 @@ void BM_MapUpdate(benchmark::State& state) {
                  (state.range(0) == 3 ? "rellis3d" : "semantickitti"));
 }
 BENCHMARK(BM_MapUpdate)
-    ->ArgNames({"frame", "raytrace", "threads"})
-    ->ArgsProduct({{0, 3}, {0, 1}, {1, 2}})
+    ->ArgNames({"frame", "raytrace", "threads", "shadow"})
+    ->ArgsProduct({{0, 3}, {0, 1}, {1, 2}, {0}})
+    ->Args({0, 0, 1, 25})
+    ->Args({3, 0, 1, 25})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 

@@ -36,3 +36,5 @@ ramp_add_test(NAME test_plan_rock_ahead SOURCES test_rock_ahead.cc LIBS ramp_cor
 # The footprint's corner circles: the distance field and the rollouts they stop.
 ramp_add_test(NAME test_plan_footprint_corners SOURCES test_footprint_corners.cc LIBS ramp_core_plan
               LABELS "cross")
+ramp_add_test(NAME test_plan_crest_rules SOURCES test_crest_rules.cc LIBS ramp_core_plan
+              LABELS "cross")

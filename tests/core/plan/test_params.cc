@@ -56,10 +56,12 @@ TEST(PlannerParams, SchemaListsEveryFieldWithinItsLimits) {
                           "footprint_corner_y_m",
                           "footprint_corner_radius_m",
                           "stop_reaction_s",
+                          "straight_noise_share",
+                          "unknown_stop_m",
                           "seed"}) {
     EXPECT_EQ(c.keys.count(key), 1u) << key;
   }
-  EXPECT_EQ(c.keys.size(), 25u);  // a new field needs its visit() line and this list
+  EXPECT_EQ(c.keys.size(), 27u);  // a new field needs its visit() line and this list
 }
 
 TEST(PipelinePreset, TableOne) {

@@ -23,6 +23,9 @@ struct TerrainMap {
   std::vector<float> slope_rad;       // xi = acos(n_z)
   std::vector<float> ascent_yaw_rad;  // Yaw(grad psi), steepest ascent, odom frame
   std::vector<float> elevation_m;
+  // 1: unknown and in the sensor's shadow at the last update (map shadow_range_m),
+  // where an obstacle could stand unseen; 0 elsewhere, and everywhere when off.
+  std::vector<std::uint8_t> hidden;
 
   void resize(int w, int h) {
     width = w;
@@ -32,6 +35,7 @@ struct TerrainMap {
     slope_rad.assign(n, NAN);
     ascent_yaw_rad.assign(n, NAN);
     elevation_m.assign(n, NAN);
+    hidden.assign(n, 0);
   }
   [[nodiscard]] bool contains(int col, int row) const noexcept {
     return col >= 0 && row >= 0 && col < width && row < height;

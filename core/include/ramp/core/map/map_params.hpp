@@ -56,6 +56,8 @@ struct MapParams {
   int max_points = 262144;             // per update; preallocated, the rest is counted and dropped
   double deskew_step_s = 0.0005;       // poses are interpolated on this time grid
   int threads = 1;                     // 1: serial; >1: a TBB arena of this many threads
+  double shadow_range_m = 0.0;         // 0: off; else the sensor's shadow out to this range
+  double sensor_height_m = 0.0;  // the LiDAR's mount height (set from lidar.extrinsics, not a key)
   GroundClassifierParams ground;
 
   template <class V>
@@ -83,6 +85,10 @@ struct MapParams {
     v.value("deskew_step_s", deskew_step_s, 1e-5, 0.05, "s",
             "time grid on which the pose is interpolated for deskewing");
     v.value("threads", threads, 1, 64, "", "threads of the map update (1: serial, no TBB)");
+    v.value("shadow_range_m", shadow_range_m, 0.0, 100.0, "m",
+            "unknown cells within this range where an obstacle of obstacle_min_height_m "
+            "would be out of the sensor's sight (behind a crest or an obstacle) are marked "
+            "hidden for the planner (0: off)");
     v.section("ground", ground);
   }
 };

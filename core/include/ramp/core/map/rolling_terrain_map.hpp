@@ -89,6 +89,10 @@ class RollingTerrainMap {
   void raytrace(std::size_t n) noexcept;
   void update_terrain() noexcept;
   void apply_memory() noexcept;
+  void update_fov(std::size_t n, double stamp_s) noexcept;
+  void update_shadow(double sensor_x_m, double sensor_y_m, double sensor_z_m,
+                     double now_s) noexcept;
+  static int fov_bin(double yaw_rad) noexcept;
   void assume_start_ground(double x_m, double y_m) noexcept;
   void clear_slot(std::size_t slot) noexcept;
   template <class Fn>
@@ -108,6 +112,13 @@ class RollingTerrainMap {
   std::vector<float> elevation_m_;       // NaN: no ground support
   std::vector<float> normal_x_, normal_y_, normal_z_;  // NaN: no normal
   std::vector<float> slope_rad_, ascent_yaw_rad_;
+  std::vector<std::uint32_t> shadow_seq_;  // the update that last found the cell hidden
+  // The lowest return's elevation tangent per direction (kFovBins around the
+  // sensor) and when it was seen; older than kFovMaxAge_s: nothing returned.
+  static constexpr int kFovBins = 720;
+  static constexpr double kFovMaxAge_s = 0.25;
+  std::vector<float> fov_tan_, fov_min_;
+  std::vector<double> fov_stamp_s_;
   // Mean ground return of the cell, structure of arrays: weight 1 where the
   // cell ever had ground support (0: never; then the offsets and z are 0, so the
   // normal's sums need no test), offsets from the cell centre, z in odom.

@@ -7,9 +7,11 @@
 //              slope limit lambda1
 //   bit 2      heading constrained: xi_min <= slope <= lambda1 and the ascent
 //              direction is known
-//   bits 3-15  with corner circles on (PlannerParams::footprint_corner_radius_m):
+//   bits 3-14  with corner circles on (PlannerParams::footprint_corner_radius_m):
 //              squared distance, in cells^2, from the cell's centre to the nearest
 //              blocked cell's centre, capped just past the corner radius
+//   bit 15     hidden: unknown and in the sensor's shadow (TerrainMap::hidden),
+//              where unknown space is costed
 //   bits 16-31 ascent yaw modulo pi, in units of pi / 65536 (the heading
 //              constraint does not tell ascent from descent)
 #pragma once
@@ -33,7 +35,8 @@ enum class CellKind : std::uint32_t {
 inline constexpr std::uint32_t kCellKindMask = 0x3u;
 inline constexpr std::uint32_t kCellHeadingBit = 0x4u;
 inline constexpr int kCellDistShift = 3;
-inline constexpr std::uint32_t kCellDistMax = 0x1FFFu;  // 13 bits
+inline constexpr std::uint32_t kCellDistMax = 0xFFFu;  // 12 bits
+inline constexpr std::uint32_t kCellHiddenBit = 0x8000u;
 inline constexpr int kCellYawShift = 16;
 inline constexpr float kCellYawUnitRad = std::numbers::pi_v<float> / 65536.0f;
 

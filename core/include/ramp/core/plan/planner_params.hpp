@@ -89,6 +89,14 @@ struct VehicleParams {
   }
 };
 
+// What the slope the robot stands on (risk.unknown_slope_reach_m) forbids in the
+// unknown cells near it: every heading constraint of a slope cell, or only a
+// pivot (the wheels turning opposite ways), which stalled or slid the simulated
+// body at the hill30 crest while arcs forward carried it over.
+enum class UnknownSlopeRule { kHeading, kNoPivot };
+inline constexpr ChoiceNames<UnknownSlopeRule, 2> kUnknownSlopeRuleNames{
+    {{"heading", UnknownSlopeRule::kHeading}, {"no_pivot", UnknownSlopeRule::kNoPivot}}};
+
 struct RiskParams {
   double max_slope_deg = 45.0;        // lambda1
   double turn_slope_min_deg = 15.0;   // xi_min
@@ -101,6 +109,13 @@ struct RiskParams {
   // a turn the heading band allows stalls the climb (docs/hil.md "Restart on
   // the slope").
   double slope_max_side_diff_mps = 0.0;
+  // The ground the robot stands on, where the map does not know it: unknown
+  // cells within this distance of the robot take the slope of the nearest
+  // heading-constrained cell within it of the robot (0: off). At a crest the
+  // cells under the front wheels are unseen while the rear ones are still on
+  // the slope; without it the robot turned there and slid back down.
+  double unknown_slope_reach_m = 0.0;
+  UnknownSlopeRule unknown_slope_rule = UnknownSlopeRule::kNoPivot;
 
   template <class V>
   void visit(V& v) {
@@ -113,6 +128,13 @@ struct RiskParams {
             "lambda3 in v^2/R <= lambda3 W g / (2h)");
     v.value("slope_max_side_diff_mps", slope_max_side_diff_mps, 0.0, 20.0, "m/s",
             "largest |v_right - v_left| where xi >= xi_min (no turning on slopes); 0: off");
+    v.value("unknown_slope_reach_m", unknown_slope_reach_m, 0.0, 10.0, "m",
+            "unknown cells this close to the robot take the slope of the nearest slope cell "
+            "this close to it, for the heading constraints (the ground under a robot at a "
+            "crest); 0: off");
+    v.choice("unknown_slope_rule", unknown_slope_rule, kUnknownSlopeRuleNames,
+             "what that slope forbids there: every heading constraint of a slope cell "
+             "(heading), or only pivoting, the wheels turning opposite ways (no_pivot)");
   }
 };
 
@@ -150,6 +172,14 @@ struct PlannerParams {
   // not model: the command's period, the drives' response, and MPPI easing
   // into a brake over a few cycles. 0: braking at once.
   double stop_reaction_s = 0.0;
+  // Where unknown space is costed: the braking path may reach at most this far
+  // into the sensor's shadow (map shadow_range_m; 0: off), so the robot never
+  // out-drives its view over a crest by more than this.
+  double unknown_stop_m = 0.0;
+  // Share of the rollouts driven straight: both wheels at the mean's speed plus
+  // one noise (64ths). On slopes, where the sides' speeds may barely differ, the
+  // independently perturbed rollouts are nearly all infeasible.
+  double straight_noise_share = 0.0;
   std::uint64_t seed = 1;
 
   template <class V>
@@ -198,6 +228,13 @@ struct PlannerParams {
     v.value("stop_reaction_s", stop_reaction_s, 0.0, 2.0, "s",
             "the stop constraint brakes this long after each probed state (braking path "
             "v t + v^2 / 2a): command period, drive response, MPPI easing into a brake");
+    v.value("straight_noise_share", straight_noise_share, 0.0, 1.0, "",
+            "share of the rollouts driven straight, both wheels at the mean's speed plus one "
+            "noise (rounded to 64ths); the rest perturb each wheel on its own");
+    v.value("unknown_stop_m", unknown_stop_m, 0.0, 20.0, "m",
+            "where unknown space is costed, the braking path may reach at most this far into "
+            "the sensor's shadow (needs map.shadow_range_m; what a crest hides may stand just "
+            "past it); 0: off");
     v.value("seed", seed, std::uint64_t{0}, ~std::uint64_t{0}, "", "noise generator seed");
   }
 };
