@@ -26,7 +26,7 @@ map:
   max_points: 262144  # most points one update takes (buffers are sized for it at start)
   deskew_step_s: 0.0005  # [s] time grid on which the pose is interpolated for deskewing
   threads: 1  # threads of the map update (1: serial, no TBB)
-  shadow_range_m: 0  # [m] the sensor's shadow for planner.unknown_stop_m; 0: off. At 25 with the three keys below, ramp60 on hill30 hit 1 rock in 100 trials (8 shipped) at the same success, but stood on the slope when restarted from rest (docs/sim.md "The crest: braking within sight")
+  shadow_range_m: 0  # [m] the sensor's shadow for planner.unknown_stop_m; 0: off. Measured at 25 with the three keys below: fewer rocks hit on hill30, but the restarts from rest on the slope regressed (docs/sim.md "The crest: braking within sight")
 
 planner:
   pipeline: ramp             # p1 | p2 | p3 | ramp (Table I of the paper)
