@@ -63,18 +63,19 @@ struct KernelInput {
   float col_max = 0.0f, row_max = 0.0f;
   // Corner circles (off: corners = 0): centres at (+-corner_x, +-corner_y) in
   // the body frame; blocked when the cell's squared distance to a blocked cell
-  // (cells^2, PlannerMap bits 3-15) is at most corner_d2_max.
+  // (cells^2, PlannerMap bits 3-14) is at most corner_d2_max.
   std::int32_t corners = 0;
   float corner_x_m = 0.0f, corner_y_m = 0.0f;
   float corner_d2_max = -1.0f;
   // Braking into the sensor's shadow (off: unknown_stop_m = 0): at most this far.
   float unknown_stop_m = 0.0f;
-  // Unknown cells within sqrt(ground_reach2) of the start read as heading cells
-  // with this code (heading bit and ascent yaw; 0: none).
   std::int32_t straight_lanes_of_64 = 0;  // samples k with k % 64 below this are driven straight
+  // The ground under the robot: unknown cells within sqrt(ground_reach2) of the
+  // start read as heading cells with this code (heading bit and ascent yaw), or
+  // with ground_no_pivot forbid only a pivot. Off: ground_reach2 < 0.
   std::uint32_t ground_heading = 0;
   float ground_reach2 = -1.0f;
-  std::int32_t ground_no_pivot = 0;    // 1: there only a pivot is forbidden (ground_heading set)
+  std::int32_t ground_no_pivot = 0;
   float goal_x = 0.0f, goal_y = 0.0f;  // relative to the start
   float goal_r2 = 1.0f;
   float inv_s2 = 1.0f;  // 1 / s_default^2
@@ -192,7 +193,7 @@ inline std::uint32_t unknown_stop_violation(const KernelInput& in, float x, floa
 }
 
 // Squared distance (cells^2) from the cell under a relative position to the
-// nearest blocked cell, capped (PlannerMap bits 3-15).
+// nearest blocked cell, capped (PlannerMap bits 3-14).
 [[gnu::always_inline]] inline float blocked_d2_at(const KernelInput& in, float x,
                                                   float y) noexcept {
   return static_cast<float>((cell_at(in, x, y) >> kCellDistShift) & kCellDistMax);
