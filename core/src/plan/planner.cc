@@ -233,10 +233,15 @@ struct Planner::Impl {
     float c = 0.0f;
     Recorder rec{rec_x.data(), rec_y.data(), rec_yaw.data(), rec_vl.data(), rec_vr.data()};
     const Recorder* r = kRecord ? &rec : nullptr;
-    if (params.cost == CostKind::kRamp) {
-      rollout_block<CostKind::kRamp, 1, false, false>(in, 0, &c, nullptr, nullptr, &out, r);
+    const bool ramp = params.cost == CostKind::kRamp;
+    if (plan_detail::crest_rules(in)) {
+      (ramp ? rollout_block<CostKind::kRamp, 1, false, false, true>
+            : rollout_block<CostKind::kMinTime, 1, false, false, true>)(in, 0, &c, nullptr, nullptr,
+                                                                        &out, r);
     } else {
-      rollout_block<CostKind::kMinTime, 1, false, false>(in, 0, &c, nullptr, nullptr, &out, r);
+      (ramp ? rollout_block<CostKind::kRamp, 1, false, false>
+            : rollout_block<CostKind::kMinTime, 1, false, false>)(in, 0, &c, nullptr, nullptr, &out,
+                                                                  r);
     }
     return out;
   }
@@ -244,21 +249,22 @@ struct Planner::Impl {
   void rollouts(const KernelInput& in) noexcept {
     const int blocks = samples / kLanes;
     const bool ramp = params.cost == CostKind::kRamp;
+    // One kernel for the whole batch, picked once (the cost and the crest rules).
+    using Block = void (*)(const KernelInput&, int, float*, float*, float*, RolloutCost*,
+                           const Recorder*) noexcept;
+    const bool crest = plan_detail::crest_rules(in);
+    const Block block = ramp ? (crest ? rollout_block<CostKind::kRamp, kLanes, true, true, true>
+                                      : rollout_block<CostKind::kRamp, kLanes, true, true>)
+                             : (crest ? rollout_block<CostKind::kMinTime, kLanes, true, true, true>
+                                      : rollout_block<CostKind::kMinTime, kLanes, true, true>);
     arena.execute([&] {
       tbb::parallel_for(
           tbb::blocked_range<int>(0, blocks, 1),
           [&](const tbb::blocked_range<int>& r) {
             for (int b = r.begin(); b < r.end(); ++b) {
               const int k0 = b * kLanes;
-              if (ramp) {
-                rollout_block<CostKind::kRamp, kLanes, true, true>(
-                    in, k0, cost.data() + k0, applied_left.data(), applied_right.data(), nullptr,
+              block(in, k0, cost.data() + k0, applied_left.data(), applied_right.data(), nullptr,
                     nullptr);
-              } else {
-                rollout_block<CostKind::kMinTime, kLanes, true, true>(
-                    in, k0, cost.data() + k0, applied_left.data(), applied_right.data(), nullptr,
-                    nullptr);
-              }
             }
           },
           tbb::simple_partitioner());

@@ -307,13 +307,20 @@ inline void draw_knot(const KernelInput& in, int k0, int j, const float* sigma, 
   }
 }
 
+// Whether rollout_block needs its kCrest arithmetic for this input.
+inline bool crest_rules(const KernelInput& in) noexcept {
+  return in.straight_lanes_of_64 > 0 || in.ground_reach2 >= 0.0f;
+}
+
 // Runs lanes k0 .. k0 + L - 1. kNoise: add noise (lane k = 0 is the mean
 // itself, k = 1 a full stop); otherwise follow the mean exactly. The noise is
 // drawn at knots every noise_knot_steps and interpolated linearly: smooth
 // perturbations explore speeds the acceleration limit would flatten out of
 // white noise, and cost a generator call per knot instead of per step.
 // kStore: write the applied wheel speeds to store_*[t * samples + k].
-template <CostKind kCost, int L, bool kNoise, bool kStore>
+// kCrest: the straight share or the ground under the robot is on (crest_rules());
+// without them their per-step arithmetic is compiled out (about 10% of a step).
+template <CostKind kCost, int L, bool kNoise, bool kStore, bool kCrest = false>
 void rollout_block(const KernelInput& in, int k0, float* __restrict cost_out,
                    float* __restrict store_left, float* __restrict store_right, RolloutCost* detail,
                    const Recorder* rec) noexcept {
@@ -421,9 +428,11 @@ void rollout_block(const KernelInput& in, int k0, float* __restrict cost_out,
       float ur = mean_scale[i] * mean_r + noise_r;
       // A straight sample drives both wheels at their mean (its noise is the same
       // on both): straight even where the mean turns, as a slope wants it.
-      const float both = 0.5f * (ul + ur);
-      ul += straight[i] * (both - ul);
-      ur += straight[i] * (both - ur);
+      if constexpr (kCrest) {
+        const float both = 0.5f * (ul + ur);
+        ul += straight[i] * (both - ul);
+        ur += straight[i] * (both - ur);
+      }
       ul = clampf(clampf(ul, vl[i] - in.max_dv_mps, vl[i] + in.max_dv_mps), -in.max_wheel_mps,
                   in.max_wheel_mps);
       ur = clampf(clampf(ur, vr[i] - in.max_dv_mps, vr[i] + in.max_dv_mps), -in.max_wheel_mps,
@@ -458,13 +467,15 @@ void rollout_block(const KernelInput& in, int k0, float* __restrict cost_out,
       // One packed map read.
       const std::uint32_t raw = cell_at(in, x[i], y[i]);
       const std::uint32_t kind = raw & kCellKindMask;
-      // Unknown ground near the robot: the slope it stands on (ground_heading).
-      const bool near_ground = kind == static_cast<std::uint32_t>(CellKind::kUnknown) &&
-                               x[i] * x[i] + y[i] * y[i] <= in.ground_reach2;
-      const std::uint32_t cell =
-          near_ground && in.ground_no_pivot == 0 ? (raw & 0xFFFFu) | in.ground_heading : raw;
-      const bool pivot = ul * ur < 0.0f && fabsf(ur - ul) > in.slope_side_diff_mps;
-      viol |= (near_ground && in.ground_no_pivot != 0 && pivot) ? kViolationHeading : 0u;
+      std::uint32_t cell = raw;
+      if constexpr (kCrest) {
+        // Unknown ground near the robot: the slope it stands on (ground_heading).
+        const bool near_ground = kind == static_cast<std::uint32_t>(CellKind::kUnknown) &&
+                                 x[i] * x[i] + y[i] * y[i] <= in.ground_reach2;
+        cell = near_ground && in.ground_no_pivot == 0 ? (raw & 0xFFFFu) | in.ground_heading : raw;
+        const bool pivot = ul * ur < 0.0f && fabsf(ur - ul) > in.slope_side_diff_mps;
+        viol |= (near_ground && in.ground_no_pivot != 0 && pivot) ? kViolationHeading : 0u;
+      }
       viol |= kind == static_cast<std::uint32_t>(CellKind::kBlocked) ? kViolationBlocked : 0u;
       viol |= kind == static_cast<std::uint32_t>(CellKind::kTooSteep) ? kViolationTooSteep : 0u;
       // Turning on the slope: heading off the ascent, or the sides apart. A
