@@ -75,7 +75,7 @@ int cmd_map(int argc, char** argv) {
   if (const auto rc = parse_command_line(app, argc, argv)) return *rc;
   try {
     core::MapParams params =
-        config.empty() ? default_settings().map : load_settings_file(config).map;
+        map_params(config.empty() ? default_settings() : load_settings_file(config));
     if (method) params.method = *method;
     const auto points = read_cloud(cloud);
     core::RollingTerrainMap map(params);

@@ -7,6 +7,14 @@
 
 namespace ramp::app {
 
-void apply_presets(Settings& s) { core::apply_pipeline_preset(s.planner.pipeline, s.map, s.planner); }
+void apply_presets(Settings& s) {
+  core::apply_pipeline_preset(s.planner.pipeline, s.map, s.planner);
+}
+
+core::MapParams map_params(const Settings& s) {
+  core::MapParams p = s.map;
+  p.sensor_height_m = s.lidar.extrinsics.z_m;
+  return p;
+}
 
 }  // namespace ramp::app

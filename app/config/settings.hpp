@@ -67,6 +67,9 @@ Settings load_settings_text(const std::string& yaml_text, const std::string& ori
                             std::optional<core::Pipeline> pipeline = std::nullopt);
 // Applies the preset of s.planner.pipeline (app/config/presets.cc).
 void apply_presets(Settings& s);
+// The map's parameters with what they take from other sections: the sensor's
+// mount height (the shadow's ground where none has been seen around it).
+core::MapParams map_params(const Settings& s);
 // Every key path of the schema ("map.resolution_m", ...), in schema order.
 std::vector<std::string> settings_keys();
 // Human-readable "key: value  # unit, description" listing of all settings.

@@ -13,13 +13,6 @@ namespace {
 std::int64_t period_ns_if(bool connected, double rate_hz) {
   return connected && rate_hz > 0.0 ? static_cast<std::int64_t>(1e9 / rate_hz) : 0;
 }
-// The map's parameters with the sensor's mount height (the shadow's ground
-// reference where no ground has been seen around the sensor).
-core::MapParams map_params(const Settings& settings) {
-  core::MapParams p = settings.map;
-  p.sensor_height_m = settings.lidar.extrinsics.z_m;
-  return p;
-}
 }  // namespace
 
 MapperTask::MapperTask(const Settings& settings, MapperPorts ports)

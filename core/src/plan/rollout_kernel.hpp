@@ -291,19 +291,18 @@ inline void observe(const KernelInput& in, CostLanes<L>& c, int i, std::int32_t 
 
 // Draws the noise of knot j for lanes k0 .. k0 + L - 1.
 template <int L>
-inline void draw_knot(const KernelInput& in, int k0, int j, const float* sigma, float* left,
-                      float* right) noexcept {
+// `straight`: 1 for the lanes driven straight (rollout_block), which take one
+// noise for both wheels: where the sides may not differ (a slope) independent
+// noise leaves almost no rollout feasible.
+inline void draw_knot(const KernelInput& in, int k0, int j, const float* sigma,
+                      const float* straight, float* left, float* right) noexcept {
   RAMP_LANE_LOOP
   for (int i = 0; i < L; ++i) {
     std::uint32_t r0 = static_cast<std::uint32_t>(k0 + i), r1 = static_cast<std::uint32_t>(j);
     std::uint32_t r2 = in.iteration, r3 = kNoiseStream;
     philox4x32_10(r0, r1, r2, r3, in.key0, in.key1);
     left[i] = sigma[i] * irwin_hall4(r0, r1);
-    // The straight share (rollout_block drives both wheels at the mean's speed
-    // there) takes one noise: where the sides may not differ (a slope) independent
-    // noise leaves almost no rollout feasible.
-    const bool straight = ((k0 + i) & 63) < in.straight_lanes_of_64;
-    right[i] = straight ? left[i] : sigma[i] * irwin_hall4(r2, r3);
+    right[i] = straight[i] != 0.0f ? left[i] : sigma[i] * irwin_hall4(r2, r3);
   }
 }
 
@@ -390,8 +389,8 @@ void rollout_block(const KernelInput& in, int k0, float* __restrict cost_out,
   const int knot = in.noise_knot_steps;
   const float inv_knot = 1.0f / static_cast<float>(knot);
   if constexpr (kNoise) {
-    draw_knot<L>(in, k0, 0, sigma, knot_l0, knot_r0);
-    draw_knot<L>(in, k0, 1, sigma, knot_l1, knot_r1);
+    draw_knot<L>(in, k0, 0, sigma, straight, knot_l0, knot_r0);
+    draw_knot<L>(in, k0, 1, sigma, straight, knot_l1, knot_r1);
   }
   const float dt = in.dt_s;
   const float half_dt = 0.5f * dt;
@@ -406,7 +405,7 @@ void rollout_block(const KernelInput& in, int k0, float* __restrict cost_out,
           knot_l0[i] = knot_l1[i];
           knot_r0[i] = knot_r1[i];
         }
-        draw_knot<L>(in, k0, t / knot + 1, sigma, knot_l1, knot_r1);
+        draw_knot<L>(in, k0, t / knot + 1, sigma, straight, knot_l1, knot_r1);
       }
       frac = static_cast<float>(phase) * inv_knot;
     }
