@@ -62,6 +62,8 @@ vehicle:
   cog_height_m: 0.5
   max_wheel_speed_mps: 5.0
   max_wheel_accel_mps2: 3.0
+  max_wheel_decel_mps2: 5.0  # [m/s^2] braking: the sim body follows a 5 m/s^2 ramp from 3 m/s to within 2% of v^2 / 2a and saturates at ~5.8 (tests/sim SimVehicle.BrakesAsTheSimRobotConfigModels; docs/sim.md "Braking harder than it speeds up")
+  max_downhill_decel_mps2: 1.0  # [m/s^2] braking down a slope of risk.turn_slope_min_deg or more: backing down 30 deg the body follows 1 m/s^2 and brakes at 1.1-1.8 whatever it is asked (same test)
   max_lateral_accel_mps2: 1.5  # [m/s^2] grip: the sim body slips sideways at 0.1-0.3 m/s at 1.5 m/s^2, 0.4-0.5 at 3, and spins out beyond (docs/sim.md "Grip: a lateral limit"); real robots: 0 (not measured)
 
 risk:
@@ -182,7 +184,7 @@ watchdog:
   pose_timeout_s: 0.2
   lidar_timeout_s: 0.5
   goal_timeout_s: 0.0  # [s] drop a goal not reached this long after it arrived (0: never)
-  stop_decel_mps2: 2.0  # [m/s^2] controlled stop: stale input, CAN or drive fault, odometry jump (no feasible plan: vehicle.max_wheel_accel_mps2)
+  stop_decel_mps2: 2.0  # [m/s^2] controlled stop: stale input, CAN or drive fault, odometry jump (no feasible plan: vehicle.max_wheel_decel_mps2)
   odom_jump_m: 0.5  # [m] pose farther than the wheel speeds allow + this: odometry jump, controlled stop (0: off)
   odom_jump_resume_s: 0.5  # [s] odometry consistent this long after a jump: map cleared, drive on (0: never)
   on_bench: false  # true only with the wheels off the ground: allows --static-pose with CAN

@@ -61,6 +61,8 @@ vehicle:
   cog_height_m: 0.5
   max_wheel_speed_mps: 3.0   # hardware limit used in the paper (platform: 5)
   max_wheel_accel_mps2: 3.0
+  max_wheel_decel_mps2: 0  # [m/s^2] braking; 0: max_wheel_accel_mps2 (not measured on the robot)
+  max_downhill_decel_mps2: 0  # [m/s^2] braking down a slope; 0: the braking limit (not measured on the robot)
   max_lateral_accel_mps2: 0.0  # [m/s^2] grip limit on |v omega| for every pipeline; 0: none (not measured on this robot; the bench's is 1.5: docs/sim.md "Grip: a lateral limit")
 
 risk:
@@ -181,7 +183,7 @@ watchdog:
   pose_timeout_s: 0.2
   lidar_timeout_s: 0.5
   goal_timeout_s: 0.0  # [s] drop a goal not reached this long after it arrived (0: never)
-  stop_decel_mps2: 2.0  # [m/s^2] controlled stop: stale input, CAN or drive fault, odometry jump (no feasible plan: vehicle.max_wheel_accel_mps2)
+  stop_decel_mps2: 2.0  # [m/s^2] controlled stop: stale input, CAN or drive fault, odometry jump (no feasible plan: vehicle.max_wheel_decel_mps2)
   odom_jump_m: 0.5  # [m] pose farther than the wheel speeds allow + this: odometry jump, controlled stop (0: off)
   odom_jump_resume_s: 0.5  # [s] odometry consistent this long after a jump: map cleared, drive on (0: never)
   on_bench: false  # true only with the wheels off the ground: allows --static-pose with CAN

@@ -96,7 +96,7 @@ struct WatchdogParams {
             "a goal not reached this long after it arrived is dropped: controlled stop (0: never)");
     v.value("stop_decel_mps2", stop_decel_mps2, 0.1, 20.0, "m/s^2",
             "deceleration of the controlled stop (stale input, CAN or drive fault, odometry "
-            "jump; no feasible plan brakes at vehicle.max_wheel_accel_mps2)");
+            "jump; no feasible plan brakes at vehicle.max_wheel_decel_mps2)");
     v.value("odom_jump_m", odom_jump_m, 0.0, 10.0, "m",
             "a pose this much farther from the previous one than the wheel speeds allow is an "
             "odometry jump: controlled stop (0: no check)");

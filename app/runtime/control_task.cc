@@ -37,7 +37,7 @@ ControlTask::ControlTask(const Settings& settings, ControlPorts ports, core::Pla
                          hal::WheelCommandSink* wheels)
     : watchdog_(settings.watchdog),
       period_s_(1.0 / settings.planner.rate_hz),
-      infeasible_stop_decel_mps2_(settings.vehicle.max_wheel_accel_mps2),
+      infeasible_stop_decel_mps2_(settings.vehicle.brake_decel_mps2()),
       goal_radius_m_(settings.planner.goal_radius_m),
       rollouts_period_ns_(ports.rollouts.connected() && settings.dds.rollouts_rate_hz > 0.0
                               ? static_cast<std::int64_t>(1e9 / settings.dds.rollouts_rate_hz)

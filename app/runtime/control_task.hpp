@@ -172,7 +172,7 @@ class ControlTask final : public rt::CyclicTask {
 
   const WatchdogParams watchdog_;
   const double period_s_;
-  const double infeasible_stop_decel_mps2_;  // vehicle.max_wheel_accel_mps2
+  const double infeasible_stop_decel_mps2_;  // vehicle.brake_decel_mps2()
   const double goal_radius_m_;
   const std::int64_t rollouts_period_ns_;  // 0: off
   const int rollouts_count_, rollouts_step_stride_;

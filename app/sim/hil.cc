@@ -161,7 +161,7 @@ HilResult run_hil(const Scenario& scenario, const app::Settings& hil, std::uint6
   ChildProcess ramp(argv, opt.out_dir + "/ramp.log");
   // The drives are commissioned to the platform's limit for their own stops.
   CanDrives drives(hil.can, accepted.get(),  // throws when the robot never connected
-                   hil.vehicle.max_wheel_accel_mps2);
+                   hil.vehicle.brake_decel_mps2());
 
   HilResult out;
   TrialResult& result = out.trial;

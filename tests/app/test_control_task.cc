@@ -342,8 +342,8 @@ TEST_F(ControlTaskTest, InfeasiblePlanBrakesAtTheWheelLimit) {
   publish_map();
   cycle(t0 + 20'000'000);
   ASSERT_EQ(state(), DriveState::kPlanInfeasible);
-  ASSERT_NE(settings_.vehicle.max_wheel_accel_mps2, settings_.watchdog.stop_decel_mps2);
-  const WheelSpeeds want = controlled_stop_step(before, settings_.vehicle.max_wheel_accel_mps2,
+  ASSERT_NE(settings_.vehicle.brake_decel_mps2(), settings_.watchdog.stop_decel_mps2);
+  const WheelSpeeds want = controlled_stop_step(before, settings_.vehicle.brake_decel_mps2(),
                                                 1.0 / settings_.planner.rate_hz);
   EXPECT_DOUBLE_EQ(wheels_.last_left, want.left_mps);
   EXPECT_DOUBLE_EQ(wheels_.last_right, want.right_mps);

@@ -248,13 +248,12 @@ DrillProbe drill_probe(const Bench& b, bool on_slope = true, double run_up_mps =
 // before the rounded foot: a restart on the foot is a climb.
 constexpr double kFlatAhead_m = 3.0;
 
-// The platform limit, vehicle.max_wheel_accel_mps2, + 1 m/s^2 for
-// differencing the simulated speed, over the windows in which the physics
-// kept real time. When the simulator fell behind in most of them (the
-// machine overloaded: the wheels then meet ramp's wall-clock profile
-// compressed into less simulated time) there is no deceleration to judge:
-// that is printed and recorded (property decel_not_measured), the drill's
-// other checks still apply.
+// The platform limit, vehicle.brake_decel_mps2() (max_wheel_decel_mps2, else max_wheel_accel_mps2),
+// + 1 m/s^2 for differencing the simulated speed, over the windows in which the physics kept real
+// time. When the simulator fell behind in most of them (the machine overloaded: the wheels then
+// meet ramp's wall-clock profile compressed into less simulated time) there is no deceleration to
+// judge: that is printed and recorded (property decel_not_measured), the drill's other checks still
+// apply.
 void expect_decel_within_limit(const DrillProbe& p, const app::Settings& s) {
   if (p.windows_stalled * 4 > p.windows * 3) {
     std::printf(
@@ -265,7 +264,7 @@ void expect_decel_within_limit(const DrillProbe& p, const app::Settings& s) {
     ::testing::Test::RecordProperty("decel_not_measured", static_cast<int>(p.windows_stalled));
     return;
   }
-  EXPECT_LT(p.max_decel_mps2, s.vehicle.max_wheel_accel_mps2 + 1.0);
+  EXPECT_LT(p.max_decel_mps2, s.vehicle.brake_decel_mps2() + 1.0);
 }
 
 bool said(const HilResult& r, const std::string& state) {
@@ -296,14 +295,14 @@ TEST(SimHilDrill, RampKilledTheDrivesStopOnTheLostHeartbeat) {
   // Heartbeat consumer timeout, then the drives' quick stop.
   EXPECT_GE(p.stopped_after_s, 0.0) << "still moving " << p.end_after_s << " s after the kill";
   EXPECT_LT(p.stopped_after_s, b.settings.can.consumer_heartbeat_timeout_s + 2.0);
-  // The drives' quick stop (0x6085 = the platform limit, vehicle.max_wheel_accel_mps2).
+  // The drives' quick stop (0x6085 = the platform limit, vehicle.brake_decel_mps2()).
   expect_decel_within_limit(p, b.settings);
   expect_no_accident(r);
 }
 
 // An input broken for 2 s at speed: the status names the reason, the
 // robot's own controlled stop (watchdog.stop_decel_mps2 on the command) stays
-// within the platform's limit, vehicle.max_wheel_accel_mps2, in the physics
+// within the platform's limit, vehicle.brake_decel_mps2(), in the physics
 // (1 m/s^2 of margin for differencing the simulated speed), and it drives on
 // once the input is back: the ground speed rises again.
 // Resuming is up the slope: the ground speed above 1 m/s and

@@ -234,5 +234,68 @@ TEST(SimVehicle, DrivetrainInertiaTurnsTheBodyTowardsCoulombSkidSteer) {
   }
 }
 
+// Stop distance from v0 with the wheel targets ramped to zero at a_mps2 (as
+// the planner's commands brake), on flat ground or backing down the slope.
+struct Braking {
+  double v0_mps = 0.0, distance_m = 0.0;
+};
+Braking brake(const Scenario& s, const World& w, double v0_mps, double a_mps2) {
+  auto v = make_mujoco_vehicle(w, s, 5.0);
+  v->set_wheel_targets(v0_mps, v0_mps);
+  for (int i = 0; i < 2000; ++i) v->step();
+  const double x0 = v->state().position_m.x();
+  Braking b;
+  b.v0_mps = std::copysign(v->state().velocity_mps.norm(), v0_mps);
+  double target = v0_mps;
+  for (int i = 0; i < 4000; ++i) {
+    target = std::copysign(std::max(0.0, std::abs(target) - a_mps2 * v->step_s()), v0_mps);
+    v->set_wheel_targets(target, target);
+    v->step();
+  }
+  b.distance_m = std::abs(v->state().position_m.x() - x0);
+  return b;
+}
+
+// The planner brakes at vehicle.max_wheel_decel_mps2, and driving down a slope
+// of xi_min or more at max_downhill_decel_mps2 (docs/planner.md "Braking"):
+// the simulated body must follow both. On flat ground from 3 m/s it stopped
+// in 0.912 m at 5 m/s^2 (v^2 / 2a 0.900), and in no less than 0.775 m with
+// the targets dropped to zero at once (~5.8 m/s^2: 250 Nm a wheel against
+// 320 kg and the drivetrain's inertia). Backing down 30 deg, gravity takes
+// half of that torque and the velocity loop's integral lags: from 1 m/s at
+// 1 m/s^2 it stopped in 0.438 m (v^2 / 2a 0.501), at 1.5 in 0.385 m (0.334),
+// at 3 in 0.367 m (0.167) and at 5 in 0.359 m (0.100): about 1.1-1.8 m/s^2
+// whatever it is asked for (from 0.5 and 2 m/s alike).
+TEST(SimVehicle, BrakesAsTheSimRobotConfigModels) {
+  const app::Settings robot = app::load_settings_file(std::string(RAMP_SOURCE_DIR) + "/" +
+                                                      test::flat_ground().robot_config);
+  const double decel = robot.vehicle.brake_decel_mps2(), accel = robot.vehicle.max_wheel_accel_mps2;
+  ASSERT_GT(decel, accel);
+  const Scenario flat = test::flat_ground();
+  const World wf = build_world(flat, 1);
+  const Braking level = brake(flat, wf, 3.0, decel);
+  const Braking at_once = brake(flat, wf, 3.0, 1000.0);
+  std::printf("flat, from %.2f m/s at %.1f m/s^2: %.3f m (v^2 / 2a %.3f); at once %.3f m\n",
+              level.v0_mps, decel, level.distance_m, level.v0_mps * level.v0_mps / (2 * decel),
+              at_once.distance_m);
+  EXPECT_LT(level.distance_m, 1.05 * level.v0_mps * level.v0_mps / (2 * decel) + 0.02);
+  EXPECT_GT(at_once.distance_m, level.v0_mps * level.v0_mps / (2 * 7.0));  // not much harder
+
+  Scenario hill = test::shipped("hill30");
+  hill.rocks.count = 0;
+  hill.start.x_m = hill.terrain.runup_m + 5.0;  // mid-slope, backing down
+  const World wh = build_world(hill, 1);
+  const double downhill = robot.vehicle.downhill_decel_mps2();
+  const Braking slope = brake(hill, wh, -1.0, downhill);
+  const Braking slope_hard = brake(hill, wh, -1.0, decel);
+  std::printf(
+      "30 deg, backing from %.2f m/s at %.1f m/s^2: %.3f m (v^2 / 2a %.3f); at %.1f: "
+      "%.3f m (%.3f)\n",
+      slope.v0_mps, downhill, slope.distance_m, slope.v0_mps * slope.v0_mps / (2 * downhill), decel,
+      slope_hard.distance_m, slope_hard.v0_mps * slope_hard.v0_mps / (2 * decel));
+  EXPECT_LT(slope.distance_m, 1.05 * slope.v0_mps * slope.v0_mps / (2 * downhill) + 0.02);
+  EXPECT_GT(slope_hard.distance_m, 2.0 * slope_hard.v0_mps * slope_hard.v0_mps / (2 * decel));
+}
+
 }  // namespace
 }  // namespace ramp::sim

@@ -39,6 +39,28 @@ float wrap_pi(float a) noexcept {
   return static_cast<float>(w);
 }
 
+// rollout_block for a cost and a set of optional rules (kernel_rules()).
+using Block = void (*)(const KernelInput&, int, float*, float*, float*, RolloutCost*,
+                       const Recorder*) noexcept;
+template <int L, bool kNoise, bool kStore, CostKind kCost>
+Block pick_rules(unsigned rules) noexcept {
+  switch (rules) {
+    case 0u:
+      return rollout_block<kCost, L, kNoise, kStore, 0u>;
+    case 1u:
+      return rollout_block<kCost, L, kNoise, kStore, 1u>;
+    case 2u:
+      return rollout_block<kCost, L, kNoise, kStore, 2u>;
+    default:
+      return rollout_block<kCost, L, kNoise, kStore, 3u>;
+  }
+}
+template <int L, bool kNoise, bool kStore>
+Block pick_block(CostKind cost, unsigned rules) noexcept {
+  return cost == CostKind::kRamp ? pick_rules<L, kNoise, kStore, CostKind::kRamp>(rules)
+                                 : pick_rules<L, kNoise, kStore, CostKind::kMinTime>(rules);
+}
+
 }  // namespace
 
 struct Planner::Impl {
@@ -102,8 +124,11 @@ struct Planner::Impl {
     in.dt_s = dt_s;
     in.max_wheel_mps = static_cast<float>(vehicle.max_wheel_speed_mps);
     in.max_dv_mps = static_cast<float>(vehicle.max_wheel_accel_mps2) * dt_s;
+    in.max_brake_dv_mps = static_cast<float>(vehicle.brake_decel_mps2()) * dt_s;
     in.inv_track_m = 1.0f / track_eff_m;
-    in.inv_two_decel = static_cast<float>(0.5 / vehicle.max_wheel_accel_mps2);
+    in.inv_two_decel = static_cast<float>(0.5 / vehicle.brake_decel_mps2());
+    in.downhill_brake_dv_mps = static_cast<float>(vehicle.downhill_decel_mps2()) * dt_s;
+    in.inv_two_decel_downhill = static_cast<float>(0.5 / vehicle.downhill_decel_mps2());
     in.stop_reaction_s = static_cast<float>(params.stop_reaction_s);
     in.unknown_stop_m = static_cast<float>(params.unknown_stop_m);
     in.straight_lanes_of_64 =
@@ -143,6 +168,7 @@ struct Planner::Impl {
           std::min(in.tip_limit, static_cast<float>(risk.tip_safety_factor * vehicle.track_width_m *
                                                     kGravity / (2.0 * vehicle.cog_height_m)));
       in.heading_limit_rad = static_cast<float>(risk.max_heading_dev_deg * kDegToRad);
+      in.heading_rules = 1;
       if (risk.slope_max_side_diff_mps > 0.0) {
         in.slope_side_diff_mps = static_cast<float>(risk.slope_max_side_diff_mps);
       }
@@ -233,30 +259,15 @@ struct Planner::Impl {
     float c = 0.0f;
     Recorder rec{rec_x.data(), rec_y.data(), rec_yaw.data(), rec_vl.data(), rec_vr.data()};
     const Recorder* r = kRecord ? &rec : nullptr;
-    const bool ramp = params.cost == CostKind::kRamp;
-    if (plan_detail::crest_rules(in)) {
-      (ramp ? rollout_block<CostKind::kRamp, 1, false, false, true>
-            : rollout_block<CostKind::kMinTime, 1, false, false, true>)(in, 0, &c, nullptr, nullptr,
-                                                                        &out, r);
-    } else {
-      (ramp ? rollout_block<CostKind::kRamp, 1, false, false>
-            : rollout_block<CostKind::kMinTime, 1, false, false>)(in, 0, &c, nullptr, nullptr, &out,
-                                                                  r);
-    }
+    const Block one = pick_block<1, false, false>(params.cost, plan_detail::kernel_rules(in));
+    one(in, 0, &c, nullptr, nullptr, &out, r);
     return out;
   }
 
   void rollouts(const KernelInput& in) noexcept {
     const int blocks = samples / kLanes;
-    const bool ramp = params.cost == CostKind::kRamp;
-    // One kernel for the whole batch, picked once (the cost and the crest rules).
-    using Block = void (*)(const KernelInput&, int, float*, float*, float*, RolloutCost*,
-                           const Recorder*) noexcept;
-    const bool crest = plan_detail::crest_rules(in);
-    const Block block = ramp ? (crest ? rollout_block<CostKind::kRamp, kLanes, true, true, true>
-                                      : rollout_block<CostKind::kRamp, kLanes, true, true>)
-                             : (crest ? rollout_block<CostKind::kMinTime, kLanes, true, true, true>
-                                      : rollout_block<CostKind::kMinTime, kLanes, true, true>);
+    // One kernel for the whole batch, picked once (the cost and the optional rules).
+    const Block block = pick_block<kLanes, true, true>(params.cost, plan_detail::kernel_rules(in));
     arena.execute([&] {
       tbb::parallel_for(
           tbb::blocked_range<int>(0, blocks, 1),
@@ -433,7 +444,7 @@ struct Planner::Impl {
   // Bad input: no map or state to simulate in. Ramp the wheels down from the
   // current speeds where they are finite, and stay where we are.
   void blind_stop(const VehicleState& st) noexcept {
-    const float dv = static_cast<float>(vehicle.max_wheel_accel_mps2) * dt_s;
+    const float dv = static_cast<float>(vehicle.brake_decel_mps2()) * dt_s;
     float vl = std::isfinite(st.v_left_mps) ? static_cast<float>(st.v_left_mps) : 0.0f;
     float vr = std::isfinite(st.v_right_mps) ? static_cast<float>(st.v_right_mps) : 0.0f;
     const double x = std::isfinite(st.x_m) ? st.x_m : 0.0;

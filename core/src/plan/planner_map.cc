@@ -26,11 +26,11 @@ std::uint32_t unknown_code(UnknownSpace mode) noexcept {
   return static_cast<std::uint32_t>(CellKind::kUnknown);
 }
 
-// Ascent yaw folded into [0, pi) and quantised to 16 bits.
+// Ascent yaw folded into [0, 2 pi) and quantised to 16 bits.
 std::uint32_t yaw_code(float ascent_yaw_rad) noexcept {
-  double a = std::fmod(static_cast<double>(ascent_yaw_rad), kPi);
-  if (a < 0.0) a += kPi;
-  const auto q = static_cast<std::uint32_t>(std::lround(a / kPi * 65536.0)) & 0xFFFFu;
+  double a = std::fmod(static_cast<double>(ascent_yaw_rad), 2.0 * kPi);
+  if (a < 0.0) a += 2.0 * kPi;
+  const auto q = static_cast<std::uint32_t>(std::lround(a / (2.0 * kPi) * 65536.0)) & 0xFFFFu;
   return q << kCellYawShift;
 }
 
@@ -135,8 +135,11 @@ void PlannerMap::pack_row(const TerrainMap& map, const PlannerParams& planner,
     }
     // NaN slope = no ground support: the slope constraints have nothing to test.
     const float slope = has_slope ? map.slope_rad[i] : NAN;
-    if (risk_on && code != static_cast<std::uint32_t>(CellKind::kBlocked) && std::isfinite(slope)) {
-      if (slope > max_slope) {
+    // The slope bit and the ascent go in for every pipeline (braking down a
+    // slope is the platform's limit); the heading rule reads them only with
+    // the risk constraints (KernelInput::heading_rules).
+    if (code != static_cast<std::uint32_t>(CellKind::kBlocked) && std::isfinite(slope)) {
+      if (risk_on && slope > max_slope) {
         code = static_cast<std::uint32_t>(CellKind::kTooSteep);
       } else if (slope >= turn_slope && has_yaw && std::isfinite(map.ascent_yaw_rad[i])) {
         code |= kCellHeadingBit | yaw_code(map.ascent_yaw_rad[i]);

@@ -50,10 +50,17 @@ struct KernelInput {
   int samples = 0;  // K: stride of the stored controls
   float dt_s = 0.05f;
   float max_wheel_mps = 5.0f;
-  float max_dv_mps = 0.2f;       // wheel acceleration limit * dt
-  float inv_two_decel = 0.125f;  // 1 / (2 * wheel acceleration limit)
-  float stop_reaction_s = 0.0f;  // braking starts this long after the probed state
-  float inv_track_m = 1.0f;      // 1 / B_eff
+  float max_dv_mps = 0.2f;  // wheel acceleration limit * dt
+  // Braking: |v| falls by at most this a step, and stops in v^2 * inv_two_decel.
+  // Driving down a heading cell (a slope of xi_min or more) the drives also
+  // hold the body against gravity: there the downhill limit applies
+  // (docs/planner.md "Braking").
+  float max_brake_dv_mps = 0.2f;          // wheel deceleration limit * dt
+  float inv_two_decel = 0.125f;           // 1 / (2 * wheel deceleration limit)
+  float downhill_brake_dv_mps = 0.2f;     // downhill deceleration limit * dt
+  float inv_two_decel_downhill = 0.125f;  // 1 / (2 * downhill deceleration limit)
+  float stop_reaction_s = 0.0f;           // braking starts this long after the probed state
+  float inv_track_m = 1.0f;               // 1 / B_eff
   float noise_std_mps = 0.0f;
   int noise_knot_steps = 1;  // noise drawn every this many steps, linear in between
   const std::uint32_t* cells = nullptr;
@@ -95,6 +102,7 @@ struct KernelInput {
   TimePrice stretch_price, ttr_price;
   float tip_limit = INFINITY;  // |v omega| bound (grip, tip): +inf when neither applies
   float heading_limit_rad = 0.0f;
+  std::int32_t heading_rules = 0;        // the heading rules on slope cells (risk constraints)
   float slope_side_diff_mps = INFINITY;  // |v_r - v_l| bound where xi >= xi_min (+inf: off)
   float yaw0 = 0.0f, cos0 = 1.0f, sin0 = 0.0f;
   float v_left0 = 0.0f, v_right0 = 0.0f;
@@ -142,15 +150,27 @@ inline float unknown_speed_cost(const KernelInput& in, float v) noexcept {
   return a * (in.speed_linear + in.speed_quadratic * a);
 }
 
-// theta = min(|yaw - a|, |yaw - pi - a|) folded: the distance of the heading to
-// the nearest multiple of pi from the cell's ascent yaw a; 0 on a cell where the
-// heading constraint does not apply.
-inline float heading_dev(float yaw, std::uint32_t cell) noexcept {
+// The heading yaw against a heading cell's ascent yaw a: theta = min(|yaw - a|,
+// |yaw - pi - a|) folded, the distance of the heading to the nearest multiple
+// of pi from a (0 on a cell where the heading constraint does not apply); and
+// whether a robot moving forward (v >= 0) or backward drives down that slope,
+// its direction of travel nearer the descent than the ascent (false off
+// heading cells). One floor serves both: the multiple of pi is odd when the
+// heading is nearer the descent.
+struct HeadingOnSlope {
+  float dev;
+  bool descending;
+};
+inline HeadingOnSlope heading_on_slope(float yaw, float v, std::uint32_t cell) noexcept {
   const float ascent =
       static_cast<float>(static_cast<std::int32_t>(cell >> kCellYawShift)) * kCellYawUnitRad;
   float dev = yaw - ascent;
-  dev -= kPif * floorf(dev * (1.0f / kPif) + 0.5f);
-  return (cell & kCellHeadingBit) != 0u ? fabsf(dev) : 0.0f;
+  const float k = floorf(dev * (1.0f / kPif) + 0.5f);
+  dev -= kPif * k;
+  const bool slope = (cell & kCellHeadingBit) != 0u;
+  const bool facing_down = (static_cast<std::int32_t>(k) & 1) != 0;
+  // & and ==, not && and ?:, keep the lane loop free of branches.
+  return {slope ? fabsf(dev) : 0.0f, static_cast<bool>(slope & (facing_down == (v >= 0.0f)))};
 }
 
 // Packed cell under a relative position (clamped into the padded grid).
@@ -165,8 +185,8 @@ inline std::uint32_t cell_at(const KernelInput& in, float x, float y) noexcept {
 // (c, s), v t_reaction + v^2 / 2a at the wheel acceleration limit, probed at
 // four points, meets a blocked or too steep cell.
 inline std::uint32_t stop_violation(const KernelInput& in, float x, float y, float c, float s,
-                                    float v) noexcept {
-  const float quarter = (v * fabsf(v) * in.inv_two_decel + v * in.stop_reaction_s) * 0.25f;
+                                    float v, float inv_two_decel) noexcept {
+  const float quarter = (v * fabsf(v) * inv_two_decel + v * in.stop_reaction_s) * 0.25f;
   std::uint32_t viol = 0u;
   for (int q = 1; q <= 4; ++q) {
     const float d = quarter * static_cast<float>(q);
@@ -183,8 +203,8 @@ inline std::uint32_t stop_violation(const KernelInput& in, float x, float y, flo
 // shorter than unknown_stop_m is never judged: slow enough, the robot may
 // drive into the shadow.
 inline std::uint32_t unknown_stop_violation(const KernelInput& in, float x, float y, float c,
-                                            float s, float v) noexcept {
-  const float d = v * fabsf(v) * in.inv_two_decel + v * in.stop_reaction_s;
+                                            float s, float v, float inv_two_decel) noexcept {
+  const float d = v * fabsf(v) * inv_two_decel + v * in.stop_reaction_s;
   const float back = d - (d < 0.0f ? -in.unknown_stop_m : in.unknown_stop_m);
   const bool far = fabsf(d) > in.unknown_stop_m;
   const std::uint32_t end = cell_at(in, x + d * c, y + d * s);
@@ -201,9 +221,9 @@ inline std::uint32_t unknown_stop_violation(const KernelInput& in, float x, floa
 
 // The corner circles' squared distances (cells^2) to the nearest blocked cell
 // for the robot at (x, y) heading (c, s): the front pair's minimum, and with
-// all_four the minimum over all four.
+// all_four the rear pair's and the minimum over all four.
 struct CornerD2 {
-  float front, all;
+  float front, rear, all;
 };
 [[gnu::always_inline]] inline CornerD2 corner_d2(const KernelInput& in, float x, float y, float c,
                                                  float s, bool all_four) noexcept {
@@ -211,12 +231,13 @@ struct CornerD2 {
   const float lx = -in.corner_y_m * s, ly = in.corner_y_m * c;  // left
   const float front = fminf(blocked_d2_at(in, x + fx + lx, y + fy + ly),
                             blocked_d2_at(in, x + fx - lx, y + fy - ly));
-  float all = front;
+  float rear = front, all = front;
   if (all_four) {
-    all = fminf(all, fminf(blocked_d2_at(in, x - fx + lx, y - fy + ly),
-                           blocked_d2_at(in, x - fx - lx, y - fy - ly)));
+    rear = fminf(blocked_d2_at(in, x - fx + lx, y - fy + ly),
+                 blocked_d2_at(in, x - fx - lx, y - fy - ly));
+    all = fminf(front, rear);
   }
-  return {front, all};
+  return {front, rear, all};
 }
 
 // A corner circle reaching a blocked cell (d2 <= corner_d2_max) breaks the
@@ -230,20 +251,27 @@ struct CornerD2 {
 }
 
 // kViolationNoStop when braking from (x, y) at speed v along (c, s), probed at
-// the four points of stop_violation, brings a front corner within the margin
-// and closer than it is now (front_now).
+// the four points of stop_violation, brings a leading corner within the margin
+// and closer than it is now (lead_now: the front pair's distance driving
+// forward, the rear pair's backing). Backing, the braking path runs behind the
+// robot and the rear wheels lead: seen from the reversed heading they are its
+// front pair, so the probes take (-c, -s) and |v|.
 [[gnu::always_inline]] inline std::uint32_t stop_corner_violation(const KernelInput& in, float x,
                                                                   float y, float c, float s,
-                                                                  float v,
-                                                                  float front_now) noexcept {
-  const float quarter = (v * fabsf(v) * in.inv_two_decel + v * in.stop_reaction_s) * 0.25f;
+                                                                  float v, float lead_now,
+                                                                  float inv_two_decel) noexcept {
+  const float sign = v < 0.0f ? -1.0f : 1.0f;
+  c *= sign;
+  s *= sign;
+  v = fabsf(v);
+  const float quarter = (v * v * inv_two_decel + v * in.stop_reaction_s) * 0.25f;
   // The four probes written out: a loop here kept clang from vectorising the lanes.
   const float d1 = quarter, d2 = 2.0f * quarter, d3 = 3.0f * quarter, d4 = 4.0f * quarter;
   const float m = fminf(fminf(corner_d2(in, x + d1 * c, y + d1 * s, c, s, false).front,
                               corner_d2(in, x + d2 * c, y + d2 * s, c, s, false).front),
                         fminf(corner_d2(in, x + d3 * c, y + d3 * s, c, s, false).front,
                               corner_d2(in, x + d4 * c, y + d4 * s, c, s, false).front));
-  return corner_closing(in, m, front_now) ? kViolationNoStop : 0u;
+  return corner_closing(in, m, lead_now) ? kViolationNoStop : 0u;
 }
 
 // States between two braking-path probes along a rollout (0.2 s at 20 Hz).
@@ -306,9 +334,29 @@ inline void draw_knot(const KernelInput& in, int k0, int j, const float* sigma,
   }
 }
 
-// Whether rollout_block needs its kCrest arithmetic for this input.
-inline bool crest_rules(const KernelInput& in) noexcept {
-  return in.straight_lanes_of_64 > 0 || in.ground_reach2 >= 0.0f;
+// The wheel speed one step after v towards target: |v| falls by at most the
+// braking step, rises (or crosses zero) by at most the acceleration step. With
+// equal limits this is clamp(target, v - dv, v + dv).
+inline float wheel_step(const KernelInput& in, float v, float target, float brake_dv) noexcept {
+  const float lo =
+      v > 0.0f ? fmaxf(v - brake_dv, fminf(0.0f, v - in.max_dv_mps)) : v - in.max_dv_mps;
+  const float hi =
+      v < 0.0f ? fminf(v + brake_dv, fmaxf(0.0f, v + in.max_dv_mps)) : v + in.max_dv_mps;
+  return clampf(target, lo, hi);
+}
+
+// The optional rules rollout_block compiles in (kRules), picked once per
+// batch from the input: without them their per-step arithmetic is compiled
+// out. kRuleCrest: the straight share or the ground under the robot (about
+// 10% of a step); kRuleBraking: braking limits other than the acceleration
+// limit (about 20%).
+inline constexpr unsigned kRuleCrest = 1u, kRuleBraking = 2u;
+inline unsigned kernel_rules(const KernelInput& in) noexcept {
+  const bool crest = in.straight_lanes_of_64 > 0 || in.ground_reach2 >= 0.0f;
+  const bool braking = in.max_brake_dv_mps != in.max_dv_mps ||
+                       in.downhill_brake_dv_mps != in.max_brake_dv_mps ||
+                       in.inv_two_decel_downhill != in.inv_two_decel;
+  return (crest ? kRuleCrest : 0u) | (braking ? kRuleBraking : 0u);
 }
 
 // Runs lanes k0 .. k0 + L - 1. kNoise: add noise (lane k = 0 is the mean
@@ -317,16 +365,18 @@ inline bool crest_rules(const KernelInput& in) noexcept {
 // perturbations explore speeds the acceleration limit would flatten out of
 // white noise, and cost a generator call per knot instead of per step.
 // kStore: write the applied wheel speeds to store_*[t * samples + k].
-// kCrest: the straight share or the ground under the robot is on (crest_rules());
-// without them their per-step arithmetic is compiled out (about 10% of a step).
-template <CostKind kCost, int L, bool kNoise, bool kStore, bool kCrest = false>
+// kRules: the optional rules compiled in (kernel_rules()).
+template <CostKind kCost, int L, bool kNoise, bool kStore, unsigned kRules = 0u>
 void rollout_block(const KernelInput& in, int k0, float* __restrict cost_out,
                    float* __restrict store_left, float* __restrict store_right, RolloutCost* detail,
                    const Recorder* rec) noexcept {
   float x[L], y[L], c[L], s[L], yaw[L], vl[L], vr[L], sigma[L], mean_scale[L], straight[L];
-  float dev_before[L];     // |heading deviation| of the state before, 0 off heading cells
-  float corner_before[L];  // the state before's corner distance (all four), cells^2
-  float corner_front[L];   // this state's front corners' distance, for the braking path
+  float dev_before[L];           // |heading deviation| of the state before, 0 off heading cells
+  std::int32_t turning_back[L];  // 1 from a state outside the heading band while closing on it
+  float corner_before[L];        // the state before's corner distance (all four), cells^2
+  float corner_lead[L];          // this state's leading corners' distance, for the braking path
+  float brake_dv[L];             // this state's braking step: on a slope, the acceleration step
+  float inv_two_decel[L];        // ... and its braking distance's 1 / 2a
   [[maybe_unused]] float knot_l0[L], knot_l1[L], knot_r0[L], knot_r1[L];
   CostLanes<L> cl;
   const std::uint32_t start_raw = cell_at(in, 0.0f, 0.0f);
@@ -337,12 +387,15 @@ void rollout_block(const KernelInput& in, int k0, float* __restrict cost_out,
           : start_raw;
   const std::int32_t start_unknown =
       (start_cell & kCellKindMask) == static_cast<std::uint32_t>(CellKind::kUnknown) ? 1 : 0;
-  const float start_dev = heading_dev(in.yaw0, start_cell);
+  const HeadingOnSlope start_slope =
+      heading_on_slope(in.yaw0, 0.5f * (in.v_left0 + in.v_right0), start_cell);
+  const float start_dev = start_slope.dev;
+  const bool start_down = start_slope.descending;
   const float start_d2 = in.goal_x * in.goal_x + in.goal_y * in.goal_y;
   const float start_speed = unknown_speed_cost(in, 0.5f * (in.v_left0 + in.v_right0));
   const float start_phi = phi_of(in, start_d2);
-  const CornerD2 start_corner =
-      in.corners != 0 ? corner_d2(in, 0.0f, 0.0f, in.cos0, in.sin0, true) : CornerD2{0.0f, 0.0f};
+  const CornerD2 start_corner = in.corners != 0 ? corner_d2(in, 0.0f, 0.0f, in.cos0, in.sin0, true)
+                                                : CornerD2{0.0f, 0.0f, 0.0f};
   for (int i = 0; i < L; ++i) {
     x[i] = 0.0f;
     y[i] = 0.0f;
@@ -350,8 +403,12 @@ void rollout_block(const KernelInput& in, int k0, float* __restrict cost_out,
     s[i] = in.sin0;
     yaw[i] = in.yaw0;
     dev_before[i] = start_dev;
+    turning_back[i] = start_dev > in.heading_limit_rad ? 1 : 0;
     corner_before[i] = start_corner.all;
-    corner_front[i] = start_corner.front;
+    brake_dv[i] = start_down ? in.downhill_brake_dv_mps : in.max_brake_dv_mps;
+    inv_two_decel[i] = start_down ? in.inv_two_decel_downhill : in.inv_two_decel;
+    corner_lead[i] =
+        0.5f * (in.v_left0 + in.v_right0) < 0.0f ? start_corner.rear : start_corner.front;
     vl[i] = in.v_left0;
     vr[i] = in.v_right0;
     const int k = k0 + i;
@@ -427,15 +484,20 @@ void rollout_block(const KernelInput& in, int k0, float* __restrict cost_out,
       float ur = mean_scale[i] * mean_r + noise_r;
       // A straight sample drives both wheels at their mean (its noise is the same
       // on both): straight even where the mean turns, as a slope wants it.
-      if constexpr (kCrest) {
+      if constexpr ((kRules & kRuleCrest) != 0u) {
         const float both = 0.5f * (ul + ur);
         ul += straight[i] * (both - ul);
         ur += straight[i] * (both - ur);
       }
-      ul = clampf(clampf(ul, vl[i] - in.max_dv_mps, vl[i] + in.max_dv_mps), -in.max_wheel_mps,
-                  in.max_wheel_mps);
-      ur = clampf(clampf(ur, vr[i] - in.max_dv_mps, vr[i] + in.max_dv_mps), -in.max_wheel_mps,
-                  in.max_wheel_mps);
+      if constexpr ((kRules & kRuleBraking) != 0u) {
+        ul = wheel_step(in, vl[i], ul, brake_dv[i]);
+        ur = wheel_step(in, vr[i], ur, brake_dv[i]);
+      } else {
+        ul = clampf(ul, vl[i] - in.max_dv_mps, vl[i] + in.max_dv_mps);
+        ur = clampf(ur, vr[i] - in.max_dv_mps, vr[i] + in.max_dv_mps);
+      }
+      ul = clampf(ul, -in.max_wheel_mps, in.max_wheel_mps);
+      ur = clampf(ur, -in.max_wheel_mps, in.max_wheel_mps);
       if constexpr (kStore) {
         out_l[i] = ul;
         out_r[i] = ur;
@@ -467,7 +529,7 @@ void rollout_block(const KernelInput& in, int k0, float* __restrict cost_out,
       const std::uint32_t raw = cell_at(in, x[i], y[i]);
       const std::uint32_t kind = raw & kCellKindMask;
       std::uint32_t cell = raw;
-      if constexpr (kCrest) {
+      if constexpr ((kRules & kRuleCrest) != 0u) {
         // Unknown ground near the robot: the slope it stands on (ground_heading).
         const bool near_ground = kind == static_cast<std::uint32_t>(CellKind::kUnknown) &&
                                  x[i] * x[i] + y[i] * y[i] <= in.ground_reach2;
@@ -482,13 +544,24 @@ void rollout_block(const KernelInput& in, int k0, float* __restrict cost_out,
       // smaller than the state before's) is not: when the ground has yawed the
       // robot out of the band, every rollout would otherwise break the
       // constraint at state 1 and the robot would stand on the slope for good.
+      // Nor is a state that goes on closing on the ascent once back inside:
+      // otherwise the turn back had to end with the sides together on the very
+      // step it re-entered the band, which almost no sample does, and a robot
+      // standing outside the band stood there for good (docs/planner.md).
       const bool on_heading_cell = (cell & kCellHeadingBit) != 0u;
-      const float dev = heading_dev(yaw[i], cell);
+      const HeadingOnSlope on_slope = heading_on_slope(yaw[i], v, cell);
+      if constexpr ((kRules & kRuleBraking) != 0u) {
+        brake_dv[i] = on_slope.descending ? in.downhill_brake_dv_mps : in.max_brake_dv_mps;
+        inv_two_decel[i] = on_slope.descending ? in.inv_two_decel_downhill : in.inv_two_decel;
+      }
+      const float dev = on_slope.dev;
       const bool outside = dev > in.heading_limit_rad;
-      const bool recovering = outside && dev < dev_before[i];
+      const std::int32_t closing = dev < dev_before[i] ? 1 : 0;
+      turning_back[i] = (outside ? 1 : turning_back[i]) & closing;
+      const bool recovering = turning_back[i] != 0;
       dev_before[i] = dev;
       const bool turning = (outside || fabsf(ur - ul) > in.slope_side_diff_mps) && !recovering;
-      viol |= (on_heading_cell && turning) ? kViolationHeading : 0u;
+      viol |= (on_heading_cell && turning && in.heading_rules != 0) ? kViolationHeading : 0u;
       cl.violations[i] |= viol;
 
       const float dx = in.goal_x - x[i];
@@ -511,7 +584,7 @@ void rollout_block(const KernelInput& in, int k0, float* __restrict cost_out,
         const CornerD2 d = corner_d2(in, x[i], y[i], c[i], s[i], true);
         cl.violations[i] |= corner_closing(in, d.all, corner_before[i]) ? kViolationBlocked : 0u;
         corner_before[i] = d.all;
-        corner_front[i] = d.front;
+        corner_lead[i] = vl[i] + vr[i] < 0.0f ? d.rear : d.front;
       }
     }
     // Every few states the robot must still be able to brake to a stop short
@@ -521,20 +594,21 @@ void rollout_block(const KernelInput& in, int k0, float* __restrict cost_out,
     if (t % kStopProbeSteps == kStopProbeSteps - 1) {
       RAMP_LANE_LOOP
       for (int i = 0; i < L; ++i) {
-        cl.violations[i] |= stop_violation(in, x[i], y[i], c[i], s[i], 0.5f * (vl[i] + vr[i]));
+        cl.violations[i] |=
+            stop_violation(in, x[i], y[i], c[i], s[i], 0.5f * (vl[i] + vr[i]), inv_two_decel[i]);
       }
       if (in.corners != 0) {
         RAMP_LANE_LOOP
         for (int i = 0; i < L; ++i) {
-          cl.violations[i] |= stop_corner_violation(in, x[i], y[i], c[i], s[i],
-                                                    0.5f * (vl[i] + vr[i]), corner_front[i]);
+          cl.violations[i] |= stop_corner_violation(
+              in, x[i], y[i], c[i], s[i], 0.5f * (vl[i] + vr[i]), corner_lead[i], inv_two_decel[i]);
         }
       }
       if (in.unknown_stop_m > 0.0f) {
         RAMP_LANE_LOOP
         for (int i = 0; i < L; ++i) {
-          cl.violations[i] |=
-              unknown_stop_violation(in, x[i], y[i], c[i], s[i], 0.5f * (vl[i] + vr[i]));
+          cl.violations[i] |= unknown_stop_violation(in, x[i], y[i], c[i], s[i],
+                                                     0.5f * (vl[i] + vr[i]), inv_two_decel[i]);
         }
       }
     }
@@ -555,20 +629,21 @@ void rollout_block(const KernelInput& in, int k0, float* __restrict cost_out,
   // the rollout infeasible, so no plan ends at speed in front of a wall.
   RAMP_LANE_LOOP
   for (int i = 0; i < L; ++i) {
-    cl.violations[i] |= stop_violation(in, x[i], y[i], c[i], s[i], 0.5f * (vl[i] + vr[i]));
+    cl.violations[i] |=
+        stop_violation(in, x[i], y[i], c[i], s[i], 0.5f * (vl[i] + vr[i]), inv_two_decel[i]);
   }
   if (in.corners != 0) {
     RAMP_LANE_LOOP
     for (int i = 0; i < L; ++i) {
       cl.violations[i] |= stop_corner_violation(in, x[i], y[i], c[i], s[i], 0.5f * (vl[i] + vr[i]),
-                                                corner_front[i]);
+                                                corner_lead[i], inv_two_decel[i]);
     }
   }
   if (in.unknown_stop_m > 0.0f) {
     RAMP_LANE_LOOP
     for (int i = 0; i < L; ++i) {
-      cl.violations[i] |=
-          unknown_stop_violation(in, x[i], y[i], c[i], s[i], 0.5f * (vl[i] + vr[i]));
+      cl.violations[i] |= unknown_stop_violation(in, x[i], y[i], c[i], s[i], 0.5f * (vl[i] + vr[i]),
+                                                 inv_two_decel[i]);
     }
   }
 

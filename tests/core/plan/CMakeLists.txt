@@ -38,3 +38,6 @@ ramp_add_test(NAME test_plan_footprint_corners SOURCES test_footprint_corners.cc
               LABELS "cross")
 ramp_add_test(NAME test_plan_crest_rules SOURCES test_crest_rules.cc LIBS ramp_core_plan
               LABELS "cross")
+# The braking limits: level ground, the stop constraint, down a slope.
+ramp_add_test(NAME test_plan_braking SOURCES test_braking.cc LIBS ramp_core_plan
+              LABELS "cross")

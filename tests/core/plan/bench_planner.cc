@@ -33,7 +33,12 @@ void BM_PlannerIteration(benchmark::State& state) {
     p.footprint_corner_y_m = 0.55;
     p.footprint_corner_radius_m = 0.4;
   }
-  Planner planner(p, VehicleParams{}, RiskParams{});
+  VehicleParams vehicle;
+  if (state.range(3) != 0) {  // config/sim.yaml's braking limits (docs/planner.md "Braking")
+    vehicle.max_wheel_decel_mps2 = 5.0;
+    vehicle.max_downhill_decel_mps2 = 1.0;
+  }
+  Planner planner(p, vehicle, RiskParams{});
   const TerrainMap map = bench_map();
   const VehicleState start{50.0, 50.0, 0.2, 3.0, 3.0};
   const GoalPoint goal{90.0, 60.0};
@@ -46,23 +51,30 @@ void BM_PlannerIteration(benchmark::State& state) {
       benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_PlannerIteration)
-    ->ArgNames({"K", "threads", "corners"})
-    ->ArgsProduct({{1024, 4096, 8192, 16384}, {1, 2}, {0}})
+    ->ArgNames({"K", "threads", "corners", "braking"})
+    ->ArgsProduct({{1024, 4096, 8192, 16384}, {1, 2}, {0}, {0}})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 // The corner circles' price: K = 8192, alternating with and without.
 BENCHMARK(BM_PlannerIteration)
     ->Name("BM_PlannerIterationCorners")
-    ->ArgNames({"K", "threads", "corners"})
-    ->ArgsProduct({{8192}, {1, 2}, {0, 1}})
+    ->ArgNames({"K", "threads", "corners", "braking"})
+    ->ArgsProduct({{8192}, {1, 2}, {0, 1}, {0}})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+// The braking limits' price: K = 8192, alternating with and without.
+BENCHMARK(BM_PlannerIteration)
+    ->Name("BM_PlannerIterationBraking")
+    ->ArgNames({"K", "threads", "corners", "braking"})
+    ->ArgsProduct({{8192}, {1, 2}, {0}, {0, 1}})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 // The same with the CPU time of the whole process (all planner threads): on a
 // box shared with other jobs, wall time includes preemption, this does not.
 BENCHMARK(BM_PlannerIteration)
     ->Name("BM_PlannerIterationProcessCpu")
-    ->ArgNames({"K", "threads", "corners"})
-    ->ArgsProduct({{8192}, {1, 2}, {0}})
+    ->ArgNames({"K", "threads", "corners", "braking"})
+    ->ArgsProduct({{8192}, {1, 2}, {0}, {0}})
     ->Unit(benchmark::kMillisecond)
     ->MeasureProcessCPUTime()
     ->UseRealTime();
@@ -74,7 +86,12 @@ void BM_PlannerColdStart(benchmark::State& state) {
   p.samples = 8192;
   p.threads = 1;
   p.iterations = 1;
-  Planner planner(p, VehicleParams{}, RiskParams{});
+  VehicleParams vehicle;
+  if (state.range(3) != 0) {  // config/sim.yaml's braking limits (docs/planner.md "Braking")
+    vehicle.max_wheel_decel_mps2 = 5.0;
+    vehicle.max_downhill_decel_mps2 = 1.0;
+  }
+  Planner planner(p, vehicle, RiskParams{});
   const TerrainMap map = bench_map();
   const VehicleState start{50.0, 50.0, 0.2, 0.0, 0.0};
   const GoalPoint goal{90.0, 60.0};

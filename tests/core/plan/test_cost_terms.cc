@@ -520,6 +520,32 @@ TEST(RiskConstraints, OutOfTheHeadingBandTurningBackIsAllowed) {
   EXPECT_TRUE(turn_back(2.5, 1.5).feasible());
 }
 
+// The turn back may end inside the band: from 34 deg (lambda2 30), the sides
+// 1 m/s apart for 0.5 s bring the heading to about 16 deg, inside the band,
+// still closing on the ascent; then the wheels come together (3 steps) and the
+// robot drives straight. Before stop 23 the state that re-entered the band
+// with the sides 1 m/s apart (0.4 allowed) broke the rule, and a robot standing
+// outside the band found no feasible rollout. Turning on past the ascent (dev
+// growing again) with the sides apart still breaks it.
+TEST(RiskConstraints, TheTurnBackMayEndInsideTheBand) {
+  Corridor c = on_the_slope();
+  const GoalPoint goal{30.0, 20.0};
+  c.risk.slope_max_side_diff_mps = 0.4;
+  const double yaw0 = 34.0 * kDeg;
+  const auto turn_back = [&](int turn_steps) {
+    Planner planner(c.params, c.vehicle, c.risk);
+    std::vector<float> left(planner.steps(), 2.0f), right(planner.steps(), 2.0f);
+    for (int t = 0; t < turn_steps; ++t) {
+      left[static_cast<std::size_t>(t)] = 2.5f;
+      right[static_cast<std::size_t>(t)] = 1.5f;
+    }
+    return planner.evaluate(c.map, VehicleState{0.0, 20.0, yaw0, 2.0, 2.0}, goal, left.data(),
+                            right.data());
+  };
+  EXPECT_TRUE(turn_back(10).feasible());
+  EXPECT_EQ(turn_back(40).violations, kViolationHeading);  // on through the ascent and out
+}
+
 TEST(RiskConstraints, TipOver) {
   Corridor c;
   c.map = test::flat_map(400, 400, 0.1, CellState::kFree);

@@ -111,6 +111,26 @@ TEST(FootprintCorners, TheFrontCornersMustStopShortOfAWall) {
   EXPECT_TRUE((r.violations & kViolationNoStop) != 0u);
 }
 
+// Backing, the braking path runs behind the robot and its rear wheels lead.
+// -1 m/s for 2 s from x = 20.05 ends at 18.05; braking takes 0.5 s of
+// reaction and 1 / (2 * 4) m, 0.625 m in all. The rear corner circles' centres
+// (0.5 m behind) end the states at 17.55, 9 cells from a wall whose cells
+// centre on 16.65, and the braking path at 16.925, within the 0.3 m circle:
+// only the rear pair's braking path meets it (the front pair's ends at 17.925).
+TEST(FootprintCorners, TheRearCornersMustStopShortOfAWallWhenBacking) {
+  Field f;
+  f.params.footprint_radius_m = 0.0;
+  f.params.stop_reaction_s = 0.5;
+  for (int r = 0; r < f.map.height; ++r) f.map.state[f.map.index(166, r)] = CellState::kOccupied;
+  f.corners(0.5, 0.32, 0.3);
+  const RolloutCost back = f.run(-1.0, -1.0);
+  EXPECT_EQ(back.violations & kViolationBlocked, 0u);
+  EXPECT_NE(back.violations & kViolationNoStop, 0u);
+  // Driving away from it is fine, and so is backing slowly enough to stop.
+  EXPECT_TRUE(f.run(1.0, 1.0).feasible());
+  EXPECT_TRUE(f.run(-0.4, -0.4).feasible());
+}
+
 // A robot that has stopped with a wheel within the margin of a rock (the rock
 // cell 0.2 m ahead of its front-left corner circle's centre) may back away or
 // stand, but not drive closer: otherwise every rollout would be blocked from

@@ -5,15 +5,16 @@
 // Record layout (everything a rollout step needs in one gather):
 //   bits 0-1   CellKind, already resolved for the unknown-space mode and the
 //              slope limit lambda1
-//   bit 2      heading constrained: xi_min <= slope <= lambda1 and the ascent
-//              direction is known
+//   bit 2      on a slope: xi_min <= slope (<= lambda1 with the risk constraints,
+//              which then constrain the heading there) and the ascent direction
+//              is known
 //   bits 3-14  with corner circles on (PlannerParams::footprint_corner_radius_m):
 //              squared distance, in cells^2, from the cell's centre to the nearest
 //              blocked cell's centre, capped just past the corner radius
 //   bit 15     hidden: unknown and in the sensor's shadow (TerrainMap::hidden),
 //              where unknown space is costed
-//   bits 16-31 ascent yaw modulo pi, in units of pi / 65536 (the heading
-//              constraint does not tell ascent from descent)
+//   bits 16-31 ascent yaw modulo 2 pi, in units of 2 pi / 65536 (the heading
+//              constraint folds it by pi, the braking limit tells descent)
 #pragma once
 
 #include <cstdint>
@@ -38,7 +39,7 @@ inline constexpr int kCellDistShift = 3;
 inline constexpr std::uint32_t kCellDistMax = 0xFFFu;  // 12 bits
 inline constexpr std::uint32_t kCellHiddenBit = 0x8000u;
 inline constexpr int kCellYawShift = 16;
-inline constexpr float kCellYawUnitRad = std::numbers::pi_v<float> / 65536.0f;
+inline constexpr float kCellYawUnitRad = 2.0f * std::numbers::pi_v<float> / 65536.0f;
 
 class PlannerMap {
  public:

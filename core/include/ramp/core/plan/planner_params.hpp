@@ -66,6 +66,13 @@ struct VehicleParams {
   double cog_height_m = 0.5;       // h in the tip constraint
   double max_wheel_speed_mps = 5.0;
   double max_wheel_accel_mps2 = 4.0;
+  // Braking, |v| falling, may be quicker than speeding up: a drive's ramp
+  // limits how hard it pushes, its brakes how hard it stops. 0: the same as
+  // max_wheel_accel_mps2.
+  double max_wheel_decel_mps2 = 0.0;
+  // Braking while driving down a slope of risk.turn_slope_min_deg or more,
+  // where the drives also hold the body against gravity. 0: the braking limit.
+  double max_downhill_decel_mps2 = 0.0;
   // Grip: the largest lateral acceleration |v omega| the ground holds before
   // the body skids sideways, a limit of the platform on its terrain (every
   // pipeline, like the wheel limits; the tip constraint is RAMP's). 0: none.
@@ -84,8 +91,22 @@ struct VehicleParams {
     v.value("max_wheel_speed_mps", max_wheel_speed_mps, 0.1, 20.0, "m/s", "wheel speed limit");
     v.value("max_wheel_accel_mps2", max_wheel_accel_mps2, 0.1, 50.0, "m/s^2",
             "wheel acceleration limit");
+    v.value("max_wheel_decel_mps2", max_wheel_decel_mps2, 0.0, 50.0, "m/s^2",
+            "wheel deceleration limit (|v| falling: the rollouts, the stop constraint, the "
+            "stop when no plan is feasible); 0: max_wheel_accel_mps2");
+    v.value("max_downhill_decel_mps2", max_downhill_decel_mps2, 0.0, 50.0, "m/s^2",
+            "braking limit driving down a slope of risk.turn_slope_min_deg or more; 0: the "
+            "braking limit");
     v.value("max_lateral_accel_mps2", max_lateral_accel_mps2, 0.0, 50.0, "m/s^2",
             "largest |v omega| before the body skids (every pipeline); 0: none");
+  }
+  // The deceleration the wheels brake at.
+  [[nodiscard]] double brake_decel_mps2() const noexcept {
+    return max_wheel_decel_mps2 > 0.0 ? max_wheel_decel_mps2 : max_wheel_accel_mps2;
+  }
+  // ... and driving down a slope.
+  [[nodiscard]] double downhill_decel_mps2() const noexcept {
+    return max_downhill_decel_mps2 > 0.0 ? max_downhill_decel_mps2 : brake_decel_mps2();
   }
 };
 
