@@ -182,8 +182,9 @@ inline std::uint32_t cell_at(const KernelInput& in, float x, float y) noexcept {
 }
 
 // kViolationNoStop when the straight braking path from (x, y) at speed v along
-// (c, s), v t_reaction + v^2 / 2a at the wheel acceleration limit, probed at
-// four points, meets a blocked or too steep cell.
+// (c, s), v t_reaction + v^2 / 2b at the state's braking limit b
+// (inv_two_decel = 1 / 2b), probed at four points, meets a blocked or too
+// steep cell.
 inline std::uint32_t stop_violation(const KernelInput& in, float x, float y, float c, float s,
                                     float v, float inv_two_decel) noexcept {
   const float quarter = (v * fabsf(v) * inv_two_decel + v * in.stop_reaction_s) * 0.25f;
@@ -375,8 +376,8 @@ void rollout_block(const KernelInput& in, int k0, float* __restrict cost_out,
   std::int32_t turning_back[L];  // 1 from a state outside the heading band while closing on it
   float corner_before[L];        // the state before's corner distance (all four), cells^2
   float corner_lead[L];          // this state's leading corners' distance, for the braking path
-  float brake_dv[L];             // this state's braking step: on a slope, the acceleration step
-  float inv_two_decel[L];        // ... and its braking distance's 1 / 2a
+  float brake_dv[L];             // this state's braking step: down a slope, the downhill one
+  float inv_two_decel[L];        // ... and its braking distance's 1 / 2b
   [[maybe_unused]] float knot_l0[L], knot_l1[L], knot_r0[L], knot_r1[L];
   CostLanes<L> cl;
   const std::uint32_t start_raw = cell_at(in, 0.0f, 0.0f);
