@@ -47,8 +47,10 @@ def success_vs_speed(d, rows, order):
         rate = len(ok) / len(rs)
         lo, hi = wilson(len(ok), len(rs))
         speed = sum(ok) / len(ok) if ok else 0.0
-        ax.errorbar(speed, 100 * rate, yerr=[[100 * (rate - lo)], [100 * (hi - rate)]], fmt="o", capsize=3)
-        ax.annotate(p, (speed, 100 * rate), textcoords="offset points", xytext=(6, 4))
+        ax.errorbar(speed, 100 * rate, yerr=[[100 * (rate - lo)], [100 * (hi - rate)]], fmt="o", capsize=3,
+                    label=p)
+    # A legend, not labels at the points: pipelines close in speed and success overlapped.
+    ax.legend(loc="best", fontsize="small")
     ax.set_xlabel("average speed of successful trials [m/s]")
     ax.set_ylabel("success rate [%] (Wilson 95%)")
     ax.set_ylim(-5, 105)
