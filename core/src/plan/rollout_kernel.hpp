@@ -152,7 +152,7 @@ inline float unknown_speed_cost(const KernelInput& in, float v) noexcept {
 
 // The heading yaw against a heading cell's ascent yaw a: theta = min(|yaw - a|,
 // |yaw - pi - a|) folded, the distance of the heading to the nearest multiple
-// of pi from a (0 on a cell where the heading constraint does not apply); and
+// of pi from a (0 off slope cells; only the risk constraints read it); and
 // whether a robot moving forward (v >= 0) or backward drives down that slope,
 // its direction of travel nearer the descent than the ascent (false off
 // heading cells). One floor serves both: the multiple of pi is odd when the
@@ -354,9 +354,9 @@ inline float wheel_step(const KernelInput& in, float v, float target, float brak
 inline constexpr unsigned kRuleCrest = 1u, kRuleBraking = 2u;
 inline unsigned kernel_rules(const KernelInput& in) noexcept {
   const bool crest = in.straight_lanes_of_64 > 0 || in.ground_reach2 >= 0.0f;
-  const bool braking = in.max_brake_dv_mps != in.max_dv_mps ||
-                       in.downhill_brake_dv_mps != in.max_brake_dv_mps ||
-                       in.inv_two_decel_downhill != in.inv_two_decel;
+  // The braking distances follow from the same limits as the steps.
+  const bool braking =
+      in.max_brake_dv_mps != in.max_dv_mps || in.downhill_brake_dv_mps != in.max_brake_dv_mps;
   return (crest ? kRuleCrest : 0u) | (braking ? kRuleBraking : 0u);
 }
 
