@@ -26,9 +26,23 @@ enum class SimLidarModel { kVlp16, kVlp32c };
 inline constexpr core::ChoiceNames<SimLidarModel, 2> kSimLidarModelNames{
     {{"vlp16", SimLidarModel::kVlp16}, {"vlp32c", SimLidarModel::kVlp32c}}};
 
+// What the ground is (terrain.kind). Every kind but saddle adds its relief
+// to the profile hill below (hill_height_m 0: none), so a family can sample
+// any kind with or without a hill: app/sim/terrain_*.hpp say how each is made.
+enum class TerrainKind { kProfile, kSideSlope, kDitch, kSaddle, kRough, kScan };
+inline constexpr core::ChoiceNames<TerrainKind, 6> kTerrainKindNames{
+    {{"profile", TerrainKind::kProfile},
+     {"side_slope", TerrainKind::kSideSlope},
+     {"ditch", TerrainKind::kDitch},
+     {"saddle", TerrainKind::kSaddle},
+     {"rough", TerrainKind::kRough},
+     {"scan", TerrainKind::kScan}}};
+
 // Flat run-up, a straight slope, a plateau, flat ground beyond (x), or a
-// heightmap file (rows of heights in metres, row 0 at the lowest y).
+// heightmap file (rows of heights in metres, row 0 at the lowest y); the
+// kind's relief on top. The grid spans x from -10 m to terrain_end_x_m().
 struct TerrainParams {
+  TerrainKind kind = TerrainKind::kProfile;
   double runup_m = 15.0;
   double slope_deg = 30.0;
   double hill_height_m = 6.0;
@@ -39,9 +53,35 @@ struct TerrainParams {
   double edge_round_m = 1.0;   // the foot and the crest are rounded over this length
   std::string heightmap_file;  // non-empty: heights from this file instead
   double friction = 1.0;       // Coulomb, ground against wheels
+  // side_slope: the ground rises along +y (the route, along x, traverses it).
+  double cross_slope_deg = 15.0;
+  // ditch: a trench across the route, flat-bottomed, centred on ditch_x_m.
+  double ditch_x_m = 20.0;
+  double ditch_depth_m = 0.5;
+  double ditch_width_m = 1.5;  // the flat bottom
+  double ditch_wall_deg = 20.0;
+  // saddle: the hill a ridge (up, plateau_m, down) with a pass at the route.
+  double saddle_gap_m = 6.0;   // the pass's floor across y
+  double saddle_drop_m = 2.0;  // the pass below the hills either side
+  // rough: seeded value noise, |noise| <= rough_amplitude_m.
+  double rough_amplitude_m = 0.15;
+  double rough_wavelength_min_m = 2.0;
+  double rough_wavelength_max_m = 8.0;
+  int rough_octaves = 3;
+  // scan: a real labelled LiDAR frame's ground (KITTI layout).
+  std::string scan_file;
+  std::string scan_label_file;
+  std::string scan_ground_classes =
+      "1 3 10 23 31 33";  // RELLIS-3D dirt grass asphalt concrete puddle mud
+  double scan_x_m = 0.0;
+  double scan_max_range_m = 40.0;
+  double scan_smooth_m = 0.5;
 
   template <class V>
   void visit(V& v) {
+    v.choice("kind", kind, kTerrainKindNames,
+             "ground: the profile alone, or a side slope, ditch, saddle, rough ground or real "
+             "scan (added to the profile; saddle replaces it)");
     v.value("runup_m", runup_m, 0.0, 500.0, "m", "flat ground from the start to the foot");
     v.value("slope_deg", slope_deg, 0.0, 45.0, "deg", "hill slope");
     v.value("hill_height_m", hill_height_m, 0.0, 50.0, "m", "height of the plateau");
@@ -54,11 +94,44 @@ struct TerrainParams {
     v.text("heightmap_file", heightmap_file,
            "heights file (rows of metres, row 0 lowest y, x from 0); empty: the profile above");
     v.value("friction", friction, 0.05, 3.0, "", "wheel-ground Coulomb friction");
+    v.value("cross_slope_deg", cross_slope_deg, 0.0, 40.0, "deg",
+            "side_slope: ground rising along +y, 0 at y = 0 (the route along x is a traverse)");
+    v.value("ditch_x_m", ditch_x_m, 0.0, 1000.0, "m",
+            "ditch: world x of the ditch's centre line (the ditch runs along y)");
+    v.value("ditch_depth_m", ditch_depth_m, 0.0, 5.0, "m", "ditch: depth below the ground");
+    v.value("ditch_width_m", ditch_width_m, 0.0, 50.0, "m", "ditch: width of the flat bottom");
+    v.value("ditch_wall_deg", ditch_wall_deg, 1.0, 60.0, "deg",
+            "ditch: wall slope (rims and corners rounded over edge_round_m)");
+    v.value("saddle_gap_m", saddle_gap_m, 0.0, 200.0, "m",
+            "saddle: width (y) of the pass's floor, centred on the route");
+    v.value("saddle_drop_m", saddle_drop_m, 0.0, 50.0, "m",
+            "saddle: the pass lies this far below the hills of hill_height_m either side");
+    v.value("rough_amplitude_m", rough_amplitude_m, 0.0, 2.0, "m",
+            "rough: noise bound, |noise| <= this (seeded from the trial seed)");
+    v.value("rough_wavelength_min_m", rough_wavelength_min_m, 0.1, 200.0, "m",
+            "rough: shortest wavelength (at least 2 x resolution_m)");
+    v.value("rough_wavelength_max_m", rough_wavelength_max_m, 0.1, 200.0, "m",
+            "rough: longest wavelength");
+    v.value("rough_octaves", rough_octaves, 1, 8, "",
+            "rough: wavelengths, geometric from max to min, amplitude with wavelength");
+    v.text("scan_file", scan_file,
+           "scan: KITTI .bin (float32 x y z intensity), relative to the repository root");
+    v.text("scan_label_file", scan_label_file,
+           "scan: its .label (uint32 a point, label & 0xFFFF the class)");
+    v.text("scan_ground_classes", scan_ground_classes,
+           "scan: ground class ids, spaces or commas (default RELLIS-3D's ground)");
+    v.value("scan_x_m", scan_x_m, -500.0, 500.0, "m",
+            "scan: world x of the sensor (at y = 0, its x forward along world x)");
+    v.value("scan_max_range_m", scan_max_range_m, 1.0, 200.0, "m",
+            "scan: ground points beyond this horizontal range dropped (too sparse)");
+    v.value("scan_smooth_m", scan_smooth_m, 0.0, 5.0, "m",
+            "scan: box smoothing half width (two passes); 0: none");
   }
 };
 
-// Obstacles placed from the trial seed in a region measured from the crest
-// (the plateau's near edge), where the LiDAR on the slope cannot see them.
+// Obstacles placed from the trial seed in a region measured from the
+// terrain's feature x (feature_x_m(): the crest, the plateau's near edge,
+// for most kinds), where the LiDAR on the slope cannot see them.
 struct RockParams {
   int count = 10;
   ObstacleShape shape = ObstacleShape::kSphere;
@@ -78,8 +151,9 @@ struct RockParams {
     v.value("size_min_m", size_min_m, 0.05, 5.0, "m", "smallest radius / half side");
     v.value("size_max_m", size_max_m, 0.05, 5.0, "m", "largest radius / half side");
     v.value("height_m", height_m, 0.0, 10.0, "m", "cylinder/box height; 0: twice the size");
-    v.value("from_crest_m", from_crest_m, 0.0, 500.0, "m", "region start past the crest");
-    v.value("to_crest_m", to_crest_m, 0.0, 500.0, "m", "region end past the crest");
+    v.value("from_crest_m", from_crest_m, 0.0, 500.0, "m",
+            "region start past the crest (the terrain's feature x, see feature_x_m)");
+    v.value("to_crest_m", to_crest_m, 0.0, 500.0, "m", "region end past the crest (feature x)");
     v.value("half_width_m", half_width_m, 0.0, 250.0, "m", "region half width (|y|)");
     v.value("min_gap_m", min_gap_m, 0.0, 20.0, "m", "smallest gap between obstacles");
     v.value("goal_clearance_m", goal_clearance_m, 0.0, 50.0, "m",
@@ -247,9 +321,19 @@ Scenario load_scenario_file(const std::string& path);
 // "key: value  # unit, meaning" for every field.
 std::string describe_scenario(const Scenario& s);
 
-// Terrain landmarks along x (profile terrain).
+// Terrain landmarks along x (of the profile; a heightmap file has none).
 [[nodiscard]] double slope_length_m(const TerrainParams& t) noexcept;
 [[nodiscard]] double crest_x_m(const TerrainParams& t) noexcept;
 [[nodiscard]] double plateau_end_x_m(const TerrainParams& t) noexcept;
+// Where the flat ground beyond the hill starts (the structures stand past
+// it): the plateau's end, or a saddle's far foot.
+[[nodiscard]] double hill_end_x_m(const TerrainParams& t) noexcept;
+// The far end of a generated terrain: hill_end_x_m + beyond_m.
+[[nodiscard]] double terrain_end_x_m(const TerrainParams& t) noexcept;
+// The x the rocks' region is measured from (rocks.from_crest_m,
+// to_crest_m): the ditch's centre line for a ditch, else the crest (a
+// saddle's pass top; runup_m where there is no hill: the side slope's,
+// rough ground's and scan's hill, if any).
+[[nodiscard]] double feature_x_m(const TerrainParams& t) noexcept;
 
 }  // namespace ramp::sim

@@ -7,39 +7,54 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "app/sim/terrain_profile.hpp"
+#include "app/sim/terrain_rough.hpp"
+#include "app/sim/terrain_scan.hpp"
+#include "app/sim/terrain_shapes.hpp"
+
 namespace ramp::sim {
 namespace {
 
-constexpr double kMarginBehindStart_m = 10.0;
-
-// The hill profile along x, its kinks rounded by a box filter of length e
-// (a hill has no sharp foot or crest; a kink would high-centre the chassis).
-double profile_m(const TerrainParams& t, double x_m) {
-  const double grade = slope_length_m(t) > 0.0 ? t.hill_height_m / slope_length_m(t) : 0.0;
-  const auto linear = [&](double x) {
-    return std::clamp((x - t.runup_m) * grade, 0.0, t.hill_height_m);
-  };
-  if (t.edge_round_m <= 0.0) return linear(x_m);
-  constexpr int kSamples = 32;
-  double sum = 0.0;
-  for (int i = 0; i < kSamples; ++i) {
-    sum += linear(x_m + t.edge_round_m * ((i + 0.5) / kSamples - 0.5));
-  }
-  return sum / kSamples;
+std::string resolve(const std::string& base_dir, const std::string& file) {
+  return file.front() == '/' ? file : base_dir + "/" + file;
 }
 
-Heightfield profile_field(const TerrainParams& t) {
-  Heightfield h;
-  h.resolution_m = t.resolution_m;
-  h.x0_m = -kMarginBehindStart_m;
-  h.y0_m = -t.width_m / 2;
-  const double length = kMarginBehindStart_m + plateau_end_x_m(t) + t.beyond_m;
-  h.cols = static_cast<int>(std::ceil(length / t.resolution_m)) + 1;
-  h.rows = static_cast<int>(std::ceil(t.width_m / t.resolution_m)) + 1;
-  h.z_m.resize(static_cast<std::size_t>(h.cols) * static_cast<std::size_t>(h.rows));
+// The profile plus relief(x, y) on the terrain grid.
+template <class F>
+Heightfield profile_plus(const TerrainParams& t, const F& relief) {
+  Heightfield h = terrain_grid(t);
   for (int c = 0; c < h.cols; ++c) {
-    const auto z = static_cast<float>(profile_m(t, h.x0_m + c * t.resolution_m));
-    for (int r = 0; r < h.rows; ++r) h.z_m[static_cast<std::size_t>(r) * h.cols + c] = z;
+    const double x = h.x0_m + c * t.resolution_m, base = profile_m(t, x);
+    for (int r = 0; r < h.rows; ++r) {
+      const double y = h.y0_m + r * t.resolution_m;
+      h.z_m[static_cast<std::size_t>(r) * h.cols + c] = static_cast<float>(base + relief(x, y));
+    }
+  }
+  return h;
+}
+
+Heightfield saddle_field(const TerrainParams& t) {
+  Heightfield h = terrain_grid(t);
+  for (int r = 0; r < h.rows; ++r) {
+    for (int c = 0; c < h.cols; ++c) {
+      h.z_m[static_cast<std::size_t>(r) * h.cols + c] =
+          static_cast<float>(saddle_m(t, h.x0_m + c * t.resolution_m, h.y0_m + r * t.resolution_m));
+    }
+  }
+  return h;
+}
+
+Heightfield scan_field(const TerrainParams& t, const std::string& base_dir) {
+  Heightfield h = terrain_grid(t);
+  rasterise_scan(
+      t, read_scan_ground(t, resolve(base_dir, t.scan_file), resolve(base_dir, t.scan_label_file)),
+      h);
+  for (int c = 0; c < h.cols; ++c) {
+    const double base = profile_m(t, h.x0_m + c * t.resolution_m);
+    for (int r = 0; r < h.rows; ++r) {
+      float& z = h.z_m[static_cast<std::size_t>(r) * h.cols + c];
+      z = static_cast<float>(z + base);
+    }
   }
   return h;
 }
@@ -72,17 +87,38 @@ Heightfield file_field(const TerrainParams& t, const std::string& path) {
   return h;
 }
 
+// Stage 1: the ground, one generator a kind.
+Heightfield ground_field(const TerrainParams& t, std::uint64_t seed, const std::string& base_dir) {
+  if (!t.heightmap_file.empty()) return file_field(t, resolve(base_dir, t.heightmap_file));
+  switch (t.kind) {
+    case TerrainKind::kProfile:
+      return profile_field(t);
+    case TerrainKind::kSideSlope:
+      return profile_plus(t, [&](double, double y) { return side_slope_m(t, y); });
+    case TerrainKind::kDitch:
+      return profile_plus(t, [&](double x, double) { return ditch_m(t, x); });
+    case TerrainKind::kSaddle:
+      return saddle_field(t);
+    case TerrainKind::kRough:
+      return profile_plus(t, RoughNoise(t, rough_seed(seed)));
+    case TerrainKind::kScan:
+      return scan_field(t, base_dir);
+  }
+  return profile_field(t);
+}
+
+// Stage 2: rocks from the trial seed, past the terrain's feature x.
 void place_rocks(const Scenario& s, const Heightfield& g, SplitMix64& rng,
                  std::vector<Obstacle>& out) {
   const auto& r = s.rocks;
-  const double crest = crest_x_m(s.terrain);
+  const double feature = feature_x_m(s.terrain);
   constexpr int kAttempts = 200;
   for (int i = 0; i < r.count; ++i) {
     for (int a = 0; a < kAttempts; ++a) {
       Obstacle o;
       o.shape = r.shape;
       const double size = rng.uniform(r.size_min_m, r.size_max_m);
-      const double x = crest + rng.uniform(r.from_crest_m, r.to_crest_m);
+      const double x = feature + rng.uniform(r.from_crest_m, r.to_crest_m);
       const double y = rng.uniform(-r.half_width_m, r.half_width_m);
       const double h = r.height_m > 0.0 ? r.height_m : 2.0 * size;
       const double ground = g.height_m(x, y);
@@ -115,9 +151,10 @@ void place_rocks(const Scenario& s, const Heightfield& g, SplitMix64& rng,
   }
 }
 
+// Stage 3: the row of structures on the flat ground past the hill.
 void place_structures(const Scenario& s, const Heightfield& g, std::vector<Obstacle>& out) {
   const auto& st = s.structures;
-  const double x = plateau_end_x_m(s.terrain) + st.past_plateau_m + st.side_m / 2;
+  const double x = hill_end_x_m(s.terrain) + st.past_plateau_m + st.side_m / 2;
   for (int i = 0; i < st.count; ++i) {
     Obstacle o;
     o.shape = ObstacleShape::kBox;
@@ -151,12 +188,7 @@ double Heightfield::height_m(double x_m, double y_m) const noexcept {
 
 World build_world(const Scenario& s, std::uint64_t seed, const std::string& base_dir) {
   World w;
-  if (s.terrain.heightmap_file.empty()) {
-    w.ground = profile_field(s.terrain);
-  } else {
-    const std::string& f = s.terrain.heightmap_file;
-    w.ground = file_field(s.terrain, f.front() == '/' ? f : base_dir + "/" + f);
-  }
+  w.ground = ground_field(s.terrain, seed, base_dir);
   const auto [lo, hi] = std::minmax_element(w.ground.z_m.begin(), w.ground.z_m.end());
   w.ground.min_z_m = *lo;
   w.ground.max_z_m = *hi;

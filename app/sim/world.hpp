@@ -44,8 +44,9 @@ struct World {
   std::vector<Obstacle> obstacles;
 };
 
-// Configuration time; throws std::runtime_error for an unreadable heightmap.
-// base_dir resolves a relative terrain.heightmap_file.
+// Configuration time; throws std::runtime_error for an unreadable heightmap
+// or scan, or a grid beyond kMaxTerrainSamples (terrain_profile.hpp).
+// base_dir resolves a relative terrain.heightmap_file, scan_file, scan_label_file.
 World build_world(const Scenario& s, std::uint64_t seed, const std::string& base_dir = ".");
 
 // The trial's random stream (splitmix64): the same seed gives the same rocks
