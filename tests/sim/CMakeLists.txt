@@ -11,6 +11,8 @@ if(NOT TARGET ramp_sim)
   return()
 endif()
 ramp_add_test(NAME test_sim_scenario SOURCES test_scenario.cc LIBS ramp_sim)
+ramp_add_test(NAME test_sim_family SOURCES test_family.cc LIBS ramp_sim)
+ramp_add_test(NAME test_sim_terrain SOURCES test_terrain.cc LIBS ramp_sim)
 ramp_add_test(NAME test_sim_vehicle SOURCES test_vehicle.cc LIBS ramp_sim)
 ramp_add_test(NAME test_sim_lidar SOURCES test_lidar.cc LIBS ramp_sim)
 # test_sim_sil is split into one ctest entry a trial group: under ASan a
@@ -34,6 +36,9 @@ ramp_add_test(NAME test_sim_experiment SOURCES test_experiment.cc LIBS ramp_sim 
 # the shipped scenarios (corpus in fuzz/corpus/fuzz_sim_scenario/).
 ramp_add_fuzzer(NAME fuzz_sim_scenario SOURCES fuzz/fuzz_scenario.cc LIBS ramp_sim RUNS 20000
                 MAX_LEN 8192 SEEDS ${PROJECT_SOURCE_DIR}/config/scenarios)
+# So is the family loader and sampler (seeded from the shipped families).
+ramp_add_fuzzer(NAME fuzz_sim_family SOURCES fuzz/fuzz_family.cc LIBS ramp_sim RUNS 5000
+                MAX_LEN 8192 SEEDS ${PROJECT_SOURCE_DIR}/config/scenarios/families)
 # Hardware in the loop: ramp run as a child process, real time, on loopback
 # (UDP, the CAN socket transport, DDS). Native build only (the real-time
 # tests skip themselves under sanitizers). test_sim_hil: one trial (~10 s);
