@@ -1,4 +1,5 @@
-// ramp-sim run / check-scenario: one trial, printed and optionally written.
+// ramp-sim run / check-scenario: one trial, printed and optionally written;
+// run --family samples the trial's scenario from the seed.
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -10,6 +11,7 @@
 #include "app/sim/pipeline.hpp"
 #include "app/sim/scenario.hpp"
 #include "app/sim/sil.hpp"
+#include "app/sim/trial_source.hpp"
 
 namespace ramp::sim {
 namespace {
@@ -21,16 +23,26 @@ int check_scenario(const std::vector<std::string>& args) {
 }
 
 int run(const Options& o) {
-  const Scenario s = load_scenario_file(o.scenario);
-  const app::Settings robot = load_robot(o, s);
+  const TrialSetup t = TrialSource(o.scenario, o.family).at(o.seed);
+  if (!o.write_scenario.empty()) {
+    // Written before the trial, so a trial that never ends still leaves it.
+    std::ofstream f(o.write_scenario);
+    f << scenario_file_text(t);
+    if (!f) throw std::runtime_error("cannot write " + o.write_scenario);
+  }
+  const app::Settings robot = load_robot(o, t.scenario);
   const std::string label = o.pipelines.empty() ? "ramp" : o.pipelines.front();
   const double scale = o.alpha_scale > 0 ? o.alpha_scale : default_alpha_scale(robot);
   const TrialResult r =
-      run_trial(s, pipeline_settings(robot, label, scale), o.seed, label, repo_root());
+      run_trial(t.scenario, pipeline_settings(robot, label, scale), o.seed, label, repo_root());
   std::printf("%s\n", trial_line(r).c_str());
+  std::printf("%s: %s\n", t.feasibility.feasible ? "feasible" : "infeasible",
+              t.feasibility.reason.c_str());
   if (!o.out.empty()) {
     std::filesystem::create_directories(o.out);
-    write_trials_csv(o.out + "/trials.csv", {r});
+    std::vector<std::string> factor_names;
+    for (const auto& [name, value] : t.factors) factor_names.push_back(name);
+    write_trials_csv(o.out + "/trials.csv", {r}, {&t}, factor_names);
     write_trace_csv(o.out + "/trace.csv", r);
   }
   return 0;
@@ -48,6 +60,7 @@ int dispatch(const std::vector<std::string>& args) {
   const Options o = parse_options(args);
   if (args[0] == "run") return run(o);
   if (args[0] == "experiment") return run_experiment(o);
+  if (args[0] == "sample-family") return sample_family_command(o);
   if (args[0] == "merge") return merge_parts(o);
   throw app::ConfigError({"unknown command '" + args[0] + "', allowed:\n" + kUsage});
 }

@@ -7,12 +7,15 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <mutex>
 #include <sstream>
 #include <thread>
 
+#include "app/sim/factors.hpp"
 #include "app/sim/pipeline.hpp"
 #include "app/sim/summary.hpp"
+#include "app/sim/trial_source.hpp"
 
 namespace ramp::sim {
 namespace {
@@ -50,6 +53,71 @@ std::string num(double v, int digits = 3) {
   return b;
 }
 
+// A trials.csv cell from free text: no separator, no line break.
+std::string cell(std::string s) {
+  for (char& c : s) {
+    if (c == ',' || c == '\n' || c == '\r') c = ';';
+  }
+  return s;
+}
+
+// Which scenario a command runs, named once: --scenario or --family.
+void check_source(const std::string& command, const Options& o) {
+  if (command == "merge") return;
+  if (command == "sample-family") {
+    if (o.family.empty()) throw app::ConfigError({"sample-family: name the family file"});
+    return;
+  }
+  if (!o.scenario.empty() && !o.family.empty()) {
+    throw app::ConfigError({"--scenario and --family: give one of them"});
+  }
+  if (command == "hil" && !o.family.empty()) {
+    throw app::ConfigError(
+        {"hil: --family: allowed: --scenario FILE (write a family's sample "
+         "with `ramp-sim sample-family F --seed N --out FILE`)"});
+  }
+  if (o.scenario.empty() && o.family.empty()) {
+    throw app::ConfigError({"--scenario FILE or --family FILE is required"});
+  }
+  if (!o.write_scenario.empty() && (command != "run" || o.family.empty())) {
+    throw app::ConfigError({"--write-scenario: allowed only with run --family"});
+  }
+}
+
+// Robot settings a trial runs with, per robot config a family's variants
+// name, and per pipeline: loaded once each.
+class SettingsCache {
+ public:
+  SettingsCache(const Options& o, bool one_planner_thread)
+      : o_(o), one_thread_(one_planner_thread) {}
+  const app::Settings& get(const Scenario& s, const std::string& pipeline) {
+    const std::string key = (o_.config.empty() ? s.robot_config : o_.config) + "|" + pipeline;
+    auto it = cache_.find(key);
+    if (it != cache_.end()) return it->second;
+    const app::Settings robot = load_robot(o_, s);
+    const double scale = o_.alpha_scale > 0 ? o_.alpha_scale : default_alpha_scale(robot);
+    app::Settings p = pipeline_settings(robot, pipeline, scale);
+    // Trials side by side: each planner gets one thread, so J trials use J cores.
+    if (one_thread_) p.planner.threads = 1;
+    return cache_.emplace(key, std::move(p)).first->second;
+  }
+
+ private:
+  const Options& o_;
+  bool one_thread_;
+  std::map<std::string, app::Settings> cache_;
+};
+
+// A family's trials as plain scenario files, so any one can be rerun.
+void write_scenarios(const std::string& dir, const std::map<std::uint64_t, TrialSetup>& setups) {
+  for (const auto& [seed, t] : setups) {
+    if (t.yaml.empty()) continue;
+    fs::create_directories(dir + "/scenarios");
+    std::ofstream(dir + "/scenarios/seed_" + std::to_string(seed) + ".yaml")
+        << scenario_file_text(t);
+  }
+}
+
 }  // namespace
 
 Options parse_options(const std::vector<std::string>& args) {
@@ -66,6 +134,10 @@ Options parse_options(const std::vector<std::string>& args) {
       o.config = value();
     } else if (a == "--out") {
       o.out = value();
+    } else if (a == "--family") {
+      o.family = value();
+    } else if (a == "--write-scenario") {
+      o.write_scenario = value();
     } else if (a == "--pipeline" || a == "--pipelines") {
       o.pipelines = split(value(), ',');
     } else if (a == "--trials") {
@@ -86,12 +158,13 @@ Options parse_options(const std::vector<std::string>& args) {
       o.shard_index = number<int>(a, parts[0], 0, o.shard_count - 1);
     } else if (args[0] == "merge" && a.rfind("--", 0) != 0) {
       o.parts.push_back(a);
+    } else if (args[0] == "sample-family" && a.rfind("--", 0) != 0 && o.family.empty()) {
+      o.family = a;
     } else {
       throw app::ConfigError({"unknown option '" + a + "'"});
     }
   }
-  if (args[0] != "merge" && o.scenario.empty())
-    throw app::ConfigError({"--scenario FILE is required"});
+  check_source(args[0], o);
   if ((args[0] == "experiment" || args[0] == "merge") && o.out.empty()) {
     throw app::ConfigError({"--out DIR is required"});
   }
@@ -131,10 +204,16 @@ std::string trial_line(const TrialResult& r) {
   return s.str();
 }
 
-void write_trials_csv(const std::string& path, const std::vector<TrialResult>& rows) {
+void write_trials_csv(const std::string& path, const std::vector<TrialResult>& rows,
+                      const std::vector<const TrialSetup*>& setups,
+                      const std::vector<std::string>& factor_names) {
   std::ofstream f(path);
-  f << kTrialsHeader << "\n";
-  for (const auto& r : rows) {
+  f << kTrialsHeader << "," << kTrialsFeasibilityHeader;
+  for (const auto& name : factor_names) f << "," << factor_column(name);
+  f << "\n";
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const TrialResult& r = rows[i];
+    const TrialSetup* setup = i < setups.size() ? setups[i] : nullptr;
     const auto& o = r.report;
     const double sim_s = r.trace.empty() ? 0.0 : r.trace.back().t_s;
     f << r.scenario << "," << r.pipeline << "," << r.seed << "," << outcome_name(o.outcome) << ","
@@ -145,7 +224,20 @@ void write_trials_csv(const std::string& path, const std::vector<TrialResult>& r
       << (o.outcome == Outcome::kCollision ? (o.hit_structure ? "structure" : "rock") : "") << ","
       << num(o.max_roll_deg, 2) << "," << num(o.max_pitch_deg, 2) << "," << num(r.plan_ms_median)
       << "," << num(r.plan_ms_max) << "," << num(r.map_ms_median) << "," << num(r.map_ms_max) << ","
-      << num(sim_s, 2) << "," << num(r.wall_s, 2) << "\n";
+      << num(sim_s, 2) << "," << num(r.wall_s, 2);
+    // Feasibility, where the trial ended, then the family's factors.
+    f << "," << (setup ? (setup->feasibility.feasible ? "1" : "0") : "") << ","
+      << (setup ? cell(setup->feasibility.reason) : "") << ","
+      << (r.trace.empty() ? "" : num(r.trace.back().x_m)) << ","
+      << (r.trace.empty() ? "" : num(r.trace.back().y_m));
+    for (const auto& name : factor_names) {
+      std::string value;
+      for (std::size_t k = 0; setup != nullptr && k < setup->factors.size(); ++k) {
+        if (setup->factors[k].first == name) value = setup->factors[k].second;
+      }
+      f << "," << cell(value);
+    }
+    f << "\n";
   }
   if (!f) throw std::runtime_error("cannot write " + path);
 }
@@ -166,41 +258,41 @@ void write_trace_csv(const std::string& path, const TrialResult& r) {
 }
 
 int run_experiment(const Options& o) {
-  const Scenario s = load_scenario_file(o.scenario);
-  const app::Settings robot = load_robot(o, s);
-  const double scale = o.alpha_scale > 0 ? o.alpha_scale : default_alpha_scale(robot);
+  const TrialSource source(o.scenario, o.family);
   struct Job {
     std::string pipeline;
     std::uint64_t seed;
   };
   std::vector<Job> jobs;
-  std::vector<app::Settings> per_pipeline;
+  std::map<std::uint64_t, TrialSetup> setups;  // by seed: every pipeline runs the same scenario
   for (std::size_t p = 0; p < o.pipelines.size(); ++p) {
-    per_pipeline.push_back(pipeline_settings(robot, o.pipelines[p], scale));
     for (int k = 0; k < o.trials; ++k) {
       const std::size_t g = p * static_cast<std::size_t>(o.trials) + static_cast<std::size_t>(k);
       if (g % static_cast<std::size_t>(o.shard_count) != static_cast<std::size_t>(o.shard_index))
         continue;
-      jobs.push_back({o.pipelines[p], o.seed + static_cast<std::uint64_t>(k)});
+      const std::uint64_t seed = o.seed + static_cast<std::uint64_t>(k);
+      jobs.push_back({o.pipelines[p], seed});
+      if (setups.count(seed) == 0) setups.emplace(seed, source.at(seed));
     }
   }
   const int threads =
       o.jobs > 0 ? o.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  // Trials side by side: each planner gets one thread, so J trials use J cores.
-  if (threads > 1) {
-    for (auto& ps : per_pipeline) ps.planner.threads = 1;
-  }
+  SettingsCache settings(o, threads > 1);
+  std::vector<const app::Settings*> job_settings;
+  for (const auto& j : jobs)
+    job_settings.push_back(&settings.get(setups.at(j.seed).scenario, j.pipeline));
   fs::create_directories(o.out + "/traces");
+  write_scenarios(o.out, setups);
+  const std::vector<FamilyDimension> dims = source.dimensions();
+  if (!dims.empty()) write_factor_spec(o.out + "/" + kFactorSpecFile, dims);
   std::vector<TrialResult> results(jobs.size());
   std::atomic<std::size_t> next{0}, done{0}, successes{0};
   std::mutex print;
   const auto t0 = std::chrono::steady_clock::now();
   const auto worker = [&] {
     for (std::size_t i = next++; i < jobs.size(); i = next++) {
-      const auto p = static_cast<std::size_t>(
-          std::find(o.pipelines.begin(), o.pipelines.end(), jobs[i].pipeline) -
-          o.pipelines.begin());
-      results[i] = run_trial(s, per_pipeline[p], jobs[i].seed, jobs[i].pipeline, repo_root());
+      results[i] = run_trial(setups.at(jobs[i].seed).scenario, *job_settings[i], jobs[i].seed,
+                             jobs[i].pipeline, repo_root());
       write_trace_csv(
           o.out + "/traces/" + jobs[i].pipeline + "_" + std::to_string(jobs[i].seed) + ".csv",
           results[i]);
@@ -218,10 +310,14 @@ int run_experiment(const Options& o) {
   std::vector<std::thread> pool;
   for (int t = 0; t < threads; ++t) pool.emplace_back(worker);
   for (auto& t : pool) t.join();
-  write_trials_csv(o.out + "/trials.csv", results);
+  std::vector<const TrialSetup*> row_setups;
+  for (const auto& j : jobs) row_setups.push_back(&setups.at(j.seed));
+  std::vector<std::string> factor_names;
+  for (const auto& d : dims) factor_names.push_back(d.name);
+  write_trials_csv(o.out + "/trials.csv", results, row_setups, factor_names);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::fprintf(stderr, "%zu trials in %.1f s on %d threads\n", jobs.size(), wall, threads);
-  if (o.shard_count == 1) finish_outputs(o.out, s.name, o.pipelines, o.figures);
+  if (o.shard_count == 1) finish_outputs(o.out, source.name(), o.pipelines, o.figures);
   return 0;
 }
 
@@ -229,30 +325,59 @@ int merge_parts(const Options& o) {
   if (o.parts.empty()) throw app::ConfigError({"merge: name the part directories"});
   fs::create_directories(o.out + "/traces");
   std::ofstream all(o.out + "/trials.csv");
-  all << kTrialsHeader << "\n";
   std::vector<std::string> pipelines;
-  std::string scenario;
+  std::string scenario, header;
   for (const auto& part : o.parts) {
     std::ifstream in(part + "/trials.csv");
     if (!in) throw app::ConfigError({"merge: no trials.csv in '" + part + "'"});
     std::string line;
     std::getline(in, line);
+    // The parts of one experiment have the same columns (a family's factors too).
+    if (header.empty()) {
+      header = line;
+      all << header << "\n";
+    } else if (line != header) {
+      throw app::ConfigError({"merge: '" + part +
+                              "/trials.csv': its columns differ from the "
+                              "first part's, allowed: parts of one experiment"});
+    }
     while (std::getline(in, line)) {
       if (line.empty()) continue;
       all << line << "\n";
       const auto cells = split(line, ',');
-      scenario = cells[0];
+      scenario = cells[0].substr(0, cells[0].find('#'));  // a family's trial: "<family>#<seed>"
       if (std::find(pipelines.begin(), pipelines.end(), cells[1]) == pipelines.end()) {
         pipelines.push_back(cells[1]);
       }
     }
-    if (fs::exists(part + "/traces")) {
-      fs::copy(part + "/traces", o.out + "/traces",
+    for (const char* sub : {"traces", "scenarios"}) {
+      if (!fs::exists(part + "/" + sub)) continue;
+      fs::create_directories(o.out + "/" + sub);
+      fs::copy(part + "/" + sub, o.out + "/" + sub,
                fs::copy_options::recursive | fs::copy_options::overwrite_existing);
+    }
+    if (fs::exists(part + "/" + kFactorSpecFile)) {
+      fs::copy_file(part + "/" + kFactorSpecFile, o.out + "/" + kFactorSpecFile,
+                    fs::copy_options::overwrite_existing);
     }
   }
   all.close();
   finish_outputs(o.out, scenario, pipelines, o.figures);
+  return 0;
+}
+
+int sample_family_command(const Options& o) {
+  const TrialSetup t = TrialSource("", o.family).at(o.seed);
+  const std::string text = scenario_file_text(t);
+  if (o.out.empty()) {
+    std::fputs(text.c_str(), stdout);
+    return 0;
+  }
+  std::ofstream f(o.out);
+  f << text;
+  if (!f) throw std::runtime_error("cannot write " + o.out);
+  std::printf("%s: %s (%s)\n", o.out.c_str(), t.scenario.name.c_str(),
+              t.feasibility.feasible ? "feasible" : "infeasible");
   return 0;
 }
 

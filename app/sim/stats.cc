@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "app/sim/world.hpp"
 
@@ -14,6 +15,13 @@ std::pair<double, double> wilson_95(int k, int n) noexcept {
   const double centre = (p + z2n / 2) / (1 + z2n);
   const double half = z * std::sqrt(p * (1 - p) / n + z2n / (4.0 * n)) / (1 + z2n);
   return {std::max(0.0, centre - half), std::min(1.0, centre + half)};
+}
+
+std::string percent_wilson_95(int k, int n) {
+  const auto [lo, hi] = wilson_95(k, n);
+  char b[96];
+  std::snprintf(b, sizeof b, "%.0f%% [%.0f, %.0f]", n ? 100.0 * k / n : 0.0, 100 * lo, 100 * hi);
+  return b;
 }
 
 std::pair<double, double> bootstrap_mean_95(const std::vector<double>& x, std::uint64_t seed,

@@ -1,5 +1,6 @@
 #include "app/sim/summary.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -8,7 +9,9 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "app/sim/factors.hpp"
 #include "app/sim/stats.hpp"
+#include "app/sim/trials_table.hpp"
 
 namespace ramp::sim {
 namespace {
@@ -16,54 +19,80 @@ namespace {
 struct Tally {
   int n = 0, goal = 0, collision = 0, rock = 0, tip_slide = 0, other = 0;
   std::vector<double> success_speed_mps, time_to_goal_s;
-  double wall_s = 0.0, sim_s = 0.0;
 };
 
-std::vector<std::string> cells_of(const std::string& line) {
-  std::vector<std::string> out;
-  std::string cell;
-  std::stringstream in(line);
-  while (std::getline(in, cell, ',')) out.push_back(cell);
-  if (!line.empty() && line.back() == ',') out.emplace_back();
-  return out;
+std::string pct(int k, int n) { return percent_wilson_95(k, n); }
+
+double number_or_zero(const std::string& s) {
+  char* end = nullptr;
+  const double v = std::strtod(s.c_str(), &end);
+  return end != s.c_str() && std::isfinite(v) ? v : 0.0;
 }
 
-std::string pct(int k, int n) {
-  const auto [lo, hi] = wilson_95(k, n);
-  char b[96];
-  std::snprintf(b, sizeof b, "%.0f%% [%.0f, %.0f]", n ? 100.0 * k / n : 0.0, 100 * lo, 100 * hi);
+void count(const TrialsTable& t, std::size_t i, Tally& x) {
+  ++x.n;
+  const std::string& o = t.at(i, t.column("outcome"));
+  if (o == "goal") {
+    ++x.goal;
+    x.success_speed_mps.push_back(number_or_zero(t.at(i, t.column("avg_speed_mps"))));
+    x.time_to_goal_s.push_back(number_or_zero(t.at(i, t.column("time_to_goal_s"))));
+  } else if (o == "collision") {
+    ++x.collision;
+    x.rock += t.at(i, t.column("hit")) == "rock";
+  } else if (o == "tip_over" || o == "slide") {
+    ++x.tip_slide;
+  } else {
+    ++x.other;
+  }
+}
+
+std::string speed_cells(const Tally& x) {
+  if (x.success_speed_mps.empty()) return "- | -";
+  double s = 0, g = 0;
+  for (double v : x.success_speed_mps) s += v;
+  for (double v : x.time_to_goal_s) g += v;
+  s /= static_cast<double>(x.success_speed_mps.size());
+  g /= static_cast<double>(x.time_to_goal_s.size());
+  const auto [lo, hi] = bootstrap_mean_95(x.success_speed_mps, 12345);
+  char b[128];
+  std::snprintf(b, sizeof b, "%.2f [%.2f, %.2f] | %.1f", s, lo, hi, g);
   return b;
+}
+
+// Trials no platform could drive (feasibility.hpp): what each pipeline did
+// there, outside the rates (a planner that refuses them is not failing).
+std::string infeasible_table(const std::map<std::string, Tally>& apart,
+                             const std::vector<std::string>& pipelines) {
+  std::ostringstream md;
+  md << "\nInfeasible trials (tan(steepest slope) >= margin x friction; not in the rates "
+        "above):\n\n"
+     << "| pipeline | infeasible trials | reached the goal | collision | tip-over / slide | "
+        "stuck / timeout |\n|---|---|---|---|---|---|\n";
+  for (const auto& p : pipelines) {
+    const auto it = apart.find(p);
+    const Tally x = it == apart.end() ? Tally{} : it->second;
+    md << "| " << p << " | " << x.n << " | " << x.goal << " | " << x.collision << " | "
+       << x.tip_slide << " | " << x.other << " |\n";
+  }
+  return md.str();
 }
 
 }  // namespace
 
 std::string write_summary(const std::string& dir, const std::string& scenario,
                           const std::vector<std::string>& pipelines) {
-  std::ifstream in(dir + "/trials.csv");
-  if (!in) throw std::runtime_error("no " + dir + "/trials.csv");
-  std::map<std::string, Tally> t;
-  std::string line;
-  std::getline(in, line);
-  while (std::getline(in, line)) {
-    const auto c = cells_of(line);
-    if (c.size() < 20) continue;
-    Tally& x = t[c[1]];
-    ++x.n;
-    const std::string& o = c[3];
-    if (o == "goal") {
-      ++x.goal;
-      x.success_speed_mps.push_back(std::stod(c[5]));
-      x.time_to_goal_s.push_back(std::stod(c[4]));
-    } else if (o == "collision") {
-      ++x.collision;
-      x.rock += c[11] == "rock";
-    } else if (o == "tip_over" || o == "slide") {
-      ++x.tip_slide;
-    } else {
-      ++x.other;
-    }
-    x.sim_s += std::stod(c[18]);
-    x.wall_s += std::stod(c[19]);
+  const TrialsTable t = read_trials_table(dir + "/trials.csv");
+  std::map<std::string, Tally> feasible, apart;
+  double wall = 0, sim = 0;
+  int infeasible = 0;
+  for (std::size_t i = 0; i < t.rows.size(); ++i) {
+    const std::string& pipeline = t.at(i, t.column("pipeline"));
+    if (std::find(pipelines.begin(), pipelines.end(), pipeline) == pipelines.end()) continue;
+    const bool ok = t.feasible(i);
+    infeasible += !ok;
+    count(t, i, ok ? feasible[pipeline] : apart[pipeline]);
+    sim += number_or_zero(t.at(i, t.column("sim_s")));
+    wall += number_or_zero(t.at(i, t.column("wall_s")));
   }
   std::ostringstream md;
   md << "# " << scenario << ": success, collisions, tip-over/slide and speed per pipeline\n\n"
@@ -72,29 +101,13 @@ std::string write_summary(const std::string& dir, const std::string& scenario,
      << "| pipeline | trials | success | collision (rock) | tip-over / slide | stuck / timeout | "
         "avg speed of successes [m/s] | time to goal [s] |\n"
      << "|---|---|---|---|---|---|---|---|\n";
-  double wall = 0, sim = 0;
   for (const auto& p : pipelines) {
-    const Tally& x = t[p];
-    wall += x.wall_s;
-    sim += x.sim_s;
-    std::string speed = "-", ttg = "-";
-    if (!x.success_speed_mps.empty()) {
-      double s = 0, g = 0;
-      for (double v : x.success_speed_mps) s += v;
-      for (double v : x.time_to_goal_s) g += v;
-      s /= static_cast<double>(x.success_speed_mps.size());
-      g /= static_cast<double>(x.time_to_goal_s.size());
-      const auto [lo, hi] = bootstrap_mean_95(x.success_speed_mps, 12345);
-      char b[96];
-      std::snprintf(b, sizeof b, "%.2f [%.2f, %.2f]", s, lo, hi);
-      speed = b;
-      std::snprintf(b, sizeof b, "%.1f", g);
-      ttg = b;
-    }
+    const Tally& x = feasible[p];
     md << "| " << p << " | " << x.n << " | " << pct(x.goal, x.n) << " | " << pct(x.collision, x.n)
        << " (" << x.rock << ") | " << pct(x.tip_slide, x.n) << " | " << pct(x.other, x.n) << " | "
-       << speed << " | " << ttg << " |\n";
+       << speed_cells(x) << " |\n";
   }
+  if (infeasible > 0) md << infeasible_table(apart, pipelines);
   char b[160];
   std::snprintf(b, sizeof b,
                 "\n%.0f s simulated in %.0f s of trial wall time (summed over the parallel trials; "
@@ -108,6 +121,11 @@ std::string write_summary(const std::string& dir, const std::string& scenario,
 void finish_outputs(const std::string& dir, const std::string& scenario,
                     const std::vector<std::string>& pipelines, bool figures) {
   std::fputs(write_summary(dir, scenario, pipelines).c_str(), stdout);
+  if (!write_factors(dir, scenario, pipelines).empty()) {
+    std::ofstream(dir + "/summary.md", std::ios::app)
+        << "\nResults by each sampled dimension of the family: factors.md (factors.csv).\n";
+    std::printf("results by factor: %s/factors.md\n", dir.c_str());
+  }
   if (!figures) return;
   // Debian's interpreter, where python3-matplotlib installs (a pyenv shim
   // earlier on PATH would not see it).
