@@ -4,6 +4,10 @@ matplotlib (Debian python3-matplotlib):
   success_vs_speed.png  success rate vs average speed of successful trials (paper Fig. 9)
   collisions.png        rock collision rate, raytracing (p1, p2) vs inflation (p3, ramp*) (Fig. 8)
   trial_<pipeline>.png  one representative trial per pipeline, top-down (Fig. 7)
+  factor_<name>.png     a family's experiment: success rate per bin of one sampled
+                        dimension, per pipeline (factors.csv, Wilson 95%)
+  failures.png          where each failed trial ended, coloured by outcome
+Infeasible trials (trials.csv's feasible = 0) are left out of the rates.
 Usage: figures.py DIR
        figures.py trial DIR   one trial's DIR/trace.csv (ramp-sim hil) -> DIR/trial.png"""
 import csv
@@ -39,10 +43,17 @@ def load(d):
     return rows, order
 
 
+def feasible(rows):
+    """The trials in the rates: all but those judged infeasible (no column: all)."""
+    return [r for r in rows if r.get("feasible", "") != "0"]
+
+
 def success_vs_speed(d, rows, order):
     fig, ax = plt.subplots(figsize=(5, 4))
     for p in order:
         rs = [r for r in rows if r["pipeline"] == p]
+        if not rs:
+            continue
         ok = [float(r["avg_speed_mps"]) for r in rs if r["outcome"] == "goal"]
         rate = len(ok) / len(rs)
         lo, hi = wilson(len(ok), len(rs))
@@ -64,6 +75,8 @@ def collisions(d, rows, order):
     names, rates, errs, colours = [], [], [[], []], []
     for p in order:
         rs = [r for r in rows if r["pipeline"] == p]
+        if not rs:
+            continue
         k = sum(1 for r in rs if r["outcome"] == "collision" and r["hit"] == "rock")
         rate = k / len(rs)
         lo, hi = wilson(k, len(rs))
@@ -124,6 +137,8 @@ def draw_trial(trace_path, label, png_path):
 def trial_picture(d, rows, order):
     for p in order:
         rs = [r for r in rows if r["pipeline"] == p]
+        if not rs:
+            continue
         # Representative: the most common outcome, lowest seed with it.
         counts = {}
         for r in rs:
@@ -136,6 +151,78 @@ def trial_picture(d, rows, order):
         draw_trial(path, "%s seed %s" % (p, r["seed"]), os.path.join(d, "trial_%s.png" % p))
 
 
+def factor_figures(d, order):
+    """One figure per sampled dimension: success per bin, pipelines side by side."""
+    path = os.path.join(d, "factors.csv")
+    if not os.path.exists(path):
+        return
+    with open(path) as f:
+        rows = list(csv.DictReader(f))
+    factors = []
+    for r in rows:
+        if r["factor"] not in factors:
+            factors.append(r["factor"])
+    width = 0.8 / max(1, len(order))
+    for name in factors:
+        rs = [r for r in rows if r["factor"] == name]
+        bins = []
+        for r in rs:
+            if r["bin"] not in bins:
+                bins.append(r["bin"])
+        fig, ax = plt.subplots(figsize=(max(5, 1.2 * len(bins) + 2), 4))
+        for i, p in enumerate(order):
+            xs, ys, lo, hi = [], [], [], []
+            for b, label in enumerate(bins):
+                r = next((r for r in rs if r["bin"] == label and r["pipeline"] == p), None)
+                if r is None or int(r["trials"]) == 0:
+                    continue
+                rate = 100.0 * int(r["goal"]) / int(r["trials"])
+                xs.append(b + (i - (len(order) - 1) / 2) * width)
+                ys.append(rate)
+                lo.append(rate - float(r["success_lo_pct"]))
+                hi.append(float(r["success_hi_pct"]) - rate)
+            ax.errorbar(xs, ys, yerr=[lo, hi], fmt="o", capsize=3, label=p)
+        ax.set_xticks(range(len(bins)))
+        ax.set_xticklabels(bins, rotation=20 if len(bins) > 4 else 0, fontsize="small")
+        ax.set_xlabel(name)
+        ax.set_ylabel("success rate [%] (Wilson 95%)")
+        ax.set_ylim(-5, 105)
+        ax.grid(alpha=0.3)
+        ax.legend(loc="best", fontsize="small")
+        ax.set_title("feasible trials per bin (factors.md gives the counts)", fontsize="small")
+        fig.tight_layout()
+        safe = "".join(c if c.isalnum() or c in "._-" else "_" for c in name)
+        fig.savefig(os.path.join(d, "factor_%s.png" % safe), dpi=110)
+        plt.close(fig)
+
+
+def failures(d, rows):
+    """Where each failed trial ended (trials.csv end_x_m, end_y_m), by outcome."""
+    failed = [r for r in rows if r["outcome"] != "goal" and r.get("end_x_m")]
+    if not failed:
+        return
+    fig, ax = plt.subplots(figsize=(8, 4))
+    outcomes = sorted({r["outcome"] for r in failed})
+    colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    for i, o in enumerate(outcomes):
+        for infeasible in (False, True):
+            rs = [r for r in failed if r["outcome"] == o and (r.get("feasible") == "0") == infeasible]
+            if not rs:
+                continue
+            c = colours[i % len(colours)]
+            ax.scatter([float(r["end_x_m"]) for r in rs], [float(r["end_y_m"]) for r in rs], s=18,
+                       marker="o", facecolors="none" if infeasible else c, edgecolors=c,
+                       label="%s%s (%d)" % (o, " (infeasible)" if infeasible else "", len(rs)))
+    ax.set_xlabel("x [m] (up the hill)")
+    ax.set_ylabel("y [m]")
+    ax.set_title("where the failed trials ended (hollow: judged infeasible)")
+    ax.legend(loc="best", fontsize="small")
+    ax.grid(alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(os.path.join(d, "failures.png"), dpi=110)
+    plt.close(fig)
+
+
 def main():
     if len(sys.argv) == 3 and sys.argv[1] == "trial":
         d = sys.argv[2]
@@ -143,9 +230,11 @@ def main():
         return
     d = sys.argv[1]
     rows, order = load(d)
-    success_vs_speed(d, rows, order)
-    collisions(d, rows, order)
-    trial_picture(d, rows, order)
+    success_vs_speed(d, feasible(rows), order)
+    collisions(d, feasible(rows), order)
+    trial_picture(d, feasible(rows), order)
+    factor_figures(d, order)
+    failures(d, rows)
 
 
 if __name__ == "__main__":
