@@ -74,9 +74,9 @@ bool all_finite(const Heightfield& g) {
 
 // Digests of the shipped scenarios' worlds (seed 1), taken at 233ad24 before
 // the terrain kinds: the profile kind must keep building them bit for bit.
-// clang (the project's compiler) with this build's flags; a different FP
-// contraction could move a last bit, and then TerrainKinds.ProfileIsTheClosedForm
-// says whether the geometry moved too.
+// The same with clang at -O3 -march=native and at -O1 under ASan/UBSan; a
+// compiler that contracts the profile's arithmetic differently could move a
+// last bit, and then ProfileIsTheClosedForm says whether the geometry moved.
 TEST(TerrainKinds, ShippedProfileWorldsUnchanged) {
   struct Expected {
     const char* name;
