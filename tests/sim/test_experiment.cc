@@ -1,5 +1,6 @@
 // The experiment command: confidence intervals, a reduced run of two
-// pipelines, and --shard i/n parts merged into the same trials as one run.
+// pipelines, and --shard i/n parts merged into the same trials as one run,
+// for a scenario and for a family.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -98,6 +99,62 @@ TEST(SimExperiment, ShardsMergeIntoTheSameTrials) {
   EXPECT_NE(md.str().find("| p1 | 1 |"), std::string::npos) << md.str();
   EXPECT_NE(md.str().find("| ramp60 | 1 |"), std::string::npos);
   EXPECT_TRUE(fs::exists(dir / "merged/traces/ramp60_5.csv"));
+}
+
+std::string text_of(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// A family experiment: trial i samples its scenario from seed S + i, every
+// pipeline runs it, the factors and the feasibility are columns that a merge
+// of shards keeps, and each trial's scenario is written to rerun it.
+TEST(SimExperiment, FamilyTrialsCarryTheirFactorsThroughShards) {
+  const fs::path dir = fs::temp_directory_path() / "ramp_sim_test_family_experiment";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  // Cut short (the bookkeeping is checked, not the outcome); slippery ground
+  // makes some trials infeasible on the 30 deg hill.
+  const std::string family = (dir / "short.yaml").string();
+  std::ofstream(family) << "name: short\n"
+                           "terrain: {friction: [0.3, 1.0]}\n"
+                           "rocks: {count: {min: 2, max: 6}}\n"
+                           "outcome: {time_limit_s: 1.0}\n";
+  const auto run = [&](const std::vector<std::string>& extra) {
+    std::vector<std::string> args{"experiment", "--family", family, "--pipelines",
+                                  "p1,ramp60",  "--trials", "2",    "--seed",
+                                  "5",          "--jobs",   "2",    "--no-figures"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    return run_experiment(parse_options(args));
+  };
+  ASSERT_EQ(run({"--out", (dir / "all").string()}), 0);
+  ASSERT_EQ(run({"--out", (dir / "s0").string(), "--shard", "0/2"}), 0);
+  ASSERT_EQ(run({"--out", (dir / "s1").string(), "--shard", "1/2"}), 0);
+  ASSERT_EQ(merge_parts(parse_options({"merge", "--out", (dir / "merged").string(), "--no-figures",
+                                       (dir / "s0").string(), (dir / "s1").string()})),
+            0);
+  const std::string csv = text_of(dir / "all/trials.csv");
+  EXPECT_NE(csv.find(",feasible,feasibility,end_x_m,end_y_m,f_terrain.friction,f_rocks.count\n"),
+            std::string::npos)
+      << csv;
+  EXPECT_NE(csv.find("short#5,p1,5,"), std::string::npos);
+  EXPECT_NE(csv.find("short#6,ramp60,6,"), std::string::npos);
+  EXPECT_EQ(deterministic_rows((dir / "all/trials.csv").string()),
+            deterministic_rows((dir / "merged/trials.csv").string()));
+  EXPECT_EQ(text_of(dir / "all/trials.csv").substr(0, csv.find('\n')),
+            text_of(dir / "merged/trials.csv").substr(0, csv.find('\n')));
+  // The same scenario for both pipelines of a trial: the scenario file is
+  // written once a seed and reloads.
+  const Scenario s5 = load_scenario_file((dir / "all/scenarios/seed_5.yaml").string());
+  EXPECT_EQ(s5.name, "short#5");
+  EXPECT_TRUE(fs::exists(dir / "merged/scenarios/seed_6.yaml"));
+  EXPECT_TRUE(fs::exists(dir / "merged/factors_spec.csv"));
+  const std::string factors = text_of(dir / "merged/factors.md");
+  EXPECT_NE(factors.find("## terrain.friction"), std::string::npos) << factors;
+  EXPECT_NE(factors.find("## rocks.count"), std::string::npos);
+  EXPECT_NE(text_of(dir / "merged/summary.md").find("factors.md"), std::string::npos);
 }
 
 }  // namespace
