@@ -53,6 +53,7 @@ planner:
   stop_reaction_s: 0.3       # [s] the stop constraint brakes this long after each probed state: at 0 the plan eased into braking for rocks seen past the crest and met them at 1-2 m/s (docs/sim.md "The body's reach and braking in time"); real robots: 0 (not measured)
   unknown_stop_m: 0  # [m] braking bound into the shadow; 0: off (1.0 measured, not shipped: docs/sim.md "The crest: braking within sight")
   straight_noise_share: 0  # share of the rollouts driven straight at the mean's speed; 0: off (0.25 measured, not shipped)
+  stop_checks: true  # the stop constraint: braking paths keep clear of blocked cells (false: default MPPI, the paper's baselines)
 
 vehicle:
   length_m: 1.6  # [m] the simulated body's envelope: its wheels (0.3 m spheres at +-0.5, +-0.55 m)
@@ -74,6 +75,7 @@ risk:
   slope_max_side_diff_mps: 0.2  # [m/s] largest |v_r - v_l| where xi >= xi_min: the sim body moves at about its slower side on 30 deg (docs/hil.md "Restart on the slope"); 0: off
   unknown_slope_reach_m: 0  # [m] unknown cells this near the robot take the slope it stands on; 0: off (1.5 measured, not shipped)
   unknown_slope_rule: no_pivot  # what that slope forbids there: heading (every slope rule) or no_pivot
+  slope_turn_sampling: project  # samples on a slope cell inside the heading band get their sides clamped to slope_max_side_diff_mps (reject: such samples are infeasible, and almost none that climb stays feasible; docs/planner.md "Turning on slopes: projected samples")
 
 lidar:
   model: vlp16
@@ -167,7 +169,7 @@ dds:
   odom_max_age_s: 0.0           # [s] stamp vs system clock (simulated / replayed time: not compared)
   pose_history_size: 256        # [samples] >= 1 s of odometry for deskew
   goals_enabled: true           # false: goals only from --goal
-  goal_max_distance_m: 0.0      # [m] 0: half the map size
+  goal_max_distance_m: 1000.0   # [m] goals up to this far are taken; beyond the map the planner heads for them, time-to-go on the remaining distance (0: half the map size)
   map_rate_hz: 2.0              # [Hz] OccupancyGrid + terrain (transient-local)
   plan_rate_hz: 10.0            # [Hz] Path + plan steps
   cmd_rate_hz: 20.0             # [Hz] wheel command + TwistStamped

@@ -52,6 +52,7 @@ planner:
   stop_reaction_s: 0.0  # [s] the stop constraint brakes this long after each probed state (not measured on this robot; the bench's is 0.3: docs/sim.md "The body's reach and braking in time")
   unknown_stop_m: 0  # [m] braking bound into the sensor's shadow (map.shadow_range_m); 0: off (not measured on this robot; docs/sim.md "The crest: braking within sight")
   straight_noise_share: 0  # share of the rollouts driven straight at the mean's speed; 0: each wheel on its own
+  stop_checks: true  # the stop constraint: braking paths keep clear of blocked cells (false: default MPPI, the paper's baselines)
 
 vehicle:
   length_m: 1.52
@@ -73,6 +74,7 @@ risk:
   slope_max_side_diff_mps: 0  # [m/s] largest |v_r - v_l| where xi >= xi_min (no turning on slopes); 0: off, lambda2 alone
   unknown_slope_reach_m: 0  # [m] unknown cells this near the robot take the slope it stands on; 0: off (not measured on this robot)
   unknown_slope_rule: no_pivot  # what that slope forbids there: heading (all the slope rules) or no_pivot
+  slope_turn_sampling: project  # samples on a slope cell inside the heading band get their sides clamped to slope_max_side_diff_mps (reject: such samples are infeasible, and almost none that climb stays feasible; docs/planner.md "Turning on slopes: projected samples")
 
 lidar:
   model: vlp32c
@@ -166,7 +168,7 @@ dds:
   odom_max_age_s: 0.5           # [s] stamp vs system clock (ROS 2 time = system time on the robot)
   pose_history_size: 256        # [samples] >= 1 s of odometry for deskew
   goals_enabled: true           # false: goals only from --goal
-  goal_max_distance_m: 0.0      # [m] 0: half the map size
+  goal_max_distance_m: 1000.0   # [m] goals up to this far are taken; beyond the map the planner heads for them, time-to-go on the remaining distance (0: half the map size)
   map_rate_hz: 2.0              # [Hz] OccupancyGrid + terrain (transient-local)
   plan_rate_hz: 10.0            # [Hz] Path + plan steps
   cmd_rate_hz: 20.0             # [Hz] wheel command + TwistStamped

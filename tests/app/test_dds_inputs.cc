@@ -74,7 +74,7 @@ TEST(GoalCheck, VerdictsForEachReason) {
   EXPECT_EQ(check_goal({"odom", 30.0, 0.0}, rules, 10.0, 0.0), GoalVerdict::kAccepted);
   rules.enabled = false;
   EXPECT_EQ(check_goal({"odom", 10.0, 0.0}, rules, 0.0, 0.0), GoalVerdict::kDisabled);
-  EXPECT_STREQ(goal_verdict_name(GoalVerdict::kTooFar), "too far for the map");
+  EXPECT_STREQ(goal_verdict_name(GoalVerdict::kTooFar), "too far (dds.goal_max_distance_m)");
 }
 
 class InputGateTest : public ::testing::Test {
@@ -109,9 +109,21 @@ TEST_F(InputGateTest, RealOdometryReplacesAStaticPose) {
   EXPECT_FALSE(rig_.static_pose.load());
 }
 
+TEST(GoalRulesOfAConfig, GoalsBeyondTheMapUpToTheConfiguredDistance) {
+  Settings s = default_settings();
+  const GoalRules beyond = goal_rules(s.dds, s.map.size_m);
+  EXPECT_GT(beyond.max_distance_m, 5.0 * s.map.size_m);  // the default: well beyond the map
+  EXPECT_EQ(check_goal({"odom", 2.0 * s.map.size_m, 0.0}, beyond, 0.0, 0.0),
+            GoalVerdict::kAccepted);
+  s.dds.goal_max_distance_m = 0.0;  // 0: half the map, as before far goals were taken
+  const GoalRules half = goal_rules(s.dds, s.map.size_m);
+  EXPECT_DOUBLE_EQ(half.max_distance_m, 0.5 * s.map.size_m);
+  EXPECT_EQ(check_goal({"odom", 0.6 * s.map.size_m, 0.0}, half, 0.0, 0.0), GoalVerdict::kTooFar);
+}
+
 TEST_F(InputGateTest, GoalsTooFarAreRefusedWithAReasonAndCancelClearsTheGoal) {
   ASSERT_EQ(gate_.on_odometry(odom(1.0, 0.0), 0.0), OdomVerdict::kAccepted);
-  const double far = settings_.map.size_m;  // default limit: half the map size
+  const double far = settings_.dds.goal_max_distance_m + 2.0;  // the configured limit
   EXPECT_EQ(gate_.on_goal({"odom", far, 0.0}), GoalVerdict::kTooFar);
   EXPECT_EQ(gate_.counters().last_goal_verdict.load(), GoalVerdict::kTooFar);
   EXPECT_FALSE(rig_.goal.try_take());

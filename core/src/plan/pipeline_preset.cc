@@ -1,5 +1,7 @@
 #include "ramp/core/plan/pipeline_preset.hpp"
 
+#include <algorithm>
+
 namespace ramp::core {
 
 void apply_pipeline_preset(Pipeline pipeline, MapParams& map, PlannerParams& planner) noexcept {
@@ -30,6 +32,20 @@ void apply_pipeline_preset(Pipeline pipeline, MapParams& map, PlannerParams& pla
       planner.risk_constraints = true;
       break;
   }
+}
+
+void apply_paper_baseline(PlannerParams& planner) noexcept {
+  if (planner.pipeline == Pipeline::kRamp) return;
+  planner.stop_checks = false;
+  // The disc grows to what the corner circles reached across and along, so
+  // the baseline's footprint still covers the body (Settings' footprint rule).
+  if (planner.footprint_corner_radius_m > 0.0) {
+    planner.footprint_radius_m =
+        std::max({planner.footprint_radius_m,
+                  planner.footprint_corner_y_m + planner.footprint_corner_radius_m,
+                  planner.footprint_corner_x_m + planner.footprint_corner_radius_m});
+  }
+  planner.footprint_corner_radius_m = 0.0;
 }
 
 }  // namespace ramp::core

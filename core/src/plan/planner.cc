@@ -40,8 +40,8 @@ float wrap_pi(float a) noexcept {
 }
 
 // rollout_block for a cost and a set of optional rules (kernel_rules()).
-using Block = void (*)(const KernelInput&, int, float*, float*, float*, RolloutCost*,
-                       const Recorder*) noexcept;
+using Block = void (*)(const KernelInput&, int, float*, float*, float*, std::uint32_t*,
+                       RolloutCost*, const Recorder*) noexcept;
 template <int L, bool kNoise, bool kStore, CostKind kCost>
 Block pick_rules(unsigned rules) noexcept {
   switch (rules) {
@@ -76,6 +76,7 @@ struct Planner::Impl {
   std::vector<float> mean_left, mean_right;                  // the control sequence, steps
   std::vector<float> applied_left, applied_right;            // [t * samples + k]
   std::vector<float> cost, weight;                           // samples
+  std::vector<std::uint32_t> violations;                     // samples: kViolation* bits
   std::vector<float> rec_x, rec_y, rec_yaw, rec_vl, rec_vr;  // steps + 1
   std::vector<float> seed;                                   // steps: a cold-start candidate
   plan_detail::SavitzkyGolay smoother;
@@ -105,6 +106,7 @@ struct Planner::Impl {
     applied_right.assign(nk, 0.0f);
     cost.assign(static_cast<std::size_t>(samples), 0.0f);
     weight.assign(static_cast<std::size_t>(samples), 0.0f);
+    violations.assign(static_cast<std::size_t>(samples), 0u);
     for (auto* b : {&rec_x, &rec_y, &rec_yaw, &rec_vl, &rec_vr}) b->assign(n + 1, 0.0f);
     seed.assign(n, 0.0f);
     trajectory.points.assign(n + 1, TrajectoryPoint{});
@@ -130,6 +132,7 @@ struct Planner::Impl {
     in.downhill_brake_dv_mps = static_cast<float>(vehicle.downhill_decel_mps2()) * dt_s;
     in.inv_two_decel_downhill = static_cast<float>(0.5 / vehicle.downhill_decel_mps2());
     in.stop_reaction_s = static_cast<float>(params.stop_reaction_s);
+    in.stop_checks = params.stop_checks ? 1 : 0;
     in.unknown_stop_m = static_cast<float>(params.unknown_stop_m);
     in.straight_lanes_of_64 =
         static_cast<std::int32_t>(std::lround(params.straight_noise_share * 64.0));
@@ -171,6 +174,7 @@ struct Planner::Impl {
       in.heading_rules = 1;
       if (risk.slope_max_side_diff_mps > 0.0) {
         in.slope_side_diff_mps = static_cast<float>(risk.slope_max_side_diff_mps);
+        in.project_slope_turn = risk.slope_turn_sampling == SlopeTurnSampling::kProject ? 1 : 0;
       }
     }
     if (params.risk_constraints && risk.unknown_slope_reach_m > 0.0) set_ground_heading(in);
@@ -260,7 +264,7 @@ struct Planner::Impl {
     Recorder rec{rec_x.data(), rec_y.data(), rec_yaw.data(), rec_vl.data(), rec_vr.data()};
     const Recorder* r = kRecord ? &rec : nullptr;
     const Block one = pick_block<1, false, false>(params.cost, plan_detail::kernel_rules(in));
-    one(in, 0, &c, nullptr, nullptr, &out, r);
+    one(in, 0, &c, nullptr, nullptr, nullptr, &out, r);
     return out;
   }
 
@@ -274,12 +278,22 @@ struct Planner::Impl {
           [&](const tbb::blocked_range<int>& r) {
             for (int b = r.begin(); b < r.end(); ++b) {
               const int k0 = b * kLanes;
-              block(in, k0, cost.data() + k0, applied_left.data(), applied_right.data(), nullptr,
-                    nullptr);
+              block(in, k0, cost.data() + k0, applied_left.data(), applied_right.data(),
+                    violations.data(), nullptr, nullptr);
             }
           },
           tbb::simple_partitioner());
     });
+  }
+
+  // Samples that broke each constraint (a sample may break several): what a
+  // robot standing still because every plan is infeasible tells its watchers.
+  void count_violations() noexcept {
+    trajectory.violated_samples.fill(0);
+    for (int k = 0; k < samples; ++k) {
+      const std::uint32_t v = violations[static_cast<std::size_t>(k)];
+      for (int b = 0; b < kViolationKinds; ++b) trajectory.violated_samples[b] += (v >> b) & 1u;
+    }
   }
 
   // Importance weights. Serial and in sample order, so the result does not
@@ -359,6 +373,7 @@ struct Planner::Impl {
   bool iterate(KernelInput in, float v_left0, float v_right0, int& feasible) noexcept {
     in.iteration = iteration++;
     rollouts(in);
+    count_violations();
     int best = -1;
     feasible = weights(best);
     if (feasible == 0) return false;

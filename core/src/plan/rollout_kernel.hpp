@@ -76,6 +76,7 @@ struct KernelInput {
   float corner_d2_max = -1.0f;
   // Braking into the sensor's shadow (off: unknown_stop_m = 0): at most this far.
   float unknown_stop_m = 0.0f;
+  std::int32_t stop_checks = 1;           // 0: no braking-path probes (default MPPI)
   std::int32_t straight_lanes_of_64 = 0;  // samples k with k % 64 below this are driven straight
   // The ground under the robot: unknown cells within sqrt(ground_reach2) of the
   // start read as heading cells with this code (heading bit and ascent yaw), or
@@ -104,6 +105,10 @@ struct KernelInput {
   float heading_limit_rad = 0.0f;
   std::int32_t heading_rules = 0;        // the heading rules on slope cells (risk constraints)
   float slope_side_diff_mps = INFINITY;  // |v_r - v_l| bound where xi >= xi_min (+inf: off)
+  // RiskParams::slope_turn_sampling project: the commands of a state on a
+  // heading cell inside the band get |v_r - v_l| <= slope_side_diff_mps
+  // (0: reject, the bound is a state constraint only).
+  std::int32_t project_slope_turn = 0;
   float yaw0 = 0.0f, cos0 = 1.0f, sin0 = 0.0f;
   float v_left0 = 0.0f, v_right0 = 0.0f;
   std::uint32_t key0 = 0, key1 = 0, iteration = 0;
@@ -346,6 +351,31 @@ inline float wheel_step(const KernelInput& in, float v, float target, float brak
   return clampf(target, lo, hi);
 }
 
+// 1 when the commands of a state on `cell` with heading deviation dev are
+// projected onto the side-speed bound (a heading cell, inside the band, the
+// rules on and projection chosen), else 0. Outside the band the robot may turn
+// back freely as long as it closes on the band (rollout_block).
+inline float slope_locked(const KernelInput& in, std::uint32_t cell, float dev) noexcept {
+  const bool lock = (cell & kCellHeadingBit) != 0u && dev <= in.heading_limit_rad &&
+                    in.heading_rules != 0 && in.project_slope_turn != 0;
+  return lock ? 1.0f : 0.0f;
+}
+
+// The wheel commands (ul, ur) moved, where lock is 1, to the nearest pair with
+// the same mean and |ur - ul| <= slope_side_diff_mps. Before the wheel limits:
+// they move each side towards its command by a clamp that is monotone and
+// 1-Lipschitz, so from sides already within the bound the applied pair stays
+// within it (to the braking rule's per-side difference).
+inline void project_side_diff(const KernelInput& in, float lock, float& ul, float& ur) noexcept {
+  const float mid = 0.5f * (ul + ur);
+  // A hair inside the bound: mid +- half rounds, and the state check
+  // (|ur - ul| > bound) must not fail on the rounding.
+  const float half_bound = 0.49995f * in.slope_side_diff_mps;
+  const float half = clampf(0.5f * (ur - ul), -half_bound, half_bound);
+  ul += lock * ((mid - half) - ul);
+  ur += lock * ((mid + half) - ur);
+}
+
 // The optional rules rollout_block compiles in (kRules), picked once per
 // batch from the input: without them their per-step arithmetic is compiled
 // out. kRuleCrest: the straight share or the ground under the robot (about
@@ -365,14 +395,17 @@ inline unsigned kernel_rules(const KernelInput& in) noexcept {
 // drawn at knots every noise_knot_steps and interpolated linearly: smooth
 // perturbations explore speeds the acceleration limit would flatten out of
 // white noise, and cost a generator call per knot instead of per step.
-// kStore: write the applied wheel speeds to store_*[t * samples + k].
+// kStore: write the applied wheel speeds to store_*[t * samples + k] and each
+// sample's violated constraints (kViolation* bits) to violations_out[k].
 // kRules: the optional rules compiled in (kernel_rules()).
 template <CostKind kCost, int L, bool kNoise, bool kStore, unsigned kRules = 0u>
 void rollout_block(const KernelInput& in, int k0, float* __restrict cost_out,
-                   float* __restrict store_left, float* __restrict store_right, RolloutCost* detail,
+                   float* __restrict store_left, float* __restrict store_right,
+                   std::uint32_t* __restrict violations_out, RolloutCost* detail,
                    const Recorder* rec) noexcept {
   float x[L], y[L], c[L], s[L], yaw[L], vl[L], vr[L], sigma[L], mean_scale[L], straight[L];
   float dev_before[L];           // |heading deviation| of the state before, 0 off heading cells
+  float slope_lock[L];           // 1: this state stands on a heading cell inside the band
   std::int32_t turning_back[L];  // 1 from a state outside the heading band while closing on it
   float corner_before[L];        // the state before's corner distance (all four), cells^2
   float corner_lead[L];          // this state's leading corners' distance, for the braking path
@@ -405,6 +438,7 @@ void rollout_block(const KernelInput& in, int k0, float* __restrict cost_out,
     yaw[i] = in.yaw0;
     dev_before[i] = start_dev;
     turning_back[i] = start_dev > in.heading_limit_rad ? 1 : 0;
+    slope_lock[i] = slope_locked(in, start_cell, start_dev);
     corner_before[i] = start_corner.all;
     brake_dv[i] = start_down ? in.downhill_brake_dv_mps : in.max_brake_dv_mps;
     inv_two_decel[i] = start_down ? in.inv_two_decel_downhill : in.inv_two_decel;
@@ -490,6 +524,7 @@ void rollout_block(const KernelInput& in, int k0, float* __restrict cost_out,
         ul += straight[i] * (both - ul);
         ur += straight[i] * (both - ur);
       }
+      project_side_diff(in, slope_lock[i], ul, ur);
       if constexpr ((kRules & kRuleBraking) != 0u) {
         ul = wheel_step(in, vl[i], ul, brake_dv[i]);
         ur = wheel_step(in, vr[i], ur, brake_dv[i]);
@@ -561,6 +596,7 @@ void rollout_block(const KernelInput& in, int k0, float* __restrict cost_out,
       turning_back[i] = (outside ? 1 : turning_back[i]) & closing;
       const bool recovering = turning_back[i] != 0;
       dev_before[i] = dev;
+      slope_lock[i] = slope_locked(in, cell, dev);
       const bool turning = (outside || fabsf(ur - ul) > in.slope_side_diff_mps) && !recovering;
       viol |= (on_heading_cell && turning && in.heading_rules != 0) ? kViolationHeading : 0u;
       cl.violations[i] |= viol;
@@ -592,7 +628,7 @@ void rollout_block(const KernelInput& in, int k0, float* __restrict cost_out,
     // of what the map shows blocked: a rock seen late (its near face turning
     // occupied cycle after cycle) is then passed slowly enough to stop. Its own
     // lane loop, so the step loop above stays branch-free.
-    if (t % kStopProbeSteps == kStopProbeSteps - 1) {
+    if (in.stop_checks != 0 && t % kStopProbeSteps == kStopProbeSteps - 1) {
       RAMP_LANE_LOOP
       for (int i = 0; i < L; ++i) {
         cl.violations[i] |=
@@ -628,19 +664,21 @@ void rollout_block(const KernelInput& in, int k0, float* __restrict cost_out,
   // there. The straight braking path (v^2 / 2a at the wheel acceleration
   // limit) is probed at four points; a blocked or too steep cell on it makes
   // the rollout infeasible, so no plan ends at speed in front of a wall.
-  RAMP_LANE_LOOP
-  for (int i = 0; i < L; ++i) {
-    cl.violations[i] |=
-        stop_violation(in, x[i], y[i], c[i], s[i], 0.5f * (vl[i] + vr[i]), inv_two_decel[i]);
+  if (in.stop_checks != 0) {
+    RAMP_LANE_LOOP
+    for (int i = 0; i < L; ++i) {
+      cl.violations[i] |=
+          stop_violation(in, x[i], y[i], c[i], s[i], 0.5f * (vl[i] + vr[i]), inv_two_decel[i]);
+    }
   }
-  if (in.corners != 0) {
+  if (in.stop_checks != 0 && in.corners != 0) {
     RAMP_LANE_LOOP
     for (int i = 0; i < L; ++i) {
       cl.violations[i] |= stop_corner_violation(in, x[i], y[i], c[i], s[i], 0.5f * (vl[i] + vr[i]),
                                                 corner_lead[i], inv_two_decel[i]);
     }
   }
-  if (in.unknown_stop_m > 0.0f) {
+  if (in.stop_checks != 0 && in.unknown_stop_m > 0.0f) {
     RAMP_LANE_LOOP
     for (int i = 0; i < L; ++i) {
       cl.violations[i] |= unknown_stop_violation(in, x[i], y[i], c[i], s[i], 0.5f * (vl[i] + vr[i]),
@@ -677,6 +715,7 @@ void rollout_block(const KernelInput& in, int k0, float* __restrict cost_out,
     }
     const float total = first + second + third;
     cost_out[i] = cl.violations[i] == 0u ? total : kInfCost;
+    if constexpr (kStore) violations_out[k0 + i] = cl.violations[i];
     if constexpr (L == 1) {
       if (detail != nullptr) {
         detail->total = cost_out[i];

@@ -18,6 +18,8 @@ ramp_add_test(NAME test_plan_no_alloc SOURCES test_no_alloc.cc LIBS ramp_core_pl
               LABELS "cross")
 ramp_add_test(NAME test_plan_params SOURCES test_params.cc LIBS ramp_core_plan
               LABELS "cross")
+ramp_add_test(NAME test_plan_slope_turns SOURCES test_slope_turns.cc LIBS ramp_core_plan
+              LABELS "cross")
 ramp_add_bench(NAME bench_planner SOURCES bench_planner.cc LIBS ramp_core_plan)
 
 # The `ramp plan` command end to end (needs the app; not in the cross build).

@@ -458,10 +458,13 @@ TEST(RiskConstraints, HeadingOnlyFromXiMin) {
 }
 
 // A free 40 m x 40 m map, all of it a 30 deg slope rising along +x; the robot
-// at y = 20 m, the goal 30 m up the slope.
+// at y = 20 m, the goal 30 m up the slope. The side-speed bound as a state
+// constraint (reject): these tests judge given sequences against the rule;
+// projected sampling, which moves the commands onto it, is test_slope_turns.cc.
 Corridor on_the_slope() {
   Corridor c;
   c.map = test::flat_map(400, 400, 0.1, CellState::kFree);
+  c.risk.slope_turn_sampling = SlopeTurnSampling::kReject;
   c.y0 = 20.0;
   test::paint_slope(
       c.map, [](double, double) { return true; }, 30.0 * kDeg, 0.0);
@@ -482,6 +485,9 @@ TEST(RiskConstraints, SidesApartOnSlope) {
   EXPECT_EQ(c.run(0.0, 20.0, yaw0, goal, 1.75, 2.25).violations, kViolationHeading);
   EXPECT_TRUE(c.run(0.0, 20.0, yaw0, goal, 1.85, 2.15).feasible());  // 0.3 apart
   EXPECT_TRUE(c.run(2.0, 20.0, 0.0, goal).feasible());               // straight up
+  c.risk.slope_turn_sampling = SlopeTurnSampling::kProject;          // moved onto the bound instead
+  EXPECT_TRUE(c.run(0.0, 20.0, yaw0, goal, 1.75, 2.25).feasible());
+  c.risk.slope_turn_sampling = SlopeTurnSampling::kReject;
   test::paint_slope(
       c.map, [](double, double) { return true; }, 14.5 * kDeg, 0.0);
   EXPECT_TRUE(c.run(0.0, 20.0, yaw0, goal, 1.75, 2.25).feasible());  // below xi_min

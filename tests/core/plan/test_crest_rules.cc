@@ -97,6 +97,7 @@ TEST(UnknownSlope, NoPivotOnUnknownGroundNextToTheSlope) {
 TEST(UnknownSlope, TheHeadingRuleTakesTheSlopesConstraints) {
   StandingAtTheCrest f;
   f.risk.unknown_slope_rule = UnknownSlopeRule::kHeading;
+  f.risk.slope_turn_sampling = SlopeTurnSampling::kReject;  // the bound as a state constraint
   EXPECT_NE(f.at_crest(0.6, 1.0).violations & kViolationHeading, 0u);  // sides 0.4 apart
   EXPECT_TRUE(f.at_crest(0.5, 0.5).feasible());
   EXPECT_TRUE(f.at_crest(-0.5, -0.5).feasible());  // straight back down
@@ -113,6 +114,7 @@ TEST(StraightNoise, AStraightShareKeepsSamplesFeasibleWhereTheSidesMayNotDiffer)
     VehicleParams vehicle;
     RiskParams risk;
     risk.slope_max_side_diff_mps = 0.05;
+    risk.slope_turn_sampling = SlopeTurnSampling::kReject;  // the share's own effect
     TerrainMap map = test::flat_map(300, 100, 0.1, CellState::kFree);
     test::paint_slope(
         map, [](double, double) { return true; }, 30.0 * test::kDeg, 0.0);

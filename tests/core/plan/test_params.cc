@@ -58,10 +58,33 @@ TEST(PlannerParams, SchemaListsEveryFieldWithinItsLimits) {
                           "stop_reaction_s",
                           "straight_noise_share",
                           "unknown_stop_m",
+                          "stop_checks",
                           "seed"}) {
     EXPECT_EQ(c.keys.count(key), 1u) << key;
   }
-  EXPECT_EQ(c.keys.size(), 27u);  // a new field needs its visit() line and this list
+  EXPECT_EQ(c.keys.size(), 28u);  // a new field needs its visit() line and this list
+}
+
+// The paper's baselines are default MPPI: no stop constraint and a centre
+// disc that still covers what the corner circles did; RAMP keeps everything.
+TEST(PipelinePreset, PaperBaselinesDropTheStopConstraintAndCorners) {
+  MapParams map;
+  PlannerParams p;
+  p.footprint_radius_m = 0.8;
+  p.footprint_corner_x_m = 0.5;
+  p.footprint_corner_y_m = 0.55;
+  p.footprint_corner_radius_m = 0.4;
+  apply_pipeline_preset(Pipeline::kP2, map, p);
+  apply_paper_baseline(p);
+  EXPECT_FALSE(p.stop_checks);
+  EXPECT_EQ(p.footprint_corner_radius_m, 0.0);
+  EXPECT_DOUBLE_EQ(p.footprint_radius_m, 0.95);
+  PlannerParams r;
+  r.footprint_corner_radius_m = 0.4;
+  apply_pipeline_preset(Pipeline::kRamp, map, r);
+  apply_paper_baseline(r);
+  EXPECT_TRUE(r.stop_checks);
+  EXPECT_EQ(r.footprint_corner_radius_m, 0.4);
 }
 
 TEST(PipelinePreset, TableOne) {

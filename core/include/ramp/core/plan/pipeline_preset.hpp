@@ -14,4 +14,11 @@ namespace ramp::core {
 // Leaves every other field alone. Configuration time; any thread.
 void apply_pipeline_preset(Pipeline pipeline, MapParams& map, PlannerParams& planner) noexcept;
 
+// Table I's baselines as the paper runs them, default MPPI: no stop
+// constraint (planner.stop_checks) and a centre disc for the footprint (no
+// corner circles). The wheel limits, the grip limit and the obstacle test on
+// every state stay: they model the platform and what "collision" means to
+// every pipeline. RAMP is left alone. Configuration time.
+void apply_paper_baseline(PlannerParams& planner) noexcept;
+
 }  // namespace ramp::core

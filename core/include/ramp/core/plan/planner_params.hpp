@@ -118,6 +118,21 @@ enum class UnknownSlopeRule { kHeading, kNoPivot };
 inline constexpr ChoiceNames<UnknownSlopeRule, 2> kUnknownSlopeRuleNames{
     {{"heading", UnknownSlopeRule::kHeading}, {"no_pivot", UnknownSlopeRule::kNoPivot}}};
 
+// How the samples meet the rule against turning on slopes (the side-speed
+// bound slope_max_side_diff_mps where xi >= xi_min, inside the heading band).
+// reject: a sample whose sides differ by more is infeasible, as a state
+// constraint. project: the sampled wheel commands of a state on such a cell
+// are moved to the nearest pair that obeys it (same mean speed, side
+// difference clamped) before the step, as the wheel limits are; MPPI then
+// averages commands that all obey it. With independent noise on each wheel
+// almost no sample that climbs a slope keeps its sides within the bound for
+// every state (about 0.14 a noise knot at 0.2 m/s), so under reject the
+// feasible samples were those that stop short of the slope, and the robot stood
+// at its foot or on it (docs/planner.md "Turning on slopes: projected samples").
+enum class SlopeTurnSampling { kReject, kProject };
+inline constexpr ChoiceNames<SlopeTurnSampling, 2> kSlopeTurnSamplingNames{
+    {{"reject", SlopeTurnSampling::kReject}, {"project", SlopeTurnSampling::kProject}}};
+
 struct RiskParams {
   double max_slope_deg = 45.0;        // lambda1
   double turn_slope_min_deg = 15.0;   // xi_min
@@ -137,6 +152,7 @@ struct RiskParams {
   // the slope; without it the robot turned there and slid back down.
   double unknown_slope_reach_m = 0.0;
   UnknownSlopeRule unknown_slope_rule = UnknownSlopeRule::kNoPivot;
+  SlopeTurnSampling slope_turn_sampling = SlopeTurnSampling::kProject;
 
   template <class V>
   void visit(V& v) {
@@ -156,6 +172,10 @@ struct RiskParams {
     v.choice("unknown_slope_rule", unknown_slope_rule, kUnknownSlopeRuleNames,
              "what that slope forbids there: every heading constraint of a slope cell "
              "(heading), or only pivoting, the wheels turning opposite ways (no_pivot)");
+    v.choice("slope_turn_sampling", slope_turn_sampling, kSlopeTurnSamplingNames,
+             "how samples meet slope_max_side_diff_mps: reject (a sample turning on a slope "
+             "is infeasible) or project (its wheel commands there are clamped to the allowed "
+             "side difference before each step, like the wheel limits)");
   }
 };
 
@@ -201,6 +221,11 @@ struct PlannerParams {
   // one noise (64ths). On slopes, where the sides' speeds may barely differ, the
   // independently perturbed rollouts are nearly all infeasible.
   double straight_noise_share = 0.0;
+  // The stop constraint: every few states and at the horizon's end the
+  // braking path (and, with corner circles, the leading corners on it) must
+  // keep clear of blocked and too steep cells. This project's addition to
+  // MPPI; the paper's baselines (default MPPI) have none (apply_paper_baseline).
+  bool stop_checks = true;
   std::uint64_t seed = 1;
 
   template <class V>
@@ -256,6 +281,10 @@ struct PlannerParams {
             "where unknown space is costed, the braking path may reach at most this far into "
             "the sensor's shadow (needs map.shadow_range_m; what a crest hides may stand just "
             "past it); 0: off");
+    v.value("stop_checks", stop_checks, false, true, "",
+            "stop constraint: the braking path from every few states and the horizon's end "
+            "keeps clear of blocked and too steep cells (false: default MPPI, the paper's "
+            "baselines)");
     v.value("seed", seed, std::uint64_t{0}, ~std::uint64_t{0}, "", "noise generator seed");
   }
 };

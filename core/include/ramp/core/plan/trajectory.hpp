@@ -2,6 +2,7 @@
 // step, and the wheel command to send now.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -37,6 +38,9 @@ enum RolloutViolation : std::uint32_t {
   kViolationTip = 8u,       // v^2 / R > lambda3 W g / (2 h)
   kViolationNoStop = 16u,   // braking from the last state would hit a blocked cell
 };
+inline constexpr int kViolationKinds = 5;  // bits of the kViolation* values
+inline constexpr const char* kViolationNames[kViolationKinds] = {"blocked", "too_steep", "heading",
+                                                                 "tip", "no_stop"};
 
 struct TrajectoryPoint {
   float t_s = 0.0f;
@@ -59,6 +63,9 @@ struct Trajectory {
   bool reaches_goal = false;
   float time_to_reach_s = 0.0f;
   int feasible_samples = 0;  // in the last iteration
+  // Samples of the last iteration that broke each constraint (index: bit of
+  // kViolation*; a sample may count in several).
+  std::array<int, kViolationKinds> violated_samples{};
   float dt_s = 0.05f;
   std::vector<TrajectoryPoint> points;  // sized steps + 1 at construction
 };

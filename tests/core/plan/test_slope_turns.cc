@@ -1,0 +1,92 @@
+// Turning on slopes with the sampler (risk.slope_turn_sampling): where the
+// sides may barely differ (risk.slope_max_side_diff_mps on cells of xi >=
+// xi_min), samples perturbed on each wheel almost never keep within the bound
+// for every state of a climb. Rejected, the feasible samples were those that
+// stop short of the slope or stand, and a robot that had come to rest on a
+// slope, or reached its foot off the ascent, stood there (docs/planner.md
+// "Turning on slopes: projected samples"). Projected, the same noise gives
+// samples that climb or back down straight.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <memory>
+
+#include "plan_test_maps.hpp"
+
+namespace ramp::core {
+namespace {
+
+// A 30 m x 20 m field at 0.1 m, one 30 deg slope (ascent +x) everywhere: the
+// robot stands on it. Sides bound to 0.2 m/s as config/sim.yaml has it.
+struct OnASlope {
+  PlannerParams params = test::test_params(1024);
+  VehicleParams vehicle;
+  RiskParams risk;
+  TerrainMap map = test::flat_map(300, 200, 0.1, CellState::kFree);
+
+  explicit OnASlope(SlopeTurnSampling sampling) {
+    params.horizon_s = 4.0;
+    risk.slope_max_side_diff_mps = 0.2;
+    risk.slope_turn_sampling = sampling;
+    test::paint_slope(
+        map, [](double, double) { return true; }, 30.0 * test::kDeg, 0.0);
+  }
+  // From rest at (x0, 10) with the given yaw, the goal up the slope or behind.
+  std::unique_ptr<Planner> plan_from_rest(double yaw_deg, GoalPoint goal, int cycles = 1,
+                                          double x0 = 5.05) {
+    auto planner = std::make_unique<Planner>(params, vehicle, risk);
+    for (int i = 0; i < cycles; ++i) {
+      EXPECT_EQ(planner->plan(map, VehicleState{x0, 10.05, yaw_deg * test::kDeg, 0.0, 0.0}, goal),
+                PlanStatus::kOk);
+    }
+    return planner;
+  }
+};
+
+TEST(SlopeTurns, RejectedSamplesLeaveAlmostNothingFeasibleFromRest) {
+  OnASlope f(SlopeTurnSampling::kReject);
+  const auto p = f.plan_from_rest(-20.0, GoalPoint{28.0, 8.0});
+  EXPECT_LT(p->trajectory().feasible_samples, 1024 / 20);
+  EXPECT_GT(p->trajectory().violated_samples[2], 1024 / 2);  // bit 2: heading on slope
+}
+
+TEST(SlopeTurns, ProjectedSamplesStayFeasibleAndTheRobotDrivesOnUpTheSlope) {
+  for (double yaw_deg : {0.0, -20.0, 25.0}) {
+    OnASlope f(SlopeTurnSampling::kProject);
+    const auto p = f.plan_from_rest(yaw_deg, GoalPoint{28.0, 10.0}, 5);
+    // At 25 deg off the ascent a sample that turns further at the bound's
+    // 4 deg/s leaves the band within the horizon: fewer, still plenty.
+    EXPECT_GT(p->trajectory().feasible_samples, yaw_deg > 20.0 ? 1024 / 4 : 1024 / 2) << yaw_deg;
+    // After a few cycles the plan drives on up the slope, sides within the bound.
+    float v_end = 0.0f;
+    for (const auto& pt : p->trajectory().points) {
+      EXPECT_LE(std::abs(pt.v_right_mps - pt.v_left_mps), 0.2f + 1e-4f) << yaw_deg;
+      v_end = pt.v_mps;
+    }
+    EXPECT_GT(v_end, 1.0f) << yaw_deg;
+    EXPECT_GT(p->trajectory().points.back().x_m, 7.0) << yaw_deg;
+  }
+}
+
+TEST(SlopeTurns, ProjectedSamplesBackDownTheSlopeToAGoalBehind) {
+  OnASlope f(SlopeTurnSampling::kProject);
+  const auto p = f.plan_from_rest(0.0, GoalPoint{8.0, 10.0}, 5, 18.05);
+  EXPECT_GT(p->trajectory().feasible_samples, 1024 / 2);
+  EXPECT_LT(p->trajectory().points.back().x_m, 17.0);  // backed down, straight
+  for (const auto& pt : p->trajectory().points) {
+    EXPECT_LE(std::abs(pt.v_right_mps - pt.v_left_mps), 0.2f + 1e-4f);
+  }
+}
+
+// Outside the band (the ground yawed the robot 40 deg off the ascent) the
+// sides are free while the heading closes on the band: the robot turns back.
+TEST(SlopeTurns, OutsideTheBandTheRobotMayTurnBackIntoIt) {
+  OnASlope f(SlopeTurnSampling::kProject);
+  const auto p = f.plan_from_rest(40.0, GoalPoint{28.0, 10.0}, 5);
+  EXPECT_GT(p->trajectory().feasible_samples, 0);
+  const float yaw_end = p->trajectory().points.back().yaw_rad;
+  EXPECT_LE(std::abs(yaw_end), 30.0f * static_cast<float>(test::kDeg) + 1e-3f);
+}
+
+}  // namespace
+}  // namespace ramp::core
