@@ -24,7 +24,7 @@ struct DdsParams {
   double odom_max_age_s = 0.0;
   int pose_history_size = 256;
   bool goals_enabled = true;
-  double goal_max_distance_m = 0.0;
+  double goal_max_distance_m = 1000.0;  // well beyond the map: far goals are headed for
   double map_rate_hz = 2.0;
   double plan_rate_hz = 10.0;
   double cmd_rate_hz = 20.0;
@@ -58,7 +58,8 @@ struct DdsParams {
     v.value("goals_enabled", goals_enabled, false, true, "",
             "take goals from the DDS domain (false: only --goal)");
     v.value("goal_max_distance_m", goal_max_distance_m, 0.0, 100000.0, "m",
-            "reject goals farther than this from the robot (0: half the map size)");
+            "reject goals farther than this from the robot; beyond the map the planner heads for "
+            "the goal, its time-to-go on the remaining distance (0: half the map size)");
     v.value("map_rate_hz", map_rate_hz, 0.0, 20.0, "Hz", "OccupancyGrid and terrain rate (0: off)");
     v.value("plan_rate_hz", plan_rate_hz, 0.0, 100.0, "Hz", "Path and plan rate (0: off)");
     v.value("cmd_rate_hz", cmd_rate_hz, 0.0, 100.0, "Hz", "wheel command and Twist rate (0: off)");

@@ -182,7 +182,11 @@ WheelSpeeds ControlTask::plan(DriveState& state) noexcept {
   status_.plan_ns.record(plan_ns);
   status_.last_plan_ns.store(plan_ns, std::memory_order_relaxed);
   ++status_.plans;
-  status_.feasible_samples.store(planner_.trajectory().feasible_samples, std::memory_order_relaxed);
+  const core::Trajectory& tr = planner_.trajectory();
+  status_.feasible_samples.store(tr.feasible_samples, std::memory_order_relaxed);
+  for (int b = 0; b < core::kViolationKinds; ++b) {
+    status_.violated_samples[b].store(tr.violated_samples[b], std::memory_order_relaxed);
+  }
   if (ps == core::PlanStatus::kAllInfeasible || ps == core::PlanStatus::kBadInput) {
     if (ps == core::PlanStatus::kAllInfeasible) {
       state = DriveState::kPlanInfeasible;

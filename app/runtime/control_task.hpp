@@ -6,6 +6,7 @@
 // allocation, no locks (the planner's TBB arena does the parallel work).
 #pragma once
 
+#include <array>
 #include <atomic>
 #include <cstdint>
 
@@ -92,6 +93,9 @@ struct ControlStatus {
   std::atomic<double> left_mps{0.0};
   std::atomic<double> right_mps{0.0};
   std::atomic<int> feasible_samples{0};
+  // Samples of the last plan that broke each constraint (core::kViolationNames):
+  // why every plan is infeasible, or why only standing still is feasible.
+  std::array<std::atomic<int>, core::kViolationKinds> violated_samples{};
   std::atomic<std::int64_t> last_plan_ns{-1};
   std::atomic<std::int64_t> last_can_write_ns{-1};
   std::atomic<std::int64_t> last_e2e_ns{-1};

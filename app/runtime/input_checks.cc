@@ -24,6 +24,11 @@ OdomVerdict check_odometry(const OdomInput& in, const OdomRules& rules, double n
   return OdomVerdict::kAccepted;
 }
 
+GoalRules goal_rules(const DdsParams& dds, double map_size_m) noexcept {
+  return {dds.goals_enabled, dds.odom_frame_id,
+          dds.goal_max_distance_m > 0.0 ? dds.goal_max_distance_m : 0.5 * map_size_m};
+}
+
 GoalVerdict check_goal(const GoalInput& in, const GoalRules& rules, double robot_x_m,
                        double robot_y_m) noexcept {
   if (!rules.enabled) return GoalVerdict::kDisabled;

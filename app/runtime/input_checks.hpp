@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <string_view>
 
+#include "app/config/runtime_params.hpp"
 #include "app/runtime/pose_history.hpp"
 
 namespace ramp::app {
@@ -63,7 +64,7 @@ enum class GoalVerdict : std::uint8_t {
   kDisabled,    // dds.goals_enabled is false
   kWrongFrame,  // not in the odom frame
   kNonFinite,
-  kTooFar,  // farther from the robot than the map reaches
+  kTooFar,  // farther from the robot than dds.goal_max_distance_m
   kCount,
 };
 constexpr const char* goal_verdict_name(GoalVerdict v) noexcept {
@@ -77,7 +78,7 @@ constexpr const char* goal_verdict_name(GoalVerdict v) noexcept {
     case GoalVerdict::kNonFinite:
       return "non-finite";
     case GoalVerdict::kTooFar:
-      return "too far for the map";
+      return "too far (dds.goal_max_distance_m)";
     case GoalVerdict::kCount:
       break;
   }
@@ -95,6 +96,10 @@ struct GoalInput {
   double x_m = 0.0;
   double y_m = 0.0;
 };
+
+// The rules as a robot config sets them: one place, so the simulator's SIL
+// hands a goal over under the same checks as ramp's DDS goal input.
+[[nodiscard]] GoalRules goal_rules(const DdsParams& dds, double map_size_m) noexcept;
 
 // robot_x_m / robot_y_m: where the robot is now (the newest pose).
 [[nodiscard]] GoalVerdict check_goal(const GoalInput& in, const GoalRules& rules, double robot_x_m,

@@ -8,9 +8,7 @@ InputGate::InputGate(const Settings& settings, PoseWriter poses, rt::MailboxWrit
                      rt::ValueWriter<bool> static_pose)
     : odom_rules_{settings.dds.odom_frame_id, settings.dds.base_frame_id,
                   settings.dds.odom_max_age_s},
-      goal_rules_{settings.dds.goals_enabled, settings.dds.odom_frame_id,
-                  settings.dds.goal_max_distance_m > 0.0 ? settings.dds.goal_max_distance_m
-                                                         : 0.5 * settings.map.size_m},
+      goal_rules_(goal_rules(settings.dds, settings.map.size_m)),
       poses_(std::move(poses)),
       goal_out_(std::move(goal)),
       static_pose_(std::move(static_pose)),

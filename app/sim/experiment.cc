@@ -152,10 +152,15 @@ void write_trials_csv(const std::string& path, const std::vector<TrialResult>& r
 
 void write_trace_csv(const std::string& path, const TrialResult& r) {
   std::ofstream f(path);
-  f << "t_s,x_m,y_m,speed_mps,known\n";
+  f << "t_s,x_m,y_m,speed_mps,known,yaw_deg,status,feasible_samples";
+  for (const char* v : core::kViolationNames) f << ",violated_" << v;
+  f << "\n";
   for (const auto& p : r.trace) {
     f << num(p.t_s, 2) << "," << num(p.x_m) << "," << num(p.y_m) << "," << num(p.speed_mps) << ","
-      << (p.known ? 1 : 0) << "\n";
+      << (p.known ? 1 : 0) << "," << num(p.yaw_deg, 1) << ",\"" << app::drive_state_name(p.state)
+      << "\"," << p.feasible_samples;
+    for (int v : p.violated_samples) f << "," << v;
+    f << "\n";
   }
   f << "# obstacles: kind,x_m,y_m,radius_m\n";
   for (const auto& o : r.obstacles) {

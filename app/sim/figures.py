@@ -71,7 +71,7 @@ def collisions(d, rows, order):
         rates.append(100 * rate)
         errs[0].append(100 * (rate - lo))
         errs[1].append(100 * (hi - rate))
-        colours.append("tab:red" if p in RAYTRACING else "tab:green")
+        colours.append("tab:red" if p.split("-")[0] in RAYTRACING else "tab:green")
     ax.bar(names, rates, yerr=errs, color=colours, capsize=3)
     ax.set_ylabel("rock collision rate [%] (Wilson 95%)")
     ax.set_title("red: raytracing map, green: ground point inflation")
@@ -91,7 +91,7 @@ def read_trace(path):
                 kind, x, y, r = line[2:].split(",")
                 obstacles.append((kind, float(x), float(y), float(r)))
             elif line and line[0].isdigit():
-                t, x, y, v, known = line.split(",")
+                t, x, y, v, known = line.split(",")[:5]
                 pts.append((float(x), float(y), float(v), known == "1", float(t)))
     return pts, obstacles, outcome
 

@@ -176,7 +176,7 @@ HilResult run_hil(const Scenario& scenario, const app::Settings& hil, std::uint6
   std::vector<float> late_ms;
   late_ms.reserve(
       static_cast<std::size_t>((scenario.outcome.time_limit_s + opt.ready_timeout_s) / dt) + 16);
-  bool odometry_stopped = false, end_trial = false;
+  bool odometry_stopped = false, end_trial = false, goal_published = false;
   Eigen::Vector3d odometry_offset_m = Eigen::Vector3d::Zero();
   double start_s = -1.0, next_goal_s = 0.0, next_trace_s = 0.0, start_wall_s = 0.0;
   VehicleState st = vehicle->state();
@@ -231,18 +231,32 @@ HilResult run_hil(const Scenario& scenario, const app::Settings& hil, std::uint6
         continue;
       }
     }
-    if (!robot.goal_active && st.t_s >= next_goal_s) {
+    // Only the bench publishes goals: a rejection in the status after ours
+    // is the robot refusing the trial's goal (SIL applies the same checks).
+    const bool refused = goal_published && !robot.goal_active && !robot.goal_rejection.empty();
+    if (!robot.goal_active && !refused && st.t_s >= next_goal_s) {
       dds.publish_goal(scenario.goal.x_m, scenario.goal.y_m, clock_s(CLOCK_REALTIME));
+      goal_published = true;
       next_goal_s += kGoalRepeat_s;
     }
     VehicleState trial_state = st;  // the outcome detector's clock is the trial's
     trial_state.t_s -= start_s;
-    const Outcome o = outcome.update(trial_state, vehicle->contacts(),
-                                     0.5 * (drives.left_mps() + drives.right_mps()));
+    const Outcome o = refused ? outcome.goal_refused(trial_state.t_s)
+                              : outcome.update(trial_state, vehicle->contacts(),
+                                               0.5 * (drives.left_mps() + drives.right_mps()));
     if (trial_state.t_s + 1e-9 >= next_trace_s || o != Outcome::kRunning) {
       next_trace_s += kTracePeriod_s;
-      result.trace.push_back(
-          {trial_state.t_s, st.position_m.x(), st.position_m.y(), st.velocity_mps.norm(), false});
+      // The map lives in the robot's process (known: false); its status comes over DDS.
+      result.trace.push_back({.t_s = trial_state.t_s,
+                              .x_m = st.position_m.x(),
+                              .y_m = st.position_m.y(),
+                              .speed_mps = st.velocity_mps.norm(),
+                              .yaw_deg = body_yaw_deg(st),
+                              .known = false,
+                              .state = robot.state_code >= 0
+                                           ? static_cast<app::DriveState>(robot.state_code)
+                                           : app::DriveState::kNoGoal,
+                              .feasible_samples = -1});
     }
     if (frames) (void)frames->offer(trial_state.t_s, st, robot_map, robot_plan, robot_rollouts);
     progress.offer(trial_state.t_s, st, robot);

@@ -21,6 +21,7 @@ void read_status(const ramp_msgs_msg_dds__Status_& m, RobotStatus& s) {
   s.state_code = m.state_code;
   s.state = std::string(view(m.state));
   s.goal_active = m.goal_active;
+  s.goal_rejection = std::string(view(m.goal_rejection));
   s.x_m = m.x_m;
   s.y_m = m.y_m;
   s.odom_stamp_s = m.odom_stamp_s;

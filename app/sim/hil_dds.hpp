@@ -23,6 +23,7 @@ struct RobotStatus {
   int state_code = -1;        // DriveState
   std::string state;          // e.g. "stopping: odometry stale"
   bool goal_active = false;
+  std::string goal_rejection;  // why the robot refused the last goal ("": none)
   double x_m = 0.0, y_m = 0.0;
   double odom_stamp_s = 0.0, lidar_stamp_s = 0.0;
   double plan_ms_median = 0.0, plan_ms_max = 0.0, map_ms_median = 0.0, map_ms_max = 0.0;

@@ -13,14 +13,27 @@
 
 namespace ramp::sim {
 
-enum class Outcome { kRunning, kGoal, kCollision, kTipOver, kSlide, kStuck, kTimeout };
-inline constexpr core::ChoiceNames<Outcome, 7> kOutcomeNames{{{"running", Outcome::kRunning},
-                                                              {"goal", Outcome::kGoal},
-                                                              {"collision", Outcome::kCollision},
-                                                              {"tip_over", Outcome::kTipOver},
-                                                              {"slide", Outcome::kSlide},
-                                                              {"stuck", Outcome::kStuck},
-                                                              {"timeout", Outcome::kTimeout}}};
+// kGoalRefused: the robot refused the trial's goal (its goal checks, the same
+// in SIL and HIL), so it never drove; its own outcome, not "stuck".
+enum class Outcome {
+  kRunning,
+  kGoal,
+  kCollision,
+  kTipOver,
+  kSlide,
+  kStuck,
+  kTimeout,
+  kGoalRefused
+};
+inline constexpr core::ChoiceNames<Outcome, 8> kOutcomeNames{
+    {{"running", Outcome::kRunning},
+     {"goal", Outcome::kGoal},
+     {"collision", Outcome::kCollision},
+     {"tip_over", Outcome::kTipOver},
+     {"slide", Outcome::kSlide},
+     {"stuck", Outcome::kStuck},
+     {"timeout", Outcome::kTimeout},
+     {"goal_refused", Outcome::kGoalRefused}}};
 
 struct OutcomeReport {
   Outcome outcome = Outcome::kRunning;
@@ -37,6 +50,8 @@ class OutcomeDetector {
   // Once per physics step. commanded_mps: mean of the side commands.
   Outcome update(const VehicleState& s, const ContactSummary& c, double commanded_mps) noexcept;
   [[nodiscard]] const OutcomeReport& report() const noexcept { return report_; }
+  // The robot refused the goal (its status says so): the trial ends here.
+  Outcome goal_refused(double t_s) noexcept { return finish(Outcome::kGoalRefused, t_s); }
 
  private:
   Outcome finish(Outcome o, double t_s) noexcept;

@@ -1,5 +1,8 @@
 // The experiment's pipeline labels: p1, p2, p3 and ramp as in Table I, and
-// rampNN, RAMP with the paper's alpha = NN. Configuration time.
+// rampNN, RAMP with the paper's alpha = NN. p1-p3 are the paper's baselines,
+// default MPPI (core::apply_paper_baseline); p1-ours .. p3-ours keep this
+// project's stop constraint and corner circles from the robot config, so both
+// comparisons can be made in one run. Configuration time.
 #pragma once
 
 #include <string>

@@ -3,8 +3,10 @@
 #include <chrono>
 #include <cmath>
 #include <memory>
+#include <numbers>
 
 #include "app/runtime/control_task.hpp"
+#include "app/runtime/input_checks.hpp"
 #include "app/runtime/lidar_input.hpp"
 #include "app/runtime/mapper_task.hpp"
 #include "app/runtime/pose_provider.hpp"
@@ -31,7 +33,20 @@ bool known_at(const core::TerrainMap& m, double x_m, double y_m) {
   return m.contains(c, r) && m.state[m.index(c, r)] == core::CellState::kFree;
 }
 
+std::array<int, core::kViolationKinds> violated_of(const app::ControlStatus& cs) {
+  std::array<int, core::kViolationKinds> out{};
+  for (int b = 0; b < core::kViolationKinds; ++b) {
+    out[b] = cs.violated_samples[b].load(std::memory_order_relaxed);
+  }
+  return out;
+}
+
 }  // namespace
+
+double body_yaw_deg(const VehicleState& st) {
+  const Eigen::Vector3d fwd = st.rotation * Eigen::Vector3d::UnitX();
+  return std::atan2(fwd.y(), fwd.x()) * 180.0 / std::numbers::pi;
+}
 
 void summarise_trace(TrialResult& r) {
   double sum = 0, known = 0, unknown = 0;
@@ -112,19 +127,38 @@ TrialResult run_trial(const Scenario& scenario, const app::Settings& robot, std:
                                              .clock_mismatch_ns = std::move(mismatch_ns.reader),
                                              .map_clears = std::move(map_clears.writer)},
                            planner, &wheels);
-  goal.writer.back() = {scenario.goal.x_m, scenario.goal.y_m, true};
-  goal.writer.publish();
 
   TrialResult result;
   result.scenario = scenario.name;
   result.pipeline = pipeline_label;
   result.seed = seed;
   result.obstacles = world.obstacles;
+  // The goal is handed over under the robot's own goal checks, as its DDS
+  // goal input would judge it (HIL): a refused goal is the trial's outcome.
+  VehicleState st = vehicle->state();
+  const app::GoalRules rules = app::goal_rules(settings.dds, settings.map.size_m);
+  const app::GoalVerdict verdict =
+      app::check_goal({rules.frame_id, scenario.goal.x_m, scenario.goal.y_m}, rules,
+                      st.position_m.x(), st.position_m.y());
+  result.goal_verdict = verdict;
+  if (verdict != app::GoalVerdict::kAccepted) {
+    (void)outcome.goal_refused(st.t_s);
+    result.trace.push_back({.t_s = st.t_s,
+                            .x_m = st.position_m.x(),
+                            .y_m = st.position_m.y(),
+                            .yaw_deg = body_yaw_deg(st),
+                            .state = app::DriveState::kNoGoal});
+    result.report = outcome.report();
+    summarise_trace(result);
+    result.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+    return result;
+  }
+  goal.writer.back() = {scenario.goal.x_m, scenario.goal.y_m, true};
+  goal.writer.publish();
   const auto period_ns = static_cast<std::int64_t>(std::llround(1e9 / settings.planner.rate_hz));
   std::int64_t next_cycle_ns = period_ns;
   std::uint64_t cycle = 0;
   double next_trace_s = 0.0;
-  VehicleState st = vehicle->state();
   TimedPose prev = sensor_pose(st.t_s, st.position_m, st.rotation, scenario.lidar);
   while (true) {
     vehicle->set_wheel_targets(wheels.left_mps(), wheels.right_mps());
@@ -154,9 +188,17 @@ TrialResult run_trial(const Scenario& scenario, const app::Settings& robot, std:
         outcome.update(st, vehicle->contacts(), 0.5 * (wheels.left_mps() + wheels.right_mps()));
     if (st.t_s + 1e-9 >= next_trace_s || o != Outcome::kRunning) {
       next_trace_s += kTracePeriod_s;
+      const auto& cs = control.status();
       result.trace.push_back(
-          {st.t_s, st.position_m.x(), st.position_m.y(), st.velocity_mps.norm(),
-           known_at(control.map_in_use(), st.position_m.x(), st.position_m.y())});
+          {.t_s = st.t_s,
+           .x_m = st.position_m.x(),
+           .y_m = st.position_m.y(),
+           .speed_mps = st.velocity_mps.norm(),
+           .yaw_deg = body_yaw_deg(st),
+           .known = known_at(control.map_in_use(), st.position_m.x(), st.position_m.y()),
+           .state = cs.state.load(std::memory_order_relaxed),
+           .feasible_samples = cs.feasible_samples.load(std::memory_order_relaxed),
+           .violated_samples = violated_of(cs)});
       if (probe && !probe(st, control.map_in_use())) break;
     }
     if (o != Outcome::kRunning) break;

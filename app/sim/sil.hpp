@@ -9,29 +9,43 @@
 // the data path, so a scenario and a seed give the same trial, bit for bit.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <functional>
 #include <string>
 #include <vector>
 
 #include "app/config/settings.hpp"
+#include "app/runtime/input_checks.hpp"
+#include "app/runtime/stop_reason.hpp"
 #include "app/sim/outcome.hpp"
 #include "app/sim/scenario.hpp"
 #include "app/sim/vehicle.hpp"
 #include "app/sim/world.hpp"
+#include "ramp/core/plan/trajectory.hpp"
 #include "ramp/core/terrain_map.hpp"
 
 namespace ramp::sim {
 
 struct TracePoint {
   double t_s = 0.0, x_m = 0.0, y_m = 0.0, speed_mps = 0.0;
-  bool known = false;  // the robot's own map holds its cell as known free
+  double yaw_deg = 0.0;  // the body's heading
+  bool known = false;    // the robot's own map holds its cell as known free
+  // What the robot said of itself on its last control cycle: its status and
+  // how many of the planner's rollouts were feasible, so a trial that stood
+  // still says why (every plan infeasible, no goal, a refused goal, ...).
+  app::DriveState state = app::DriveState::kNoGoal;
+  int feasible_samples = 0;
+  std::array<int, core::kViolationKinds> violated_samples{};  // core::kViolationNames
 };
 
 struct TrialResult {
   std::string scenario, pipeline;
   std::uint64_t seed = 0;
   OutcomeReport report;
+  // What the robot's goal checks said of the trial's goal (refused: the
+  // outcome is kGoalRefused).
+  app::GoalVerdict goal_verdict = app::GoalVerdict::kAccepted;
   double avg_speed_mps = 0.0, max_speed_mps = 0.0;
   double avg_known_mps = 0.0, avg_unknown_mps = 0.0;  // NaN when never there
   double plan_ms_median = 0.0, plan_ms_max = 0.0;     // wall time of a planning cycle
@@ -45,6 +59,9 @@ struct TrialResult {
 // mount, packets from the simulator's loopback source, the planner seeded
 // from the trial. Configuration time.
 app::Settings sil_settings(const app::Settings& robot, const Scenario& s, std::uint64_t seed);
+
+// Heading of the body's x axis projected on the ground plane.
+[[nodiscard]] double body_yaw_deg(const VehicleState& st);
 
 // Speeds over the trace: average, maximum, in known and unknown cells.
 void summarise_trace(TrialResult& r);
