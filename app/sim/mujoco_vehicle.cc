@@ -55,7 +55,7 @@ Eigen::Quaterniond spawn_attitude(const Heightfield& g, const Scenario& s, const
       g.height_m(x0 + half * fx, y0 + half * fy) - g.height_m(x0 - half * fx, y0 - half * fy),
       p.wheelbase_m);
   const double roll = std::atan2(
-      g.height_m(x0 + fy * half, y0 - fx * half) - g.height_m(x0 - fy * half, y0 + fx * half),
+      g.height_m(x0 - fy * half, y0 + fx * half) - g.height_m(x0 + fy * half, y0 - fx * half),
       p.wheelbase_m);
   return Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) *
          Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()) *

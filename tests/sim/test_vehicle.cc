@@ -52,6 +52,25 @@ TEST(SimVehicle, RestsOnTheGroundAtTheStart) {
   EXPECT_LT(d.last.velocity_mps.norm(), 0.05);
 }
 
+// On a side slope the body spawns on the ground's plane, rolled left side up
+// where the ground rises to the left (+y): spawned rolled the other way its
+// wheels started inside the hill and the body was launched (tip-over at 0.3 s).
+TEST(SimVehicle, RestsOnASideSlopeAtTheStart) {
+  for (double yaw_deg : {0.0, 180.0}) {
+    Scenario s = test::shipped("sideslope18");
+    s.rocks.count = 0;
+    s.start.yaw_deg = yaw_deg;
+    const World w = build_world(s, 1);
+    const Drive d = drive(s, w, 0.0, 0.0, 2.0);
+    EXPECT_EQ(d.outcome, Outcome::kRunning) << yaw_deg;
+    EXPECT_LT(d.last.velocity_mps.norm(), 0.1) << yaw_deg;
+    // Left side up facing +x (ground rising along +y), right side up facing -x.
+    const Eigen::Vector3d left = d.last.rotation * Eigen::Vector3d::UnitY();
+    const double roll_deg = std::asin(left.z()) * 180.0 / std::numbers::pi;
+    EXPECT_NEAR(roll_deg, yaw_deg == 0.0 ? 18.0 : -18.0, 2.0) << yaw_deg;
+  }
+}
+
 TEST(SimVehicle, ClimbsTheThirtyDegreeHillStraight) {
   Scenario s = test::shipped("hill30");
   s.rocks.count = 0;

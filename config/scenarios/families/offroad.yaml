@@ -97,14 +97,55 @@ variants:
       lidar: {x_m: 0.1}
       outcome: {time_limit_s: 120.0, slide_lateral_mps: 0.3, stuck_window_s: 15.0,
                 stuck_progress_m: 0.3}
-  # The ground's kind (terrain.kind), its own keys and their ranges. Only the
-  # profile hill for now; the other kinds (side_slope, ditch, saddle, rough,
-  # scan) go here as further entries, e.g.
-  #   - label: rough
-  #     terrain: {kind: rough, slope_deg: ..., rough_amplitude_m: {min: .., max: ..}}
-  # (feasibility.hpp judges every kind on its heightfield).
+  # The ground's kind (terrain.kind) and its own keys, merged over the
+  # platform's course (so each kind runs at both scales). Every kind but the
+  # saddle adds its relief to the profile hill; hill_height_m 0 removes the
+  # hill. Rocks are measured from the kind's feature x (the crest, or the
+  # ditch's centre line). The scan kind reads a real RELLIS-3D frame from
+  # ../shared/data in place (a clone without ../shared cannot build it).
   terrain:
     - label: hill
       terrain:
         kind: profile
         slope_deg: {min: 10.0, max: 35.0}
+    - label: side_slope  # a traverse across a 15-20 deg side slope, no hill
+      terrain:
+        kind: side_slope
+        cross_slope_deg: {min: 15.0, max: 20.0}
+        hill_height_m: 0.0
+      structures: {count: 0}
+    - label: ditch  # a ditch or gully across the route, no hill
+      terrain:
+        kind: ditch
+        ditch_x_m: {min: 10.0, max: 16.0}
+        ditch_depth_m: {min: 0.3, max: 0.8}
+        ditch_width_m: {min: 1.0, max: 2.0}
+        ditch_wall_deg: {min: 15.0, max: 25.0}
+        hill_height_m: 0.0
+      structures: {count: 0}
+    - label: saddle  # the pass between two hills
+      terrain:
+        kind: saddle
+        slope_deg: {min: 15.0, max: 25.0}
+        saddle_gap_m: {min: 5.0, max: 8.0}
+        saddle_drop_m: {min: 0.5, max: 1.5}
+      structures: {count: 0}
+    - label: rough  # undulating ground (seeded noise at three wavelengths) on a hill
+      terrain:
+        kind: rough
+        slope_deg: {min: 10.0, max: 25.0}
+        rough_amplitude_m: {min: 0.1, max: 0.3}
+        rough_wavelength_min_m: 2.0
+        rough_wavelength_max_m: 8.0
+        rough_octaves: 3
+    - label: scan  # the ground of a real off-road scan (RELLIS-3D), rasterised
+      terrain:
+        kind: scan
+        scan_file: ../shared/data/ground/rellis3d/000001.bin
+        scan_label_file: ../shared/data/ground/rellis3d/000001.label
+        scan_ground_classes: "1 3 10 23 31 33"
+        scan_x_m: 0.0
+        scan_max_range_m: 40.0
+        scan_smooth_m: 0.5
+        hill_height_m: 0.0
+      structures: {count: 0}
