@@ -58,7 +58,7 @@ vehicle:
   length_m: 0.99
   width_m: 0.67
   track_width_m: 0.555
-  track_slip_factor: 1.5
+  track_slip_factor: 2.2  # the Husky body of the bench (1 kg m^2 reflected to each wheel) turns at 0.44-0.49 of (v_r - v_l) / track (tests/sim RobotConfigTurns); the real robot: measure it
   cog_height_m: 0.25
   max_wheel_speed_mps: 1.0
   max_wheel_accel_mps2: 2.0

@@ -58,7 +58,7 @@ vehicle:
   length_m: 1.52
   width_m: 1.38
   track_width_m: 1.1
-  track_slip_factor: 1.5
+  track_slip_factor: 2.2  # the Warthog body of the bench (drivetrain inertia, rockers) turns at 0.47-0.51 of (v_r - v_l) / track on warthog-cones25 (tests/sim RobotConfigTurns); the real robot: measure it
   cog_height_m: 0.5
   max_wheel_speed_mps: 3.0   # hardware limit used in the paper (platform: 5)
   max_wheel_accel_mps2: 3.0

@@ -3,7 +3,7 @@
 name: husky-hill30
 robot_config: config/husky.yaml
 platform: husky
-drive: {reflected_inertia_kgm2: 0.0}  # see docs/sim.md "Turning and the wheels' inertia"
+drive: {reflected_inertia_kgm2: 1.0}  # the Husky's motors and gearboxes reflected to each wheel: it turns at ~0.46 of kinematic, as config/husky.yaml says (bare wheels: 0.1; docs/sim.md "Turning and the wheels' inertia")
 terrain:
   runup_m: 5.0
   slope_deg: 30.0

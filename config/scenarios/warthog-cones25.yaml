@@ -3,7 +3,7 @@
 name: warthog-cones25
 robot_config: config/warthog.yaml
 platform: warthog
-drive: {reflected_inertia_kgm2: 0.0}  # see docs/sim.md "Turning and the wheels' inertia"
+drive: {reflected_inertia_kgm2: 5.0}  # the Warthog's drivetrain, as hill30: with the rockers it turns at ~0.5 of kinematic, as config/warthog.yaml says (docs/sim.md "Turning and the wheels' inertia")
 terrain:
   runup_m: 12.0
   slope_deg: 25.0

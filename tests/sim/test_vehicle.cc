@@ -251,20 +251,39 @@ constexpr std::pair<double, double> kTurns[] = {{3.0, 2.0}, {3.0, 1.0}, {-1.0, 1
 // body) against config/sim.yaml's model; the bare wheels gave 0.153, 0.146 and
 // 0.116 (docs/sim.md "Turning and the wheels' inertia", "The Warthog's
 // rockers").
-TEST(SimVehicle, TurnsAsTheSimRobotConfigModels) {
-  const Scenario s = test::flat_ground();
+//
+// The same holds for the real robots' configs on the bodies of their hardware
+// scenarios (warthog-cones25: the Warthog with its drivetrain inertia and
+// rockers; husky-hill30: the Husky, rigid, with 1 kg m^2 reflected to each
+// wheel, 0.456, 0.457 and 0.477 for the three turns below; bare wheels
+// 0.09-0.11, 2 kg m^2 0.48-0.52, Coulomb 0.54). warthog-cones25's Warthog:
+// 0.479, 0.507, 0.471.
+class RobotConfigTurns : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(RobotConfigTurns, AsItsBodyTurns) {
+  Scenario s = test::shipped(GetParam());
+  s.terrain.hill_height_m = 0.0;
+  s.rocks.count = 0;
+  s.structures.count = 0;
   const app::Settings robot =
       app::load_settings_file(std::string(RAMP_SOURCE_DIR) + "/" + s.robot_config);
   const double model_ratio = 1.0 / robot.vehicle.track_slip_factor;
   ASSERT_DOUBLE_EQ(robot.vehicle.track_width_m, platform_spec(s.platform).track_m);
   const World w = build_world(s, 1);
-  for (const auto& [left, right] : kTurns) {
-    const double ratio = turn_ratio(s, w, robot.vehicle.max_wheel_speed_mps, left, right);
-    std::printf("sides %.1f / %.1f m/s: %.3f of (v_r - v_l) / track\n", left, right, ratio);
+  const double v = robot.vehicle.max_wheel_speed_mps;
+  // The three turns of kTurns scaled to the platform's speed (5 m/s: as written).
+  for (const auto& [left5, right5] : kTurns) {
+    const double left = left5 * std::min(1.0, v / 3.0), right = right5 * std::min(1.0, v / 3.0);
+    const double ratio = turn_ratio(s, w, v, left, right);
+    std::printf("%s: sides %.2f / %.2f m/s: %.3f of (v_r - v_l) / track (model %.3f)\n", GetParam(),
+                left, right, ratio, model_ratio);
     EXPECT_GT(ratio, 0.6 * model_ratio);
     EXPECT_LT(ratio, 1.5 * model_ratio);
   }
 }
+
+INSTANTIATE_TEST_SUITE_P(Shipped, RobotConfigTurns,
+                         ::testing::Values("hill30", "warthog-cones25", "husky-hill30"));
 
 // Why the body turns so little: MuJoCo's friction at a sliding contact is
 // resolved in the bodies' inverse-inertia metric, and a 10 kg wheel is light

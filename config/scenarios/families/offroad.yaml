@@ -73,7 +73,7 @@ variants:
     - label: husky  # the Husky at 1 m/s on a course at its scale, as husky-hill30.yaml
       platform: husky
       robot_config: config/husky.yaml
-      drive: {reflected_inertia_kgm2: 0.0}
+      drive: {reflected_inertia_kgm2: 1.0}  # as husky-hill30.yaml
       terrain:  # crest x 7.1 to 22.0 m
         runup_m: 5.0
         hill_height_m: {min: 1.5, max: 3.0}
