@@ -35,7 +35,7 @@ planner:
   threads: 2
   noise_std_mps: 0.8
   temperature: 0.02         # relative to the cost spread (docs/planner.md)
-  reading: linear_ttr         # reading of equation (1); see docs/planner.md "Readings of equation (1)"
+  reading: known_ttr         # reading of equation (1), as config/sim.yaml; see docs/planner.md "Readings of equation (1)"
   alpha: 60.0                # the paper's alpha (25-75): weight of speed in unknown space
   beta: 0.99
   gamma: 50.0
@@ -45,10 +45,10 @@ planner:
   iterations: 1  # MPPI iterations per planning cycle
   noise_knot_s: 1  # [s] noise is drawn at knots this far apart and interpolated (0 = every step)
   smoothing_half_window: 4  # [steps] Savitzky-Golay half window n (window 2n+1) on the controls; 0 = off
-  footprint_radius_m: 0.8  # [m] blocked cells are grown by this radius: the rollouts check the robot centre
-  footprint_corner_x_m: 0.0  # [m] corner circles' centres at +-x (the axles); see config/sim.yaml
-  footprint_corner_y_m: 0.0  # [m] corner circles' centres at +-y (the wheels)
-  footprint_corner_radius_m: 0.0  # [m] four circles that must keep clear of blocked cells (the wheels' sweep when turning); 0: off (the centre disc alone; not measured on the robot)
+  footprint_radius_m: 0.4  # [m] blocked cells are grown by this radius: the rollouts check the robot centre (2 cells at 0.2 m); with the corner circles it covers the Husky's 0.99 x 0.67 m (0.8, the Warthog's, grew a rock field's 1 m gaps shut)
+  footprint_corner_x_m: 0.26  # [m] corner circles' centres at +-x: the axles (wheelbase 0.512 m)
+  footprint_corner_y_m: 0.28  # [m] ... and +-y: the wheels (track 0.555 m)
+  footprint_corner_radius_m: 0.27  # [m] the wheels (0.165 m) and half a cell: four circles keep clear of blocked cells at every state and on the braking path (reach 0.53 m along, 0.55 across)
   stop_reaction_s: 0.0  # [s] the stop constraint brakes this long after each probed state (not measured on this robot; the bench's is 0.3: docs/sim.md "The body's reach and braking in time")
   unknown_stop_m: 0  # [m] braking bound into the sensor's shadow (map.shadow_range_m); 0: off (not measured on this robot; docs/sim.md "The crest: braking within sight")
   straight_noise_share: 0  # share of the rollouts driven straight at the mean's speed; 0: each wheel on its own
@@ -71,7 +71,7 @@ risk:
   turn_slope_min_deg: 15.0   # xi_min
   max_heading_dev_deg: 30.0  # lambda2
   tip_safety_factor: 1.0     # lambda3
-  slope_max_side_diff_mps: 0  # [m/s] largest |v_r - v_l| where xi >= xi_min (no turning on slopes); 0: off, lambda2 alone
+  slope_max_side_diff_mps: 0  # [m/s] largest |v_r - v_l| where xi >= xi_min (no turning on slopes); 0: off, lambda2 alone (not measured on the Husky body)
   unknown_slope_reach_m: 0  # [m] unknown cells this near the robot take the slope it stands on; 0: off (not measured on this robot)
   unknown_slope_rule: no_pivot  # what that slope forbids there: heading (all the slope rules) or no_pivot
   slope_turn_sampling: project  # samples on a slope cell inside the heading band get their sides clamped to slope_max_side_diff_mps (reject: such samples are infeasible, and almost none that climb stays feasible; docs/planner.md "Turning on slopes: projected samples")

@@ -35,7 +35,7 @@ planner:
   threads: 2
   noise_std_mps: 0.8
   temperature: 0.02         # relative to the cost spread (docs/planner.md)
-  reading: linear_ttr         # reading of equation (1); see docs/planner.md "Readings of equation (1)"
+  reading: known_ttr         # reading of equation (1), as config/sim.yaml on the same Warthog body; see docs/planner.md "Readings of equation (1)"
   alpha: 60.0                # the paper's alpha (25-75): weight of speed in unknown space
   beta: 0.99
   gamma: 50.0
@@ -46,10 +46,10 @@ planner:
   noise_knot_s: 1  # [s] noise is drawn at knots this far apart and interpolated (0 = every step)
   smoothing_half_window: 4  # [steps] Savitzky-Golay half window n (window 2n+1) on the controls; 0 = off
   footprint_radius_m: 0.8  # [m] blocked cells are grown by this radius: the rollouts check the robot centre
-  footprint_corner_x_m: 0.0  # [m] corner circles' centres at +-x (the axles); see config/sim.yaml
-  footprint_corner_y_m: 0.0  # [m] corner circles' centres at +-y (the wheels)
-  footprint_corner_radius_m: 0.0  # [m] four circles that must keep clear of blocked cells (the wheels' sweep when turning); 0: off (the centre disc alone; not measured on the robot)
-  stop_reaction_s: 0.0  # [s] the stop constraint brakes this long after each probed state (not measured on this robot; the bench's is 0.3: docs/sim.md "The body's reach and braking in time")
+  footprint_corner_x_m: 0.5  # [m] corner circles' centres at +-x: the Warthog's axles (the bench body's wheelbase 1.0 m)
+  footprint_corner_y_m: 0.55  # [m] ... and +-y: its wheels (track 1.1 m)
+  footprint_corner_radius_m: 0.4  # [m] the wheels and half a cell: the four circles keep clear of blocked cells at every state and on the braking path (the wheels' sweep when turning; docs/planner.md "Footprint")
+  stop_reaction_s: 0.3  # [s] the stop constraint brakes this long after each probed state (command period, drive response): measured on the bench's Warthog (docs/sim.md "The body's reach and braking in time")
   unknown_stop_m: 0  # [m] braking bound into the sensor's shadow (map.shadow_range_m); 0: off (not measured on this robot; docs/sim.md "The crest: braking within sight")
   straight_noise_share: 0  # share of the rollouts driven straight at the mean's speed; 0: each wheel on its own
   stop_checks: true  # the stop constraint: braking paths keep clear of blocked cells (false: default MPPI, the paper's baselines)
@@ -62,16 +62,16 @@ vehicle:
   cog_height_m: 0.5
   max_wheel_speed_mps: 3.0   # hardware limit used in the paper (platform: 5)
   max_wheel_accel_mps2: 3.0
-  max_wheel_decel_mps2: 0  # [m/s^2] braking; 0: max_wheel_accel_mps2 (not measured on the robot)
-  max_downhill_decel_mps2: 0  # [m/s^2] braking down a slope; 0: the braking limit (not measured on the robot)
-  max_lateral_accel_mps2: 0.0  # [m/s^2] grip limit on |v omega| for every pipeline; 0: none (not measured on this robot; the bench's is 1.5: docs/sim.md "Grip: a lateral limit")
+  max_wheel_decel_mps2: 5.0  # [m/s^2] braking, as the bench's Warthog body follows it (tests/sim SimVehicle.BrakesAsTheSimRobotConfigModels); the real robot: measure it
+  max_downhill_decel_mps2: 1.0  # [m/s^2] braking down a slope of risk.turn_slope_min_deg or more (the bench's Warthog brakes at 1.1-1.8 backing down 30 deg)
+  max_lateral_accel_mps2: 1.5  # [m/s^2] grip: the bench's Warthog slips sideways beyond it (docs/sim.md "Grip: a lateral limit"); the real robot on its ground: measure it
 
 risk:
   max_slope_deg: 45.0        # lambda1
   turn_slope_min_deg: 15.0   # xi_min
   max_heading_dev_deg: 30.0  # lambda2
   tip_safety_factor: 1.0     # lambda3
-  slope_max_side_diff_mps: 0  # [m/s] largest |v_r - v_l| where xi >= xi_min (no turning on slopes); 0: off, lambda2 alone
+  slope_max_side_diff_mps: 0.2  # [m/s] largest |v_r - v_l| where xi >= xi_min (no turning on slopes, the paper's text), as config/sim.yaml
   unknown_slope_reach_m: 0  # [m] unknown cells this near the robot take the slope it stands on; 0: off (not measured on this robot)
   unknown_slope_rule: no_pivot  # what that slope forbids there: heading (all the slope rules) or no_pivot
   slope_turn_sampling: project  # samples on a slope cell inside the heading band get their sides clamped to slope_max_side_diff_mps (reject: such samples are infeasible, and almost none that climb stays feasible; docs/planner.md "Turning on slopes: projected samples")

@@ -18,6 +18,7 @@
 #include "app/sim/vehicle.hpp"
 #include "ramp/core/plan/planner.hpp"
 #include "ramp/hal/lidar/lidar_driver.hpp"
+#include "ramp/hal/lidar/velodyne_calibration.hpp"
 
 namespace ramp::sim {
 namespace {
@@ -39,6 +40,21 @@ std::array<int, core::kViolationKinds> violated_of(const app::ControlStatus& cs)
     out[b] = cs.violated_samples[b].load(std::memory_order_relaxed);
   }
   return out;
+}
+
+// The known ground under a robot at its start reaches the lowest beam's ring
+// on level ground (plus half a cell), as the robot configs set it for their
+// own mount (config/sim.yaml: 0.85 m up, -15 deg, 3.3 m): a trial that moves
+// the sensor moves the ring, and a robot whose start disc ended short of it
+// drove into a ring of ground no beam had seen, stood on an unknown cell and
+// crept (a Husky with the sensor 1 m up). Never less than the config's.
+double start_ground_radius_m(const app::Settings& robot) {
+  if (robot.map.start_ground_radius_m <= 0.0) return 0.0;  // off stays off
+  const hal::VelodyneCalibration table = hal::builtin_calibration(robot.lidar.model);
+  double lowest_rad = 0.0;
+  for (const auto& l : table.lasers) lowest_rad = std::min(lowest_rad, l.vert_correction_rad);
+  const double ring_m = lowest_rad < 0.0 ? robot.lidar.extrinsics.z_m / std::tan(-lowest_rad) : 0.0;
+  return std::max(robot.map.start_ground_radius_m, ring_m + 0.5 * robot.map.resolution_m);
 }
 
 }  // namespace
@@ -72,6 +88,7 @@ app::Settings sil_settings(const app::Settings& robot, const Scenario& s, std::u
   out.lidar.extrinsics = {s.lidar.x_m,      s.lidar.y_m,       s.lidar.z_m,
                           s.lidar.roll_deg, s.lidar.pitch_deg, s.lidar.yaw_deg};
   out.planner.seed = seed;
+  out.map.start_ground_radius_m = start_ground_radius_m(out);
   return out;
 }
 

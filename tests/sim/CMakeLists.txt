@@ -32,6 +32,7 @@ add_test(NAME test_sim_sil_plateau_view COMMAND test_sim_sil)
 set_tests_properties(test_sim_sil_plateau_view PROPERTIES LABELS "unit;e2e" TIMEOUT 600
   ENVIRONMENT "CYCLONEDDS_URI=file://${PROJECT_SOURCE_DIR}/config/cyclonedds-loopback.xml;GTEST_FILTER=SimSil.RaytracingClearsTheHiddenPlateauFromTheRunUp")
 ramp_add_test(NAME test_sim_experiment SOURCES test_experiment.cc LIBS ramp_sim LABELS e2e)
+ramp_add_test(NAME test_sim_goal_handover SOURCES test_goal_handover.cc LIBS ramp_sim LABELS e2e)
 # The scenario loader parses files a user writes: a fuzz target, seeded from
 # the shipped scenarios (corpus in fuzz/corpus/fuzz_sim_scenario/).
 ramp_add_fuzzer(NAME fuzz_sim_scenario SOURCES fuzz/fuzz_scenario.cc LIBS ramp_sim RUNS 20000

@@ -92,6 +92,21 @@ TEST(SimHil, RampBinaryDrivesTheSimulatedWarthogToTheGoal) {
   EXPECT_EQ(r.ramp_exit, 0) << "ramp run did not shut down cleanly on SIGINT";
 }
 
+// SIL and HIL agree on what the robot was told: a goal farther than the
+// robot's dds.goal_max_distance_m is refused by ramp's own goal input, the
+// status says so, and the trial ends as goal_refused (SIL: GoalHandover).
+TEST(SimHil, AGoalTheRobotRefusesIsTheTrialsOutcome) {
+  if (kSanitized) GTEST_SKIP() << "real-time HIL trial: native build only";
+  Bench b("refused");
+  b.settings.dds.goal_max_distance_m = 10.0;  // gentle10's goal is 18 m away
+  const HilResult r = b.run();
+  ASSERT_TRUE(r.ready) << "the robot never came up: see " << b.options.out_dir << "/ramp.log";
+  EXPECT_EQ(r.trial.report.outcome, Outcome::kGoalRefused) << "robot: " << r.robot.state;
+  EXPECT_FALSE(r.robot.goal_rejection.empty());
+  EXPECT_LT(r.trial.max_speed_mps, 0.2);
+  EXPECT_EQ(r.ramp_exit, 0);
+}
+
 // Fault drills on hill30, as the issue asks, while the robot climbs: once it
 // is past the rounded foot of the 30 deg slope (x >= 16.5 m) at 2.5 m/s or
 // more, the drill breaks one input; the physics shows how it stopped, with
