@@ -172,6 +172,7 @@ struct Planner::Impl {
                                                     kGravity / (2.0 * vehicle.cog_height_m)));
       in.heading_limit_rad = static_cast<float>(risk.max_heading_dev_deg * kDegToRad);
       in.heading_rules = 1;
+      in.climb_only = risk.heading_rule == HeadingRule::kClimb ? 1 : 0;
       if (risk.slope_max_side_diff_mps > 0.0) {
         in.slope_side_diff_mps = static_cast<float>(risk.slope_max_side_diff_mps);
         in.project_slope_turn = risk.slope_turn_sampling == SlopeTurnSampling::kProject ? 1 : 0;
@@ -242,7 +243,7 @@ struct Planner::Impl {
         const double d2 = static_cast<double>(dr * dr + dc * dc);
         if ((cell & kCellHeadingBit) == 0u || d2 > best) continue;
         best = d2;
-        in.ground_heading = cell & (kCellHeadingBit | (0xFFFFu << kCellYawShift));
+        in.ground_heading = cell & (kCellHeadingBit | (0xFFFFu << kCellClimbShift));
       }
     }
     // No slope near: no rule (a reach of -1 matches no state).

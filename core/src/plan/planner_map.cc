@@ -26,12 +26,22 @@ std::uint32_t unknown_code(UnknownSpace mode) noexcept {
   return static_cast<std::uint32_t>(CellKind::kUnknown);
 }
 
-// Ascent yaw folded into [0, 2 pi) and quantised to 16 bits.
+// Ascent yaw folded into [0, 2 pi) and quantised to 10 bits.
 std::uint32_t yaw_code(float ascent_yaw_rad) noexcept {
   double a = std::fmod(static_cast<double>(ascent_yaw_rad), 2.0 * kPi);
   if (a < 0.0) a += 2.0 * kPi;
-  const auto q = static_cast<std::uint32_t>(std::lround(a / (2.0 * kPi) * 65536.0)) & 0xFFFFu;
+  const auto q = static_cast<std::uint32_t>(std::lround(a / (2.0 * kPi) * 1024.0)) & 0x3FFu;
   return q << kCellYawShift;
+}
+
+// The deviation from the ascent (or descent) below which a heading climbs at
+// least xi_min along the way, tan(xi) cos(dev) >= tan(xi_min), in 6 bits.
+std::uint32_t climb_code(float slope_rad, float turn_slope_rad) noexcept {
+  const double ratio = std::tan(static_cast<double>(turn_slope_rad)) /
+                       std::max(std::tan(static_cast<double>(slope_rad)), 1e-9);
+  const double dev_c = std::acos(std::clamp(ratio, 0.0, 1.0));
+  const auto q = static_cast<std::uint32_t>(std::lround(dev_c / kCellClimbUnitRad));
+  return std::min(q, kCellClimbMax) << kCellClimbShift;
 }
 
 }  // namespace
@@ -142,7 +152,7 @@ void PlannerMap::pack_row(const TerrainMap& map, const PlannerParams& planner,
       if (risk_on && slope > max_slope) {
         code = static_cast<std::uint32_t>(CellKind::kTooSteep);
       } else if (slope >= turn_slope && has_yaw && std::isfinite(map.ascent_yaw_rad[i])) {
-        code |= kCellHeadingBit | yaw_code(map.ascent_yaw_rad[i]);
+        code |= kCellHeadingBit | yaw_code(map.ascent_yaw_rad[i]) | climb_code(slope, turn_slope);
       }
     }
     out[col] = code | far;

@@ -109,6 +109,9 @@ struct KernelInput {
   // heading cell inside the band get |v_r - v_l| <= slope_side_diff_mps
   // (0: reject, the bound is a state constraint only).
   std::int32_t project_slope_turn = 0;
+  // RiskParams::heading_rule climb: the heading rules hold only where the
+  // heading climbs at least xi_min (PlannerMap's climbing deviation).
+  std::int32_t climb_only = 0;
   float yaw0 = 0.0f, cos0 = 1.0f, sin0 = 0.0f;
   float v_left0 = 0.0f, v_right0 = 0.0f;
   std::uint32_t key0 = 0, key1 = 0, iteration = 0;
@@ -162,11 +165,16 @@ inline float unknown_speed_cost(const KernelInput& in, float v) noexcept {
 // its direction of travel nearer the descent than the ascent (false off
 // heading cells). One floor serves both: the multiple of pi is odd when the
 // heading is nearer the descent.
+// `rule`: the heading rules apply to this state: a heading cell and, with
+// the climb reading (climb_only), a heading that climbs at least xi_min along
+// the way (dev below the cell's climbing deviation), not a traverse.
 struct HeadingOnSlope {
   float dev;
   bool descending;
+  bool rule;
 };
-inline HeadingOnSlope heading_on_slope(float yaw, float v, std::uint32_t cell) noexcept {
+inline HeadingOnSlope heading_on_slope(float yaw, float v, std::uint32_t cell,
+                                       std::int32_t climb_only) noexcept {
   const float ascent =
       static_cast<float>(static_cast<std::int32_t>(cell >> kCellYawShift)) * kCellYawUnitRad;
   float dev = yaw - ascent;
@@ -174,8 +182,13 @@ inline HeadingOnSlope heading_on_slope(float yaw, float v, std::uint32_t cell) n
   dev -= kPif * k;
   const bool slope = (cell & kCellHeadingBit) != 0u;
   const bool facing_down = (static_cast<std::int32_t>(k) & 1) != 0;
+  const float climb_dev =
+      static_cast<float>(static_cast<std::int32_t>((cell >> kCellClimbShift) & kCellClimbMax)) *
+      kCellClimbUnitRad;
+  const float a = slope ? fabsf(dev) : 0.0f;
   // & and ==, not && and ?:, keep the lane loop free of branches.
-  return {slope ? fabsf(dev) : 0.0f, static_cast<bool>(slope & (facing_down == (v >= 0.0f)))};
+  return {a, static_cast<bool>(slope & (facing_down == (v >= 0.0f))),
+          static_cast<bool>(slope & ((climb_only == 0) | (a < climb_dev)))};
 }
 
 // Packed cell under a relative position (clamped into the padded grid).
@@ -351,13 +364,13 @@ inline float wheel_step(const KernelInput& in, float v, float target, float brak
   return clampf(target, lo, hi);
 }
 
-// 1 when the commands of a state on `cell` with heading deviation dev are
-// projected onto the side-speed bound (a heading cell, inside the band, the
-// rules on and projection chosen), else 0. Outside the band the robot may turn
-// back freely as long as it closes on the band (rollout_block).
-inline float slope_locked(const KernelInput& in, std::uint32_t cell, float dev) noexcept {
-  const bool lock = (cell & kCellHeadingBit) != 0u && dev <= in.heading_limit_rad &&
-                    in.heading_rules != 0 && in.project_slope_turn != 0;
+// 1 when the commands of a state whose heading rules apply (`rule`:
+// heading_on_slope) with heading deviation dev are projected onto the
+// side-speed bound (inside the band, the rules on and projection chosen), else 0. Outside the band
+// the robot may turn back freely as long as it closes on the band (rollout_block).
+inline float slope_locked(const KernelInput& in, bool rule, float dev) noexcept {
+  const bool lock =
+      rule && dev <= in.heading_limit_rad && in.heading_rules != 0 && in.project_slope_turn != 0;
   return lock ? 1.0f : 0.0f;
 }
 
@@ -422,7 +435,7 @@ void rollout_block(const KernelInput& in, int k0, float* __restrict cost_out,
   const std::int32_t start_unknown =
       (start_cell & kCellKindMask) == static_cast<std::uint32_t>(CellKind::kUnknown) ? 1 : 0;
   const HeadingOnSlope start_slope =
-      heading_on_slope(in.yaw0, 0.5f * (in.v_left0 + in.v_right0), start_cell);
+      heading_on_slope(in.yaw0, 0.5f * (in.v_left0 + in.v_right0), start_cell, in.climb_only);
   const float start_dev = start_slope.dev;
   const bool start_down = start_slope.descending;
   const float start_d2 = in.goal_x * in.goal_x + in.goal_y * in.goal_y;
@@ -438,7 +451,7 @@ void rollout_block(const KernelInput& in, int k0, float* __restrict cost_out,
     yaw[i] = in.yaw0;
     dev_before[i] = start_dev;
     turning_back[i] = start_dev > in.heading_limit_rad ? 1 : 0;
-    slope_lock[i] = slope_locked(in, start_cell, start_dev);
+    slope_lock[i] = slope_locked(in, start_slope.rule, start_dev);
     corner_before[i] = start_corner.all;
     brake_dv[i] = start_down ? in.downhill_brake_dv_mps : in.max_brake_dv_mps;
     inv_two_decel[i] = start_down ? in.inv_two_decel_downhill : in.inv_two_decel;
@@ -584,8 +597,7 @@ void rollout_block(const KernelInput& in, int k0, float* __restrict cost_out,
       // otherwise the turn back had to end with the sides together on the very
       // step it re-entered the band, which almost no sample does, and a robot
       // standing outside the band stood there for good (docs/planner.md).
-      const bool on_heading_cell = (cell & kCellHeadingBit) != 0u;
-      const HeadingOnSlope on_slope = heading_on_slope(yaw[i], v, cell);
+      const HeadingOnSlope on_slope = heading_on_slope(yaw[i], v, cell, in.climb_only);
       if constexpr ((kRules & kRuleBraking) != 0u) {
         brake_dv[i] = on_slope.descending ? in.downhill_brake_dv_mps : in.max_brake_dv_mps;
         inv_two_decel[i] = on_slope.descending ? in.inv_two_decel_downhill : in.inv_two_decel;
@@ -596,9 +608,9 @@ void rollout_block(const KernelInput& in, int k0, float* __restrict cost_out,
       turning_back[i] = (outside ? 1 : turning_back[i]) & closing;
       const bool recovering = turning_back[i] != 0;
       dev_before[i] = dev;
-      slope_lock[i] = slope_locked(in, cell, dev);
+      slope_lock[i] = slope_locked(in, on_slope.rule, dev);
       const bool turning = (outside || fabsf(ur - ul) > in.slope_side_diff_mps) && !recovering;
-      viol |= (on_heading_cell && turning && in.heading_rules != 0) ? kViolationHeading : 0u;
+      viol |= (on_slope.rule && turning && in.heading_rules != 0) ? kViolationHeading : 0u;
       cl.violations[i] |= viol;
 
       const float dx = in.goal_x - x[i];

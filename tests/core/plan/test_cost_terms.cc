@@ -449,12 +449,16 @@ TEST(HardConstraints, StopPathStartsAfterTheReactionTime) {
 
 TEST(RiskConstraints, HeadingOnlyFromXiMin) {
   Corridor c;
+  c.risk.heading_rule = HeadingRule::kSlope;  // the literal reading: every cell of xi >= xi_min
   test::paint_slope(
       c.map, [](double, double) { return true; }, 14.5 * kDeg, 0.0);
   EXPECT_TRUE(c.run(2.0, 20.0, 60.0 * kDeg).feasible());
   test::paint_slope(
       c.map, [](double, double) { return true; }, 15.5 * kDeg, 0.0);
   EXPECT_EQ(c.run(2.0, 20.0, 60.0 * kDeg).violations, kViolationHeading);
+  // The climb reading: 60 deg off the ascent of 15.5 deg climbs 7.9 deg, a traverse.
+  c.risk.heading_rule = HeadingRule::kClimb;
+  EXPECT_TRUE(c.run(2.0, 20.0, 60.0 * kDeg).feasible());
 }
 
 // A free 40 m x 40 m map, all of it a 30 deg slope rising along +x; the robot

@@ -90,3 +90,47 @@ TEST(SlopeTurns, OutsideTheBandTheRobotMayTurnBackIntoIt) {
 
 }  // namespace
 }  // namespace ramp::core
+
+namespace ramp::core {
+namespace {
+
+// Where the heading rule holds (risk.heading_rule): a 20 deg side slope
+// rising along +y, the route along +x. The climbing deviation is
+// acos(tan 15 / tan 20) = 42.6 deg: a heading within 30 deg of the ascent or
+// descent climbs, one 30-42.6 deg off climbs diagonally (forbidden), one
+// further off traverses.
+struct SideSlope {
+  PlannerParams params = test::test_params(256);
+  VehicleParams vehicle;
+  RiskParams risk;
+  TerrainMap map = test::flat_map(300, 300, 0.1, CellState::kFree);
+
+  explicit SideSlope(HeadingRule rule) {
+    params.horizon_s = 2.0;
+    risk.heading_rule = rule;
+    test::paint_slope(
+        map, [](double, double) { return true; }, 20.0 * test::kDeg, 90.0 * test::kDeg);
+  }
+  // Straight at 1 m/s from the middle, heading yaw_deg.
+  RolloutCost straight(double yaw_deg) {
+    Planner planner(params, vehicle, risk);
+    std::vector<float> v(planner.steps(), 1.0f);
+    return planner.evaluate(map, VehicleState{15.05, 15.05, yaw_deg * test::kDeg, 1.0, 1.0},
+                            GoalPoint{28.0, 15.0}, v.data(), v.data());
+  }
+};
+
+TEST(HeadingRule, TheClimbReadingAllowsATraverseAndForbidsTheDiagonalClimb) {
+  SideSlope climb(HeadingRule::kClimb);
+  EXPECT_TRUE(climb.straight(0.0).feasible());   // along the contour: climbs nothing
+  EXPECT_TRUE(climb.straight(40.0).feasible());  // 50 off the ascent: climbs 13.2 deg
+  EXPECT_NE(climb.straight(50.0).violations & kViolationHeading, 0u);  // 40 off: 15.6 deg, diagonal
+  EXPECT_NE(climb.straight(55.0).violations & kViolationHeading, 0u);  // 35 off: a diagonal climb
+  EXPECT_TRUE(climb.straight(70.0).feasible());                        // 20 off: climbing
+  SideSlope slope(HeadingRule::kSlope);
+  EXPECT_NE(slope.straight(0.0).violations & kViolationHeading, 0u);  // literal: no traverse
+  EXPECT_TRUE(slope.straight(70.0).feasible());
+}
+
+}  // namespace
+}  // namespace ramp::core

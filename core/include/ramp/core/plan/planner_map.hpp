@@ -38,8 +38,15 @@ inline constexpr std::uint32_t kCellHeadingBit = 0x4u;
 inline constexpr int kCellDistShift = 3;
 inline constexpr std::uint32_t kCellDistMax = 0xFFFu;  // 12 bits
 inline constexpr std::uint32_t kCellHiddenBit = 0x8000u;
-inline constexpr int kCellYawShift = 16;
-inline constexpr float kCellYawUnitRad = 2.0f * std::numbers::pi_v<float> / 65536.0f;
+// Heading cells: the ascent yaw in 10 bits (0.35 deg) and, below it in 6 bits,
+// the climbing deviation dev_c = acos(tan xi_min / tan xi) (1.4 deg): a
+// heading further than that from the ascent or descent climbs less steeply
+// than xi_min along the robot's way (the rule's "climb" reading, RiskParams).
+inline constexpr int kCellClimbShift = 16;
+inline constexpr std::uint32_t kCellClimbMax = 0x3Fu;
+inline constexpr float kCellClimbUnitRad = 0.5f * std::numbers::pi_v<float> / 63.0f;
+inline constexpr int kCellYawShift = 22;
+inline constexpr float kCellYawUnitRad = 2.0f * std::numbers::pi_v<float> / 1024.0f;
 
 class PlannerMap {
  public:

@@ -133,6 +133,18 @@ enum class SlopeTurnSampling { kReject, kProject };
 inline constexpr ChoiceNames<SlopeTurnSampling, 2> kSlopeTurnSamplingNames{
     {{"reject", SlopeTurnSampling::kReject}, {"project", SlopeTurnSampling::kProject}}};
 
+// Where the heading rules (lambda2, the side-speed bound) hold. slope: on
+// every cell of xi >= xi_min, as equation (7) reads literally; a traverse
+// along a side slope of xi_min or more is then never allowed. climb: where
+// the plan "involves climbing a slope" (the paper's words): the slope along
+// the heading, atan(tan xi cos theta), is xi_min or more. A traverse (theta
+// near 90 deg) climbs nothing and is free; a heading between lambda2 and the
+// climbing deviation acos(tan xi_min / tan xi) is the diagonal climb the rule
+// forbids (docs/planner.md "Where the heading rule holds").
+enum class HeadingRule { kSlope, kClimb };
+inline constexpr ChoiceNames<HeadingRule, 2> kHeadingRuleNames{
+    {{"slope", HeadingRule::kSlope}, {"climb", HeadingRule::kClimb}}};
+
 struct RiskParams {
   double max_slope_deg = 45.0;        // lambda1
   double turn_slope_min_deg = 15.0;   // xi_min
@@ -153,6 +165,7 @@ struct RiskParams {
   double unknown_slope_reach_m = 0.0;
   UnknownSlopeRule unknown_slope_rule = UnknownSlopeRule::kNoPivot;
   SlopeTurnSampling slope_turn_sampling = SlopeTurnSampling::kProject;
+  HeadingRule heading_rule = HeadingRule::kClimb;
 
   template <class V>
   void visit(V& v) {
@@ -176,6 +189,10 @@ struct RiskParams {
              "how samples meet slope_max_side_diff_mps: reject (a sample turning on a slope "
              "is infeasible) or project (its wheel commands there are clamped to the allowed "
              "side difference before each step, like the wheel limits)");
+    v.choice("heading_rule", heading_rule, kHeadingRuleNames,
+             "where lambda2 and the side-speed bound hold: slope (every cell of xi >= xi_min) or "
+             "climb (where the slope along the heading, atan(tan xi cos theta), is xi_min or "
+             "more: a traverse along a side slope is free)");
   }
 };
 
