@@ -197,6 +197,9 @@ std::string trial_line(const TrialResult& r) {
   s << r.scenario << " " << r.pipeline << " seed " << r.seed << ": " << outcome_name(o.outcome)
     << " at " << num(o.t_s, 2) << " s";
   if (o.outcome == Outcome::kCollision) s << " (" << num(o.impact_speed_mps, 2) << " m/s)";
+  if (o.outcome == Outcome::kStuck || o.outcome == Outcome::kTimeout) {
+    s << " [" << r.stand_reason << "]";
+  }
   s << ", avg " << num(r.avg_speed_mps, 2) << " m/s, max " << num(r.max_speed_mps, 2)
     << " m/s, closest rock " << num(o.min_rock_clearance_m, 2) << " m; " << num(sim_s, 1)
     << " s simulated in " << num(r.wall_s, 1) << " s wall (" << num(sim_s / r.wall_s, 2)
@@ -229,7 +232,7 @@ void write_trials_csv(const std::string& path, const std::vector<TrialResult>& r
     f << "," << (setup ? (setup->feasibility.feasible ? "1" : "0") : "") << ","
       << (setup ? cell(setup->feasibility.reason) : "") << ","
       << (r.trace.empty() ? "" : num(r.trace.back().x_m)) << ","
-      << (r.trace.empty() ? "" : num(r.trace.back().y_m));
+      << (r.trace.empty() ? "" : num(r.trace.back().y_m)) << "," << cell(r.stand_reason);
     for (const auto& name : factor_names) {
       std::string value;
       for (std::size_t k = 0; setup != nullptr && k < setup->factors.size(); ++k) {

@@ -272,6 +272,7 @@ HilResult run_hil(const Scenario& scenario, const app::Settings& hil, std::uint6
 
   result.report = outcome.report();
   summarise_trace(result);
+  result.stand_reason = stand_reason(result, scenario.outcome.stuck_window_s);
   // The map lives in the robot's process: known / unknown speeds are not
   // observed here.
   result.avg_known_mps = result.avg_unknown_mps = NAN;

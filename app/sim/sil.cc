@@ -1,7 +1,11 @@
 #include "app/sim/sil.hpp"
 
+#include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
+#include <map>
 #include <memory>
 #include <numbers>
 
@@ -62,6 +66,37 @@ double start_ground_radius_m(const app::Settings& robot) {
 double body_yaw_deg(const VehicleState& st) {
   const Eigen::Vector3d fwd = st.rotation * Eigen::Vector3d::UnitX();
   return std::atan2(fwd.y(), fwd.x()) * 180.0 / std::numbers::pi;
+}
+
+std::string stand_reason(const TrialResult& r, double window_s) {
+  if (r.report.outcome == Outcome::kGoal || r.trace.empty()) return "";
+  const double from_s = r.trace.back().t_s - window_s;
+  std::map<app::DriveState, int> states;
+  long feasible = 0, planned = 0;
+  std::array<long, core::kViolationKinds> broke{};
+  for (const auto& p : r.trace) {
+    if (p.t_s < from_s) continue;
+    ++states[p.state];
+    if (p.state != app::DriveState::kDriving && p.state != app::DriveState::kPlanInfeasible)
+      continue;
+    if (p.feasible_samples < 0) continue;  // HIL: the status only
+    ++planned;
+    feasible += p.feasible_samples;
+    for (int b = 0; b < core::kViolationKinds; ++b) broke[b] += p.violated_samples[b];
+  }
+  const auto top = std::max_element(states.begin(), states.end(), [](const auto& a, const auto& b) {
+    return a.second < b.second;
+  });
+  std::string out = app::drive_state_name(top->first);
+  if (planned > 0) {
+    const int worst =
+        static_cast<int>(std::max_element(broke.begin(), broke.end()) - broke.begin());
+    char b[160];
+    std::snprintf(b, sizeof b, " (mean %ld feasible samples; most broke %s, %ld a plan)",
+                  feasible / planned, core::kViolationNames[worst], broke[worst] / planned);
+    out += b;
+  }
+  return out;
 }
 
 void summarise_trace(TrialResult& r) {
@@ -222,6 +257,7 @@ TrialResult run_trial(const Scenario& scenario, const app::Settings& robot, std:
   }
   result.report = outcome.report();
   summarise_trace(result);
+  result.stand_reason = stand_reason(result, scenario.outcome.stuck_window_s);
   const auto& cs = control.status();
   result.plan_ms_median = static_cast<double>(cs.plan_ns.percentile_ns(0.5)) / 1e6;
   result.plan_ms_max = static_cast<double>(cs.plan_ns.max_ns()) / 1e6;

@@ -52,7 +52,11 @@ struct TrialResult {
   double map_ms_median = 0.0, map_ms_max = 0.0;       // wall time of a map update
   double wall_s = 0.0;                                // the whole trial, wall clock
   std::vector<TracePoint> trace;                      // 10 Hz
-  std::vector<Obstacle> obstacles;                    // the trial's rocks and structures
+  // What the robot said over the trial's last seconds when it did not reach
+  // the goal: its most frequent status and, while it planned, how many
+  // samples were feasible and which constraint most of them broke.
+  std::string stand_reason;
+  std::vector<Obstacle> obstacles;  // the trial's rocks and structures
 };
 
 // Robot settings as the bench runs them: the scenario's LiDAR model and
@@ -62,6 +66,9 @@ app::Settings sil_settings(const app::Settings& robot, const Scenario& s, std::u
 
 // Heading of the body's x axis projected on the ground plane.
 [[nodiscard]] double body_yaw_deg(const VehicleState& st);
+
+// The stand reason over the trace's last window_s (empty for a goal).
+[[nodiscard]] std::string stand_reason(const TrialResult& r, double window_s);
 
 // Speeds over the trace: average, maximum, in known and unknown cells.
 void summarise_trace(TrialResult& r);

@@ -14,7 +14,8 @@ inline constexpr const char* kTrialsHeader =
 // Then: feasibility.hpp's judgement (1 / 0, and why; empty in HIL), where the
 // trial ended (the trace's last point), and one f_<dimension> column a
 // sampled dimension of a family.
-inline constexpr const char* kTrialsFeasibilityHeader = "feasible,feasibility,end_x_m,end_y_m";
+inline constexpr const char* kTrialsFeasibilityHeader =
+    "feasible,feasibility,end_x_m,end_y_m,stand_reason";
 
 // The table for the pipelines in order, over the feasible trials (the
 // infeasible ones in a table apart); also returned.

@@ -33,6 +33,9 @@ set_tests_properties(test_sim_sil_plateau_view PROPERTIES LABELS "unit;e2e" TIME
   ENVIRONMENT "CYCLONEDDS_URI=file://${PROJECT_SOURCE_DIR}/config/cyclonedds-loopback.xml;GTEST_FILTER=SimSil.RaytracingClearsTheHiddenPlateauFromTheRunUp")
 ramp_add_test(NAME test_sim_experiment SOURCES test_experiment.cc LIBS ramp_sim LABELS e2e)
 ramp_add_test(NAME test_sim_goal_handover SOURCES test_goal_handover.cc LIBS ramp_sim LABELS e2e)
+# A dozen whole trials of the offroad family (~3 min native; skipped under sanitizers).
+ramp_add_test(NAME test_sim_family_trials SOURCES test_family_trials.cc LIBS ramp_sim LABELS e2e
+              TIMEOUT 1200)
 # The scenario loader parses files a user writes: a fuzz target, seeded from
 # the shipped scenarios (corpus in fuzz/corpus/fuzz_sim_scenario/).
 ramp_add_fuzzer(NAME fuzz_sim_scenario SOURCES fuzz/fuzz_scenario.cc LIBS ramp_sim RUNS 20000

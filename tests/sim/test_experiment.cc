@@ -136,8 +136,10 @@ TEST(SimExperiment, FamilyTrialsCarryTheirFactorsThroughShards) {
                                        (dir / "s0").string(), (dir / "s1").string()})),
             0);
   const std::string csv = text_of(dir / "all/trials.csv");
-  EXPECT_NE(csv.find(",feasible,feasibility,end_x_m,end_y_m,f_terrain.friction,f_rocks.count\n"),
-            std::string::npos)
+  EXPECT_NE(
+      csv.find(
+          ",feasible,feasibility,end_x_m,end_y_m,stand_reason,f_terrain.friction,f_rocks.count\n"),
+      std::string::npos)
       << csv;
   EXPECT_NE(csv.find("short#5,p1,5,"), std::string::npos);
   EXPECT_NE(csv.find("short#6,ramp60,6,"), std::string::npos);

@@ -4,6 +4,8 @@
 // map up to dds.goal_max_distance_m are taken.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "app/sim/pipeline.hpp"
 #include "app/sim/sil.hpp"
 #include "sim_fixture.hpp"
@@ -44,6 +46,20 @@ TEST(GoalHandover, GoalsBeyondTheMapAreTakenByTheShippedConfigs) {
     EXPECT_EQ(r.goal_verdict, app::GoalVerdict::kAccepted) << name;
     EXPECT_NE(r.report.outcome, Outcome::kGoalRefused) << name;
   }
+}
+
+// And the planner heads for it: 150 m out, beyond the 100 m map, the Warthog
+// drives off towards it along the run-up (time-to-go on the remaining distance).
+TEST(GoalHandover, TheRobotHeadsForAGoalBeyondTheMap) {
+  Scenario s = test::shipped("hill30");
+  s.outcome.time_limit_s = 3.0;
+  const app::Settings robot = robot_for(s);
+  s.goal.x_m = s.start.x_m + 1.5 * robot.map.size_m;
+  s.terrain.beyond_m = 500.0;
+  const TrialResult r = run_trial(s, robot, 1, "ramp60", RAMP_SOURCE_DIR);
+  ASSERT_FALSE(r.trace.empty());
+  EXPECT_GT(r.trace.back().x_m, s.start.x_m + 3.0);
+  EXPECT_LT(std::abs(r.trace.back().y_m - s.start.y_m), 1.0);
 }
 
 }  // namespace
