@@ -73,8 +73,13 @@ TEST(SimFamily, ShippedFamilySamples200ValidScenariosInTheirRanges) {
       const FamilyDimension& d = f.dimensions[i];
       const std::string& v = s.factors[i].second;
       EXPECT_EQ(s.factors[i].first, d.name);
+      // A dimension sampled only in some variants (a terrain kind's own keys)
+      // is empty in the trials of the others.
+      if (v.empty()) continue;
       if (d.numeric) {
         const double x = std::stod(v);
+        // A terrain kind without the hill writes hill_height_m 0 over the range.
+        if (d.name == "terrain.hill_height_m" && x == 0.0) continue;
         EXPECT_GE(x, d.min) << d.name << " seed " << seed;
         EXPECT_LE(x, d.max) << d.name << " seed " << seed;
       } else {
@@ -95,7 +100,7 @@ TEST(SimFamily, ShippedFamilySamples200ValidScenariosInTheirRanges) {
     if (platform == "husky") {
       EXPECT_EQ(sc.platform, Platform::kHusky);
       EXPECT_EQ(sc.robot_config, "config/husky.yaml");
-      EXPECT_EQ(sc.drive.reflected_inertia_kgm2, 0.0);
+      EXPECT_EQ(sc.drive.reflected_inertia_kgm2, 1.0);  // as husky-hill30.yaml
       EXPECT_LE(sc.rocks.count, 8);
     } else {
       EXPECT_EQ(sc.platform, Platform::kWarthog);
@@ -103,9 +108,17 @@ TEST(SimFamily, ShippedFamilySamples200ValidScenariosInTheirRanges) {
       EXPECT_EQ(sc.drive.reflected_inertia_kgm2, 5.0);
       EXPECT_GE(sc.rocks.count, 4);
     }
-    // The goal is on the plateau, short of the structures beyond it.
-    EXPECT_GT(sc.goal.x_m, crest_x_m(sc.terrain));
-    EXPECT_LT(sc.goal.x_m + sc.goal.radius_m, plateau_end_x_m(sc.terrain));
+    // On a hill, the goal is on the plateau, short of the structures beyond it.
+    const std::string kind = factor(s, "variants.terrain");
+    if (kind == "hill" || kind == "rough") {
+      EXPECT_GT(sc.goal.x_m, crest_x_m(sc.terrain));
+      EXPECT_LT(sc.goal.x_m + sc.goal.radius_m, plateau_end_x_m(sc.terrain));
+    } else {
+      EXPECT_EQ(sc.structures.count,
+                kind == "saddle" || kind == "side_slope" || kind == "ditch" || kind == "scan"
+                    ? 0
+                    : sc.structures.count);
+    }
     shapes.insert(factor(s, "rocks.shape"));
     models.insert(factor(s, "lidar.model"));
   }
@@ -307,7 +320,7 @@ TEST(SimFamily, FactorTablesAndSummaryLeaveInfeasibleTrialsApart) {
                        const char* slope, const char* model) {
     csv << "t#" << seed << "," << p << "," << seed << "," << outcome << ","
         << (std::string(outcome) == "goal" ? "20" : "") << ",2.5,4,2,1,1.5,,,"
-        << "3,20,1,2,1,2,20,5," << feasible << ",why,10,0," << slope << "," << model << "\n";
+        << "3,20,1,2,1,2,20,5," << feasible << ",why,10,0,," << slope << "," << model << "\n";
   };
   for (const char* p : {"p1", "ramp60"}) {
     row(p, 1, "goal", "1", "11", "vlp16");

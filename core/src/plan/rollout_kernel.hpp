@@ -374,17 +374,24 @@ inline float slope_locked(const KernelInput& in, bool rule, float dev) noexcept 
   return lock ? 1.0f : 0.0f;
 }
 
-// The wheel commands (ul, ur) moved, where lock is 1, to the nearest pair with
-// the same mean and |ur - ul| <= slope_side_diff_mps. Before the wheel limits:
-// they move each side towards its command by a clamp that is monotone and
-// 1-Lipschitz, so from sides already within the bound the applied pair stays
-// within it (to the braking rule's per-side difference).
-inline void project_side_diff(const KernelInput& in, float lock, float& ul, float& ur) noexcept {
+// The wheel commands (ul, ur) moved, where lock is 1, to the pair with the
+// same mean speed and the sides apart by the mean sequence's own difference
+// (mean_diff: the mean's v_r - v_l at this step, scaled as the sample scales
+// the mean), clamped to slope_side_diff_mps. The noise keeps perturbing the
+// speed but not the turn: clamping each sample's own difference instead left
+// most samples (their difference noise ~1.1 m/s against a 0.2 bound) turning
+// at the bound one way or the other, and a robot restarting on hill30's slope
+// turned 34 deg off the ascent in 4 s. Before the wheel limits: they move each
+// side towards its command by a clamp that is monotone and 1-Lipschitz, so
+// from sides already within the bound the applied pair stays within it (to
+// the braking rule's per-side difference).
+inline void project_side_diff(const KernelInput& in, float lock, float mean_diff, float& ul,
+                              float& ur) noexcept {
   const float mid = 0.5f * (ul + ur);
   // A hair inside the bound: mid +- half rounds, and the state check
   // (|ur - ul| > bound) must not fail on the rounding.
   const float half_bound = 0.49995f * in.slope_side_diff_mps;
-  const float half = clampf(0.5f * (ur - ul), -half_bound, half_bound);
+  const float half = clampf(0.5f * mean_diff, -half_bound, half_bound);
   ul += lock * ((mid - half) - ul);
   ur += lock * ((mid + half) - ur);
 }
@@ -537,7 +544,7 @@ void rollout_block(const KernelInput& in, int k0, float* __restrict cost_out,
         ul += straight[i] * (both - ul);
         ur += straight[i] * (both - ur);
       }
-      project_side_diff(in, slope_lock[i], ul, ur);
+      project_side_diff(in, slope_lock[i], mean_scale[i] * (mean_r - mean_l), ul, ur);
       if constexpr ((kRules & kRuleBraking) != 0u) {
         ul = wheel_step(in, vl[i], ul, brake_dv[i]);
         ur = wheel_step(in, vr[i], ur, brake_dv[i]);
