@@ -74,7 +74,7 @@ risk:
   slope_max_side_diff_mps: 0.2  # [m/s] largest |v_r - v_l| where xi >= xi_min (no turning on slopes, the paper's text), as config/sim.yaml
   unknown_slope_reach_m: 0  # [m] unknown cells this near the robot take the slope it stands on; 0: off (not measured on this robot)
   unknown_slope_rule: no_pivot  # what that slope forbids there: heading (all the slope rules) or no_pivot
-  slope_turn_sampling: project  # samples on a slope cell inside the heading band get their sides clamped to slope_max_side_diff_mps (reject: such samples are infeasible, and almost none that climb stays feasible; docs/planner.md "Turning on slopes: projected samples")
+  slope_turn_sampling: project  # on a slope inside the heading band each sample keeps its speed and takes the mean plan's side difference, clamped to slope_max_side_diff_mps (reject: samples beyond it are infeasible, and almost none that climbs stays feasible; docs/planner.md "Turning on slopes: projected samples")
   heading_rule: climb  # where lambda2 and the side bound hold: climb (the slope along the heading is xi_min or more: a traverse along a side slope is free) or slope (every cell of xi >= xi_min; docs/planner.md "Where the heading rule holds")
 
 lidar:

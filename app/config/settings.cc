@@ -132,17 +132,24 @@ Settings load_settings_text(const std::string& yaml_text, const std::string& ori
   return s;
 }
 
-Settings load_settings_file(const std::string& path, std::optional<core::Pipeline> pipeline) {
+std::string read_config_file(const std::string& path, const std::string& kind,
+                             const std::string& allowed) {
   std::ifstream in(path);
-  if (!in) throw ConfigError({path + ": cannot open the configuration file"});
+  if (!in) throw ConfigError({path + ": cannot open the " + kind + " file"});
   std::stringstream text;
   text << in.rdbuf();
-  // An empty text is "all defaults" for overrides, but an empty robot config
-  // is a truncated copy or a wrong path, not a choice.
   if (text.str().find_first_not_of(" \t\r\n") == std::string::npos) {
-    throw ConfigError({path + ": the file is empty, allowed: a mapping of sections (see config/)"});
+    throw ConfigError({path + ": the file is empty, allowed: " + allowed});
   }
-  return load_settings_text(text.str(), path, pipeline);
+  return text.str();
+}
+
+Settings load_settings_file(const std::string& path, std::optional<core::Pipeline> pipeline) {
+  // An empty text is "all defaults" for overrides (load_settings_text), but an
+  // empty robot config file is refused.
+  return load_settings_text(
+      read_config_file(path, "configuration", "a mapping of sections (see config/)"), path,
+      pipeline);
 }
 
 std::vector<std::string> settings_keys() { return schema::keys_of<Settings>(); }

@@ -52,6 +52,14 @@ class ConfigError : public std::runtime_error {
   std::vector<std::string> problems_;
 };
 
+// The text of a configuration file a user writes (a robot config, a
+// scenario, a family). ConfigError naming the path when it cannot be opened,
+// or when it holds nothing but blanks (a truncated copy or a wrong path, not a
+// choice): "<path>: cannot open the <kind> file", "<path>: the file is empty,
+// allowed: <allowed>".
+std::string read_config_file(const std::string& path, const std::string& kind,
+                             const std::string& allowed);
+
 // Struct defaults (the simulated Warthog), with the pipeline preset applied.
 // `pipeline`: that pipeline in place of the default one.
 Settings default_settings(std::optional<core::Pipeline> pipeline = std::nullopt);

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <filesystem>
-#include <fstream>
 #include <map>
 #include <regex>
 #include <set>
@@ -346,16 +345,9 @@ Family load_family_text(const std::string& yaml_text, const std::string& origin)
 }
 
 Family load_family_file(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw app::ConfigError({path + ": cannot open the family file"});
-  std::stringstream text;
-  text << in.rdbuf();
-  if (text.str().find_first_not_of(" \t\r\n") == std::string::npos) {
-    throw app::ConfigError(
-        {path +
-         ": the file is empty, allowed: a scenario family (see config/scenarios/families/)"});
-  }
-  return load_family_text(text.str(), path);
+  return load_family_text(
+      app::read_config_file(path, "family", "a scenario family (see config/scenarios/families/)"),
+      path);
 }
 
 SampledScenario sample_family(const Family& f, std::uint64_t seed) {

@@ -66,6 +66,15 @@ RealTimeStats real_time_stats(std::vector<float>& late_ms, double sim_s, double 
   return r;
 }
 
+// The verdict whose name the robot's status gave as its goal rejection.
+app::GoalVerdict goal_verdict_named(const std::string& name) noexcept {
+  for (int v = 1; v < static_cast<int>(app::GoalVerdict::kCount); ++v) {
+    const auto verdict = static_cast<app::GoalVerdict>(v);
+    if (name == app::goal_verdict_name(verdict)) return verdict;
+  }
+  return app::GoalVerdict::kCount;  // a reason this build does not know
+}
+
 // The robot is ready for the goal: its status shows odometry accepted and a
 // LiDAR slice, and it talks to the drives.
 bool robot_ready(const RobotStatus& s, const CanDrives& drives) noexcept {
@@ -241,6 +250,7 @@ HilResult run_hil(const Scenario& scenario, const app::Settings& hil, std::uint6
     }
     VehicleState trial_state = st;  // the outcome detector's clock is the trial's
     trial_state.t_s -= start_s;
+    if (refused) result.goal_verdict = goal_verdict_named(robot.goal_rejection);
     const Outcome o = refused ? outcome.goal_refused(trial_state.t_s)
                               : outcome.update(trial_state, vehicle->contacts(),
                                                0.5 * (drives.left_mps() + drives.right_mps()));

@@ -1,9 +1,7 @@
 #include "app/sim/scenario.hpp"
 
 #include <cmath>
-#include <fstream>
 #include <numbers>
-#include <sstream>
 
 #include "app/config/schema_yaml.hpp"
 #include "app/config/settings.hpp"
@@ -135,15 +133,8 @@ Scenario load_scenario_text(const std::string& yaml_text, const std::string& ori
 }
 
 Scenario load_scenario_file(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw app::ConfigError({path + ": cannot open the scenario file"});
-  std::stringstream text;
-  text << in.rdbuf();
-  if (text.str().find_first_not_of(" \t\r\n") == std::string::npos) {
-    throw app::ConfigError(
-        {path + ": the file is empty, allowed: a scenario (see config/scenarios/)"});
-  }
-  return load_scenario_text(text.str(), path);
+  return load_scenario_text(
+      app::read_config_file(path, "scenario", "a scenario (see config/scenarios/)"), path);
 }
 
 std::string describe_scenario(const Scenario& s) { return app::schema::describe(s); }

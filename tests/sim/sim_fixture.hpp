@@ -3,6 +3,7 @@
 
 #include <string>
 
+#include "app/config/settings.hpp"
 #include "app/sim/scenario.hpp"
 
 namespace ramp::sim::test {
@@ -19,6 +20,16 @@ inline Scenario flat_ground() {
   s.rocks.count = 0;
   s.structures.count = 0;
   return s;
+}
+
+// The first problem a scenario text is refused for ("" when it loads).
+inline std::string first_problem(const std::string& yaml) {
+  try {
+    (void)load_scenario_text(yaml, "t.yaml");
+  } catch (const app::ConfigError& e) {
+    return e.problems().front();
+  }
+  return "";
 }
 
 }  // namespace ramp::sim::test

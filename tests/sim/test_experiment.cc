@@ -52,6 +52,22 @@ std::vector<std::string> deterministic_rows(const std::string& path) {
   return rows;
 }
 
+// Runs the experiment of `args` whole (dir/all) and as two shards (dir/s0,
+// dir/s1), and merges the shards into dir/merged.
+void run_whole_and_in_shards(const fs::path& dir, const std::vector<std::string>& args) {
+  const auto run = [&](const std::vector<std::string>& extra) {
+    std::vector<std::string> a = args;
+    a.insert(a.end(), extra.begin(), extra.end());
+    return run_experiment(parse_options(a));
+  };
+  ASSERT_EQ(run({"--out", (dir / "all").string()}), 0);
+  ASSERT_EQ(run({"--out", (dir / "s0").string(), "--shard", "0/2"}), 0);
+  ASSERT_EQ(run({"--out", (dir / "s1").string(), "--shard", "1/2"}), 0);
+  ASSERT_EQ(merge_parts(parse_options({"merge", "--out", (dir / "merged").string(), "--no-figures",
+                                       (dir / "s0").string(), (dir / "s1").string()})),
+            0);
+}
+
 TEST(SimExperiment, ShardsMergeIntoTheSameTrials) {
   const fs::path dir = fs::temp_directory_path() / "ramp_sim_test_experiment";
   fs::remove_all(dir);
@@ -65,30 +81,21 @@ TEST(SimExperiment, ShardsMergeIntoTheSameTrials) {
   const std::string scenario = (dir / "short.yaml").string();
   std::ofstream(scenario) << yaml;
 
-  const auto run = [&](const std::vector<std::string>& extra) {
-    std::vector<std::string> args{"experiment",
-                                  "--scenario",
-                                  scenario,
-                                  "--config",
-                                  std::string(RAMP_SOURCE_DIR) + "/config/sim.yaml",
-                                  "--pipelines",
-                                  "p1,ramp60",
-                                  "--trials",
-                                  "1",
-                                  "--seed",
-                                  "5",
-                                  "--jobs",
-                                  "2",
-                                  "--no-figures"};
-    args.insert(args.end(), extra.begin(), extra.end());
-    return run_experiment(parse_options(args));
-  };
-  ASSERT_EQ(run({"--out", (dir / "all").string()}), 0);
-  ASSERT_EQ(run({"--out", (dir / "s0").string(), "--shard", "0/2"}), 0);
-  ASSERT_EQ(run({"--out", (dir / "s1").string(), "--shard", "1/2"}), 0);
-  ASSERT_EQ(merge_parts(parse_options({"merge", "--out", (dir / "merged").string(), "--no-figures",
-                                       (dir / "s0").string(), (dir / "s1").string()})),
-            0);
+  const std::vector<std::string> args{"experiment",
+                                      "--scenario",
+                                      scenario,
+                                      "--config",
+                                      std::string(RAMP_SOURCE_DIR) + "/config/sim.yaml",
+                                      "--pipelines",
+                                      "p1,ramp60",
+                                      "--trials",
+                                      "1",
+                                      "--seed",
+                                      "5",
+                                      "--jobs",
+                                      "2",
+                                      "--no-figures"};
+  ASSERT_NO_FATAL_FAILURE(run_whole_and_in_shards(dir, args));
   const auto all = deterministic_rows((dir / "all/trials.csv").string());
   EXPECT_EQ(all.size(), 2u);
   EXPECT_EQ(all, deterministic_rows((dir / "merged/trials.csv").string()));
@@ -122,19 +129,10 @@ TEST(SimExperiment, FamilyTrialsCarryTheirFactorsThroughShards) {
                            "terrain: {friction: [0.3, 1.0]}\n"
                            "rocks: {count: {min: 2, max: 6}}\n"
                            "outcome: {time_limit_s: 1.0}\n";
-  const auto run = [&](const std::vector<std::string>& extra) {
-    std::vector<std::string> args{"experiment", "--family", family, "--pipelines",
-                                  "p1,ramp60",  "--trials", "2",    "--seed",
-                                  "5",          "--jobs",   "2",    "--no-figures"};
-    args.insert(args.end(), extra.begin(), extra.end());
-    return run_experiment(parse_options(args));
-  };
-  ASSERT_EQ(run({"--out", (dir / "all").string()}), 0);
-  ASSERT_EQ(run({"--out", (dir / "s0").string(), "--shard", "0/2"}), 0);
-  ASSERT_EQ(run({"--out", (dir / "s1").string(), "--shard", "1/2"}), 0);
-  ASSERT_EQ(merge_parts(parse_options({"merge", "--out", (dir / "merged").string(), "--no-figures",
-                                       (dir / "s0").string(), (dir / "s1").string()})),
-            0);
+  const std::vector<std::string> args{"experiment", "--family", family, "--pipelines",
+                                      "p1,ramp60",  "--trials", "2",    "--seed",
+                                      "5",          "--jobs",   "2",    "--no-figures"};
+  ASSERT_NO_FATAL_FAILURE(run_whole_and_in_shards(dir, args));
   const std::string csv = text_of(dir / "all/trials.csv");
   EXPECT_NE(
       csv.find(

@@ -15,24 +15,13 @@
 #include "app/sim/pipeline.hpp"
 #include "app/sim/sil.hpp"
 #include "app/sim/trial_source.hpp"
+#include "sanitized.hpp"
 #include "shared_data.hpp"
-
-#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
-#define RAMP_FAMILY_SANITIZED 1
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer)
-#define RAMP_FAMILY_SANITIZED 1
-#endif
-#endif
 
 namespace ramp::sim {
 namespace {
 
-#ifdef RAMP_FAMILY_SANITIZED
-constexpr bool kSanitized = true;
-#else
-constexpr bool kSanitized = false;
-#endif
+using ::ramp::test::kSanitized;
 
 struct FamilyTrial {
   std::uint64_t seed;

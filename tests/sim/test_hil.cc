@@ -22,24 +22,13 @@
 #include "app/sim/settings_yaml.hpp"
 #include "app/sim/udp_packet_sink.hpp"
 #include "app/sim/vehicle.hpp"
+#include "sanitized.hpp"
 #include "sim_fixture.hpp"
-
-#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
-#define RAMP_HIL_SANITIZED 1
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer)
-#define RAMP_HIL_SANITIZED 1
-#endif
-#endif
 
 namespace ramp::sim {
 namespace {
 
-#ifdef RAMP_HIL_SANITIZED
-constexpr bool kSanitized = true;
-#else
-constexpr bool kSanitized = false;
-#endif
+using ::ramp::test::kSanitized;
 
 struct Bench {
   Scenario scenario;
@@ -103,6 +92,7 @@ TEST(SimHil, AGoalTheRobotRefusesIsTheTrialsOutcome) {
   ASSERT_TRUE(r.ready) << "the robot never came up: see " << b.options.out_dir << "/ramp.log";
   EXPECT_EQ(r.trial.report.outcome, Outcome::kGoalRefused) << "robot: " << r.robot.state;
   EXPECT_FALSE(r.robot.goal_rejection.empty());
+  EXPECT_EQ(r.trial.goal_verdict, app::GoalVerdict::kTooFar);
   EXPECT_LT(r.trial.max_speed_mps, 0.2);
   EXPECT_EQ(r.ramp_exit, 0);
 }

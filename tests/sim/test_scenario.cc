@@ -11,15 +11,6 @@
 namespace ramp::sim {
 namespace {
 
-std::string first_problem(const std::string& yaml) {
-  try {
-    (void)load_scenario_text(yaml, "t.yaml");
-  } catch (const app::ConfigError& e) {
-    return e.problems().front();
-  }
-  return "";
-}
-
 TEST(SimScenario, ShippedScenariosLoad) {
   for (const char* name : {"hill30", "husky-hill30", "warthog-cones25"}) {
     const Scenario s = test::shipped(name);
@@ -31,13 +22,15 @@ TEST(SimScenario, ShippedScenariosLoad) {
 }
 
 TEST(SimScenario, BadValuesNameKeyValueAndAllowed) {
-  EXPECT_EQ(first_problem("terrain: {slope_deg: 70}"),
+  EXPECT_EQ(test::first_problem("terrain: {slope_deg: 70}"),
             "t.yaml: terrain.slope_deg: found '70', allowed: a number in [0, 45] deg (line 1, "
             "column 22)");
-  EXPECT_NE(first_problem("platform: tank").find("one of 'warthog' 'husky'"), std::string::npos);
-  EXPECT_NE(first_problem("rocks: {colour: red}").find("rocks.colour"), std::string::npos);
-  EXPECT_NE(first_problem("rocks: {size_min_m: 2.0, size_max_m: 1.0}").find("rocks.size_min_m"),
+  EXPECT_NE(test::first_problem("platform: tank").find("one of 'warthog' 'husky'"),
             std::string::npos);
+  EXPECT_NE(test::first_problem("rocks: {colour: red}").find("rocks.colour"), std::string::npos);
+  EXPECT_NE(
+      test::first_problem("rocks: {size_min_m: 2.0, size_max_m: 1.0}").find("rocks.size_min_m"),
+      std::string::npos);
   EXPECT_THROW((void)load_scenario_file("/nonexistent.yaml"), app::ConfigError);
 }
 

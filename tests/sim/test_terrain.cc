@@ -315,48 +315,40 @@ TEST(TerrainScan, GroundClassesParse) {
   }
 }
 
-std::string first_problem(const std::string& yaml) {
-  try {
-    (void)load_scenario_text(yaml, "t.yaml");
-  } catch (const app::ConfigError& e) {
-    return e.problems().front();
-  }
-  return "";
-}
-
 TEST(TerrainKinds, CrossChecksNameTheKey) {
-  EXPECT_NE(first_problem("terrain: {kind: mountain}").find("one of 'profile' 'side_slope'"),
+  EXPECT_NE(test::first_problem("terrain: {kind: mountain}").find("one of 'profile' 'side_slope'"),
             std::string::npos);
-  EXPECT_NE(first_problem("terrain: {kind: scan}").find("terrain.scan_file"), std::string::npos);
-  EXPECT_NE(first_problem("terrain: {kind: scan, scan_file: a.bin, scan_label_file: a.label, "
-                          "scan_ground_classes: 'dirt'}")
+  EXPECT_NE(test::first_problem("terrain: {kind: scan}").find("terrain.scan_file"),
+            std::string::npos);
+  EXPECT_NE(test::first_problem("terrain: {kind: scan, scan_file: a.bin, scan_label_file: a.label, "
+                                "scan_ground_classes: 'dirt'}")
                 .find("terrain.scan_ground_classes"),
             std::string::npos);
-  EXPECT_NE(first_problem("terrain: {kind: saddle, hill_height_m: 2, saddle_drop_m: 3}")
+  EXPECT_NE(test::first_problem("terrain: {kind: saddle, hill_height_m: 2, saddle_drop_m: 3}")
                 .find("terrain.saddle_drop_m"),
             std::string::npos);
-  EXPECT_NE(first_problem("terrain: {kind: rough, rough_wavelength_min_m: 9}")
+  EXPECT_NE(test::first_problem("terrain: {kind: rough, rough_wavelength_min_m: 9}")
                 .find("terrain.rough_wavelength_min_m"),
             std::string::npos);
-  EXPECT_NE(first_problem("terrain: {kind: rough, rough_wavelength_min_m: 0.2}")
+  EXPECT_NE(test::first_problem("terrain: {kind: rough, rough_wavelength_min_m: 0.2}")
                 .find("at least 2 x terrain.resolution_m"),
             std::string::npos);
-  EXPECT_NE(first_problem("terrain: {kind: ditch, ditch_x_m: 900}").find("terrain.ditch_x_m"),
+  EXPECT_NE(test::first_problem("terrain: {kind: ditch, ditch_x_m: 900}").find("terrain.ditch_x_m"),
             std::string::npos);
-  EXPECT_NE(
-      first_problem("terrain: {kind: ditch, heightmap_file: h.txt}").find("terrain.heightmap_file"),
-      std::string::npos);
+  EXPECT_NE(test::first_problem("terrain: {kind: ditch, heightmap_file: h.txt}")
+                .find("terrain.heightmap_file"),
+            std::string::npos);
   // A goal past a saddle's far foot is on its terrain.
-  EXPECT_EQ(first_problem("terrain: {kind: saddle}\ngoal: {x_m: 75}"), "");
-  EXPECT_NE(first_problem("goal: {x_m: 75}").find("goal.x_m"), std::string::npos);
+  EXPECT_EQ(test::first_problem("terrain: {kind: saddle}\ngoal: {x_m: 75}"), "");
+  EXPECT_NE(test::first_problem("goal: {x_m: 75}").find("goal.x_m"), std::string::npos);
 }
 
 // Fuzzed extents cannot ask for unbounded memory: the grid is capped.
 TEST(TerrainKinds, GridSizeIsCapped) {
-  EXPECT_NE(first_problem("terrain: {resolution_m: 0.05, width_m: 500, runup_m: 500}")
+  EXPECT_NE(test::first_problem("terrain: {resolution_m: 0.05, width_m: 500, runup_m: 500}")
                 .find("terrain.resolution_m"),
             std::string::npos);
-  EXPECT_NE(first_problem("terrain: {slope_deg: 0.000001, hill_height_m: 50}\ngoal: {x_m: 1}")
+  EXPECT_NE(test::first_problem("terrain: {slope_deg: 0.000001, hill_height_m: 50}\ngoal: {x_m: 1}")
                 .find("at most 8388608 samples"),
             std::string::npos);
   Scenario s = test::flat_ground();

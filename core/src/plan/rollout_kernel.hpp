@@ -105,9 +105,10 @@ struct KernelInput {
   float heading_limit_rad = 0.0f;
   std::int32_t heading_rules = 0;        // the heading rules on slope cells (risk constraints)
   float slope_side_diff_mps = INFINITY;  // |v_r - v_l| bound where xi >= xi_min (+inf: off)
-  // RiskParams::slope_turn_sampling project: the commands of a state on a
-  // heading cell inside the band get |v_r - v_l| <= slope_side_diff_mps
-  // (0: reject, the bound is a state constraint only).
+  // RiskParams::slope_turn_sampling project: the commands of a state where
+  // the heading rules hold, inside the band, take the mean's side difference
+  // clamped to slope_side_diff_mps (0: reject, the bound is a state
+  // constraint only).
   std::int32_t project_slope_turn = 0;
   // RiskParams::heading_rule climb: the heading rules hold only where the
   // heading climbs at least xi_min (PlannerMap's climbing deviation).
@@ -366,8 +367,9 @@ inline float wheel_step(const KernelInput& in, float v, float target, float brak
 
 // 1 when the commands of a state whose heading rules apply (`rule`:
 // heading_on_slope) with heading deviation dev are projected onto the
-// side-speed bound (inside the band, the rules on and projection chosen), else 0. Outside the band
-// the robot may turn back freely as long as it closes on the band (rollout_block).
+// side-speed bound (inside the band, the rules on and projection chosen),
+// else 0. Outside the band the robot may turn back freely as long as it
+// closes on the band (rollout_block).
 inline float slope_locked(const KernelInput& in, bool rule, float dev) noexcept {
   const bool lock =
       rule && dev <= in.heading_limit_rad && in.heading_rules != 0 && in.project_slope_turn != 0;
@@ -425,7 +427,7 @@ void rollout_block(const KernelInput& in, int k0, float* __restrict cost_out,
                    const Recorder* rec) noexcept {
   float x[L], y[L], c[L], s[L], yaw[L], vl[L], vr[L], sigma[L], mean_scale[L], straight[L];
   float dev_before[L];           // |heading deviation| of the state before, 0 off heading cells
-  float slope_lock[L];           // 1: this state stands on a heading cell inside the band
+  float slope_lock[L];           // 1: the heading rules hold at this state, inside the band
   std::int32_t turning_back[L];  // 1 from a state outside the heading band while closing on it
   float corner_before[L];        // the state before's corner distance (all four), cells^2
   float corner_lead[L];          // this state's leading corners' distance, for the braking path
@@ -689,19 +691,19 @@ void rollout_block(const KernelInput& in, int k0, float* __restrict cost_out,
       cl.violations[i] |=
           stop_violation(in, x[i], y[i], c[i], s[i], 0.5f * (vl[i] + vr[i]), inv_two_decel[i]);
     }
-  }
-  if (in.stop_checks != 0 && in.corners != 0) {
-    RAMP_LANE_LOOP
-    for (int i = 0; i < L; ++i) {
-      cl.violations[i] |= stop_corner_violation(in, x[i], y[i], c[i], s[i], 0.5f * (vl[i] + vr[i]),
-                                                corner_lead[i], inv_two_decel[i]);
+    if (in.corners != 0) {
+      RAMP_LANE_LOOP
+      for (int i = 0; i < L; ++i) {
+        cl.violations[i] |= stop_corner_violation(
+            in, x[i], y[i], c[i], s[i], 0.5f * (vl[i] + vr[i]), corner_lead[i], inv_two_decel[i]);
+      }
     }
-  }
-  if (in.stop_checks != 0 && in.unknown_stop_m > 0.0f) {
-    RAMP_LANE_LOOP
-    for (int i = 0; i < L; ++i) {
-      cl.violations[i] |= unknown_stop_violation(in, x[i], y[i], c[i], s[i], 0.5f * (vl[i] + vr[i]),
-                                                 inv_two_decel[i]);
+    if (in.unknown_stop_m > 0.0f) {
+      RAMP_LANE_LOOP
+      for (int i = 0; i < L; ++i) {
+        cl.violations[i] |= unknown_stop_violation(in, x[i], y[i], c[i], s[i],
+                                                   0.5f * (vl[i] + vr[i]), inv_two_decel[i]);
+      }
     }
   }
 

@@ -121,14 +121,14 @@ inline constexpr ChoiceNames<UnknownSlopeRule, 2> kUnknownSlopeRuleNames{
 // How the samples meet the rule against turning on slopes (the side-speed
 // bound slope_max_side_diff_mps where xi >= xi_min, inside the heading band).
 // reject: a sample whose sides differ by more is infeasible, as a state
-// constraint. project: the sampled wheel commands of a state on such a cell
-// are moved to the nearest pair that obeys it (same mean speed, side
-// difference clamped) before the step, as the wheel limits are; MPPI then
-// averages commands that all obey it. With independent noise on each wheel
-// almost no sample that climbs a slope keeps its sides within the bound for
-// every state (about 0.14 a noise knot at 0.2 m/s), so under reject the
-// feasible samples were those that stop short of the slope, and the robot stood
-// at its foot or on it (docs/planner.md "Turning on slopes: projected samples").
+// constraint. project: before the step, as the wheel limits are, the sampled
+// wheel commands of such a state keep their mean speed and take the mean
+// sequence's side difference, clamped to the bound (the noise perturbs the
+// speed, not the turn); MPPI then averages commands that all obey it. With independent noise on
+// each wheel almost no sample that climbs a slope keeps its sides within the bound for every state
+// (about 0.14 a noise knot at 0.2 m/s), so under reject the feasible samples were those that stop
+// short of the slope, and the robot stood at its foot or on it (docs/planner.md "Turning on slopes:
+// projected samples").
 enum class SlopeTurnSampling { kReject, kProject };
 inline constexpr ChoiceNames<SlopeTurnSampling, 2> kSlopeTurnSamplingNames{
     {{"reject", SlopeTurnSampling::kReject}, {"project", SlopeTurnSampling::kProject}}};
@@ -187,8 +187,8 @@ struct RiskParams {
              "(heading), or only pivoting, the wheels turning opposite ways (no_pivot)");
     v.choice("slope_turn_sampling", slope_turn_sampling, kSlopeTurnSamplingNames,
              "how samples meet slope_max_side_diff_mps: reject (a sample turning on a slope "
-             "is infeasible) or project (its wheel commands there are clamped to the allowed "
-             "side difference before each step, like the wheel limits)");
+             "is infeasible) or project (there each sample keeps its speed and takes the mean "
+             "plan's side difference, clamped to the bound, before each step)");
     v.choice("heading_rule", heading_rule, kHeadingRuleNames,
              "where lambda2 and the side-speed bound hold: slope (every cell of xi >= xi_min) or "
              "climb (where the slope along the heading, atan(tan xi cos theta), is xi_min or "
