@@ -128,6 +128,54 @@ void Describer::text_list(std::string_view key, std::vector<std::string>& field,
   line(key, v + "]", "", doc);
 }
 
+void RowCollector::text_list(std::string_view key, std::vector<std::string>& field,
+                             std::string_view doc) {
+  std::string v = "[";
+  for (std::size_t i = 0; i < field.size(); ++i) v += (i ? ", \"" : "\"") + field[i] + "\"";
+  row(key, "list of strings", v + "]", "any texts", "", doc);
+}
+
+void RowCollector::row(std::string_view key, std::string type, std::string value,
+                       std::string allowed, std::string_view unit, std::string_view doc) {
+  rows_.push_back({section_, join(path_, key), std::move(type), std::move(value),
+                   std::move(allowed), std::string(unit), std::string(doc)});
+}
+
+namespace {
+
+// A table cell: '|' would end the cell, a line break the row.
+std::string cell(const std::string& text) {
+  std::string out;
+  for (const char c : text) {
+    if (c == '|') {
+      out += "\\|";
+    } else {
+      out += c == '\n' ? ' ' : c;
+    }
+  }
+  return out;
+}
+
+// `text` as inline code, or empty when there is nothing to show.
+std::string code(const std::string& text) { return text.empty() ? "" : "`" + cell(text) + "`"; }
+
+}  // namespace
+
+std::string markdown_tables(const std::vector<ParamRow>& rows) {
+  std::ostringstream out;
+  const std::string* open_section = nullptr;
+  for (const auto& r : rows) {
+    if (!open_section || *open_section != r.section) {
+      out << (open_section ? "\n" : "") << "## " << (r.section.empty() ? "top level" : r.section)
+          << "\n\n| key | type | default | allowed | unit | meaning |\n|---|---|---|---|---|---|\n";
+      open_section = &r.section;
+    }
+    out << "| " << code(r.key) << " | " << r.type << " | " << code(r.value) << " | "
+        << cell(r.allowed) << " | " << cell(r.unit) << " | " << cell(r.doc) << " |\n";
+  }
+  return out.str();
+}
+
 void Describer::line(std::string_view key, const std::string& value, std::string_view unit,
                      std::string_view doc) {
   out_ << join(path_, key) << ": " << value << "  # ";

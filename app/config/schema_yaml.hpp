@@ -209,6 +209,77 @@ class KeyLister {
   std::string path_;
 };
 
+// One key of the schema as a reference lists it: the effective value of the
+// struct walked, the type and limits the loader enforces, unit and meaning.
+struct ParamRow {
+  std::string section;  // the top-level section ("" for a top-level key)
+  std::string key;      // the full key path
+  std::string type;     // "number", "integer", "bool", "choice", "string", "list of strings"
+  std::string value;
+  std::string allowed;  // "[min, max]", "`a`, `b`", ...
+  std::string unit;
+  std::string doc;
+};
+
+// Collects a ParamRow for every key, in schema order.
+class RowCollector {
+ public:
+  explicit RowCollector(std::vector<ParamRow>& rows, std::string path = "",
+                        std::string section = "")
+      : rows_(rows), path_(std::move(path)), section_(std::move(section)) {}
+
+  template <class T, class L>
+  void value(std::string_view key, T& field, L min_limit, L max_limit, std::string_view unit,
+             std::string_view doc) {
+    if constexpr (std::is_same_v<T, bool>) {
+      row(key, "bool", show(field), "`true`, `false`", unit, doc);
+    } else {
+      row(key, std::is_integral_v<T> ? "integer" : "number", show(field),
+          "[" + show(static_cast<T>(min_limit)) + ", " + show(static_cast<T>(max_limit)) + "]",
+          unit, doc);
+    }
+  }
+  template <class Enum, std::size_t N>
+  void choice(std::string_view key, Enum& field, const core::ChoiceNames<Enum, N>& names,
+              std::string_view doc) {
+    std::string allowed;
+    for (const auto& [name, value] : names) {
+      allowed += (allowed.empty() ? "`" : ", `") + std::string(name) + "`";
+    }
+    row(key, "choice", std::string(core::choice_name(names, field)), allowed, "", doc);
+  }
+  void text(std::string_view key, std::string& field, std::string_view doc) {
+    row(key, "string", "\"" + field + "\"", "any text", "", doc);
+  }
+  void text_list(std::string_view key, std::vector<std::string>& field, std::string_view doc);
+  template <class S>
+  void section(std::string_view key, S& sub) {
+    RowCollector inner(rows_, join(path_, key), section_.empty() ? std::string(key) : section_);
+    sub.visit(inner);
+  }
+
+ private:
+  void row(std::string_view key, std::string type, std::string value, std::string allowed,
+           std::string_view unit, std::string_view doc);
+  std::vector<ParamRow>& rows_;
+  std::string path_;
+  std::string section_;
+};
+
+template <class T>
+std::vector<ParamRow> rows_of(const T& target) {
+  std::vector<ParamRow> rows;
+  RowCollector collector(rows);
+  T copy = target;  // visit() takes non-const references
+  copy.visit(collector);
+  return rows;
+}
+
+// The rows as Markdown: one "## section" heading and table per top-level
+// section (top-level keys first, under "## top level"), columns key, type,
+// default (the row's value), allowed, unit, meaning.
+std::string markdown_tables(const std::vector<ParamRow>& rows);
+
 // Reads a parsed document into `target` through its visit(): an empty
 // document keeps the defaults; anything but a top-level mapping is a problem.
 template <class T>

@@ -25,6 +25,10 @@ add_test(NAME cli_check_config_complex_key
          COMMAND ramp check-config ${CMAKE_CURRENT_SOURCE_DIR}/data/complex_key.yaml)
 set_tests_properties(cli_check_config_complex_key PROPERTIES LABELS "unit;e2e"
                      PASS_REGULAR_EXPRESSION "top level: found a key <a list> \\(line 1, column 3\\)")
+# The parameter reference is the schema's own output, and the docs' links hold.
+add_test(NAME docs_parameters_current
+         COMMAND ${PROJECT_SOURCE_DIR}/scripts/docs --check $<TARGET_FILE:ramp>)
+set_tests_properties(docs_parameters_current PROPERTIES LABELS "unit" TIMEOUT 60)
 # Every subcommand's --help (exit 0, every flag listed) and usage errors (exit
 # 2, the flag named with what it wants).
 add_test(NAME cli_usage COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_usage.sh $<TARGET_FILE:ramp>)

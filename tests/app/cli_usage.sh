@@ -36,7 +36,7 @@ help_lists() {
 run_flags=(--config --rt --duration-s --status-period-s --goal --static-pose)
 help_lists run "${run_flags[@]}" --no-can
 help_lists replay "${run_flags[@]}" --pcap --sensor --calib --metadata --rate --can --no-can
-help_lists check-config FILE
+help_lists check-config FILE --markdown
 help_lists decode --pcap --sensor --calib --metadata --cut-deg --min-range --max-range --port \
   --no-product-check --out
 help_lists map --cloud --labels --pose --method --config --out
@@ -62,6 +62,8 @@ expect 2 "ramp top: --period-s: .*missing" top --period-s
 expect 2 "ramp plan: --map is required" plan --start 0,0,0 --goal 1,1 --out o.csv
 expect 2 "ramp decode: --sensor is required" decode --pcap p --out o
 expect 2 "ramp check-config: FILE is required" check-config
+expect 2 "ramp check-config: .*excludes" check-config --markdown a.yaml
+expect 0 '^\| `planner\.samples` \| integer \| `[0-9]+` \| \[16, 65536\]' check-config --markdown
 
 # Bad values: the flag, what it wants and what it found.
 expect 2 "ramp plan: --alpha: wants a number >= 0, found '-1'" "${plan[@]}" --alpha -1
