@@ -121,18 +121,25 @@ void YamlReader::problem(std::string_view key, const YAML::Node& n, const std::s
                       where_in_file(n));
 }
 
+namespace {
+
+// ["a", "b"]: a list value as the describers print it.
+std::string quoted_list(const std::vector<std::string>& items) {
+  std::string v = "[";
+  for (std::size_t i = 0; i < items.size(); ++i) v += (i ? ", \"" : "\"") + items[i] + "\"";
+  return v + "]";
+}
+
+}  // namespace
+
 void Describer::text_list(std::string_view key, std::vector<std::string>& field,
                           std::string_view doc) {
-  std::string v = "[";
-  for (std::size_t i = 0; i < field.size(); ++i) v += (i ? ", \"" : "\"") + field[i] + "\"";
-  line(key, v + "]", "", doc);
+  line(key, quoted_list(field), "", doc);
 }
 
 void RowCollector::text_list(std::string_view key, std::vector<std::string>& field,
                              std::string_view doc) {
-  std::string v = "[";
-  for (std::size_t i = 0; i < field.size(); ++i) v += (i ? ", \"" : "\"") + field[i] + "\"";
-  row(key, "list of strings", v + "]", "any texts", "", doc);
+  row(key, "list of strings", quoted_list(field), "any texts", "", doc);
 }
 
 void RowCollector::row(std::string_view key, std::string type, std::string value,
