@@ -160,7 +160,7 @@ dds:
   enabled: true
   domain_id: 0
   config_uri: file://config/cyclonedds-loopback.xml  # used when CYCLONEDDS_URI is unset
-  topic_prefix: ramp            # outputs: rt/ramp/map, rt/ramp/plan, ... (README "DDS topics")
+  topic_prefix: ramp            # outputs: rt/ramp/map, rt/ramp/plan, ... (docs/topics.md)
   odom_topic: odom              # nav_msgs/Odometry in (best effort: matches any publisher)
   goal_topic: goal_pose         # geometry_msgs/PoseStamped in (RViz 2D Goal Pose, Foxglove)
   cancel_topic: ramp/cancel     # std_msgs/Empty in: drop the goal, controlled stop
