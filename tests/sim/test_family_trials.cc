@@ -67,6 +67,7 @@ INSTANTIATE_TEST_SUITE_P(
         {27, "Warthog, saddle approached at -27 deg"},
         {1, "Warthog, rough ground on a hill, approached at -22 deg"},
         {11, "Husky, hill"},
+        {30, "Husky, ditch approached at -30 deg among rocks (stood there at noise 0.8 m/s)"},
         {5, "Husky, the real RELLIS-3D scan", true},
         {35, "Warthog, the real RELLIS-3D scan", true},
     }));
