@@ -26,11 +26,6 @@ builtin_interfaces_msg_dds__Time_ to_time(double s) noexcept {
   return {whole, ns};
 }
 
-builtin_interfaces_msg_dds__Time_ to_time_ns(std::int64_t ns) noexcept {
-  return {static_cast<std::int32_t>(ns / 1'000'000'000),
-          static_cast<std::uint32_t>(ns % 1'000'000'000)};
-}
-
 OdomInput decode_odometry(const nav_msgs_msg_dds__Odometry_& m, std::int64_t received_ns) noexcept {
   OdomInput in;
   in.frame_id = view(m.header.frame_id);

@@ -18,7 +18,6 @@ namespace ramp::app::dds {
 // fields give a non-finite or odd time that the checks then reject.
 [[nodiscard]] double to_seconds(const builtin_interfaces_msg_dds__Time_& t) noexcept;
 [[nodiscard]] builtin_interfaces_msg_dds__Time_ to_time(double s) noexcept;
-[[nodiscard]] builtin_interfaces_msg_dds__Time_ to_time_ns(std::int64_t ns) noexcept;
 
 // nav_msgs/Odometry -> OdomInput (strings view into `m`; a null string is "").
 [[nodiscard]] OdomInput decode_odometry(const nav_msgs_msg_dds__Odometry_& m,

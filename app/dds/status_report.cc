@@ -64,11 +64,12 @@ std::uint8_t health_of(DriveState s, double left_mps, double right_mps) noexcept
 }
 
 void StatusReport::build_status(const Stack& stack, const TelemetryCounters& t,
-                                const ControlSnapshot& snap, std::int64_t now_ns,
+                                const ControlSnapshot& snap,
+                                builtin_interfaces_msg_dds__Time_ stamp,
                                 ramp_msgs_msg_dds__Status_& msg) {
   const Settings& cfg = stack.settings();
   frame_ = cfg.dds.odom_frame_id;
-  msg.header.stamp = to_time_ns(now_ns);
+  msg.header.stamp = stamp;
   msg.header.frame_id = c_str(frame_);
   msg.health = health_of(snap.state, snap.left_mps, snap.right_mps);
   // A driving robot whose map input is being clamped or dropped is degraded.
@@ -138,7 +139,8 @@ void StatusReport::build_status(const Stack& stack, const TelemetryCounters& t,
 }
 
 void StatusReport::build_diagnostics(const Stack& stack, const TelemetryCounters& t,
-                                     const ControlSnapshot& snap, std::int64_t now_ns,
+                                     const ControlSnapshot& snap,
+                                     builtin_interfaces_msg_dds__Time_ stamp,
                                      diagnostic_msgs_msg_dds__DiagnosticArray_& msg) {
   constexpr std::uint8_t kOk = 0, kWarn = 1, kError = 2;
   if (counters_.empty()) counters_ = collect_counters(stack, t);
@@ -192,7 +194,7 @@ void StatusReport::build_diagnostics(const Stack& stack, const TelemetryCounters
     point_seq(statuses_[i].values, kv.data(), kv.size());
   }
   frame_ = stack.settings().dds.odom_frame_id;
-  msg.header.stamp = to_time_ns(now_ns);
+  msg.header.stamp = stamp;
   msg.header.frame_id = c_str(frame_);
   point_seq(msg.status, statuses_.data(), statuses_.size());
 }

@@ -28,11 +28,12 @@ std::vector<CounterEntry> collect_counters(const Stack& stack, const TelemetryCo
 
 class StatusReport {
  public:
-  // Fills `msg` (strings and sequences point into this object).
+  // Fills `msg` (strings and sequences point into this object), its header
+  // stamped `stamp` (the cycle's, in the data clock).
   void build_status(const Stack& stack, const TelemetryCounters& t, const ControlSnapshot& snap,
-                    std::int64_t now_ns, ramp_msgs_msg_dds__Status_& msg);
+                    builtin_interfaces_msg_dds__Time_ stamp, ramp_msgs_msg_dds__Status_& msg);
   void build_diagnostics(const Stack& stack, const TelemetryCounters& t,
-                         const ControlSnapshot& snap, std::int64_t now_ns,
+                         const ControlSnapshot& snap, builtin_interfaces_msg_dds__Time_ stamp,
                          diagnostic_msgs_msg_dds__DiagnosticArray_& msg);
 
  private:

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <ctime>
 
 #include "app/dds/ros_convert.hpp"
 #include "ramp/rt/monotonic_clock.hpp"
@@ -152,11 +153,11 @@ void Telemetry::step(std::int64_t now_ns) noexcept {
     if (snap.plan_steps > 0 && plan_.due(now_ns)) publish_plan(snap);
   }
   // The mapper already limits its copies to dds.map_rate_hz.
-  if (in_.map.connected() && in_.map.try_take()) publish_map(in_.map.front(), now_ns);
-  if (last_cycle_ != 0 && status_.due(now_ns)) publish_status(snap, now_ns);
+  if (in_.map.connected() && in_.map.try_take()) publish_map(in_.map.front());
+  if (last_cycle_ != 0 && status_.due(now_ns)) publish_status(snap);
   if (scan_.entity > 0 && in_.scan.try_take()) {
     count_drops(in_.scan.published(), scans_seen_, counters_.scans_dropped);
-    publish_scan(in_.scan.front(), now_ns);
+    publish_scan(in_.scan.front());
   }
   if (rollouts_.entity > 0 && in_.rollouts.try_take()) {
     count_drops(in_.rollouts.published(), rollouts_seen_, counters_.rollouts_dropped);
@@ -164,11 +165,22 @@ void Telemetry::step(std::int64_t now_ns) noexcept {
   }
 }
 
-void Telemetry::publish_scan(const ScanSnapshot& s, std::int64_t now_ns) noexcept {
+builtin_interfaces_msg_dds__Time_ Telemetry::cycle_stamp(double odom_stamp_s,
+                                                         double offset_s) const noexcept {
+  double t_s = odom_stamp_s > 0.0 ? odom_stamp_s : stack_.last_scan_stamp_s();
+  if (!(t_s > 0.0)) {
+    timespec ts{};
+    clock_gettime(CLOCK_REALTIME, &ts);
+    t_s = static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+  }
+  return to_time(t_s + offset_s);
+}
+
+void Telemetry::publish_scan(const ScanSnapshot& s) noexcept {
   const std::size_t n = std::min(s.count, scan_bytes_.size() / kScanStep);
   std::memcpy(scan_bytes_.data(), s.points.data(), n * kScanStep);
   sensor_msgs_msg_dds__PointCloud2_ c{};
-  c.header = {to_time_ns(now_ns), frame_.data()};
+  c.header = {to_time(s.scan_start_s), frame_.data()};
   cloud(c, kScanFields, kScanStep, scan_bytes_, n);
   write(scan_, &c);
   ++counters_.scans_written;
@@ -183,15 +195,15 @@ void Telemetry::publish_rollouts(const RolloutSnapshot& r) noexcept {
     std::memcpy(rollout_bytes_.data() + i * kRolloutStep + sizeof v, &p.rollout, 4);
   }
   sensor_msgs_msg_dds__PointCloud2_ c{};
-  c.header = {to_time_ns(r.wake_ns), frame_.data()};
+  c.header = {cycle_stamp(r.odom_stamp_s), frame_.data()};
   cloud(c, kRolloutFields, kRolloutStep, rollout_bytes_, n);
   write(rollouts_, &c);
   ++counters_.rollouts_written;
 }
 
-void Telemetry::publish_map(const core::TerrainMap& map, std::int64_t now_ns) noexcept {
+void Telemetry::publish_map(const MapSnapshot& map) noexcept {
   nav_msgs_msg_dds__OccupancyGrid_ grid{};
-  grid.header.stamp = to_time_ns(now_ns);
+  grid.header.stamp = to_time(map.newest_stamp_s);
   grid.header.frame_id = frame_.data();
   encode_map_info(map, grid.info);
   point_seq(grid.data, occupancy_.data(), occupancy_.size());
@@ -217,7 +229,7 @@ void Telemetry::publish_map(const core::TerrainMap& map, std::int64_t now_ns) no
 }
 
 void Telemetry::publish_cmd(const ControlSnapshot& s) noexcept {
-  std_msgs_msg_dds__Header_ h{to_time_ns(s.wake_ns), frame_.data()};
+  std_msgs_msg_dds__Header_ h{cycle_stamp(s.odom_stamp_s), frame_.data()};
   ramp_msgs_msg_dds__WheelCommand_ c{
       h, s.left_mps, s.right_mps, s.sent, static_cast<std::uint8_t>(s.state), s.cycle};
   write(cmd_.ep, &c);
@@ -235,11 +247,11 @@ void Telemetry::publish_cmd(const ControlSnapshot& s) noexcept {
 
 void Telemetry::publish_plan(const ControlSnapshot& s) noexcept {
   const std::size_t n = std::min<std::size_t>(s.plan_steps, path_poses_.size());
-  std_msgs_msg_dds__Header_ h{to_time_ns(s.wake_ns), frame_.data()};
+  std_msgs_msg_dds__Header_ h{cycle_stamp(s.odom_stamp_s), frame_.data()};
   for (std::size_t i = 0; i < n; ++i) {
     const PlanStepSnapshot& p = s.plan[i];
     auto& ps = path_poses_[i];
-    ps.header = {to_time_ns(s.wake_ns + static_cast<std::int64_t>(p.t_s * 1e9)), frame_.data()};
+    ps.header = {cycle_stamp(s.odom_stamp_s, p.t_s), frame_.data()};
     ps.pose.position = {p.x_m, p.y_m, 0.0};
     ps.pose.orientation = yaw_quaternion(p.yaw_rad);
     plan_steps_buf_[i] = {p.t_s, p.x_m, p.y_m, p.yaw_rad, p.v_mps, p.cell};
@@ -261,14 +273,14 @@ void Telemetry::publish_plan(const ControlSnapshot& s) noexcept {
   write(plan_steps_.ep, &plan);
 }
 
-void Telemetry::publish_status(const ControlSnapshot& s, std::int64_t now_ns) noexcept {
+void Telemetry::publish_status(const ControlSnapshot& s) noexcept {
   // The report builds strings: this thread may allocate, the control path never does.
   try {
     ramp_msgs_msg_dds__Status_ st{};
-    report_.build_status(stack_, counters_, s, now_ns, st);
+    report_.build_status(stack_, counters_, s, cycle_stamp(s.odom_stamp_s), st);
     write(status_.ep, &st);
     diagnostic_msgs_msg_dds__DiagnosticArray_ diag{};
-    report_.build_diagnostics(stack_, counters_, s, now_ns, diag);
+    report_.build_diagnostics(stack_, counters_, s, cycle_stamp(s.odom_stamp_s), diag);
     write(diagnostics_.ep, &diag);
   } catch (...) {
     ++counters_.write_failures;

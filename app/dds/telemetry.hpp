@@ -13,6 +13,12 @@
 //   <prefix>/scan        sensor_msgs/PointCloud2  depth 1, dds.scan_rate_hz (0: off)
 //   <prefix>/rollouts    sensor_msgs/PointCloud2  depth 1, dds.rollouts_rate_hz (0: off)
 // every one reliable and transient-local (Foxglove's reader asks for it).
+// Header stamps are in the data's clock, the LiDAR's and odometry's (system
+// time on a robot, the capture's in a replay), never this machine's
+// monotonic clock: map and terrain carry the time of the newest point they
+// contain, scan its turn's start, and everything a control cycle produced
+// (plan, plan steps, rollouts, command, status, diagnostics) the stamp of
+// the pose it planned from (docs/topics.md "Stamps").
 // Snapshots the thread never took are counted as dropped.
 #pragma once
 
@@ -55,11 +61,15 @@ class Telemetry {
     [[nodiscard]] bool due(std::int64_t now_ns) noexcept;
   };
   void write(const Endpoint& ep, const void* msg) noexcept;
-  void publish_map(const core::TerrainMap& map, std::int64_t now_ns) noexcept;
+  void publish_map(const MapSnapshot& map) noexcept;
   void publish_cmd(const ControlSnapshot& s) noexcept;
   void publish_plan(const ControlSnapshot& s) noexcept;
-  void publish_status(const ControlSnapshot& s, std::int64_t now_ns) noexcept;
-  void publish_scan(const ScanSnapshot& s, std::int64_t now_ns) noexcept;
+  void publish_status(const ControlSnapshot& s) noexcept;
+  void publish_scan(const ScanSnapshot& s) noexcept;
+  // A control cycle's stamp: its pose's; without a stamped pose (a static
+  // pose) the newest scan's start; before any data, the system clock.
+  [[nodiscard]] builtin_interfaces_msg_dds__Time_ cycle_stamp(double odom_stamp_s,
+                                                              double offset_s = 0.0) const noexcept;
   void publish_rollouts(const RolloutSnapshot& r) noexcept;
 
   const Stack& stack_;

@@ -32,7 +32,7 @@ struct ControlSnapshot {
   bool sent = false;                       // reached a wheel sink
   bool have_pose = false;
   double x_m = 0.0, y_m = 0.0, yaw_rad = 0.0, v_mps = 0.0, wz_radps = 0.0;
-  double odom_stamp_s = 0.0;
+  double odom_stamp_s = 0.0;  // the pose the cycle planned from (data clock)
   bool goal_active = false;
   double goal_x_m = 0.0, goal_y_m = 0.0;
   // The plan of this cycle; plan_status 255 when the cycle did not plan.

@@ -297,6 +297,7 @@ void ControlTask::publish_rollouts(const rt::CycleInfo& info) noexcept {
   r.points_per_rollout = planner_.rollout_points(rollouts_step_stride_);
   r.cycle = status_.cycles.load();
   r.wake_ns = info.wake_ns;
+  r.odom_stamp_s = pose_.stamp_s;
   ports_.rollouts.publish();
 }
 

@@ -17,6 +17,10 @@ namespace ramp::app {
 struct MapSnapshot : core::TerrainMap {
   std::uint64_t newest_slice = 0;  // LidarInput slice number of the newest slice mapped (0: none)
   std::uint64_t clears = 0;        // ControlPorts::map_clears the map had applied
+  // The data clock (the LiDAR's and odometry's: system time on a robot, the
+  // capture's in a replay): the time of the newest point of the newest slice
+  // mapped, the stamp the map and terrain are published with.
+  double newest_stamp_s = 0.0;
 };
 
 // When each recent slice's last packet arrived, by slice number: written by

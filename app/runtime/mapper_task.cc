@@ -72,6 +72,14 @@ void MapperTask::apply_clear(const SliceBuffer& slice) noexcept {
   if (++turns_since_clear_ >= 3) clears_answered_ = clears_;
 }
 
+// The data-clock time of a slice's newest point (its scan's start for an
+// empty slice): what a map containing it is stamped with.
+double MapperTask::newest_point_s(const SliceBuffer& slice) noexcept {
+  float newest = 0.0f;
+  for (std::size_t i = 0; i < slice.count; ++i) newest = std::max(newest, slice.points[i].time_s);
+  return slice.scan_start_s + newest;
+}
+
 int MapperTask::sensor_poses_for(const SliceBuffer& slice) noexcept {
   std::size_t n = 0;
   std::span<core::StampedPose> out(sensor_poses_);
@@ -134,9 +142,11 @@ void MapperTask::process(const SliceBuffer& slice) noexcept {
     return;
   }
   if (ports_.arrivals.connected()) ports_.arrivals.record(slice.seq, slice.last_packet_ns);
+  newest_stamp_s_ = newest_point_s(slice);
   MapSnapshot& out = ports_.map.back();
   if (map_.export_to(out)) {
     out.newest_slice = slice.seq;
+    out.newest_stamp_s = newest_stamp_s_;
     out.clears = clears_answered_;
     std::uint64_t free_cells = 0, occupied = 0;
     for (const auto s : out.state) {
@@ -159,7 +169,9 @@ void MapperTask::process(const SliceBuffer& slice) noexcept {
 void MapperTask::publish_telemetry(std::int64_t now_ns) noexcept {
   if (telemetry_period_ns_ == 0) return;
   if (last_telemetry_ns_ != 0 && now_ns - last_telemetry_ns_ < telemetry_period_ns_) return;
-  if (!map_.export_to(ports_.map_telemetry.back())) return;
+  MapSnapshot& out = ports_.map_telemetry.back();
+  if (!map_.export_to(out)) return;
+  out.newest_stamp_s = newest_stamp_s_;
   ports_.map_telemetry.publish();
   last_telemetry_ns_ = now_ns;
   ++counters_.published_telemetry;

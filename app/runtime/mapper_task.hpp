@@ -132,7 +132,7 @@ struct MapperPorts {
   ArrivalWriter arrivals;  // to the control cycle; unconnected: no end-to-end timing
   // To telemetry; unconnected: no copy. At dds.map_rate_hz / dds.scan_rate_hz
   // (rt/ramp/scan: every n-th point of a whole scan).
-  rt::MailboxWriter<core::TerrainMap> map_telemetry;
+  rt::MailboxWriter<MapSnapshot> map_telemetry;
   rt::MailboxWriter<ScanSnapshot> scan;
   // From the control cycle: the map is cleared before the next slice when the
   // count grows (an odometry jump). Unconnected: never cleared, and a control
@@ -177,6 +177,7 @@ class MapperTask {
   // arrived (both arrival times are the robot's CLOCK_MONOTONIC)?
   [[nodiscard]] bool odometry_stale_at(const SliceBuffer& slice) const noexcept;
   void publish_telemetry(std::int64_t now_ns) noexcept;
+  static double newest_point_s(const SliceBuffer& slice) noexcept;
   // Clears the map when the control cycle asked (an odometry jump).
   void apply_clear(const SliceBuffer& slice) noexcept;
   // The slice's decimated points into the scan slot, in the odom frame; a
@@ -196,6 +197,7 @@ class MapperTask {
   std::int64_t scan_period_ns_;       // 0: off
   std::size_t scan_decimation_;
   std::int64_t last_telemetry_ns_ = 0;
+  double newest_stamp_s_ = 0.0;  // data clock: the newest point of the newest slice mapped
   std::int64_t next_scan_ns_ = 0;
   std::size_t scan_phase_ = 0;  // index of the next kept point in the next slice
   bool scan_collecting_ = false;

@@ -78,7 +78,7 @@ Stack::Stack(const Settings& settings, const StackOptions& options)
   auto arrivals = make_slice_arrivals();               // mapper -> control (e2e timing)
   auto map_clears = rt::make_value<std::uint64_t>(0);  // control -> mapper (odometry jump)
   auto scan_stamp = rt::make_value<double>(0.0);       // mapper -> status
-  auto map_view = mailbox_if<core::TerrainMap>(views && dds.map_rate_hz > 0.0);  // -> telemetry
+  auto map_view = mailbox_if<MapSnapshot>(views && dds.map_rate_hz > 0.0);  // -> telemetry
   auto scan_view = mailbox_if<ScanSnapshot>(views && dds.scan_rate_hz > 0.0);    // -> telemetry
   auto control_view = mailbox_if<ControlSnapshot>(views);                        // -> telemetry
   auto rollouts_view = mailbox_if<RolloutSnapshot>(views && dds.rollouts_rate_hz > 0.0);

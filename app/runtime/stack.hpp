@@ -70,7 +70,7 @@ struct RuntimeCounters {
 // cycle publish. Unconnected when the stack runs without telemetry.
 struct TelemetryPorts {
   rt::MailboxReader<ControlSnapshot> control;   // every control cycle
-  rt::MailboxReader<core::TerrainMap> map;      // at dds.map_rate_hz
+  rt::MailboxReader<MapSnapshot> map;          // at dds.map_rate_hz
   rt::MailboxReader<ScanSnapshot> scan;         // at dds.scan_rate_hz (unconnected: 0)
   rt::MailboxReader<RolloutSnapshot> rollouts;  // at dds.rollouts_rate_hz (unconnected: 0)
 };

@@ -33,6 +33,7 @@ struct RolloutSnapshot {
   int points_per_rollout = 0;
   std::uint64_t cycle = 0;  // control cycle that planned them
   std::int64_t wake_ns = 0;
+  double odom_stamp_s = 0.0;  // the pose they start from (data clock)
 };
 
 }  // namespace ramp::app

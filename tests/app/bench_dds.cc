@@ -141,19 +141,17 @@ int g_domain = 0;
 int g_receipts = -1;  // parent's read end
 pid_t g_receiver = 0;
 
-std::int64_t stamp_ns(const builtin_interfaces_msg_dds__Time_& t) {
-  return static_cast<std::int64_t>(t.sec) * 1'000'000'000 + t.nanosec;
-}
-
-template <class Msg>
+// Publish-to-take latency from the writer's source timestamp (Cyclone's
+// dds_time(), the system clock, shared by both processes): header stamps are
+// the data's clock, not the time of the write.
 void take_and_report(dds_entity_t reader, std::uint8_t topic, int out) {
   void* samples[4] = {};
   dds_sample_info_t infos[4];
   const dds_return_t n = dds_take(reader, samples, infos, 4, 4);
-  const std::int64_t now = rt::monotonic_now_ns();
+  const std::int64_t now = dds_time();
   for (dds_return_t i = 0; i < n; ++i) {
     if (!infos[i].valid_data) continue;
-    const Receipt r{topic, now - stamp_ns(static_cast<const Msg*>(samples[i])->header.stamp)};
+    const Receipt r{topic, now - infos[i].source_timestamp};
     if (write(out, &r, sizeof(r)) != static_cast<ssize_t>(sizeof(r))) _exit(0);
   }
   if (n > 0) (void)dds_return_loan(reader, samples, n);
@@ -175,10 +173,8 @@ void take_and_report(dds_entity_t reader, std::uint8_t topic, int out) {
     dds_attach_t hits[2];
     const dds_return_t n = dds_waitset_wait(ws, hits, 2, DDS_SECS(1));
     for (dds_return_t i = 0; i < n; ++i) {
-      if (hits[i] == map.entity)
-        take_and_report<nav_msgs_msg_dds__OccupancyGrid_>(map.entity, kMap, out);
-      if (hits[i] == status.entity)
-        take_and_report<ramp_msgs_msg_dds__Status_>(status.entity, kStatus, out);
+      if (hits[i] == map.entity) take_and_report(map.entity, kMap, out);
+      if (hits[i] == status.entity) take_and_report(status.entity, kStatus, out);
     }
   }
 }
@@ -217,7 +213,7 @@ struct Rig {
   std::unique_ptr<Telemetry> telemetry;
   // The bench stands in for the mapper and the control cycle: it holds the
   // writer ends of the telemetry's two views.
-  rt::MailboxWriter<core::TerrainMap> map_out;
+  rt::MailboxWriter<MapSnapshot> map_out;
   rt::MailboxWriter<ControlSnapshot> control_out;
   Rig() {
     settings = load_settings_file(std::string(RAMP_SOURCE_DIR) + "/config/sim.yaml");
@@ -231,11 +227,11 @@ struct Rig {
     o.telemetry = true;
     stack = std::make_unique<Stack>(settings, o);
     participant = std::make_unique<Participant>(g_domain, std::getenv("CYCLONEDDS_URI"), "");
-    auto map = rt::make_mailbox<core::TerrainMap>();
+    auto map = rt::make_mailbox<MapSnapshot>();
     auto control = rt::make_mailbox<ControlSnapshot>();
     const int cells =
         static_cast<int>(std::lround(settings.map.size_m / settings.map.resolution_m));
-    map.writer.init([&](core::TerrainMap& m) {
+    map.writer.init([&](MapSnapshot& m) {
       m.resize(cells, cells);
       m.resolution_m = settings.map.resolution_m;
     });

@@ -20,9 +20,13 @@
 #include <cstring>
 #include <ctime>
 #include <fstream>
+#include <map>
+#include <set>
 #include <sstream>
 #include <string>
 #include <thread>
+#include <type_traits>
+#include <utility>
 #include <vector>
 
 #include "app/dds/dds_entities.hpp"
@@ -30,6 +34,7 @@
 #include "diagnostic_msgs.h"
 #include "geometry_msgs.h"
 #include "nav_msgs.h"
+#include "ramp/hal/net/pcap_source.hpp"
 #include "ramp_msgs.h"
 #include "sensor_msgs.h"
 #include "shared_data.hpp"
@@ -52,15 +57,25 @@ void replace(std::string& text, const std::string& from, const std::string& to) 
   text.replace(at, from.size(), to);
 }
 
-// Publish-to-receive latency: both stamps are CLOCK_MONOTONIC of this machine
-// (the telemetry stamps headers with it). Printed, never asserted.
-std::int64_t now_ns() {
-  timespec ts{};
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
-}
-std::int64_t age_ns(const builtin_interfaces_msg_dds__Time_& t) {
-  return now_ns() - (static_cast<std::int64_t>(t.sec) * 1'000'000'000 + t.nanosec);
+// Header stamps are the data's clock (here the capture's); publish-to-take
+// latency comes from the writer's source timestamp (the system clock).
+// Printed, never asserted.
+double stamp_s(const builtin_interfaces_msg_dds__Time_& t) { return t.sec + 1e-9 * t.nanosec; }
+
+// The capture's time span: its first and last packet's capture time.
+struct Span {
+  double first_s = INFINITY, last_s = -INFINITY;
+  bool holds(double t_s) const { return t_s >= first_s && t_s <= last_s + 1e-3; }
+};
+Span capture_span(const std::string& pcap) {
+  hal::PcapSource src(pcap, 0.0);
+  Span s;
+  hal::Datagram d;
+  while (src.next(d) == hal::PacketSource::Status::kPacket) {
+    s.first_s = std::min(s.first_s, d.stamp_s);
+    s.last_s = std::max(s.last_s, d.stamp_s);
+  }
+  return s;
 }
 void print_latency(const char* what, std::vector<std::int64_t> v) {
   if (v.empty()) return;
@@ -148,8 +163,15 @@ void take_all(dds_entity_t reader, F&& f) {
   void* samples[8] = {};
   dds_sample_info_t infos[8];
   const dds_return_t n = dds_take(reader, samples, infos, 8, 8);
+  const std::int64_t now = dds_time();
   for (dds_return_t i = 0; i < n; ++i) {
-    if (infos[i].valid_data) f(*static_cast<const Msg*>(samples[i]));
+    if (!infos[i].valid_data) continue;
+    const Msg& m = *static_cast<const Msg*>(samples[i]);
+    if constexpr (std::is_invocable_v<F, const Msg&, std::int64_t>) {
+      f(m, now - infos[i].source_timestamp);
+    } else {
+      f(m);
+    }
   }
   if (n > 0) (void)dds_return_loan(reader, samples, n);
 }
@@ -213,10 +235,16 @@ TEST(DdsLoopback, OdometryAndGoalInMapPlanCmdStatusAndDiagnosticsOut) {
   std::uint64_t odom_accepted = 0, cmds = 0;
   int exited = 0, child_status = 0;
   std::vector<std::int64_t> status_latency, map_latency;
+  // Every header stamp ramp wrote, by topic, and the odometry stamps sent.
+  std::map<std::string, std::vector<double>> stamps;
+  std::set<std::int64_t> odom_sent_us;
+  std::vector<std::pair<double, double>> status_stamps;  // header, odom_stamp_s
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
   for (int tick = 0; std::chrono::steady_clock::now() < deadline; ++tick) {
-    take_all<ramp_msgs_msg_dds__Status_>(status.entity, [&](const auto& s) {
-      status_latency.push_back(age_ns(s.header.stamp));
+    take_all<ramp_msgs_msg_dds__Status_>(status.entity, [&](const auto& s, std::int64_t age) {
+      status_latency.push_back(age);
+      stamps["status"].push_back(stamp_s(s.header.stamp));
+      if (s.odom_stamp_s > 0.0) status_stamps.emplace_back(stamp_s(s.header.stamp), s.odom_stamp_s);
       lidar_stamp_s = s.lidar_stamp_s;
       goal_seen = goal_seen || (s.goal_active && std::abs(s.goal_x_m - 8.0) < 1e-9);
       status_x_m = s.x_m;
@@ -226,22 +254,33 @@ TEST(DdsLoopback, OdometryAndGoalInMapPlanCmdStatusAndDiagnosticsOut) {
         }
       }
     });
-    take_all<nav_msgs_msg_dds__OccupancyGrid_>(map.entity, [&](const auto& m) {
-      map_latency.push_back(age_ns(m.header.stamp));
+    take_all<nav_msgs_msg_dds__OccupancyGrid_>(map.entity, [&](const auto& m, std::int64_t age) {
+      map_latency.push_back(age);
+      stamps["map"].push_back(stamp_s(m.header.stamp));
       std::uint32_t free_cells = 0;
       for (std::uint32_t i = 0; i < m.data._length; ++i) free_cells += m.data._buffer[i] == 0;
       map_ok = map_ok || (m.info.width > 0 && m.data._length == m.info.width * m.info.height &&
                           free_cells > 0 && std::string(m.header.frame_id) == "odom");
     });
-    take_all<nav_msgs_msg_dds__Path_>(plan.entity,
-                                      [&](const auto& m) { plan_ok |= m.poses._length > 1; });
-    take_all<ramp_msgs_msg_dds__WheelCommand_>(cmd.entity, [&](const auto&) { ++cmds; });
-    take_all<diagnostic_msgs_msg_dds__DiagnosticArray_>(
-        diag.entity, [&](const auto& m) { diag_ok |= m.status._length >= 5; });
-    take_all<sensor_msgs_msg_dds__PointCloud2_>(scan.entity,
-                                                [&](const auto& c) { clouds.scan(c); });
+    take_all<nav_msgs_msg_dds__Path_>(plan.entity, [&](const auto& m) {
+      plan_ok |= m.poses._length > 1;
+      stamps["plan"].push_back(stamp_s(m.header.stamp));
+    });
+    take_all<ramp_msgs_msg_dds__WheelCommand_>(cmd.entity, [&](const auto& m) {
+      ++cmds;
+      stamps["cmd"].push_back(stamp_s(m.header.stamp));
+    });
+    take_all<diagnostic_msgs_msg_dds__DiagnosticArray_>(diag.entity, [&](const auto& m) {
+      diag_ok |= m.status._length >= 5;
+      stamps["diagnostics"].push_back(stamp_s(m.header.stamp));
+    });
+    take_all<sensor_msgs_msg_dds__PointCloud2_>(scan.entity, [&](const auto& c) {
+      clouds.scan(c);
+      stamps["scan"].push_back(stamp_s(c.header.stamp));
+    });
     take_all<sensor_msgs_msg_dds__PointCloud2_>(rollouts.entity, [&](const auto& c) {
       clouds.rollouts(c, kRollouts, kRolloutPoints, 0.5, 0.0);
+      stamps["rollouts"].push_back(stamp_s(c.header.stamp));
     });
 
     // Odometry in the LiDAR's clock (what the status says it is at), ~20 Hz.
@@ -249,6 +288,7 @@ TEST(DdsLoopback, OdometryAndGoalInMapPlanCmdStatusAndDiagnosticsOut) {
       odom_stamp_s = std::max(odom_stamp_s + 1e-3, lidar_stamp_s);
       nav_msgs_msg_dds__Odometry_ o{};
       o.header.stamp = to_time(odom_stamp_s);
+      odom_sent_us.insert(std::llround(stamp_s(o.header.stamp) * 1e6));
       o.header.frame_id = odom_frame;
       o.child_frame_id = base_frame;
       o.pose.pose.position = {0.5, 0.0, 0.0};
@@ -294,6 +334,29 @@ TEST(DdsLoopback, OdometryAndGoalInMapPlanCmdStatusAndDiagnosticsOut) {
   EXPECT_TRUE(clouds.scan_layout_ok) << clouds.why;
   EXPECT_GT(clouds.rollout_sets, 0u) << "no rollouts PointCloud2\n" << log;
   EXPECT_TRUE(clouds.rollouts_ok) << clouds.why;
+
+  // Stamps in the data's clock (docs/topics.md "Stamps"): the capture's, as
+  // odometry here is stamped in it too; never this machine's clocks.
+  const Span span = capture_span(pcap);
+  for (const char* topic : {"map", "scan"}) {
+    ASSERT_FALSE(stamps[topic].empty()) << topic;
+    for (double t : stamps[topic]) {
+      EXPECT_TRUE(span.holds(t)) << std::fixed << topic << " stamped " << t
+                                 << " s, outside the capture [" << span.first_s << ", "
+                                 << span.last_s << "]";
+    }
+  }
+  // What a control cycle made carries the pose it planned from: an odometry
+  // stamp sent (or, before the first, the newest scan's start: the capture's).
+  for (const char* topic : {"plan", "cmd", "status", "diagnostics", "rollouts"}) {
+    ASSERT_FALSE(stamps[topic].empty()) << topic;
+    for (double t : stamps[topic]) {
+      const bool sent = odom_sent_us.count(std::llround(t * 1e6)) > 0;
+      EXPECT_TRUE(sent || span.holds(t)) << std::fixed << topic << " stamped " << t << " s";
+    }
+  }
+  ASSERT_FALSE(status_stamps.empty());
+  for (const auto& [header_s, odom_s] : status_stamps) EXPECT_NEAR(header_s, odom_s, 1e-6);
 }
 
 }  // namespace

@@ -214,6 +214,21 @@ function fail(what) {
 
 const got = { maps: [], plans: [], statuses: [], diagnostics: [] };
 const counter = (s, name) => s.counters.find((c) => c.name === name)?.value;
+// First and last packet time of a pcap (classic format, us or ns records), in ns.
+function captureSpan(file) {
+  const buf = fs.readFileSync(file);
+  const magic = buf.readUInt32LE(0);
+  const nano = magic === 0xa1b23c4d;
+  if (!nano && magic !== 0xa1b2c3d4) throw new Error(`${file}: not a little-endian pcap`);
+  let first = null, lastT = null;
+  for (let at = 24; at + 16 <= buf.length;) {
+    const t = BigInt(buf.readUInt32LE(at)) * 1000000000n + BigInt(buf.readUInt32LE(at + 4)) * (nano ? 1n : 1000n);
+    if (first === null || t < first) first = t;
+    if (lastT === null || t > lastT) lastT = t;
+    at += 16 + buf.readUInt32LE(at + 8);
+  }
+  return { first, last: lastT };
+}
 const ns = (t) => BigInt(t.sec) * 1000000000n + BigInt(t.nsec ?? t.nanosec); // "time" decodes as nsec
 const last = (a) => a[a.length - 1];
 
@@ -333,6 +348,12 @@ function report(published, baseAccepted, kPoses, stdout, stderr, exitCode, phase
     for (const v of m.data) hist[v in hist ? v : "other"]++;
     check(hist.other === 0 && hist[0] > 0 && hist[-1] > 0,
           `map cells are -1/0/100 only: ${hist[-1]} unknown, ${hist[0]} free, ${hist[100]} occupied`);
+    // Stamped in the data's clock: the newest point the map holds lies in
+    // the capture (its packets' pcap record times), not in this machine's.
+    const span = captureSpan(pcap);
+    const outside = got.maps.filter((x) => ns(x.header.stamp) < span.first || ns(x.header.stamp) > span.last + 1000000n);
+    check(outside.length === 0,
+          `every map stamp lies in the capture [${span.first}, ${span.last}] ns (${outside.length} outside)`);
   }
   // Status: the published inputs acted on, and consistent with the rest.
   const s = last(got.statuses);
