@@ -2,7 +2,7 @@
 # at up to 3 m/s (as in the paper's hardware runs). Units are in the key names.
 # `ramp check-config config/warthog.yaml` validates it and prints every
 # effective setting with its unit and meaning.
-platform: warthog
+platform: warthog  # a robot: every key set here, within its ceilings (README "Configuration")
 
 map:
   size_m: 100.0              # robot-centred square, rolls with the robot
@@ -167,6 +167,8 @@ dds:
   odom_frame_id: odom           # frame of odometry and goals; anything else is rejected
   base_frame_id: base_link      # odometry child frame
   odom_max_age_s: 0.5           # [s] stamp vs system clock (ROS 2 time = system time on the robot)
+  odom_max_future_skew_s: 0.25   # [s] stamp ahead of the system clock: refused (a future stamp would hold back every real sample)
+  odom_writer_policy: first_writer  # the first odometry writer taken is the source; another is refused until it is silent for watchdog.pose_timeout_s
   pose_history_size: 256        # [samples] >= 1 s of odometry for deskew
   goals_enabled: true           # false: goals only from --goal
   goal_max_distance_m: 1000.0   # [m] goals up to this far are taken; beyond the map the planner heads for them, time-to-go on the remaining distance (0: half the map size)
@@ -185,7 +187,8 @@ dds:
 watchdog:
   pose_timeout_s: 0.2
   lidar_timeout_s: 0.5
-  goal_timeout_s: 0.0  # [s] drop a goal not reached this long after it arrived (0: never)
+  map_timeout_s: 0.5  # [s] no new map this long (a stalled mapper): controlled stop
+  goal_timeout_s: 900  # [s] drop a goal not reached this long after it arrived (at least dds.goal_max_distance_m at vehicle.max_wheel_speed_mps: 333 s; 0: never)
   stop_decel_mps2: 2.0  # [m/s^2] controlled stop: stale input, CAN or drive fault, odometry jump (no feasible plan: vehicle.max_wheel_decel_mps2)
   odom_jump_m: 0.5  # [m] pose farther than the wheel speeds allow + this: odometry jump, controlled stop (0: off)
   odom_jump_resume_s: 0.5  # [s] odometry consistent this long after a jump: map cleared, drive on (0: never)

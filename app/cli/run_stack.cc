@@ -31,7 +31,8 @@ int run_stack(const Settings& settings, const RunArgs& args) {
     return kExitStartupFailure;
   }
   std::fprintf(
-      stderr, "ramp: running (platform %s, pipeline %s); Ctrl-C stops\n", settings.platform.c_str(),
+      stderr, "ramp: running (platform %s, pipeline %s); Ctrl-C stops\n",
+      std::string(core::choice_name(kPlatformNames, settings.platform)).c_str(),
       std::string(core::choice_name(core::kPipelineNames, settings.planner.pipeline)).c_str());
   int rc = kExitOk;
   try {

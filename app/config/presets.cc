@@ -11,6 +11,14 @@ void apply_presets(Settings& s) {
   core::apply_pipeline_preset(s.planner.pipeline, s.map, s.planner);
 }
 
+const std::vector<std::string>& preset_keys() {
+  // core::apply_pipeline_preset's fields that are keys (planner.pipeline
+  // itself is the file's choice).
+  static const std::vector<std::string> keys{"planner.cost", "planner.unknown_space",
+                                             "planner.risk_constraints"};
+  return keys;
+}
+
 core::MapParams map_params(const Settings& s) {
   core::MapParams p = s.map;
   p.sensor_height_m = s.lidar.extrinsics.z_m;

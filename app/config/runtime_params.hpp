@@ -7,6 +7,12 @@
 
 namespace ramp::app {
 
+// Whose odometry is taken: the first writer of the odometry topic that gives a
+// sample the gate accepts (its DDS publication handle), or anyone's.
+enum class OdomWriterPolicy { kFirstWriter, kAny };
+inline constexpr core::ChoiceNames<OdomWriterPolicy, 2> kOdomWriterPolicyNames{
+    {{"first_writer", OdomWriterPolicy::kFirstWriter}, {"any", OdomWriterPolicy::kAny}}};
+
 // DDS (Cyclone, ROS 2 wire conventions): inputs, telemetry, names, rates.
 // Topic names are ROS 2 names without the leading slash; DDS sees "rt/<name>".
 // Outputs are "<topic_prefix>/<name>" (rt/ramp/map, ...).
@@ -22,6 +28,8 @@ struct DdsParams {
   std::string odom_frame_id = "odom";
   std::string base_frame_id = "base_link";
   double odom_max_age_s = 0.0;
+  double odom_max_future_skew_s = 0.0;
+  OdomWriterPolicy odom_writer_policy = OdomWriterPolicy::kFirstWriter;
   int pose_history_size = 256;
   bool goals_enabled = true;
   double goal_max_distance_m = 1000.0;  // well beyond the map: far goals are headed for
@@ -53,6 +61,12 @@ struct DdsParams {
     v.value("odom_max_age_s", odom_max_age_s, 0.0, 60.0, "s",
             "reject odometry whose header stamp is older than this against the system clock "
             "(0: off, for simulated or replayed time)");
+    v.value("odom_max_future_skew_s", odom_max_future_skew_s, 0.0, 60.0, "s",
+            "reject odometry whose header stamp is later than the system clock plus this "
+            "(0: off, for simulated or replayed time)");
+    v.choice("odom_writer_policy", odom_writer_policy, kOdomWriterPolicyNames,
+             "first_writer: the first writer whose sample is accepted is the source, others are "
+             "refused until it is silent for watchdog.pose_timeout_s; any: every writer");
     v.value("pose_history_size", pose_history_size, 8, 65536, "samples",
             "odometry samples kept for deskew (size for >= 1 s at the odometry rate)");
     v.value("goals_enabled", goals_enabled, false, true, "",
@@ -78,11 +92,16 @@ struct DdsParams {
     v.value("rollouts_step_stride", rollouts_step_stride, 1, 1000, "steps",
             "keep every n-th state of each rollout (and its start)");
   }
+  // How far from the robot a goal is taken (goal_max_distance_m; 0: half the map).
+  [[nodiscard]] double goal_reach_m(double map_size_m) const noexcept {
+    return goal_max_distance_m > 0.0 ? goal_max_distance_m : 0.5 * map_size_m;
+  }
 };
 
 struct WatchdogParams {
   double pose_timeout_s = 0.2;
   double lidar_timeout_s = 0.5;
+  double map_timeout_s = 0.5;
   double goal_timeout_s = 0.0;  // 0: goals do not expire
   double stop_decel_mps2 = 2.0;
   double odom_jump_m = 0.5;         // 0: no jump check
@@ -93,6 +112,8 @@ struct WatchdogParams {
   void visit(V& v) {
     v.value("pose_timeout_s", pose_timeout_s, 0.01, 10.0, "s", "odometry older than this is stale");
     v.value("lidar_timeout_s", lidar_timeout_s, 0.05, 10.0, "s", "no scan for this long is stale");
+    v.value("map_timeout_s", map_timeout_s, 0.05, 10.0, "s",
+            "no new map from the mapper for this long is stale (a stalled mapper)");
     v.value("goal_timeout_s", goal_timeout_s, 0.0, 3600.0, "s",
             "a goal not reached this long after it arrived is dropped: controlled stop (0: never)");
     v.value("stop_decel_mps2", stop_decel_mps2, 0.1, 20.0, "m/s^2",

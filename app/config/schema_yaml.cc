@@ -48,7 +48,15 @@ YAML::Node parse_document(const std::string& text, std::vector<std::string>& pro
     }
   }
   try {
-    return YAML::Load(text);
+    const std::vector<YAML::Node> docs = YAML::LoadAll(text);
+    if (docs.size() > 1) {
+      const std::string where = where_in_file(docs[1]);
+      problems.push_back("the file holds " + std::to_string(docs.size()) + " YAML documents" +
+                         (where.empty() ? "" : ", the second at" + where) +
+                         ", allowed: one document (a '---' line starts another, never read)");
+      return YAML::Node(YAML::NodeType::Undefined);
+    }
+    return docs.empty() ? YAML::Node() : docs.front();
   } catch (const YAML::Exception& e) {
     // e.msg without yaml-cpp's own "yaml-cpp: error at line..." prefix.
     problems.push_back("YAML syntax error: " + e.msg + where_in_file(e.mark));
@@ -56,6 +64,15 @@ YAML::Node parse_document(const std::string& text, std::vector<std::string>& pro
     problems.push_back(std::string("YAML syntax error: ") + e.what());
   }
   return YAML::Node(YAML::NodeType::Undefined);
+}
+
+bool has_key(const YAML::Node& root, const std::string& path) {
+  const auto dot = path.find('.');
+  if (!root.IsMap()) return false;
+  const YAML::Node& map = root;  // const operator[] never inserts the key
+  const YAML::Node child = map[path.substr(0, dot)];
+  if (!child.IsDefined() || child.IsNull()) return false;
+  return dot == std::string::npos || has_key(child, path.substr(dot + 1));
 }
 
 void cap_problems(std::vector<std::string>& problems) {

@@ -38,11 +38,16 @@ std::string show(T v) {
   return s.str();
 }
 
-// Parses one YAML document. Every yaml-cpp failure (syntax, bad escapes,
+// Parses one YAML document; a second document ("---") is a problem, never
+// silently ignored. Every yaml-cpp failure (syntax, bad escapes,
 // recursion depth, non-UTF-8 bytes, ...) and a text above kMaxTextBytes
 // becomes a problem with its place; the node is then Undefined.
 inline constexpr std::size_t kMaxTextBytes = 1u << 20;
 YAML::Node parse_document(const std::string& text, std::vector<std::string>& problems);
+
+// Whether a dotted key path ("map.ground.cell_size_m") is set in a parsed
+// document: present and not null (a null value keeps the default).
+bool has_key(const YAML::Node& root, const std::string& path);
 
 // Keeps the report readable when a file is garbage: the first kMaxProblems
 // problems, then one line saying how many more there were.

@@ -2,16 +2,40 @@
 // thread starts and may throw.
 #include "app/config/settings.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <sstream>
 
+#include "app/config/platform_rules.hpp"
 #include "app/config/schema_yaml.hpp"
 
 namespace ramp::app {
 namespace {
 
 using schema::show;
+
+// A robot's file sets every key itself: a key left out would take the
+// simulated Warthog's value (5 m/s, its body, its sensor) on a real robot.
+void robot_keys_set(const YAML::Node& root, const Settings& s, std::vector<std::string>& problems) {
+  const std::string platform(core::choice_name(kPlatformNames, s.platform));
+  if (!platform_limits(s.platform).sets_every_key) {
+    // A real CAN bus is a robot's: a file driving one names its platform.
+    if (s.can.transport == hal::CanTransportKind::kSocketCan &&
+        schema::has_key(root, "can.transport")) {
+      problems.push_back("can.transport: found 'socketcan', allowed: 'seqpacket' for platform " +
+                         platform + " (a real CAN bus is a robot's: set platform to it)");
+    }
+    return;
+  }
+  const auto& preset = preset_keys();
+  for (const auto& key : settings_keys()) {
+    if (std::find(preset.begin(), preset.end(), key) != preset.end()) continue;
+    if (schema::has_key(root, key)) continue;
+    problems.push_back(key + ": missing, allowed: a value set in the file (platform " + platform +
+                       " is a robot: only sim-warthog takes the defaults)");
+  }
+}
 
 // Rules that involve more than one key.
 void cross_check(const Settings& s, std::vector<std::string>& problems) {
@@ -82,6 +106,7 @@ void cross_check(const Settings& s, std::vector<std::string>& problems) {
                        "', allowed: a frame name other than dds.base_frame_id ('" +
                        s.dds.base_frame_id + "')");
   }
+  check_platform_limits(s, problems);
 }
 
 }  // namespace
@@ -117,6 +142,7 @@ Settings load_settings_text(const std::string& yaml_text, const std::string& ori
       schema::read_document(root, preset, problems);
       if (pipeline) preset.planner.pipeline = *pipeline;
       s = preset;
+      robot_keys_set(root, s, problems);
       cross_check(s, problems);
     }
   } catch (const YAML::Exception& e) {

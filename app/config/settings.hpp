@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "app/config/platform_rules.hpp"
 #include "app/config/runtime_params.hpp"
 #include "ramp/core/map/map_params.hpp"
 #include "ramp/core/plan/planner_params.hpp"
@@ -16,7 +17,7 @@
 namespace ramp::app {
 
 struct Settings {
-  std::string platform = "warthog";
+  Platform platform = Platform::kSimWarthog;
   core::MapParams map;
   core::PlannerParams planner;
   core::VehicleParams vehicle;
@@ -29,7 +30,9 @@ struct Settings {
 
   template <class V>
   void visit(V& v) {
-    v.text("platform", platform, "platform name (informational)");
+    v.choice("platform", platform, kPlatformNames,
+             "what the file configures: its ceilings (app/config/platform_rules.hpp); a robot "
+             "(warthog, husky) sets every key itself, only sim-warthog takes the defaults");
     v.section("map", map);
     v.section("planner", planner);
     v.section("vehicle", vehicle);
@@ -63,8 +66,10 @@ std::string read_config_file(const std::string& path, const std::string& kind,
 // Struct defaults (the simulated Warthog), with the pipeline preset applied.
 // `pipeline`: that pipeline in place of the default one.
 Settings default_settings(std::optional<core::Pipeline> pipeline = std::nullopt);
-// Parses and validates a YAML file. Keys missing from the file keep their
-// defaults; unknown keys, wrong types and out-of-range values are errors.
+// Parses and validates a YAML file (one document). Keys missing from the file
+// keep their defaults where the platform allows it (sim-warthog: tests, the
+// bench); a robot platform's file missing a key, unknown keys, wrong types,
+// out-of-range values and values beyond the platform's ceilings are errors.
 // The preset of the pipeline (planner.pipeline of the file, or `pipeline`
 // when given, which then replaces the file's) comes first and the file's keys
 // over it, so a key the file sets explicitly wins over the preset.

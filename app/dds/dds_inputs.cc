@@ -19,7 +19,8 @@ double realtime_now_s() noexcept {
   return static_cast<double>(ts.tv_sec) + static_cast<double>(ts.tv_nsec) * 1e-9;
 }
 
-// Takes every waiting sample of `reader` on loan and calls f on the valid ones.
+// Takes every waiting sample of `reader` on loan and calls f(sample, info) on
+// the valid ones.
 template <class Msg, class F>
 void take_all(dds_entity_t reader, rt::Counter& invalid, F&& f) noexcept {
   void* samples[kBatch] = {};
@@ -32,7 +33,7 @@ void take_all(dds_entity_t reader, rt::Counter& invalid, F&& f) noexcept {
     }
     for (dds_return_t i = 0; i < n; ++i) {
       if (infos[i].valid_data) {
-        f(*static_cast<const Msg*>(samples[i]));
+        f(*static_cast<const Msg*>(samples[i]), infos[i]);
       } else {
         ++invalid;
       }
@@ -93,21 +94,26 @@ void DdsInputs::run() noexcept {
 }
 
 void DdsInputs::take_odometry() noexcept {
-  take_all<nav_msgs_msg_dds__Odometry_>(odom_.entity, invalid_, [this](const auto& m) {
-    (void)gate_.on_odometry(decode_odometry(m, rt::monotonic_now_ns()), realtime_now_s());
-  });
+  take_all<nav_msgs_msg_dds__Odometry_>(
+      odom_.entity, invalid_, [this](const auto& m, const dds_sample_info_t& info) {
+        OdomInput in = decode_odometry(m, rt::monotonic_now_ns());
+        in.writer = info.publication_handle;  // the writer's instance handle, never 0
+        (void)gate_.on_odometry(in, realtime_now_s());
+      });
 }
 
 void DdsInputs::take_goals() noexcept {
   if (goal_.entity <= 0) return;
   take_all<geometry_msgs_msg_dds__PoseStamped_>(
-      goal_.entity, invalid_, [this](const auto& m) { (void)gate_.on_goal(decode_goal(m)); });
+      goal_.entity, invalid_,
+      [this](const auto& m, const dds_sample_info_t&) { (void)gate_.on_goal(decode_goal(m)); });
 }
 
 void DdsInputs::take_cancels() noexcept {
   if (cancel_.entity <= 0) return;
-  take_all<std_msgs_msg_dds__Empty_>(cancel_.entity, invalid_,
-                                     [this](const auto&) { gate_.on_cancel(); });
+  take_all<std_msgs_msg_dds__Empty_>(
+      cancel_.entity, invalid_,
+      [this](const auto&, const dds_sample_info_t&) { gate_.on_cancel(); });
 }
 
 }  // namespace ramp::app::dds

@@ -36,7 +36,7 @@ struct StageCollector {
 bool stale_input(DriveState s) noexcept {
   return s == DriveState::kNoPose || s == DriveState::kNoLidar || s == DriveState::kCanDown ||
          s == DriveState::kBadInput || s == DriveState::kClockMismatch ||
-         s == DriveState::kDriveFault || s == DriveState::kOdomJump;
+         s == DriveState::kDriveFault || s == DriveState::kOdomJump || s == DriveState::kMapStale;
 }
 
 std::string num(double v) {
@@ -120,7 +120,7 @@ void StatusReport::build_status(const Stack& stack, const TelemetryCounters& t,
   }
   point_seq(msg.counters, counter_msgs_.data(), counter_msgs_.size());
 
-  params_ = {{"platform", cfg.platform},
+  params_ = {{"platform", std::string(core::choice_name(kPlatformNames, cfg.platform))},
              {"pipeline", pipeline_},
              {"planner.rate_hz", num(cfg.planner.rate_hz)},
              {"planner.horizon_s", num(cfg.planner.horizon_s)},
@@ -159,8 +159,10 @@ void StatusReport::build_diagnostics(const Stack& stack, const TelemetryCounters
       drive_state_name(s));
   add("lidar", s == DriveState::kNoLidar ? kError : kOk,
       s == DriveState::kNoLidar ? "stale" : "ok");
-  add("mapper", s == DriveState::kClockMismatch ? kError : kOk,
-      s == DriveState::kClockMismatch ? "slices outside the odometry history" : "ok");
+  add("mapper", s == DriveState::kClockMismatch || s == DriveState::kMapStale ? kError : kOk,
+      s == DriveState::kClockMismatch ? "slices outside the odometry history"
+      : s == DriveState::kMapStale    ? "stalled: no new map within watchdog.map_timeout_s"
+                                      : "ok");
   add("odom", s == DriveState::kNoPose || s == DriveState::kOdomJump ? kError : kOk,
       s == DriveState::kNoPose     ? "stale or missing"
       : s == DriveState::kOdomJump ? "jumped: farther than the wheels allow"

@@ -82,7 +82,10 @@ DriveState ControlTask::check_inputs(std::int64_t now_ns) noexcept {
     goal_expired_ = false;
     planner_.reset();  // a new goal: the old warm start points elsewhere
   }
-  if (ports_.map.try_take()) have_map_ = true;
+  if (ports_.map.try_take()) {
+    have_map_ = true;
+    map_taken_ns_ = now_ns;
+  }
   const bool jumped = odom_jumped();
 
   const auto stale = [now_ns](std::int64_t t_ns, double timeout_s) {
@@ -108,6 +111,12 @@ DriveState ControlTask::check_inputs(std::int64_t now_ns) noexcept {
     return DriveState::kClockMismatch;
   }
   if (!have_map_) return DriveState::kNoMap;
+  // The mapper publishes a map for every slice it maps: slices arriving
+  // (the LiDAR is fresh) without new maps is a stalled mapper.
+  if (static_cast<double>(now_ns - map_taken_ns_) > watchdog_.map_timeout_s * 1e9) {
+    ++status_.map_stale_cycles;
+    return DriveState::kMapStale;
+  }
   const DriveState w = check_wheels();
   if (w != DriveState::kDriving) return w;
   const auto& pos = pose_.pose.translation_m;

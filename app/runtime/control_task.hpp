@@ -83,9 +83,10 @@ struct ControlStatus {
   rt::Counter feedback_used;     // cycles planned from measured wheel speeds
   rt::Counter feedback_missing;  // cycles planned from the last command (feedback stale)
   rt::Counter drive_fault_cycles;
-  rt::Counter can_down_cycles;  // link down or drives not up: held stopped
-  rt::Counter e2e_slices;       // slices whose latency to the wheels was measured
-  rt::Counter e2e_unmatched;    // slices reached the wheels but their arrival was overwritten
+  rt::Counter can_down_cycles;   // link down or drives not up: held stopped
+  rt::Counter map_stale_cycles;  // no new map within watchdog.map_timeout_s
+  rt::Counter e2e_slices;        // slices whose latency to the wheels was measured
+  rt::Counter e2e_unmatched;     // slices reached the wheels but their arrival was overwritten
 
   // odom_jump.hpp: jumps seen, and holds released (map cleared, driving on).
   rt::Counter odom_jumps;
@@ -126,6 +127,8 @@ struct ControlStatus {
     v.counter("drive_fault_cycles", drive_fault_cycles, "cycles", "held stopped: a drive faulted");
     v.counter("can_down_cycles", can_down_cycles, "cycles",
               "held stopped: CAN link down or drives not up yet");
+    v.counter("map_stale_cycles", map_stale_cycles, "cycles",
+              "held stopped: no new map within watchdog.map_timeout_s (mapper stalled)");
     v.counter("e2e_slices", e2e_slices, "slices", "slices timed from packet to wheels");
     v.counter("e2e_unmatched", e2e_unmatched, "slices",
               "slices that reached the wheels without a recorded arrival");
@@ -190,6 +193,7 @@ class ControlTask final : public rt::CyclicTask {
   WheelSpeeds last_cmd_;
   hal::WheelFeedback fb_;
   std::int64_t goal_since_ns_ = 0;
+  std::int64_t map_taken_ns_ = 0;  // when the newest map was taken (this cycle's clock)
   std::uint64_t timed_slice_ = 0;  // newest slice already timed end to end
   bool activated_ = false;
   bool wheels_up_once_ = false;  // the drives were operational at least once

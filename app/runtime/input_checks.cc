@@ -17,6 +17,11 @@ OdomVerdict check_odometry(const OdomInput& in, const OdomRules& rules, double n
   }
   // Estimators publish normalised quaternions; 1e-2 allows float round trips.
   if (std::abs(s.pose.rotation.norm() - 1.0) > 1e-2) return OdomVerdict::kBadRotation;
+  // Before the order check: a stamp from the future, once taken, would make
+  // every real sample after it "not newer" until the clock caught up.
+  if (rules.max_future_s > 0.0 && std::isfinite(now_s) && s.stamp_s - now_s > rules.max_future_s) {
+    return OdomVerdict::kFuture;
+  }
   if (!(s.stamp_s > newest_stamp_s)) return OdomVerdict::kBackwards;
   if (rules.max_age_s > 0.0 && std::isfinite(now_s) && now_s - s.stamp_s > rules.max_age_s) {
     return OdomVerdict::kStale;
@@ -25,8 +30,7 @@ OdomVerdict check_odometry(const OdomInput& in, const OdomRules& rules, double n
 }
 
 GoalRules goal_rules(const DdsParams& dds, double map_size_m) noexcept {
-  return {dds.goals_enabled, dds.odom_frame_id,
-          dds.goal_max_distance_m > 0.0 ? dds.goal_max_distance_m : 0.5 * map_size_m};
+  return {dds.goals_enabled, dds.odom_frame_id, dds.goal_reach_m(map_size_m)};
 }
 
 GoalVerdict check_goal(const GoalInput& in, const GoalRules& rules, double robot_x_m,

@@ -19,6 +19,8 @@ enum class OdomVerdict : std::uint8_t {
   kBadRotation,  // quaternion far from unit length
   kBackwards,    // stamp not after the newest accepted stamp
   kStale,        // older than max_age_s against the receiver's clock
+  kFuture,       // later than the receiver's clock plus max_future_s
+  kOtherWriter,  // not from the source writer (dds.odom_writer_policy first_writer)
   kCount,
 };
 constexpr const char* odom_verdict_name(OdomVerdict v) noexcept {
@@ -35,6 +37,10 @@ constexpr const char* odom_verdict_name(OdomVerdict v) noexcept {
       return "backwards_time";
     case OdomVerdict::kStale:
       return "stale";
+    case OdomVerdict::kFuture:
+      return "future_stamp";
+    case OdomVerdict::kOtherWriter:
+      return "other_writer";
     case OdomVerdict::kCount:
       break;
   }
@@ -44,7 +50,8 @@ constexpr const char* odom_verdict_name(OdomVerdict v) noexcept {
 struct OdomRules {
   std::string_view frame_id = "odom";
   std::string_view child_frame_id = "base_link";
-  double max_age_s = 0.0;  // 0: the stamp is not compared with the receiver's clock
+  double max_age_s = 0.0;     // 0: the stamp is not compared with the receiver's clock
+  double max_future_s = 0.0;  // 0: a stamp ahead of the receiver's clock is not refused
 };
 
 // One decoded nav_msgs/Odometry (strings point into the received message).
@@ -52,6 +59,7 @@ struct OdomInput {
   std::string_view frame_id;
   std::string_view child_frame_id;
   OdomSample sample;
+  std::uint64_t writer = 0;  // who wrote it (DDS publication handle); 0: not known
 };
 
 // newest_stamp_s: the newest accepted stamp (or -inf); now_s: the receiver's

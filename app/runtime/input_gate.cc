@@ -7,7 +7,9 @@ namespace ramp::app {
 InputGate::InputGate(const Settings& settings, PoseWriter poses, rt::MailboxWriter<Goal> goal,
                      rt::ValueWriter<bool> static_pose)
     : odom_rules_{settings.dds.odom_frame_id, settings.dds.base_frame_id,
-                  settings.dds.odom_max_age_s},
+                  settings.dds.odom_max_age_s, settings.dds.odom_max_future_skew_s},
+      first_writer_only_(settings.dds.odom_writer_policy == OdomWriterPolicy::kFirstWriter),
+      source_silence_ns_(static_cast<std::int64_t>(settings.watchdog.pose_timeout_s * 1e9)),
       goal_rules_(goal_rules(settings.dds, settings.map.size_m)),
       poses_(std::move(poses)),
       goal_out_(std::move(goal)),
@@ -32,12 +34,16 @@ OdomVerdict InputGate::on_odometry(const OdomInput& in, double now_s) noexcept {
   // A static pose (replay, bench) was pushed with stamp 0; real odometry
   // replaces it, whatever clock its stamps use.
   const bool was_static = static_;
-  OdomVerdict v = check_odometry(in, odom_rules_, was_static ? -INFINITY : newest_stamp_s_, now_s);
+  OdomVerdict v =
+      from_other_writer(in)
+          ? OdomVerdict::kOtherWriter
+          : check_odometry(in, odom_rules_, was_static ? -INFINITY : newest_stamp_s_, now_s);
   if (v == OdomVerdict::kAccepted && poses_.push(in.sample) != PushStatus::kOk) {
     v = OdomVerdict::kBackwards;  // the history's own order check (same rule)
   }
   ++counters_.odom[static_cast<std::size_t>(v)];
   if (v == OdomVerdict::kAccepted) {
+    take_source(in);
     newest_stamp_s_ = in.sample.stamp_s;
     newest_ = in.sample;
     have_newest_ = true;
@@ -47,6 +53,19 @@ OdomVerdict InputGate::on_odometry(const OdomInput& in, double now_s) noexcept {
     }
   }
   return v;
+}
+
+bool InputGate::from_other_writer(const OdomInput& in) const noexcept {
+  if (!first_writer_only_ || source_ == 0 || in.writer == 0 || in.writer == source_) return false;
+  return in.sample.received_ns - source_heard_ns_ <= source_silence_ns_;
+}
+
+void InputGate::take_source(const OdomInput& in) noexcept {
+  if (in.writer != 0 && in.writer != source_) {
+    if (source_ != 0) ++counters_.source_changes;
+    source_ = in.writer;
+  }
+  source_heard_ns_ = in.sample.received_ns;
 }
 
 GoalVerdict InputGate::on_goal(const GoalInput& in) noexcept {

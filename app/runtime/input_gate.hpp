@@ -33,15 +33,18 @@ struct VerdictCounters {
   }
 };
 
-// The goal section: counts by verdict, then the cancellations.
+// An input's section: counts by verdict, then one counter of its own.
 template <std::size_t N>
-struct GoalSection {
+struct InputSection {
   const VerdictCounters<N>& by_verdict;
-  const rt::Counter& cancels;
+  const char* name;
+  const rt::Counter& counter;
+  const char* unit;
+  const char* meaning;
   template <class V>
   void visit(V& v) const {
     by_verdict.visit(v);
-    v.counter("cancels", cancels, "messages", "goal cancellations taken");
+    v.counter(name, counter, unit, meaning);
   }
 };
 
@@ -70,6 +73,7 @@ struct InputCounters {
   static constexpr std::size_t kGoal = static_cast<std::size_t>(GoalVerdict::kCount);
   std::array<rt::Counter, kOdom> odom{};
   std::array<rt::Counter, kGoal> goal{};
+  rt::Counter source_changes;  // odometry source writers taken over from a silent one
   rt::Counter cancels;
   std::atomic<GoalVerdict> last_goal_verdict{GoalVerdict::kAccepted};
 
@@ -81,8 +85,10 @@ struct InputCounters {
     const VerdictCounters<kGoal> g{
         goal, [](int i) { return goal_verdict_counter(static_cast<GoalVerdict>(i)); }, "goals",
         "goals by verdict"};
-    v.section("odom", o);
-    v.section("goal", GoalSection<kGoal>{g, cancels});
+    v.section("odom", InputSection<kOdom>{o, "source_changes", source_changes, "writers",
+                                          "odometry sources taken over from a silent one"});
+    v.section("goal",
+              InputSection<kGoal>{g, "cancels", cancels, "messages", "goal cancellations taken"});
   }
 };
 
@@ -101,7 +107,12 @@ class InputGate {
   void preset_goal(const Goal& g) noexcept;
 
   // now_s: the receiver's clock in the estimator's time base (see
-  // OdomRules); the sample's received_ns must be set by the caller.
+  // OdomRules); the sample's received_ns must be set by the caller. Under
+  // dds.odom_writer_policy first_writer the writer of the first sample taken
+  // is the source; another writer's samples are refused until the source has
+  // been silent for watchdog.pose_timeout_s (the robot is stopping for stale
+  // odometry by then): a restarted estimator takes over, a second one
+  // alongside never interleaves.
   OdomVerdict on_odometry(const OdomInput& in, double now_s) noexcept;
   GoalVerdict on_goal(const GoalInput& in) noexcept;
   void on_cancel() noexcept;
@@ -109,7 +120,14 @@ class InputGate {
   [[nodiscard]] const InputCounters& counters() const noexcept { return counters_; }
 
  private:
+  [[nodiscard]] bool from_other_writer(const OdomInput& in) const noexcept;
+  void take_source(const OdomInput& in) noexcept;
+
   OdomRules odom_rules_;
+  const bool first_writer_only_;
+  const std::int64_t source_silence_ns_;  // watchdog.pose_timeout_s
+  std::uint64_t source_ = 0;              // writer of the newest sample taken (0: none yet)
+  std::int64_t source_heard_ns_ = 0;      // received_ns of the newest sample taken
   GoalRules goal_rules_;
   PoseWriter poses_;
   rt::MailboxWriter<Goal> goal_out_;

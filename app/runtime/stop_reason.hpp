@@ -21,6 +21,7 @@ enum class DriveState : std::uint8_t {
   kCanStarting,    // the drives are not up yet (no peer, bring-up): waiting
   kGoalExpired,    // the goal was older than watchdog.goal_timeout_s
   kOdomJump,       // the pose moved farther than the wheels could (odom_jump.hpp)
+  kMapStale,       // no new map within watchdog.map_timeout_s: the mapper stalled
 };
 
 constexpr const char* drive_state_name(DriveState s) noexcept {
@@ -55,6 +56,8 @@ constexpr const char* drive_state_name(DriveState s) noexcept {
       return "stopped: goal expired";
     case DriveState::kOdomJump:
       return "stopping: odometry jump";
+    case DriveState::kMapStale:
+      return "stopping: map stale (mapper stalled)";
   }
   return "?";
 }

@@ -1,5 +1,6 @@
 ramp_add_test(NAME test_settings SOURCES test_settings.cc LIBS ramp_app)
 ramp_add_test(NAME test_settings_malformed SOURCES test_settings_malformed.cc LIBS ramp_app)
+ramp_add_test(NAME test_settings_safety SOURCES test_settings_safety.cc LIBS ramp_app)
 ramp_add_test(NAME test_image_io SOURCES test_image_io.cc LIBS ramp_app)
 ramp_add_test(NAME test_cloud_reader SOURCES test_cloud_reader.cc LIBS ramp_app)
 
@@ -56,6 +57,8 @@ set_tests_properties(cli_signal_shutdown PROPERTIES ENVIRONMENT
                      "CYCLONEDDS_URI=file://${PROJECT_SOURCE_DIR}/config/cyclonedds-loopback.xml")
 # Seeds: fuzz/corpus/fuzz_app_dds_inputs/ (odometry sequences, goals, cancel).
 ramp_add_fuzzer(NAME fuzz_app_dds_inputs SOURCES fuzz/fuzz_dds_inputs.cc LIBS ramp_app RUNS 60000)
+# Two odometry writers over DDS: the second is refused (dds.odom_writer_policy).
+ramp_add_test(NAME test_odom_writers SOURCES test_odom_writers.cc LIBS ramp_app TIMEOUT 60)
 ramp_add_test(NAME test_dds_e2e SOURCES test_dds_e2e.cc LIBS ramp_app LABELS "e2e" TIMEOUT 120)
 target_compile_definitions(test_dds_e2e PRIVATE RAMP_BINARY="$<TARGET_FILE:ramp>")
 add_dependencies(test_dds_e2e ramp)

@@ -128,6 +128,16 @@ class ControlTaskTest : public ::testing::Test {
     peer_.last_scan_ns.store(t0);
     return t0;
   }
+  // park_with_goal(), then `cycles` cycles 1 ms apart: driving, the wheels
+  // turning at `moving`. Returns the scan's time.
+  std::int64_t drive_from_park(int cycles, WheelSpeeds& moving) {
+    const std::int64_t t0 = park_with_goal();
+    for (int i = 0; i < cycles; ++i) cycle(t0 + i * 1'000'000);
+    EXPECT_EQ(state(), DriveState::kDriving);
+    moving = {wheels_.last_left, wheels_.last_right};
+    EXPECT_GT(std::abs(moving.left_mps) + std::abs(moving.right_mps), 0.0);
+    return t0;
+  }
 
   Settings settings_;
   std::unique_ptr<core::Planner> planner_;
@@ -168,8 +178,10 @@ TEST_F(ControlTaskTest, PlansWhenEveryInputIsFreshThenStopsWhenLidarGoesStale) {
   EXPECT_GT(task_->status().plans.load(), 0u);
   EXPECT_GE(task_->status().stops_commanded.load(), 1u);
 
-  // Driving again with a fresh scan: the planner accelerates towards the goal.
+  // Driving again with a fresh scan (and the map made of it): the planner
+  // accelerates towards the goal.
   peer_.last_scan_ns.store(t0 + 20 * 50'000'000);
+  publish_map();
   publish_pose(0, 0, 0);
   cycle(t0 + 20 * 50'000'000);
   EXPECT_EQ(state(), DriveState::kDriving);
@@ -331,11 +343,8 @@ TEST_F(ControlTaskTest, WaitsForDrivesThatNeverCameUpAndRetriesALostLink) {
 // deceleration the planner's stop constraint assumes (a stale input stops at
 // the gentler watchdog.stop_decel_mps2).
 TEST_F(ControlTaskTest, InfeasiblePlanBrakesAtTheWheelLimit) {
-  const std::int64_t t0 = park_with_goal();
-  for (int i = 0; i < 20; ++i) cycle(t0 + i * 1'000'000);
-  ASSERT_EQ(state(), DriveState::kDriving);
-  const WheelSpeeds before{wheels_.last_left, wheels_.last_right};
-  ASSERT_GT(std::abs(before.left_mps) + std::abs(before.right_mps), 0.0);
+  WheelSpeeds before;
+  const std::int64_t t0 = drive_from_park(20, before);
   // Walls everywhere: every rollout collides.
   auto& m = peer_.map.back();
   std::fill(m.state.begin(), m.state.end(), core::CellState::kOccupied);
@@ -360,7 +369,30 @@ TEST_F(ControlTaskTest, GoalExpiresAfterTheGoalTimeout) {
   EXPECT_EQ(state(), DriveState::kGoalExpired);
   EXPECT_EQ(task_->status().goals_expired.load(), 1u);
   publish_goal(15, 0);  // a new goal drives again
+  publish_map();
   cycle(t0 + 1'150'000'000);
+  EXPECT_EQ(state(), DriveState::kDriving);
+}
+
+// The map's age is watched like the LiDAR's: slices keep arriving but the
+// mapper publishes nothing (stalled), so the robot stops and says why; the
+// next map drives on.
+TEST_F(ControlTaskTest, AStalledMapperBringsAControlledStopWithItsReason) {
+  WheelSpeeds before;
+  const std::int64_t t0 = drive_from_park(10, before);
+  const std::int64_t later =
+      t0 + static_cast<std::int64_t>((settings_.watchdog.map_timeout_s + 0.05) * 1e9);
+  peer_.last_scan_ns.store(later);  // the LiDAR is fresh
+  cycle(later);
+  EXPECT_EQ(state(), DriveState::kMapStale);
+  EXPECT_STREQ(drive_state_name(state()), "stopping: map stale (mapper stalled)");
+  EXPECT_EQ(task_->status().map_stale_cycles.load(), 1u);
+  const WheelSpeeds want = controlled_stop_step(before, settings_.watchdog.stop_decel_mps2,
+                                                1.0 / settings_.planner.rate_hz);
+  EXPECT_DOUBLE_EQ(wheels_.last_left, want.left_mps);
+  EXPECT_DOUBLE_EQ(wheels_.last_right, want.right_mps);
+  publish_map();
+  cycle(later + 1'000'000);
   EXPECT_EQ(state(), DriveState::kDriving);
 }
 

@@ -56,12 +56,19 @@ TEST(OdometryCheck, RejectsTimeGoingBackwardsOrRepeating) {
   EXPECT_EQ(check_odometry(odom(10.0), OdomRules{}, 10.0, 11.0), OdomVerdict::kBackwards);
 }
 
-TEST(OdometryCheck, RejectsStaleSamplesOnlyWhenAnAgeLimitIsSet) {
+// Too old (dds.odom_max_age_s) or ahead of the clock (dds.odom_max_future_skew_s),
+// each only when its limit is set.
+TEST(OdometryCheck, RejectsStampsOutsideTheClockWindowOnlyWhenALimitIsSet) {
   OdomRules rules;
   EXPECT_EQ(check_odometry(odom(10.0), rules, -INFINITY, 100.0), OdomVerdict::kAccepted);
+  EXPECT_EQ(check_odometry(odom(1000.0), rules, -INFINITY, 10.0), OdomVerdict::kAccepted);
   rules.max_age_s = 0.5;
+  rules.max_future_s = 0.25;
   EXPECT_EQ(check_odometry(odom(10.0), rules, -INFINITY, 10.4), OdomVerdict::kAccepted);
   EXPECT_EQ(check_odometry(odom(10.0), rules, -INFINITY, 10.6), OdomVerdict::kStale);
+  EXPECT_EQ(check_odometry(odom(10.2), rules, -INFINITY, 10.0), OdomVerdict::kAccepted);
+  EXPECT_EQ(check_odometry(odom(10.3), rules, -INFINITY, 10.0), OdomVerdict::kFuture);
+  EXPECT_STREQ(odom_verdict_name(OdomVerdict::kFuture), "future_stamp");
 }
 
 TEST(GoalCheck, VerdictsForEachReason) {
@@ -107,6 +114,75 @@ TEST_F(InputGateTest, RealOdometryReplacesAStaticPose) {
   EXPECT_TRUE(rig_.static_pose.load());
   EXPECT_EQ(gate_.on_odometry(odom(1234.5), 0.0), OdomVerdict::kAccepted);
   EXPECT_FALSE(rig_.static_pose.load());
+}
+
+// One sample stamped an hour ahead must not hold back every real sample
+// after it (the robot locked out until restart): it is refused and counted,
+// and the real samples after it are taken.
+TEST(InputGateConfig, AFutureStampIsRefusedAndRealSamplesAfterItAreTaken) {
+  Settings s = default_settings();
+  s.dds.odom_max_future_skew_s = 0.25;
+  GateRig rig(s);
+  const double now_s = 1000.0;
+  EXPECT_EQ(rig.gate.on_odometry(odom(now_s - 0.02, 1.0), now_s), OdomVerdict::kAccepted);
+  EXPECT_EQ(rig.gate.on_odometry(odom(now_s + 3600.0, 9.0), now_s), OdomVerdict::kFuture);
+  for (int i = 1; i <= 5; ++i) {
+    const double t = now_s + 0.02 * i;
+    EXPECT_EQ(rig.gate.on_odometry(odom(t - 0.01, 1.0 + 0.01 * i), t), OdomVerdict::kAccepted) << i;
+  }
+  const auto& c = rig.gate.counters();
+  EXPECT_EQ(c.odom[static_cast<int>(OdomVerdict::kFuture)].load(), 1u);
+  EXPECT_EQ(c.odom[static_cast<int>(OdomVerdict::kAccepted)].load(), 6u);
+  OdomSample newest;
+  ASSERT_EQ(rig.poses.latest(newest), ReadStatus::kOk);
+  EXPECT_DOUBLE_EQ(newest.pose.translation_m.x(), 1.05);
+}
+
+OdomInput odom_from(std::uint64_t writer, double stamp_s, double x_m, std::int64_t received_ns) {
+  OdomInput in = odom(stamp_s, x_m);
+  in.writer = writer;
+  in.sample.received_ns = received_ns;
+  return in;
+}
+
+// dds.odom_writer_policy first_writer: the first writer taken is the source; a
+// second one on the topic is counted and refused while the source speaks,
+// and takes over only once the source has been silent beyond the pose timeout.
+TEST(InputGateConfig, ASecondOdometryWriterIsRefusedWhileTheSourceSpeaks) {
+  Settings s = default_settings();
+  ASSERT_EQ(s.dds.odom_writer_policy, OdomWriterPolicy::kFirstWriter);
+  GateRig rig(s);
+  constexpr std::uint64_t kSource = 0x1001, kOther = 0x2002;
+  constexpr std::int64_t kMs = 1'000'000;
+  EXPECT_EQ(rig.gate.on_odometry(odom_from(kSource, 1.00, 0.0, 100 * kMs), 0.0),
+            OdomVerdict::kAccepted);
+  EXPECT_EQ(rig.gate.on_odometry(odom_from(kOther, 1.01, 5.0, 110 * kMs), 0.0),
+            OdomVerdict::kOtherWriter);
+  EXPECT_EQ(rig.gate.on_odometry(odom_from(kSource, 1.02, 0.1, 120 * kMs), 0.0),
+            OdomVerdict::kAccepted);
+  const auto& c = rig.gate.counters();
+  EXPECT_EQ(c.odom[static_cast<int>(OdomVerdict::kOtherWriter)].load(), 1u);
+  OdomSample newest;
+  ASSERT_EQ(rig.poses.latest(newest), ReadStatus::kOk);
+  EXPECT_DOUBLE_EQ(newest.pose.translation_m.x(), 0.1) << "the other writer's pose never taken";
+  // The source silent beyond watchdog.pose_timeout_s (a restarted estimator):
+  // the other writer takes over, counted.
+  const auto silent_ns = static_cast<std::int64_t>(s.watchdog.pose_timeout_s * 1e9) + 10 * kMs;
+  EXPECT_EQ(rig.gate.on_odometry(odom_from(kOther, 1.50, 0.2, 120 * kMs + silent_ns), 0.0),
+            OdomVerdict::kAccepted);
+  EXPECT_EQ(c.source_changes.load(), 1u);
+  EXPECT_EQ(rig.gate.on_odometry(odom_from(kSource, 1.60, 0.3, 130 * kMs + silent_ns), 0.0),
+            OdomVerdict::kOtherWriter)
+      << "the old source is now the second writer";
+}
+
+TEST(InputGateConfig, AnyWriterPolicyTakesEveryWriter) {
+  Settings s = default_settings();
+  s.dds.odom_writer_policy = OdomWriterPolicy::kAny;
+  GateRig rig(s);
+  EXPECT_EQ(rig.gate.on_odometry(odom_from(1, 1.0, 0.0, 1), 0.0), OdomVerdict::kAccepted);
+  EXPECT_EQ(rig.gate.on_odometry(odom_from(2, 1.1, 0.0, 2), 0.0), OdomVerdict::kAccepted);
+  EXPECT_EQ(rig.gate.counters().odom[static_cast<int>(OdomVerdict::kOtherWriter)].load(), 0u);
 }
 
 TEST(GoalRulesOfAConfig, GoalsBeyondTheMapUpToTheConfiguredDistance) {

@@ -3,7 +3,9 @@
 
 #include <algorithm>
 
+#include "app/config/schema_yaml.hpp"
 #include "app/config/settings.hpp"
+#include "config_problems.hpp"
 
 namespace ramp::app {
 namespace {
@@ -12,19 +14,8 @@ std::string config_path(const std::string& name) {
   return std::string(RAMP_SOURCE_DIR) + "/config/" + name + ".yaml";
 }
 
-std::vector<std::string> problems_of(const std::string& yaml) {
-  try {
-    (void)load_settings_text(yaml, "test.yaml");
-  } catch (const ConfigError& e) {
-    return e.problems();
-  }
-  return {};
-}
-
-bool any_contains(const std::vector<std::string>& lines, const std::string& needle) {
-  return std::any_of(lines.begin(), lines.end(),
-                     [&](const std::string& l) { return l.find(needle) != std::string::npos; });
-}
+using test::any_contains;
+const auto problems_of = test::config_problems;
 
 class ShippedConfig : public ::testing::TestWithParam<std::string> {};
 
@@ -33,28 +24,15 @@ TEST_P(ShippedConfig, LoadsAndValidates) {
 }
 
 // Every parameter is written down in every shipped file (with its unit in the
-// key name), so a reader never has to guess a default.
-bool has_key_path(const YAML::Node& node, const std::string& path) {
-  const auto dot = path.find('.');
-  const std::string head = path.substr(0, dot);
-  if (!node.IsMap()) return false;
-  const YAML::Node child = node[head];
-  if (!child.IsDefined()) return false;
-  return dot == std::string::npos || has_key_path(child, path.substr(dot + 1));
-}
-
-// The keys the pipeline preset sets: a file may override them, the shipped
-// files leave them to the preset so that changing planner.pipeline is enough.
-bool set_by_preset(const std::string& key) {
-  return key == "planner.cost" || key == "planner.unknown_space" ||
-         key == "planner.risk_constraints";
-}
-
+// key name), so a reader never has to guess a default; the keys the pipeline
+// preset sets are left to it, so that changing planner.pipeline is enough.
+// (A robot's file is refused otherwise; the sim config keeps the habit.)
 TEST_P(ShippedConfig, ListsEveryKey) {
   const YAML::Node root = YAML::LoadFile(config_path(GetParam()));
+  const auto& preset = preset_keys();
   for (const auto& key : settings_keys()) {
-    if (set_by_preset(key)) continue;
-    EXPECT_TRUE(has_key_path(root, key)) << GetParam() << ".yaml does not set " << key;
+    if (std::find(preset.begin(), preset.end(), key) != preset.end()) continue;
+    EXPECT_TRUE(schema::has_key(root, key)) << GetParam() << ".yaml does not set " << key;
   }
 }
 

@@ -51,6 +51,22 @@ TEST(SettingsMalformed, ComplexKeyInASectionNamesTheSection) {
       << p[0];
 }
 
+// A second document would be silently ignored by a one-document reader: the
+// keys after the '---' never applied.
+TEST(SettingsMalformed, ASecondYamlDocumentIsRefusedWithItsPlace) {
+  const auto p =
+      problems_of("map:\n  resolution_m: 0.2\n---\nvehicle:\n  max_wheel_speed_mps: 1\n");
+  ASSERT_EQ(p.size(), 1u) << joined(p);
+  EXPECT_NE(p[0].find("test.yaml: the file holds 2 YAML documents, the second at (line 4"),
+            std::string::npos)
+      << p[0];
+  EXPECT_NE(p[0].find("allowed: one document"), std::string::npos) << p[0];
+  EXPECT_TRUE(any_contains(problems_of("a: 1\n---\n---\n"), "holds 3 YAML documents"));
+  // One document with its optional start and end markers is one document.
+  EXPECT_EQ(problems_of("---\nmap:\n  resolution_m: 0.2\n...\n"),
+            std::vector<std::string>{"<no error>"});
+}
+
 TEST(SettingsMalformed, SequenceWhereAMappingIsExpected) {
   EXPECT_TRUE(any_contains(problems_of("- map\n- planner\n"),
                            "top level must be a mapping of sections, found <a list> (line 1"));
