@@ -143,7 +143,8 @@ Settings load_settings_text(const std::string& yaml_text, const std::string& ori
       if (pipeline) preset.planner.pipeline = *pipeline;
       s = preset;
       robot_keys_set(root, s, problems);
-      cross_check(s, problems);
+      // Rules between keys judge the file's values, not defaults it left out.
+      if (problems.empty()) cross_check(s, problems);
     }
   } catch (const YAML::Exception& e) {
     // Anything yaml-cpp throws while the schema walks the tree (a conversion

@@ -7,12 +7,14 @@
 
 #include <chrono>
 #include <cstdlib>
+#include <string>
 #include <thread>
 
 #include "app/dds/dds_inputs.hpp"
 #include "app/dds/ros_convert.hpp"
 #include "gate_rig.hpp"
 #include "nav_msgs.h"
+#include "ramp/rt/counter_schema.hpp"
 
 namespace ramp::app::dds {
 namespace {
@@ -78,6 +80,11 @@ TEST(OdometryWriters, TheSecondWriterOnTheTopicIsRefusedAndCounted) {
   OdomSample newest;
   ASSERT_EQ(rig.poses.latest(newest), ReadStatus::kOk);
   EXPECT_DOUBLE_EQ(newest.pose.translation_m.x(), 0.6) << "the second writer's pose never taken";
+  // The refusal is in the counter description the status and `ramp top` walk.
+  const std::string status = rt::counters_to_string(c);
+  EXPECT_NE(status.find("odom.other_writer=1"), std::string::npos) << status;
+  EXPECT_NE(status.find("odom.future_stamp=0"), std::string::npos) << status;
+  EXPECT_NE(status.find("odom.source_changes=0"), std::string::npos) << status;
 }
 
 }  // namespace
