@@ -32,6 +32,10 @@ TEST(SimScenario, BadValuesNameKeyValueAndAllowed) {
       test::first_problem("rocks: {size_min_m: 2.0, size_max_m: 1.0}").find("rocks.size_min_m"),
       std::string::npos);
   EXPECT_THROW((void)load_scenario_file("/nonexistent.yaml"), app::ConfigError);
+  // Scenarios share the robot configs' one-document reader.
+  EXPECT_NE(test::first_problem("terrain: {slope_deg: 20}\n---\nrocks: {count: 3}\n")
+                .find("t.yaml: the file holds 2 YAML documents"),
+            std::string::npos);
 }
 
 TEST(SimScenario, KeysComeFromTheSchema) {
