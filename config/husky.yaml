@@ -2,7 +2,7 @@
 # forest hill runs). Units are in the key names.
 # `ramp check-config config/warthog.yaml` validates it and prints every
 # effective setting with its unit and meaning.
-platform: husky  # a robot: every key set here, within its ceilings (README "Configuration")
+platform: husky  # a robot: every key set here, within its ceilings (docs/running.md "Configuration")
 
 map:
   size_m: 100.0              # robot-centred square, rolls with the robot
@@ -33,7 +33,7 @@ planner:
   rate_hz: 20.0              # f; rollout step 1/f = 0.05 s
   samples: 4096
   threads: 2
-  noise_std_mps: 0.25  # [m/s] per wheel, a quarter of the top speed as on the Warthog (0.8 of 3): 0.8 on a 1 m/s robot saturates the wheels, and among rocks the mean chose its way afresh each cycle and stood (docs/planner.md "Sampling noise and the platform's speed")
+  noise_std_mps: 0.25  # [m/s] per wheel, a quarter of the top speed as on the Warthog (0.8 of 3): 0.8 on a 1 m/s robot saturates the wheels, and among rocks the mean chose its way afresh each cycle and stood (docs/planner.md "MPPI")
   temperature: 0.02         # relative to the cost spread (docs/planner.md)
   reading: known_ttr         # reading of equation (1), as config/sim.yaml; see docs/planner.md "Readings of equation (1)"
   alpha: 60.0                # the paper's alpha (25-75): weight of speed in unknown space

@@ -2,7 +2,7 @@
 # at up to 3 m/s (as in the paper's hardware runs). Units are in the key names.
 # `ramp check-config config/warthog.yaml` validates it and prints every
 # effective setting with its unit and meaning.
-platform: warthog  # a robot: every key set here, within its ceilings (README "Configuration")
+platform: warthog  # a robot: every key set here, within its ceilings (docs/running.md "Configuration")
 
 map:
   size_m: 100.0              # robot-centred square, rolls with the robot
