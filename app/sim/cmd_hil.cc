@@ -104,23 +104,6 @@ std::string hil_report(const HilResult& h) {
   return s.str() + "\n";
 }
 
-// Takes the options only hil has out of args.
-std::vector<std::string> hil_flags(std::vector<std::string> args, HilOptions& h, bool& sil) {
-  std::vector<std::string> rest;
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    if (args[i] == "--ramp" && i + 1 < args.size()) {
-      h.ramp_binary = args[++i];
-    } else if (args[i] == "--no-sil") {
-      sil = false;
-    } else if (args[i] == "--frames") {
-      h.frames_dir = "frames";  // under the output directory, made absolute below
-    } else {
-      rest.push_back(args[i]);
-    }
-  }
-  return rest;
-}
-
 void write_result(const std::string& dir, const TrialResult& r) {
   std::filesystem::create_directories(dir);
   write_trials_csv(dir + "/trials.csv", {r});
@@ -129,15 +112,13 @@ void write_result(const std::string& dir, const TrialResult& r) {
 
 }  // namespace
 
-int run_hil_command(const std::vector<std::string>& args) {
+int run_hil_command(const Options& o) {
   HilOptions h;
-  h.ramp_binary = RAMP_SIM_RAMP_BINARY;
-  bool with_sil = true;
-  const Options o = parse_options(hil_flags(args, h, with_sil));
+  h.ramp_binary = o.ramp_binary.empty() ? RAMP_SIM_RAMP_BINARY : o.ramp_binary;
   h.out_dir = o.out.empty() ? "/tmp/ramp-hil-" + std::to_string(getpid()) : o.out;
   h.out_dir = std::filesystem::absolute(h.out_dir).string();
   std::filesystem::create_directories(h.out_dir);
-  if (!h.frames_dir.empty()) h.frames_dir = h.out_dir + "/hil/frames";
+  if (o.frames) h.frames_dir = h.out_dir + "/hil/frames";
   h.progress = true;
   // Both processes on the loopback configuration, never Cyclone's default.
   const char* env_uri = std::getenv("CYCLONEDDS_URI");
@@ -161,7 +142,7 @@ int run_hil_command(const std::vector<std::string>& args) {
   const HilResult hil = run_hil(s, settings, o.seed, label, repo_root(), h);
   std::printf("HIL %s\n%s", trial_line(hil.trial).c_str(), hil_report(hil).c_str());
   write_result(h.out_dir + "/hil", hil.trial);
-  if (with_sil) {
+  if (o.sil) {
     // The same settings in lockstep: sil_settings() inside run_trial gives
     // the robot the same sensor, source allowlist and seed.
     const TrialResult sil = run_trial(s, settings, o.seed, label, repo_root());

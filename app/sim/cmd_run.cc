@@ -3,7 +3,6 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <map>
 #include <stdexcept>
 
 #include "app/sim/commands.hpp"
@@ -14,15 +13,13 @@
 #include "app/sim/trial_source.hpp"
 
 namespace ramp::sim {
-namespace {
 
-int check_scenario(const std::vector<std::string>& args) {
-  if (args.size() != 2) throw app::ConfigError({std::string("usage: ") + kUsage});
-  std::fputs(describe_scenario(load_scenario_file(args[1])).c_str(), stdout);
+int check_scenario_command(const Options& o) {
+  std::fputs(describe_scenario(load_scenario_file(o.scenario)).c_str(), stdout);
   return 0;
 }
 
-int run(const Options& o) {
+int run_command(const Options& o) {
   const TrialSetup t = TrialSource(o.scenario, o.family).at(o.seed);
   if (!o.write_scenario.empty()) {
     // Written before the trial, so a trial that never ends still leaves it.
@@ -46,23 +43,6 @@ int run(const Options& o) {
     write_trace_csv(o.out + "/trace.csv", r);
   }
   return 0;
-}
-
-}  // namespace
-
-int dispatch(const std::vector<std::string>& args) {
-  if (args.empty() || args[0] == "--help" || args[0] == "-h") {
-    std::fputs(kUsage, args.empty() ? stderr : stdout);
-    return args.empty() ? 2 : 0;
-  }
-  if (args[0] == "check-scenario") return check_scenario(args);
-  if (args[0] == "hil") return run_hil_command(args);
-  const Options o = parse_options(args);
-  if (args[0] == "run") return run(o);
-  if (args[0] == "experiment") return run_experiment(o);
-  if (args[0] == "sample-family") return sample_family_command(o);
-  if (args[0] == "merge") return merge_parts(o);
-  throw app::ConfigError({"unknown command '" + args[0] + "', allowed:\n" + kUsage});
 }
 
 }  // namespace ramp::sim

@@ -1,6 +1,8 @@
 # hal tests: decoders against the real captures, pcap, UDP, CAN, fuzzers, the
 # real-kernel SocketCAN run and the benchmarks.
 ramp_add_test(NAME test_hal_velodyne SOURCES test_velodyne.cc LIBS ramp_hal LABELS "cross")
+ramp_add_test(NAME test_hal_velodyne_calibration SOURCES test_velodyne_calibration.cc LIBS ramp_hal
+              LABELS "cross")
 ramp_add_test(NAME test_hal_ouster SOURCES test_ouster.cc LIBS ramp_hal nlohmann_json::nlohmann_json
               LABELS "cross")
 ramp_add_test(NAME test_hal_pcap SOURCES test_pcap.cc LIBS ramp_hal LABELS "cross")

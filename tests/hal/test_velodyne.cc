@@ -94,6 +94,7 @@ MatchStats match(const test::PcdCloud& ref, const std::vector<core::LidarPoint>&
 // measured here). Range and z do not depend on the azimuth, so they must
 // agree to 1 mm; azimuth within 0.15 deg.
 TEST(Velodyne, Vlp32cMatchesNebula) {
+  if (!velodyne_calibration_files_supported()) GTEST_SKIP() << "hal built without yaml-cpp";
   RAMP_REQUIRE_SHARED("data/lidar/nebula_vlp32_from_db3.pcap");
   const auto calib =
       load_velodyne_calibration(shared_path("data/lidar/ref/calib/cal_nebula_VLP32.yaml"));
@@ -129,6 +130,7 @@ TEST(Velodyne, Vlp32cMatchesNebula) {
 // two consecutive firings of one laser at the same azimuth), so a few points
 // pair up with a neighbouring firing whose range differs by a few mm.
 TEST(Velodyne, Vlp16DualMatchesNebula) {
+  if (!velodyne_calibration_files_supported()) GTEST_SKIP() << "hal built without yaml-cpp";
   RAMP_REQUIRE_SHARED("data/lidar/nebula_vlp16_from_db3.pcap");
   VelodyneDecoder dec(
       params(LidarModel::kVlp16, 0.0, 0.3, 300.0),
@@ -389,28 +391,6 @@ TEST(Velodyne, ASilenceEndsTheOpenScan) {
                         builtin_calibration(LidarModel::kVlp16));
   for (const auto& q : mrpt_vlp16_data_packets()) quiet.decode(q.data(), q.size(), 0.0);
   EXPECT_EQ(quiet.counters().silences, 0u);
-}
-
-TEST(VelodyneCalibration, BuiltinMatchesPublishedTables) {
-  RAMP_REQUIRE_SHARED("data/lidar/ref/calib/cal_VeloView-VLP-32C.yaml");
-  const std::pair<LidarModel, const char*> cases[] = {
-      {LidarModel::kVlp32c, "data/lidar/ref/calib/cal_VeloView-VLP-32C.yaml"},
-      {LidarModel::kVlp16, "data/lidar/ref/calib/cal_VLP16db.yaml"},
-      {LidarModel::kHdl32e, "data/lidar/ref/calib/cal_32db.yaml"}};
-  for (const auto& [model, file] : cases) {
-    const auto b = builtin_calibration(model);
-    const auto f = load_velodyne_calibration(shared_path(file));
-    ASSERT_EQ(b.lasers.size(), f.lasers.size()) << file;
-    for (std::size_t i = 0; i < b.lasers.size(); ++i) {
-      EXPECT_NEAR(b.lasers[i].vert_correction_rad, f.lasers[i].vert_correction_rad, 2e-4)
-          << file << i;
-      EXPECT_NEAR(b.lasers[i].rot_correction_rad, f.lasers[i].rot_correction_rad, 2e-4)
-          << file << i;
-      EXPECT_EQ(b.lasers[i].ring, f.lasers[i].ring) << file << i;
-    }
-  }
-  EXPECT_THROW(parse_velodyne_calibration("foo: 1\n"), std::runtime_error);
-  EXPECT_THROW(load_velodyne_calibration("/nonexistent.yaml"), std::runtime_error);
 }
 
 }  // namespace

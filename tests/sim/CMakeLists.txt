@@ -31,7 +31,12 @@ endforeach()
 add_test(NAME test_sim_sil_plateau_view COMMAND test_sim_sil)
 set_tests_properties(test_sim_sil_plateau_view PROPERTIES LABELS "unit;e2e" TIMEOUT 600
   ENVIRONMENT "CYCLONEDDS_URI=file://${PROJECT_SOURCE_DIR}/config/cyclonedds-loopback.xml;GTEST_FILTER=SimSil.RaytracingClearsTheHiddenPlateauFromTheRunUp")
-ramp_add_test(NAME test_sim_experiment SOURCES test_experiment.cc LIBS ramp_sim LABELS e2e)
+# The experiment's bookkeeping on trials a few simulated seconds long (a run
+# is killed: ramp-sim as a child process) and ramp-sim's command line.
+ramp_add_test(NAME test_sim_experiment SOURCES test_experiment.cc test_cli.cc LIBS ramp_sim
+              LABELS e2e)
+add_dependencies(test_sim_experiment ramp-sim)
+target_compile_definitions(test_sim_experiment PRIVATE RAMP_SIM_BINARY="$<TARGET_FILE:ramp-sim>")
 ramp_add_test(NAME test_sim_goal_handover SOURCES test_goal_handover.cc LIBS ramp_sim LABELS e2e)
 # A dozen whole trials of the offroad family (~3 min native; skipped under sanitizers).
 ramp_add_test(NAME test_sim_family_trials SOURCES test_family_trials.cc LIBS ramp_sim LABELS e2e

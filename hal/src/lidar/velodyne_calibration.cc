@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdlib>
 #include <fstream>
 #include <numbers>
 #include <numeric>
@@ -28,60 +27,6 @@ constexpr double kVlp32Elev[32] = {-25,    -1,    -1.667, -15.639, -11.31, 0,   
 constexpr double kVlp32Azim[32] = {1.4,  -4.2, 1.4,  -1.4, 1.4,  -1.4, 4.2,  -1.4, 1.4,  -4.2, 1.4,
                                    -1.4, 4.2,  -1.4, 4.2,  -1.4, 1.4,  -4.2, 1.4,  -4.2, 4.2,  -1.4,
                                    1.4,  -1.4, 1.4,  -1.4, 1.4,  -4.2, 4.2,  -1.4, 1.4,  -1.4};
-
-// Reads "key: value" pairs out of each {...} or "- key: value" record that
-// follows "lasers:". That covers both styles the drivers publish without a
-// YAML library (hal links libpcap and the standard library only).
-std::vector<std::vector<std::pair<std::string, std::string>>> laser_records(
-    const std::string& text) {
-  const auto start = text.find("lasers:");
-  if (start == std::string::npos) throw std::runtime_error("calibration: no 'lasers:' key");
-  std::vector<std::vector<std::pair<std::string, std::string>>> out;
-  std::istringstream in(text.substr(start + 7));
-  std::string line;
-  bool in_lasers = true;
-  while (in_lasers && std::getline(in, line)) {
-    // A non-indented key other than a list item ends the lasers list.
-    if (!line.empty() && line[0] != ' ' && line[0] != '-' && line[0] != '\t' && line[0] != '#' &&
-        line.find(':') != std::string::npos) {
-      in_lasers = false;
-      break;
-    }
-    const auto hash = line.find('#');
-    if (hash != std::string::npos) line.resize(hash);
-    for (char& c : line) {
-      if (c == '{' || c == '}' || c == ',') c = '\n';
-    }
-    std::istringstream parts(line);
-    std::string part;
-    while (std::getline(parts, part)) {
-      auto b = part.find_first_not_of(" \t");
-      if (b == std::string::npos) continue;
-      if (part[b] == '-') {
-        out.emplace_back();
-        b = part.find_first_not_of(" \t", b + 1);
-        if (b == std::string::npos) continue;
-      }
-      const auto colon = part.find(':', b);
-      if (colon == std::string::npos) continue;
-      if (out.empty()) throw std::runtime_error("calibration: laser entry before '-'");
-      std::string key = part.substr(b, colon - b);
-      while (!key.empty() && key.back() == ' ') key.pop_back();
-      std::string value = part.substr(colon + 1);
-      out.back().emplace_back(key, value);
-    }
-  }
-  return out;
-}
-
-double to_double(const std::string& key, const std::string& s) {
-  char* end = nullptr;
-  const double v = std::strtod(s.c_str(), &end);
-  if (end == s.c_str() || !std::isfinite(v)) {
-    throw std::runtime_error("calibration: bad number for " + key + ": '" + s + "'");
-  }
-  return v;
-}
 
 }  // namespace
 
@@ -131,59 +76,12 @@ VelodyneCalibration builtin_calibration(LidarModel model) {
   return c;
 }
 
-VelodyneCalibration parse_velodyne_calibration(const std::string& text) {
-  VelodyneCalibration c;
-  const auto records = laser_records(text);
-  c.lasers.resize(records.size());
-  std::vector<bool> seen(records.size(), false);
-  for (std::size_t r = 0; r < records.size(); ++r) {
-    LaserCalibration l;
-    long id = static_cast<long>(r);
-    for (const auto& [key, value] : records[r]) {
-      if (key == "laser_id") {
-        const double d = to_double(key, value);
-        // Range-check before the cast: a huge double does not fit a long.
-        if (d < 0.0 || d >= static_cast<double>(records.size()) || d != std::floor(d)) {
-          throw std::runtime_error("calibration: laser_id '" + value + "' is not a laser index");
-        }
-        id = static_cast<long>(d);
-      } else if (key == "rot_correction") {
-        l.rot_correction_rad = to_double(key, value);
-      } else if (key == "vert_correction") {
-        l.vert_correction_rad = to_double(key, value);
-      } else if (key == "dist_correction") {
-        l.dist_correction_m = to_double(key, value);
-      } else if (key == "vert_offset_correction") {
-        l.vert_offset_m = to_double(key, value);
-      } else if (key == "horiz_offset_correction") {
-        l.horiz_offset_m = to_double(key, value);
-      }
-    }
-    if (id < 0 || id >= static_cast<long>(records.size()) || seen[id]) {
-      throw std::runtime_error("calibration: laser_id " + std::to_string(id) +
-                               " out of range or repeated");
-    }
-    seen[id] = true;
-    c.lasers[id] = l;
-  }
-  if (c.lasers.size() != 16 && c.lasers.size() != 32) {
-    throw std::runtime_error("calibration: expected 16 or 32 lasers, got " +
-                             std::to_string(c.lasers.size()));
-  }
-  c.finalize();
-  return c;
-}
-
 VelodyneCalibration load_velodyne_calibration(const std::string& path) {
   std::ifstream f(path);
   if (!f) throw std::runtime_error("calibration: cannot open " + path);
   std::stringstream ss;
   ss << f.rdbuf();
-  try {
-    return parse_velodyne_calibration(ss.str());
-  } catch (const std::runtime_error& e) {
-    throw std::runtime_error(path + ": " + e.what());
-  }
+  return parse_velodyne_calibration(ss.str(), path);
 }
 
 }  // namespace ramp::hal

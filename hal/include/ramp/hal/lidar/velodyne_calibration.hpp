@@ -2,7 +2,9 @@
 // (ros-drivers/velodyne and nebula YAML: lasers: [{laser_id, rot_correction,
 // vert_correction, dist_correction, vert_offset_correction,
 // horiz_offset_correction, ...}], angles in rad, distances in m).
-// Configuration time only: loading throws std::runtime_error with the reason.
+// Configuration time only: loading throws std::runtime_error with the reason,
+// naming the file, the line and the key ("cal.yaml: line 4, column 3:
+// lasers[2].vert_correction: found 'x', allowed: ...").
 #pragma once
 
 #include <string>
@@ -29,9 +31,15 @@ struct VelodyneCalibration {
 
 // The manufacturer's nominal table for the model (no per-unit corrections).
 VelodyneCalibration builtin_calibration(LidarModel model);
-// Parses a calibration YAML (block or flow style). Throws on I/O or format errors.
+// Reads a calibration YAML (block or flow style, through yaml-cpp). Throws on
+// I/O or format errors; `source` names the text in them.
 VelodyneCalibration load_velodyne_calibration(const std::string& path);
-VelodyneCalibration parse_velodyne_calibration(const std::string& text);
+VelodyneCalibration parse_velodyne_calibration(const std::string& text,
+                                               const std::string& source = "calibration");
+// False in a build of hal without yaml-cpp (the aarch64 cross build of
+// core/rt/hal): there calibration files are refused and only the built-in
+// tables decode.
+bool velodyne_calibration_files_supported() noexcept;
 // Lasers per model (16 or 32); throws for Ouster.
 int velodyne_laser_count(LidarModel model);
 
