@@ -1,6 +1,7 @@
 # Writes OUT (a C++ file defining ramp::sim::source_commit()) with the commit
-# of SOURCE_DIR, "-dirty" when the work tree has changes, "unknown" outside
-# git. Run at every build (app/sim/CMakeLists.txt); the file is rewritten only
+# of SOURCE_DIR, "-dirty" when tracked files outside docs/ have changes (as
+# scripts/experiment's published commit: results written into docs/ do not
+# make the build dirty), "unknown" outside git. Run at every build (app/sim/CMakeLists.txt); the file is rewritten only
 # when the text changes, so an unchanged commit recompiles nothing.
 execute_process(COMMAND git -C "${SOURCE_DIR}" rev-parse HEAD
                 OUTPUT_VARIABLE commit OUTPUT_STRIP_TRAILING_WHITESPACE
@@ -8,7 +9,7 @@ execute_process(COMMAND git -C "${SOURCE_DIR}" rev-parse HEAD
 if(NOT rc EQUAL 0 OR commit STREQUAL "")
   set(commit "unknown")
 else()
-  execute_process(COMMAND git -C "${SOURCE_DIR}" status --porcelain --untracked-files=no
+  execute_process(COMMAND git -C "${SOURCE_DIR}" status --porcelain --untracked-files=no -- . ":!docs"
                   OUTPUT_VARIABLE changes OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
   if(NOT changes STREQUAL "")
     set(commit "${commit}-dirty")

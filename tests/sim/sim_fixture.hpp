@@ -1,6 +1,7 @@
 // Scenarios for the bench tests: the shipped files, adjusted in code.
 #pragma once
 
+#include <cstdlib>
 #include <string>
 
 #include "app/config/settings.hpp"
@@ -31,5 +32,17 @@ inline std::string first_problem(const std::string& yaml) {
   }
   return "";
 }
+
+// An environment variable set for one scope (the shard of an array job).
+class ScopedEnv {
+ public:
+  ScopedEnv(const char* name, const char* value) : name_(name) { setenv(name, value, 1); }
+  ~ScopedEnv() { unsetenv(name_); }
+  ScopedEnv(const ScopedEnv&) = delete;
+  ScopedEnv& operator=(const ScopedEnv&) = delete;
+
+ private:
+  const char* name_;
+};
 
 }  // namespace ramp::sim::test

@@ -2,11 +2,15 @@
 // status 2 on a usage error with the flag named, the options callers use.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
+#include <yaml-cpp/yaml.h>
 
 #include <cstdio>
+#include <cstdlib>
+#include <sstream>
 #include <string>
 
 #include "app/sim/experiment.hpp"
+#include "sim_fixture.hpp"
 
 namespace ramp::sim {
 namespace {
@@ -16,9 +20,9 @@ struct Outcome {
   std::string output;  // stdout and stderr
 };
 
-Outcome ramp_sim(const std::string& args) {
+Outcome shell(const std::string& command_line) {
   Outcome r;
-  const std::string command = std::string(RAMP_SIM_BINARY) + " " + args + " 2>&1";
+  const std::string command = command_line + " 2>&1";
   FILE* p = popen(command.c_str(), "r");
   if (p == nullptr) return r;
   char buf[4096];
@@ -26,6 +30,17 @@ Outcome ramp_sim(const std::string& args) {
   const int s = pclose(p);
   r.status = WIFEXITED(s) ? WEXITSTATUS(s) : -1;
   return r;
+}
+
+Outcome ramp_sim(const std::string& args) {
+  return shell(std::string(RAMP_SIM_BINARY) + " " + args);
+}
+
+std::vector<std::string> words(const std::string& line) {
+  std::istringstream in(line);
+  std::vector<std::string> out;
+  for (std::string w; in >> w;) out.push_back(w);
+  return out;
 }
 
 TEST(SimCli, EveryCommandHasHelp) {
@@ -102,6 +117,44 @@ TEST(SimCli, TheCallersOptionsMeanWhatTheyDid) {
   EXPECT_TRUE(h.frames);
   EXPECT_EQ(parse_options({"check-scenario", "s.yaml"}).scenario, "s.yaml");
   EXPECT_EQ(parse_options({"sample-family", "--family", "f.yaml"}).family, "f.yaml");
+}
+
+// The cluster files of docs/cluster/ run ramp-sim with options it takes, one
+// shard a task, resuming.
+TEST(SimCli, ClusterFilesRunOneShardATaskResuming) {
+  const std::string dir = std::string(RAMP_SOURCE_DIR) + "/docs/cluster/";
+  // The Slurm script with `echo` for ramp-sim prints the command line.
+  const Outcome printed =
+      shell("cd " + std::string(RAMP_SOURCE_DIR) + " && RAMP_SIM=echo SLURM_ARRAY_TASK_ID=2 bash " +
+            dir + "experiment.sbatch");
+  ASSERT_EQ(printed.status, 0) << printed.output;
+  {
+    const test::ScopedEnv id("SLURM_ARRAY_TASK_ID", "2"), n("SLURM_ARRAY_TASK_COUNT", "8");
+    const Options o = parse_options(words(printed.output));
+    EXPECT_EQ(o.shard_index, 2);
+    EXPECT_EQ(o.shard_count, 8);
+    EXPECT_TRUE(o.resume);
+    EXPECT_EQ(o.out, "out/hill30-parts/part2");
+  }
+  const YAML::Node job = YAML::LoadFile(dir + "experiment-job.yaml");
+  EXPECT_EQ(job["spec"]["completionMode"].as<std::string>(), "Indexed");
+  const YAML::Node container = job["spec"]["template"]["spec"]["containers"][0];
+  std::string count;
+  for (const auto& e : container["env"]) {
+    if (e["name"].as<std::string>() == "RAMP_SHARD_COUNT") count = e["value"].as<std::string>();
+  }
+  EXPECT_EQ(count, job["spec"]["completions"].as<std::string>());
+  const test::ScopedEnv index("JOB_COMPLETION_INDEX", "5"), n("RAMP_SHARD_COUNT", count.c_str());
+  // The pod's command line from the word after the binary.
+  const std::vector<std::string> line = words(container["args"][0].as<std::string>());
+  ASSERT_GE(line.size(), 3u);
+  ASSERT_EQ(line[1], "build/bin/ramp-sim");
+  const Options o = parse_options(std::vector<std::string>(line.begin() + 2, line.end()));
+  EXPECT_EQ(o.shard_index, 5);
+  EXPECT_EQ(std::to_string(o.shard_count), count);
+  EXPECT_TRUE(o.resume);
+  EXPECT_EQ(o.out,
+            "/results/hill30-parts/part$JOB_COMPLETION_INDEX");  // the pod's shell expands it
 }
 
 }  // namespace

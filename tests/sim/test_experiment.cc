@@ -242,18 +242,6 @@ TEST_F(SimExperimentRun, KilledRunResumesToTheSameTrials) {
       << other;
 }
 
-// An environment variable set for one scope.
-class ScopedEnv {
- public:
-  ScopedEnv(const char* name, const char* value) : name_(name) { setenv(name, value, 1); }
-  ~ScopedEnv() { unsetenv(name_); }
-  ScopedEnv(const ScopedEnv&) = delete;
-  ScopedEnv& operator=(const ScopedEnv&) = delete;
-
- private:
-  const char* name_;
-};
-
 std::string shard_of(const std::vector<std::string>& extra = {}) {
   std::vector<std::string> a{"experiment", "--scenario", "s.yaml", "--pipelines",
                              "p1",         "--out",      "o"};
@@ -266,24 +254,24 @@ TEST(SimExperiment, ShardFromTheArrayJob) {
   EXPECT_EQ(shard_of(), "0/1 ");
   {
     // sbatch --array=1-4: tasks 1..4 are shards 0..3.
-    ScopedEnv id("SLURM_ARRAY_TASK_ID", "3"), count("SLURM_ARRAY_TASK_COUNT", "4"),
+    test::ScopedEnv id("SLURM_ARRAY_TASK_ID", "3"), count("SLURM_ARRAY_TASK_COUNT", "4"),
         min("SLURM_ARRAY_TASK_MIN", "1");
     EXPECT_EQ(shard_of(), "2/4 SLURM_ARRAY_TASK_ID");
     EXPECT_EQ(shard_of({"--shard", "1/3"}), "1/3 --shard");  // the command line wins
-    ScopedEnv step("SLURM_ARRAY_TASK_STEP", "2");            // --array=1-7:2
+    test::ScopedEnv step("SLURM_ARRAY_TASK_STEP", "2");      // --array=1-7:2
     EXPECT_EQ(shard_of(), "1/4 SLURM_ARRAY_TASK_ID");
-    ScopedEnv late("SLURM_ARRAY_TASK_ID", "9");
+    test::ScopedEnv late("SLURM_ARRAY_TASK_ID", "9");
     EXPECT_NE(refusal([] { shard_of(); }).find("SLURM_ARRAY_TASK_ID 9 is not task 0..3"),
               std::string::npos);
   }
   {
-    ScopedEnv index("JOB_COMPLETION_INDEX", "1");
+    test::ScopedEnv index("JOB_COMPLETION_INDEX", "1");
     EXPECT_NE(refusal([] { shard_of(); }).find("RAMP_SHARD_COUNT is not"), std::string::npos);
-    ScopedEnv count("RAMP_SHARD_COUNT", "3");
+    test::ScopedEnv count("RAMP_SHARD_COUNT", "3");
     EXPECT_EQ(shard_of(), "1/3 JOB_COMPLETION_INDEX");
   }
   {
-    ScopedEnv id("SLURM_ARRAY_TASK_ID", "0");
+    test::ScopedEnv id("SLURM_ARRAY_TASK_ID", "0");
     EXPECT_NE(refusal([] { shard_of(); }).find("SLURM_ARRAY_TASK_COUNT is not"), std::string::npos);
   }
   EXPECT_NE(refusal([] {
