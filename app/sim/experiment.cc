@@ -82,7 +82,14 @@ ManifestInputs manifest_inputs(const Options& o, const TrialSource& source, cons
   std::set<std::string> configs;
   for (const auto& [seed, setup] : part.setups)
     configs.insert(robot_config_path(o, setup.scenario));
-  in.robot_configs.assign(configs.begin(), configs.end());
+  const fs::path root = fs::weakly_canonical(repo_root());
+  for (const auto& path : configs) {
+    // Named by its place in the repository, the same on every machine.
+    const fs::path relative = fs::weakly_canonical(path).lexically_relative(root);
+    const bool inside = !relative.empty() && *relative.begin() != "..";
+    in.robot_configs.push_back(
+        {inside ? relative.string() : fs::path(path).filename().string(), path});
+  }
   return in;
 }
 

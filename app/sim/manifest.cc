@@ -58,6 +58,20 @@ const json& at_path(const json& j, const std::string& path) {
   return *p;
 }
 
+// The first robot config both manifests name with different digests.
+std::string config_difference(const json& a, const std::string& a_name, const json& b,
+                              const std::string& b_name) {
+  for (const auto& ca : a.value("robot_configs", json::array())) {
+    for (const auto& cb : b.value("robot_configs", json::array())) {
+      if (ca.at("name") == cb.at("name") && ca.at("sha256") != cb.at("sha256")) {
+        return "robot_configs " + ca.at("name").dump() + ": sha256 " + ca.at("sha256").dump() +
+               " in " + a_name + ", " + cb.at("sha256").dump() + " in " + b_name;
+      }
+    }
+  }
+  return "";
+}
+
 }  // namespace
 
 std::string file_sha256(const std::string& path) {
@@ -75,12 +89,10 @@ std::string file_sha256(const std::string& path) {
 json experiment_manifest(const Options& o, const ManifestInputs& in) {
   json configs = json::array();
   json config_files = json::array();
-  for (const auto& path : in.robot_configs) {
-    configs.push_back(
-        {{"name", std::filesystem::path(path).filename().string()}, {"sha256", file_sha256(path)}});
-    config_files.push_back(path);
+  for (const auto& c : in.robot_configs) {
+    configs.push_back({{"name", c.name}, {"sha256", file_sha256(c.path)}});
+    config_files.push_back(c.path);
   }
-  std::sort(configs.begin(), configs.end());
   return {
       {"format", kFormat},
       {"experiment",
@@ -89,11 +101,11 @@ json experiment_manifest(const Options& o, const ManifestInputs& in) {
          {{"kind", in.source_kind},
           {"name", in.source_name},
           {"sha256", file_sha256(in.source_file)}}},
-        {"robot_configs", configs},
         {"pipelines", o.pipelines},
         {"trials", o.trials},
         {"first_seed", o.seed},
         {"alpha_scale", o.alpha_scale}}},
+      {"robot_configs", configs},
       {"shard", {{"index", o.shard_index}, {"count", o.shard_count}, {"from", o.shard_from}}},
       {"files", {{"source", in.source_file}, {"robot_configs", config_files}}},
   };
@@ -127,7 +139,7 @@ json read_manifest(const std::string& dir) {
 std::string experiment_difference(const json& a, const std::string& a_name, const json& b,
                                   const std::string& b_name) {
   const std::string d = first_difference(a.at("experiment"), b.at("experiment"), "experiment");
-  if (d.empty()) return "";
+  if (d.empty()) return config_difference(a, a_name, b, b_name);
   return d + ": " + at_path(a, d).dump() + " in " + a_name + ", " + at_path(b, d).dump() + " in " +
          b_name;
 }

@@ -18,6 +18,7 @@
 #include "app/sim/experiment.hpp"
 #include "app/sim/manifest.hpp"
 #include "app/sim/stats.hpp"
+#include "sanitized.hpp"
 #include "sim_fixture.hpp"
 
 namespace ramp::sim {
@@ -157,9 +158,9 @@ TEST_F(SimExperimentRun, ManifestSaysWhatRan) {
   EXPECT_EQ(e.at("commit").get<std::string>(), source_commit());
   EXPECT_EQ(e.at("source").at("kind"), "scenario");
   EXPECT_EQ(e.at("source").at("sha256"), file_sha256((dir_ / "short.yaml").string()));
-  ASSERT_EQ(e.at("robot_configs").size(), 1u);
-  EXPECT_EQ(e.at("robot_configs")[0].at("name"), "sim.yaml");
-  EXPECT_EQ(e.at("robot_configs")[0].at("sha256"),
+  ASSERT_EQ(m.at("robot_configs").size(), 1u);
+  EXPECT_EQ(m.at("robot_configs")[0].at("name"), "config/sim.yaml");
+  EXPECT_EQ(m.at("robot_configs")[0].at("sha256"),
             file_sha256(std::string(RAMP_SOURCE_DIR) + "/config/sim.yaml"));
   EXPECT_EQ(e.at("pipelines"), nlohmann::json({"p1", "ramp60"}));
   EXPECT_EQ(e.at("first_seed"), 5);
@@ -191,6 +192,15 @@ TEST_F(SimExperimentRun, MergeRefusesDuplicatesGapsAndOtherExperiments) {
                        (dir_ / "s0").string() + "', 6 in '" + (dir_ / "other").string() + "'"),
             std::string::npos)
       << other;
+  // The robot config changed between the shards.
+  m["experiment"]["first_seed"] = 5;
+  m["robot_configs"][0]["sha256"] = std::string(64, '0');
+  std::ofstream(dir_ / "other/manifest.json") << m.dump();
+  const std::string config = refusal([&] { merge(out, {dir_ / "s0", dir_ / "other"}); });
+  EXPECT_NE(config.find("robot_configs \"config/sim.yaml\": sha256 \"" +
+                        file_sha256(std::string(RAMP_SOURCE_DIR) + "/config/sim.yaml")),
+            std::string::npos)
+      << config;
   // A part without its manifest (not written by ramp-sim experiment).
   fs::remove(dir_ / "other/manifest.json");
   const std::string none = refusal([&] { merge(out, {dir_ / "s0", dir_ / "other"}); });
@@ -215,6 +225,9 @@ bool wait_for_rows(const fs::path& path, std::size_t rows, double timeout_s) {
 // keeps that trial's row; a row cut in the middle is dropped; --resume runs
 // the rest and leaves the trials.csv of the uninterrupted run.
 TEST_F(SimExperimentRun, KilledRunResumesToTheSameTrials) {
+  // Three more trials, a simulated second ~18 s under a sanitizer; the
+  // appender and the resume read are the same code the runs above go through.
+  if (::ramp::test::kSanitized) GTEST_SKIP() << "a killed run of whole trials: native build only";
   const fs::path out = dir_ / "killed";
   std::vector<std::string> argv = args({"--out", out.string(), "--jobs", "1"});
   argv.insert(argv.begin(), RAMP_SIM_BINARY);
