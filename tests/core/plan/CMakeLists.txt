@@ -43,3 +43,12 @@ ramp_add_test(NAME test_plan_crest_rules SOURCES test_crest_rules.cc LIBS ramp_c
 # The braking limits: level ground, the stop constraint, down a slope.
 ramp_add_test(NAME test_plan_braking SOURCES test_braking.cc LIBS ramp_core_plan
               LABELS "cross")
+# The kernel's golden record (bit-identical plans across kernel refactors): the
+# committed digest is compared in the native optimised build only, where the
+# floating point contracts as it did when the digest was recorded.
+ramp_add_test(NAME test_plan_kernel_golden SOURCES test_kernel_golden.cc LIBS ramp_core_plan
+              LABELS "cross")
+if(RAMP_NATIVE_ARCH AND NOT RAMP_SANITIZE AND NOT CMAKE_CROSSCOMPILING
+   AND CMAKE_BUILD_TYPE STREQUAL "RelWithDebInfo")
+  target_compile_definitions(test_plan_kernel_golden PRIVATE RAMP_KERNEL_GOLDEN_BUILD=1)
+endif()

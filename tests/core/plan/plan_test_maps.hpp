@@ -47,6 +47,20 @@ inline void paint_slope(TerrainMap& m, const std::function<bool(double, double)>
   }
 }
 
+// 50 m x 50 m at 0.2 m: unknown beyond x = 30 m, a rock of 2 m radius at
+// (20, 27), a 20 deg slope (ascent yaw 0.3) beyond x = 15 m.
+inline TerrainMap slope_rock_map() {
+  TerrainMap map = flat_map(250, 250, 0.2, CellState::kFree);
+  paint(
+      map, [](double x, double) { return x > 30.0; }, CellState::kUnknown);
+  paint(
+      map, [](double x, double y) { return std::hypot(x - 20.0, y - 27.0) < 2.0; },
+      CellState::kOccupied);
+  paint_slope(
+      map, [](double x, double) { return x > 15.0; }, 20.0 * kDeg, 0.3);
+  return map;
+}
+
 // Small, fast settings for unit tests (ASan, qemu): K and horizon kept low.
 inline PlannerParams test_params(int samples = 512, int iterations = 1) {
   PlannerParams p;

@@ -13,14 +13,7 @@ std::vector<TrajectoryPoint> plan_with(int threads, std::uint64_t seed) {
   PlannerParams p = test::test_params(1024, 3);
   p.threads = threads;
   p.seed = seed;
-  TerrainMap map = test::flat_map(250, 250, 0.2, CellState::kFree);
-  test::paint(
-      map, [](double x, double) { return x > 30.0; }, CellState::kUnknown);
-  test::paint(
-      map, [](double x, double y) { return std::hypot(x - 20.0, y - 27.0) < 2.0; },
-      CellState::kOccupied);
-  test::paint_slope(
-      map, [](double x, double) { return x > 15.0; }, 20.0 * test::kDeg, 0.3);
+  const TerrainMap map = test::slope_rock_map();
   Planner planner(p, VehicleParams{}, RiskParams{});
   VehicleState s{5.0, 25.0, 0.1, 1.0, 1.2};
   for (int cycle = 0; cycle < 3; ++cycle) {
