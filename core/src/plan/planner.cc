@@ -1,5 +1,5 @@
 // MPPI driver: buffers, the TBB arena, weights, update, warm start and the
-// returned trajectory. The per-step work is in rollout_kernel.hpp.
+// returned trajectory. The per-step work is in kernel/rollout_kernel.hpp.
 #include "ramp/core/plan/planner.hpp"
 
 #include <oneapi/tbb/blocked_range.h>
@@ -13,21 +13,21 @@
 #include <stdexcept>
 #include <vector>
 
+#include "kernel/kernel_setup.hpp"
+#include "kernel/rollout_kernel.hpp"
 #include "ramp/core/plan/planner_map.hpp"
-#include "rollout_kernel.hpp"
 #include "savitzky_golay.hpp"
 
 namespace ramp::core {
 namespace {
 
-using plan_detail::KernelInput;
+using plan_detail::KernelConfig;
+using plan_detail::KernelCycle;
 using plan_detail::Recorder;
 using plan_detail::rollout_block;
 
 constexpr int kLanes = 64;        // samples per rollout block
 constexpr int kStepsPerTask = 8;  // steps per task of the weighted update
-constexpr double kGravity = 9.80665;
-constexpr double kDegToRad = std::numbers::pi / 180.0;
 
 bool finite_state(const VehicleState& s) noexcept {
   return std::isfinite(s.x_m) && std::isfinite(s.y_m) && std::isfinite(s.yaw_rad) &&
@@ -40,8 +40,8 @@ float wrap_pi(float a) noexcept {
 }
 
 // rollout_block for a cost and a set of optional rules (kernel_rules()).
-using Block = void (*)(const KernelInput&, int, float*, float*, float*, std::uint32_t*,
-                       RolloutCost*, const Recorder*) noexcept;
+using Block = void (*)(const KernelConfig&, const KernelCycle&, int, float*, float*, float*,
+                       std::uint32_t*, RolloutCost*, const Recorder*) noexcept;
 template <int L, bool kNoise, bool kStore, CostKind kCost>
 Block pick_rules(unsigned rules) noexcept {
   switch (rules) {
@@ -72,6 +72,7 @@ struct Planner::Impl {
   float dt_s = 0.05f;
   float track_eff_m = 1.0f;
   int noise_knot_steps = 1;
+  KernelConfig kernel;  // what the rollouts read that no cycle changes
   PlannerMap map;
   std::vector<float> mean_left, mean_right;                  // the control sequence, steps
   std::vector<float> applied_left, applied_right;            // [t * samples + k]
@@ -94,6 +95,8 @@ struct Planner::Impl {
         dt_s(static_cast<float>(1.0 / p.rate_hz)),
         track_eff_m(static_cast<float>(v.track_width_m * v.track_slip_factor)),
         noise_knot_steps(std::max(1, static_cast<int>(std::lround(p.noise_knot_s * p.rate_hz)))),
+        kernel(plan_detail::make_kernel_config(
+            p, v, r, {steps, samples, dt_s, track_eff_m, noise_knot_steps})),
         smoother(p.smoothing_half_window, std::max(steps, 1)),
         arena(std::max(p.threads, 1)) {
     if (steps < 1 || steps > 100000) throw std::invalid_argument("planner: horizon_s * rate_hz");
@@ -119,167 +122,39 @@ struct Planner::Impl {
     return ok;
   }
 
-  KernelInput input(const VehicleState& st, const GoalPoint& goal) const noexcept {
-    KernelInput in;
-    in.steps = steps;
-    in.samples = samples;
-    in.dt_s = dt_s;
-    in.max_wheel_mps = static_cast<float>(vehicle.max_wheel_speed_mps);
-    in.max_dv_mps = static_cast<float>(vehicle.max_wheel_accel_mps2) * dt_s;
-    in.max_brake_dv_mps = static_cast<float>(vehicle.brake_decel_mps2()) * dt_s;
-    in.inv_track_m = 1.0f / track_eff_m;
-    in.inv_two_decel = static_cast<float>(0.5 / vehicle.brake_decel_mps2());
-    in.downhill_brake_dv_mps = static_cast<float>(vehicle.downhill_decel_mps2()) * dt_s;
-    in.inv_two_decel_downhill = static_cast<float>(0.5 / vehicle.downhill_decel_mps2());
-    in.stop_reaction_s = static_cast<float>(params.stop_reaction_s);
-    in.stop_checks = params.stop_checks ? 1 : 0;
-    in.unknown_stop_m = static_cast<float>(params.unknown_stop_m);
-    in.straight_lanes_of_64 =
-        static_cast<std::int32_t>(std::lround(params.straight_noise_share * 64.0));
-    in.noise_std_mps = static_cast<float>(params.noise_std_mps);
-    in.noise_knot_steps = noise_knot_steps;
-    in.cells = map.cells();
-    in.stride = map.padded_width();
-    const double inv_res = 1.0 / map.resolution_m();
-    in.inv_res = static_cast<float>(inv_res);
-    in.col0 = static_cast<float>((st.x_m - map.origin_x_m()) * inv_res + 1.0);
-    in.row0 = static_cast<float>((st.y_m - map.origin_y_m()) * inv_res + 1.0);
-    if (params.footprint_corner_radius_m > 0.0) {
-      const double r_cells = params.footprint_corner_radius_m * inv_res;
-      in.corners = 1;
-      in.corner_x_m = static_cast<float>(params.footprint_corner_x_m);
-      in.corner_y_m = static_cast<float>(params.footprint_corner_y_m);
-      in.corner_d2_max = static_cast<float>(r_cells * r_cells + 1e-6);  // the circle's edge counts
-    }
-    in.col_max = static_cast<float>(map.padded_width() - 1);
-    in.row_max = static_cast<float>(map.padded_height() - 1);
-    in.goal_x = static_cast<float>(goal.x_m - st.x_m);
-    in.goal_y = static_cast<float>(goal.y_m - st.y_m);
-    in.goal_r2 = static_cast<float>(params.goal_radius_m * params.goal_radius_m);
-    in.inv_s2 = static_cast<float>(1.0 / (params.s_default_mps * params.s_default_mps));
-    in.inv_s = static_cast<float>(1.0 / params.s_default_mps);
-    set_reading(in);
-    in.alpha = static_cast<float>(params.alpha);
-    in.beta = static_cast<float>(params.beta);
-    // One |v omega| bound: the ground's grip for every pipeline, the paper's
-    // tip limit (lambda3) for RAMP, whichever is lower.
-    if (vehicle.max_lateral_accel_mps2 > 0.0) {
-      in.tip_limit = static_cast<float>(vehicle.max_lateral_accel_mps2);
-    }
-    if (params.risk_constraints) {
-      in.tip_limit =
-          std::min(in.tip_limit, static_cast<float>(risk.tip_safety_factor * vehicle.track_width_m *
-                                                    kGravity / (2.0 * vehicle.cog_height_m)));
-      in.heading_limit_rad = static_cast<float>(risk.max_heading_dev_deg * kDegToRad);
-      in.heading_rules = 1;
-      in.climb_only = risk.heading_rule == HeadingRule::kClimb ? 1 : 0;
-      if (risk.slope_max_side_diff_mps > 0.0) {
-        in.slope_side_diff_mps = static_cast<float>(risk.slope_max_side_diff_mps);
-        in.project_slope_turn = risk.slope_turn_sampling == SlopeTurnSampling::kProject ? 1 : 0;
-      }
-    }
-    if (params.risk_constraints && risk.unknown_slope_reach_m > 0.0) set_ground_heading(in);
-    in.yaw0 = static_cast<float>(st.yaw_rad);
-    in.cos0 = static_cast<float>(std::cos(st.yaw_rad));
-    in.sin0 = static_cast<float>(std::sin(st.yaw_rad));
-    in.v_left0 = static_cast<float>(st.v_left_mps);
-    in.v_right0 = static_cast<float>(st.v_right_mps);
-    in.key0 = static_cast<std::uint32_t>(params.seed);
-    in.key1 = static_cast<std::uint32_t>(params.seed >> 32);
-    in.mean_left = mean_left.data();
-    in.mean_right = mean_right.data();
-    return in;
-  }
-
-  // The reading of equation (1) as the kernel's uniform selectors.
-  void set_reading(KernelInput& in) const noexcept {
-    const CostReading r = params.reading;
-    in.phi_time_to_go = (r == CostReading::kLiteral || r == CostReading::kLiteralTtr) ? 0 : 1;
-    in.cut_at_ttr = (r == CostReading::kLiteral || r == CostReading::kTimeToGo) ? 0 : 1;
-    const bool known_ttr = r == CostReading::kKnownTtr;
-    const bool linear_ttr = r == CostReading::kLinearTtr || known_ttr;
-    const bool squared = r == CostReading::kSpeedSquared || linear_ttr;
-    const auto gamma = static_cast<float>(params.gamma);
-    in.stretch_price = {0.0f, gamma};
-    // Reaching the goal a second earlier is worth beta gamma, not 2 beta gamma
-    // TTR: about what a second of progress at full speed is worth to a rollout
-    // that does not reach it (beta v_max / s_default), so alpha prices the
-    // unknown speed on the way to a goal inside unknown space too.
-    in.ttr_price =
-        linear_ttr ? plan_detail::TimePrice{gamma, 0.0f} : plan_detail::TimePrice{0.0f, gamma};
-    in.speed_linear = squared ? 0.0f : 1.0f;
-    in.speed_quadratic = squared ? static_cast<float>(1.0 / vehicle.max_wheel_speed_mps) : 0.0f;
-    // A rollout that stays in known space has one known stretch, [0, TTR]: it
-    // pays for its time there like any other (else never reaching unknown
-    // space is free and known-space speed has almost no price).
-    in.known_only_first_term = squared ? 1.0f : 0.0f;
-    // The mean over the unknown time, but over at most half the horizon: long
-    // stretches are then priced per second (the same speed whatever their
-    // length), short ones as printed.
-    in.max_unknown_steps = squared ? static_cast<float>(0.5 * steps) : 0.0f;
-    // Time to reach credited only along known space: with the goal within
-    // reach through unknown space, a second saved is worth beta gamma there
-    // against the beta v / s_default of progress it is worth otherwise, and
-    // the unknown speed jumped from alpha's ~2 m/s to ~4.5 m/s (hill30 crest,
-    // docs/planner.md "The goal within reach").
-    in.ttr_known_only = known_ttr ? 1 : 0;
-  }
-
-  // The slope the robot stands on: the heading-constrained cell nearest the
-  // start within risk.unknown_slope_reach_m (none: the unknown cells there get
-  // no slope either, as without the key).
-  void set_ground_heading(KernelInput& in) const noexcept {
-    const double reach_cells = risk.unknown_slope_reach_m / map.resolution_m();
-    const int r = static_cast<int>(std::ceil(reach_cells));
-    const int c0 = static_cast<int>(in.col0), r0 = static_cast<int>(in.row0);
-    const std::uint32_t* cells = map.cells();
-    double best = reach_cells * reach_cells;
-    in.ground_heading = 0;
-    for (int dr = -r; dr <= r; ++dr) {
-      for (int dc = -r; dc <= r; ++dc) {
-        const int row = r0 + dr, col = c0 + dc;
-        if (row < 0 || col < 0 || row >= map.padded_height() || col >= map.padded_width()) continue;
-        const std::uint32_t cell = cells[static_cast<std::size_t>(row) * map.padded_width() + col];
-        const double d2 = static_cast<double>(dr * dr + dc * dc);
-        if ((cell & kCellHeadingBit) == 0u || d2 > best) continue;
-        best = d2;
-        in.ground_heading = cell & (kCellHeadingBit | (0xFFFFu << kCellClimbShift));
-      }
-    }
-    // No slope near: no rule (a reach of -1 matches no state).
-    in.ground_reach2 =
-        in.ground_heading != 0u
-            ? static_cast<float>(risk.unknown_slope_reach_m * risk.unknown_slope_reach_m)
-            : -1.0f;
-    in.ground_no_pivot = risk.unknown_slope_rule == UnknownSlopeRule::kNoPivot ? 1 : 0;
+  KernelCycle cycle(const VehicleState& st, const GoalPoint& goal) const noexcept {
+    return plan_detail::make_kernel_cycle(params, risk, map, st, goal, mean_left.data(),
+                                          mean_right.data());
   }
 
   // Runs one sequence (no noise) through the kernel.
   template <bool kRecord>
-  RolloutCost run_one(const KernelInput& base, const float* left, const float* right) noexcept {
-    KernelInput in = base;
+  RolloutCost run_one(const KernelCycle& base, const float* left, const float* right) noexcept {
+    KernelCycle in = base;
     in.mean_left = left;
     in.mean_right = right;
     RolloutCost out;
     float c = 0.0f;
     Recorder rec{rec_x.data(), rec_y.data(), rec_yaw.data(), rec_vl.data(), rec_vr.data()};
     const Recorder* r = kRecord ? &rec : nullptr;
-    const Block one = pick_block<1, false, false>(params.cost, plan_detail::kernel_rules(in));
-    one(in, 0, &c, nullptr, nullptr, nullptr, &out, r);
+    const Block one =
+        pick_block<1, false, false>(params.cost, plan_detail::kernel_rules(kernel, in));
+    one(kernel, in, 0, &c, nullptr, nullptr, nullptr, &out, r);
     return out;
   }
 
-  void rollouts(const KernelInput& in) noexcept {
+  void rollouts(const KernelCycle& in) noexcept {
     const int blocks = samples / kLanes;
     // One kernel for the whole batch, picked once (the cost and the optional rules).
-    const Block block = pick_block<kLanes, true, true>(params.cost, plan_detail::kernel_rules(in));
+    const Block block =
+        pick_block<kLanes, true, true>(params.cost, plan_detail::kernel_rules(kernel, in));
     arena.execute([&] {
       tbb::parallel_for(
           tbb::blocked_range<int>(0, blocks, 1),
           [&](const tbb::blocked_range<int>& r) {
             for (int b = r.begin(); b < r.end(); ++b) {
               const int k0 = b * kLanes;
-              block(in, k0, cost.data() + k0, applied_left.data(), applied_right.data(),
+              block(kernel, in, k0, cost.data() + k0, applied_left.data(), applied_right.data(),
                     violations.data(), nullptr, nullptr);
             }
           },
@@ -371,7 +246,7 @@ struct Planner::Impl {
   }
 
   // One MPPI iteration; false when every rollout was infeasible.
-  bool iterate(KernelInput in, float v_left0, float v_right0, int& feasible) noexcept {
+  bool iterate(KernelCycle in, float v_left0, float v_right0, int& feasible) noexcept {
     in.iteration = iteration++;
     rollouts(in);
     count_violations();
@@ -393,9 +268,9 @@ struct Planner::Impl {
   // sampled rollouts converge to plans that cost several percent more than
   // the best straight one (backing into unknown space behind the robot first:
   // docs/planner.md); the noise then only has to refine a good plan.
-  void cold_start(const KernelInput& in) noexcept {
-    std::fill(mean_left.begin(), mean_left.end(), in.v_left0);
-    std::fill(mean_right.begin(), mean_right.end(), in.v_right0);
+  void cold_start(const KernelCycle& in) noexcept {
+    std::fill(mean_left.begin(), mean_left.end(), in.start.v_left);
+    std::fill(mean_right.begin(), mean_right.end(), in.start.v_right);
     float best = run_one<false>(in, mean_left.data(), mean_right.data()).total;
     constexpr int kLevels = 5;
     const int knot = std::max(1, static_cast<int>(std::lround(params.rate_hz)));
@@ -403,8 +278,8 @@ struct Planner::Impl {
       for (int b = 0; b < kLevels; ++b) {
         for (int switch_step = knot; switch_step < steps + (a == b ? 0 : knot);
              switch_step += a == b ? steps : knot) {
-          const float va = in.max_wheel_mps * static_cast<float>(a) / (kLevels - 1);
-          const float vb = in.max_wheel_mps * static_cast<float>(b) / (kLevels - 1);
+          const float va = kernel.max_wheel_mps * static_cast<float>(a) / (kLevels - 1);
+          const float vb = kernel.max_wheel_mps * static_cast<float>(b) / (kLevels - 1);
           for (int t = 0; t < steps; ++t) seed[t] = t < switch_step ? va : vb;
           const float c = run_one<false>(in, seed.data(), seed.data()).total;
           if (c < best) {
@@ -496,7 +371,7 @@ struct Planner::Impl {
       warm = false;
       return trajectory.status = PlanStatus::kBadInput;
     }
-    const KernelInput in = input(st, goal);
+    const KernelCycle in = cycle(st, goal);
     if (warm) {
       shift();
     } else {
@@ -505,7 +380,7 @@ struct Planner::Impl {
     bool any = false;
     int feasible = 0;
     for (int it = 0; it < params.iterations; ++it) {
-      any = iterate(in, in.v_left0, in.v_right0, feasible);
+      any = iterate(in, in.start.v_left, in.start.v_right, feasible);
     }
     trajectory.feasible_samples = feasible;
     PlanStatus status = PlanStatus::kOk;
@@ -563,7 +438,7 @@ RolloutCost Planner::evaluate(const TerrainMap& map, const VehicleState& state,
     out.total = plan_detail::kInfCost;
     return out;
   }
-  return impl_->run_one<false>(impl_->input(state, goal), v_left_mps, v_right_mps);
+  return impl_->run_one<false>(impl_->cycle(state, goal), v_left_mps, v_right_mps);
 }
 
 int Planner::steps() const noexcept { return impl_->steps; }

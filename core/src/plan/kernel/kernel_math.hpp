@@ -1,0 +1,69 @@
+// The small arithmetic every kernel stage shares: the lane-loop hint, clamps,
+// a vectorisable square root, time prices and the packed map read.
+#pragma once
+
+#include <bit>
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <numbers>
+
+#include "kernel_config.hpp"
+#include "ramp/core/plan/planner_map.hpp"
+
+namespace ramp::core::plan_detail {
+
+// The lane loops touch only lane arrays, the read-only map and the per-step
+// slices of the stored controls, which never overlap: tell the vectoriser so
+// (otherwise clang gives up on "cannot identify array bounds" for the gather).
+#if defined(__clang__)
+#define RAMP_LANE_LOOP _Pragma("clang loop vectorize(assume_safety)")
+#elif defined(__GNUC__)
+#define RAMP_LANE_LOOP _Pragma("GCC ivdep")
+#else
+#define RAMP_LANE_LOOP
+#endif
+
+inline constexpr float kPif = std::numbers::pi_v<float>;
+inline constexpr float kInfCost = INFINITY;
+
+// A pair of wheel speeds (commands or noise), m/s.
+struct Wheels {
+  float left, right;
+};
+
+[[gnu::always_inline]] inline float clampf(float v, float lo, float hi) noexcept {
+  return fminf(fmaxf(v, lo), hi);
+}
+
+// sqrt(d2) for d2 >= 0 without the library call: sqrtf may set errno, so clang
+// will not vectorise a lane loop that calls it (the kernel ran 5x slower).
+// Bit-trick reciprocal square root plus three Newton steps: to float rounding
+// (relative error < 2e-7 for d2 in [1e-30, 1e30]); d2 = 0 gives ~1e-15.
+[[gnu::always_inline]] inline float sqrt_nonneg(float d2) noexcept {
+  const float x = fmaxf(d2, 1e-30f);
+  float y = std::bit_cast<float>(0x5F3759DFu - (std::bit_cast<std::uint32_t>(x) >> 1));
+  for (int k = 0; k < 3; ++k) y *= 1.5f - 0.5f * x * y * y;
+  return x * y;
+}
+
+[[gnu::always_inline]] inline float time_price(const TimePrice& p, float t_s) noexcept {
+  return t_s * (p.linear + p.squared * t_s);
+}
+
+// Packed cell under a relative position (clamped into the padded grid).
+[[gnu::always_inline]] inline std::uint32_t cell_at(const MapView& m, float x, float y) noexcept {
+  const float fc = clampf(x * m.inv_res + m.col0, 0.0f, m.col_max);
+  const float fr = clampf(y * m.inv_res + m.row0, 0.0f, m.row_max);
+  return m
+      .cells[static_cast<std::ptrdiff_t>(static_cast<int>(fr)) * m.stride + static_cast<int>(fc)];
+}
+
+[[gnu::always_inline]] inline std::uint32_t kind_of(std::uint32_t cell) noexcept {
+  return cell & kCellKindMask;
+}
+[[gnu::always_inline]] inline bool is_kind(std::uint32_t kind, CellKind k) noexcept {
+  return kind == static_cast<std::uint32_t>(k);
+}
+
+}  // namespace ramp::core::plan_detail
