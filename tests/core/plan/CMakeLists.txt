@@ -52,3 +52,7 @@ if(RAMP_NATIVE_ARCH AND NOT RAMP_SANITIZE AND NOT CMAKE_CROSSCOMPILING
    AND CMAKE_BUILD_TYPE STREQUAL "RelWithDebInfo")
   target_compile_definitions(test_plan_kernel_golden PRIVATE RAMP_KERNEL_GOLDEN_BUILD=1)
 endif()
+# The kernel's stages one at a time (their headers are private to core/plan).
+ramp_add_test(NAME test_plan_kernel_stages SOURCES test_kernel_stages.cc LIBS ramp_core_plan
+              LABELS "cross")
+target_include_directories(test_plan_kernel_stages PRIVATE ${PROJECT_SOURCE_DIR}/core/src/plan)
