@@ -147,7 +147,7 @@ void PlannerMap::pack_row(const TerrainMap& map, const PlannerParams& planner,
     const float slope = has_slope ? map.slope_rad[i] : NAN;
     // The slope bit and the ascent go in for every pipeline (braking down a
     // slope is the platform's limit); the heading rule reads them only with
-    // the risk constraints (KernelInput::heading_rules).
+    // the risk constraints (KernelConfig::heading_rules).
     if (code != static_cast<std::uint32_t>(CellKind::kBlocked) && std::isfinite(slope)) {
       if (risk_on && slope > max_slope) {
         code = static_cast<std::uint32_t>(CellKind::kTooSteep);
