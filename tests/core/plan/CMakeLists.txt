@@ -45,9 +45,10 @@ ramp_add_test(NAME test_plan_braking SOURCES test_braking.cc LIBS ramp_core_plan
               LABELS "cross")
 # The kernel's golden record (bit-identical plans across kernel refactors): the
 # committed digest is compared in the native optimised build only, where the
-# floating point contracts as it did when the digest was recorded.
+# floating point contracts as it did when the digest was recorded. 189 plans: ~1 s
+# native, much longer under ASan and qemu-aarch64, hence the long timeout.
 ramp_add_test(NAME test_plan_kernel_golden SOURCES test_kernel_golden.cc LIBS ramp_core_plan
-              LABELS "cross")
+              LABELS "cross" TIMEOUT 1200)
 if(RAMP_NATIVE_ARCH AND NOT RAMP_SANITIZE AND NOT CMAKE_CROSSCOMPILING
    AND CMAKE_BUILD_TYPE STREQUAL "RelWithDebInfo")
   target_compile_definitions(test_plan_kernel_golden PRIVATE RAMP_KERNEL_GOLDEN_BUILD=1)
