@@ -3,8 +3,9 @@
 // for a few cycles on the maps of the plan tests, hashed (FNV-1a) over every
 // cost, command, trajectory point, sampled rollout and violation count. A
 // refactor of the kernel must give the same bits: the committed digest is the
-// plans of the native build (x86-64 with FMA, -O3, no sanitizer); other builds
-// contract floating point differently, so there only the record's
+// plans of the native build (x86-64 with FMA, -march=native: clang contracts
+// a * b + c into FMAs there, at -O3 and at the ASan build's -O1 alike); other
+// builds may contract floating point differently, so there only the record's
 // repeatability is asserted and the digest is printed.
 #include <gtest/gtest.h>
 
@@ -271,7 +272,7 @@ TEST(KernelGolden, PlansMatchTheRecordedDigest) {
   if constexpr (kCompare) {
     EXPECT_EQ(digest.h, kGoldenDigest);
   } else {
-    std::printf("digest not compared: not the native x86-64 FMA build\n");
+    std::printf("digest not compared: not a native x86-64 FMA build\n");
   }
 }
 
