@@ -43,16 +43,11 @@ ramp_add_test(NAME test_plan_crest_rules SOURCES test_crest_rules.cc LIBS ramp_c
 # The braking limits: level ground, the stop constraint, down a slope.
 ramp_add_test(NAME test_plan_braking SOURCES test_braking.cc LIBS ramp_core_plan
               LABELS "cross")
-# The kernel's golden record (bit-identical plans across kernel refactors): the
-# committed digest is compared in the native builds (-march=native), where the
-# floating point contracts as it did when the digest was recorded (the -O3 build and
-# the ASan -O1 build give the same digest). 189 plans: ~1 s native, ~10 s under ASan,
-# much longer under qemu-aarch64, hence the long timeout.
+# The kernel's golden record (bit-identical plans across kernel refactors), with a
+# digest per target (test_kernel_golden.cc). 189 plans: ~1 s native, ~10 s under
+# ASan, ~35 s under qemu-aarch64, hence the long timeout.
 ramp_add_test(NAME test_plan_kernel_golden SOURCES test_kernel_golden.cc LIBS ramp_core_plan
               LABELS "cross" TIMEOUT 1200)
-if(RAMP_NATIVE_ARCH AND NOT CMAKE_CROSSCOMPILING)
-  target_compile_definitions(test_plan_kernel_golden PRIVATE RAMP_KERNEL_GOLDEN_BUILD=1)
-endif()
 # The kernel's stages one at a time (their headers are private to core/plan).
 ramp_add_test(NAME test_plan_kernel_stages SOURCES test_kernel_stages.cc LIBS ramp_core_plan
               LABELS "cross")

@@ -2,10 +2,10 @@
 // optional rules (corners, braking limits, crest rules, slope turns), planned
 // for a few cycles on the maps of the plan tests, hashed (FNV-1a) over every
 // cost, command, trajectory point, sampled rollout and violation count. A
-// refactor of the kernel must give the same bits: the committed digest is the
-// plans of the native build (x86-64 with FMA, -march=native: clang contracts
-// a * b + c into FMAs there, at -O3 and at the ASan build's -O1 alike); other
-// builds may contract floating point differently, so there only the record's
+// refactor of the kernel must give the same bits. The digest depends on how
+// the compiler contracts a * b + c into FMAs, so one is recorded per target:
+// x86-64 with FMA (-march=native; the -O3 and the ASan -O1 builds agree) and
+// aarch64 (the cross build, run under qemu). Elsewhere only the record's
 // repeatability is asserted and the digest is printed.
 #include <gtest/gtest.h>
 
@@ -20,20 +20,19 @@
 #include "ramp/core/map/map_params.hpp"
 #include "ramp/core/plan/pipeline_preset.hpp"
 
-#ifndef RAMP_KERNEL_GOLDEN_BUILD
-#define RAMP_KERNEL_GOLDEN_BUILD 0
-#endif
-
 namespace ramp::core {
 namespace {
 
-// The digest of the native build (see the file comment).
-constexpr std::uint64_t kGoldenDigest = 0x0f419b93004a8bcfull;
-
-#if RAMP_KERNEL_GOLDEN_BUILD && defined(__x86_64__) && defined(__FMA__)
+// The digests recorded on the unmodified kernel (see the file comment).
+#if defined(__x86_64__) && defined(__FMA__)
 constexpr bool kCompare = true;
+constexpr std::uint64_t kGoldenDigest = 0x0f419b93004a8bcfull;
+#elif defined(__aarch64__)
+constexpr bool kCompare = true;
+constexpr std::uint64_t kGoldenDigest = 0x5a6be75ebd4bfecdull;
 #else
 constexpr bool kCompare = false;
+constexpr std::uint64_t kGoldenDigest = 0;
 #endif
 
 struct Fnv1a {
@@ -272,7 +271,7 @@ TEST(KernelGolden, PlansMatchTheRecordedDigest) {
   if constexpr (kCompare) {
     EXPECT_EQ(digest.h, kGoldenDigest);
   } else {
-    std::printf("digest not compared: not a native x86-64 FMA build\n");
+    std::printf("digest not compared: no digest recorded for this target\n");
   }
 }
 
