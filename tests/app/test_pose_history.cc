@@ -4,6 +4,7 @@
 
 #include <atomic>
 #include <cmath>
+#include <numbers>
 #include <thread>
 
 #include "app/runtime/pose_history.hpp"
@@ -29,7 +30,7 @@ bool consistent(const core::StampedPose& p) {
   const double t = p.stamp_s;
   return std::abs(p.pose.translation_m.x() - t) < 1e-9 &&
          std::abs(p.pose.translation_m.y() - 2.0 * t) < 1e-9 &&
-         std::abs(yaw_of(p.pose) - std::remainder(0.1 * t, 2 * M_PI)) < 1e-9;
+         std::abs(yaw_of(p.pose) - std::remainder(0.1 * t, 2 * std::numbers::pi)) < 1e-9;
 }
 
 TEST(PoseHistory, EmptyThenLatest) {

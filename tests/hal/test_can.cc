@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <limits>
+#include <numbers>
 #include <thread>
 
 #include "cia402_bench.hpp"
@@ -266,7 +267,7 @@ TEST(SignalProtocol, PumaStyleExtendedFixedPoint) {
   // Puma / Jaguar: 29-bit ids 0x02020480|dev, int32 16.16 fixed-point RPM.
   CanParams p;
   p.protocol = CanProtocol::kSignals;
-  p.counts_per_mps = 60.0 / (2 * M_PI * 0.15);  // rpm per m/s for a 0.15 m wheel
+  p.counts_per_mps = 60.0 / (2 * std::numbers::pi * 0.15);  // rpm per m/s for a 0.15 m wheel
   for (auto* s : {&p.left_signal, &p.right_signal}) {
     s->extended = true;
     s->start_bit = 0;

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <numbers>
 
 #include "capture_util.hpp"
 #include "pcd_ref.hpp"
@@ -26,7 +27,7 @@ LidarParams params(LidarModel m, double cut_deg, double min_m, double max_m) {
 }
 
 double azimuth_deg(double x, double y) {  // Velodyne convention: clockwise from x
-  double a = std::atan2(-y, x) * 180.0 / M_PI;
+  double a = std::atan2(-y, x) * 180.0 / std::numbers::pi;
   return a < 0 ? a + 360.0 : a;
 }
 
@@ -45,7 +46,8 @@ MatchStats match(const test::PcdCloud& ref, const std::vector<core::LidarPoint>&
   for (const auto& p : ours) {
     const double r =
         std::sqrt(double(p.x_m) * p.x_m + double(p.y_m) * p.y_m + double(p.z_m) * p.z_m);
-    o.push_back({azimuth_deg(p.x_m, p.y_m), r, p.z_m, std::asin(p.z_m / r) * 180 / M_PI});
+    o.push_back(
+        {azimuth_deg(p.x_m, p.y_m), r, p.z_m, std::asin(p.z_m / r) * 180 / std::numbers::pi});
   }
   std::vector<std::size_t> idx(o.size());
   for (std::size_t i = 0; i < idx.size(); ++i) idx[i] = i;
@@ -56,7 +58,7 @@ MatchStats match(const test::PcdCloud& ref, const std::vector<core::LidarPoint>&
   for (std::size_t i = 0; i < ref.points; ++i) {
     const double x = ref.get(i, "x"), y = ref.get(i, "y"), z = ref.get(i, "z");
     const double r = std::sqrt(x * x + y * y + z * z), az = azimuth_deg(x, y);
-    const double el = std::asin(z / r) * 180 / M_PI;
+    const double el = std::asin(z / r) * 180 / std::numbers::pi;
     double best = 1e9;
     std::size_t bi = 0;
     for (double shift : {0.0, 360.0, -360.0}) {
@@ -99,7 +101,8 @@ TEST(Velodyne, Vlp32cMatchesNebula) {
   const auto calib =
       load_velodyne_calibration(shared_path("data/lidar/ref/calib/cal_nebula_VLP32.yaml"));
   std::vector<double> rot_deg_by_ring(32);
-  for (const auto& l : calib.lasers) rot_deg_by_ring[l.ring] = l.rot_correction_rad * 180 / M_PI;
+  for (const auto& l : calib.lasers)
+    rot_deg_by_ring[l.ring] = l.rot_correction_rad * 180 / std::numbers::pi;
   VelodyneDecoder dec(params(LidarModel::kVlp32c, 180.0, 0.4, 50.0), calib);
   auto scans =
       test::decode_capture(shared_path("data/lidar/nebula_vlp32_from_db3.pcap"), dec, 2368);
@@ -225,7 +228,7 @@ TEST(Velodyne, GadomskiSinglePacketValues) {
   const double r = std::sqrt(q.x_m * q.x_m + q.y_m * q.y_m + q.z_m * q.z_m);
   EXPECT_NEAR(r, 6.524, 1e-4);
   EXPECT_NEAR(azimuth_deg(q.x_m, q.y_m), 229.70, 0.01);
-  EXPECT_NEAR(std::asin(q.z_m / r) * 180 / M_PI, -15.0, 1e-3);
+  EXPECT_NEAR(std::asin(q.z_m / r) * 180 / std::numbers::pi, -15.0, 1e-3);
   EXPECT_EQ(q.ring, 0);
   EXPECT_FLOAT_EQ(q.intensity, 4.0f);
   EXPECT_FLOAT_EQ(q.time_s, 0.0f);

@@ -3,13 +3,14 @@
 
 #include <cmath>
 #include <functional>
+#include <numbers>
 
 #include "ramp/core/plan/planner.hpp"
 #include "ramp/core/terrain_map.hpp"
 
 namespace ramp::core::test {
 
-inline constexpr double kDeg = 3.14159265358979323846 / 180.0;
+inline constexpr double kDeg = std::numbers::pi / 180.0;
 
 // width x height cells at `res`, origin (0, 0), every cell `fill`, flat.
 inline TerrainMap flat_map(int width, int height, double res, CellState fill) {

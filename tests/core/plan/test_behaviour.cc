@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <numbers>
 
 #include "plan_scenarios.hpp"
 #include "ramp/core/map/map_params.hpp"
@@ -156,7 +157,7 @@ TEST(PlannerBehaviour, SlopeIsClimbedStraightUp) {
     for (const TrajectoryPoint& p : tr.points) {
       if (!(p.slope_rad >= 15.0 * kDeg)) continue;
       ++on_slope;
-      double dev = std::remainder(static_cast<double>(p.yaw_rad), 3.14159265358979323846);
+      double dev = std::remainder(static_cast<double>(p.yaw_rad), std::numbers::pi);
       worst_deg = std::max(worst_deg, static_cast<float>(std::abs(dev) / kDeg));
     }
     std::printf("  %s: %d states on the slope, worst heading deviation %.1f deg\n",

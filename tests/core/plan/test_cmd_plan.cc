@@ -4,6 +4,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <numbers>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -34,7 +35,8 @@ fs::path make_map_dir(const std::string& name) {
       const std::size_t top_down = std::size_t(h - 1 - r) * w + c;
       if (std::hypot(x - 20.0, y) < 1.5) pgm[top_down] = 0;
       if (r >= h - 5) pgm[top_down] = 205;
-      if (x > 25.0) slope[std::size_t(r) * w + c] = static_cast<float>(20.0 * M_PI / 180.0);
+      if (x > 25.0)
+        slope[std::size_t(r) * w + c] = static_cast<float>(20.0 * std::numbers::pi / 180.0);
     }
   }
   write_pgm((dir / "map.pgm").string(), w, h, pgm);
@@ -83,7 +85,7 @@ TEST(MapReader, ImageTopRowIsHighestYAndNpyRowZeroIsLowestY) {
   EXPECT_EQ(m.state[m.index(10, 99)], core::CellState::kUnknown);  // top strip: highest rows
   EXPECT_EQ(m.state[m.index(10, 0)], core::CellState::kFree);
   EXPECT_EQ(m.state[m.index(125, 50)], core::CellState::kOccupied);  // (20, 0)
-  EXPECT_NEAR(m.slope_rad[m.index(190, 0)], 20.0 * M_PI / 180.0, 1e-6);
+  EXPECT_NEAR(m.slope_rad[m.index(190, 0)], 20.0 * std::numbers::pi / 180.0, 1e-6);
   EXPECT_FLOAT_EQ(m.slope_rad[m.index(10, 0)], 0.0f);
 }
 
