@@ -17,7 +17,7 @@ set(CMAKE_CXX_FLAGS_RELWITHDEBINFO "-O3 -g -DNDEBUG")
 
 include(toolchain/project_options.cmake)
 
-# What to build: the cross build of CI only takes core and rt (and their tests).
+# What to build (the arm64 cross build leaves the bench ramp-sim out: app/CMakeLists.txt).
 option(RAMP_BUILD_HAL "Build hal/" ON)
 option(RAMP_BUILD_APP "Build app/ (the ramp binary)" ON)
 option(RAMP_BUILD_TESTS "Build tests" ON)

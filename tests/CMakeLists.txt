@@ -1,7 +1,8 @@
 # Test, benchmark and fuzzer registration. Labels:
 #   unit   plain unit tests (every build)
 #   tsan   tests that share data across threads: also run in the TSan build
-#   cross  core/rt tests that run under qemu-aarch64 in the cross build
+#   cross  core/rt/hal tests and the ramp binary's checks (version, shipped configs,
+#          a replay): also run under qemu-aarch64 in the arm64 cross build
 #   fuzz   bounded libFuzzer runs (RAMP_FUZZ builds)
 #   e2e    whole-binary runs
 #   kernel real Linux CAN stack under qemu-system-x86_64

@@ -4,15 +4,36 @@ ramp_add_test(NAME test_image_io SOURCES test_image_io.cc LIBS ramp_app)
 ramp_add_test(NAME test_cloud_reader SOURCES test_cloud_reader.cc LIBS ramp_app)
 
 # The binary's own surface: help, version, check-config on good and bad files.
+# The version, the shipped configs, a replay and the interop test (cross
+# label) also run the arm64 binary under qemu in the cross build: add_test
+# runs a target through CMAKE_CROSSCOMPILING_EMULATOR, and the scripts are
+# handed RAMP_RUN, a wrapper doing the same.
+if(CMAKE_CROSSCOMPILING_EMULATOR)
+  list(JOIN CMAKE_CROSSCOMPILING_EMULATOR " " emulator)
+  set(RAMP_RUN ${CMAKE_BINARY_DIR}/tests/ramp-emulated)
+  file(GENERATE OUTPUT ${RAMP_RUN}
+       CONTENT "#!/bin/sh\nexec ${emulator} $<TARGET_FILE:ramp> \"$@\"\n"
+       FILE_PERMISSIONS OWNER_READ OWNER_WRITE OWNER_EXECUTE GROUP_READ GROUP_EXECUTE
+                        WORLD_READ WORLD_EXECUTE)
+else()
+  set(RAMP_RUN $<TARGET_FILE:ramp>)
+endif()
 add_test(NAME cli_help COMMAND ramp --help)
 set_tests_properties(cli_help PROPERTIES LABELS "unit;e2e" PASS_REGULAR_EXPRESSION "check-config")
 add_test(NAME cli_version COMMAND ramp --version)
-set_tests_properties(cli_version PROPERTIES LABELS "unit;e2e" PASS_REGULAR_EXPRESSION "ramp [0-9]+\\.[0-9]+")
+set_tests_properties(cli_version PROPERTIES LABELS "unit;e2e;cross"
+                     PASS_REGULAR_EXPRESSION "ramp [0-9]+\\.[0-9]+")
 foreach(cfg warthog husky sim)
   add_test(NAME cli_check_config_${cfg} COMMAND ramp check-config ${PROJECT_SOURCE_DIR}/config/${cfg}.yaml)
-  set_tests_properties(cli_check_config_${cfg} PROPERTIES LABELS "unit;e2e"
+  set_tests_properties(cli_check_config_${cfg} PROPERTIES LABELS "unit;e2e;cross"
                        PASS_REGULAR_EXPRESSION "valid")
 endforeach()
+add_test(NAME cli_replay_counters
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_replay_counters.sh ${RAMP_RUN}
+                 ${PROJECT_SOURCE_DIR} ${RAMP_SHARED_DIR})
+set_tests_properties(cli_replay_counters PROPERTIES LABELS "unit;e2e;cross" TIMEOUT 120
+  SKIP_RETURN_CODE 77
+  ENVIRONMENT "CYCLONEDDS_URI=file://${PROJECT_SOURCE_DIR}/config/cyclonedds-loopback.xml")
 add_test(NAME cli_check_config_bad
          COMMAND ramp check-config ${CMAKE_CURRENT_SOURCE_DIR}/data/bad.yaml)
 set_tests_properties(cli_check_config_bad PROPERTIES LABELS "unit;e2e" WILL_FAIL TRUE)
@@ -86,13 +107,13 @@ find_program(RAMP_NODE node)
 if(RAMP_NODE)
   add_test(NAME interop_foxglove_ros2
            COMMAND ${RAMP_NODE} ${PROJECT_SOURCE_DIR}/tests/interop/ramp_interop.js
-                   $<TARGET_FILE:ramp> ${PROJECT_SOURCE_DIR} ${RAMP_SHARED_DIR})
+                   ${RAMP_RUN} ${PROJECT_SOURCE_DIR} ${RAMP_SHARED_DIR})
 else()
   add_test(NAME interop_foxglove_ros2
            COMMAND ${CMAKE_COMMAND} -E echo "node not found: scripts/setup installs it")
   set_tests_properties(interop_foxglove_ros2 PROPERTIES WILL_FAIL TRUE)
 endif()
-set_tests_properties(interop_foxglove_ros2 PROPERTIES LABELS "unit;e2e" TIMEOUT 90
+set_tests_properties(interop_foxglove_ros2 PROPERTIES LABELS "unit;e2e;cross" TIMEOUT 90
   SKIP_RETURN_CODE 77
   ENVIRONMENT "CYCLONEDDS_URI=file://${PROJECT_SOURCE_DIR}/config/cyclonedds-loopback.xml")
 
