@@ -36,7 +36,7 @@ struct StageCollector {
 bool stale_input(DriveState s) noexcept {
   return s == DriveState::kNoPose || s == DriveState::kNoLidar || s == DriveState::kCanDown ||
          s == DriveState::kBadInput || s == DriveState::kClockMismatch ||
-         s == DriveState::kDriveFault || s == DriveState::kOdomJump;
+         s == DriveState::kDriveFault || s == DriveState::kOdomJump || s == DriveState::kMapStale;
 }
 
 std::string num(double v) {
@@ -64,11 +64,12 @@ std::uint8_t health_of(DriveState s, double left_mps, double right_mps) noexcept
 }
 
 void StatusReport::build_status(const Stack& stack, const TelemetryCounters& t,
-                                const ControlSnapshot& snap, std::int64_t now_ns,
+                                const ControlSnapshot& snap,
+                                builtin_interfaces_msg_dds__Time_ stamp,
                                 ramp_msgs_msg_dds__Status_& msg) {
   const Settings& cfg = stack.settings();
   frame_ = cfg.dds.odom_frame_id;
-  msg.header.stamp = to_time_ns(now_ns);
+  msg.header.stamp = stamp;
   msg.header.frame_id = c_str(frame_);
   msg.health = health_of(snap.state, snap.left_mps, snap.right_mps);
   // A driving robot whose map input is being clamped or dropped is degraded.
@@ -120,7 +121,7 @@ void StatusReport::build_status(const Stack& stack, const TelemetryCounters& t,
   }
   point_seq(msg.counters, counter_msgs_.data(), counter_msgs_.size());
 
-  params_ = {{"platform", cfg.platform},
+  params_ = {{"platform", std::string(core::choice_name(kPlatformNames, cfg.platform))},
              {"pipeline", pipeline_},
              {"planner.rate_hz", num(cfg.planner.rate_hz)},
              {"planner.horizon_s", num(cfg.planner.horizon_s)},
@@ -138,7 +139,8 @@ void StatusReport::build_status(const Stack& stack, const TelemetryCounters& t,
 }
 
 void StatusReport::build_diagnostics(const Stack& stack, const TelemetryCounters& t,
-                                     const ControlSnapshot& snap, std::int64_t now_ns,
+                                     const ControlSnapshot& snap,
+                                     builtin_interfaces_msg_dds__Time_ stamp,
                                      diagnostic_msgs_msg_dds__DiagnosticArray_& msg) {
   constexpr std::uint8_t kOk = 0, kWarn = 1, kError = 2;
   if (counters_.empty()) counters_ = collect_counters(stack, t);
@@ -159,8 +161,10 @@ void StatusReport::build_diagnostics(const Stack& stack, const TelemetryCounters
       drive_state_name(s));
   add("lidar", s == DriveState::kNoLidar ? kError : kOk,
       s == DriveState::kNoLidar ? "stale" : "ok");
-  add("mapper", s == DriveState::kClockMismatch ? kError : kOk,
-      s == DriveState::kClockMismatch ? "slices outside the odometry history" : "ok");
+  add("mapper", s == DriveState::kClockMismatch || s == DriveState::kMapStale ? kError : kOk,
+      s == DriveState::kClockMismatch ? "slices outside the odometry history"
+      : s == DriveState::kMapStale    ? "stalled: no new map within watchdog.map_timeout_s"
+                                      : "ok");
   add("odom", s == DriveState::kNoPose || s == DriveState::kOdomJump ? kError : kOk,
       s == DriveState::kNoPose     ? "stale or missing"
       : s == DriveState::kOdomJump ? "jumped: farther than the wheels allow"
@@ -192,7 +196,7 @@ void StatusReport::build_diagnostics(const Stack& stack, const TelemetryCounters
     point_seq(statuses_[i].values, kv.data(), kv.size());
   }
   frame_ = stack.settings().dds.odom_frame_id;
-  msg.header.stamp = to_time_ns(now_ns);
+  msg.header.stamp = stamp;
   msg.header.frame_id = c_str(frame_);
   point_seq(msg.status, statuses_.data(), statuses_.size());
 }
