@@ -94,7 +94,6 @@ MatchStats match(const test::PcdCloud& ref, const std::vector<core::LidarPoint>&
 // measured here). Range and z do not depend on the azimuth, so they must
 // agree to 1 mm; azimuth within 0.15 deg.
 TEST(Velodyne, Vlp32cMatchesNebula) {
-  if (!velodyne_calibration_files_supported()) GTEST_SKIP() << "hal built without yaml-cpp";
   RAMP_REQUIRE_SHARED("data/lidar/nebula_vlp32_from_db3.pcap");
   const auto calib =
       load_velodyne_calibration(shared_path("data/lidar/ref/calib/cal_nebula_VLP32.yaml"));
@@ -130,7 +129,6 @@ TEST(Velodyne, Vlp32cMatchesNebula) {
 // two consecutive firings of one laser at the same azimuth), so a few points
 // pair up with a neighbouring firing whose range differs by a few mm.
 TEST(Velodyne, Vlp16DualMatchesNebula) {
-  if (!velodyne_calibration_files_supported()) GTEST_SKIP() << "hal built without yaml-cpp";
   RAMP_REQUIRE_SHARED("data/lidar/nebula_vlp16_from_db3.pcap");
   VelodyneDecoder dec(
       params(LidarModel::kVlp16, 0.0, 0.3, 300.0),

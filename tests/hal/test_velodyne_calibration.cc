@@ -15,13 +15,7 @@ namespace {
 
 using test::shared_path;
 
-#define RAMP_REQUIRE_CALIBRATION_FILES()                                               \
-  if (!velodyne_calibration_files_supported()) {                                       \
-    GTEST_SKIP() << "hal built without yaml-cpp: calibration files are not read here"; \
-  }
-
 TEST(VelodyneCalibration, BuiltinMatchesPublishedTables) {
-  RAMP_REQUIRE_CALIBRATION_FILES();
   RAMP_REQUIRE_SHARED("data/lidar/ref/calib/cal_VeloView-VLP-32C.yaml");
   const std::pair<LidarModel, const char*> cases[] = {
       {LidarModel::kVlp32c, "data/lidar/ref/calib/cal_VeloView-VLP-32C.yaml"},
@@ -68,7 +62,6 @@ std::string refusal(const std::string& text, const std::string& path) {
 }
 
 TEST(VelodyneCalibration, MalformedFileNamesFileLineAndKey) {
-  RAMP_REQUIRE_CALIBRATION_FILES();
   const std::string path =
       (std::filesystem::temp_directory_path() / "ramp_test_calibration.yaml").string();
   std::ofstream(path) << table();

@@ -82,8 +82,6 @@ std::size_t laser_id(const YAML::Node& record, const std::string& path, std::siz
 
 }  // namespace
 
-bool velodyne_calibration_files_supported() noexcept { return true; }
-
 VelodyneCalibration parse_velodyne_calibration(const std::string& text, const std::string& source) {
   const Problems problems(source);
   const YAML::Node root = parse_text(text, problems);

@@ -36,10 +36,6 @@ VelodyneCalibration builtin_calibration(LidarModel model);
 VelodyneCalibration load_velodyne_calibration(const std::string& path);
 VelodyneCalibration parse_velodyne_calibration(const std::string& text,
                                                const std::string& source = "calibration");
-// False in a build of hal without yaml-cpp (the aarch64 cross build of
-// core/rt/hal): there calibration files are refused and only the built-in
-// tables decode.
-bool velodyne_calibration_files_supported() noexcept;
 // Lasers per model (16 or 32); throws for Ouster.
 int velodyne_laser_count(LidarModel model);
 
