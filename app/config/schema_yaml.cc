@@ -3,6 +3,10 @@
 
 #include <cstdio>
 #include <exception>
+#include <sstream>
+
+#include "yaml-cpp/eventhandler.h"
+#include "yaml-cpp/parser.h"
 
 namespace ramp::app::schema {
 
@@ -28,6 +32,48 @@ std::string scalar_text(const YAML::Node& n) {
   return "<null>";
 }
 
+namespace {
+
+// Counts a stream's documents, at most two, and where the second starts.
+// Not YAML::LoadAll: on some malformed streams yaml-cpp 0.7 yields empty
+// documents without end, and LoadAll never returns (found by the fuzzer).
+struct DocumentCount {
+  int documents = 0;
+  YAML::Mark second = YAML::Mark::null_mark();
+};
+class DocumentCounter : public YAML::EventHandler {
+ public:
+  explicit DocumentCounter(DocumentCount& c) : c_(c) {}
+  void OnDocumentStart(const YAML::Mark& m) override {
+    if (++c_.documents == 2) c_.second = m;
+  }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnAlias(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                const std::string&) override {}
+  void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                       YAML::EmitterStyle::value) override {}
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                  YAML::EmitterStyle::value) override {}
+  void OnMapEnd() override {}
+
+ private:
+  DocumentCount& c_;
+};
+DocumentCount count_documents(const std::string& text) {
+  std::istringstream in(text);
+  YAML::Parser parser(in);
+  DocumentCount count;
+  DocumentCounter counter(count);
+  for (int i = 0; i < 2 && parser.HandleNextDocument(counter); ++i) {
+  }
+  return count;
+}
+
+}  // namespace
+
 YAML::Node parse_document(const std::string& text, std::vector<std::string>& problems) {
   if (text.size() > kMaxTextBytes) {
     problems.push_back("the file is " + std::to_string(text.size()) + " bytes, allowed: at most " +
@@ -48,15 +94,15 @@ YAML::Node parse_document(const std::string& text, std::vector<std::string>& pro
     }
   }
   try {
-    const std::vector<YAML::Node> docs = YAML::LoadAll(text);
-    if (docs.size() > 1) {
-      const std::string where = where_in_file(docs[1]);
-      problems.push_back("the file holds " + std::to_string(docs.size()) + " YAML documents" +
+    const DocumentCount docs = count_documents(text);
+    if (docs.documents > 1) {
+      const std::string where = where_in_file(docs.second);
+      problems.push_back("the file holds more than one YAML document" +
                          (where.empty() ? "" : ", the second at" + where) +
                          ", allowed: one document (a '---' line starts another, never read)");
       return YAML::Node(YAML::NodeType::Undefined);
     }
-    return docs.empty() ? YAML::Node() : docs.front();
+    return YAML::Load(text);
   } catch (const YAML::Exception& e) {
     // e.msg without yaml-cpp's own "yaml-cpp: error at line..." prefix.
     problems.push_back("YAML syntax error: " + e.msg + where_in_file(e.mark));

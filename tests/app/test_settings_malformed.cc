@@ -57,11 +57,15 @@ TEST(SettingsMalformed, ASecondYamlDocumentIsRefusedWithItsPlace) {
   const auto p =
       problems_of("map:\n  resolution_m: 0.2\n---\nvehicle:\n  max_wheel_speed_mps: 1\n");
   ASSERT_EQ(p.size(), 1u) << joined(p);
-  EXPECT_NE(p[0].find("test.yaml: the file holds 2 YAML documents, the second at (line 4"),
+  EXPECT_NE(p[0].find("test.yaml: the file holds more than one YAML document, the second at "
+                      "(line 3"),  // its --- line
             std::string::npos)
       << p[0];
   EXPECT_NE(p[0].find("allowed: one document"), std::string::npos) << p[0];
-  EXPECT_TRUE(any_contains(problems_of("a: 1\n---\n---\n"), "holds 3 YAML documents"));
+  EXPECT_TRUE(any_contains(problems_of("a: 1\n---\n---\n"), "holds more than one YAML document"));
+  // A malformed stream that yaml-cpp reads as documents without end (the
+  // scenario fuzzer's hang under YAML::LoadAll) is refused, not looped on.
+  EXPECT_TRUE(any_contains(problems_of("# x\n  count:\n  shape: s\n,  size_min_m: 0.6\n"), "YAML"));
   // One document with its optional start and end markers is one document.
   EXPECT_EQ(problems_of("---\nmap:\n  resolution_m: 0.2\n...\n"),
             std::vector<std::string>{"<no error>"});

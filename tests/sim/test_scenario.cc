@@ -34,7 +34,7 @@ TEST(SimScenario, BadValuesNameKeyValueAndAllowed) {
   EXPECT_THROW((void)load_scenario_file("/nonexistent.yaml"), app::ConfigError);
   // Scenarios share the robot configs' one-document reader.
   EXPECT_NE(test::first_problem("terrain: {slope_deg: 20}\n---\nrocks: {count: 3}\n")
-                .find("t.yaml: the file holds 2 YAML documents"),
+                .find("t.yaml: the file holds more than one YAML document"),
             std::string::npos);
 }
 
