@@ -165,15 +165,14 @@ void Telemetry::step(std::int64_t now_ns) noexcept {
   }
 }
 
-builtin_interfaces_msg_dds__Time_ Telemetry::cycle_stamp(double odom_stamp_s,
-                                                         double offset_s) const noexcept {
+double Telemetry::cycle_time_s(double odom_stamp_s) const noexcept {
   double t_s = odom_stamp_s > 0.0 ? odom_stamp_s : stack_.last_scan_stamp_s();
   if (!(t_s > 0.0)) {
     timespec ts{};
     clock_gettime(CLOCK_REALTIME, &ts);
     t_s = static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
   }
-  return to_time(t_s + offset_s);
+  return t_s;
 }
 
 void Telemetry::publish_scan(const ScanSnapshot& s) noexcept {
@@ -195,7 +194,7 @@ void Telemetry::publish_rollouts(const RolloutSnapshot& r) noexcept {
     std::memcpy(rollout_bytes_.data() + i * kRolloutStep + sizeof v, &p.rollout, 4);
   }
   sensor_msgs_msg_dds__PointCloud2_ c{};
-  c.header = {cycle_stamp(r.odom_stamp_s), frame_.data()};
+  c.header = {to_time(cycle_time_s(r.odom_stamp_s)), frame_.data()};
   cloud(c, kRolloutFields, kRolloutStep, rollout_bytes_, n);
   write(rollouts_, &c);
   ++counters_.rollouts_written;
@@ -229,7 +228,7 @@ void Telemetry::publish_map(const MapSnapshot& map) noexcept {
 }
 
 void Telemetry::publish_cmd(const ControlSnapshot& s) noexcept {
-  std_msgs_msg_dds__Header_ h{cycle_stamp(s.odom_stamp_s), frame_.data()};
+  std_msgs_msg_dds__Header_ h{to_time(cycle_time_s(s.odom_stamp_s)), frame_.data()};
   ramp_msgs_msg_dds__WheelCommand_ c{
       h, s.left_mps, s.right_mps, s.sent, static_cast<std::uint8_t>(s.state), s.cycle};
   write(cmd_.ep, &c);
@@ -247,11 +246,12 @@ void Telemetry::publish_cmd(const ControlSnapshot& s) noexcept {
 
 void Telemetry::publish_plan(const ControlSnapshot& s) noexcept {
   const std::size_t n = std::min<std::size_t>(s.plan_steps, path_poses_.size());
-  std_msgs_msg_dds__Header_ h{cycle_stamp(s.odom_stamp_s), frame_.data()};
+  const double t0_s = cycle_time_s(s.odom_stamp_s);
+  std_msgs_msg_dds__Header_ h{to_time(t0_s), frame_.data()};
   for (std::size_t i = 0; i < n; ++i) {
     const PlanStepSnapshot& p = s.plan[i];
     auto& ps = path_poses_[i];
-    ps.header = {cycle_stamp(s.odom_stamp_s, p.t_s), frame_.data()};
+    ps.header = {to_time(t0_s + p.t_s), frame_.data()};
     ps.pose.position = {p.x_m, p.y_m, 0.0};
     ps.pose.orientation = yaw_quaternion(p.yaw_rad);
     plan_steps_buf_[i] = {p.t_s, p.x_m, p.y_m, p.yaw_rad, p.v_mps, p.cell};
@@ -277,10 +277,11 @@ void Telemetry::publish_status(const ControlSnapshot& s) noexcept {
   // The report builds strings: this thread may allocate, the control path never does.
   try {
     ramp_msgs_msg_dds__Status_ st{};
-    report_.build_status(stack_, counters_, s, cycle_stamp(s.odom_stamp_s), st);
+    const builtin_interfaces_msg_dds__Time_ stamp = to_time(cycle_time_s(s.odom_stamp_s));
+    report_.build_status(stack_, counters_, s, stamp, st);
     write(status_.ep, &st);
     diagnostic_msgs_msg_dds__DiagnosticArray_ diag{};
-    report_.build_diagnostics(stack_, counters_, s, cycle_stamp(s.odom_stamp_s), diag);
+    report_.build_diagnostics(stack_, counters_, s, stamp, diag);
     write(diagnostics_.ep, &diag);
   } catch (...) {
     ++counters_.write_failures;

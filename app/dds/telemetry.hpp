@@ -68,8 +68,7 @@ class Telemetry {
   void publish_scan(const ScanSnapshot& s) noexcept;
   // A control cycle's stamp: its pose's; without a stamped pose (a static
   // pose) the newest scan's start; before any data, the system clock.
-  [[nodiscard]] builtin_interfaces_msg_dds__Time_ cycle_stamp(double odom_stamp_s,
-                                                              double offset_s = 0.0) const noexcept;
+  [[nodiscard]] double cycle_time_s(double odom_stamp_s) const noexcept;
   void publish_rollouts(const RolloutSnapshot& r) noexcept;
 
   const Stack& stack_;

@@ -72,28 +72,27 @@ void MapperTask::apply_clear(const SliceBuffer& slice) noexcept {
   if (++turns_since_clear_ >= 3) clears_answered_ = clears_;
 }
 
-// The data-clock time of a slice's newest point (its scan's start for an
-// empty slice): what a map containing it is stamped with.
-double MapperTask::newest_point_s(const SliceBuffer& slice) noexcept {
-  float newest = 0.0f;
-  for (std::size_t i = 0; i < slice.count; ++i) newest = std::max(newest, slice.points[i].time_s);
-  return slice.scan_start_s + newest;
+// The data-clock times of a slice's oldest and newest point (its scan's
+// start for an empty slice): the poses it needs, and the stamp of a map
+// containing it.
+MapperTask::PointTimes MapperTask::point_times(const SliceBuffer& slice) noexcept {
+  float lo = INFINITY, hi = -INFINITY;
+  for (std::size_t i = 0; i < slice.count; ++i) {
+    lo = std::min(lo, slice.points[i].time_s);
+    hi = std::max(hi, slice.points[i].time_s);
+  }
+  if (slice.count == 0) lo = hi = 0.0f;
+  return {slice.scan_start_s + lo, slice.scan_start_s + hi};
 }
 
-int MapperTask::sensor_poses_for(const SliceBuffer& slice) noexcept {
+int MapperTask::sensor_poses_for(const SliceBuffer& slice, PointTimes times) noexcept {
   std::size_t n = 0;
   std::span<core::StampedPose> out(sensor_poses_);
   if (ports_.static_pose.load()) {
     OdomSample s;
     if (ports_.poses.latest(s) == ReadStatus::kOk) out[n++] = {slice.scan_start_s, s.pose};
   } else {
-    float lo = INFINITY, hi = -INFINITY;
-    for (std::size_t i = 0; i < slice.count; ++i) {
-      lo = std::min(lo, slice.points[i].time_s);
-      hi = std::max(hi, slice.points[i].time_s);
-    }
-    if (slice.count == 0) lo = hi = 0.0f;
-    const double t0 = slice.scan_start_s + lo, t1 = slice.scan_start_s + hi;
+    const double t0 = times.first_s, t1 = times.last_s;
     const ReadStatus st = ports_.poses.window(t0, t1, out, n);
     if (st == ReadStatus::kContended) {
       ++counters_.pose_read_contended;
@@ -121,7 +120,8 @@ bool MapperTask::odometry_stale_at(const SliceBuffer& slice) const noexcept {
 void MapperTask::process(const SliceBuffer& slice) noexcept {
   apply_clear(slice);
   ports_.last_scan_stamp_s.store(slice.scan_start_s, std::memory_order_relaxed);
-  const int n = sensor_poses_for(slice);
+  const PointTimes times = point_times(slice);
+  const int n = sensor_poses_for(slice, times);
   if (n == kAfterStaleOdometry) {
     ++counters_.slices_after_odometry;  // the control cycle already says "odometry stale"
     return;
@@ -142,7 +142,7 @@ void MapperTask::process(const SliceBuffer& slice) noexcept {
     return;
   }
   if (ports_.arrivals.connected()) ports_.arrivals.record(slice.seq, slice.last_packet_ns);
-  newest_stamp_s_ = newest_point_s(slice);
+  newest_stamp_s_ = times.last_s;
   MapSnapshot& out = ports_.map.back();
   if (map_.export_to(out)) {
     out.newest_slice = slice.seq;

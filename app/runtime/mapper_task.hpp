@@ -172,12 +172,15 @@ class MapperTask {
   // The sensor poses over the slice into sensor_poses_; how many, or
   // kClockMismatch / kAfterStaleOdometry when the slice is outside the history.
   static constexpr int kClockMismatch = -1, kAfterStaleOdometry = -2;
-  [[nodiscard]] int sensor_poses_for(const SliceBuffer& slice) noexcept;
+  struct PointTimes {
+    double first_s, last_s;
+  };
+  static PointTimes point_times(const SliceBuffer& slice) noexcept;
+  [[nodiscard]] int sensor_poses_for(const SliceBuffer& slice, PointTimes times) noexcept;
   // A slice past the newest odometry: was that odometry stale when the slice
   // arrived (both arrival times are the robot's CLOCK_MONOTONIC)?
   [[nodiscard]] bool odometry_stale_at(const SliceBuffer& slice) const noexcept;
   void publish_telemetry(std::int64_t now_ns) noexcept;
-  static double newest_point_s(const SliceBuffer& slice) noexcept;
   // Clears the map when the control cycle asked (an odometry jump).
   void apply_clear(const SliceBuffer& slice) noexcept;
   // The slice's decimated points into the scan slot, in the odom frame; a
