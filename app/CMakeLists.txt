@@ -31,7 +31,8 @@ add_library(ramp_app STATIC ${RAMP_APP_SOURCES})
 target_include_directories(ramp_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(ramp_app PUBLIC ramp_core ramp_hal ramp_rt ramp_rt_tbb yaml-cpp PNG::PNG Threads::Threads
                       ramp_dds_types CLI11::CLI11 PRIVATE ramp_options)
-target_compile_definitions(ramp_app PUBLIC RAMP_VERSION="${PROJECT_VERSION}")
+target_compile_definitions(ramp_app PUBLIC RAMP_VERSION="${PROJECT_VERSION}"
+  PRIVATE RAMP_RECORDER_PLOT_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/cli/recorder_plot.py")
 
 add_executable(ramp main.cc)
 target_link_libraries(ramp PRIVATE ramp_app ramp_options)

@@ -22,6 +22,7 @@ constexpr Command kCommands[] = {
     {"replay", "the whole stack on a LiDAR recording", ramp::app::cmd_replay},
     {"map", "map one scan", ramp::app::cmd_map},
     {"top", "live terminal view of a running ramp over DDS (q quits)", ramp::app::cmd_top},
+    {"recorder", "read a flight recorder file: summary, CSV, plot", ramp::app::cmd_recorder},
     // commands: add above this line
 };
 

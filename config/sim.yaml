@@ -207,3 +207,9 @@ runtime:
   mapper_cpu: -1
   io_cpu: -1                 # the LiDAR thread
   cpu_dma_latency_us: -1     # [us] hold /dev/cpu_dma_latency (0: no deep idle; -1: no request)
+
+flight_recorder:
+  # Off in the bench: many trials run at once (the robot configs record to
+  # /var/lib/ramp; `ramp recorder FILE` reads a ring).
+  path: ""
+  duration_s: 300  # [s]

@@ -206,3 +206,9 @@ runtime:
   mapper_cpu: -1
   io_cpu: -1                 # the LiDAR thread
   cpu_dma_latency_us: 0      # [us] hold /dev/cpu_dma_latency (0: no deep idle; -1: no request)
+
+flight_recorder:
+  # The last duration_s of control cycles, kept through a crash or SIGKILL
+  # (`ramp recorder FILE`); /var/lib/ramp is the unit's StateDirectory.
+  path: /var/lib/ramp/flight-recorder.ring
+  duration_s: 300  # [s] 6000 cycles at 20 Hz, 0.8 MB

@@ -50,6 +50,9 @@ int cmd_replay(int argc, char** argv) {
   setup_command(app);
   add_run_options(app, args);
   add_replay_options(app, replay);
+  app.add_flag("--loop", args.stack.loop_recording,
+               "start the recording again at its end, until --duration-s or a signal (benches, "
+               "drills)");
   app.add_flag("--can,!--no-can", args.stack.use_can,
                "send the wheel commands on CAN (a bench); default: computed and counted only");
   if (const auto rc = parse_command_line(app, argc, argv)) return *rc;

@@ -12,6 +12,7 @@ int cmd_plan(int argc, char** argv);
 int cmd_replay(int argc, char** argv);
 int cmd_map(int argc, char** argv);
 int cmd_top(int argc, char** argv);
+int cmd_recorder(int argc, char** argv);
 // commands: declare new ones above this line
 
 }  // namespace ramp::app

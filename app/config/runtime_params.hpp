@@ -130,6 +130,23 @@ struct WatchdogParams {
   }
 };
 
+// The flight recorder (app/runtime/flight_recorder.hpp): the last
+// duration_s of control cycles in a memory-mapped ring file that survives a
+// crash or SIGKILL; read with `ramp recorder FILE`.
+struct FlightRecorderParams {
+  std::string path;  // "": off
+  double duration_s = 300.0;
+
+  template <class V>
+  void visit(V& v) {
+    v.text("path", path,
+           "ring file of the last duration_s of control cycles, created at start-up ('': off; "
+           "a path that cannot be written is reported and the robot runs without it)");
+    v.value("duration_s", duration_s, 1.0, 3600.0, "s",
+            "control cycles kept (at planner.rate_hz, 136 bytes each: 0.8 MB for 300 s at 20 Hz)");
+  }
+};
+
 enum class RtMode { kOff, kBestEffort, kStrict };
 inline constexpr core::ChoiceNames<RtMode, 3> kRtModeNames{
     {{"off", RtMode::kOff}, {"best-effort", RtMode::kBestEffort}, {"strict", RtMode::kStrict}}};

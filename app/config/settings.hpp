@@ -27,6 +27,7 @@ struct Settings {
   DdsParams dds;
   WatchdogParams watchdog;
   RuntimeParams runtime;
+  FlightRecorderParams flight_recorder;
 
   template <class V>
   void visit(V& v) {
@@ -42,6 +43,7 @@ struct Settings {
     v.section("dds", dds);
     v.section("watchdog", watchdog);
     v.section("runtime", runtime);
+    v.section("flight_recorder", flight_recorder);
   }
 };
 

@@ -292,6 +292,7 @@ void ControlTask::on_cycle(const rt::CycleInfo& info) noexcept {
   ++status_.cycles;
   publish_snapshot(info, state, cmd, planned);
   if (planned) publish_rollouts(info);
+  record_flight(info, state, cmd, planned);
 }
 
 // At dds.rollouts_rate_hz only: re-integrating count x steps states is the

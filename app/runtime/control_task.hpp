@@ -13,6 +13,7 @@
 #include "app/config/settings.hpp"
 #include "app/runtime/control_snapshot.hpp"
 #include "app/runtime/controlled_stop.hpp"
+#include "app/runtime/flight_recorder.hpp"
 #include "app/runtime/map_snapshot.hpp"
 #include "app/runtime/odom_jump.hpp"
 #include "app/runtime/pose_history.hpp"
@@ -50,6 +51,7 @@ struct ControlPorts {
   // To the mapper: map clears asked for (after an odometry jump); it answers
   // with MapSnapshot::clears. Unconnected: a jump stops the robot for good.
   rt::ValueWriter<std::uint64_t> map_clears;
+  FlightRecorder* recorder = nullptr;  // every cycle's record; null: none
 };
 
 // What the drives reported last (control thread writes, anyone reads): enough
@@ -173,6 +175,9 @@ class ControlTask final : public rt::CyclicTask {
   [[nodiscard]] WheelSpeeds plan(DriveState& state) noexcept;
   void command_wheels(WheelSpeeds& cmd, bool planned) noexcept;
   void time_end_to_end(std::int64_t written_ns) noexcept;
+  // The cycle into the flight recorder (control_task_record.cc).
+  void record_flight(const rt::CycleInfo& info, DriveState state, WheelSpeeds cmd,
+                     bool planned) noexcept;
   void publish_snapshot(const rt::CycleInfo& info, DriveState state, WheelSpeeds cmd,
                         bool planned) noexcept;
   void publish_rollouts(const rt::CycleInfo& info) noexcept;

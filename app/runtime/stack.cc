@@ -78,9 +78,9 @@ Stack::Stack(const Settings& settings, const StackOptions& options)
   auto arrivals = make_slice_arrivals();               // mapper -> control (e2e timing)
   auto map_clears = rt::make_value<std::uint64_t>(0);  // control -> mapper (odometry jump)
   auto scan_stamp = rt::make_value<double>(0.0);       // mapper -> status
-  auto map_view = mailbox_if<MapSnapshot>(views && dds.map_rate_hz > 0.0);  // -> telemetry
-  auto scan_view = mailbox_if<ScanSnapshot>(views && dds.scan_rate_hz > 0.0);    // -> telemetry
-  auto control_view = mailbox_if<ControlSnapshot>(views);                        // -> telemetry
+  auto map_view = mailbox_if<MapSnapshot>(views && dds.map_rate_hz > 0.0);     // -> telemetry
+  auto scan_view = mailbox_if<ScanSnapshot>(views && dds.scan_rate_hz > 0.0);  // -> telemetry
+  auto control_view = mailbox_if<ControlSnapshot>(views);                      // -> telemetry
   auto rollouts_view = mailbox_if<RolloutSnapshot>(views && dds.rollouts_rate_hz > 0.0);
 
   // The tasks, each given exactly its ends.
@@ -101,6 +101,11 @@ Stack::Stack(const Settings& settings, const StackOptions& options)
                              .scan = std::move(scan_view.writer),
                              .map_clears = std::move(map_clears.reader)});
   make_planner_and_wheels();
+  recorder_ =
+      std::make_unique<FlightRecorder>(settings_.flight_recorder, settings_.planner.rate_hz);
+  if (!recorder_->problem().empty()) {
+    std::fprintf(stderr, "ramp: flight recorder off: %s\n", recorder_->problem().c_str());
+  }
   control_ =
       std::make_unique<ControlTask>(settings_,
                                     ControlPorts{.poses = std::move(poses.reader),
@@ -112,7 +117,8 @@ Stack::Stack(const Settings& settings, const StackOptions& options)
                                                  .arrivals = std::move(arrivals.reader),
                                                  .telemetry = std::move(control_view.writer),
                                                  .rollouts = std::move(rollouts_view.writer),
-                                                 .map_clears = std::move(map_clears.writer)},
+                                                 .map_clears = std::move(map_clears.writer),
+                                                 .recorder = recorder_.get()},
                                     *planner_, wheels_.get());
   control_thread_ = std::make_unique<rt::CyclicThread>(control_->thread_attrs(), mode_,
                                                        control_->period_ns(), *control_);

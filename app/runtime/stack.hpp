@@ -21,6 +21,7 @@
 
 #include "app/config/settings.hpp"
 #include "app/runtime/control_task.hpp"
+#include "app/runtime/flight_recorder.hpp"
 #include "app/runtime/input_gate.hpp"
 #include "app/runtime/lidar_input.hpp"
 #include "app/runtime/mapper_task.hpp"
@@ -109,6 +110,7 @@ class Stack {
       if (const auto* bus = wheels_->transport_counters()) v.section("can.bus", *bus);
     }
     v.section("runtime", runtime_counters_);
+    v.section("flight_recorder", recorder_->counters());
   }
   // Every timed stage: v.timing(name, histogram, last_ns, meaning).
   template <class V>
@@ -159,6 +161,7 @@ class Stack {
   std::unique_ptr<core::Planner> planner_;
   std::unique_ptr<rt::TbbWorkerSetup> planner_workers_;
   std::unique_ptr<hal::WheelCommandSink> wheels_;
+  std::unique_ptr<FlightRecorder> recorder_;
   std::unique_ptr<ControlTask> control_;
   std::unique_ptr<rt::CyclicThread> control_thread_;
   std::unique_ptr<rt::RtThread> lidar_thread_, mapper_thread_;

@@ -135,6 +135,11 @@ if(NOT RAMP_SANITIZE)
                    $<TARGET_FILE:fake_drives> ${PROJECT_SOURCE_DIR} ${RAMP_SHARED_DIR})
   set_tests_properties(cli_kill_standstill PROPERTIES LABELS "unit;e2e" TIMEOUT 90
                        SKIP_RETURN_CODE 77)
+  add_test(NAME cli_kill_recorder
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_kill_recorder.sh $<TARGET_FILE:ramp>
+                   ${PROJECT_SOURCE_DIR} ${RAMP_SHARED_DIR})
+  set_tests_properties(cli_kill_recorder PROPERTIES LABELS "unit;e2e" TIMEOUT 90
+                       SKIP_RETURN_CODE 77)
 endif()
 # scripts/bench e2e / soak: the whole stack on a looped capture (not a test).
 add_executable(bench_e2e bench_e2e.cc)
