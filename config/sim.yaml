@@ -160,6 +160,14 @@ dds:
   enabled: true
   domain_id: 0
   config_uri: file://config/cyclonedds-loopback.xml  # used when CYCLONEDDS_URI is unset
+  security:                     # DDS Security (docs/safety.md "Authenticated DDS"; scripts/security makes these): all six or none
+    identity_ca: ""
+    identity_certificate: ""
+    private_key: ""
+    permissions_ca: ""
+    governance: ""
+    permissions: ""
+  require_security: false       # true: refuse to start without DDS Security (here or in the Cyclone XML)
   topic_prefix: ramp            # outputs: rt/ramp/map, rt/ramp/plan, ... (docs/topics.md)
   odom_topic: odom              # nav_msgs/Odometry in (best effort: matches any publisher)
   goal_topic: goal_pose         # geometry_msgs/PoseStamped in (RViz 2D Goal Pose, Foxglove)

@@ -1,7 +1,9 @@
 // Settings of the app layer itself: DDS, watchdogs, real-time runtime.
 #pragma once
 
+#include <array>
 #include <string>
+#include <string_view>
 
 #include "ramp/core/param_schema.hpp"
 
@@ -12,6 +14,57 @@ namespace ramp::app {
 enum class OdomWriterPolicy { kFirstWriter, kAny };
 inline constexpr core::ChoiceNames<OdomWriterPolicy, 2> kOdomWriterPolicyNames{
     {{"first_writer", OdomWriterPolicy::kFirstWriter}, {"any", OdomWriterPolicy::kAny}}};
+
+// DDS Security (OMG DDS Security 1.1, Cyclone's builtin plugins): the
+// documents of ramp's own participant, as file paths (docs/safety.md
+// "Authenticated DDS"; scripts/security makes them). All empty: none given
+// here (Cyclone's own <Security> section of the DDS configuration may still
+// give them). One table describes each file: its key, the participant QoS
+// property Cyclone takes it as, and its meaning; the schema, the check and
+// the participant walk it.
+struct DdsSecurityParams {
+  std::string identity_ca;
+  std::string identity_certificate;
+  std::string private_key;
+  std::string permissions_ca;
+  std::string governance;
+  std::string permissions;
+
+  struct File {
+    std::string_view key;
+    std::string_view property;  // DDS Security's name of the participant property
+    std::string DdsSecurityParams::*path;
+    std::string_view doc;
+  };
+  static constexpr std::array<File, 6> kFiles{{
+      {"identity_ca", "dds.sec.auth.identity_ca", &DdsSecurityParams::identity_ca,
+       "X.509 certificate (PEM) of the CA that signs the identities (empty: none)"},
+      {"identity_certificate", "dds.sec.auth.identity_certificate",
+       &DdsSecurityParams::identity_certificate, "ramp's identity certificate (PEM; empty: none)"},
+      {"private_key", "dds.sec.auth.private_key", &DdsSecurityParams::private_key,
+       "ramp's private key (PEM, unencrypted, readable by ramp only; empty: none)"},
+      {"permissions_ca", "dds.sec.access.permissions_ca", &DdsSecurityParams::permissions_ca,
+       "X.509 certificate (PEM) of the CA that signs governance and permissions (empty: none)"},
+      {"governance", "dds.sec.access.governance", &DdsSecurityParams::governance,
+       "governance document, S/MIME signed by the permissions CA (empty: none)"},
+      {"permissions", "dds.sec.access.permissions", &DdsSecurityParams::permissions,
+       "ramp's permissions document, S/MIME signed by the permissions CA (empty: none)"},
+  }};
+
+  template <class V>
+  void visit(V& v) {
+    for (const File& f : kFiles) {
+      v.text(f.key, this->*f.path, f.doc);
+    }
+  }
+  // Whether any file is given (then every one must be: settings.cc checks).
+  [[nodiscard]] bool configured() const noexcept {
+    for (const File& f : kFiles) {
+      if (!(this->*f.path).empty()) return true;
+    }
+    return false;
+  }
+};
 
 // DDS (Cyclone, ROS 2 wire conventions): inputs, telemetry, names, rates.
 // Topic names are ROS 2 names without the leading slash; DDS sees "rt/<name>".
@@ -44,6 +97,8 @@ struct DdsParams {
   double rollouts_rate_hz = 0.0;  // 0: rt/ramp/rollouts off
   int rollouts_count = 32;
   int rollouts_step_stride = 5;
+  DdsSecurityParams security;
+  bool require_security = false;
 
   template <class V>
   void visit(V& v) {
@@ -51,6 +106,10 @@ struct DdsParams {
     v.value("domain_id", domain_id, 0, 232, "", "DDS domain (ROS_DOMAIN_ID)");
     v.text("config_uri", config_uri,
            "Cyclone XML used when CYCLONEDDS_URI is unset (never Cyclone's multicast default)");
+    v.section("security", security);
+    v.value("require_security", require_security, false, true, "",
+            "refuse to start unless DDS Security is on (dds.security, or a <Security> section "
+            "in the Cyclone configuration)");
     v.text("topic_prefix", topic_prefix, "ROS 2 namespace of every output topic");
     v.text("odom_topic", odom_topic, "nav_msgs/Odometry input (base_link in odom)");
     v.text("goal_topic", goal_topic, "geometry_msgs/PoseStamped goal input (RViz 2D Goal Pose)");

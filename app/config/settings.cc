@@ -7,6 +7,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "app/config/dds_security_check.hpp"
 #include "app/config/platform_rules.hpp"
 #include "app/config/schema_yaml.hpp"
 
@@ -106,6 +107,7 @@ void cross_check(const Settings& s, std::vector<std::string>& problems) {
                        "', allowed: a frame name other than dds.base_frame_id ('" +
                        s.dds.base_frame_id + "')");
   }
+  check_dds_security(s.dds, problems);
   check_platform_limits(s, problems);
 }
 

@@ -49,7 +49,8 @@ Endpoint make_endpoint(const Participant& p, const dds_topic_descriptor_t* type,
 DdsError::DdsError(const std::string& what, dds_return_t rc)
     : std::runtime_error("dds: " + what + ": " + rc_text(rc)) {}
 
-Participant::Participant(int domain_id, const std::string& env_uri, const std::string& config_uri) {
+Participant::Participant(int domain_id, const std::string& env_uri, const std::string& config_uri,
+                         const DdsSecurityParams& security, bool require_security) {
   const std::string& uri = env_uri.empty() ? config_uri : env_uri;
   if (uri.empty()) {
     throw std::runtime_error(
@@ -64,17 +65,38 @@ Participant::Participant(int domain_id, const std::string& env_uri, const std::s
   } else if (domain_ < 0) {
     throw DdsError("domain " + std::to_string(domain_id) + " (" + uri + ")", domain_);
   }
-  participant_ = dds_create_participant(static_cast<dds_domainid_t>(domain_id), nullptr, nullptr);
+  std::unique_ptr<dds_qos_t, QosDeleter> qos(dds_create_qos());
+  add_security_properties(qos.get(), security);
+  participant_ = dds_create_participant(static_cast<dds_domainid_t>(domain_id), qos.get(), nullptr);
   if (participant_ < 0) {
     const dds_return_t rc = participant_;
-    dds_delete(domain_);
-    throw DdsError("participant", rc);
+    participant_ = 0;
+    release();
+    throw DdsError(security.configured() ? "participant (dds.security: a file Cyclone refused, "
+                                           "or a <Security> section in " +
+                                               uri + " that differs)"
+                                         : "participant",
+                   rc);
+  }
+  if (participant_is_secure(participant_, DDS_SECS(2))) {
+    security_ = security.configured() ? SecurityMode::kConfigFiles : SecurityMode::kCycloneXml;
+  }
+  if (require_security && security_ == SecurityMode::kOff) {
+    release();
+    throw std::runtime_error(
+        "dds.require_security: found 'true', but DDS Security is off (the dds.security files "
+        "are empty and " +
+        uri + " has no <Security> section); refusing to start");
   }
 }
 
-Participant::~Participant() {
+Participant::~Participant() { release(); }
+
+void Participant::release() noexcept {
   if (participant_ > 0) dds_delete(participant_);
   if (domain_ > 0) dds_delete(domain_);
+  participant_ = 0;
+  domain_ = 0;
 }
 
 std::string ros_topic(const std::string& name) { return "rt/" + name; }

@@ -11,6 +11,9 @@
 #include <stdexcept>
 #include <string>
 
+#include "app/config/runtime_params.hpp"
+#include "app/dds/dds_security.hpp"
+
 namespace ramp::app::dds {
 
 class DdsError : public std::runtime_error {
@@ -27,16 +30,23 @@ struct QosSpec {
 class Participant {
  public:
   // env_uri: CYCLONEDDS_URI if set (it wins), else config_uri; both empty is
-  // refused: Cyclone's default would multicast off the machine.
-  Participant(int domain_id, const std::string& env_uri, const std::string& config_uri);
+  // refused: Cyclone's default would multicast off the machine. `security`:
+  // this participant's DDS Security files (none: the configuration's
+  // <Security> section, if any). require_security: refused unless the
+  // participant runs DDS Security, however configured.
+  Participant(int domain_id, const std::string& env_uri, const std::string& config_uri,
+              const DdsSecurityParams& security = {}, bool require_security = false);
   ~Participant();
   Participant(const Participant&) = delete;
   Participant& operator=(const Participant&) = delete;
   [[nodiscard]] dds_entity_t handle() const noexcept { return participant_; }
+  [[nodiscard]] SecurityMode security() const noexcept { return security_; }
 
  private:
+  void release() noexcept;
   dds_entity_t domain_ = 0;
   dds_entity_t participant_ = 0;
+  SecurityMode security_ = SecurityMode::kOff;
 };
 
 // "rt/" + name, as rmw_cyclonedds maps a ROS 2 topic.

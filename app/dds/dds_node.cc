@@ -13,7 +13,8 @@ std::string env_uri() {
 }  // namespace
 
 DdsNode::DdsNode(Stack& stack)
-    : participant_(stack.settings().dds.domain_id, env_uri(), stack.settings().dds.config_uri),
+    : participant_(stack.settings().dds.domain_id, env_uri(), stack.settings().dds.config_uri,
+                   stack.settings().dds.security, stack.settings().dds.require_security),
       telemetry_(participant_, stack, stack.take_telemetry_ports()),
       inputs_(participant_, stack.settings(), stack.input_gate(),
               telemetry_.counters().inputs_invalid) {}

@@ -130,7 +130,8 @@ void StatusReport::build_status(const Stack& stack, const TelemetryCounters& t,
              {"map.resolution_m", num(cfg.map.resolution_m)},
              {"watchdog.pose_timeout_s", num(cfg.watchdog.pose_timeout_s)},
              {"watchdog.stop_decel_mps2", num(cfg.watchdog.stop_decel_mps2)},
-             {"dds.goals_enabled", cfg.dds.goals_enabled ? "true" : "false"}};
+             {"dds.goals_enabled", cfg.dds.goals_enabled ? "true" : "false"},
+             {"dds.security", security_}};
   param_msgs_.resize(params_.size());
   for (std::size_t i = 0; i < params_.size(); ++i) {
     param_msgs_[i] = {c_str(params_[i].first), c_str(params_[i].second)};
@@ -174,7 +175,7 @@ void StatusReport::build_diagnostics(const Stack& stack, const TelemetryCounters
       gv == GoalVerdict::kAccepted ? (snap.goal_active ? "active" : "none")
                                    : std::string("rejected: ") + goal_verdict_name(gv));
   add("cycle", kOk, "");
-  add("dds", t.write_failures.load() > 0 ? kWarn : kOk, "");
+  add("dds", t.write_failures.load() > 0 ? kWarn : kOk, "security " + security_);
   const hal::WheelCommandSink* w = stack.wheels();
   const bool can_bad = w != nullptr && (w->wheel_phase() == hal::WheelPhase::kFault ||
                                         w->wheel_phase() == hal::WheelPhase::kRecovering);

@@ -6,6 +6,7 @@
 #pragma once
 
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "app/dds/telemetry_sources.hpp"
@@ -28,6 +29,9 @@ std::vector<CounterEntry> collect_counters(const Stack& stack, const TelemetryCo
 
 class StatusReport {
  public:
+  // Whether ramp's participant runs DDS Security (security_mode_name()):
+  // the status's "dds.security" parameter and the diagnostics' dds message.
+  void set_security(std::string_view mode) { security_ = mode; }
   // Fills `msg` (strings and sequences point into this object), its header
   // stamped `stamp` (the cycle's, in the data clock).
   void build_status(const Stack& stack, const TelemetryCounters& t, const ControlSnapshot& snap,
@@ -53,6 +57,7 @@ class StatusReport {
   std::vector<std::vector<diagnostic_msgs_msg_dds__KeyValue_>> component_values_;
   std::vector<diagnostic_msgs_msg_dds__DiagnosticStatus_> statuses_;
   std::string hardware_id_ = "ramp";
+  std::string security_ = "off";
 };
 
 }  // namespace ramp::app::dds

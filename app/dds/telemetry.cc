@@ -69,6 +69,7 @@ bool Telemetry::Stream::due(std::int64_t now_ns) noexcept {
 
 Telemetry::Telemetry(const Participant& p, const Stack& stack, TelemetryPorts ports)
     : stack_(stack), in_(std::move(ports)) {
+  report_.set_security(security_mode_name(p.security()));
   const Settings& s = stack.settings();
   const auto& d = s.dds;
   frame_ = d.odom_frame_id;

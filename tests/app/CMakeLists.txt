@@ -147,3 +147,15 @@ if(NOT RAMP_SANITIZE)
                    $<TARGET_FILE:fake_drives> ${PROJECT_SOURCE_DIR} ${RAMP_SHARED_DIR})
   set_tests_properties(cli_exit_codes PROPERTIES LABELS "unit;e2e" TIMEOUT 120 SKIP_RETURN_CODE 77)
 endif()
+# DDS Security (docs/safety.md "Authenticated DDS"): the dds.security checks,
+# and end to end the binary with its identity against permitted, forged,
+# unauthenticated (Cyclone and @foxglove/ros2) participants; keys made by
+# scripts/security into a temporary directory.
+ramp_add_test(NAME test_dds_security_config SOURCES test_dds_security_config.cc LIBS ramp_app)
+ramp_add_test(NAME test_dds_security SOURCES test_dds_security.cc LIBS ramp_app LABELS "e2e"
+              TIMEOUT 120)
+target_compile_definitions(test_dds_security PRIVATE RAMP_BINARY="$<TARGET_FILE:ramp>")
+if(RAMP_NODE)
+  target_compile_definitions(test_dds_security PRIVATE RAMP_NODE="${RAMP_NODE}")
+endif()
+add_dependencies(test_dds_security ramp)

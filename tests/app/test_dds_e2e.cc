@@ -31,6 +31,7 @@
 
 #include "app/dds/dds_entities.hpp"
 #include "app/dds/ros_convert.hpp"
+#include "dds_test_support.hpp"
 #include "diagnostic_msgs.h"
 #include "geometry_msgs.h"
 #include "nav_msgs.h"
@@ -39,23 +40,13 @@
 #include "sensor_msgs.h"
 #include "shared_data.hpp"
 
-extern char** environ;
-
 namespace ramp::app::dds {
 namespace {
 
-std::string read_file(const std::string& path) {
-  std::ifstream f(path);
-  std::stringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
-
-void replace(std::string& text, const std::string& from, const std::string& to) {
-  const auto at = text.find(from);
-  ASSERT_NE(at, std::string::npos) << from;
-  text.replace(at, from.size(), to);
-}
+using support::read_file;
+using support::replace;
+using support::spawn_logged;
+using support::take_all;
 
 // Header stamps are the data's clock (here the capture's); publish-to-take
 // latency comes from the writer's source timestamp (the system clock).
@@ -158,24 +149,6 @@ struct CloudChecks {
   }
 };
 
-template <class Msg, class F>
-void take_all(dds_entity_t reader, F&& f) {
-  void* samples[8] = {};
-  dds_sample_info_t infos[8];
-  const dds_return_t n = dds_take(reader, samples, infos, 8, 8);
-  const std::int64_t now = dds_time();
-  for (dds_return_t i = 0; i < n; ++i) {
-    if (!infos[i].valid_data) continue;
-    const Msg& m = *static_cast<const Msg*>(samples[i]);
-    if constexpr (std::is_invocable_v<F, const Msg&, std::int64_t>) {
-      f(m, now - infos[i].source_timestamp);
-    } else {
-      f(m);
-    }
-  }
-  if (n > 0) (void)dds_return_loan(reader, samples, n);
-}
-
 TEST(DdsLoopback, OdometryAndGoalInMapPlanCmdStatusAndDiagnosticsOut) {
   RAMP_REQUIRE_SHARED("data/lidar/mrpt_sample_velodyne_vlp16_gps.pcap");
   const char* uri = std::getenv("CYCLONEDDS_URI");
@@ -215,19 +188,11 @@ TEST(DdsLoopback, OdometryAndGoalInMapPlanCmdStatusAndDiagnosticsOut) {
 
   // 0.05 x real time: the 0.4 s capture lasts about 8 s.
   const std::string pcap = test::shared_path("data/lidar/mrpt_sample_velodyne_vlp16_gps.pcap");
-  std::vector<std::string> args = {RAMP_BINARY, "replay", "--config",          cfg_path,
-                                   "--pcap",    pcap,     "--sensor",          "vlp16",
-                                   "--rate",    "0.05",   "--status-period-s", "0.5"};
-  std::vector<char*> argv;
-  for (auto& a : args) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  posix_spawn_file_actions_t fa;
-  posix_spawn_file_actions_init(&fa);
-  posix_spawn_file_actions_addopen(&fa, 1, log_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_adddup2(&fa, 1, 2);
-  pid_t pid = 0;
-  ASSERT_EQ(posix_spawn(&pid, argv[0], &fa, nullptr, argv.data(), environ), 0);
-  posix_spawn_file_actions_destroy(&fa);
+  const pid_t pid =
+      spawn_logged({RAMP_BINARY, "replay", "--config", cfg_path, "--pcap", pcap, "--sensor",
+                    "vlp16", "--rate", "0.05", "--status-period-s", "0.5"},
+                   log_path);
+  ASSERT_GT(pid, 0);
 
   char odom_frame[] = "odom", base_frame[] = "base_link";
   double lidar_stamp_s = 0.0, odom_stamp_s = 0.0, status_x_m = NAN;
