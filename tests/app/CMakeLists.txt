@@ -159,3 +159,10 @@ if(RAMP_NODE)
   target_compile_definitions(test_dds_security PRIVATE RAMP_NODE="${RAMP_NODE}")
 endif()
 add_dependencies(test_dds_security ramp)
+# One identity per process (Cyclone 0.10 gives every secure participant of a
+# process the first one's permissions).
+add_executable(dds_security_peer dds_security_peer.cc)
+target_link_libraries(dds_security_peer PRIVATE ramp_app ramp_options)
+set_target_properties(dds_security_peer PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+target_compile_definitions(test_dds_security PRIVATE RAMP_PEER="$<TARGET_FILE:dds_security_peer>")
+add_dependencies(test_dds_security dds_security_peer)

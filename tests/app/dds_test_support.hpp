@@ -36,10 +36,11 @@ inline void replace(std::string& text, const std::string& from, const std::strin
 }
 
 // Runs args[0] with stdout and stderr into log_path; `env` entries
-// ("NAME=value") replace this process's variables of the same name.
-// Returns the child's pid (0: not started).
+// ("NAME=value") replace this process's variables of the same name;
+// stdin_fd >= 0 becomes the child's stdin. Returns the child's pid (0: not
+// started).
 inline pid_t spawn_logged(std::vector<std::string> args, const std::string& log_path,
-                          const std::vector<std::string>& env = {}) {
+                          const std::vector<std::string>& env = {}, int stdin_fd = -1) {
   std::vector<std::string> vars = env;
   for (char** e = environ; *e != nullptr; ++e) {
     const std::string var = *e;
@@ -56,6 +57,7 @@ inline pid_t spawn_logged(std::vector<std::string> args, const std::string& log_
   posix_spawn_file_actions_init(&fa);
   posix_spawn_file_actions_addopen(&fa, 1, log_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
   posix_spawn_file_actions_adddup2(&fa, 1, 2);
+  if (stdin_fd >= 0) posix_spawn_file_actions_adddup2(&fa, stdin_fd, 0);
   pid_t pid = 0;
   const int rc = posix_spawn(&pid, argv[0], &fa, nullptr, argv.data(), envp.data());
   posix_spawn_file_actions_destroy(&fa);

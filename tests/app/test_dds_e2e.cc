@@ -43,10 +43,7 @@
 namespace ramp::app::dds {
 namespace {
 
-using support::read_file;
-using support::replace;
-using support::spawn_logged;
-using support::take_all;
+using namespace support;  // NOLINT(google-build-using-namespace): the tests' own helpers
 
 // Header stamps are the data's clock (here the capture's); publish-to-take
 // latency comes from the writer's source timestamp (the system clock).

@@ -1,6 +1,7 @@
 // DDS Security end to end, on loopback: `ramp replay` of a real capture in a
 // child process with ramp's identity (dds.security, keys made here by
-// scripts/security), against participants of this process:
+// scripts/security), against participants of other identities, each in a
+// process of its own (dds_security_peer; this process is the operator):
 //   - the operator (may write goal_pose): its goal becomes the robot's goal;
 //   - the estimator (may write odom): its odometry is the robot's pose;
 //   - the estimator asking for a goal_pose writer, the operator for an odom
@@ -8,10 +9,12 @@
 //   - the same two identities carrying permissions to write everything,
 //     signed by a CA ramp does not trust: their goal and odometry never
 //     reach ramp (no match at all);
-//   - a Cyclone participant without security, and @foxglove/ros2 (an
-//     independent RTPS stack, tests/interop) without security: the same;
+//   - @foxglove/ros2 (an independent RTPS stack, tests/interop) without
+//     security: the same (a Cyclone participant without security cannot
+//     share this process's domain once its security plugins are loaded);
 // and the status and diagnostics say that security is on. A second test:
 // dds.require_security with no security configured refuses to start.
+#include <fcntl.h>
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/wait.h>
@@ -38,14 +41,11 @@
 namespace ramp::app::dds {
 namespace {
 
-using support::read_file;
-using support::replace;
-using support::spawn_logged;
-using support::take_all;
+using namespace support;  // NOLINT(google-build-using-namespace): the tests' own helpers
 
 constexpr const char* kPcap = "data/lidar/mrpt_sample_velodyne_vlp16_gps.pcap";
 // Goal x and odometry x of every participant not allowed to send them.
-constexpr double kForgedGoalX_m = 20.0, kPlainGoalX_m = 40.0, kFoxgloveGoalX_m = 30.0;
+constexpr double kForgedGoalX_m = 20.0, kFoxgloveGoalX_m = 30.0;
 constexpr double kForgedOdomX_m = 3.0, kFoxgloveOdomX_m = 4.0;
 constexpr double kOperatorGoalX_m = 8.0, kEstimatorOdomX_m = 0.5;
 
@@ -150,8 +150,7 @@ struct Seen {
     security = parameter(s, "dds.security");
     if (s.goal_active) {
       operator_goal |= s.goal_x_m == kOperatorGoalX_m;
-      foreign_goal |= s.goal_x_m == kForgedGoalX_m || s.goal_x_m == kPlainGoalX_m ||
-                      s.goal_x_m == kFoxgloveGoalX_m;
+      foreign_goal |= s.goal_x_m == kForgedGoalX_m || s.goal_x_m == kFoxgloveGoalX_m;
     }
     estimator_pose |= s.x_m == kEstimatorOdomX_m;
     foreign_pose |= s.x_m == kForgedOdomX_m || s.x_m == kFoxgloveOdomX_m;
@@ -165,34 +164,51 @@ struct Seen {
   }
 };
 
-// A writer of one input topic and what it sends.
-struct Sender {
-  Endpoint ep;
-  double x_m;
-};
-void send_odom(const Sender& s, double stamp_s) {
-  char odom_frame[] = "odom", base_frame[] = "base_link";
-  nav_msgs_msg_dds__Odometry_ o{};
-  o.header.stamp = to_time(stamp_s);
-  o.header.frame_id = odom_frame;
-  o.child_frame_id = base_frame;
-  o.pose.pose.position = {s.x_m, 0.0, 0.0};
-  o.pose.pose.orientation = {0.0, 0.0, 0.0, 1.0};
-  (void)dds_write(s.ep.entity, &o);
-}
-void send_goal(const Sender& s) {
+void send_goal(const Endpoint& ep, double x_m) {
   char odom_frame[] = "odom";
   geometry_msgs_msg_dds__PoseStamped_ g{};
   g.header.frame_id = odom_frame;
-  g.pose.position = {s.x_m, 0.0, 0.0};
+  g.pose.position = {x_m, 0.0, 0.0};
   g.pose.orientation = {0.0, 0.0, 0.0, 1.0};
-  (void)dds_write(s.ep.entity, &g);
+  (void)dds_write(ep.entity, &g);
 }
-std::uint32_t matched(const Sender& s) {
+std::uint32_t matched(const Endpoint& ep) {
   dds_publication_matched_status_t m{};
-  (void)dds_get_publication_matched_status(s.ep.entity, &m);
+  (void)dds_get_publication_matched_status(ep.entity, &m);
   return m.total_count;
 }
+
+// A dds_security_peer under `id`, writing what `writes` says ({"goal_pose",
+// "20"}, ...), fed odometry stamps through its stdin.
+struct Peer {
+  pid_t pid = 0;
+  int feed = -1;
+  std::string log;
+
+  Peer(const std::string& name, const std::string& dir, int domain, const std::string& uri,
+       const DdsSecurityParams& id, const std::vector<std::string>& writes)
+      : log(dir + "/" + name + ".log") {
+    std::vector<std::string> args = {RAMP_PEER, std::to_string(domain), uri};
+    for (const auto& f : DdsSecurityParams::kFiles) args.push_back(id.*f.path);
+    args.insert(args.end(), writes.begin(), writes.end());
+    int fds[2] = {-1, -1};
+    if (pipe2(fds, O_CLOEXEC) != 0) return;
+    pid = spawn_logged(args, log, {}, fds[0]);
+    close(fds[0]);
+    feed = fds[1];
+  }
+  void send(double stamp_s) const {
+    const std::string line = std::to_string(stamp_s) + "\n";
+    (void)!write(feed, line.data(), line.size());
+  }
+  // Ends its input; what it printed.
+  std::string finish() {
+    close(feed);
+    int status = 0;
+    if (pid > 0) (void)waitpid(pid, &status, 0);
+    return read_file(log) + (WIFEXITED(status) && WEXITSTATUS(status) == 0 ? "" : "(failed)");
+  }
+};
 
 TEST(DdsSecurity, OnlyPermittedIdentitiesMoveTheRobot) {
   RAMP_REQUIRE_SHARED(kPcap);
@@ -206,30 +222,21 @@ TEST(DdsSecurity, OnlyPermittedIdentitiesMoveTheRobot) {
 
   const QosSpec q{.reliable = true, .transient_local = false, .depth = 10};
   Participant op(domain, uri, "", identity(keys, "operator"));
-  Participant est(domain, uri, "", identity(keys, "estimator"));
-  Participant forged_est(domain, uri, "", forged(keys, rogue, "estimator"));
-  Participant forged_op(domain, uri, "", forged(keys, rogue, "operator"));
-  Participant plain(domain, uri, "");
   EXPECT_EQ(op.security(), SecurityMode::kConfigFiles);
-  EXPECT_EQ(plain.security(), SecurityMode::kOff);
-  // Each identity's own permissions refuse what it may not write.
-  EXPECT_THROW((void)make_writer(est, &geometry_msgs_msg_dds__PoseStamped__desc, "goal_pose", q),
-               DdsError);
+  // The operator's own permissions refuse it an odometry writer.
   EXPECT_THROW((void)make_writer(op, &nav_msgs_msg_dds__Odometry__desc, "odom", q), DdsError);
   const auto status = make_reader(op, &ramp_msgs_msg_dds__Status__desc, "ramp/status", q);
   const auto diag =
       make_reader(op, &diagnostic_msgs_msg_dds__DiagnosticArray__desc, "diagnostics", q);
-  const Sender goal{make_writer(op, &geometry_msgs_msg_dds__PoseStamped__desc, "goal_pose", q),
-                    kOperatorGoalX_m};
-  const Sender odom{make_writer(est, &nav_msgs_msg_dds__Odometry__desc, "odom", q),
-                    kEstimatorOdomX_m};
-  const Sender forged_goal{
-      make_writer(forged_est, &geometry_msgs_msg_dds__PoseStamped__desc, "goal_pose", q),
-      kForgedGoalX_m};
-  const Sender forged_odom{make_writer(forged_op, &nav_msgs_msg_dds__Odometry__desc, "odom", q),
-                           kForgedOdomX_m};
-  const Sender plain_goal{
-      make_writer(plain, &geometry_msgs_msg_dds__PoseStamped__desc, "goal_pose", q), kPlainGoalX_m};
+  const auto goal = make_writer(op, &geometry_msgs_msg_dds__PoseStamped__desc, "goal_pose", q);
+  const auto x = [](double v) { return std::to_string(v); };
+  Peer est("estimator", dir, domain, uri, identity(keys, "estimator"),
+           {"odom", x(kEstimatorOdomX_m), "goal_pose", x(kForgedGoalX_m)});
+  Peer forged_est("forged_estimator", dir, domain, uri, forged(keys, rogue, "estimator"),
+                  {"goal_pose", x(kForgedGoalX_m)});
+  Peer forged_op("forged_operator", dir, domain, uri, forged(keys, rogue, "operator"),
+                 {"odom", x(kForgedOdomX_m)});
+  for (const Peer* p : {&est, &forged_est, &forged_op}) ASSERT_GT(p->pid, 0) << p->log;
 
   // 0.03 x real time: the 0.4 s capture lasts about 13 s (stopped once
   // everything is seen).
@@ -259,13 +266,12 @@ TEST(DdsSecurity, OnlyPermittedIdentitiesMoveTheRobot) {
     // the forged odometry with the same stamps.
     if (seen.lidar_stamp_s > 0.0 && tick % 10 == 0) {
       odom_stamp_s = std::max(odom_stamp_s + 1e-3, seen.lidar_stamp_s);
-      send_odom(forged_odom, odom_stamp_s);
-      send_odom(odom, odom_stamp_s);
-      send_goal(forged_goal);
-      send_goal(plain_goal);
+      for (const Peer* p : {&est, &forged_est, &forged_op}) p->send(odom_stamp_s);
       // The operator's goal once every other sender has had 3 s (6
       // statuses at 2 Hz) to be taken.
-      if (seen.statuses >= 6 && seen.odom_accepted > 0 && !seen.operator_goal) send_goal(goal);
+      if (seen.statuses >= 6 && seen.odom_accepted > 0 && !seen.operator_goal) {
+        send_goal(goal, kOperatorGoalX_m);
+      }
     }
     if (js > 0 && waitpid(js, &js_status, WNOHANG) == js) js = -js;
     if (seen.operator_goal && !seen.diag_dds.empty() && js <= 0) break;
@@ -289,17 +295,22 @@ TEST(DdsSecurity, OnlyPermittedIdentitiesMoveTheRobot) {
   EXPECT_FALSE(seen.foreign_pose) << "odometry from a non-estimator was taken";
   EXPECT_EQ(seen.security, "on (dds.security)");
   EXPECT_EQ(seen.diag_dds, "security on (dds.security)");
-  // ramp never even matched the writers it must not trust.
+  // ramp matched the permitted writers, never the others.
   EXPECT_GE(matched(goal), 1u);
-  EXPECT_GE(matched(odom), 1u);
-  EXPECT_EQ(matched(forged_goal), 0u);
-  EXPECT_EQ(matched(forged_odom), 0u);
-  EXPECT_EQ(matched(plain_goal), 0u);
+  const std::string est_out = est.finish(), forged_est_out = forged_est.finish(),
+                    forged_op_out = forged_op.finish();
+  EXPECT_NE(est_out.find("writer odom: matched 1"), std::string::npos) << est_out;
+  EXPECT_NE(est_out.find("writer goal_pose: refused"), std::string::npos) << est_out;
+  EXPECT_NE(forged_est_out.find("writer goal_pose: matched 0\n"), std::string::npos)
+      << forged_est_out;
+  EXPECT_NE(forged_op_out.find("writer odom: matched 0\n"), std::string::npos) << forged_op_out;
 #ifdef RAMP_NODE
   const std::string js_log = read_file(dir + "/js.log");
   EXPECT_TRUE(WIFEXITED(js_status) && WEXITSTATUS(js_status) == 0) << js_log;
-  EXPECT_NE(js_log.find("unauthenticated: goal_pose readers 0, odom readers 0, statuses 0"),
-            std::string::npos)
+  std::printf("%s", js_log.c_str());
+  // It heard the others announce themselves, and matched nothing.
+  EXPECT_EQ(js_log.find("unauthenticated: participants 0,"), std::string::npos) << js_log;
+  EXPECT_NE(js_log.find(", goal_pose readers 0, odom readers 0, statuses 0"), std::string::npos)
       << js_log;
 #else
   std::printf("node not found: the @foxglove/ros2 participant was not run\n");
@@ -307,6 +318,7 @@ TEST(DdsSecurity, OnlyPermittedIdentitiesMoveTheRobot) {
   std::printf("statuses %d, odom accepted %llu, operator goal taken, security '%s'\n",
               seen.statuses, static_cast<unsigned long long>(seen.odom_accepted),
               seen.security.c_str());
+  if (!HasFailure()) EXPECT_TRUE(run("rm -rf " + dir));  // its private keys
 }
 
 TEST(DdsSecurity, RequireSecurityWithoutItRefusesToStart) {

@@ -4,9 +4,11 @@
 // (tests/app/test_dds_security.cc runs both): publishes a goal (x 30 m) on
 // /goal_pose and odometry (x 4 m) on /odom every 100 ms and subscribes to
 // /ramp/status, then prints what it matched and received:
-//   unauthenticated: goal_pose readers N, odom readers N, statuses N
-// The governance refuses unauthenticated participants, so all three stay 0
-// and ramp never takes either input (the C++ test checks ramp's side).
+//   unauthenticated: participants P, goal_pose readers N, odom readers N, statuses N
+// P counts the participants it heard announce themselves (ramp's among
+// them: participant discovery is in the clear). The governance refuses
+// unauthenticated participants, so the other three stay 0 and ramp never
+// takes either input (the C++ test checks ramp's side).
 // Loopback only (rtps_node.js).
 //   node unauthenticated_publisher.js SOURCE_DIR DOMAIN SECONDS
 "use strict";
@@ -46,7 +48,7 @@ async function main() {
     });
     await new Promise((r) => setTimeout(r, 100));
   }
-  console.log(`unauthenticated: goal_pose readers ${goal.matched}, odom readers ${odom.matched}, statuses ${statuses}`);
+  console.log(`unauthenticated: participants ${node._participant._participants.size}, goal_pose readers ${goal.matched}, odom readers ${odom.matched}, statuses ${statuses}`);
   await node.shutdown();
 }
 
