@@ -108,8 +108,8 @@ struct DdsParams {
            "Cyclone XML used when CYCLONEDDS_URI is unset (never Cyclone's multicast default)");
     v.section("security", security);
     v.value("require_security", require_security, false, true, "",
-            "refuse to start unless DDS Security is on (dds.security, or a <Security> section "
-            "in the Cyclone configuration)");
+            "refuse to start unless DDS Security is on (dds.security, or the Security section "
+            "of the Cyclone configuration)");
     v.text("topic_prefix", topic_prefix, "ROS 2 namespace of every output topic");
     v.text("odom_topic", odom_topic, "nav_msgs/Odometry input (base_link in odom)");
     v.text("goal_topic", goal_topic, "geometry_msgs/PoseStamped goal input (RViz 2D Goal Pose)");

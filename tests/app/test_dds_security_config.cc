@@ -1,12 +1,15 @@
 // dds.security and dds.require_security at configuration time: all six
 // files or none, each readable, the problem naming the key, the value and
-// what is allowed.
+// what is allowed. And security given by Cyclone's own <Security> section
+// (no dds.security): the participant detects it.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <cstdlib>
 #include <fstream>
 #include <string>
 
+#include "app/dds/dds_entities.hpp"
 #include "config_problems.hpp"
 
 namespace ramp::app {
@@ -73,6 +76,33 @@ TEST(DdsSecurityConfig, DirectoryIsNotAFile) {
 TEST(DdsSecurityConfig, RequireSecurityIsABool) {
   const auto problems = config_problems("dds:\n  require_security: maybe\n");
   EXPECT_TRUE(any_contains(problems, "dds.require_security")) << problems.size();
+}
+
+// The only participant of this process (Cyclone loads security once per
+// domain and process): ramp's identity from scripts/security, given in the
+// XML; required, and reported as Cyclone's.
+TEST(DdsSecurityConfig, CycloneSecuritySectionIsDetected) {
+  const std::string dir = ::testing::TempDir() + "/dds_sec_xml_" + std::to_string(getpid());
+  ASSERT_EQ(std::system((std::string(RAMP_SOURCE_DIR) + "/scripts/security " + dir + "/keys > " +
+                         dir + ".log")
+                            .c_str()),
+            0);
+  const std::string k = "file:" + dir + "/keys/";
+  std::ofstream(dir + "/cyclonedds.xml")
+      << "<CycloneDDS xmlns=\"https://cdds.io/config\"><Domain id=\"any\">"
+      << "<General><Interfaces><NetworkInterface name=\"lo\"/></Interfaces>"
+      << "<AllowMulticast>false</AllowMulticast></General><Security><Authentication>"
+      << "<IdentityCA>" << k << "ca.cert.pem</IdentityCA><IdentityCertificate>" << k
+      << "ramp/cert.pem</IdentityCertificate><PrivateKey>" << k
+      << "ramp/key.pem</PrivateKey></Authentication><AccessControl><PermissionsCA>" << k
+      << "ca.cert.pem</PermissionsCA><Governance>" << k << "governance.p7s</Governance>"
+      << "<Permissions>" << k << "ramp/permissions.p7s</Permissions></AccessControl>"
+      << "</Security></Domain></CycloneDDS>\n";
+  const int domain = 20 + static_cast<int>(getpid() % 80);
+  const dds::Participant p(domain, "file://" + dir + "/cyclonedds.xml", "", {}, true);
+  EXPECT_EQ(p.security(), dds::SecurityMode::kCycloneXml);
+  EXPECT_EQ(dds::security_mode_name(p.security()), "on (Cyclone <Security>)");
+  EXPECT_EQ(std::system(("rm -rf " + dir).c_str()), 0);
 }
 
 }  // namespace

@@ -36,7 +36,7 @@ if (!fs.existsSync(pcap)) {
   console.log(`SKIP: ${pcap} absent (the shared captures are not checked out)`);
   process.exit(77);
 }
-const { ros2, definition, loadRampMessages, loopbackSocket, refused, RtpsPublisher } =
+const { ros2, definition, loadRampMessages, loopbackSocket, refused: loopback, RtpsPublisher } =
   require("./rtps_node.js");
 loadRampMessages(src);
 
@@ -188,7 +188,7 @@ function report(published, baseAccepted, kPoses, stdout, stderr, exitCode, phase
   const lastPose = last(poses);
   console.log(`phase reached: ${phase}; received ${got.maps.length} maps, ${got.plans.length} plans, ` +
               `${got.statuses.length} statuses, ${got.diagnostics.length} diagnostics; ` +
-              `published ${published.length} odometry samples; ${refused.sends} non-loopback sends refused`);
+              `published ${published.length} odometry samples; ${loopback.sends} non-loopback sends refused`);
   check(exitCode === 0, `ramp replay exited 0 after SIGINT (got ${exitCode})`);
 
   // Map: geometry from the config, ROS occupancy values, cross-checked with
