@@ -9,7 +9,11 @@
 //     process, a Cyclone reader in a forked second process (its own
 //     participant, so samples cross the loopback interface), which takes each
 //     sample on a waitset and sends back (CLOCK_MONOTONIC at take) - (header
-//     stamp). Reported as manual time per sample; read the median.
+//     stamp). Reported as manual time per sample; read the median. Each
+//     runs twice in the same run: /0 without DDS Security, /1 with it
+//     (keys from scripts/security; ramp's identity writes, the operator's
+//     reads; governance: discovery and data encrypted), on a domain of its
+//     own (Cyclone loads security per domain and process).
 //
 //   build/bin/bench_dds --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 // CYCLONEDDS_URI defaults to config/cyclonedds-loopback.xml (never Cyclone's default).
@@ -132,14 +136,27 @@ BENCHMARK(BM_RolloutsHandOff)->Unit(benchmark::kMicrosecond);
 // ---- publish-to-receive ----
 
 constexpr std::uint8_t kMap = 1, kStatus = 2;
+constexpr std::uint8_t kSecure = 4;  // or-ed into a topic: received on the secure domain
 struct Receipt {
   std::uint8_t topic = 0;
   std::int64_t latency_ns = 0;
 };
 
-int g_domain = 0;
-int g_receipts = -1;  // parent's read end
-pid_t g_receiver = 0;
+int g_domain = 0;         // without DDS Security
+int g_secure_domain = 0;  // with it
+std::string g_keys;       // scripts/security's output
+int g_receipts = -1;      // parent's read end
+pid_t g_receivers[2] = {0, 0};
+
+DdsSecurityParams identity(const std::string& who) {
+  DdsSecurityParams p;
+  p.identity_ca = p.permissions_ca = g_keys + "/ca.cert.pem";
+  p.identity_certificate = g_keys + "/" + who + "/cert.pem";
+  p.private_key = g_keys + "/" + who + "/key.pem";
+  p.governance = g_keys + "/governance.p7s";
+  p.permissions = g_keys + "/" + who + "/permissions.p7s";
+  return p;
+}
 
 // Publish-to-take latency from the writer's source timestamp (Cyclone's
 // dds_time(), the system clock, shared by both processes): header stamps are
@@ -157,10 +174,13 @@ void take_and_report(dds_entity_t reader, std::uint8_t topic, int out) {
   if (n > 0) (void)dds_return_loan(reader, samples, n);
 }
 
-// The second process: a reader of each topic, ROS default QoS (volatile).
-[[noreturn]] void receive(int out) {
+// A second process per domain: a reader of each topic, ROS default QoS
+// (volatile); on the secure domain with the operator's identity.
+[[noreturn]] void receive(int out, bool secure) {
   prctl(PR_SET_PDEATHSIG, SIGTERM);
-  Participant p(g_domain, std::getenv("CYCLONEDDS_URI"), "");
+  Participant p(secure ? g_secure_domain : g_domain, std::getenv("CYCLONEDDS_URI"), "",
+                secure ? identity("operator") : DdsSecurityParams{});
+  const std::uint8_t tag = secure ? kSecure : 0;
   const QosSpec q{.reliable = true, .transient_local = false, .depth = 10};
   const auto map = make_reader(p, &nav_msgs_msg_dds__OccupancyGrid__desc, "ramp/map", q);
   const auto status = make_reader(p, &ramp_msgs_msg_dds__Status__desc, "ramp/status", q);
@@ -173,8 +193,8 @@ void take_and_report(dds_entity_t reader, std::uint8_t topic, int out) {
     dds_attach_t hits[2];
     const dds_return_t n = dds_waitset_wait(ws, hits, 2, DDS_SECS(1));
     for (dds_return_t i = 0; i < n; ++i) {
-      if (hits[i] == map.entity) take_and_report(map.entity, kMap, out);
-      if (hits[i] == status.entity) take_and_report(status.entity, kStatus, out);
+      if (hits[i] == map.entity) take_and_report(map.entity, kMap | tag, out);
+      if (hits[i] == status.entity) take_and_report(status.entity, kStatus | tag, out);
     }
   }
 }
@@ -215,9 +235,10 @@ struct Rig {
   // writer ends of the telemetry's two views.
   rt::MailboxWriter<MapSnapshot> map_out;
   rt::MailboxWriter<ControlSnapshot> control_out;
-  Rig() {
+  explicit Rig(bool secure) {
     settings = load_settings_file(std::string(RAMP_SOURCE_DIR) + "/config/sim.yaml");
-    settings.dds.domain_id = g_domain;
+    settings.dds.domain_id = secure ? g_secure_domain : g_domain;
+    if (secure) settings.dds.security = identity("ramp");
     settings.dds.cmd_rate_hz = settings.dds.plan_rate_hz = 0.0;  // only map and status
     settings.dds.status_rate_hz = 50.0;
     settings.runtime.rt_mode = RtMode::kOff;
@@ -226,7 +247,8 @@ struct Rig {
     o.static_pose = PlanarPose{};
     o.telemetry = true;
     stack = std::make_unique<Stack>(settings, o);
-    participant = std::make_unique<Participant>(g_domain, std::getenv("CYCLONEDDS_URI"), "");
+    participant = std::make_unique<Participant>(
+        settings.dds.domain_id, std::getenv("CYCLONEDDS_URI"), "", settings.dds.security, secure);
     auto map = rt::make_mailbox<MapSnapshot>();
     auto control = rt::make_mailbox<ControlSnapshot>();
     const int cells =
@@ -251,18 +273,49 @@ void fill_map(core::TerrainMap& m, std::uint64_t k) {
   }
 }
 
+// Volatile readers: samples written before the reader matched (with
+// security: after the authentication handshake) are gone. Publishes until
+// one arrives, then drains what follows.
+template <class Publish>
+bool until_matched(Publish&& publish, std::uint8_t topic) {
+  std::int64_t latency_ns = 0;
+  bool matched = false;
+  for (int i = 0; i < 250 && !matched; ++i) {
+    publish();
+    matched = next_receipt(topic, latency_ns, 20);
+  }
+  while (matched && next_receipt(topic, latency_ns, 100)) {
+  }
+  return matched;
+}
+
+// Each latency benchmark: 200 samples without (/0) and with (/1) DDS Security.
+void latency_runs(benchmark::internal::Benchmark* b) {
+  b->ArgName("security")->Arg(0)->Arg(1)->UseManualTime()->Iterations(200);
+  b->Unit(benchmark::kMicrosecond);
+}
+
 void BM_MapPublishToReceive(benchmark::State& state) {
-  Rig rig;
+  const bool secure = state.range(0) != 0;
+  const std::uint8_t topic = kMap | (secure ? kSecure : 0);
+  Rig rig(secure);
   auto& box = rig.map_out;
   std::vector<std::int64_t> latencies;
   latencies.reserve(static_cast<std::size_t>(state.max_iterations));
   std::uint64_t k = 0;
-  for (auto _ : state) {
+  const auto publish = [&] {
     fill_map(box.back(), ++k);
     box.publish();
     rig.telemetry->step(rt::monotonic_now_ns());
+  };
+  if (!until_matched(publish, topic)) {
+    state.SkipWithError("the reader never matched");
+    return;
+  }
+  for (auto _ : state) {
+    publish();
     std::int64_t latency_ns = 0;
-    if (!next_receipt(kMap, latency_ns, 5000)) {
+    if (!next_receipt(topic, latency_ns, 5000)) {
       state.SkipWithError("no map received within 5 s");
       break;
     }
@@ -272,38 +325,31 @@ void BM_MapPublishToReceive(benchmark::State& state) {
   report_latencies(state, latencies);
   state.counters["cells"] = static_cast<double>(box.back().state.size());
 }
-BENCHMARK(BM_MapPublishToReceive)->UseManualTime()->Iterations(200)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_MapPublishToReceive)->Apply(latency_runs);
 
 void BM_StatusPublishToReceive(benchmark::State& state) {
-  Rig rig;
+  const bool secure = state.range(0) != 0;
+  const std::uint8_t topic = kStatus | (secure ? kSecure : 0);
+  Rig rig(secure);
   auto& box = rig.control_out;
   const std::int64_t period_ns = static_cast<std::int64_t>(1e9 / rig.settings.dds.status_rate_hz);
   std::uint64_t cycle = 0;
   std::int64_t latency_ns = 0;
   std::vector<std::int64_t> latencies;
   latencies.reserve(static_cast<std::size_t>(state.max_iterations));
-  // Volatile: samples written before the reader matched are gone. Publish
-  // until one arrives, then measure.
   auto publish = [&] {
     box.back().cycle = ++cycle;
     box.publish();
     rt::sleep_until_ns(rt::monotonic_now_ns() + period_ns);
     rig.telemetry->step(rt::monotonic_now_ns());
   };
-  bool matched = false;
-  for (int i = 0; i < 250 && !matched; ++i) {
-    publish();
-    matched = next_receipt(kStatus, latency_ns, 20);
-  }
-  if (!matched) {
+  if (!until_matched(publish, topic)) {
     state.SkipWithError("the reader never matched");
     return;
   }
-  while (next_receipt(kStatus, latency_ns, 100)) {
-  }
   for (auto _ : state) {
     publish();
-    if (!next_receipt(kStatus, latency_ns, 5000)) {
+    if (!next_receipt(topic, latency_ns, 5000)) {
       state.SkipWithError("no status received within 5 s");
       break;
     }
@@ -312,10 +358,7 @@ void BM_StatusPublishToReceive(benchmark::State& state) {
   }
   report_latencies(state, latencies);
 }
-BENCHMARK(BM_StatusPublishToReceive)
-    ->UseManualTime()
-    ->Iterations(200)
-    ->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_StatusPublishToReceive)->Apply(latency_runs);
 
 }  // namespace
 }  // namespace ramp::app::dds
@@ -324,20 +367,32 @@ int main(int argc, char** argv) {
   using namespace ramp::app::dds;
   setenv("CYCLONEDDS_URI", "file://" RAMP_SOURCE_DIR "/config/cyclonedds-loopback.xml", 0);
   g_domain = 180 + static_cast<int>(getpid() % 20);
+  g_secure_domain = g_domain + 20;
+  char keys[] = "/tmp/ramp-bench-dds-XXXXXX";
+  if (mkdtemp(keys) == nullptr) return 1;
+  g_keys = std::string(keys) + "/keys";
+  const std::string make_keys =
+      std::string(RAMP_SOURCE_DIR) + "/scripts/security " + g_keys + " > /dev/null";
+  if (std::system(make_keys.c_str()) != 0) return 1;
   // Fork before any thread or DDS entity exists.
   int fds[2];
   if (pipe(fds) != 0) return 1;
-  g_receiver = fork();
-  if (g_receiver == 0) {
-    close(fds[0]);
-    receive(fds[1]);
+  for (int secure = 0; secure < 2; ++secure) {
+    g_receivers[secure] = fork();
+    if (g_receivers[secure] == 0) {
+      close(fds[0]);
+      receive(fds[1], secure != 0);
+    }
   }
   close(fds[1]);
   g_receipts = fds[0];
   benchmark::Initialize(&argc, argv);
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();
-  kill(g_receiver, SIGTERM);
-  waitpid(g_receiver, nullptr, 0);
+  for (const pid_t r : g_receivers) {
+    kill(r, SIGTERM);
+    waitpid(r, nullptr, 0);
+  }
+  (void)std::system(("rm -rf " + std::string(keys)).c_str());
   return 0;
 }
