@@ -7,7 +7,8 @@
 //                     PERMISSIONS [goal_pose X_M] [odom X_M]
 //
 // Makes a goal_pose writer (a PoseStamped at x X_M) and / or an odom writer
-// (an Odometry at x X_M); each stdin line "STAMP_S" publishes once on each
+// (an Odometry at x X_M); the six files all "" is a participant without
+// security. Each stdin line "STAMP_S" publishes once on each
 // (odometry stamped STAMP_S). On end of input prints one line per writer,
 //   writer goal_pose: matched N      or   writer goal_pose: refused (why)
 // and exits 0 (1: the participant itself was refused, with why).
@@ -72,7 +73,8 @@ Writer make(const Participant& p, const std::string& topic, double x_m) {
 
 int main(int argc, char** argv) {
   if (argc < 9 || (argc - 9) % 2 != 0) {
-    std::fprintf(stderr, "usage: dds_security_peer DOMAIN URI <six files> [goal_pose X] [odom X]\n");
+    std::fprintf(stderr,
+                 "usage: dds_security_peer DOMAIN URI <six files> [goal_pose X] [odom X]\n");
     return 2;
   }
   DdsSecurityParams sec;

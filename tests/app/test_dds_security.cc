@@ -9,9 +9,8 @@
 //   - the same two identities carrying permissions to write everything,
 //     signed by a CA ramp does not trust: their goal and odometry never
 //     reach ramp (no match at all);
-//   - @foxglove/ros2 (an independent RTPS stack, tests/interop) without
-//     security: the same (a Cyclone participant without security cannot
-//     share this process's domain once its security plugins are loaded);
+//   - a Cyclone participant without security, and @foxglove/ros2 (an
+//     independent RTPS stack, tests/interop) without security: the same;
 // and the status and diagnostics say that security is on. A second test:
 // dds.require_security with no security configured refuses to start.
 #include <fcntl.h>
@@ -45,7 +44,7 @@ using namespace support;  // NOLINT(google-build-using-namespace): the tests' ow
 
 constexpr const char* kPcap = "data/lidar/mrpt_sample_velodyne_vlp16_gps.pcap";
 // Goal x and odometry x of every participant not allowed to send them.
-constexpr double kForgedGoalX_m = 20.0, kFoxgloveGoalX_m = 30.0;
+constexpr double kForgedGoalX_m = 20.0, kFoxgloveGoalX_m = 30.0, kPlainGoalX_m = 40.0;
 constexpr double kForgedOdomX_m = 3.0, kFoxgloveOdomX_m = 4.0;
 constexpr double kOperatorGoalX_m = 8.0, kEstimatorOdomX_m = 0.5;
 
@@ -150,7 +149,8 @@ struct Seen {
     security = parameter(s, "dds.security");
     if (s.goal_active) {
       operator_goal |= s.goal_x_m == kOperatorGoalX_m;
-      foreign_goal |= s.goal_x_m == kForgedGoalX_m || s.goal_x_m == kFoxgloveGoalX_m;
+      foreign_goal |= s.goal_x_m == kForgedGoalX_m || s.goal_x_m == kFoxgloveGoalX_m ||
+                      s.goal_x_m == kPlainGoalX_m;
     }
     estimator_pose |= s.x_m == kEstimatorOdomX_m;
     foreign_pose |= s.x_m == kForgedOdomX_m || s.x_m == kFoxgloveOdomX_m;
@@ -236,7 +236,8 @@ TEST(DdsSecurity, OnlyPermittedIdentitiesMoveTheRobot) {
                   {"goal_pose", x(kForgedGoalX_m)});
   Peer forged_op("forged_operator", dir, domain, uri, forged(keys, rogue, "operator"),
                  {"odom", x(kForgedOdomX_m)});
-  for (const Peer* p : {&est, &forged_est, &forged_op}) ASSERT_GT(p->pid, 0) << p->log;
+  Peer plain("plain", dir, domain, uri, {}, {"goal_pose", x(kPlainGoalX_m)});
+  for (const Peer* p : {&est, &forged_est, &forged_op, &plain}) ASSERT_GT(p->pid, 0) << p->log;
 
   // 0.03 x real time: the 0.4 s capture lasts about 13 s (stopped once
   // everything is seen).
@@ -266,7 +267,7 @@ TEST(DdsSecurity, OnlyPermittedIdentitiesMoveTheRobot) {
     // the forged odometry with the same stamps.
     if (seen.lidar_stamp_s > 0.0 && tick % 10 == 0) {
       odom_stamp_s = std::max(odom_stamp_s + 1e-3, seen.lidar_stamp_s);
-      for (const Peer* p : {&est, &forged_est, &forged_op}) p->send(odom_stamp_s);
+      for (const Peer* p : {&est, &forged_est, &forged_op, &plain}) p->send(odom_stamp_s);
       // The operator's goal once every other sender has had 3 s (6
       // statuses at 2 Hz) to be taken.
       if (seen.statuses >= 6 && seen.odom_accepted > 0 && !seen.operator_goal) {
@@ -298,12 +299,13 @@ TEST(DdsSecurity, OnlyPermittedIdentitiesMoveTheRobot) {
   // ramp matched the permitted writers, never the others.
   EXPECT_GE(matched(goal), 1u);
   const std::string est_out = est.finish(), forged_est_out = forged_est.finish(),
-                    forged_op_out = forged_op.finish();
+                    forged_op_out = forged_op.finish(), plain_out = plain.finish();
   EXPECT_NE(est_out.find("writer odom: matched 1"), std::string::npos) << est_out;
   EXPECT_NE(est_out.find("writer goal_pose: refused"), std::string::npos) << est_out;
   EXPECT_NE(forged_est_out.find("writer goal_pose: matched 0\n"), std::string::npos)
       << forged_est_out;
   EXPECT_NE(forged_op_out.find("writer odom: matched 0\n"), std::string::npos) << forged_op_out;
+  EXPECT_NE(plain_out.find("writer goal_pose: matched 0\n"), std::string::npos) << plain_out;
 #ifdef RAMP_NODE
   const std::string js_log = read_file(dir + "/js.log");
   EXPECT_TRUE(WIFEXITED(js_status) && WEXITSTATUS(js_status) == 0) << js_log;
