@@ -6,10 +6,8 @@
 namespace ramp::sim {
 
 CanDrives::CanDrives(const hal::CanParams& params, std::unique_ptr<hal::CanTransport> transport,
-                     double quick_stop_decel_mps2)
-    : params_(params),
-      drives_(params, std::move(transport)),
-      quick_stop_decel_mps2_(quick_stop_decel_mps2) {}
+                     double coast_decel_mps2)
+    : params_(params), drives_(params, std::move(transport)), coast_decel_mps2_(coast_decel_mps2) {}
 
 double CanDrives::sign(int wheel) const noexcept {
   return (wheel == 0 ? params_.invert_left : params_.invert_right) ? -1.0 : 1.0;
@@ -27,10 +25,12 @@ bool CanDrives::operational() const noexcept {
   return true;
 }
 
-bool CanDrives::stopping_on_its_own(int wheel, double now_s) const noexcept {
+// The deceleration of a drive stopping on its own (0: it regulates to its
+// target): its ramp's, converted from drive units, or coasting's.
+double CanDrives::stop_decel_mps2(int wheel) const noexcept {
   const auto& d = drives_.drive(wheel);
-  if (d.state != hal::cia402::DriveState::kOperationEnabled) return true;
-  return d.last_command_s >= 0.0 && now_s - d.last_command_s > params_.command_timeout_s;
+  if (d.stopping) return static_cast<double>(d.stop_decel) / params_.counts_per_mps;
+  return d.state == hal::cia402::DriveState::kOperationEnabled ? 0.0 : coast_decel_mps2_;
 }
 
 void CanDrives::step(double link_s, double dt_s, double left_measured_mps,
@@ -43,10 +43,10 @@ void CanDrives::step(double link_s, double dt_s, double left_measured_mps,
         w, static_cast<std::int32_t>(std::lround(sign(w) * measured[w] * fb_counts)));
   }
   drives_.step(link_s);
-  const double dv = quick_stop_decel_mps2_ * dt_s;
   for (int w = 0; w < 2; ++w) {
     double& v = applied_mps_[w];
-    v = stopping_on_its_own(w, link_s) ? std::clamp(0.0, v - dv, v + dv) : target_mps(w);
+    const double dv = stop_decel_mps2(w) * dt_s;
+    v = dv > 0.0 ? std::clamp(0.0, v - dv, v + dv) : target_mps(w);
   }
 }
 

@@ -4,9 +4,11 @@
 // reaction, command timeout, statusword and velocity actual value TPDOs,
 // faults), here reporting the physics' measured wheel speeds. The robot's
 // binary drives them exactly as it drives the real ones. A drive that stops
-// on its own (quick stop, fault, disabled, its command timeout) brings the
-// wheel down at its quick stop deceleration (0x6085) instead of at once;
-// commanded speeds are applied as given, as SIL's drives do. Single-threaded.
+// on a ramp (a quick stop as 0x605A says, at 0x6085 as ramp commissioned it;
+// a Shutdown as 0x605B says; its command timeout) brings the wheel down at
+// that ramp's deceleration; a drive without torque (disabled, fault) lets
+// it slow at the coasting deceleration; commanded speeds are applied as
+// given, as SIL's drives do. Single-threaded.
 #pragma once
 
 #include <memory>
@@ -18,9 +20,9 @@ namespace ramp::sim {
 
 class CanDrives {
  public:
-  // quick_stop_decel_mps2: the drives' 0x6085, rim deceleration.
+  // coast_decel_mps2: how a wheel slows with its drive's power stage off.
   CanDrives(const hal::CanParams& params, std::unique_ptr<hal::CanTransport> transport,
-            double quick_stop_decel_mps2);
+            double coast_decel_mps2);
   // Handles the frames that arrived and sends what is due at link_s, with the
   // measured side rim speeds as velocity actual value; a drive stopping on
   // its own slows its wheel by its deceleration over dt_s of physics. The
@@ -38,12 +40,12 @@ class CanDrives {
 
  private:
   [[nodiscard]] double target_mps(int wheel) const noexcept;
-  [[nodiscard]] bool stopping_on_its_own(int wheel, double now_s) const noexcept;
+  [[nodiscard]] double stop_decel_mps2(int wheel) const noexcept;
   [[nodiscard]] double sign(int wheel) const noexcept;
 
   hal::CanParams params_;
   hal::FakeCia402Drives drives_;
-  double quick_stop_decel_mps2_;
+  double coast_decel_mps2_;
   double applied_mps_[2] = {0.0, 0.0};
 };
 

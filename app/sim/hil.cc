@@ -168,7 +168,7 @@ HilResult run_hil(const Scenario& scenario, const app::Settings& hil, std::uint6
                                    "--status-period-s", "5"};
   argv.insert(argv.end(), opt.ramp_args.begin(), opt.ramp_args.end());
   ChildProcess ramp(argv, opt.out_dir + "/ramp.log");
-  // The drives are commissioned to the platform's limit for their own stops.
+  // A drive without torque lets its wheel slow at the platform's braking limit.
   CanDrives drives(hil.can, accepted.get(),  // throws when the robot never connected
                    hil.vehicle.brake_decel_mps2());
 

@@ -13,6 +13,8 @@ ramp_add_test(NAME test_hal_udp SOURCES test_udp.cc LIBS ramp_hal Threads::Threa
 ramp_add_test(NAME test_hal_can SOURCES test_can.cc LIBS ramp_hal Threads::Threads LABELS "cross")
 ramp_add_test(NAME test_hal_can_feedback SOURCES test_can_feedback.cc LIBS ramp_hal Threads::Threads
               LABELS "cross")
+ramp_add_test(NAME test_hal_can_commissioning SOURCES test_can_commissioning.cc LIBS ramp_hal
+              LABELS "cross")
 # The robot's systemd unit (config/ramp.service): systemd-analyze verify and
 # its real-time promises; skips where systemd-analyze is not installed.
 add_test(NAME test_systemd_unit COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/verify_systemd_unit.sh

@@ -141,7 +141,8 @@ TEST_P(Cia402Channels, BringsUpBothDrivesAndSendsVelocities) {
   Cia402Bench b(GetParam());
   const int n = b.cycles_to_operational(50);
   ASSERT_GE(n, 0) << "never operational";
-  EXPECT_LT(n, 15);
+  // NMT start, 7 SDO writes and 5 read-backs (one a cycle), the controlword sequence.
+  EXPECT_LT(n, 20);
   EXPECT_EQ(b.fake->drive(0).mode, 3);
   EXPECT_DOUBLE_EQ(b.fake->heartbeat_period_s(), 0.125);  // 0x1017 = heartbeat_timeout_s / 4
   for (int i = 0; i < 5; ++i) b.cycle(1.25, 1.25);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <stdexcept>
 
 namespace ramp::hal {
@@ -15,10 +16,6 @@ std::int32_t to_counts(double mps, double counts_per_mps) noexcept {
   if (c > 2147483647.0) return 2147483647;
   if (c < -2147483648.0) return -2147483647 - 1;
   return static_cast<std::int32_t>(c);
-}
-
-std::uint32_t ms_of(double s) noexcept {
-  return static_cast<std::uint32_t>(std::clamp(std::nearbyint(s * 1e3), 1.0, 65535.0));
 }
 
 bool in_fault(DriveState s) noexcept {
@@ -58,27 +55,6 @@ Cia402WheelDriver::Cia402WheelDriver(const CanParams& params,
   for (std::size_t w = 0; w < 2; ++w) {
     nodes_[w].id = layout_.node_ids[w];
   }
-  // The configuration each drive gets at every bring-up (after a reboot
-  // too: a drive forgets what it was told).
-  auto add = [&](std::uint16_t index, std::uint8_t sub, std::uint32_t value, int bytes,
-                 bool required) {
-    config_[static_cast<std::size_t>(config_steps_++)] = {index, sub, value, bytes, required};
-  };
-  if (params.heartbeat_timeout_s > 0.0) {
-    // The drive beats 4x faster than our timeout. A drive without 0x1017 may
-    // still beat: an abort is counted, not fatal.
-    add(cia402::kProducerHeartbeatTime, 0, ms_of(params.heartbeat_timeout_s / 4.0), 2, false);
-  }
-  if (params.consumer_heartbeat_timeout_s > 0.0) {
-    const std::uint32_t entry = (static_cast<std::uint32_t>(params.master_node_id) << 16) |
-                                ms_of(params.consumer_heartbeat_timeout_s);
-    add(cia402::kConsumerHeartbeatTime, 1, entry, 4, false);
-  }
-  if (params.abort_connection_option != AbortConnectionOption::kNone) {
-    add(cia402::kAbortConnectionOption, 0,
-        static_cast<std::uint32_t>(params.abort_connection_option), 2, false);
-  }
-  add(cia402::kModesOfOperation, 0, static_cast<std::uint32_t>(params.cia402_mode), 1, true);
 }
 
 bool Cia402WheelDriver::send(const CanFrame& f) noexcept {
@@ -95,14 +71,17 @@ bool Cia402WheelDriver::send(const CanFrame& f) noexcept {
 
 bool Cia402WheelDriver::send_sdo(Node& n, std::uint16_t index, std::uint8_t sub,
                                  std::uint32_t value, int bytes, double now_s) noexcept {
-  std::uint8_t d[8] = {};
-  d[0] = bytes == 1 ? cia402::kSdoWrite1 : bytes == 2 ? cia402::kSdoWrite2 : cia402::kSdoWrite4;
-  put_le(d + 1, index, 2);
-  d[3] = sub;
-  put_le(d + 4, value, bytes);
+  const wire::Sdo request{cia402::sdo_write_command(bytes), index, sub,
+                          value & cia402::sdo_value_mask(bytes)};
+  return send_sdo(n, request, now_s);
+}
+
+bool Cia402WheelDriver::send_sdo(Node& n, const wire::Sdo& request, double now_s) noexcept {
+  std::uint8_t d[8];
+  std::memcpy(d, &request, sizeof d);
   if (!send(make_frame(cia402::kSdoRxBase + n.id, d, 8))) return false;
   n.sdo_pending = true;
-  n.sdo_index = index;
+  n.sdo_index = request.index;
   n.sdo_sent_s = now_s;
   return true;
 }
@@ -126,7 +105,10 @@ void Cia402WheelDriver::enter(Node& n, Phase p, double now_s) noexcept {
   n.phase_since_s = now_s;
   n.sdo_pending = false;
   n.last_cw_sent_s = -1e9;
-  if (p == Phase::kNmtStart) n.config_step = 0;
+  if (p == Phase::kNmtStart) {
+    commissioning_.restart(wheel_of(n));
+    n.fb.commissioning = {};
+  }
 }
 
 void Cia402WheelDriver::on_sdo_answer(Node& n, const wire::Sdo& a, double now_s) noexcept {
@@ -135,17 +117,8 @@ void Cia402WheelDriver::on_sdo_answer(Node& n, const wire::Sdo& a, double now_s)
     return;
   }
   n.sdo_pending = false;
-  const bool abort = a.command == cia402::kSdoAbort;
-  if (abort) ++counters_.sdo_aborts;
-  if (n.phase != Phase::kConfigure || n.config_step >= config_steps_) return;
-  const ConfigStep& s = config_[static_cast<std::size_t>(n.config_step)];
-  if (a.index != s.index) return;
-  if (abort && s.required) {
-    n.retry_after_s = now_s + params_.state_retry_s;  // the drive said no: ask again later
-    return;
-  }
-  if (abort || a.command == cia402::kSdoWriteAck) ++n.config_step;
-  if (n.config_step >= config_steps_) enter(n, Phase::kEnable, now_s);
+  if (a.command == cia402::kSdoAbort) ++counters_.sdo_aborts;
+  if (n.phase == Phase::kConfigure) commissioning_.on_answer(wheel_of(n), a, now_s);
 }
 
 void Cia402WheelDriver::on_frame(const CanFrame& f, double now_s) noexcept {
@@ -273,13 +246,21 @@ void Cia402WheelDriver::beat(double now_s) noexcept {
 }
 
 void Cia402WheelDriver::configure(Node& n, double now_s) noexcept {
-  if (n.sdo_pending || now_s < n.retry_after_s) return;
-  if (n.config_step >= config_steps_) {
-    enter(n, Phase::kEnable, now_s);
-    return;
+  if (n.sdo_pending) return;
+  wire::Sdo request;
+  switch (commissioning_.next(wheel_of(n), now_s, request)) {
+    case Cia402Commissioning::Next::kSend:
+      send_sdo(n, request, now_s);
+      break;
+    case Cia402Commissioning::Next::kDone:
+      enter(n, Phase::kEnable, now_s);
+      break;
+    case Cia402Commissioning::Next::kFailed:  // not enabled: faulted with the reason
+      n.fb.commissioning = commissioning_.failure(wheel_of(n));
+      break;
+    case Cia402Commissioning::Next::kWait:
+      break;
   }
-  const ConfigStep& s = config_[static_cast<std::size_t>(n.config_step)];
-  send_sdo(n, s.index, s.sub, s.value, s.bytes, now_s);
 }
 
 bool Cia402WheelDriver::may_reset_fault(Node& n) noexcept {
@@ -405,7 +386,10 @@ void Cia402WheelDriver::update_state(WheelFeedback* out, double now_s) noexcept 
   int faulted = -1;
   for (int w = 1; w >= 0; --w) {
     const Node& n = nodes_[static_cast<std::size_t>(w)];
-    if ((n.have_statusword && in_fault(n.fb.state)) || n.heartbeat_lost) faulted = w;
+    if ((n.have_statusword && in_fault(n.fb.state)) || n.heartbeat_lost ||
+        n.fb.commissioning.kind != CommissioningFault::Kind::kNone) {
+      faulted = w;
+    }
   }
   WheelPhase p = link_.down() || closed_ ? WheelPhase::kRecovering
                  : !active_              ? WheelPhase::kInactive

@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <stdexcept>
 
+#include "ramp/hal/can/cia402_commissioning.hpp"
 #include "ramp/hal/can/cia402_driver.hpp"
 #include "ramp/hal/can/signal_driver.hpp"
 
@@ -49,6 +50,36 @@ const char* to_string(WheelIo r) noexcept {
   return "?";
 }
 
+namespace {
+
+// "left drive (node 1): not enabled, quick_stop_decel (0x6085) refused, abort 0x06090030".
+std::size_t format_commissioning_fault(const CommissioningFault& f, const char* side, int node,
+                                       char* buf, std::size_t cap) noexcept {
+  const char* name = commissioned_object_name(f.index);
+  const auto index = static_cast<unsigned>(f.index);
+  int n = 0;
+  switch (f.kind) {
+    case CommissioningFault::Kind::kRefused:
+      n = std::snprintf(buf, cap,
+                        "%s drive (node %d): not enabled, %s (0x%04X) refused, abort "
+                        "0x%08X",
+                        side, node, name, index, static_cast<unsigned>(f.abort_code));
+      break;
+    case CommissioningFault::Kind::kMismatch:
+      n = std::snprintf(buf, cap, "%s drive (node %d): not enabled, %s (0x%04X) reads %u, wrote %u",
+                        side, node, name, index, static_cast<unsigned>(f.read),
+                        static_cast<unsigned>(f.wrote));
+      break;
+    default:
+      n = std::snprintf(buf, cap, "%s drive (node %d): not enabled, %s (0x%04X) unreadable", side,
+                        node, name, index);
+      break;
+  }
+  return n < 0 ? 0 : static_cast<std::size_t>(n);
+}
+
+}  // namespace
+
 std::size_t format_wheel_fault(const WheelFeedback& fb, const CanParams& params, char* buf,
                                std::size_t cap) noexcept {
   if (cap == 0) return 0;
@@ -57,6 +88,9 @@ std::size_t format_wheel_fault(const WheelFeedback& fb, const CanParams& params,
   const DriveFeedback& d = fb.drives[static_cast<std::size_t>(fb.faulted_drive)];
   const bool left = fb.faulted_drive == 0;
   const int node = left ? params.left_node_id : params.right_node_id;
+  if (d.commissioning.kind != CommissioningFault::Kind::kNone) {
+    return format_commissioning_fault(d.commissioning, left ? "left" : "right", node, buf, cap);
+  }
   const char* what = d.heartbeat_fresh ? cia402::to_string(d.state) : "heartbeat lost";
   const int n =
       d.error_code != 0

@@ -41,17 +41,19 @@ struct WheelCounters {
   rt::Counter heartbeat_timeouts;
   rt::Counter sdo_timeouts;
   rt::Counter sdo_aborts;
-  rt::Counter unexpected_frames;     // frames nobody expected (ignored)
-  rt::Counter bus_errors;            // error frames / bus-off seen by the transport
-  rt::Counter malformed_frames;      // our drives' COB-IDs but too short / remote request
-  rt::Counter emergencies;           // EMCY frames (0x80+node) with a non-zero error code
-  rt::Counter quick_stops;           // a drive reported quick stop active (episodes)
-  rt::Counter fault_resets;          // fault resets sent (controlword 0x80)
-  rt::Counter fault_resets_refused;  // faults the policy left standing
-  rt::Counter master_heartbeats;     // heartbeats ramp produced as NMT master
-  rt::Counter link_losses;           // link declared dead (closed, sends failing, all silent)
-  rt::Counter link_retries;          // bring-up retried after a back-off
-  rt::Counter feedback_stale;        // read() cycles without fresh measured velocity (active)
+  rt::Counter unexpected_frames;        // frames nobody expected (ignored)
+  rt::Counter bus_errors;               // error frames / bus-off seen by the transport
+  rt::Counter malformed_frames;         // our drives' COB-IDs but too short / remote request
+  rt::Counter emergencies;              // EMCY frames (0x80+node) with a non-zero error code
+  rt::Counter quick_stops;              // a drive reported quick stop active (episodes)
+  rt::Counter fault_resets;             // fault resets sent (controlword 0x80)
+  rt::Counter fault_resets_refused;     // faults the policy left standing
+  rt::Counter master_heartbeats;        // heartbeats ramp produced as NMT master
+  rt::Counter link_losses;              // link declared dead (closed, sends failing, all silent)
+  rt::Counter link_retries;             // bring-up retried after a back-off
+  rt::Counter feedback_stale;           // read() cycles without fresh measured velocity (active)
+  rt::Counter commissioning_failures;   // drives not enabled: an object refused or read back wrong
+  rt::Counter commissioning_tolerated;  // such answers on objects named in can.optional_objects
 
   template <class V>
   void visit(V& v) const {
@@ -76,6 +78,10 @@ struct WheelCounters {
     v.counter("link_losses", link_losses, "episodes", "CAN link declared dead");
     v.counter("link_retries", link_retries, "attempts", "link bring-up retried after back-off");
     v.counter("feedback_stale", feedback_stale, "cycles", "active cycles without fresh velocity");
+    v.counter("commissioning_failures", commissioning_failures, "bring-ups",
+              "drive not enabled: a commissioned object refused or read back different");
+    v.counter("commissioning_tolerated", commissioning_tolerated, "objects",
+              "refused or different objects named in can.optional_objects");
   }
 };
 

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "ramp/core/param_schema.hpp"
 
@@ -34,6 +35,39 @@ inline constexpr core::ChoiceNames<AbortConnectionOption, 4> kAbortConnectionNam
      {"fault", AbortConnectionOption::kFault},
      {"disable_voltage", AbortConnectionOption::kDisableVoltage},
      {"quick_stop", AbortConnectionOption::kQuickStop}}};
+
+// What a drive does on the controlword's quick stop command (object 0x605A,
+// CiA 402 quick stop option code): disable the power stage at once, or slow
+// down on the slow down ramp (0x6084), the quick stop ramp (0x6085), the
+// current or the voltage limit, then switch on disabled (or, the _stay codes,
+// stay in quick stop active).
+enum class QuickStopOption {
+  kDisable = 0,
+  kSlowDownRamp = 1,
+  kQuickStopRamp = 2,
+  kCurrentLimit = 3,
+  kVoltageLimit = 4,
+  kSlowDownRampStay = 5,
+  kQuickStopRampStay = 6,
+  kCurrentLimitStay = 7,
+  kVoltageLimitStay = 8
+};
+inline constexpr core::ChoiceNames<QuickStopOption, 9> kQuickStopOptionNames{
+    {{"disable", QuickStopOption::kDisable},
+     {"slow_down_ramp", QuickStopOption::kSlowDownRamp},
+     {"quick_stop_ramp", QuickStopOption::kQuickStopRamp},
+     {"current_limit", QuickStopOption::kCurrentLimit},
+     {"voltage_limit", QuickStopOption::kVoltageLimit},
+     {"slow_down_ramp_stay", QuickStopOption::kSlowDownRampStay},
+     {"quick_stop_ramp_stay", QuickStopOption::kQuickStopRampStay},
+     {"current_limit_stay", QuickStopOption::kCurrentLimitStay},
+     {"voltage_limit_stay", QuickStopOption::kVoltageLimitStay}}};
+
+// What a drive does on the controlword's Shutdown command from operation
+// enabled (object 0x605B, CiA 402 shutdown option code).
+enum class ShutdownOption { kDisable = 0, kSlowDownRamp = 1 };
+inline constexpr core::ChoiceNames<ShutdownOption, 2> kShutdownOptionNames{
+    {{"disable", ShutdownOption::kDisable}, {"slow_down_ramp", ShutdownOption::kSlowDownRamp}}};
 
 // Who clears a drive fault (controlword 0x80): nobody (restart ramp), the
 // operator (request_fault_reset()), or the driver itself a limited number of
@@ -102,6 +136,15 @@ struct CanParams {
   double master_heartbeat_period_s = 0.05;     // 0: no master heartbeat
   double consumer_heartbeat_timeout_s = 0.25;  // written to 0x1016 sub 1 (0: not configured)
   AbortConnectionOption abort_connection_option = AbortConnectionOption::kQuickStop;
+  // The drives' own stop behaviour, commissioned and read back at bring-up.
+  QuickStopOption quick_stop_option = QuickStopOption::kQuickStopRamp;  // 0x605A
+  ShutdownOption shutdown_option = ShutdownOption::kSlowDownRamp;       // 0x605B
+  // 0x6085 as a rim deceleration; the drive gets it in its own units,
+  // counts_per_mps * this per second (velocity units per s).
+  double quick_stop_decel_mps2 = 3.0;
+  // Commissioned objects a drive may refuse or read back differently and
+  // still be enabled (names: cia402_commissioning.hpp).
+  std::vector<std::string> optional_objects;
   FaultResetPolicy fault_reset = FaultResetPolicy::kAutomatic;
   int fault_reset_max = 3;  // automatic resets per run, then the fault stays
   // A dead link (transport closed, sends failing, every drive silent) is
@@ -152,6 +195,16 @@ struct CanParams {
             "drives act on 0x6007 when ramp's heartbeat is missing this long (0x1016; 0 off)");
     v.choice("abort_connection_option", abort_connection_option, kAbortConnectionNames,
              "drive reaction to a lost master heartbeat (0x6007)");
+    v.choice("quick_stop_option", quick_stop_option, kQuickStopOptionNames,
+             "drive reaction to the controlword's quick stop (0x605A)");
+    v.choice("shutdown_option", shutdown_option, kShutdownOptionNames,
+             "drive reaction to Shutdown while enabled (0x605B)");
+    v.value("quick_stop_decel_mps2", quick_stop_decel_mps2, 0.1, 20.0, "m/s^2",
+            "the drives' quick stop deceleration (0x6085, sent as counts_per_mps * this)");
+    v.text_list("optional_objects", optional_objects,
+                "commissioned objects a drive may refuse and still be enabled: "
+                "consumer_heartbeat, abort_connection, quick_stop_option, shutdown_option, "
+                "quick_stop_decel");
     v.choice("fault_reset", fault_reset, kFaultResetNames, "who clears a drive fault");
     v.value("fault_reset_max", fault_reset_max, 0, 1000, "",
             "automatic fault resets per run before the fault stays");

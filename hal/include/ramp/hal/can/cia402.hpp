@@ -28,11 +28,33 @@ inline constexpr std::uint16_t kVelocityActual = 0x606C;         // i32
 inline constexpr std::uint16_t kControlword = 0x6040;
 inline constexpr std::uint16_t kStatusword = 0x6041;
 inline constexpr std::uint16_t kModesOfOperation = 0x6060;
+inline constexpr std::uint16_t kQuickStopOption = 0x605A;  // i16
+inline constexpr std::uint16_t kShutdownOption = 0x605B;   // i16
+inline constexpr std::uint16_t kProfileDecel = 0x6084;     // u32, velocity units / s
+inline constexpr std::uint16_t kQuickStopDecel = 0x6085;   // u32, velocity units / s
 inline constexpr std::uint16_t kTargetVelocity = 0x60FF;
 
 // Expedited SDO download command specifiers (1, 2, 4 data bytes) and answers.
 inline constexpr std::uint8_t kSdoWrite1 = 0x2F, kSdoWrite2 = 0x2B, kSdoWrite4 = 0x23;
 inline constexpr std::uint8_t kSdoWriteAck = 0x60, kSdoAbort = 0x80;
+inline constexpr std::uint8_t sdo_write_command(int bytes) noexcept {
+  return bytes == 1 ? kSdoWrite1 : bytes == 2 ? kSdoWrite2 : kSdoWrite4;
+}
+// The low `bytes` bytes of an SDO's data field.
+inline constexpr std::uint32_t sdo_value_mask(int bytes) noexcept {
+  return bytes >= 4 ? 0xFFFFFFFFu : (1u << (8 * bytes)) - 1u;
+}
+// Expedited SDO upload: the request, and the answer's specifier bits (0x40
+// upload, e = 0x02 expedited, s = 0x01 size indicated, n in bits 2-3 the
+// bytes that carry no data).
+inline constexpr std::uint8_t kSdoRead = 0x40, kSdoReadAnswerMask = 0xE0, kSdoReadAnswer = 0x40;
+inline constexpr std::uint8_t kSdoReadExpedited = 0x02, kSdoReadSizeIndicated = 0x01;
+inline constexpr std::uint8_t sdo_read_answer(int bytes) noexcept {
+  return static_cast<std::uint8_t>(0x43 | ((4 - bytes) << 2));
+}
+// SDO abort codes (CiA 301 table 22).
+inline constexpr std::uint32_t kAbortNoObject = 0x06020000;
+inline constexpr std::uint32_t kAbortValueRange = 0x06090030;
 
 inline constexpr std::uint16_t kCwShutdown = 0x0006, kCwSwitchOn = 0x0007,
                                kCwEnableOperation = 0x000F, kCwFaultReset = 0x0080;

@@ -1,8 +1,9 @@
 // CiA 402 wheel drives (two nodes, left and right).
 //
 // Per node, an explicit state machine:
-//   kNmtStart -> kConfigure (SDO: 0x1017 drive heartbeat period, 0x1016 sub 1
-//   consume ramp's heartbeat, 0x6007 reaction on its loss, 0x6060 mode) ->
+//   kNmtStart -> kConfigure (the commissioning, cia402_commissioning.hpp: SDO
+//   writes and read-backs of 0x1017, 0x1016 sub 1, 0x6007, 0x605A, 0x605B,
+//   0x6085, 0x6060; a drive that refuses one stays here, faulted) ->
 //   kEnable (controlword 0x06, 0x07, 0x0F following the statusword) -> kRun
 //   (target velocity 0x60FF by RPDO1 or SDO every cycle)
 // A fault statusword is cleared (controlword 0x80) only as the fault-reset
@@ -29,6 +30,7 @@
 #include <memory>
 
 #include "ramp/hal/can/cia402.hpp"
+#include "ramp/hal/can/cia402_commissioning.hpp"
 #include "ramp/hal/can/cia402_feedback.hpp"
 #include "ramp/hal/can/link_recovery.hpp"
 #include "ramp/hal/can/wheel_command.hpp"
@@ -65,14 +67,6 @@ class Cia402WheelDriver final : public WheelCommandSink {
   const CanTransport& transport() const noexcept { return *transport_; }
 
  private:
-  // One SDO write of the configuration sequence.
-  struct ConfigStep {
-    std::uint16_t index;
-    std::uint8_t sub;
-    std::uint32_t value;
-    int bytes;
-    bool required;  // an abort is retried (else counted and skipped)
-  };
   struct Node {
     std::uint8_t id = 0;
     Phase phase = Phase::kNmtStart;
@@ -80,8 +74,6 @@ class Cia402WheelDriver final : public WheelCommandSink {
     double phase_since_s = -1.0;
     double last_cw_sent_s = -1e9;
     std::uint16_t last_cw = 0;
-    int config_step = 0;
-    double retry_after_s = 0.0;   // after a required SDO was aborted
     bool heartbeat_lost = false;  // heartbeat-loss episode (counted once)
     bool fault_episode = false;   // drive-fault episode (counted once)
     bool quick_stop_episode = false;
@@ -106,6 +98,8 @@ class Cia402WheelDriver final : public WheelCommandSink {
   bool send(const CanFrame& f) noexcept;
   bool send_sdo(Node& n, std::uint16_t index, std::uint8_t sub, std::uint32_t value, int bytes,
                 double now_s) noexcept;
+  bool send_sdo(Node& n, const wire::Sdo& request, double now_s) noexcept;
+  int wheel_of(const Node& n) const noexcept { return n.id == nodes_[0].id ? 0 : 1; }
   bool send_controlword(Node& n, std::uint16_t cw, std::int32_t velocity, double now_s) noexcept;
   void enter(Node& n, Phase p, double now_s) noexcept;
   void update_state(WheelFeedback* out, double now_s) noexcept;
@@ -113,11 +107,10 @@ class Cia402WheelDriver final : public WheelCommandSink {
   CanParams params_;
   std::unique_ptr<CanTransport> transport_;
   Cia402Layout layout_;
-  std::array<ConfigStep, 4> config_{};
-  int config_steps_ = 0;
   double feedback_counts_per_mps_;
   std::array<Node, 2> nodes_;
   WheelCounters counters_;
+  Cia402Commissioning commissioning_{params_, counters_};
   LinkRecovery link_;
   std::atomic<WheelState> state_{WheelState::kStarting};
   std::atomic<WheelPhase> wheel_phase_{WheelPhase::kInactive};

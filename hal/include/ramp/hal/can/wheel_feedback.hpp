@@ -16,10 +16,24 @@ enum class WheelPhase : std::uint8_t {
   kInactive,     // configured, not activated: drives held disabled
   kBringUp,      // NMT start, SDO configuration, controlword sequence
   kOperational,  // commands reach the drives
-  kFault,        // a drive faulted; cleared per the fault-reset policy
+  kFault,        // a drive faulted (cleared per the fault-reset policy) or refused
+                 // its commissioning (held until it reboots)
   kRecovering,   // link dead (closed, sends failing, every drive silent): retry after back-off
 };
 const char* to_string(WheelPhase p) noexcept;
+
+// Why a drive was not enabled at bring-up: an object of its commissioning
+// (cia402_commissioning.hpp) refused with an SDO abort, read back different
+// from what was written, or not readable as an expedited value.
+struct CommissioningFault {
+  enum class Kind : std::uint8_t { kNone, kRefused, kMismatch, kUnreadable };
+  Kind kind = Kind::kNone;
+  std::uint16_t index = 0;
+  std::uint8_t sub = 0;
+  std::uint32_t abort_code = 0;  // kRefused
+  std::uint32_t wrote = 0;       // kMismatch
+  std::uint32_t read = 0;
+};
 
 struct DriveFeedback {
   cia402::DriveState state = cia402::DriveState::kUnknown;  // from statusword 0x6041
@@ -30,8 +44,9 @@ struct DriveFeedback {
   double velocity_mps = 0.0;       // measured (0x606C), wheel frame (inversion undone)
   double velocity_stamp_s = -1.0;  // when it arrived (-1: never)
   double heartbeat_stamp_s = -1.0;
-  bool velocity_fresh = false;   // younger than feedback_timeout_s
-  bool heartbeat_fresh = false;  // younger than heartbeat_timeout_s
+  bool velocity_fresh = false;       // younger than feedback_timeout_s
+  bool heartbeat_fresh = false;      // younger than heartbeat_timeout_s
+  CommissioningFault commissioning;  // kind kNone: commissioned (or still being)
 };
 
 struct WheelFeedback {
