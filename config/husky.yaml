@@ -130,6 +130,10 @@ can:
   master_heartbeat_period_s: 0.05  # [s] ramp's heartbeat period (0 off)
   consumer_heartbeat_timeout_s: 0.25  # [s] drives act on 0x6007 when ramp's heartbeat is missing this long (0x1016; 0 off)
   abort_connection_option: quick_stop  # drive reaction to a lost master heartbeat (0x6007)
+  quick_stop_option: quick_stop_ramp  # drive reaction to the controlword's quick stop (0x605A): ramp down at 0x6085, then switch on disabled
+  shutdown_option: slow_down_ramp  # drive reaction to Shutdown while enabled (0x605B): ramp down on its slow down ramp (0x6084), not coast
+  quick_stop_decel_mps2: 3.0  # [m/s^2] the drives' quick stop deceleration (0x6085, sent as counts_per_mps * this): the Husky's braking limit (its stock controller's 3 m/s^2)
+  optional_objects: []  # commissioned objects a drive may refuse and still be enabled (none: every one checked)
   fault_reset: automatic  # who clears a drive fault: never, operator, automatic
   fault_reset_max: 3  # automatic fault resets per run before the fault stays
   recovery_backoff_min_s: 0.2  # [s] first retry of a dead CAN link

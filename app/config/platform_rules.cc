@@ -6,6 +6,7 @@
 
 #include "app/config/schema_yaml.hpp"
 #include "app/config/settings.hpp"
+#include "ramp/hal/can/cia402_commissioning.hpp"
 
 namespace ramp::app {
 namespace {
@@ -79,6 +80,35 @@ void drives_watch_ramp(const Settings& s, std::vector<std::string>& problems) {
                      "false): the drives' own stop when ramp's heartbeat stops");
 }
 
+// The drives' own stop (a lost heartbeat, 0x6007 quick stop) is no gentler
+// than ramp's controlled stop, whose distance stop_within_sight() checks, and
+// within what the body can brake; off the bench it runs on the quick stop
+// ramp 0x6085 that ramp commissions and reads back (the other 0x605A codes
+// stop at a deceleration ramp does not set).
+void drives_stop_themselves(const Settings& s, std::vector<std::string>& problems) {
+  hal::check_optional_objects(s.can.optional_objects, problems);
+  if (s.can.protocol != hal::CanProtocol::kCia402) return;
+  const double a = s.can.quick_stop_decel_mps2;
+  if (a < s.watchdog.stop_decel_mps2) {
+    problems.push_back("can.quick_stop_decel_mps2: found '" + show(a) + "', allowed: at least " +
+                       "watchdog.stop_decel_mps2 (" + show(s.watchdog.stop_decel_mps2) +
+                       "): the drives' own stop no longer than ramp's controlled stop");
+  }
+  const PlatformLimits& lim = platform_limits(s.platform);
+  at_most("can.quick_stop_decel_mps2", a, lim.max_decel_mps2,
+          "the ceiling of platform " + std::string(core::choice_name(kPlatformNames, s.platform)),
+          problems);
+  const auto o = s.can.quick_stop_option;
+  if (s.watchdog.on_bench || o == hal::QuickStopOption::kQuickStopRamp ||
+      o == hal::QuickStopOption::kQuickStopRampStay) {
+    return;
+  }
+  problems.push_back("can.quick_stop_option: found '" +
+                     std::string(core::choice_name(hal::kQuickStopOptionNames, o)) +
+                     "', allowed: 'quick_stop_ramp' or 'quick_stop_ramp_stay' off the bench "
+                     "(watchdog.on_bench false): the stop at can.quick_stop_decel_mps2 (0x6085)");
+}
+
 // A goal taken must be reachable at top speed before it expires.
 void goals_reachable(const Settings& s, std::vector<std::string>& problems) {
   const double timeout_s = s.watchdog.goal_timeout_s;
@@ -109,6 +139,7 @@ void check_platform_limits(const Settings& s, std::vector<std::string>& problems
   ceilings(s, problems);
   stop_within_sight(s, problems);
   drives_watch_ramp(s, problems);
+  drives_stop_themselves(s, problems);
   goals_reachable(s, problems);
 }
 

@@ -38,7 +38,8 @@ struct PlatformLimits {
 
 // The platform's ceilings and the safety cross-checks (command limit within
 // the vehicle's, a controlled stop within sensing range, the drives' own
-// heartbeat watch on): one problem line per rule broken.
+// heartbeat watch on, their own stop no gentler than ramp's): one problem
+// line per rule broken.
 void check_platform_limits(const Settings& s, std::vector<std::string>& problems);
 
 }  // namespace ramp::app

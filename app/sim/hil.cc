@@ -118,6 +118,9 @@ app::Settings hil_settings(const app::Settings& robot, const Scenario& s, std::u
   } while (h.lidar.position_port == h.lidar.data_port);
   h.can.transport = hal::CanTransportKind::kSeqpacket;
   h.can.protocol = hal::CanProtocol::kCia402;
+  // The drives stop on their own (0x6085, commissioned by ramp) at the
+  // body's braking limit, as the drills assume.
+  h.can.quick_stop_decel_mps2 = h.vehicle.brake_decel_mps2();
   h.can.socket_path = out_dir + "/can.sock";
   if (h.can.socket_path.size() > 100) {  // sun_path holds 108 bytes
     h.can.socket_path = "/tmp/ramp-hil-" + std::to_string(getpid()) + ".sock";

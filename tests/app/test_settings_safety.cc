@@ -137,6 +137,33 @@ TEST(CrossChecks, TheDrivesWatchRampsHeartbeatOffTheBench) {
       << "generic signal drives have no heartbeat to watch";
 }
 
+TEST(CrossChecks, TheDrivesOwnStopIsNoGentlerThanRamps) {
+  EXPECT_TRUE(refused_with("can:\n  quick_stop_decel_mps2: 1.5\n",
+                           "can.quick_stop_decel_mps2: found '1.5', allowed: at least "
+                           "watchdog.stop_decel_mps2 (2)"));
+  EXPECT_TRUE(refused_with("can:\n  quick_stop_decel_mps2: 7\n",
+                           "can.quick_stop_decel_mps2: found '7', allowed: at most 6 (the "
+                           "ceiling of platform sim-warthog)"));
+  EXPECT_TRUE(problems_of("can:\n  quick_stop_decel_mps2: 2\n").empty());
+  const std::string coast = "can:\n  quick_stop_option: disable\n";
+  EXPECT_TRUE(refused_with(coast,
+                           "can.quick_stop_option: found 'disable', allowed: 'quick_stop_ramp' or "
+                           "'quick_stop_ramp_stay' off the bench"));
+  EXPECT_TRUE(problems_of(coast + "watchdog:\n  on_bench: true\n").empty());
+  EXPECT_TRUE(problems_of("can:\n  quick_stop_option: quick_stop_ramp_stay\n").empty());
+}
+
+TEST(CrossChecks, OptionalObjectsAreKnownNames) {
+  EXPECT_TRUE(refused_with("can:\n  optional_objects: [quick_stop_decel, brakes]\n",
+                           "can.optional_objects: found 'brakes', allowed: one of "
+                           "'consumer_heartbeat' 'abort_connection'"));
+  EXPECT_TRUE(
+      refused_with("can:\n  optional_objects: [shutdown_option, shutdown_option]\n",
+                   "can.optional_objects: found 'shutdown_option', allowed: each name once"));
+  EXPECT_TRUE(
+      problems_of("can:\n  optional_objects: [quick_stop_decel, abort_connection]\n").empty());
+}
+
 TEST(CrossChecks, AGoalTakenIsReachableBeforeItExpires) {
   // The default goal reach, 1000 m at 5 m/s: 200 s.
   EXPECT_TRUE(refused_with("watchdog:\n  goal_timeout_s: 60\n",
