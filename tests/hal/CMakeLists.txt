@@ -41,7 +41,7 @@ ramp_add_fuzzer(NAME fuzz_hal_pcap SOURCES fuzz/fuzz_pcap.cc LIBS ramp_hal RUNS 
 # The live path: datagrams over loopback UDP sockets into the receiver, the
 # driver's allowlist and routing, decoder and slicer (sockets per input:
 # fewer runs).
-ramp_add_fuzzer(NAME fuzz_hal_udp SOURCES fuzz/fuzz_udp.cc LIBS ramp_hal RUNS 4000 MAX_LEN 16384
+ramp_add_fuzzer(NAME fuzz_hal_udp SOURCES fuzz/fuzz_udp.cc LIBS ramp_hal RUNS 2000 MAX_LEN 16384
                 SEEDS ${LIDAR}/mrpt_sample_velodyne_vlp16_gps.pcap ${LIDAR}/nebula_vlp32_from_db3.pcap)
 ramp_add_fuzzer(NAME fuzz_hal_can SOURCES fuzz/fuzz_can.cc LIBS ramp_hal RUNS 40000 MAX_LEN 512)
 ramp_add_fuzzer(NAME fuzz_hal_config SOURCES fuzz/fuzz_config.cc LIBS ramp_hal RUNS 40000

@@ -96,7 +96,7 @@ struct Rig {
     c.ports = {0, 0};
     c.receive_buffer_bytes = p.receive_buffer_bytes;
     c.batch = p.recv_batch;
-    c.poll_timeout_ms = 20;  // loopback delivers at once; this only bounds a lost datagram
+    c.poll_timeout_ms = 1;  // loopback delivers at once; this only bounds a lost datagram
     c.buffer_bytes = (config & 0x08) != 0 ? 1024 : c.buffer_bytes;  // MSG_TRUNC reached
     auto rx = std::make_unique<UdpReceiver>(c);
     data_port = rx->bound_port(0);
@@ -117,12 +117,16 @@ struct Rig {
     sent_stranger += stranger;
   }
 
-  // Polls until every datagram sent has come out of the receiver.
+  // Polls until every datagram sent has come out of the receiver, asking for
+  // no more than are outstanding so that the last poll does not wait.
   void drain() {
     for (int i = 0; i < 1000; ++i) {
       const SourceCounters c = driver->source_counters();
-      if (c.datagrams.load() + c.truncated.load() >= sent) return;
-      if (driver->poll(sink, 64) != LidarDriver::Poll::kPackets) return;
+      const std::uint64_t received = c.datagrams.load() + c.truncated.load();
+      if (received >= sent) return;
+      if (driver->poll(sink, static_cast<int>(sent - received)) != LidarDriver::Poll::kPackets) {
+        return;
+      }
     }
   }
 
