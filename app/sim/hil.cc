@@ -118,6 +118,9 @@ app::Settings hil_settings(const app::Settings& robot, const Scenario& s, std::u
   } while (h.lidar.position_port == h.lidar.data_port);
   h.can.transport = hal::CanTransportKind::kSeqpacket;
   h.can.protocol = hal::CanProtocol::kCia402;
+  // The drives stop on their own (0x6085, commissioned by ramp) at the
+  // body's braking limit, as the drills assume.
+  h.can.quick_stop_decel_mps2 = h.vehicle.brake_decel_mps2();
   h.can.socket_path = out_dir + "/can.sock";
   if (h.can.socket_path.size() > 100) {  // sun_path holds 108 bytes
     h.can.socket_path = "/tmp/ramp-hil-" + std::to_string(getpid()) + ".sock";
@@ -168,7 +171,7 @@ HilResult run_hil(const Scenario& scenario, const app::Settings& hil, std::uint6
                                    "--status-period-s", "5"};
   argv.insert(argv.end(), opt.ramp_args.begin(), opt.ramp_args.end());
   ChildProcess ramp(argv, opt.out_dir + "/ramp.log");
-  // The drives are commissioned to the platform's limit for their own stops.
+  // A drive without torque lets its wheel slow at the platform's braking limit.
   CanDrives drives(hil.can, accepted.get(),  // throws when the robot never connected
                    hil.vehicle.brake_decel_mps2());
 
