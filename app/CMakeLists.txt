@@ -35,6 +35,7 @@ target_compile_definitions(ramp_app PUBLIC RAMP_VERSION="${PROJECT_VERSION}")
 
 add_executable(ramp main.cc)
 target_link_libraries(ramp PRIVATE ramp_app ramp_options)
+install(TARGETS ramp RUNTIME DESTINATION bin COMPONENT ramp)  # the ramp package (cmake/packaging.cmake)
 
 # The robot build needs no MuJoCo: -DRAMP_BUILD_SIM=OFF leaves the bench out.
 option(RAMP_BUILD_SIM "Build the test bench ramp-sim (needs libmujoco-dev)" ON)

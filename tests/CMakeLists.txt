@@ -6,6 +6,7 @@
 #   fuzz   bounded libFuzzer runs (RAMP_FUZZ builds)
 #   e2e    whole-binary runs
 #   kernel real Linux CAN stack under qemu-system-x86_64
+#   package the Debian packages installed into a clean Debian 12 root (native only)
 find_package(GTest REQUIRED)
 if(RAMP_BUILD_BENCH AND NOT CMAKE_CROSSCOMPILING)
   find_package(benchmark QUIET)
@@ -88,10 +89,11 @@ if(RAMP_FUZZ)
   file(WRITE ${CMAKE_BINARY_DIR}/fuzz/targets.tsv "")
 endif()
 
-foreach(dir rt core hal app e2e sim)
+foreach(dir rt core hal app e2e sim package)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     if((dir STREQUAL "hal" AND NOT RAMP_BUILD_HAL) OR
-       ((dir STREQUAL "app" OR dir STREQUAL "e2e" OR dir STREQUAL "sim") AND NOT RAMP_BUILD_APP))
+       ((dir STREQUAL "app" OR dir STREQUAL "e2e" OR dir STREQUAL "sim" OR dir STREQUAL "package")
+        AND NOT RAMP_BUILD_APP) OR (dir STREQUAL "package" AND CMAKE_CROSSCOMPILING))
       continue()
     endif()
     add_subdirectory(${dir})

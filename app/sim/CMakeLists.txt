@@ -34,3 +34,7 @@ add_executable(ramp-sim main.cc)
 target_link_libraries(ramp-sim PRIVATE ramp_sim ramp_options)
 set_target_properties(ramp-sim PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 add_dependencies(ramp-sim ramp)  # ramp-sim hil runs the onboard binary
+# The ramp-sim package (cmake/packaging.cmake): the binary and the figures
+# script it runs (install_paths.cc finds both beside it).
+install(TARGETS ramp-sim RUNTIME DESTINATION bin COMPONENT sim)
+install(FILES figures.py animate.py DESTINATION share/ramp-sim COMPONENT sim)

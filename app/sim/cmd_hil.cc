@@ -13,6 +13,7 @@
 #include "app/sim/commands.hpp"
 #include "app/sim/experiment.hpp"
 #include "app/sim/hil.hpp"
+#include "app/sim/install_paths.hpp"
 #include "app/sim/pipeline.hpp"
 
 namespace ramp::sim {
@@ -114,7 +115,7 @@ void write_result(const std::string& dir, const TrialResult& r) {
 
 int run_hil_command(const Options& o) {
   HilOptions h;
-  h.ramp_binary = o.ramp_binary.empty() ? RAMP_SIM_RAMP_BINARY : o.ramp_binary;
+  h.ramp_binary = o.ramp_binary.empty() ? default_ramp_binary() : o.ramp_binary;
   h.out_dir = o.out.empty() ? "/tmp/ramp-hil-" + std::to_string(getpid()) : o.out;
   h.out_dir = std::filesystem::absolute(h.out_dir).string();
   std::filesystem::create_directories(h.out_dir);

@@ -12,6 +12,7 @@
 #include <thread>
 
 #include "app/sim/factors.hpp"
+#include "app/sim/install_paths.hpp"
 #include "app/sim/manifest.hpp"
 #include "app/sim/pipeline.hpp"
 #include "app/sim/summary.hpp"
@@ -164,12 +165,14 @@ void run_pending(const Options& o, const Part& part, const std::vector<std::stri
 }  // namespace
 
 std::string repo_root() {
-  // ramp-sim is run from the repository root or from build*/bin below it.
+  // ramp-sim is run from the repository root or from build*/bin below it;
+  // installed, anywhere (the package's /usr/share/ramp-sim has config/).
   for (fs::path p = fs::current_path(); !p.empty(); p = p.parent_path()) {
     if (fs::exists(p / "config/scenarios")) return p.string();
     if (p == p.parent_path()) break;
   }
-  return ".";
+  const std::string installed = installed_data_dir();
+  return !installed.empty() && fs::exists(installed + "/config/scenarios") ? installed : ".";
 }
 
 std::string robot_config_path(const Options& o, const Scenario& s) {

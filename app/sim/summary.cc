@@ -10,6 +10,7 @@
 #include <stdexcept>
 
 #include "app/sim/factors.hpp"
+#include "app/sim/install_paths.hpp"
 #include "app/sim/stats.hpp"
 #include "app/sim/trials_table.hpp"
 
@@ -135,8 +136,7 @@ void finish_outputs(const std::string& dir, const std::string& scenario,
                  "python3-matplotlib)\n");
     return;
   }
-  const std::string cmd =
-      std::string("/usr/bin/python3 '") + RAMP_SIM_FIGURES_SCRIPT + "' '" + dir + "'";
+  const std::string cmd = std::string("/usr/bin/python3 '") + figures_script() + "' '" + dir + "'";
   if (std::system(cmd.c_str()) != 0) std::fprintf(stderr, "figures failed: %s\n", cmd.c_str());
 }
 

@@ -13,10 +13,10 @@ ramp_add_test(NAME test_hal_udp SOURCES test_udp.cc LIBS ramp_hal Threads::Threa
 ramp_add_test(NAME test_hal_can SOURCES test_can.cc LIBS ramp_hal Threads::Threads LABELS "cross")
 ramp_add_test(NAME test_hal_can_feedback SOURCES test_can_feedback.cc LIBS ramp_hal Threads::Threads
               LABELS "cross")
-# The robot's systemd unit (config/ramp.service): systemd-analyze verify and
-# its real-time promises; skips where systemd-analyze is not installed.
+# The robot's systemd unit (config/ramp.service): systemd-analyze verify, its
+# real-time promises and its hardening; skips where systemd-analyze is not installed.
 add_test(NAME test_systemd_unit COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/verify_systemd_unit.sh
-                                        ${PROJECT_SOURCE_DIR}/config/ramp.service)
+                                        ${PROJECT_SOURCE_DIR}/config/ramp.service ${PROJECT_SOURCE_DIR})
 set_tests_properties(test_systemd_unit PROPERTIES LABELS "unit" SKIP_RETURN_CODE 77 TIMEOUT 60)
 
 # libFuzzer targets (RAMP_FUZZ=ON): each replays its checked-in corpus

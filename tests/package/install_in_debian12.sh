@@ -1,0 +1,128 @@
+#!/usr/bin/env bash
+# Installs the amd64 ramp package into a clean Debian 12 root and checks it
+# there: apt resolves its computed dependencies from Debian's archive,
+# `ramp --version`, `ramp check-config /etc/ramp/warthog.yaml` and
+# `systemd-analyze verify` of the installed unit pass, the unit's
+# Documentation= files, the ramp user and the conffiles exist; lintian
+# reports no error on the packages (its warnings are printed).
+# Usage: install_in_debian12.sh BUILD_DIR
+# The root is a debootstrap minbase bookworm (with systemd) from the mirror
+# the host's apt uses, cached in $RAMP_CACHE_DIR (default /var/cache/ramp) as
+# debian12-root-<digest> (of the debootstrap command) and made again when
+# missing or older than 7 days; each run installs into a copy of it.
+# Skips (exit 77) where it cannot run: not root, no debootstrap or lintian,
+# no chroot or mount, or the archive out of reach.
+set -euo pipefail
+build=${1:?usage: install_in_debian12.sh BUILD_DIR}
+skip() {
+  echo "SKIP: $*"
+  exit 77
+}
+[ "$(id -u)" -eq 0 ] || skip "needs root (debootstrap, chroot, mount)"
+command -v debootstrap > /dev/null || skip "debootstrap not installed (Debian package debootstrap)"
+command -v lintian > /dev/null || skip "lintian not installed (Debian package lintian)"
+
+# The mirror the host's apt uses for bookworm (deb822 or one-line sources).
+mirror=${RAMP_DEBIAN_MIRROR:-$({ cat /etc/apt/sources.list.d/*.sources /etc/apt/sources.list 2> /dev/null || true; } |
+  awk '/^URIs:/ {u = $2} /^Suites:.*bookworm( |$)/ && u {print u; exit}
+       /^deb .* bookworm( |$)/ {for (i = 2; i <= NF; i++) if ($i ~ /^https?:/) {print $i; exit}}')}
+mirror=${mirror:-http://deb.debian.org/debian}
+cache=${RAMP_CACHE_DIR:-/var/cache/ramp}
+bootstrap=(debootstrap --variant=minbase --include=systemd bookworm)
+digest=$(echo "${bootstrap[*]} $mirror" | sha256sum | cut -c1-16)
+root=$cache/debian12-root-$digest
+work=$build/package-test
+log() { echo "package test: $*"; }
+
+# The cached root: debootstrap, then apt's indexes, so a run only updates them.
+make_root() {
+  local tmp=$root.tmp start=$SECONDS
+  rm -rf "$tmp"
+  log "debootstrap bookworm from $mirror into $root (not cached yet)"
+  if ! "${bootstrap[@]}" "$tmp" "$mirror" > "$cache/debootstrap.log" 2>&1; then
+    tail -5 "$cache/debootstrap.log"
+    rm -rf "$tmp"
+    skip "debootstrap failed (archive $mirror out of reach?); log in $cache/debootstrap.log"
+  fi
+  touch "$tmp/.ramp-root-made"
+  mv "$tmp" "$root"
+  log "made the root in $((SECONDS - start)) s ($(du -sh "$root" | cut -f1))"
+}
+mkdir -p "$cache"
+exec 9> "$cache/debian12-root.lock"
+flock 9
+for old in "$cache"/debian12-root-*; do
+  [ -d "$old" ] && [ "$old" != "$root" ] && rm -rf "$old"
+done
+if [ ! -f "$root/.ramp-root-made" ] || [ -n "$(find "$root/.ramp-root-made" -mtime +7)" ]; then
+  rm -rf "$root"
+  make_root
+fi
+
+# The packages of this build, made afresh (cmake/packaging.cmake).
+start=$SECONDS
+rm -rf "$work"
+mkdir -p "$work"
+cpack --config "$build/CPackConfig.cmake" -B "$work/debs" > "$work/cpack.log" 2>&1 || {
+  cat "$work/cpack.log"
+  exit 1
+}
+debs=("$work"/debs/*.deb)
+deb=$(ls "$work"/debs/ramp_*_amd64.deb)
+log "packages: ${debs[*]##*/} ($((SECONDS - start)) s)"
+
+fail=0
+check() {  # what, command...
+  local what=$1
+  shift
+  if "$@"; then
+    log "ok: $what"
+  else
+    log "FAIL: $what"
+    fail=1
+  fi
+}
+
+# lintian: no error; the warnings and the rest are printed.
+lint=$(lintian --no-cfg --fail-on none "${debs[@]}" 2>&1 | grep -v '^running with root privileges')
+[ -z "$lint" ] || echo "$lint"
+check "lintian reports no error" sh -c "! echo \"\$1\" | grep -q '^E: '" sh "$lint"
+
+# A copy of the clean root, with /proc and the host's resolver, removed at exit.
+chroot_dir=$work/root
+start=$SECONDS
+cp -a "$root" "$chroot_dir"
+cleanup() {
+  umount "$chroot_dir/proc" 2> /dev/null || true
+  rm -rf "$chroot_dir"
+}
+trap cleanup EXIT
+mount -t proc proc "$chroot_dir/proc" || skip "cannot mount /proc in the root"
+cp /etc/resolv.conf "$chroot_dir/etc/resolv.conf"
+in_root() { chroot "$chroot_dir" env -i PATH=/usr/sbin:/usr/bin:/sbin:/bin LC_ALL=C "$@"; }
+in_root true || skip "chroot does not run here"
+cp "$deb" "$chroot_dir/tmp/"
+in_root apt-get update -qq || skip "apt-get update in the root failed (archive out of reach?)"
+if ! in_root env DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends \
+  "/tmp/${deb##*/}" > "$work/apt.log" 2>&1; then
+  cat "$work/apt.log"
+  log "FAIL: apt-get install of ${deb##*/} in the clean root"
+  exit 1
+fi
+log "installed ${deb##*/} and its dependencies in $((SECONDS - start)) s"
+
+check "ramp --version" in_root ramp --version
+check "ramp check-config /etc/ramp/warthog.yaml" sh -c "chroot '$chroot_dir' ramp check-config /etc/ramp/warthog.yaml > '$work/check-config.log'"
+unit=/lib/systemd/system/ramp.service
+verify=$(in_root systemd-analyze verify "$unit" 2>&1) && [ -z "$verify" ] ||
+  { echo "$verify"; fail=1; log "FAIL: systemd-analyze verify $unit"; }
+[ -n "$verify" ] || log "ok: systemd-analyze verify $unit"
+for doc in $(sed -n 's/^Documentation=//p' "$chroot_dir$unit"); do
+  check "Documentation= $doc is installed" test -f "$chroot_dir${doc#file://}"
+done
+check "the ramp user (sysusers.d)" in_root getent passwd ramp
+check "the udev rule" test -f "$chroot_dir/lib/udev/rules.d/60-ramp.rules"
+for f in warthog.yaml husky.yaml cyclonedds.xml ramp.env; do
+  check "/etc/ramp/$f is a conffile" sh -c "chroot '$chroot_dir' dpkg-query -W -f='\${Conffiles}' ramp | grep -q ' /etc/ramp/$f '"
+done
+exit $fail
