@@ -57,7 +57,13 @@ expect 'DevicePolicy=closed'
 expect 'DeviceAllow=/dev/cpu_dma_latency rw'
 expect 'RestrictAddressFamilies=AF_UNIX AF_INET AF_INET6 AF_CAN AF_NETLINK'
 expect 'IPAddressDeny=any'
-expect 'SocketBindDeny=any'
+# Every port but 0 (Cyclone's transmit socket binds port 0; `any` would refuse it).
+expect 'SocketBindDeny=1-65535'
+expect 'SocketBindDeny=tcp'
+grep -q '^SocketBindDeny=any' "$unit" && {
+  echo "FAIL: SocketBindDeny=any refuses Cyclone's bind to port 0"
+  fail=1
+}
 grep -q '^MemoryMax=[0-9]' "$unit" || {
   echo "FAIL: no MemoryMax="
   fail=1
