@@ -2,16 +2,25 @@
 # (cmake/packaging.cmake): the unit, the system user, the udev rule, and the
 # configs under /etc/ramp, which the package marks as conffiles (dpkg keeps an
 # integrator's edits across upgrades).
-set(RAMP_CONFFILES_DIR /etc/ramp)
-install(FILES warthog.yaml husky.yaml system/ramp.env DESTINATION ${RAMP_CONFFILES_DIR} COMPONENT ramp)
-install(FILES cyclonedds-loopback.xml DESTINATION ${RAMP_CONFFILES_DIR} RENAME cyclonedds.xml
-        COMPONENT ramp)
 install(FILES ramp.service DESTINATION /lib/systemd/system COMPONENT ramp)
 install(FILES system/60-ramp.rules DESTINATION /lib/udev/rules.d COMPONENT ramp)
 install(FILES system/ramp.sysusers DESTINATION lib/sysusers.d RENAME ramp.conf COMPONENT ramp)
-# The conffiles list, from the same names (dpkg wants absolute paths).
-set(RAMP_CONFFILES warthog.yaml husky.yaml ramp.env cyclonedds.xml)
-list(TRANSFORM RAMP_CONFFILES PREPEND ${RAMP_CONFFILES_DIR}/)
+
+# ramp_conffile(FILE [NAME]): FILE installed as /etc/ramp/NAME (default: its
+# own name) and listed in the package's conffiles.
+set(RAMP_CONFFILES "")
+function(ramp_conffile file)
+  get_filename_component(name ${file} NAME)
+  if(ARGC GREATER 1)
+    set(name ${ARGV1})
+  endif()
+  install(FILES ${file} DESTINATION /etc/ramp RENAME ${name} COMPONENT ramp)
+  set(RAMP_CONFFILES ${RAMP_CONFFILES} /etc/ramp/${name} PARENT_SCOPE)
+endfunction()
+ramp_conffile(warthog.yaml)
+ramp_conffile(husky.yaml)
+ramp_conffile(system/ramp.env)
+ramp_conffile(cyclonedds-loopback.xml cyclonedds.xml)
 string(JOIN "\n" conffiles ${RAMP_CONFFILES})
 file(WRITE ${CMAKE_BINARY_DIR}/deb/ramp/conffiles "${conffiles}\n")
 

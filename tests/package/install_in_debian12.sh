@@ -122,7 +122,13 @@ for doc in $(sed -n 's/^Documentation=//p' "$chroot_dir$unit"); do
 done
 check "the ramp user (sysusers.d)" in_root getent passwd ramp
 check "the udev rule" test -f "$chroot_dir/lib/udev/rules.d/60-ramp.rules"
-for f in warthog.yaml husky.yaml cyclonedds.xml ramp.env; do
-  check "/etc/ramp/$f is a conffile" sh -c "chroot '$chroot_dir' dpkg-query -W -f='\${Conffiles}' ramp | grep -q ' /etc/ramp/$f '"
+# Every file the package puts in /etc is a conffile (an upgrade keeps local edits).
+conffiles=$(in_root dpkg-query -W -f='${Conffiles}\n' ramp | awk '{print $1}')
+etc_files=$(in_root dpkg-query -L ramp | grep '^/etc/' | while read -r f; do
+  [ -d "$chroot_dir$f" ] || echo "$f"
+done)
+check "/etc files: $(echo $etc_files)" test -n "$etc_files"
+for f in $etc_files; do
+  check "$f is a conffile" grep -qx "$f" <<< "$conffiles"
 done
 exit $fail
