@@ -4,7 +4,8 @@
 # `ramp --version`, `ramp check-config /etc/ramp/warthog.yaml` and
 # `systemd-analyze verify` of the installed unit pass, the unit's
 # Documentation= files, the ramp user and the conffiles exist; lintian
-# reports no error on the packages (its warnings are printed).
+# reports no error on the packages (its warnings are printed); the ramp-sim
+# package, unpacked on the host, runs a trial from its installed files.
 # Usage: install_in_debian12.sh BUILD_DIR
 # The root is a debootstrap minbase bookworm (with systemd) from the mirror
 # the host's apt uses, cached in $RAMP_CACHE_DIR (default /var/cache/ramp) as
@@ -87,6 +88,25 @@ check() {  # what, command...
 lint=$(lintian --no-cfg --fail-on none "${debs[@]}" 2>&1 | grep -v '^running with root privileges')
 [ -z "$lint" ] || echo "$lint"
 check "lintian reports no error" sh -c "! echo \"\$1\" | grep -q '^E: '" sh "$lint"
+
+# The bench's package, unpacked beside ramp's (the host has MuJoCo): its
+# ramp-sim runs a trial outside any source tree, on the scenario and robot
+# config it installs.
+sim_deb=$(ls "$work"/debs/ramp-sim_*_amd64.deb 2> /dev/null || true)
+if [ -n "$sim_deb" ]; then
+  stage=$work/stage
+  dpkg-deb -x "$deb" "$stage"
+  dpkg-deb -x "$sim_deb" "$stage"
+  # From a folder outside the source tree, which ramp-sim would otherwise find above it.
+  outside=$(mktemp -d)
+  check "the unpacked ramp-sim runs a trial of its installed gentle10 scenario" sh -c "cd '$outside' &&
+    CYCLONEDDS_URI=file://$stage/usr/share/ramp-sim/config/cyclonedds-loopback.xml \
+    '$stage/usr/bin/ramp-sim' run --scenario '$stage/usr/share/ramp-sim/config/scenarios/gentle10.yaml' \
+      --seed 1 > '$work/ramp-sim.log' 2>&1 && grep -q 'gentle10 ramp seed 1: goal at' '$work/ramp-sim.log'"
+  rm -rf "$outside"
+else
+  log "no ramp-sim package (built without MuJoCo): its check skipped"
+fi
 
 # A copy of the clean root, with /proc and the host's resolver, removed at exit.
 chroot_dir=$work/root
