@@ -27,5 +27,7 @@ file(WRITE ${CMAKE_BINARY_DIR}/deb/ramp/conffiles "${conffiles}\n")
 # The bench's inputs, for ramp-sim's package: the simulated Warthog's config and
 # the scenarios, in the source tree's layout (a scenario names its robot config
 # as config/sim.yaml), e.g. /usr/share/ramp-sim/config/scenarios/hill30.yaml.
-install(FILES sim.yaml cyclonedds-loopback.xml DESTINATION share/ramp-sim/config COMPONENT sim)
-install(DIRECTORY scenarios DESTINATION share/ramp-sim/config COMPONENT sim)
+if(TARGET ramp-sim)
+  install(FILES sim.yaml cyclonedds-loopback.xml DESTINATION share/ramp-sim/config COMPONENT sim)
+  install(DIRECTORY scenarios DESTINATION share/ramp-sim/config COMPONENT sim)
+endif()
