@@ -24,7 +24,9 @@ configure_file(${RAMP_DEB_DIR}/changelog.in ${RAMP_DEB_CHANGELOG} @ONLY)
 find_program(RAMP_GZIP gzip REQUIRED)
 add_custom_command(OUTPUT ${RAMP_DEB_CHANGELOG}.gz
                    COMMAND ${RAMP_GZIP} -9nkf ${RAMP_DEB_CHANGELOG} DEPENDS ${RAMP_DEB_CHANGELOG})
-add_custom_target(ramp_deb_changelog ALL DEPENDS ${RAMP_DEB_CHANGELOG}.gz)
+# Everything the packages hold that the build makes besides the binaries
+# (scripts/package builds it with them).
+add_custom_target(ramp_package_files ALL DEPENDS ${RAMP_DEB_CHANGELOG}.gz)
 set(CPACK_COMPONENTS_ALL ramp)
 if(TARGET ramp-sim)
   list(APPEND CPACK_COMPONENTS_ALL sim)
@@ -38,6 +40,36 @@ foreach(component ${CPACK_COMPONENTS_ALL})
   install(FILES ${RAMP_DEB_CHANGELOG}.gz DESTINATION share/doc/${package} RENAME changelog.gz
           COMPONENT ${component})
 endforeach()
+
+# One line on what each package is: its synopsis and its manual page's NAME.
+set(RAMP_SUMMARY_ramp "onboard navigation for off-road robots (risk-aware mapping and planning)")
+set(RAMP_SUMMARY_sim "MuJoCo test bench of the ramp navigation stack")
+
+# Manual pages made from each binary's own --help (help2man), so they cannot
+# drift from it; the cross build runs the binary under its emulator.
+find_program(RAMP_HELP2MAN help2man)
+function(ramp_manpage target component)
+  if(NOT RAMP_HELP2MAN)
+    message(STATUS "help2man not found (apt-get install help2man): no manual page for ${target}")
+    return()
+  endif()
+  set(page ${CMAKE_BINARY_DIR}/man/${target}.1)
+  list(JOIN CMAKE_CROSSCOMPILING_EMULATOR " " emulator)
+  add_custom_command(OUTPUT ${page}.gz
+                     COMMAND ${RAMP_HELP2MAN} -N --no-discard-stderr --version-string=${PROJECT_VERSION}
+                             "--name=${RAMP_SUMMARY_${component}}" --output=${page}
+                             "${emulator} $<TARGET_FILE:${target}>"
+                     COMMAND ${RAMP_GZIP} -9nf ${page}
+                     DEPENDS ${target} VERBATIM)
+  add_custom_target(${target}_manpage DEPENDS ${page}.gz)
+  add_dependencies(ramp_package_files ${target}_manpage)
+  install(FILES ${page}.gz DESTINATION share/man/man1 COMPONENT ${component})
+endfunction()
+file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/man)
+ramp_manpage(ramp ramp)
+if(TARGET ramp-sim)
+  ramp_manpage(ramp-sim sim)
+endif()
 
 # ramp's maintainer script (the user, the udev rule) and its conffiles
 # (config/CMakeLists.txt writes the list).
@@ -68,7 +100,7 @@ set(CPACK_DEBIAN_RAMP_PACKAGE_DEPENDS systemd)
 set(CPACK_DEBIAN_RAMP_PACKAGE_CONTROL_EXTRA
     ${CMAKE_BINARY_DIR}/deb/ramp/conffiles ${CMAKE_BINARY_DIR}/deb/ramp/postinst)
 set(CPACK_COMPONENT_RAMP_DESCRIPTION
-    "onboard navigation for off-road robots (risk-aware mapping and planning)
+    "${RAMP_SUMMARY_ramp}
 ramp reads LiDAR UDP packets, keeps a 2.5D terrain map in which only space with
 ground support is known free, plans with a risk-aware MPPI planner and writes
 wheel velocity commands to CiA 402 drives on CAN at 20 Hz, with odometry, goals
@@ -83,7 +115,7 @@ set(CPACK_DEBIAN_SIM_PACKAGE_SECTION science)
 set(CPACK_DEBIAN_SIM_PACKAGE_DEPENDS "ramp (= ${PROJECT_VERSION})")
 set(CPACK_DEBIAN_SIM_PACKAGE_RECOMMENDS "python3, python3-matplotlib")
 set(CPACK_COMPONENT_SIM_DESCRIPTION
-    "MuJoCo test bench of the ramp navigation stack
+    "${RAMP_SUMMARY_sim}
 ramp-sim drives a simulated Warthog or Husky on a MuJoCo heightfield with
 ramp's own pipeline, in lockstep or against the ramp binary in real time over
 its real interfaces (hardware in the loop), and runs experiments of many

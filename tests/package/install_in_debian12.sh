@@ -85,7 +85,7 @@ check() {  # what, command...
 }
 
 # lintian: no error; the warnings and the rest are printed.
-lint=$(lintian --no-cfg --fail-on none "${debs[@]}" 2>&1 | grep -v '^running with root privileges')
+lint=$(lintian --no-cfg --fail-on none "${debs[@]}" 2>&1 | { grep -v '^running with root privileges' || true; })
 [ -z "$lint" ] || echo "$lint"
 check "lintian reports no error" sh -c "! echo \"\$1\" | grep -q '^E: '" sh "$lint"
 
