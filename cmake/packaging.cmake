@@ -25,8 +25,13 @@ find_program(RAMP_GZIP gzip REQUIRED)
 add_custom_command(OUTPUT ${RAMP_DEB_CHANGELOG}.gz
                    COMMAND ${RAMP_GZIP} -9nkf ${RAMP_DEB_CHANGELOG} DEPENDS ${RAMP_DEB_CHANGELOG})
 # Everything the packages hold that the build makes besides the binaries
-# (scripts/package builds it with them).
-add_custom_target(ramp_package_files ALL DEPENDS ${RAMP_DEB_CHANGELOG}.gz)
+# (scripts/package builds it with them). Not in the sanitizer builds' "all":
+# the manual pages run the binaries, and nothing packages those builds.
+set(RAMP_PACKAGE_FILES_ALL ALL)
+if(RAMP_SANITIZE)
+  set(RAMP_PACKAGE_FILES_ALL "")
+endif()
+add_custom_target(ramp_package_files ${RAMP_PACKAGE_FILES_ALL} DEPENDS ${RAMP_DEB_CHANGELOG}.gz)
 set(CPACK_COMPONENTS_ALL ramp)
 if(TARGET ramp-sim)
   list(APPEND CPACK_COMPONENTS_ALL sim)
