@@ -102,6 +102,8 @@ set(CPACK_DEBIAN_RAMP_FILE_NAME DEB-DEFAULT)
 # systemd-sysusers makes the user at configure time (postinst); the libraries
 # come from dpkg-shlibdeps.
 set(CPACK_DEBIAN_RAMP_PACKAGE_DEPENDS systemd)
+# `ramp recorder --plot` draws with matplotlib; the recorder itself needs nothing.
+set(CPACK_DEBIAN_RAMP_PACKAGE_SUGGESTS "python3-matplotlib")
 set(CPACK_DEBIAN_RAMP_PACKAGE_CONTROL_EXTRA
     ${CMAKE_BINARY_DIR}/deb/ramp/conffiles ${CMAKE_BINARY_DIR}/deb/ramp/postinst)
 set(CPACK_COMPONENT_RAMP_DESCRIPTION
