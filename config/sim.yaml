@@ -207,3 +207,9 @@ runtime:
   mapper_cpu: -1
   io_cpu: -1                 # the LiDAR thread
   cpu_dma_latency_us: -1     # [us] hold /dev/cpu_dma_latency (0: no deep idle; -1: no request)
+
+record:
+  path: ""                   # MCAP recording of every output topic and the accepted inputs ("": none; --record FILE)
+  max_file_mb: 0             # [MB] begin FILE_1.mcap, FILE_2.mcap, ... past this size (0: one file)
+  chunk_kb: 1024             # [KiB] uncompressed messages per zstd chunk
+  zstd_level: 3              # zstd level of the chunks (1 fastest .. 19 smallest)

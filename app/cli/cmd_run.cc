@@ -18,6 +18,12 @@ std::optional<Settings> load_for_run(const RunArgs& args) {
           load_settings_text("runtime:\n  rt_mode: " + args.rt_override + "\n", "--rt")
               .runtime.rt_mode;
     }
+    if (!args.record_path.empty()) {
+      s.record.path = args.record_path;
+      std::vector<std::string> problems;
+      check_record(s.record, s.dds.enabled, "--record", problems);
+      if (!problems.empty()) throw ConfigError(problems);
+    }
     return s;
   } catch (const ConfigError& e) {
     std::fprintf(stderr, "%s\n", e.what());

@@ -30,6 +30,10 @@ void add_run_options(CLI::App& app, RunArgs& args) {
         args.stack.static_pose = PlanarPose{v[0], v[1], v[2]};
       },
       {"X", "Y", "YAW"}, "a fixed pose (m, m, rad) until odometry arrives");
+  app.add_option("--record", args.record_path,
+                 "record every output topic and the accepted inputs to this MCAP file "
+                 "(overrides record.path; needs dds.enabled)")
+      ->type_name("FILE.mcap");
 }
 
 }  // namespace ramp::app

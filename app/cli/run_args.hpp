@@ -8,11 +8,11 @@
 
 namespace ramp::app {
 
-// Adds --config (required), --rt, --duration-s, --status-period-s, --goal and
-// --static-pose, stored into `args` as they are parsed.
+// Adds --config (required), --rt, --duration-s, --status-period-s, --goal,
+// --static-pose and --record, stored into `args` as they are parsed.
 void add_run_options(CLI::App& app, RunArgs& args);
 
-// Loads args.config_path, applying --rt, and prints any problem. nullopt on
+// Loads args.config_path, applying --rt and --record, and prints any problem. nullopt on
 // error. (Defined in cmd_run.cc.)
 std::optional<Settings> load_for_run(const RunArgs& args);
 

@@ -13,6 +13,7 @@ struct RunArgs {
   std::string rt_override;
   double duration_s = 0.0;
   double status_period_s = 1.0;
+  std::string record_path;  // --record: overrides record.path
   StackOptions stack;
 };
 

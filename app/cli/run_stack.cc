@@ -10,6 +10,22 @@
 #include "ramp/rt/shutdown_signal.hpp"
 
 namespace ramp::app {
+namespace {
+
+// One line after the final report: what the recording holds, what it lost.
+void print_recording(const Settings& settings, dds::DdsNode& node) {
+  const record::RecordCounters& r = node.record_counters();
+  std::fprintf(stderr,
+               "ramp: recorded %llu messages (%.1f MB) in %llu file(s) to %s; %llu not recorded, "
+               "%llu file(s) not opened\n",
+               static_cast<unsigned long long>(r.messages.load()),
+               static_cast<double>(r.bytes.load()) * 1e-6,
+               static_cast<unsigned long long>(r.files.load()), settings.record.path.c_str(),
+               static_cast<unsigned long long>(r.write_failures + r.inputs_dropped),
+               static_cast<unsigned long long>(r.open_failures.load()));
+}
+
+}  // namespace
 
 int run_stack(const Settings& settings, const RunArgs& args) {
   rt::install_shutdown_handlers();
@@ -44,6 +60,7 @@ int run_stack(const Settings& settings, const RunArgs& args) {
   stack->stop();
   if (node) node->stop();
   std::printf("%s", stack->final_report().c_str());
+  if (node && !settings.record.path.empty()) print_recording(settings, *node);
   if (rc == kExitOk) {
     std::fprintf(stderr, "ramp: stopped cleanly\n");
   } else {

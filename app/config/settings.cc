@@ -106,6 +106,7 @@ void cross_check(const Settings& s, std::vector<std::string>& problems) {
                        "', allowed: a frame name other than dds.base_frame_id ('" +
                        s.dds.base_frame_id + "')");
   }
+  check_record(s.record, s.dds.enabled, "record.path", problems);
   check_platform_limits(s, problems);
 }
 

@@ -9,6 +9,7 @@
 
 #include "app/config/platform_rules.hpp"
 #include "app/config/runtime_params.hpp"
+#include "app/record/record_params.hpp"
 #include "ramp/core/map/map_params.hpp"
 #include "ramp/core/plan/planner_params.hpp"
 #include "ramp/hal/can/can_params.hpp"
@@ -27,6 +28,7 @@ struct Settings {
   DdsParams dds;
   WatchdogParams watchdog;
   RuntimeParams runtime;
+  RecordParams record;
 
   template <class V>
   void visit(V& v) {
@@ -42,6 +44,7 @@ struct Settings {
     v.section("dds", dds);
     v.section("watchdog", watchdog);
     v.section("runtime", runtime);
+    v.section("record", record);
   }
 };
 

@@ -46,8 +46,8 @@ void take_all(dds_entity_t reader, rt::Counter& invalid, F&& f) noexcept {
 }  // namespace
 
 DdsInputs::DdsInputs(const Participant& p, const Settings& settings, InputGate& gate,
-                     rt::Counter& invalid)
-    : gate_(gate), invalid_(invalid) {
+                     rt::Counter& invalid, InputTap* tap)
+    : gate_(gate), tap_(tap), invalid_(invalid) {
   const int depth = settings.dds.qos_depth;
   // Best effort matches reliable and best-effort (sensor QoS) publishers alike;
   // odometry is a stream where only the newest samples matter.
@@ -98,15 +98,20 @@ void DdsInputs::take_odometry() noexcept {
       odom_.entity, invalid_, [this](const auto& m, const dds_sample_info_t& info) {
         OdomInput in = decode_odometry(m, rt::monotonic_now_ns());
         in.writer = info.publication_handle;  // the writer's instance handle, never 0
-        (void)gate_.on_odometry(in, realtime_now_s());
+        if (gate_.on_odometry(in, realtime_now_s()) == OdomVerdict::kAccepted && tap_) {
+          tap_->offer(RecordedInput::kOdometry, &m, in.sample.stamp_s);
+        }
       });
 }
 
 void DdsInputs::take_goals() noexcept {
   if (goal_.entity <= 0) return;
   take_all<geometry_msgs_msg_dds__PoseStamped_>(
-      goal_.entity, invalid_,
-      [this](const auto& m, const dds_sample_info_t&) { (void)gate_.on_goal(decode_goal(m)); });
+      goal_.entity, invalid_, [this](const auto& m, const dds_sample_info_t&) {
+        if (gate_.on_goal(decode_goal(m)) == GoalVerdict::kAccepted && tap_) {
+          tap_->offer(RecordedInput::kGoal, &m, to_seconds(m.header.stamp));
+        }
+      });
 }
 
 void DdsInputs::take_cancels() noexcept {

@@ -10,6 +10,7 @@
 
 #include "app/config/settings.hpp"
 #include "app/dds/dds_entities.hpp"
+#include "app/dds/input_tap.hpp"
 #include "app/runtime/input_gate.hpp"
 #include "ramp/rt/counter.hpp"
 
@@ -21,8 +22,9 @@ class DdsInputs {
   // when dds.goals_enabled: a robot in a demo takes goals from no one).
   // `invalid`: this thread is its only writer (samples Cyclone delivered with
   // invalid_data, i.e. disposals, and take errors); anyone may read it live.
+  // `tap`: where accepted samples go to be recorded (nullptr: no recording).
   DdsInputs(const Participant& participant, const Settings& settings, InputGate& gate,
-            rt::Counter& invalid);
+            rt::Counter& invalid, InputTap* tap = nullptr);
   ~DdsInputs();
   DdsInputs(const DdsInputs&) = delete;
   DdsInputs& operator=(const DdsInputs&) = delete;
@@ -37,6 +39,7 @@ class DdsInputs {
   void take_cancels() noexcept;
 
   InputGate& gate_;
+  InputTap* tap_;
   Endpoint odom_, goal_, cancel_;
   dds_entity_t waitset_ = 0;
   std::atomic<bool> stop_{false};

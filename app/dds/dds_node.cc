@@ -10,13 +10,20 @@ std::string env_uri() {
   return v == nullptr ? std::string() : std::string(v);
 }
 
+rt::RingEnds<InputSample> input_ring(const Settings& s) {
+  if (s.record.path.empty()) return {};
+  return rt::make_ring<InputSample>(kInputRingSize);
+}
+
 }  // namespace
 
 DdsNode::DdsNode(Stack& stack)
     : participant_(stack.settings().dds.domain_id, env_uri(), stack.settings().dds.config_uri),
-      telemetry_(participant_, stack, stack.take_telemetry_ports()),
+      input_ring_(input_ring(stack.settings())),
+      telemetry_(participant_, stack, stack.take_telemetry_ports(), std::move(input_ring_.reader)),
+      tap_(std::move(input_ring_.writer), telemetry_.counters().record),
       inputs_(participant_, stack.settings(), stack.input_gate(),
-              telemetry_.counters().inputs_invalid) {}
+              telemetry_.counters().inputs_invalid, &tap_) {}
 
 DdsNode::~DdsNode() { stop(); }
 

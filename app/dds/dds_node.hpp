@@ -24,12 +24,19 @@ class DdsNode {
 
   // Before Stack::start(): inputs may arrive as soon as the stack runs.
   void start();
-  // After Stack::stop() is fine too; idempotent.
+  // After Stack::stop() is fine too; idempotent. Completes the recording.
   void stop() noexcept;
+
+  [[nodiscard]] const record::RecordCounters& record_counters() noexcept {
+    return telemetry_.counters().record;
+  }
 
  private:
   Participant participant_;
+  // Accepted inputs to the recording (unconnected without record.path).
+  rt::RingEnds<InputSample> input_ring_;
   Telemetry telemetry_;  // before inputs_: the inputs count into its counters
+  InputTap tap_;
   DdsInputs inputs_;
 };
 

@@ -5,6 +5,7 @@
 #include <ctime>
 
 #include "app/dds/ros_convert.hpp"
+#include "app/record/ros2msg.hpp"
 #include "ramp/rt/monotonic_clock.hpp"
 
 namespace ramp::app::dds {
@@ -67,10 +68,18 @@ bool Telemetry::Stream::due(std::int64_t now_ns) noexcept {
   return true;
 }
 
-Telemetry::Telemetry(const Participant& p, const Stack& stack, TelemetryPorts ports)
-    : stack_(stack), in_(std::move(ports)) {
+Telemetry::Telemetry(const Participant& p, const Stack& stack, TelemetryPorts ports,
+                     rt::RingReader<InputSample> inputs)
+    : stack_(stack), in_(std::move(ports)), inputs_(std::move(inputs)) {
   const Settings& s = stack.settings();
   const auto& d = s.dds;
+  if (!s.record.path.empty()) {
+    recorder_ = std::make_unique<record::Recorder>(s.record, counters_.record);
+    for (const RecordedInputTopic& in : kRecordedInputs) {
+      input_channels_[static_cast<std::size_t>(in.input)] =
+          recorder_->add_topic(in.type, d.*in.topic);
+    }
+  }
   frame_ = d.odom_frame_id;
   // Every writer is transient-local: Foxglove's ROS 2 reader (@foxglove/ros2)
   // requests it and DDS never matches such a reader with a volatile writer;
@@ -79,22 +88,22 @@ Telemetry::Telemetry(const Participant& p, const Stack& stack, TelemetryPorts po
   const QosSpec stream{.reliable = true, .transient_local = true, .depth = d.qos_depth};
   const QosSpec latched{.reliable = true, .transient_local = true, .depth = 1};
   const auto out = [&](const char* name) { return join_topic(d.topic_prefix, name); };
-  map_ = {make_writer(p, &nav_msgs_msg_dds__OccupancyGrid__desc, out("map"), latched),
+  map_ = {output(p, &nav_msgs_msg_dds__OccupancyGrid__desc, out("map"), latched),
           period_of(d.map_rate_hz)};
-  terrain_ = {make_writer(p, &ramp_msgs_msg_dds__TerrainGrid__desc, out("terrain"), latched),
+  terrain_ = {output(p, &ramp_msgs_msg_dds__TerrainGrid__desc, out("terrain"), latched),
               period_of(d.map_rate_hz)};
-  plan_ = {make_writer(p, &nav_msgs_msg_dds__Path__desc, out("plan"), stream),
+  plan_ = {output(p, &nav_msgs_msg_dds__Path__desc, out("plan"), stream),
            period_of(d.plan_rate_hz)};
-  plan_steps_ = {make_writer(p, &ramp_msgs_msg_dds__Plan__desc, out("plan_steps"), stream),
+  plan_steps_ = {output(p, &ramp_msgs_msg_dds__Plan__desc, out("plan_steps"), stream),
                  period_of(d.plan_rate_hz)};
-  cmd_ = {make_writer(p, &ramp_msgs_msg_dds__WheelCommand__desc, out("cmd"), stream),
+  cmd_ = {output(p, &ramp_msgs_msg_dds__WheelCommand__desc, out("cmd"), stream),
           period_of(d.cmd_rate_hz)};
-  twist_ = {make_writer(p, &geometry_msgs_msg_dds__TwistStamped__desc, out("cmd_twist"), stream),
+  twist_ = {output(p, &geometry_msgs_msg_dds__TwistStamped__desc, out("cmd_twist"), stream),
             period_of(d.cmd_rate_hz)};
-  status_ = {make_writer(p, &ramp_msgs_msg_dds__Status__desc, out("status"), stream),
+  status_ = {output(p, &ramp_msgs_msg_dds__Status__desc, out("status"), stream),
              period_of(d.status_rate_hz)};
   diagnostics_ = {
-      make_writer(p, &diagnostic_msgs_msg_dds__DiagnosticArray__desc, d.diagnostics_topic, stream),
+      output(p, &diagnostic_msgs_msg_dds__DiagnosticArray__desc, d.diagnostics_topic, stream),
       period_of(d.status_rate_hz)};
   const int cells = static_cast<int>(std::lround(s.map.size_m / s.map.resolution_m));
   const auto n = static_cast<std::size_t>(cells) * static_cast<std::size_t>(cells);
@@ -102,11 +111,11 @@ Telemetry::Telemetry(const Participant& p, const Stack& stack, TelemetryPorts po
   elevation_.resize(n);
   slope_.resize(n);
   if (in_.scan.connected()) {
-    scan_ = make_writer(p, &sensor_msgs_msg_dds__PointCloud2__desc, out("scan"), latched);
+    scan_ = output(p, &sensor_msgs_msg_dds__PointCloud2__desc, out("scan"), latched);
     scan_bytes_.resize(static_cast<std::size_t>(d.scan_max_points) * kScanStep);
   }
   if (in_.rollouts.connected()) {
-    rollouts_ = make_writer(p, &sensor_msgs_msg_dds__PointCloud2__desc, out("rollouts"), latched);
+    rollouts_ = output(p, &sensor_msgs_msg_dds__PointCloud2__desc, out("rollouts"), latched);
     // The control task sized the slots (planner.samples may cap rollouts_count).
     rollout_bytes_.resize(in_.rollouts.front().points.size() * kRolloutStep);
   }
@@ -129,11 +138,45 @@ void Telemetry::start() {
 void Telemetry::stop() noexcept {
   stop_.store(true, std::memory_order_release);
   if (thread_.joinable()) thread_.join();
+  if (recorder_) recorder_->close();
+}
+
+Endpoint Telemetry::output(const Participant& p, const dds_topic_descriptor_t* type,
+                           const std::string& ros_name, const QosSpec& qos) {
+  const Endpoint ep = make_writer(p, type, ros_name, qos);
+  if (recorder_) {
+    // record() takes the log time from the header every output begins with.
+    const std::string def = record::ros2msg_definition(record::ros_type_name(type->m_typename));
+    if (def.rfind("std_msgs/Header header\n", 0) != 0) {
+      throw std::invalid_argument("record: " + ros_name + " has no header to stamp it");
+    }
+    recorded_.push_back({ep.entity, type, recorder_->add_topic(type, ros_name)});
+  }
+  return ep;
 }
 
 void Telemetry::write(const Endpoint& ep, const void* msg) noexcept {
   ++counters_.writes;
   if (dds_write(ep.entity, msg) < 0) ++counters_.write_failures;
+  if (recorder_) record(ep, msg);
+}
+
+void Telemetry::record(const Endpoint& ep, const void* msg) noexcept {
+  for (const RecordedOutput& r : recorded_) {
+    if (r.writer != ep.entity) continue;
+    const auto* header = static_cast<const std_msgs_msg_dds__Header_*>(msg);
+    recorder_->write_sample(r.channel, r.type, msg, to_seconds(header->stamp),
+                            rt::monotonic_now_ns());
+    return;
+  }
+}
+
+void Telemetry::record_inputs() noexcept {
+  while (const InputSample* in = inputs_.front()) {
+    recorder_->write_cdr(input_channels_[static_cast<std::size_t>(in->input)], in->cdr.data(),
+                         in->size, in->stamp_s, rt::monotonic_now_ns());
+    inputs_.pop();
+  }
 }
 
 void Telemetry::step(std::int64_t now_ns) noexcept {
@@ -163,6 +206,7 @@ void Telemetry::step(std::int64_t now_ns) noexcept {
     count_drops(in_.rollouts.published(), rollouts_seen_, counters_.rollouts_dropped);
     publish_rollouts(in_.rollouts.front());
   }
+  if (recorder_ && inputs_.connected()) record_inputs();
 }
 
 double Telemetry::cycle_time_s(double odom_stamp_s) const noexcept {

@@ -20,15 +20,21 @@
 // (plan, plan steps, rollouts, command, status, diagnostics) the stamp of
 // the pose it planned from (docs/topics.md "Stamps").
 // Snapshots the thread never took are counted as dropped.
+// With record.path set it also records every sample it writes and the
+// accepted inputs the input thread hands it (InputTap) to MCAP (app/record),
+// after its dds_write; a failed recording is counted, never fatal.
 #pragma once
 
 #include <atomic>
+#include <memory>
 #include <thread>
 #include <vector>
 
 #include "app/dds/dds_entities.hpp"
+#include "app/dds/input_tap.hpp"
 #include "app/dds/status_report.hpp"
 #include "app/dds/telemetry_sources.hpp"
+#include "app/record/recorder.hpp"
 #include "geometry_msgs.h"
 #include "nav_msgs.h"
 #include "ramp_msgs.h"
@@ -41,7 +47,9 @@ class Telemetry {
   // Configuration time: writers and every message buffer, sized for the map
   // and the plan. Reads the views through `ports` (its only channels) and
   // the stack's counters for the status; the stack outlives this object.
-  Telemetry(const Participant& participant, const Stack& stack, TelemetryPorts ports);
+  // `inputs`: the accepted inputs to record (connected when record.path is set).
+  Telemetry(const Participant& participant, const Stack& stack, TelemetryPorts ports,
+            rt::RingReader<InputSample> inputs = {});
   ~Telemetry();
   Telemetry(const Telemetry&) = delete;
   Telemetry& operator=(const Telemetry&) = delete;
@@ -60,7 +68,12 @@ class Telemetry {
     std::int64_t next_ns = 0;
     [[nodiscard]] bool due(std::int64_t now_ns) noexcept;
   };
+  // A writer of telemetry's, and its recording channel when recording.
+  Endpoint output(const Participant& p, const dds_topic_descriptor_t* type,
+                  const std::string& ros_name, const QosSpec& qos);
   void write(const Endpoint& ep, const void* msg) noexcept;
+  void record(const Endpoint& ep, const void* msg) noexcept;
+  void record_inputs() noexcept;
   void publish_map(const MapSnapshot& map) noexcept;
   void publish_cmd(const ControlSnapshot& s) noexcept;
   void publish_plan(const ControlSnapshot& s) noexcept;
@@ -86,6 +99,16 @@ class Telemetry {
   StatusReport report_;
   std::uint64_t last_cycle_ = 0;  // of the newest snapshot taken (0: none yet)
   TelemetryCounters counters_;
+  // The recording (null: none): a channel per writer, one per recorded input.
+  struct RecordedOutput {
+    dds_entity_t writer;
+    const dds_topic_descriptor_t* type;
+    std::uint16_t channel;
+  };
+  std::unique_ptr<record::Recorder> recorder_;
+  std::vector<RecordedOutput> recorded_;
+  rt::RingReader<InputSample> inputs_;
+  std::uint16_t input_channels_[std::size(kRecordedInputs)] = {};
   std::atomic<bool> stop_{false};
   std::thread thread_;
 };

@@ -7,6 +7,7 @@
 #include <atomic>
 #include <cstdint>
 
+#include "app/record/record_counters.hpp"
 #include "app/runtime/stack.hpp"
 #include "ramp/rt/counter.hpp"
 
@@ -24,6 +25,7 @@ struct TelemetryCounters {
   rt::Counter scans_dropped;  // overwritten before telemetry took them
   rt::Counter rollouts_written;
   rt::Counter rollouts_dropped;
+  record::RecordCounters record;  // the MCAP recording (record.path)
 
   template <class V>
   void visit(V& v) const {
@@ -42,6 +44,7 @@ struct TelemetryCounters {
               "rollout PointCloud2 samples written");
     v.counter("rollouts_dropped", rollouts_dropped, "samples",
               "rollout sets overwritten before telemetry took them");
+    record.visit(v);
   }
 };
 

@@ -36,54 +36,23 @@ if (!fs.existsSync(pcap)) {
   console.log(`SKIP: ${pcap} absent (the shared captures are not checked out)`);
   process.exit(77);
 }
-let ros2, rtps, MessageWriter, common;
+let ros2, rtps, MessageWriter, rosDefinitions, definitionOf, readRecording;
 try {
   ros2 = require("@foxglove/ros2");
   rtps = require("@foxglove/rtps");
   ({ UdpSocketNode: rtps.UdpSocketNode } = require("@foxglove/rtps/nodejs"));
   ({ MessageWriter } = require("@foxglove/rosmsg2-serialization"));
-  common = require("@foxglove/rosmsg-msgs-common").ros2humble;
+  ({ rosDefinitions, definitionOf } = require("./ros_defs"));
+  ({ readRecording } = require("./mcap_check"));
 } catch (e) {
   console.log(`FAIL: ${e.message}\n  install the pinned packages: scripts/setup (npm ci in tests/interop)`);
   process.exit(1);
 }
 
-// ---- message definitions: the ROS 2 common ones, and ramp_msgs read from
-// the IDL the binary was built from (app/dds/idl/ramp_msgs.idl: @final
-// structs of primitives, strings, nested types and unbounded sequences). ----
-const defs = { ...common };
-const kIdlPrimitive = { boolean: "bool", octet: "uint8", double: "float64", float: "float32" };
-function rosType(idl) {
-  const nested = /^(\w+)::msg::dds_::(\w+)_$/.exec(idl);
-  if (nested) return { type: `${nested[1]}/${nested[2]}`, isComplex: true };
-  return { type: kIdlPrimitive[idl] ?? idl, isComplex: false };
-}
-function readIdl(file) {
-  const text = fs.readFileSync(file, "utf8").replace(/\/\/[^\n]*/g, "");
-  const pkg = /module\s+(\w+)\s*\{\s*module\s+msg/.exec(text)[1];
-  for (const [, name, body] of text.matchAll(/@final\s+struct\s+(\w+)_\s*\{([^}]*)\}/g)) {
-    const definitions = [];
-    for (const [, seq, scalar, field] of body.matchAll(/(?:sequence<\s*([\w:]+)\s*>|([\w:]+))\s+(\w+)\s*;/g)) {
-      definitions.push({ name: field, ...rosType(seq ?? scalar), isArray: seq != undefined });
-    }
-    defs[`${pkg}/${name}`] = { name: `${pkg}/${name}`, definitions };
-  }
-}
-readIdl(path.join(src, "app/dds/idl/ramp_msgs.idl"));
-// The root type first, then every type it reaches (what MessageReader wants).
-function definition(root) {
-  const out = [], seen = new Set();
-  const visit = (name) => {
-    if (seen.has(name)) return;
-    const d = defs[name];
-    if (d == undefined) throw new Error(`no definition of ${name}`);
-    seen.add(name);
-    out.push(d);
-    for (const f of d.definitions) if (f.isComplex) visit(f.type);
-  };
-  visit(root);
-  return out;
-}
+// ---- message definitions (ros_defs.js): the ROS 2 common ones, and
+// ramp_msgs read from the IDL the binary was built from. ----
+const defs = rosDefinitions(src);
+const definition = (root) => definitionOf(defs, root);
 
 // ---- loopback-only UDP ----
 let sendsRefused = 0;
