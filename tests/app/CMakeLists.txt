@@ -103,22 +103,27 @@ endif()
 # DDS benchmarks: the status hand-off (allocations counted) and the
 # publish-to-receive latency of map and status on loopback.
 ramp_add_bench(NAME bench_dds SOURCES bench_dds.cc LIBS ramp_app ramp_rt_allocation_counter)
-# An independent ROS 2 / RTPS implementation against the running binary:
-# @foxglove/ros2 (tests/interop, pinned, installed by scripts/setup) takes the
-# map, plan, status and diagnostics and publishes odometry and goals.
+# Independent JS implementations (tests/interop, pinned, installed by
+# scripts/setup) against the running binary:
+#   interop_foxglove_ros2: @foxglove/ros2 takes the map, plan, status and
+#     diagnostics and publishes odometry and goals (recorded, then read back);
+#   interop_mcap_record: a replay recorded with --record, every file read by
+#     @mcap/core and every message decoded by @foxglove/rosmsg2-serialization.
 find_program(RAMP_NODE node)
-if(RAMP_NODE)
-  add_test(NAME interop_foxglove_ros2
-           COMMAND ${RAMP_NODE} ${PROJECT_SOURCE_DIR}/tests/interop/ramp_interop.js
-                   ${RAMP_RUN} ${PROJECT_SOURCE_DIR} ${RAMP_SHARED_DIR})
-else()
-  add_test(NAME interop_foxglove_ros2
-           COMMAND ${CMAKE_COMMAND} -E echo "node not found: scripts/setup installs it")
-  set_tests_properties(interop_foxglove_ros2 PROPERTIES WILL_FAIL TRUE)
-endif()
-set_tests_properties(interop_foxglove_ros2 PROPERTIES LABELS "unit;e2e;cross" TIMEOUT 90
-  SKIP_RETURN_CODE 77
-  ENVIRONMENT "CYCLONEDDS_URI=file://${PROJECT_SOURCE_DIR}/config/cyclonedds-loopback.xml")
+foreach(test_script interop_foxglove_ros2:ramp_interop.js interop_mcap_record:mcap_check.js)
+  string(REPLACE ":" ";" parts ${test_script})
+  list(GET parts 0 name)
+  list(GET parts 1 script)
+  if(RAMP_NODE)
+    add_test(NAME ${name} COMMAND ${RAMP_NODE} ${PROJECT_SOURCE_DIR}/tests/interop/${script}
+                                  ${RAMP_RUN} ${PROJECT_SOURCE_DIR} ${RAMP_SHARED_DIR})
+  else()
+    add_test(NAME ${name} COMMAND ${CMAKE_COMMAND} -E echo "node not found: scripts/setup installs it")
+    set_tests_properties(${name} PROPERTIES WILL_FAIL TRUE)
+  endif()
+  set_tests_properties(${name} PROPERTIES LABELS "unit;e2e;cross" TIMEOUT 90 SKIP_RETURN_CODE 77
+    ENVIRONMENT "CYCLONEDDS_URI=file://${PROJECT_SOURCE_DIR}/config/cyclonedds-loopback.xml")
+endforeach()
 
 # Drives stop when ramp dies (issue 11): fake CiA 402 drives in their own
 # process on the seqpacket CAN transport, `kill -9` of a driving ramp.

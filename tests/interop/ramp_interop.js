@@ -36,14 +36,14 @@ if (!fs.existsSync(pcap)) {
   console.log(`SKIP: ${pcap} absent (the shared captures are not checked out)`);
   process.exit(77);
 }
-let ros2, rtps, MessageWriter, rosDefinitions, definitionOf, readRecording;
+let ros2, rtps, MessageWriter, rosDefinitions, definitionOf, readRecording, recordingFiles;
 try {
   ros2 = require("@foxglove/ros2");
   rtps = require("@foxglove/rtps");
   ({ UdpSocketNode: rtps.UdpSocketNode } = require("@foxglove/rtps/nodejs"));
   ({ MessageWriter } = require("@foxglove/rosmsg2-serialization"));
   ({ rosDefinitions, definitionOf } = require("./ros_defs"));
-  ({ readRecording } = require("./mcap_check"));
+  ({ readRecording, recordingFiles } = require("./mcap_check"));
 } catch (e) {
   console.log(`FAIL: ${e.message}\n  install the pinned packages: scripts/setup (npm ci in tests/interop)`);
   process.exit(1);
@@ -224,7 +224,8 @@ async function main() {
   // 0.03 x real time: the 0.4 s capture lasts about 13 s (margin for a loaded
   // machine); stopped as soon as every check has its data (about 6 s).
   const child = spawn(ramp, ["replay", "--config", path.join(work, "sim.yaml"), "--pcap", pcap,
-                             "--sensor", "vlp16", "--rate", "0.03", "--status-period-s", "0"],
+                             "--sensor", "vlp16", "--rate", "0.03", "--status-period-s", "0",
+                             "--record", path.join(work, "interop.mcap")],
                       { env: { ...process.env, CYCLONEDDS_URI: `file://${path.join(work, "cyclonedds.xml")}` } });
   let stdout = "", stderr = "", exitCode = null;
   child.stdout.on("data", (d) => (stdout += d));
@@ -292,10 +293,12 @@ async function main() {
   if (exitCode === null) child.kill("SIGINT");
   await exited;
   await node.shutdown();
-  report(published, baseAccepted, kPoses, stdout, stderr, exitCode, phase);
+  // The recording of the run (mcap_check.js): the inputs ramp accepted.
+  const recording = await readRecording(recordingFiles(path.join(work, "interop.mcap")), defs);
+  report(published, baseAccepted, kPoses, stdout, stderr, exitCode, phase, recording);
 }
 
-function report(published, baseAccepted, kPoses, stdout, stderr, exitCode, phase) {
+function report(published, baseAccepted, kPoses, stdout, stderr, exitCode, phase, recording) {
   const poses = published.filter((p) => p.x_m !== 0.5);
   const lastPose = last(poses);
   console.log(`phase reached: ${phase}; received ${got.maps.length} maps, ${got.plans.length} plans, ` +
@@ -381,6 +384,17 @@ function report(published, baseAccepted, kPoses, stdout, stderr, exitCode, phase
   const distinctPlans = new Set(got.plans.map((p) => ns(p.header.stamp))).size;
   check(plans >= Number(counter(s, "control.plans")) && distinctPlans <= plans,
         `final report ${plans} plans >= last status ${counter(s, "control.plans")} and >= distinct Paths received ${distinctPlans}`);
+  // The recording holds exactly the accepted inputs: every odometry sample
+  // ramp counted as accepted, and the goal in odom, not the refused one.
+  for (const p of recording.problems) check(false, `recording: ${p}`);
+  const odom = recording.topics.get("/odom")?.messages ?? [];
+  const goals = recording.topics.get("/goal_pose")?.messages ?? [];
+  check(odom.length === reported("odom.accepted") && odom.length > 0,
+        `recorded ${odom.length} odometry samples = ${reported("odom.accepted")} accepted`);
+  check(poses.every((p) => odom.some((o) => o.pose.pose.position.x === p.x_m && o.pose.pose.position.y === p.y_m)),
+        "every published pose is in the recording");
+  check(goals.length === reported("goal.accepted") && goals.length > 0 && goals.every((g) => g.header.frame_id === "odom"),
+        `recorded ${goals.length} goals = ${reported("goal.accepted")} accepted, all in odom`);
   finish(stdout, stderr);
 }
 
