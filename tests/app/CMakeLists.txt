@@ -3,6 +3,10 @@ ramp_add_test(NAME test_settings_malformed SOURCES test_settings_malformed.cc LI
 ramp_add_test(NAME test_settings_safety SOURCES test_settings_safety.cc LIBS ramp_app)
 ramp_add_test(NAME test_image_io SOURCES test_image_io.cc LIBS ramp_app)
 ramp_add_test(NAME test_cloud_reader SOURCES test_cloud_reader.cc LIBS ramp_app)
+# The MCAP recording (app/record): records, indexes, files, definitions, CDR.
+find_package(ZLIB REQUIRED)
+ramp_add_test(NAME test_mcap_writer SOURCES test_mcap_writer.cc LIBS ramp_app ZLIB::ZLIB ${ZSTD_LIBRARY})
+ramp_add_test(NAME test_record SOURCES test_record.cc LIBS ramp_app)
 
 # The binary's own surface: help, version, check-config on good and bad files.
 # The version, the shipped configs, a replay and the interop test (cross
