@@ -149,6 +149,10 @@ endif()
 add_executable(bench_e2e bench_e2e.cc)
 target_link_libraries(bench_e2e PRIVATE ramp_app ramp_options)
 set_target_properties(bench_e2e PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+# scripts/bench record: the stack with DDS, without and with recording (not a test).
+add_executable(bench_record bench_record.cc)
+target_link_libraries(bench_record PRIVATE ramp_app ramp_options)
+set_target_properties(bench_record PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 # Native build only, as cli_kill_standstill above.
 if(NOT RAMP_SANITIZE)
   add_test(NAME cli_exit_codes

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "app/runtime/stack.hpp"
+#include "bench_print.hpp"
 #include "ramp/rt/shutdown_signal.hpp"
 
 namespace {
@@ -27,18 +28,11 @@ double rss_mib() {
   return static_cast<double>(resident) * static_cast<double>(sysconf(_SC_PAGESIZE)) / (1 << 20);
 }
 
-double ms(std::uint64_t ns) { return static_cast<double>(ns) * 1e-6; }
-
-void print_hist(const char* name, const ramp::rt::LatencyHistogram& h) {
-  std::printf("%-34s n %8llu  p50 %8.3f  p99 %8.3f  max %8.3f ms\n", name,
-              static_cast<unsigned long long>(h.count()), ms(h.percentile_ns(0.5)),
-              ms(h.percentile_ns(0.99)), ms(h.max_ns()));
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
   using namespace ramp;
+  using bench::print_hist;
   if (argc != 6) {
     std::fprintf(stderr, "usage: bench_e2e CONFIG PCAP MODEL DURATION_S SOCKET_PATH\n");
     return 2;
