@@ -16,7 +16,7 @@
 #include <vector>
 
 #include "app/runtime/stack.hpp"
-#include "bench_print.hpp"
+#include "bench_support.hpp"
 #include "ramp/rt/shutdown_signal.hpp"
 
 namespace {
@@ -37,16 +37,10 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "usage: bench_e2e CONFIG PCAP MODEL DURATION_S SOCKET_PATH\n");
     return 2;
   }
-  app::Settings s = app::load_settings_file(argv[1]);
-  // The command-line overrides `ramp replay` applies, through the same validation.
+  app::Settings s = bench::replay_settings(argv[1], argv[2], argv[3], "");
   const app::Settings o = app::load_settings_text(
-      std::string("lidar:\n  source: pcap\n  pcap_file: \"") + argv[2] + "\"\n  model: " + argv[3] +
-          "\ncan:\n  transport: seqpacket\n  socket_path: \"" + argv[5] + "\"\n",
+      std::string("can:\n  transport: seqpacket\n  socket_path: \"") + argv[5] + "\"\n",
       "bench_e2e");
-  s.lidar.source = o.lidar.source;
-  s.lidar.pcap_file = o.lidar.pcap_file;
-  s.lidar.model = o.lidar.model;
-  s.lidar.allowed_sources.clear();
   s.can.transport = o.can.transport;
   s.can.socket_path = o.can.socket_path;
   s.watchdog.on_bench = true;  // a parked robot driving its wheels: the bench

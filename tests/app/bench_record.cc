@@ -15,7 +15,7 @@
 
 #include "app/dds/dds_node.hpp"
 #include "app/runtime/stack.hpp"
-#include "bench_print.hpp"
+#include "bench_support.hpp"
 #include "ramp/rt/shutdown_signal.hpp"
 
 namespace {
@@ -83,17 +83,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "usage: bench_record CONFIG PCAP MODEL CALIBRATION DURATION_S OUT_DIR\n");
     return 2;
   }
-  app::Settings s = app::load_settings_file(argv[1]);
-  // The overrides `ramp replay` applies, through the same validation.
-  const app::Settings o = app::load_settings_text(
-      std::string("lidar:\n  source: pcap\n  pcap_file: \"") + argv[2] + "\"\n  model: " + argv[3] +
-          "\n  calibration_file: \"" + argv[4] + "\"\n",
-      "bench_record");
-  s.lidar.source = o.lidar.source;
-  s.lidar.pcap_file = o.lidar.pcap_file;
-  s.lidar.model = o.lidar.model;
-  s.lidar.calibration_file = o.lidar.calibration_file;
-  s.lidar.allowed_sources.clear();
+  app::Settings s = bench::replay_settings(argv[1], argv[2], argv[3], argv[4]);
   s.dds.enabled = true;
   const double phase_s = std::atof(argv[5]) / 4.0;
   rt::install_shutdown_handlers();
