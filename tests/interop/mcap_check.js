@@ -9,7 +9,8 @@
 //
 // As a test: `ramp replay` of a real capture with --record, rotated into
 // several files (record.max_file_mb), then the checks above and the channels
-// against the topics ramp publishes.
+// against the topics ramp publishes; and a replay recording to an unwritable
+// path, which must count it and stop cleanly.
 //   node mcap_check.js RAMP_BINARY SOURCE_DIR SHARED_DIR
 // Exit 0 pass, 1 fail, 77 skip (no shared capture).
 "use strict";
@@ -183,6 +184,15 @@ async function main() {
   const map = topics.get("/ramp/map")?.messages.at(-1);
   if (map && !(map.header.frame_id === "odom" && map.data.length === map.info.width * map.info.height)) {
     problems.push(`the last map decodes wrong (frame '${map.header.frame_id}', ${map.data.length} cells)`);
+  }
+  // An unwritable path: counted and reported, the run goes on to a clean stop.
+  const bad = spawnSync(ramp, ["replay", "--config", path.join(work, "sim.yaml"), "--pcap", pcap,
+                               "--sensor", "vlp32c", "--calib", path.join(lidar, "ref/calib/cal_nebula_VLP32.yaml"),
+                               "--status-period-s", "0", "--record", "/nonexistent-dir/replay.mcap"],
+                        { encoding: "utf8", timeout: 120000 });
+  const notOpened = Number(/(\d+) file\(s\) not opened/.exec(bad.stderr)?.[1]);
+  if (!(bad.status === 0 && /stopped cleanly/.test(bad.stderr) && notOpened >= 1)) {
+    problems.push(`an unwritable --record path: exit ${bad.status}, ${notOpened} file(s) not opened:\n${bad.stderr}`);
   }
   console.log(`${files.length} files, ${read} messages on ${topics.size} channels: ` +
               [...topics].map(([t, v]) => `${t} ${v.messages.length}`).join(", "));
