@@ -119,6 +119,10 @@ int run_hil_command(const Options& o) {
   h.out_dir = std::filesystem::absolute(h.out_dir).string();
   std::filesystem::create_directories(h.out_dir);
   if (o.frames) h.frames_dir = h.out_dir + "/hil/frames";
+  if (o.record) {
+    h.record_dir = h.out_dir + "/hil";
+    std::filesystem::create_directories(h.record_dir);
+  }
   h.progress = true;
   // Both processes on the loopback configuration, never Cyclone's default.
   const char* env_uri = std::getenv("CYCLONEDDS_URI");

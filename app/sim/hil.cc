@@ -17,6 +17,7 @@
 #include "app/sim/can_drives.hpp"
 #include "app/sim/child_process.hpp"
 #include "app/sim/hil_frames.hpp"
+#include "app/sim/hil_truth.hpp"
 #include "app/sim/lidar_sim.hpp"
 #include "app/sim/odometry_sim.hpp"
 #include "app/sim/outcome.hpp"
@@ -167,6 +168,12 @@ HilResult run_hil(const Scenario& scenario, const app::Settings& hil, std::uint6
   std::vector<std::string> argv = {opt.ramp_binary,     "run", "--config", config_path,
                                    "--status-period-s", "5"};
   argv.insert(argv.end(), opt.ramp_args.begin(), opt.ramp_args.end());
+  std::unique_ptr<GroundTruthRecorder> truth;
+  if (!opt.record_dir.empty()) {
+    argv.insert(argv.end(), {"--record", opt.record_dir + "/ramp.mcap"});
+    truth = std::make_unique<GroundTruthRecorder>(opt.record_dir + "/ground_truth.mcap",
+                                                  hil.dds.odom_frame_id);
+  }
   ChildProcess ramp(argv, opt.out_dir + "/ramp.log");
   // The drives are commissioned to the platform's limit for their own stops.
   CanDrives drives(hil.can, accepted.get(),  // throws when the robot never connected
@@ -209,6 +216,7 @@ HilResult run_hil(const Scenario& scenario, const app::Settings& hil, std::uint6
     // two stay together (stamping the start's system time + t put odometry
     // the lateness behind the LiDAR: "lidar and odometry clocks disagree").
     const double sensor_now_s = clock_s(CLOCK_REALTIME);
+    if (truth) truth->offer(sensor_now_s, st);
     odometry.deliver(st.t_s, [&](const app::OdomSample& o) {
       if (odometry_stopped) return;
       app::OdomSample published = o;
@@ -279,6 +287,7 @@ HilResult run_hil(const Scenario& scenario, const app::Settings& hil, std::uint6
   }
   const double end_wall_s = clock_s(CLOCK_MONOTONIC);
   out.ramp_exit = ramp.stop(10.0);
+  if (truth) truth->close();
 
   result.report = outcome.report();
   summarise_trace(result);

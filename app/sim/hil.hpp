@@ -54,6 +54,7 @@ struct HilOptions {
   std::function<void(HilStep&)> drill;  // called every trial step when set
   std::string frames_dir;  // set: the robot's map and plan every 0.5 s (hil_frames.hpp)
   bool progress = false;   // a progress line per simulated second on stdout
+  std::string record_dir;  // set: ramp.mcap (the robot's --record) and ground_truth.mcap
 };
 
 struct RealTimeStats {

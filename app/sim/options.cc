@@ -106,6 +106,9 @@ void add_hil(CLI::App& app, Options& o) {
       "--no-sil", [&o] { o.sil = false; },
       "the HIL trial only, without the SIL trial and the comparison");
   app.add_flag("--frames", o.frames, "the robot's map and plan every 0.5 s as pictures");
+  app.add_flag("--record", o.record,
+               "the trial to MCAP: DIR/hil/ramp.mcap (the robot's own recording, ramp --record) "
+               "and DIR/hil/ground_truth.mcap (the vehicle's true pose)");
 }
 
 // Which scenario a command runs, named once: --scenario or --family.

@@ -29,6 +29,7 @@ struct Options {
   std::string ramp_binary;  // empty: the ramp built with ramp-sim
   bool sil = true;          // also the SIL trial, and the comparison
   bool frames = false;      // the robot's map and plan as pictures
+  bool record = false;      // hil: the trial to MCAP (the robot's topics, the ground truth)
 };
 
 // Adds the options of `command` (check-scenario, run, sample-family,

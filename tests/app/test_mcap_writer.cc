@@ -15,9 +15,9 @@
 namespace ramp::app::record {
 namespace {
 
-using test::le;
-using test::record_at;
-using test::records;
+using ramp::test::le;
+using ramp::test::record_at;
+using ramp::test::records;
 
 struct VectorSink final : ByteSink {
   Bytes bytes;
@@ -45,12 +45,12 @@ TEST(McapRecords, HeaderIsOpcodeLengthAndTwoStrings) {
 TEST(McapRecords, ChannelMetadataIsAMapWithItsByteLength) {
   Bytes out;
   put_channel(out, {3, 2, "/t", "cdr", {{"k", "vv"}}});
-  const test::RecordView r = record_at(out, 0);
+  const ramp::test::RecordView r = record_at(out, 0);
   EXPECT_EQ(r.op, 0x04);
   EXPECT_EQ(le(r.content, 2), 3u);
   EXPECT_EQ(le(r.content + 2, 2), 2u);
-  EXPECT_EQ(test::str_at(r.content + 4), "/t");
-  EXPECT_EQ(test::str_at(r.content + 10), "cdr");
+  EXPECT_EQ(ramp::test::str_at(r.content + 4), "/t");
+  EXPECT_EQ(ramp::test::str_at(r.content + 10), "cdr");
   EXPECT_EQ(le(r.content + 17, 4), 4u + 1 + 4 + 2);  // map byte length
   EXPECT_EQ(r.length, 21u + 11);
 }
@@ -89,12 +89,12 @@ TEST(McapWriter, BeginsAndEndsWithTheMagic) {
 TEST(McapWriter, IndexesPointAtTheirRecords) {
   const Recording r(300);
   const Bytes& b = r.sink.bytes;
-  const test::RecordView footer = record_at(b, b.size() - 8 - 9 - 20);
+  const ramp::test::RecordView footer = record_at(b, b.size() - 8 - 9 - 20);
   ASSERT_EQ(footer.op, static_cast<std::uint8_t>(Op::kFooter));
   const std::uint64_t summary = le(footer.content, 8), offsets = le(footer.content + 8, 8);
   EXPECT_EQ(le(footer.content + 16, 4), crc(&b[summary], footer.at + 9 + 16 - summary));
   // The summary offsets name each group's opcode and span.
-  std::vector<test::RecordView> chunk_indexes;
+  std::vector<ramp::test::RecordView> chunk_indexes;
   for (const auto& so : records(b, offsets, footer.at)) {
     ASSERT_EQ(so.op, static_cast<std::uint8_t>(Op::kSummaryOffset));
     const std::uint64_t start = le(so.content + 1, 8), length = le(so.content + 9, 8);
@@ -106,7 +106,7 @@ TEST(McapWriter, IndexesPointAtTheirRecords) {
   ASSERT_GT(chunk_indexes.size(), 5u);
   std::size_t messages = 0;
   for (const auto& ci : chunk_indexes) {
-    const test::RecordView chunk = record_at(b, le(ci.content + 16, 8));
+    const ramp::test::RecordView chunk = record_at(b, le(ci.content + 16, 8));
     ASSERT_EQ(chunk.op, static_cast<std::uint8_t>(Op::kChunk));
     EXPECT_EQ(9 + chunk.length, le(ci.content + 24, 8));  // chunk_length: the whole record
     // Decompress the chunk; every message index entry is a message of its channel.
@@ -118,11 +118,11 @@ TEST(McapWriter, IndexesPointAtTheirRecords) {
     const std::uint32_t map_bytes = static_cast<std::uint32_t>(le(ci.content + 32, 4));
     for (std::uint32_t e = 0; e < map_bytes; e += 10) {
       const auto channel = static_cast<std::uint16_t>(le(ci.content + 36 + e, 2));
-      const test::RecordView mi = record_at(b, le(ci.content + 38 + e, 8));
+      const ramp::test::RecordView mi = record_at(b, le(ci.content + 38 + e, 8));
       ASSERT_EQ(mi.op, static_cast<std::uint8_t>(Op::kMessageIndex));
       EXPECT_EQ(le(mi.content, 2), channel);
       for (std::uint32_t k = 0; k < le(mi.content + 2, 4); k += 16) {
-        const test::RecordView m = record_at(raw, le(mi.content + 6 + k + 8, 8));
+        const ramp::test::RecordView m = record_at(raw, le(mi.content + 6 + k + 8, 8));
         ASSERT_EQ(m.op, static_cast<std::uint8_t>(Op::kMessage));
         EXPECT_EQ(le(m.content, 2), channel);
         EXPECT_EQ(le(m.content + 6, 8), le(mi.content + 6 + k, 8));  // log time
@@ -136,7 +136,7 @@ TEST(McapWriter, IndexesPointAtTheirRecords) {
 TEST(McapWriter, StatisticsCountEveryMessageAndTheDataCrcCoversTheFile) {
   const Recording r(100);
   const Bytes& b = r.sink.bytes;
-  const test::RecordView footer = record_at(b, b.size() - 8 - 9 - 20);
+  const ramp::test::RecordView footer = record_at(b, b.size() - 8 - 9 - 20);
   const std::uint64_t summary = le(footer.content, 8);
   bool seen_stats = false;
   for (const auto& rec : records(b, summary, le(footer.content + 8, 8))) {
@@ -149,7 +149,7 @@ TEST(McapWriter, StatisticsCountEveryMessageAndTheDataCrcCoversTheFile) {
     EXPECT_EQ(le(rec.content + 34, 8), r.sent.back().second);
   }
   EXPECT_TRUE(seen_stats);
-  const test::RecordView data_end = record_at(b, summary - 13);
+  const ramp::test::RecordView data_end = record_at(b, summary - 13);
   ASSERT_EQ(data_end.op, static_cast<std::uint8_t>(Op::kDataEnd));
   EXPECT_EQ(le(data_end.content, 4), crc(b.data(), data_end.at));
 }

@@ -62,7 +62,7 @@ TEST(RecordFiles, RotatesBySizeAndEachFileIsComplete) {
     ASSERT_GT(b.size(), 16u) << i;
     EXPECT_TRUE(std::equal(std::begin(kMagic), std::end(kMagic), b.end() - 8)) << i;
     // Every file declares the one schema and both channels before its messages.
-    const auto recs = test::records(b, 8, b.size() - 8);
+    const auto recs = ramp::test::records(b, 8, b.size() - 8);
     ASSERT_GE(recs.size(), 4u);
     EXPECT_EQ(recs[1].op, static_cast<std::uint8_t>(Op::kSchema));
     EXPECT_EQ(recs[2].op, static_cast<std::uint8_t>(Op::kChannel));
@@ -113,15 +113,16 @@ TEST(Cdr, EncapsulationHeaderThenLittleEndianFields) {
   const Bytes& b = cdr.serialize(&geometry_msgs_msg_dds__PoseStamped__desc, &m);
   ASSERT_GE(b.size(), 4u + 8 + 4 + 5 + 3 + 56);
   EXPECT_EQ(Bytes(b.begin(), b.begin() + 4), (Bytes{0, 1, 0, 0}));  // CDR_LE
-  EXPECT_EQ(test::le(&b[4], 4), 1700000000u);
-  EXPECT_EQ(test::le(&b[8], 4), 250u);
-  EXPECT_EQ(test::le(&b[12], 4), 5u);  // "odom" and its NUL
+  EXPECT_EQ(ramp::test::le(&b[4], 4), 1700000000u);
+  EXPECT_EQ(ramp::test::le(&b[8], 4), 250u);
+  EXPECT_EQ(ramp::test::le(&b[12], 4), 5u);  // "odom" and its NUL
   double x = 0;
   std::memcpy(&x, &b[4 + 24], 8);  // position.x, 8-aligned after the string
   EXPECT_EQ(x, 2.5);
   // The buffer is reused: a second sample gives its own bytes.
   m.header.frame_id = const_cast<char*>("map");
-  EXPECT_EQ(test::le(&cdr.serialize(&geometry_msgs_msg_dds__PoseStamped__desc, &m)[12], 4), 4u);
+  EXPECT_EQ(ramp::test::le(&cdr.serialize(&geometry_msgs_msg_dds__PoseStamped__desc, &m)[12], 4),
+            4u);
 }
 
 TEST(RecordSettings, APathNeedsDds) {

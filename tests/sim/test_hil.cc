@@ -11,6 +11,8 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <numbers>
 
 #include "app/runtime/stop_reason.hpp"
@@ -22,6 +24,7 @@
 #include "app/sim/settings_yaml.hpp"
 #include "app/sim/udp_packet_sink.hpp"
 #include "app/sim/vehicle.hpp"
+#include "mcap_test_reader.hpp"
 #include "sanitized.hpp"
 #include "sim_fixture.hpp"
 
@@ -71,8 +74,20 @@ TEST(SimHil, SettingsFileReadsBackUnchanged) {
 TEST(SimHil, RampBinaryDrivesTheSimulatedWarthogToTheGoal) {
   if (kSanitized) GTEST_SKIP() << "real-time HIL trial: native build only";
   Bench b("trial");
+  b.options.record_dir = b.options.out_dir;  // ramp-sim hil --record
   const HilResult r = b.run();
   ASSERT_TRUE(r.ready) << "the robot never came up: see " << b.options.out_dir << "/ramp.log";
+  // Both recordings complete (summary, footer), the ground truth at 50 Hz.
+  const auto read = [&](const char* name) {
+    std::ifstream in(b.options.out_dir + "/" + name, std::ios::binary);
+    return std::vector<std::uint8_t>(std::istreambuf_iterator<char>(in), {});
+  };
+  const auto robot = read("ramp.mcap"), truth = read("ground_truth.mcap");
+  ASSERT_TRUE(::ramp::test::has_both_magics(robot));
+  ASSERT_TRUE(::ramp::test::has_both_magics(truth));
+  EXPECT_GT(::ramp::test::le(::ramp::test::statistics(robot).content, 8), 100u);
+  EXPECT_GT(::ramp::test::le(::ramp::test::statistics(truth).content, 8),
+            static_cast<std::uint64_t>(40.0 * r.trial.report.t_s));
   EXPECT_GT(r.packets_sent, 1000u);
   EXPECT_GT(r.robot.odom_accepted, 100u);
   EXPECT_GT(r.can_frames_received, 100u);

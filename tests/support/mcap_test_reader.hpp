@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-namespace ramp::app::record::test {
+namespace ramp::test {
 
 struct RecordView {
   std::uint8_t op = 0;
@@ -43,4 +43,25 @@ inline std::string str_at(const std::uint8_t* p) {
   return std::string(reinterpret_cast<const char*>(p + 4), le(p, 4));
 }
 
-}  // namespace ramp::app::record::test
+// The footer of a complete file (before the trailing magic).
+inline RecordView footer(const std::vector<std::uint8_t>& b) {
+  return record_at(b, b.size() - 8 - 9 - 20);
+}
+
+// The summary's Statistics record (opcode 0x0B); length 0 when absent.
+inline RecordView statistics(const std::vector<std::uint8_t>& b) {
+  const RecordView f = footer(b);
+  for (const RecordView& r : records(b, le(f.content, 8), le(f.content + 8, 8))) {
+    if (r.op == 0x0B) return r;
+  }
+  return {};
+}
+
+// A file that begins and ends with the magic, read whole.
+inline bool has_both_magics(const std::vector<std::uint8_t>& b) {
+  static constexpr std::uint8_t kMagic[8] = {0x89, 'M', 'C', 'A', 'P', '0', '\r', '\n'};
+  return b.size() > 16 && std::memcmp(b.data(), kMagic, 8) == 0 &&
+         std::memcmp(b.data() + b.size() - 8, kMagic, 8) == 0;
+}
+
+}  // namespace ramp::test
