@@ -10,9 +10,13 @@ void InputTap::offer(RecordedInput input, const void* sample, double stamp_s) no
   for (const RecordedInputTopic& t : kRecordedInputs) {
     if (t.input == input) type = t.type;
   }
+  if (type == nullptr) {  // an input missing from kRecordedInputs
+    ++counters_->inputs_dropped;
+    return;
+  }
   try {
     const auto& bytes = cdr_.serialize(type, sample);
-    if (type == nullptr || bytes.size() > slot_.cdr.size()) {
+    if (bytes.size() > slot_.cdr.size()) {
       ++counters_->inputs_dropped;
       return;
     }
