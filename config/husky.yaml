@@ -224,3 +224,9 @@ flight_recorder:
   # (`ramp recorder FILE`); /var/lib/ramp is the unit's StateDirectory.
   path: /var/lib/ramp/flight-recorder.ring
   duration_s: 300  # [s] 6000 cycles at 20 Hz, 0.8 MB
+
+record:
+  path: ""                   # MCAP recording of every output topic and the accepted inputs ("": none; --record FILE)
+  max_file_mb: 0             # [MB] begin FILE_1.mcap, FILE_2.mcap, ... past this size (0: one file)
+  chunk_kb: 1024             # [KiB] uncompressed messages per zstd chunk
+  zstd_level: 3              # zstd level of the chunks (1 fastest .. 19 smallest)

@@ -225,3 +225,9 @@ flight_recorder:
   # /var/lib/ramp; `ramp recorder FILE` reads a ring).
   path: ""
   duration_s: 300  # [s]
+
+record:
+  path: ""                   # MCAP recording of every output topic and the accepted inputs ("": none; --record FILE)
+  max_file_mb: 0             # [MB] begin FILE_1.mcap, FILE_2.mcap, ... past this size (0: one file)
+  chunk_kb: 1024             # [KiB] uncompressed messages per zstd chunk
+  zstd_level: 3              # zstd level of the chunks (1 fastest .. 19 smallest)

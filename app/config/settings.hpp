@@ -9,6 +9,7 @@
 
 #include "app/config/platform_rules.hpp"
 #include "app/config/runtime_params.hpp"
+#include "app/record/record_params.hpp"
 #include "ramp/core/map/map_params.hpp"
 #include "ramp/core/plan/planner_params.hpp"
 #include "ramp/hal/can/can_params.hpp"
@@ -28,6 +29,7 @@ struct Settings {
   WatchdogParams watchdog;
   RuntimeParams runtime;
   FlightRecorderParams flight_recorder;
+  RecordParams record;
 
   template <class V>
   void visit(V& v) {
@@ -44,6 +46,7 @@ struct Settings {
     v.section("watchdog", watchdog);
     v.section("runtime", runtime);
     v.section("flight_recorder", flight_recorder);
+    v.section("record", record);
   }
 };
 

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "app/runtime/stack.hpp"
+#include "bench_support.hpp"
 #include "ramp/rt/shutdown_signal.hpp"
 
 namespace {
@@ -27,32 +28,19 @@ double rss_mib() {
   return static_cast<double>(resident) * static_cast<double>(sysconf(_SC_PAGESIZE)) / (1 << 20);
 }
 
-double ms(std::uint64_t ns) { return static_cast<double>(ns) * 1e-6; }
-
-void print_hist(const char* name, const ramp::rt::LatencyHistogram& h) {
-  std::printf("%-34s n %8llu  p50 %8.3f  p99 %8.3f  max %8.3f ms\n", name,
-              static_cast<unsigned long long>(h.count()), ms(h.percentile_ns(0.5)),
-              ms(h.percentile_ns(0.99)), ms(h.max_ns()));
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
   using namespace ramp;
+  using bench::print_hist;
   if (argc != 6) {
     std::fprintf(stderr, "usage: bench_e2e CONFIG PCAP MODEL DURATION_S SOCKET_PATH\n");
     return 2;
   }
-  app::Settings s = app::load_settings_file(argv[1]);
-  // The command-line overrides `ramp replay` applies, through the same validation.
+  app::Settings s = bench::replay_settings(argv[1], argv[2], argv[3], "");
   const app::Settings o = app::load_settings_text(
-      std::string("lidar:\n  source: pcap\n  pcap_file: \"") + argv[2] + "\"\n  model: " + argv[3] +
-          "\ncan:\n  transport: seqpacket\n  socket_path: \"" + argv[5] + "\"\n",
+      std::string("can:\n  transport: seqpacket\n  socket_path: \"") + argv[5] + "\"\n",
       "bench_e2e");
-  s.lidar.source = o.lidar.source;
-  s.lidar.pcap_file = o.lidar.pcap_file;
-  s.lidar.model = o.lidar.model;
-  s.lidar.allowed_sources.clear();
   s.can.transport = o.can.transport;
   s.can.socket_path = o.can.socket_path;
   s.watchdog.on_bench = true;  // a parked robot driving its wheels: the bench

@@ -5,55 +5,26 @@
 // subscribes). `require`d by ramp_interop.js and unauthenticated_publisher.js.
 "use strict";
 
-const fs = require("fs");
-const path = require("path");
 
-let ros2, rtps, MessageWriter, common;
+let ros2, rtps, MessageWriter;
 try {
   ros2 = require("@foxglove/ros2");
   rtps = require("@foxglove/rtps");
   ({ UdpSocketNode: rtps.UdpSocketNode } = require("@foxglove/rtps/nodejs"));
   ({ MessageWriter } = require("@foxglove/rosmsg2-serialization"));
-  common = require("@foxglove/rosmsg-msgs-common").ros2humble;
 } catch (e) {
   console.log(`FAIL: ${e.message}\n  install the pinned packages: scripts/setup (npm ci in tests/interop)`);
   process.exit(1);
 }
 
-// ---- message definitions: the ROS 2 common ones, and ramp_msgs read from
-// the IDL the binary was built from (app/dds/idl/ramp_msgs.idl: @final
-// structs of primitives, strings, nested types and unbounded sequences). ----
-const defs = { ...common };
-const kIdlPrimitive = { boolean: "bool", octet: "uint8", double: "float64", float: "float32" };
-function rosType(idl) {
-  const nested = /^(\w+)::msg::dds_::(\w+)_$/.exec(idl);
-  if (nested) return { type: `${nested[1]}/${nested[2]}`, isComplex: true };
-  return { type: kIdlPrimitive[idl] ?? idl, isComplex: false };
-}
-function readIdl(file) {
-  const text = fs.readFileSync(file, "utf8").replace(/\/\/[^\n]*/g, "");
-  const pkg = /module\s+(\w+)\s*\{\s*module\s+msg/.exec(text)[1];
-  for (const [, name, body] of text.matchAll(/@final\s+struct\s+(\w+)_\s*\{([^}]*)\}/g)) {
-    const definitions = [];
-    for (const [, seq, scalar, field] of body.matchAll(/(?:sequence<\s*([\w:]+)\s*>|([\w:]+))\s+(\w+)\s*;/g)) {
-      definitions.push({ name: field, ...rosType(seq ?? scalar), isArray: seq != undefined });
-    }
-    defs[`${pkg}/${name}`] = { name: `${pkg}/${name}`, definitions };
-  }
-}
+// ---- message definitions (ros_defs.js): the ROS 2 common ones, and
+// ramp_msgs read from the IDL the binary was built from. ----
+const { rosDefinitions, definitionOf } = require("./ros_defs");
+let defs = null;
 // The root type first, then every type it reaches (what MessageReader wants).
 function definition(root) {
-  const out = [], seen = new Set();
-  const visit = (name) => {
-    if (seen.has(name)) return;
-    const d = defs[name];
-    if (d == undefined) throw new Error(`no definition of ${name}`);
-    seen.add(name);
-    out.push(d);
-    for (const f of d.definitions) if (f.isComplex) visit(f.type);
-  };
-  visit(root);
-  return out;
+  if (defs == null) throw new Error("loadRampMessages(src) first");
+  return definitionOf(defs, root);
 }
 
 // ---- loopback-only UDP ----
@@ -154,9 +125,11 @@ class RtpsPublisher {
   }
 }
 
-// Loads ramp_msgs' definitions from the IDL under the source tree `src`.
+// Loads the definitions, ramp_msgs from the IDL under the source tree `src`;
+// returns them ({ "pkg/Name": {name, definitions} }).
 function loadRampMessages(src) {
-  readIdl(path.join(src, "app/dds/idl/ramp_msgs.idl"));
+  defs = rosDefinitions(src);
+  return defs;
 }
 
 module.exports = { ros2, rtps, definition, loadRampMessages, loopbackSocket, refused, RtpsPublisher };
