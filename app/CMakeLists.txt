@@ -42,8 +42,9 @@ target_compile_definitions(ramp_app PUBLIC RAMP_VERSION="${PROJECT_VERSION}"
 add_executable(ramp main.cc)
 target_link_libraries(ramp PRIVATE ramp_app ramp_options)
 install(TARGETS ramp RUNTIME DESTINATION bin COMPONENT ramp)  # the ramp package (cmake/packaging.cmake)
-# `ramp recorder --plot` looks for its script in ../share/ramp beside the binary.
-install(PROGRAMS cli/recorder_plot.py DESTINATION share/ramp COMPONENT ramp)
+# `ramp recorder --plot` runs /usr/bin/python3 on it, from ../share/ramp beside
+# the binary (no shebang: the package does not depend on python3).
+install(FILES cli/recorder_plot.py DESTINATION share/ramp COMPONENT ramp)
 
 # The robot build needs no MuJoCo: -DRAMP_BUILD_SIM=OFF leaves the bench out.
 option(RAMP_BUILD_SIM "Build the test bench ramp-sim (needs libmujoco-dev)" ON)

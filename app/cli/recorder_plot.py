@@ -1,8 +1,7 @@
-#!/usr/bin/env python3
 """Plots a flight recorder export (`ramp recorder FILE --csv`): wheel commands
 and measured speeds, the drive state, the inputs' ages and the stage times
 over the recorded seconds. Called by `ramp recorder --plot`; usable alone:
-    recorder_plot.py CYCLES.csv OUT.png
+    python3 recorder_plot.py CYCLES.csv OUT.png
 """
 import csv
 import sys
