@@ -24,6 +24,7 @@ struct DdsParams {
   std::string odom_topic = "odom";
   std::string goal_topic = "goal_pose";
   std::string cancel_topic = "ramp/cancel";
+  std::string arm_topic = "ramp/arm";
   std::string diagnostics_topic = "diagnostics";
   std::string odom_frame_id = "odom";
   std::string base_frame_id = "base_link";
@@ -55,6 +56,8 @@ struct DdsParams {
     v.text("odom_topic", odom_topic, "nav_msgs/Odometry input (base_link in odom)");
     v.text("goal_topic", goal_topic, "geometry_msgs/PoseStamped goal input (RViz 2D Goal Pose)");
     v.text("cancel_topic", cancel_topic, "std_msgs/Empty: drop the goal and stop");
+    v.text("arm_topic", arm_topic,
+           "std_msgs/Empty: re-arm after a latched wheel fault (its cause must be gone)");
     v.text("diagnostics_topic", diagnostics_topic, "diagnostic_msgs/DiagnosticArray output");
     v.text("odom_frame_id", odom_frame_id, "frame of odometry poses and goals");
     v.text("base_frame_id", base_frame_id, "child frame of the odometry");
@@ -106,6 +109,13 @@ struct WatchdogParams {
   double stop_decel_mps2 = 2.0;
   double odom_jump_m = 0.5;         // 0: no jump check
   double odom_jump_resume_s = 0.5;  // 0: a jump holds the robot until restart
+  // Wheel driver faults (app/runtime/drive_faults.hpp).
+  double fault_clear_s = 0.5;
+  int bus_off_latch_count = 3;
+  double bus_off_latch_window_s = 10.0;
+  double wheel_speed_margin_mps = 0.5;
+  double wheel_mismatch_mps = 1.5;  // 0: no check
+  double wheel_mismatch_s = 1.0;
   bool on_bench = false;
 
   template <class V>
@@ -125,6 +135,22 @@ struct WatchdogParams {
     v.value("odom_jump_resume_s", odom_jump_resume_s, 0.0, 60.0, "s",
             "after a jump, odometry consistent this long clears the map and drives on (0: stay "
             "stopped until restart)");
+    v.value("fault_clear_s", fault_clear_s, 0.0, 60.0, "s",
+            "a wheel driver fault that does not latch clears once its cause has been gone this "
+            "long");
+    v.value("bus_off_latch_count", bus_off_latch_count, 1, 16, "",
+            "this many CAN bus-off events within bus_off_latch_window_s latch the stop until "
+            "re-armed (ramp/arm or SIGUSR1)");
+    v.value("bus_off_latch_window_s", bus_off_latch_window_s, 0.1, 3600.0, "s",
+            "the window of bus_off_latch_count");
+    v.value("wheel_speed_margin_mps", wheel_speed_margin_mps, 0.0, 10.0, "m/s",
+            "a measured wheel speed above vehicle.max_wheel_speed_mps plus this is implausible: "
+            "controlled stop");
+    v.value("wheel_mismatch_mps", wheel_mismatch_mps, 0.0, 20.0, "m/s",
+            "a measured wheel speed this far from the command for wheel_mismatch_s: controlled "
+            "stop (0: no check)");
+    v.value("wheel_mismatch_s", wheel_mismatch_s, 0.0, 60.0, "s",
+            "how long a wheel may stay wheel_mismatch_mps from its command");
     v.value("on_bench", on_bench, false, true, "",
             "the robot is on a bench, wheels off the ground: allows --static-pose with CAN");
   }

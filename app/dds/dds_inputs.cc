@@ -58,10 +58,12 @@ DdsInputs::DdsInputs(const Participant& p, const Settings& settings, InputGate& 
                         {.reliable = true, .transient_local = false, .depth = depth});
     cancel_ = make_reader(p, &std_msgs_msg_dds__Empty__desc, settings.dds.cancel_topic,
                           {.reliable = true, .transient_local = false, .depth = depth});
+    arm_ = make_reader(p, &std_msgs_msg_dds__Empty__desc, settings.dds.arm_topic,
+                       {.reliable = true, .transient_local = false, .depth = depth});
   }
   waitset_ = dds_create_waitset(p.handle());
   if (waitset_ < 0) throw DdsError("waitset", waitset_);
-  for (const Endpoint* e : {&odom_, &goal_, &cancel_}) {
+  for (const Endpoint* e : {&odom_, &goal_, &cancel_, &arm_}) {
     if (e->entity <= 0) continue;
     (void)dds_set_status_mask(e->entity, DDS_DATA_AVAILABLE_STATUS);
     const dds_return_t rc = dds_waitset_attach(waitset_, e->entity, e->entity);
@@ -82,14 +84,15 @@ void DdsInputs::stop() noexcept {
 }
 
 void DdsInputs::run() noexcept {
-  dds_attach_t fired[3];
+  dds_attach_t fired[4];
   while (!stop_.load(std::memory_order_acquire)) {
     // The timeout only bounds how long a stop request can go unseen.
-    const dds_return_t n = dds_waitset_wait(waitset_, fired, 3, DDS_MSECS(200));
+    const dds_return_t n = dds_waitset_wait(waitset_, fired, 4, DDS_MSECS(200));
     if (n < 0) ++invalid_;
     take_odometry();
     take_goals();
     take_cancels();
+    take_arms();
   }
 }
 
@@ -114,6 +117,12 @@ void DdsInputs::take_cancels() noexcept {
   take_all<std_msgs_msg_dds__Empty_>(
       cancel_.entity, invalid_,
       [this](const auto&, const dds_sample_info_t&) { gate_.on_cancel(); });
+}
+
+void DdsInputs::take_arms() noexcept {
+  if (arm_.entity <= 0) return;
+  take_all<std_msgs_msg_dds__Empty_>(
+      arm_.entity, invalid_, [this](const auto&, const dds_sample_info_t&) { gate_.on_arm(); });
 }
 
 }  // namespace ramp::app::dds

@@ -1,5 +1,5 @@
 // The DDS input thread: takes nav_msgs/Odometry, geometry_msgs/PoseStamped
-// goals and std_msgs/Empty cancellations as they arrive (a waitset, no
+// goals, std_msgs/Empty cancellations and re-arms (ramp/arm) as they arrive (a waitset, no
 // polling) and hands each to the stack's InputGate, which checks, counts and
 // stores it. This thread is the gate's only caller; it is not a real-time
 // thread (Cyclone deserialises, and may allocate, before we see a sample).
@@ -17,7 +17,7 @@ namespace ramp::app::dds {
 
 class DdsInputs {
  public:
-  // Configuration time: creates the readers (the goal and cancel readers only
+  // Configuration time: creates the readers (the goal, cancel and arm readers only
   // when dds.goals_enabled: a robot in a demo takes goals from no one).
   // `invalid`: this thread is its only writer (samples Cyclone delivered with
   // invalid_data, i.e. disposals, and take errors); anyone may read it live.
@@ -35,9 +35,10 @@ class DdsInputs {
   void take_odometry() noexcept;
   void take_goals() noexcept;
   void take_cancels() noexcept;
+  void take_arms() noexcept;
 
   InputGate& gate_;
-  Endpoint odom_, goal_, cancel_;
+  Endpoint odom_, goal_, cancel_, arm_;
   dds_entity_t waitset_ = 0;
   std::atomic<bool> stop_{false};
   rt::Counter& invalid_;

@@ -33,12 +33,6 @@ struct StageCollector {
   }
 };
 
-bool stale_input(DriveState s) noexcept {
-  return s == DriveState::kNoPose || s == DriveState::kNoLidar || s == DriveState::kCanDown ||
-         s == DriveState::kBadInput || s == DriveState::kClockMismatch ||
-         s == DriveState::kDriveFault || s == DriveState::kOdomJump || s == DriveState::kMapStale;
-}
-
 std::string num(double v) {
   char b[32];
   std::snprintf(b, sizeof(b), "%.6g", v);
@@ -156,8 +150,8 @@ void StatusReport::build_diagnostics(const Stack& stack, const TelemetryCounters
   };
   add("control",
       s == DriveState::kDriving || s == DriveState::kNoGoal || s == DriveState::kGoalReached ? kOk
-      : stale_input(s) ? kError
-                       : kWarn,
+      : is_fault_stop(s) ? kError
+                         : kWarn,
       drive_state_name(s));
   add("lidar", s == DriveState::kNoLidar ? kError : kOk,
       s == DriveState::kNoLidar ? "stale" : "ok");
@@ -176,8 +170,9 @@ void StatusReport::build_diagnostics(const Stack& stack, const TelemetryCounters
   add("cycle", kOk, "");
   add("dds", t.write_failures.load() > 0 ? kWarn : kOk, "");
   const hal::WheelCommandSink* w = stack.wheels();
-  const bool can_bad = w != nullptr && (w->wheel_phase() == hal::WheelPhase::kFault ||
-                                        w->wheel_phase() == hal::WheelPhase::kRecovering);
+  const bool can_bad =
+      w != nullptr && (w->wheel_phase() == hal::WheelPhase::kFault ||
+                       w->wheel_phase() == hal::WheelPhase::kRecovering || is_wheel_fault(s));
   add("can", can_bad ? kError : kOk, w == nullptr ? "disabled (no CAN)" : stack.wheel_text());
 
   component_values_.resize(components_.size());

@@ -35,38 +35,84 @@ hal::WheelFeedback WheelReport::feedback() const noexcept {
 
 ControlTask::ControlTask(const Settings& settings, ControlPorts ports, core::Planner& planner,
                          hal::WheelCommandSink* wheels)
-    : watchdog_(settings.watchdog),
-      period_s_(1.0 / settings.planner.rate_hz),
-      infeasible_stop_decel_mps2_(settings.vehicle.brake_decel_mps2()),
-      goal_radius_m_(settings.planner.goal_radius_m),
-      rollouts_period_ns_(ports.rollouts.connected() && settings.dds.rollouts_rate_hz > 0.0
-                              ? static_cast<std::int64_t>(1e9 / settings.dds.rollouts_rate_hz)
-                              : 0),
-      rollouts_count_(std::min(settings.dds.rollouts_count, planner.samples())),
-      rollouts_step_stride_(settings.dds.rollouts_step_stride),
+    : limits_{.judge = JudgeLimits::from(settings),
+              .period_s = 1.0 / settings.planner.rate_hz,
+              .stop_decel_mps2 = settings.watchdog.stop_decel_mps2,
+              .infeasible_stop_decel_mps2 = settings.vehicle.brake_decel_mps2(),
+              .goal_timeout_s = settings.watchdog.goal_timeout_s},
+      rollouts_{.period_ns = ports.rollouts.connected() && settings.dds.rollouts_rate_hz > 0.0
+                                 ? static_cast<std::int64_t>(1e9 / settings.dds.rollouts_rate_hz)
+                                 : 0,
+                .count = std::min(settings.dds.rollouts_count, planner.samples()),
+                .step_stride = settings.dds.rollouts_step_stride},
       ports_(std::move(ports)),
       thread_{.name = "ramp-plan",
               .cpu = settings.runtime.planner_cpu,
               .fifo_priority = settings.runtime.planner_priority},
       period_ns_(static_cast<std::int64_t>(1e9 / settings.planner.rate_hz)),
       planner_(planner),
-      wheels_(wheels),
+      wheels_{.sink = wheels, .faults = DriveFaultMonitor(DriveFaultParams::from(settings))},
       odom_jump_({.margin_m = settings.watchdog.odom_jump_m,
                   .resume_s = settings.watchdog.odom_jump_resume_s,
                   .max_speed_mps = settings.vehicle.max_wheel_speed_mps,
                   .max_accel_mps2 = settings.vehicle.max_wheel_accel_mps2}) {
-  if (rollouts_period_ns_ == 0) return;
-  const auto n = static_cast<std::size_t>(rollouts_count_) *
-                 static_cast<std::size_t>(planner.rollout_points(rollouts_step_stride_));
+  if (rollouts_.period_ns == 0) return;
+  const auto n = static_cast<std::size_t>(rollouts_.count) *
+                 static_cast<std::size_t>(planner.rollout_points(rollouts_.step_stride));
   ports_.rollouts.init([n](RolloutSnapshot& r) { r.points.resize(n); });
 }
 
-DriveState ControlTask::check_inputs(std::int64_t now_ns) noexcept {
+void ControlTask::on_cycle(const rt::CycleInfo& info) noexcept {
+  const DriveState wheels = read_wheels(info.wake_ns);
+  const CycleInputs in = take_inputs(info.wake_ns, wheels);
+  DriveState state = judge(in, limits_.judge, info.wake_ns);
+  const bool planned = state == DriveState::kDriving;
+  WheelSpeeds cmd = decide(state);  // a plan may still end in a stop (infeasible, bad input)
+  count_state(state);
+  write_wheels(cmd, planned && state == DriveState::kDriving);
+  hand_off(info, state, cmd, planned);
+}
+
+// The wheel port: activated on the first cycle, then read every cycle. What
+// the driver returned (its WheelIo, phase and faults) becomes the wheel
+// side's drive state; re-arm requests clear latched faults first, so a cause
+// still present latches again in the same cycle.
+DriveState ControlTask::read_wheels(std::int64_t now_ns) noexcept {
+  WheelSide& w = wheels_;
+  if (w.sink == nullptr) return DriveState::kDriving;
+  const double now_s = static_cast<double>(now_ns) * 1e-9;
+  if (!w.activated) {
+    w.sink->activate(now_s);
+    w.activated = true;
+  }
+  const hal::WheelIo io = w.sink->read(now_s, w.fb);
+  if (io != hal::WheelIo::kOk) ++status_.wheel_io_errors;
+  const hal::WheelPhase phase = w.sink->wheel_phase();
+  if (phase == hal::WheelPhase::kOperational) w.up_once = true;
+  status_.wheels.publish(w.fb, phase);
+  const std::uint64_t arms = ports_.arm != nullptr ? ports_.arm->count() : 0;
+  if (arms > w.arms_taken) {
+    w.arms_taken = arms;
+    w.faults.rearm();
+    ++status_.rearms;
+  }
+  const DriveFaultVerdict v = w.faults.observe(w.fb, phase, last_cmd_, now_ns);
+  for (std::size_t i = 0; i < kDriveFaultKinds; ++i) {
+    if ((v.onsets >> i) & 1u) ++status_.drive_fault_episodes[i];
+  }
+  status_.fault_latched.store(w.faults.latched(), std::memory_order_relaxed);
+  return wheel_drive_state(io, phase, w.up_once, v.stop);
+}
+
+// Takes the newest pose, goal and map (each channel read once) and offers
+// the pose to the jump recovery; returns them as plain values for judge().
+CycleInputs ControlTask::take_inputs(std::int64_t now_ns, DriveState wheels) noexcept {
+  Taken& t = taken_;
   // The pose history rejected non-finite and backwards samples at the input;
   // here only the newest one matters.
-  switch (ports_.poses.latest(pose_)) {
+  switch (ports_.poses.latest(t.pose)) {
     case ReadStatus::kOk:
-      have_pose_ = true;
+      t.have_pose = true;
       break;
     case ReadStatus::kContended:  // keep the previous sample; staleness still applies
       ++status_.pose_read_contended;
@@ -74,110 +120,102 @@ DriveState ControlTask::check_inputs(std::int64_t now_ns) noexcept {
     default:
       break;
   }
-  if (ports_.goal.try_take()) {
-    const auto& g = ports_.goal.front();
-    have_goal_ = g.active && std::isfinite(g.x_m) && std::isfinite(g.y_m);
-    if (g.active && !have_goal_) ++status_.rejected_inputs;
-    goal_since_ns_ = now_ns;
-    goal_expired_ = false;
-    planner_.reset();  // a new goal: the old warm start points elsewhere
-  }
+  take_goal(now_ns);
   if (ports_.map.try_take()) {
-    have_map_ = true;
-    map_taken_ns_ = now_ns;
+    t.have_map = true;
+    t.map_taken_ns = now_ns;
   }
-  const bool jumped = odom_jumped();
-
-  const auto stale = [now_ns](std::int64_t t_ns, double timeout_s) {
-    return t_ns == 0 || static_cast<double>(now_ns - t_ns) > timeout_s * 1e9;
-  };
-  if (have_goal_ && watchdog_.goal_timeout_s > 0.0 &&
-      static_cast<double>(now_ns - goal_since_ns_) > watchdog_.goal_timeout_s * 1e9) {
-    have_goal_ = false;
-    goal_expired_ = true;
+  const bool static_pose = ports_.static_pose.load();
+  offer_pose_to_jump_recovery();
+  if (t.have_goal && limits_.goal_timeout_s > 0.0 &&
+      static_cast<double>(now_ns - t.goal_since_ns) > limits_.goal_timeout_s * 1e9) {
+    t.have_goal = false;
+    t.goal_expired = true;
     ++status_.goals_expired;
   }
-  if (!have_goal_) return goal_expired_ ? DriveState::kGoalExpired : DriveState::kNoGoal;
-  if (!have_pose_ ||
-      (!ports_.static_pose.load() && stale(pose_.received_ns, watchdog_.pose_timeout_s))) {
-    return DriveState::kNoPose;
-  }
-  if (jumped) return DriveState::kOdomJump;
-  if (stale(ports_.last_scan_ns.load(), watchdog_.lidar_timeout_s)) {
-    return DriveState::kNoLidar;
-  }
-  const std::int64_t mismatch_ns = ports_.clock_mismatch_ns.load();
-  if (mismatch_ns != 0 && !stale(mismatch_ns, watchdog_.lidar_timeout_s)) {
-    return DriveState::kClockMismatch;
-  }
-  if (!have_map_) return DriveState::kNoMap;
-  // The mapper publishes a map for every slice it maps: slices arriving
-  // (the LiDAR is fresh) without new maps is a stalled mapper.
-  if (static_cast<double>(now_ns - map_taken_ns_) > watchdog_.map_timeout_s * 1e9) {
-    ++status_.map_stale_cycles;
-    return DriveState::kMapStale;
-  }
-  const DriveState w = check_wheels();
-  if (w != DriveState::kDriving) return w;
-  const auto& pos = pose_.pose.translation_m;
+  const auto& pos = t.pose.pose.translation_m;
   const auto& g = ports_.goal.front();
-  if (std::hypot(g.x_m - pos.x(), g.y_m - pos.y()) <= goal_radius_m_) {
-    return DriveState::kGoalReached;
-  }
-  return DriveState::kDriving;
+  return {.shutdown = shutdown_.load(std::memory_order_relaxed),
+          .have_goal = t.have_goal,
+          .goal_expired = t.goal_expired,
+          .have_pose = t.have_pose,
+          .static_pose = static_pose,
+          .pose_received_ns = t.pose.received_ns,
+          .odom_hold = t.have_pose && !static_pose &&
+                       odom_jump_.standing(t.have_map, ports_.map.front().clears),
+          .last_scan_ns = ports_.last_scan_ns.load(),
+          .clock_mismatch_ns = ports_.clock_mismatch_ns.load(),
+          .have_map = t.have_map,
+          .map_taken_ns = t.map_taken_ns,
+          .wheels = wheels,
+          .goal_distance_m = std::hypot(g.x_m - pos.x(), g.y_m - pos.y())};
 }
 
-bool ControlTask::odom_jumped() noexcept {
+void ControlTask::take_goal(std::int64_t now_ns) noexcept {
+  if (!ports_.goal.try_take()) return;
+  Taken& t = taken_;
+  const auto& g = ports_.goal.front();
+  t.have_goal = g.active && std::isfinite(g.x_m) && std::isfinite(g.y_m);
+  if (g.active && !t.have_goal) ++status_.rejected_inputs;
+  t.goal_since_ns = now_ns;
+  t.goal_expired = false;
+  planner_.reset();  // a new goal: the old warm start points elsewhere
+}
+
+// The newest pose against the previous one (odom_jump.hpp), at the fastest
+// the wheels are known to go (commanded, and measured when fresh).
+void ControlTask::offer_pose_to_jump_recovery() noexcept {
   // A parked robot's one pose cannot jump.
-  if (!have_pose_ || ports_.static_pose.load()) return false;
+  if (!taken_.have_pose || ports_.static_pose.load()) return;
+  const hal::WheelFeedback& fb = wheels_.fb;
   double speed_mps = std::max(std::abs(last_cmd_.left_mps), std::abs(last_cmd_.right_mps));
-  if (fb_.velocity_fresh()) {
-    speed_mps = std::max({speed_mps, std::abs(fb_.left_mps()), std::abs(fb_.right_mps())});
+  if (fb.velocity_fresh()) {
+    speed_mps = std::max({speed_mps, std::abs(fb.left_mps()), std::abs(fb.right_mps())});
   }
-  if (odom_jump_.offer(pose_, speed_mps) == PoseStep::kJump) ++status_.odom_jumps;
-  if (odom_jump_.holding()) return true;
-  if (odom_jump_.releases() > map_clears_asked_) {
-    // Consistent again: the old map and warm start are in the frame before
-    // the jump. Drive on once the mapper shows a map built after its clear.
-    map_clears_asked_ = odom_jump_.releases();
-    if (ports_.map_clears.connected()) ports_.map_clears.store(map_clears_asked_);
-    planner_.reset();
-    ++status_.odom_jump_resumes;
-  }
-  return map_clears_asked_ > 0 && (!have_map_ || ports_.map.front().clears < map_clears_asked_);
+  const OdomJumpRecovery::Step step = odom_jump_.offer(taken_.pose, speed_mps);
+  if (step.jumped) ++status_.odom_jumps;
+  if (!step.released) return;
+  // Drive on once the mapper shows a map built after its clear.
+  if (ports_.map_clears.connected()) ports_.map_clears.store(odom_jump_.clears_asked());
+  planner_.reset();
+  ++status_.odom_jump_resumes;
 }
 
-// The drives as read() left them: only operational drives are driven.
-DriveState ControlTask::check_wheels() noexcept {
-  if (wheels_ == nullptr) return DriveState::kDriving;
-  switch (wheels_->wheel_phase()) {
-    case hal::WheelPhase::kOperational:
-      return DriveState::kDriving;
-    case hal::WheelPhase::kFault:
+void ControlTask::count_state(DriveState state) noexcept {
+  switch (state) {
+    case DriveState::kMapStale:
+      ++status_.map_stale_cycles;
+      break;
+    case DriveState::kDriveFault:
       ++status_.drive_fault_cycles;
-      return DriveState::kDriveFault;
-    case hal::WheelPhase::kRecovering:
-      // Never up yet: no peer at start-up is waiting, not a lost link.
+      break;
+    case DriveState::kCanDown:
+    case DriveState::kCanStarting:
       ++status_.can_down_cycles;
-      return wheels_up_once_ ? DriveState::kCanDown : DriveState::kCanStarting;
-    case hal::WheelPhase::kInactive:
-    case hal::WheelPhase::kBringUp:
-      ++status_.can_down_cycles;
-      return DriveState::kCanStarting;
+      break;
+    default:
+      break;
   }
-  return DriveState::kCanDown;
+  if (state != DriveState::kDriving) ++status_.stops_commanded;
+}
+
+// Plan when every input allows it, else a controlled stop from the last command.
+WheelSpeeds ControlTask::decide(DriveState& state) noexcept {
+  if (state == DriveState::kDriving) return plan(state);
+  return controlled_stop_step(last_cmd_, limits_.stop_decel_mps2, limits_.period_s);
 }
 
 WheelSpeeds ControlTask::plan(DriveState& state) noexcept {
-  const auto& pose = pose_.pose;
+  const auto& pose = taken_.pose.pose;
   core::VehicleState vs;
   vs.x_m = pose.translation_m.x();
   vs.y_m = pose.translation_m.y();
   vs.yaw_rad = yaw_of(pose);
   // The rollouts start from what the wheels do, not from what they were told.
-  if (fb_.velocity_fresh()) {
-    vs.v_left_mps = fb_.left_mps();
-    vs.v_right_mps = fb_.right_mps();
+  const hal::WheelFeedback& fb = wheels_.fb;
+  if (fb.velocity_fresh()) {
+    vs.v_left_mps = fb.left_mps();
+    vs.v_right_mps = fb.right_mps();
     ++status_.feedback_used;
   } else {
     vs.v_left_mps = last_cmd_.left_mps;
@@ -210,9 +248,10 @@ WheelSpeeds ControlTask::plan(DriveState& state) noexcept {
     // gentler watchdog.stop_decel_mps2 let the Warthog reach rocks it could
     // have stopped short of (docs/sim.md "The body's reach and braking in
     // time").
-    const double decel_mps2 = ps == core::PlanStatus::kAllInfeasible ? infeasible_stop_decel_mps2_
-                                                                     : watchdog_.stop_decel_mps2;
-    return controlled_stop_step(last_cmd_, decel_mps2, period_s_);
+    const double decel_mps2 = ps == core::PlanStatus::kAllInfeasible
+                                  ? limits_.infeasible_stop_decel_mps2
+                                  : limits_.stop_decel_mps2;
+    return controlled_stop_step(last_cmd_, decel_mps2, limits_.period_s);
   }
   return {planner_.command_left_mps(), planner_.command_right_mps()};
 }
@@ -242,16 +281,22 @@ void ControlTask::time_end_to_end(std::int64_t written_ns) noexcept {
   timed_slice_ = newest;
 }
 
-void ControlTask::command_wheels(WheelSpeeds& cmd, bool planned) noexcept {
-  sent_ = wheels_ != nullptr;
-  if (wheels_ == nullptr) {
+// The command to the wheel port; what went out (clamped, or zero when
+// nothing was sent) is what the next cycle ramps from.
+void ControlTask::write_wheels(WheelSpeeds& cmd, bool planned) noexcept {
+  hal::WheelCommandSink* sink = wheels_.sink;
+  sent_ = sink != nullptr;
+  if (sink == nullptr) {
     ++status_.unsent_commands;
     return;
   }
   hal::WheelStatus st;
   const std::int64_t t0 = rt::monotonic_now_ns();
-  (void)wheels_->write(cmd.left_mps, cmd.right_mps, static_cast<double>(t0) * 1e-9, st);
+  const hal::WheelIo io =
+      sink->write(cmd.left_mps, cmd.right_mps, static_cast<double>(t0) * 1e-9, st);
   const std::int64_t t1 = rt::monotonic_now_ns();
+  // A refused write is seen by the next read (phase, faults): counted here.
+  if (io != hal::WheelIo::kOk) ++status_.wheel_io_errors;
   status_.can_write_ns.record(t1 - t0);
   status_.last_can_write_ns.store(t1 - t0, std::memory_order_relaxed);
   cmd = {st.left_sent_mps, st.right_sent_mps};
@@ -263,33 +308,17 @@ void ControlTask::command_wheels(WheelSpeeds& cmd, bool planned) noexcept {
   }
 }
 
-void ControlTask::on_cycle(const rt::CycleInfo& info) noexcept {
-  if (wheels_ != nullptr) {
-    const double now_s = static_cast<double>(info.wake_ns) * 1e-9;
-    if (!activated_) {
-      wheels_->activate(now_s);
-      activated_ = true;
-    }
-    (void)wheels_->read(now_s, fb_);  // the phase says what the result would
-    const hal::WheelPhase phase = wheels_->wheel_phase();
-    if (phase == hal::WheelPhase::kOperational) wheels_up_once_ = true;
-    status_.wheels.publish(fb_, phase);
-  }
-  DriveState state = check_inputs(info.wake_ns);
-  WheelSpeeds cmd;
-  const bool planned = state == DriveState::kDriving;
-  if (planned) {
-    cmd = plan(state);
-  } else {
-    cmd = controlled_stop_step(last_cmd_, watchdog_.stop_decel_mps2, period_s_);
-  }
-  if (state != DriveState::kDriving) ++status_.stops_commanded;
-  command_wheels(cmd, planned && state == DriveState::kDriving);
+// The status, the telemetry snapshot and the rollouts: copies, no DDS.
+void ControlTask::hand_off(const rt::CycleInfo& info, DriveState state, WheelSpeeds cmd,
+                           bool planned) noexcept {
   last_cmd_ = cmd;
   status_.left_mps.store(cmd.left_mps, std::memory_order_relaxed);
   status_.right_mps.store(cmd.right_mps, std::memory_order_relaxed);
   status_.state.store(state, std::memory_order_relaxed);
   ++status_.cycles;
+  if (state == DriveState::kShutdown && cmd.left_mps == 0.0 && cmd.right_mps == 0.0) {
+    ramped_down_.store(true, std::memory_order_release);
+  }
   publish_snapshot(info, state, cmd, planned);
   if (planned) publish_rollouts(info);
 }
@@ -298,15 +327,15 @@ void ControlTask::on_cycle(const rt::CycleInfo& info) noexcept {
 // control cycle's cost (median 0.19 ms CPU at the defaults, bench_dds
 // BM_RolloutsHandOff), into a slot sized at start-up.
 void ControlTask::publish_rollouts(const rt::CycleInfo& info) noexcept {
-  if (rollouts_period_ns_ == 0 || info.wake_ns < next_rollouts_ns_) return;
-  next_rollouts_ns_ = info.wake_ns + rollouts_period_ns_;
+  if (rollouts_.period_ns == 0 || info.wake_ns < rollouts_.next_ns) return;
+  rollouts_.next_ns = info.wake_ns + rollouts_.period_ns;
   RolloutSnapshot& r = ports_.rollouts.back();
-  r.count = planner_.copy_rollouts(r.points, rollouts_count_, rollouts_step_stride_);
+  r.count = planner_.copy_rollouts(r.points, rollouts_.count, rollouts_.step_stride);
   if (r.count == 0) return;
-  r.points_per_rollout = planner_.rollout_points(rollouts_step_stride_);
+  r.points_per_rollout = planner_.rollout_points(rollouts_.step_stride);
   r.cycle = status_.cycles.load();
   r.wake_ns = info.wake_ns;
-  r.odom_stamp_s = pose_.stamp_s;
+  r.odom_stamp_s = taken_.pose.stamp_s;
   ports_.rollouts.publish();
 }
 
@@ -322,15 +351,16 @@ void ControlTask::publish_snapshot(const rt::CycleInfo& info, DriveState state, 
   s.left_mps = cmd.left_mps;
   s.right_mps = cmd.right_mps;
   s.sent = sent_;
-  s.have_pose = have_pose_;
-  const auto& p = pose_.pose.translation_m;
+  const OdomSample& pose = taken_.pose;
+  s.have_pose = taken_.have_pose;
+  const auto& p = pose.pose.translation_m;
   s.x_m = p.x();
   s.y_m = p.y();
-  s.yaw_rad = yaw_of(pose_.pose);
-  s.v_mps = pose_.vx_mps;
-  s.wz_radps = pose_.wz_radps;
-  s.odom_stamp_s = pose_.stamp_s;
-  s.goal_active = have_goal_;
+  s.yaw_rad = yaw_of(pose.pose);
+  s.v_mps = pose.vx_mps;
+  s.wz_radps = pose.wz_radps;
+  s.odom_stamp_s = pose.stamp_s;
+  s.goal_active = taken_.have_goal;
   s.goal_x_m = ports_.goal.front().x_m;
   s.goal_y_m = ports_.goal.front().y_m;
   s.plan_steps = 0;

@@ -1,9 +1,14 @@
-// The 20 Hz control cycle (ros2_control's read / update / write): read the
-// drives' feedback, take the newest map, pose and goal, run one MPPI planning
-// cycle from the measured wheel speeds, and write the wheel command; or bring
-// the robot to a controlled stop and say why (a stale input, a drive fault,
-// the CAN link down). Runs on the planner's cyclic thread: noexcept, no
-// allocation, no locks (the planner's TBB arena does the parallel work).
+// The 20 Hz control cycle (ros2_control's read / update / write), in stages:
+//   read    the wheel port: activation, feedback, the driver's WheelIo and
+//           faults (drive_faults.hpp), re-arm requests
+//   take    the newest pose, goal and map; the odometry-jump recovery
+//   judge   a pure function of what was taken (drive_judge.hpp): the drive state
+//   decide  one MPPI planning cycle from the measured wheel speeds, or a
+//           controlled stop with its reason
+//   write   the wheel command; the end-to-end timing
+//   hand-off the status, the telemetry snapshot and the rollouts
+// Runs on the planner's cyclic thread: noexcept, no allocation, no locks (the
+// planner's TBB arena does the parallel work).
 #pragma once
 
 #include <array>
@@ -11,8 +16,11 @@
 #include <cstdint>
 
 #include "app/config/settings.hpp"
+#include "app/runtime/arm_requests.hpp"
 #include "app/runtime/control_snapshot.hpp"
 #include "app/runtime/controlled_stop.hpp"
+#include "app/runtime/drive_faults.hpp"
+#include "app/runtime/drive_judge.hpp"
 #include "app/runtime/map_snapshot.hpp"
 #include "app/runtime/odom_jump.hpp"
 #include "app/runtime/pose_history.hpp"
@@ -50,6 +58,8 @@ struct ControlPorts {
   // To the mapper: map clears asked for (after an odometry jump); it answers
   // with MapSnapshot::clears. Unconnected: a jump stops the robot for good.
   rt::ValueWriter<std::uint64_t> map_clears;
+  // Re-arm requests (ramp/arm, SIGUSR1). Null: a latched fault holds until restart.
+  const ArmRequests* arm = nullptr;
 };
 
 // What the drives reported last (control thread writes, anyone reads): enough
@@ -87,6 +97,11 @@ struct ControlStatus {
   rt::Counter map_stale_cycles;  // no new map within watchdog.map_timeout_s
   rt::Counter e2e_slices;        // slices whose latency to the wheels was measured
   rt::Counter e2e_unmatched;     // slices reached the wheels but their arrival was overwritten
+  rt::Counter wheel_io_errors;   // wheel read() / write() results other than ok
+  rt::Counter rearms;            // re-arm requests taken (ramp/arm, SIGUSR1)
+  // Episodes of each wheel driver fault (kDriveFaults order).
+  std::array<rt::Counter, kDriveFaultKinds> drive_fault_episodes{};
+  std::atomic<bool> fault_latched{false};  // a latched fault waits for a re-arm
 
   // odom_jump.hpp: jumps seen, and holds released (map cleared, driving on).
   rt::Counter odom_jumps;
@@ -136,6 +151,13 @@ struct ControlStatus {
               "odometry jumps: farther than the wheel speeds allow + watchdog.odom_jump_m");
     v.counter("odom_jump_resumes", odom_jump_resumes, "holds",
               "odometry consistent again after a jump: map cleared, driving on");
+    v.counter("wheel_io_errors", wheel_io_errors, "calls",
+              "wheel driver read / write results other than ok");
+    v.counter("rearms", rearms, "requests", "re-arm requests taken (ramp/arm, SIGUSR1)");
+    for (std::size_t i = 0; i < kDriveFaults.size(); ++i) {
+      v.counter(kDriveFaults[i].counter, drive_fault_episodes[i], "episodes",
+                kDriveFaults[i].meaning);
+    }
   }
   template <class V>
   void visit_timings(V& v) const {
@@ -163,48 +185,81 @@ class ControlTask final : public rt::CyclicTask {
   // The map the last cycle took (its mailbox end's value): the control
   // thread's, or a lockstep caller's between cycles (the simulator).
   [[nodiscard]] const MapSnapshot& map_in_use() const noexcept { return ports_.map.front(); }
+  // SIGTERM (any thread): from the next cycle on a controlled stop at
+  // watchdog.stop_decel_mps2 with reason "shutdown"; ramped_down() once the
+  // command written is zero. The caller then deactivates the drives.
+  void request_shutdown() noexcept { shutdown_.store(true, std::memory_order_relaxed); }
+  [[nodiscard]] bool ramped_down() const noexcept {
+    return ramped_down_.load(std::memory_order_acquire);
+  }
 
  private:
-  [[nodiscard]] DriveState check_inputs(std::int64_t now_ns) noexcept;
-  [[nodiscard]] DriveState check_wheels() noexcept;
-  // The newest pose against the previous one (odom_jump.hpp); true while the
-  // robot must stand for a jump (held, or waiting for the cleared map).
-  [[nodiscard]] bool odom_jumped() noexcept;
+  // Stages of one cycle, in order.
+  [[nodiscard]] DriveState read_wheels(std::int64_t now_ns) noexcept;
+  [[nodiscard]] CycleInputs take_inputs(std::int64_t now_ns, DriveState wheels) noexcept;
+  [[nodiscard]] WheelSpeeds decide(DriveState& state) noexcept;
+  void write_wheels(WheelSpeeds& cmd, bool planned) noexcept;
+  void hand_off(const rt::CycleInfo& info, DriveState state, WheelSpeeds cmd,
+                bool planned) noexcept;
+  // Parts of the stages.
+  void take_goal(std::int64_t now_ns) noexcept;
+  void offer_pose_to_jump_recovery() noexcept;
+  void count_state(DriveState state) noexcept;
   [[nodiscard]] WheelSpeeds plan(DriveState& state) noexcept;
-  void command_wheels(WheelSpeeds& cmd, bool planned) noexcept;
   void time_end_to_end(std::int64_t written_ns) noexcept;
   void publish_snapshot(const rt::CycleInfo& info, DriveState state, WheelSpeeds cmd,
                         bool planned) noexcept;
   void publish_rollouts(const rt::CycleInfo& info) noexcept;
 
-  const WatchdogParams watchdog_;
-  const double period_s_;
-  const double infeasible_stop_decel_mps2_;  // vehicle.brake_decel_mps2()
-  const double goal_radius_m_;
-  const std::int64_t rollouts_period_ns_;  // 0: off
-  const int rollouts_count_, rollouts_step_stride_;
-  std::int64_t next_rollouts_ns_ = 0;
+  // Fixed at start-up.
+  struct Limits {
+    JudgeLimits judge;
+    double period_s;
+    double stop_decel_mps2;             // watchdog.stop_decel_mps2
+    double infeasible_stop_decel_mps2;  // vehicle.brake_decel_mps2()
+    double goal_timeout_s;
+  };
+  // The wheel port and what the read stage keeps of it.
+  struct WheelSide {
+    hal::WheelCommandSink* sink;
+    DriveFaultMonitor faults;
+    hal::WheelFeedback fb;
+    std::uint64_t arms_taken = 0;
+    bool activated = false;
+    bool up_once = false;  // the drives were operational at least once
+  };
+  // What the take stage holds between cycles.
+  struct Taken {
+    OdomSample pose;  // the newest sample taken from the history
+    bool have_pose = false;
+    bool have_goal = false;
+    bool goal_expired = false;
+    bool have_map = false;
+    std::int64_t goal_since_ns = 0;
+    std::int64_t map_taken_ns = 0;  // when the newest map was taken (this cycle's clock)
+  };
+  // The rollouts hand-off at dds.rollouts_rate_hz.
+  struct Rollouts {
+    std::int64_t period_ns;  // 0: off
+    int count, step_stride;
+    std::int64_t next_ns = 0;
+  };
+
+  const Limits limits_;
+  Rollouts rollouts_;
   ControlPorts ports_;
   rt::ThreadAttrs thread_;
   std::int64_t period_ns_;
   core::Planner& planner_;
-  hal::WheelCommandSink* wheels_;
+  WheelSide wheels_;
+  Taken taken_;
+  OdomJumpRecovery odom_jump_;
   ControlStatus status_;
   WheelSpeeds last_cmd_;
-  hal::WheelFeedback fb_;
-  std::int64_t goal_since_ns_ = 0;
-  std::int64_t map_taken_ns_ = 0;  // when the newest map was taken (this cycle's clock)
   std::uint64_t timed_slice_ = 0;  // newest slice already timed end to end
-  bool activated_ = false;
-  bool wheels_up_once_ = false;  // the drives were operational at least once
-  bool goal_expired_ = false;
-  bool have_pose_ = false;
-  bool have_goal_ = false;
-  bool have_map_ = false;
   bool sent_ = false;
-  OdomSample pose_;  // the newest sample taken from the history
-  OdomJumpMonitor odom_jump_;
-  std::uint64_t map_clears_asked_ = 0;
+  std::atomic<bool> shutdown_{false};
+  std::atomic<bool> ramped_down_{false};
 };
 
 }  // namespace ramp::app

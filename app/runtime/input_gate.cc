@@ -5,7 +5,7 @@
 namespace ramp::app {
 
 InputGate::InputGate(const Settings& settings, PoseWriter poses, rt::MailboxWriter<Goal> goal,
-                     rt::ValueWriter<bool> static_pose)
+                     rt::ValueWriter<bool> static_pose, ArmRequests* arm)
     : odom_rules_{settings.dds.odom_frame_id, settings.dds.base_frame_id,
                   settings.dds.odom_max_age_s, settings.dds.odom_max_future_skew_s},
       first_writer_only_(settings.dds.odom_writer_policy == OdomWriterPolicy::kFirstWriter),
@@ -14,6 +14,7 @@ InputGate::InputGate(const Settings& settings, PoseWriter poses, rt::MailboxWrit
       poses_(std::move(poses)),
       goal_out_(std::move(goal)),
       static_pose_(std::move(static_pose)),
+      arm_(arm),
       newest_stamp_s_(-INFINITY) {}
 
 void InputGate::preset_static_pose(const OdomSample& s) noexcept {
@@ -85,6 +86,11 @@ void InputGate::on_cancel() noexcept {
   ++counters_.cancels;
   goal_out_.back() = Goal{0.0, 0.0, false};
   goal_out_.publish();
+}
+
+void InputGate::on_arm() noexcept {
+  ++counters_.arms;
+  if (arm_ != nullptr) arm_->request();
 }
 
 }  // namespace ramp::app

@@ -12,6 +12,7 @@
 #include <cstdint>
 
 #include "app/config/settings.hpp"
+#include "app/runtime/arm_requests.hpp"
 #include "app/runtime/control_task.hpp"
 #include "app/runtime/input_checks.hpp"
 #include "app/runtime/pose_history.hpp"
@@ -68,6 +69,15 @@ constexpr const char* goal_verdict_counter(GoalVerdict v) noexcept {
   return "unknown";
 }
 
+// The re-arm input's section.
+struct ArmSection {
+  const rt::Counter& requests;
+  template <class V>
+  void visit(V& v) const {
+    v.counter("requests", requests, "messages", "re-arm requests taken (ramp/arm)");
+  }
+};
+
 struct InputCounters {
   static constexpr std::size_t kOdom = static_cast<std::size_t>(OdomVerdict::kCount);
   static constexpr std::size_t kGoal = static_cast<std::size_t>(GoalVerdict::kCount);
@@ -75,6 +85,7 @@ struct InputCounters {
   std::array<rt::Counter, kGoal> goal{};
   rt::Counter source_changes;  // odometry source writers taken over from a silent one
   rt::Counter cancels;
+  rt::Counter arms;  // re-arm requests passed on (ramp/arm)
   std::atomic<GoalVerdict> last_goal_verdict{GoalVerdict::kAccepted};
 
   template <class V>
@@ -89,6 +100,7 @@ struct InputCounters {
                                           "odometry sources taken over from a silent one"});
     v.section("goal",
               InputSection<kGoal>{g, "cancels", cancels, "messages", "goal cancellations taken"});
+    v.section("arm", ArmSection{arms});
   }
 };
 
@@ -97,8 +109,9 @@ struct InputCounters {
 class InputGate {
  public:
   // Configuration time.
+  // `arm`: where re-arm requests go (null: ramp/arm is counted, not acted on).
   InputGate(const Settings& settings, PoseWriter poses, rt::MailboxWriter<Goal> goal,
-            rt::ValueWriter<bool> static_pose);
+            rt::ValueWriter<bool> static_pose, ArmRequests* arm = nullptr);
 
   // Configuration time (a parked robot, a bench): one sample at stamp 0 that
   // never ages, until real odometry replaces it.
@@ -116,6 +129,8 @@ class InputGate {
   OdomVerdict on_odometry(const OdomInput& in, double now_s) noexcept;
   GoalVerdict on_goal(const GoalInput& in) noexcept;
   void on_cancel() noexcept;
+  // A re-arm after a latched wheel fault (drive_faults.hpp).
+  void on_arm() noexcept;
 
   [[nodiscard]] const InputCounters& counters() const noexcept { return counters_; }
 
@@ -132,6 +147,7 @@ class InputGate {
   PoseWriter poses_;
   rt::MailboxWriter<Goal> goal_out_;
   rt::ValueWriter<bool> static_pose_;
+  ArmRequests* arm_;
   bool static_ = false;       // what static_pose_ holds (this is its only writer)
   bool have_newest_ = false;  // newest_ holds a sample taken
   OdomSample newest_;         // the newest sample pushed (goal distance check)

@@ -54,4 +54,15 @@ PoseStep OdomJumpMonitor::offer(const OdomSample& s, double speed_mps) noexcept 
   return PoseStep::kConsistent;
 }
 
+OdomJumpRecovery::Step OdomJumpRecovery::offer(const OdomSample& s, double speed_mps) noexcept {
+  Step step;
+  step.jumped = monitor_.offer(s, speed_mps) == PoseStep::kJump;
+  if (!monitor_.holding() && monitor_.releases() > clears_asked_) {
+    // Consistent again: the old map and warm start are in the frame before the jump.
+    clears_asked_ = monitor_.releases();
+    step.released = true;
+  }
+  return step;
+}
+
 }  // namespace ramp::app

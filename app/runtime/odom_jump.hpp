@@ -65,4 +65,30 @@ class OdomJumpMonitor {
   double last_excess_m_ = 0.0;
 };
 
+// The recovery around the monitor: a jump holds the robot; each release asks
+// the mapper for one map clear, and the robot stands until the map in use was
+// built after the last clear asked for. The caller acts on a step's flags
+// (count the jump; on a release hand the clear count to the mapper and reset
+// the planner's warm start); standing() only reads.
+class OdomJumpRecovery {
+ public:
+  explicit OdomJumpRecovery(const OdomJumpParams& p) noexcept : monitor_(p) {}
+
+  struct Step {
+    bool jumped = false;    // this sample jumped
+    bool released = false;  // consistent again: clear the map (clears_asked() is the new count)
+  };
+  Step offer(const OdomSample& s, double speed_mps) noexcept;
+
+  [[nodiscard]] std::uint64_t clears_asked() const noexcept { return clears_asked_; }
+  // map_clears: the clears the map in use was built after (MapSnapshot::clears).
+  [[nodiscard]] bool standing(bool have_map, std::uint64_t map_clears) const noexcept {
+    return monitor_.holding() || (clears_asked_ > 0 && (!have_map || map_clears < clears_asked_));
+  }
+
+ private:
+  OdomJumpMonitor monitor_;
+  std::uint64_t clears_asked_ = 0;
+};
+
 }  // namespace ramp::app

@@ -31,7 +31,8 @@ std::size_t pool_buffers(const Settings& s) {
   return static_cast<std::size_t>(2.0 * 360.0 / s.lidar.slice_deg) + 4;
 }
 
-// SIGUSR1: the operator asks to clear a drive fault (can.fault_reset: operator).
+// SIGUSR1: the operator asks to clear a drive fault (can.fault_reset:
+// operator) and to re-arm after a latched fault. The handler only sets a flag.
 std::atomic<bool> fault_reset_signal{false};
 extern "C" void on_sigusr1(int /*sig*/) { fault_reset_signal.store(true); }
 
@@ -78,14 +79,14 @@ Stack::Stack(const Settings& settings, const StackOptions& options)
   auto arrivals = make_slice_arrivals();               // mapper -> control (e2e timing)
   auto map_clears = rt::make_value<std::uint64_t>(0);  // control -> mapper (odometry jump)
   auto scan_stamp = rt::make_value<double>(0.0);       // mapper -> status
-  auto map_view = mailbox_if<MapSnapshot>(views && dds.map_rate_hz > 0.0);  // -> telemetry
-  auto scan_view = mailbox_if<ScanSnapshot>(views && dds.scan_rate_hz > 0.0);    // -> telemetry
-  auto control_view = mailbox_if<ControlSnapshot>(views);                        // -> telemetry
+  auto map_view = mailbox_if<MapSnapshot>(views && dds.map_rate_hz > 0.0);     // -> telemetry
+  auto scan_view = mailbox_if<ScanSnapshot>(views && dds.scan_rate_hz > 0.0);  // -> telemetry
+  auto control_view = mailbox_if<ControlSnapshot>(views);                      // -> telemetry
   auto rollouts_view = mailbox_if<RolloutSnapshot>(views && dds.rollouts_rate_hz > 0.0);
 
   // The tasks, each given exactly its ends.
   gate_ = std::make_unique<InputGate>(settings_, std::move(poses.writer), std::move(goal.writer),
-                                      std::move(static_pose.writer));
+                                      std::move(static_pose.writer), &arm_);
   lidar_ =
       std::make_unique<LidarInput>(settings_.lidar, settings_.runtime, std::move(slices.writer),
                                    std::move(scan_ns.writer), options_.loop_recording);
@@ -112,7 +113,8 @@ Stack::Stack(const Settings& settings, const StackOptions& options)
                                                  .arrivals = std::move(arrivals.reader),
                                                  .telemetry = std::move(control_view.writer),
                                                  .rollouts = std::move(rollouts_view.writer),
-                                                 .map_clears = std::move(map_clears.writer)},
+                                                 .map_clears = std::move(map_clears.writer),
+                                                 .arm = &arm_},
                                     *planner_, wheels_.get());
   control_thread_ = std::make_unique<rt::CyclicThread>(control_->thread_attrs(), mode_,
                                                        control_->period_ns(), *control_);
@@ -185,8 +187,23 @@ void Stack::start() {
   started_ = true;
 }
 
+// SIGTERM / systemctl stop is a stop category 1: the wheels ramp down at
+// watchdog.stop_decel_mps2 under power (reason "shutdown"), and only then
+// are the drives shut down. Bounded: the time a stop from the top speed
+// takes, and half a second for the cycles around it.
+void Stack::ramp_down() noexcept {
+  control_->request_shutdown();
+  const double stop_s = settings_.vehicle.max_wheel_speed_mps / settings_.watchdog.stop_decel_mps2;
+  const std::int64_t deadline =
+      rt::monotonic_now_ns() + static_cast<std::int64_t>((stop_s + 0.5) * 1e9);
+  while (!control_->ramped_down() && rt::monotonic_now_ns() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+}
+
 void Stack::stop() {
   if (!started_) return;
+  ramp_down();
   control_thread_->request_stop();
   control_thread_->join();
   // Zero velocity, drives disabled (the master heartbeat stops with us).
@@ -211,7 +228,8 @@ int Stack::check_failures() {
   }
   if (wheels_) {
     if (fault_reset_signal.exchange(false)) {
-      std::fprintf(stderr, "ramp: SIGUSR1: drive fault reset %s\n",
+      arm_.request();
+      std::fprintf(stderr, "ramp: SIGUSR1: re-arm requested, drive fault reset %s\n",
                    wheels_->request_fault_reset() ? "requested" : "refused by can.fault_reset");
     }
     // A fault the policy will not clear keeps the robot stopped for good:

@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "app/config/settings.hpp"
+#include "app/runtime/arm_requests.hpp"
 #include "app/runtime/control_task.hpp"
 #include "app/runtime/input_gate.hpp"
 #include "app/runtime/lidar_input.hpp"
@@ -70,7 +71,7 @@ struct RuntimeCounters {
 // cycle publish. Unconnected when the stack runs without telemetry.
 struct TelemetryPorts {
   rt::MailboxReader<ControlSnapshot> control;   // every control cycle
-  rt::MailboxReader<MapSnapshot> map;          // at dds.map_rate_hz
+  rt::MailboxReader<MapSnapshot> map;           // at dds.map_rate_hz
   rt::MailboxReader<ScanSnapshot> scan;         // at dds.scan_rate_hz (unconnected: 0)
   rt::MailboxReader<RolloutSnapshot> rollouts;  // at dds.rollouts_rate_hz (unconnected: 0)
 };
@@ -150,9 +151,13 @@ class Stack {
   [[nodiscard]] int check_failures();
   void refresh_runtime_counters() noexcept;
 
+  // Waits (bounded) for the control cycle's shutdown stop to reach zero.
+  void ramp_down() noexcept;
+
   Settings settings_;
   StackOptions options_;
   rt::SetupMode mode_;
+  ArmRequests arm_;  // ramp/arm (the gate) and SIGUSR1 (check_failures)
   std::unique_ptr<InputGate> gate_;
   std::unique_ptr<LidarInput> lidar_;
   std::unique_ptr<MapperTask> mapper_;

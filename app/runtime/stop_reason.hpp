@@ -22,7 +22,30 @@ enum class DriveState : std::uint8_t {
   kGoalExpired,    // the goal was older than watchdog.goal_timeout_s
   kOdomJump,       // the pose moved farther than the wheels could (odom_jump.hpp)
   kMapStale,       // no new map within watchdog.map_timeout_s: the mapper stalled
+  // Wheel driver faults (drive_faults.hpp has which latch and how each clears).
+  kCanBusOff,              // the CAN controller reported bus-off
+  kCanBusOffRepeated,      // bus-off watchdog.bus_off_latch_count times within the window: latched
+  kCanSendRefused,         // the transport refused a frame
+  kDriveFeedbackStale,     // a running drive's statusword or velocity stopped arriving
+  kWheelSpeedBeyondLimit,  // a measured wheel speed above the platform's limit
+  kWheelSpeedFarFromCommand,  // a measured wheel speed far from the command, for long
+  kForeignMaster,             // a heartbeat on ramp's own NMT master COB-ID: latched
+  kDriveNmtNotOperational,    // a running drive's heartbeat says it is not NMT operational
 };
+
+// A stop because the wheel side failed (link, drive, or a fault of drive_faults.hpp).
+constexpr bool is_wheel_fault(DriveState s) noexcept {
+  return s == DriveState::kCanDown || s == DriveState::kDriveFault || s >= DriveState::kCanBusOff;
+}
+
+// A stop because something is wrong: not idle, arrived, expired, waiting for
+// the first map or the drives, shutting down, or blocked by the terrain.
+constexpr bool is_fault_stop(DriveState s) noexcept {
+  return s != DriveState::kDriving && s != DriveState::kNoGoal && s != DriveState::kGoalReached &&
+         s != DriveState::kGoalExpired && s != DriveState::kNoMap &&
+         s != DriveState::kCanStarting && s != DriveState::kShutdown &&
+         s != DriveState::kPlanInfeasible;
+}
 
 constexpr const char* drive_state_name(DriveState s) noexcept {
   switch (s) {
@@ -58,6 +81,23 @@ constexpr const char* drive_state_name(DriveState s) noexcept {
       return "stopping: odometry jump";
     case DriveState::kMapStale:
       return "stopping: map stale (mapper stalled)";
+    case DriveState::kCanBusOff:
+      return "stopping: CAN bus-off";
+    case DriveState::kCanBusOffRepeated:
+      return "stopping: CAN bus-off repeated (latched: re-arm by ramp/arm or SIGUSR1)";
+    case DriveState::kCanSendRefused:
+      return "stopping: CAN send refused";
+    case DriveState::kDriveFeedbackStale:
+      return "stopping: drive feedback stale";
+    case DriveState::kWheelSpeedBeyondLimit:
+      return "stopping: wheel speed beyond the platform limit";
+    case DriveState::kWheelSpeedFarFromCommand:
+      return "stopping: wheel speed far from the command";
+    case DriveState::kForeignMaster:
+      return "stopping: another NMT master on ramp's heartbeat COB-ID (latched: re-arm by "
+             "ramp/arm or SIGUSR1)";
+    case DriveState::kDriveNmtNotOperational:
+      return "stopping: drive not NMT operational";
   }
   return "?";
 }

@@ -10,16 +10,26 @@ namespace ramp::sim {
 class SimWheels final : public hal::WheelCommandSink {
  public:
   explicit SimWheels(double max_wheel_mps) : max_mps_(max_wheel_mps) {}
-  hal::WheelStatus command(double left_mps, double right_mps, double /*now_s*/) noexcept override {
+  void activate(double /*now_s*/) noexcept override {}
+  void deactivate(double /*now_s*/) noexcept override { left_mps_ = right_mps_ = 0.0; }
+  // No measured speeds: the planner starts from the last command.
+  hal::WheelIo read(double now_s, hal::WheelFeedback& out) noexcept override {
+    out = hal::WheelFeedback{};
+    out.phase = hal::WheelPhase::kOperational;
+    out.stamp_s = now_s;
+    return hal::WheelIo::kOk;
+  }
+  hal::WheelIo write(double left_mps, double right_mps, double /*now_s*/,
+                     hal::WheelStatus& out) noexcept override {
     ++counters_.cycles;
     left_mps_ = hal::sanitize_wheel_command(left_mps, max_mps_, counters_);
     right_mps_ = hal::sanitize_wheel_command(right_mps, max_mps_, counters_);
     counters_.commands_sent += 2;
-    return {hal::WheelState::kOperational, left_mps_, right_mps_, true};
+    out = {left_mps_, right_mps_, true};
+    return hal::WheelIo::kOk;
   }
-  void stop(double /*now_s*/) noexcept override { left_mps_ = right_mps_ = 0.0; }
   const hal::WheelCounters& counters() const noexcept override { return counters_; }
-  hal::WheelState state() const noexcept override { return hal::WheelState::kOperational; }
+  hal::WheelPhase wheel_phase() const noexcept override { return hal::WheelPhase::kOperational; }
 
   [[nodiscard]] double left_mps() const noexcept { return left_mps_; }
   [[nodiscard]] double right_mps() const noexcept { return right_mps_; }

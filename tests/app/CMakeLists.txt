@@ -76,6 +76,8 @@ ramp_add_test(NAME test_pose_history SOURCES test_pose_history.cc LIBS ramp_app 
 ramp_add_test(NAME test_dds_inputs SOURCES test_dds_inputs.cc LIBS ramp_app)
 # The odometry jump check: allowance, hold and release, NaN and out-of-order samples.
 ramp_add_test(NAME test_odom_jump SOURCES test_odom_jump.cc LIBS ramp_app)
+ramp_add_test(NAME test_drive_judge SOURCES test_drive_judge.cc LIBS ramp_app)
+ramp_add_test(NAME test_drive_faults SOURCES test_drive_faults.cc LIBS ramp_app)
 ramp_add_test(NAME test_mapper_gaps SOURCES test_mapper_gaps.cc LIBS ramp_app)
 # The binary now opens a DDS participant: keep its traffic on loopback.
 set_tests_properties(cli_signal_shutdown PROPERTIES ENVIRONMENT
@@ -134,6 +136,12 @@ if(NOT RAMP_SANITIZE)
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_kill_standstill.sh $<TARGET_FILE:ramp>
                    $<TARGET_FILE:fake_drives> ${PROJECT_SOURCE_DIR} ${RAMP_SHARED_DIR})
   set_tests_properties(cli_kill_standstill PROPERTIES LABELS "unit;e2e" TIMEOUT 90
+                       SKIP_RETURN_CODE 77)
+  # SIGTERM ramps the wheels down at watchdog.stop_decel_mps2, then Shutdown.
+  add_test(NAME cli_sigterm_ramp_down
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_sigterm_ramp_down.sh $<TARGET_FILE:ramp>
+                   $<TARGET_FILE:fake_drives> ${PROJECT_SOURCE_DIR} ${RAMP_SHARED_DIR})
+  set_tests_properties(cli_sigterm_ramp_down PROPERTIES LABELS "unit;e2e" TIMEOUT 90
                        SKIP_RETURN_CODE 77)
 endif()
 # scripts/bench e2e / soak: the whole stack on a looped capture (not a test).

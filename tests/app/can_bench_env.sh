@@ -15,3 +15,21 @@ sed -e "s|transport: socketcan|transport: seqpacket|" \
     -e "s|on_bench: false|on_bench: true|" \
     -e '/^dds:/,/^$/ s/enabled: true/enabled: false/' \
     "$@" "$src/config/sim.yaml" > "$work/bench.yaml"
+# start_driving [FAKE_DRIVES options...]: the fake drives ($fake), then a
+# replay that drives them ($ramp, parked, a goal ahead); returns once they
+# move, with fake_pid and ramp_pid set (fails the test if they never do).
+start_driving() {
+  "$fake" "$work/bench.yaml" --moving-file "$work/moving" "$@" > "$work/fake.txt" 2>&1 &
+  fake_pid=$!
+  pids+=("$fake_pid")
+  "$ramp" replay --config "$work/bench.yaml" --pcap "$pcap" --sensor vlp16 --can --rate 0.2 \
+    --static-pose 0,0,0 --goal 10,0 --status-period-s 0.5 > "$work/ramp.txt" 2>&1 &
+  ramp_pid=$!
+  pids+=("$ramp_pid")
+  for _ in $(seq 600); do
+    [ -f "$work/moving" ] && break
+    kill -0 "$ramp_pid" 2>/dev/null || break
+    sleep 0.05
+  done
+  [ -f "$work/moving" ] || { cat "$work/ramp.txt" "$work/fake.txt"; echo "FAIL: the drives never moved"; exit 1; }
+}

@@ -9,20 +9,7 @@ set -euo pipefail
 ramp=$1 fake=$2
 # shellcheck source=can_bench_env.sh
 source "$(dirname "$0")/can_bench_env.sh" "$3" "$4"
-"$fake" "$work/bench.yaml" --moving-file "$work/moving" --command-timeout-s 10 \
-  > "$work/fake.txt" 2>&1 &
-fake_pid=$!
-pids+=("$fake_pid")
-"$ramp" replay --config "$work/bench.yaml" --pcap "$pcap" --sensor vlp16 --can --rate 0.2 \
-  --static-pose 0,0,0 --goal 10,0 --status-period-s 0.5 > "$work/ramp.txt" 2>&1 &
-ramp_pid=$!
-pids+=("$ramp_pid")
-for _ in $(seq 600); do
-  [ -f "$work/moving" ] && break
-  kill -0 "$ramp_pid" 2>/dev/null || break
-  sleep 0.05
-done
-[ -f "$work/moving" ] || { cat "$work/ramp.txt" "$work/fake.txt"; echo "FAIL: the drives never moved"; exit 1; }
+start_driving --command-timeout-s 10
 kill -9 "$ramp_pid"
 rc=0
 wait "$fake_pid" || rc=$?

@@ -2,7 +2,7 @@
 // transport (this kernel has no AF_CAN), for the crash test and the e2e bench.
 //
 //   fake_drives CONFIG [--moving-file F] [--command-timeout-s S] [--run-s S]
-//               [--fault-after-s S]
+//               [--fault-after-s S] [--trace-file F]
 //
 // Listens at can.socket_path, accepts ramp, steps the drives every 2 ms.
 // Writes --moving-file once a drive runs a non-zero velocity. Without --run-s
@@ -13,7 +13,10 @@
 // sets the drives' own command watchdog (the crash test sets it long, so only
 // the heartbeat can stop them in time). With --run-s it just runs that long;
 // --fault-after-s faults the left drive (error 0x2310, an emergency) that
-// long after the drives first moved.
+// long after the drives first moved. --trace-file writes one line per change
+// of the left drive's target velocity ("<s> velocity <counts>") and one when
+// it leaves Operation Enabled ("<s> state <name>"): the shutdown test reads
+// the ramp-down and the Shutdown after it from there.
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -40,6 +43,7 @@ int main(int argc, char** argv) {
   std::string moving_file;
   double run_s = 0.0;
   double fault_after_s = -1.0;
+  std::FILE* trace = nullptr;
   app::Settings s = app::load_settings_file(argv[1]);
   for (int i = 2; i + 1 < argc; i += 2) {
     if (std::strcmp(argv[i], "--moving-file") == 0) moving_file = argv[i + 1];
@@ -48,6 +52,7 @@ int main(int argc, char** argv) {
     }
     if (std::strcmp(argv[i], "--run-s") == 0) run_s = std::atof(argv[i + 1]);
     if (std::strcmp(argv[i], "--fault-after-s") == 0) fault_after_s = std::atof(argv[i + 1]);
+    if (std::strcmp(argv[i], "--trace-file") == 0) trace = std::fopen(argv[i + 1], "a");  // appended to by the test too
   }
   auto transport = hal::accept_seqpacket(s.can.socket_path, 60.0);
   if (!transport) {
@@ -58,11 +63,23 @@ int main(int argc, char** argv) {
   const double t0 = now_s();
   bool moving = false;
   double moving_since_s = 0.0;
+  std::int32_t traced_velocity = 0;
+  hal::cia402::DriveState traced_state = hal::cia402::DriveState::kUnknown;
   while (now_s() - t0 < (run_s > 0.0 ? run_s : 60.0)) {
     const double t = now_s();
     drives.step(t);
     const auto& l = drives.drive(0);
     const auto& r = drives.drive(1);
+    if (trace != nullptr && l.target_velocity != traced_velocity) {
+      traced_velocity = l.target_velocity;
+      std::fprintf(trace, "%.4f velocity %d\n", t - t0, static_cast<int>(traced_velocity));
+      std::fflush(trace);
+    }
+    if (trace != nullptr && l.state != traced_state) {
+      traced_state = l.state;
+      std::fprintf(trace, "%.4f state %s\n", t - t0, hal::cia402::to_string(traced_state));
+      std::fflush(trace);
+    }
     if (!moving && (l.target_velocity != 0 || r.target_velocity != 0)) {
       moving = true;
       moving_since_s = t;

@@ -4,7 +4,6 @@
 
 #include <cmath>
 #include <cstdio>
-#include <optional>
 
 #include "app/runtime/control_task.hpp"
 #include "app/runtime/pose_provider.hpp"
@@ -16,27 +15,30 @@ namespace {
 
 class FakeWheels final : public hal::WheelCommandSink {
  public:
-  hal::WheelStatus command(double l, double r, double) noexcept override {
-    last_left = l;
-    last_right = r;
-    ++calls;
-    return {state_, l, r, true};
-  }
-  void stop(double) noexcept override {}
-  const hal::WheelCounters& counters() const noexcept override { return counters_; }
-  hal::WheelState state() const noexcept override { return state_; }
+  void activate(double) noexcept override {}
+  void deactivate(double) noexcept override {}
   // The lifecycle's read(): what the test says the drives report.
   hal::WheelIo read(double now_s, hal::WheelFeedback& out) noexcept override {
     out = feedback_;
     out.stamp_s = now_s;
-    return io_of(state_);
+    return io();
   }
-  hal::WheelPhase wheel_phase() const noexcept override {
-    return phase_ ? *phase_ : WheelCommandSink::wheel_phase();
+  hal::WheelIo write(double l, double r, double, hal::WheelStatus& out) noexcept override {
+    last_left = l;
+    last_right = r;
+    ++calls;
+    out = {l, r, true};
+    return io();
+  }
+  const hal::WheelCounters& counters() const noexcept override { return counters_; }
+  hal::WheelPhase wheel_phase() const noexcept override { return phase_; }
+  hal::WheelIo io() const noexcept {
+    return phase_ == hal::WheelPhase::kRecovering ? hal::WheelIo::kDeactivate
+           : phase_ == hal::WheelPhase::kFault    ? hal::WheelIo::kError
+                                                  : hal::WheelIo::kOk;
   }
 
-  hal::WheelState state_ = hal::WheelState::kOperational;
-  std::optional<hal::WheelPhase> phase_;
+  hal::WheelPhase phase_ = hal::WheelPhase::kOperational;
   hal::WheelFeedback feedback_;
   double last_left = 0, last_right = 0;
   int calls = 0;
@@ -88,7 +90,8 @@ class ControlTaskTest : public ::testing::Test {
                      .arrivals = std::move(arrivals.reader),
                      .telemetry = std::move(telemetry.writer),
                      .rollouts = std::move(rollout_box.writer),
-                     .map_clears = std::move(map_clears.writer)},
+                     .map_clears = std::move(map_clears.writer),
+                     .arm = &arm_},
         *planner_, &wheels_);
     peer_ = Peer{std::move(poses.writer),       std::move(static_pose.writer),
                  std::move(goal.writer),        std::move(map.writer),
@@ -155,6 +158,7 @@ class ControlTaskTest : public ::testing::Test {
   Peer peer_;
   double stamp_s_ = 0.0;
   FakeWheels wheels_;
+  ArmRequests arm_;
   std::unique_ptr<ControlTask> task_;
 };
 
@@ -276,7 +280,7 @@ TEST_F(ControlTaskTest, DeadCanStopsPlanning) {
   publish_goal(15, 0);
   publish_map();
   peer_.last_scan_ns.store(rt::monotonic_now_ns());
-  wheels_.state_ = hal::WheelState::kFault;
+  wheels_.phase_ = hal::WheelPhase::kFault;
   cycle(rt::monotonic_now_ns());
   EXPECT_EQ(state(), DriveState::kDriveFault);
   EXPECT_EQ(task_->status().plans.load(), 0u);
@@ -480,6 +484,164 @@ TEST_F(ControlTaskTest, RolloutsHandOffStartsAtTheRobotAndAllocatesNothing) {
       EXPECT_TRUE(std::isfinite(q[i].x_m) && std::isfinite(q[i].y_m));
     }
   }
+}
+
+// The wheel driver faults end to end through the cycle (the driver's side
+// of each is injected over the fake CAN drives in tests/hal/test_can_faults.cc).
+// A parked robot driving in virtual time at 20 Hz, every input kept fresh.
+class ControlFaultTest : public ControlTaskTest {
+ protected:
+  void SetUp() override {
+    t_ = park_with_goal();
+    for (int i = 0; i < 5; ++i) step();
+    ASSERT_EQ(state(), DriveState::kDriving);
+  }
+  void step(std::uint16_t faults = hal::kWheelFaultNone) {
+    t_ += 50'000'000;
+    peer_.last_scan_ns.store(t_);
+    publish_map();
+    wheels_.feedback_.faults = faults;
+    cycle(t_);
+  }
+  WheelSpeeds sent() const { return {wheels_.last_left, wheels_.last_right}; }
+  std::int64_t t_ = 0;
+};
+
+TEST_F(ControlFaultTest, ABusOffThatRecoversAtOnceStillStopsThenClearsByItself) {
+  const WheelSpeeds before = sent();
+  step(hal::kWheelFaultBusOff);  // one cycle of bus-off, frames flowing again right after
+  EXPECT_EQ(state(), DriveState::kCanBusOff);
+  EXPECT_STREQ(drive_state_name(state()), "stopping: CAN bus-off");
+  const WheelSpeeds want = controlled_stop_step(before, settings_.watchdog.stop_decel_mps2,
+                                                1.0 / settings_.planner.rate_hz);
+  EXPECT_DOUBLE_EQ(wheels_.last_left, want.left_mps);
+  EXPECT_DOUBLE_EQ(wheels_.last_right, want.right_mps);
+  EXPECT_EQ(task_->status().drive_fault_episodes[drive_fault_index(DriveFault::kBusOff)].load(),
+            1u);
+  // Held for watchdog.fault_clear_s after the cause went, then driving again.
+  const int hold = static_cast<int>(settings_.watchdog.fault_clear_s * settings_.planner.rate_hz);
+  for (int i = 0; i < hold; ++i) {
+    step();
+    ASSERT_EQ(state(), DriveState::kCanBusOff) << i;
+  }
+  step();
+  EXPECT_EQ(state(), DriveState::kDriving);
+  EXPECT_FALSE(task_->status().fault_latched.load());
+}
+
+// Every fault the driver reports, through the cycle: the stop with its
+// reason, then the recovery rule (clears by itself, or needs a re-arm).
+TEST_F(ControlFaultTest, EveryDriverReportedFaultStopsWithItsReasonAndRecoversByItsRule) {
+  const int hold = static_cast<int>(settings_.watchdog.fault_clear_s * settings_.planner.rate_hz);
+  for (const DriveFaultInfo& f : kDriveFaults) {
+    if (f.wheel_bits == 0) continue;  // found by the cycle itself (speeds, repeats)
+    step(f.wheel_bits);
+    EXPECT_EQ(state(), f.state) << f.counter;
+    EXPECT_STREQ(drive_state_name(state()), drive_state_name(f.state));
+    for (int i = 0; i <= hold; ++i) step();
+    EXPECT_EQ(state(), f.latched ? f.state : DriveState::kDriving) << f.counter;
+    if (f.latched) {
+      arm_.request();
+      step();
+      EXPECT_EQ(state(), DriveState::kDriving) << f.counter;
+    }
+    EXPECT_EQ(task_->status().drive_fault_episodes[drive_fault_index(f.fault)].load(), 1u);
+  }
+}
+
+TEST_F(ControlFaultTest, MeasuredWheelSpeedsBeyondTheLimitOrFarFromTheCommandStop) {
+  auto& d = wheels_.feedback_.drives;
+  d[0].velocity_fresh = d[1].velocity_fresh = true;
+  d[0].velocity_mps = d[1].velocity_mps =
+      settings_.vehicle.max_wheel_speed_mps + settings_.watchdog.wheel_speed_margin_mps + 0.1;
+  step();
+  EXPECT_EQ(state(), DriveState::kWheelSpeedBeyondLimit);
+  d[0].velocity_mps = d[1].velocity_mps = 0.0;
+  const int hold = static_cast<int>(settings_.watchdog.fault_clear_s * settings_.planner.rate_hz);
+  for (int i = 0; i <= hold; ++i) step();
+  EXPECT_EQ(state(), DriveState::kDriving) << "cleared by itself once the speed is plausible";
+}
+
+// The planner starts from the measured speeds, so a command leads them by at
+// most one cycle's acceleration (0.15 m/s here): a tolerance below that shows
+// a drive that stands while told to move.
+TEST_F(ControlFaultTest, AWheelThatDoesNotFollowItsCommandStopsAfterTheMismatchTime) {
+  settings_.watchdog.wheel_mismatch_mps = 0.05;
+  settings_.watchdog.wheel_mismatch_s = 0.2;
+  make_task();
+  t_ = park_with_goal();
+  auto& d = wheels_.feedback_.drives;
+  d[0].velocity_fresh = d[1].velocity_fresh = true;  // standing: 0 m/s measured
+  int tripped = -1;
+  for (int i = 0; i < 20 && tripped < 0; ++i) {
+    step();
+    if (state() == DriveState::kWheelSpeedFarFromCommand) tripped = i;
+  }
+  EXPECT_GE(tripped, 4) << "0.2 s of mismatch first";
+  EXPECT_LE(tripped, 6);
+  EXPECT_STREQ(drive_state_name(state()), "stopping: wheel speed far from the command");
+  // The stop brings the command to the measured 0: cleared after the hold.
+  int cleared = -1;
+  const int hold = static_cast<int>(settings_.watchdog.fault_clear_s * settings_.planner.rate_hz);
+  for (int i = 0; i < hold + 5 && cleared < 0; ++i) {
+    step();
+    if (state() == DriveState::kDriving) cleared = i;
+  }
+  EXPECT_GE(cleared, hold - 2);
+}
+
+TEST_F(ControlFaultTest, AForeignMasterLatchesUntilReArmed) {
+#if RAMP_COUNTS_ALLOCATIONS
+  const rt::AllocationScope scope;
+#endif
+  step(hal::kWheelFaultForeignMaster);
+  EXPECT_EQ(state(), DriveState::kForeignMaster);
+  for (int i = 0; i < 100; ++i) step();  // 5 s without the other master: still stopped
+  EXPECT_EQ(state(), DriveState::kForeignMaster);
+  EXPECT_TRUE(task_->status().fault_latched.load());
+  EXPECT_EQ(sent().left_mps, 0.0);
+  EXPECT_EQ(sent().right_mps, 0.0);
+  arm_.request();  // ramp/arm or SIGUSR1
+  step();
+  EXPECT_EQ(state(), DriveState::kDriving);
+  EXPECT_EQ(task_->status().rearms.load(), 1u);
+  EXPECT_FALSE(task_->status().fault_latched.load());
+#if RAMP_COUNTS_ALLOCATIONS
+  EXPECT_EQ(scope.count(), 0u) << "faults, latches and re-arms allocate nothing";
+#endif
+}
+
+TEST_F(ControlFaultTest, ReArmWhileTheCauseLastsLatchesAgain) {
+  step(hal::kWheelFaultForeignMaster);
+  arm_.request();
+  step(hal::kWheelFaultForeignMaster);
+  EXPECT_EQ(state(), DriveState::kForeignMaster);
+  EXPECT_TRUE(task_->status().fault_latched.load());
+}
+
+TEST_F(ControlFaultTest, ADriveErrorResultStopsEvenInPhaseOperational) {
+  // The driver's WheelIo is acted on, not only its phase.
+  wheels_.phase_ = hal::WheelPhase::kFault;
+  step();
+  EXPECT_EQ(state(), DriveState::kDriveFault);
+  EXPECT_GT(task_->status().wheel_io_errors.load(), 0u);
+}
+
+TEST_F(ControlFaultTest, ShutdownRampsDownAtTheStopDecelerationThenReportsIt) {
+  const WheelSpeeds before = sent();
+  ASSERT_GT(std::abs(before.left_mps) + std::abs(before.right_mps), 0.0);
+  task_->request_shutdown();
+  WheelSpeeds want = before;
+  for (int i = 0; i < 200 && !task_->ramped_down(); ++i) {
+    step();
+    ASSERT_EQ(state(), DriveState::kShutdown);
+    want = controlled_stop_step(want, settings_.watchdog.stop_decel_mps2,
+                                1.0 / settings_.planner.rate_hz);
+    ASSERT_DOUBLE_EQ(wheels_.last_left, want.left_mps) << i;
+  }
+  EXPECT_TRUE(task_->ramped_down());
+  EXPECT_EQ(sent().left_mps, 0.0);
+  EXPECT_STREQ(drive_state_name(state()), "stopped: shutdown");
 }
 
 TEST(ControlledStop, RampsToZeroAtTheDecelerationLimit) {

@@ -11,6 +11,8 @@ if(TARGET ramp_app)
 endif()
 ramp_add_test(NAME test_hal_udp SOURCES test_udp.cc LIBS ramp_hal Threads::Threads LABELS "tsan")
 ramp_add_test(NAME test_hal_can SOURCES test_can.cc LIBS ramp_hal Threads::Threads LABELS "cross")
+ramp_add_test(NAME test_hal_can_faults SOURCES test_can_faults.cc LIBS ramp_hal Threads::Threads
+              LABELS "cross")
 ramp_add_test(NAME test_hal_can_feedback SOURCES test_can_feedback.cc LIBS ramp_hal Threads::Threads
               LABELS "cross")
 # The robot's systemd unit (config/ramp.service): systemd-analyze verify and

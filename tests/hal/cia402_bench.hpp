@@ -6,6 +6,7 @@
 
 #include "ramp/hal/can/cia402_driver.hpp"
 #include "ramp/hal/can/fake_motor_controller.hpp"
+#include "wheel_cycle.hpp"
 
 namespace ramp::hal {
 
@@ -28,9 +29,9 @@ struct Cia402Bench {
     driver = std::make_unique<Cia402WheelDriver>(p, std::move(a));
     fake = std::make_unique<FakeCia402Drives>(p, std::move(b));
   }
-  WheelStatus cycle(double l, double r) {
+  WheelCycle cycle(double l, double r) {
     fake->step(t);
-    const WheelStatus s = driver->command(l, r, t);
+    const WheelCycle s = wheel_cycle(*driver, l, r, t);
     fake->step(t);
     t += kDt;
     return s;
@@ -57,7 +58,7 @@ struct Cia402Bench {
   }
   int cycles_to_operational(int max_cycles) {
     for (int i = 0; i < max_cycles; ++i) {
-      if (cycle(0.5, 0.5).state == WheelState::kOperational) return i;
+      if (cycle(0.5, 0.5).operational()) return i;
     }
     return -1;
   }

@@ -150,7 +150,7 @@ TEST_P(Cia402Channels, BringsUpBothDrivesAndSendsVelocities) {
   EXPECT_EQ(b.fake->drive(0).state, cia402::DriveState::kOperationEnabled);
   EXPECT_GT(b.driver->counters().commands_sent, 0u);
   EXPECT_EQ(b.driver->counters().sdo_timeouts, 0u);
-  b.driver->stop(b.t);
+  b.driver->deactivate(b.t);
   b.fake->step(b.t);
   EXPECT_EQ(b.fake->drive(0).target_velocity, 0);
 }
@@ -180,8 +180,8 @@ TEST(Cia402, DriveFaultIsResetAndRecovered) {
   int back = -1;
   for (int i = 0; i < 50; ++i) {
     const auto st = b.cycle(0.3, 0.3);
-    saw_fault |= st.state == WheelState::kFault;
-    if (saw_fault && st.state == WheelState::kOperational) {
+    saw_fault |= st.faulted();
+    if (saw_fault && st.operational()) {
       back = i;
       break;
     }
@@ -197,9 +197,9 @@ TEST(Cia402, SilentDrivesTimeOutAndRecoverWhenBack) {
   Cia402Bench b;
   ASSERT_GE(b.cycles_to_operational(50), 0);
   b.fake->faults().silent = true;
-  WheelStatus st;
+  WheelCycle st;
   for (int i = 0; i < 40; ++i) st = b.cycle(0.3, 0.3);  // 0.8 s > heartbeat_timeout_s 0.5
-  EXPECT_EQ(st.state, WheelState::kFault);
+  EXPECT_TRUE(st.faulted());
   EXPECT_GE(b.driver->counters().heartbeat_timeouts, 2u);  // both drives
   b.fake->faults().silent = false;
   EXPECT_GE(b.cycles_to_operational(100), 0);
@@ -235,7 +235,7 @@ TEST(Cia402, ErrorFramesAndBusOffReportFault) {
   ASSERT_GE(b.cycles_to_operational(50), 0);
   b.fake->send_error_frame(true);
   const auto st = b.cycle(0.1, 0.1);
-  EXPECT_EQ(st.state, WheelState::kFault);
+  EXPECT_TRUE(st.faulted());
   EXPECT_EQ(b.driver->counters().bus_errors, 1u);
   EXPECT_GE(b.cycles_to_operational(10), 0);  // frames flowing again clear bus-off
 }
@@ -244,8 +244,8 @@ TEST(Cia402, ClosedTransportIsFaultNotCrash) {
   Cia402Bench b;
   ASSERT_GE(b.cycles_to_operational(50), 0);
   b.fake.reset();
-  const auto st = b.driver->command(0.1, 0.1, b.t);
-  EXPECT_EQ(st.state, WheelState::kFault);
+  const auto st = wheel_cycle(*b.driver, 0.1, 0.1, b.t);
+  EXPECT_TRUE(st.faulted());
   EXPECT_FALSE(st.sent);
 }
 
@@ -281,9 +281,9 @@ TEST(SignalProtocol, PumaStyleExtendedFixedPoint) {
   seqpacket_pair(a, b);
   SignalWheelDriver drv(p, std::move(a));
   FakeSignalController fake(p, std::move(b));
-  const auto st = drv.command(1.0, -0.5, 0.0);
+  const auto st = wheel_cycle(drv, 1.0, -0.5, 0.0);
   fake.step(0.0);
-  EXPECT_EQ(st.state, WheelState::kOperational);
+  EXPECT_TRUE(st.operational());
   EXPECT_NEAR(fake.left_units(), p.counts_per_mps * 1.0, 1e-4);
   EXPECT_NEAR(fake.right_units(), -p.counts_per_mps * 0.5, 1e-4);
   EXPECT_EQ(fake.frames(), 2u);
@@ -299,7 +299,7 @@ TEST(SignalProtocol, SharedFrameBigEndianAndClamping) {
   seqpacket_pair(a, b);
   auto sink = make_wheel_command_sink(p, std::move(a));
   FakeSignalController fake(p, std::move(b));
-  sink->command(2.5, -std::numeric_limits<double>::infinity(), 0.0);
+  wheel_cycle(*sink, 2.5, -std::numeric_limits<double>::infinity(), 0.0);
   fake.step(0.0);
   EXPECT_DOUBLE_EQ(fake.left_units(), 250.0);
   EXPECT_DOUBLE_EQ(fake.right_units(), 0.0);
@@ -312,7 +312,7 @@ TEST(SignalProtocol, SharedFrameBigEndianAndClamping) {
   std::unique_ptr<FdCanTransport> c, d;
   seqpacket_pair(c, d);
   SignalWheelDriver narrow(p, std::move(c));
-  narrow.command(5.0, 0.0, 0.0);
+  wheel_cycle(narrow, 5.0, 0.0, 0.0);
   EXPECT_EQ(narrow.counters().clamped, 1u);
 }
 

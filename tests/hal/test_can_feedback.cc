@@ -226,7 +226,7 @@ TEST(Cia402FaultReset, AutomaticWithALimitedCount) {
   EXPECT_EQ(f.b.driver->counters().emergencies, 1u);
   EXPECT_FALSE(f.fault_and_watch()) << "a second fault stays: the count is spent";
   EXPECT_EQ(f.b.write_io, WheelIo::kError);
-  EXPECT_EQ(f.b.driver->state(), WheelState::kFault);
+  EXPECT_EQ(f.b.driver->wheel_phase(), WheelPhase::kFault);
   EXPECT_EQ(f.b.driver->counters().fault_resets_refused, 1u);
   EXPECT_EQ(f.b.driver->counters().drive_faults, 2u);
   EXPECT_EQ(f.b.fb.faulted_drive, 0);
@@ -286,7 +286,7 @@ TEST(Cia402Recovery, SilentBusBacksOffAndRecovers) {
   b.fake->faults().silent = true;
   ASSERT_GE(b.rw_cycles_until(WheelPhase::kRecovering, 100), 0);
   EXPECT_EQ(b.read_io, WheelIo::kDeactivate);
-  EXPECT_EQ(b.driver->state(), WheelState::kFault);
+  EXPECT_EQ(b.driver->wheel_phase(), WheelPhase::kRecovering);
   for (int i = 0; i < 150; ++i) b.rw_cycle(0.5, 0.5);  // 3 s of silence: several retries
   const auto& c = b.driver->counters();
   EXPECT_GE(c.link_losses, 2u);

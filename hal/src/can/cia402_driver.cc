@@ -88,6 +88,7 @@ bool Cia402WheelDriver::send(const CanFrame& f) noexcept {
     return true;
   }
   ++counters_.send_failures;
+  faults_ |= kWheelFaultSendRefused;
   if (r == CanIo::kClosed) closed_ = true;
   if (link_.send_failed()) sends_failing_ = true;
   return false;
@@ -149,6 +150,14 @@ void Cia402WheelDriver::on_sdo_answer(Node& n, const wire::Sdo& a, double now_s)
 }
 
 void Cia402WheelDriver::on_frame(const CanFrame& f, double now_s) noexcept {
+  // ramp is the only NMT master: another beat on its COB-ID keeps the drives'
+  // consumer heartbeat alive after ramp dies.
+  if ((f.can_id & (CAN_EFF_FLAG | CAN_ERR_FLAG | CAN_RTR_FLAG)) == 0 &&
+      frame_id(f) == cia402::kHeartbeatBase + static_cast<std::uint32_t>(params_.master_node_id)) {
+    ++counters_.foreign_master_heartbeats;
+    faults_ |= kWheelFaultForeignMaster;
+    return;
+  }
   const Cia402Message m = decode_cia402_frame(f, layout_);
   if (m.parts == 0) {
     ++counters_.unexpected_frames;
@@ -166,11 +175,14 @@ void Cia402WheelDriver::on_frame(const CanFrame& f, double now_s) noexcept {
     if (link_.down()) heard_while_down_ = true;
     if (m.nmt_state == cia402::kNmtBootUp && n.phase != Phase::kNmtStart) {
       enter(n, Phase::kNmtStart, now_s);  // rebooted: it forgot its configuration
+    } else if (n.phase == Phase::kRun && m.nmt_state != cia402::kNmtOperational) {
+      faults_ |= kWheelFaultNmtNotOperational;  // stopped or pre-operational: PDOs are off
     }
   }
   if (m.parts & Cia402Message::kStatusword) {
     n.fb.statusword = m.statusword;
     n.fb.state = cia402::decode_statusword(m.statusword);
+    n.fb.status_stamp_s = now_s;
     n.have_statusword = true;
   }
   if (m.parts & Cia402Message::kVelocity) {
@@ -412,18 +424,16 @@ void Cia402WheelDriver::update_state(WheelFeedback* out, double now_s) noexcept 
                  : faulted >= 0          ? WheelPhase::kFault
                  : running               ? WheelPhase::kOperational
                                          : WheelPhase::kBringUp;
-  const bool bus_fault = transport_->bus_off() || bus_off_now_;
-  const WheelState s = (p == WheelPhase::kRecovering || p == WheelPhase::kFault || bus_fault)
-                           ? WheelState::kFault
-                       : p == WheelPhase::kOperational ? WheelState::kOperational
-                                                       : WheelState::kStarting;
+  bus_fault_ = transport_->bus_off() || bus_off_now_;
   if (p == WheelPhase::kOperational) link_.up();
   wheel_phase_.store(p, std::memory_order_relaxed);
-  state_.store(s, std::memory_order_relaxed);
   if (out == nullptr) return;
   out->phase = p;
   out->stamp_s = now_s;
   out->faulted_drive = faulted;
+  out->faults = static_cast<std::uint16_t>(faults_ | (bus_fault_ ? kWheelFaultBusOff : 0) |
+                                           stale_feedback(now_s));
+  faults_ = kWheelFaultNone;
   for (std::size_t w = 0; w < 2; ++w) {
     DriveFeedback& d = nodes_[w].fb;
     d.velocity_fresh = d.velocity_stamp_s >= 0 &&
@@ -434,6 +444,31 @@ void Cia402WheelDriver::update_state(WheelFeedback* out, double now_s) noexcept 
     out->drives[w] = d;
   }
   if (p == WheelPhase::kOperational && !out->velocity_fresh()) ++counters_.feedback_stale;
+}
+
+// A running drive that stopped sending its TPDOs (status and velocity)
+// within feedback_timeout_s; a drive just entered kRun gets that long.
+std::uint16_t Cia402WheelDriver::stale_feedback(double now_s) const noexcept {
+  const double timeout_s = params_.feedback_timeout_s;
+  std::uint16_t bits = kWheelFaultNone;
+  for (const Node& n : nodes_) {
+    if (n.phase != Phase::kRun || timeout_s <= 0.0 || now_s - n.phase_since_s <= timeout_s) {
+      continue;
+    }
+    const auto stale = [&](double stamp_s) {
+      return now_s - std::max(stamp_s, n.phase_since_s) > timeout_s;
+    };
+    if (stale(n.fb.status_stamp_s)) bits |= kWheelFaultStatusStale;
+    if (stale(n.fb.velocity_stamp_s)) bits |= kWheelFaultVelocityStale;
+  }
+  return bits;
+}
+
+WheelIo Cia402WheelDriver::io() const noexcept {
+  const WheelPhase p = wheel_phase_.load(std::memory_order_relaxed);
+  return p == WheelPhase::kRecovering            ? WheelIo::kDeactivate
+         : p == WheelPhase::kFault || bus_fault_ ? WheelIo::kError
+                                                 : WheelIo::kOk;
 }
 
 void Cia402WheelDriver::activate(double now_s) noexcept {
@@ -477,9 +512,7 @@ WheelIo Cia402WheelDriver::read(double now_s, WheelFeedback& out) noexcept {
   }
   if (!link_.down()) beat(now_s);
   update_state(&out, now_s);
-  return out.phase == WheelPhase::kRecovering                           ? WheelIo::kDeactivate
-         : state_.load(std::memory_order_relaxed) == WheelState::kFault ? WheelIo::kError
-                                                                        : WheelIo::kOk;
+  return io();
 }
 
 WheelIo Cia402WheelDriver::write(double left_mps, double right_mps, double now_s,
@@ -499,20 +532,8 @@ WheelIo Cia402WheelDriver::write(double left_mps, double right_mps, double now_s
   st.sent = sent[0] && sent[1];
   reset_now_ = false;  // an operator request applies to a fault present now, not a later one
   update_state(nullptr, now_s);
-  st.state = state_.load(std::memory_order_relaxed);
   if (!st.sent) st.left_sent_mps = st.right_sent_mps = 0.0;
-  const WheelPhase p = wheel_phase_.load(std::memory_order_relaxed);
-  return p == WheelPhase::kRecovering     ? WheelIo::kDeactivate
-         : st.state == WheelState::kFault ? WheelIo::kError
-                                          : WheelIo::kOk;
-}
-
-WheelStatus Cia402WheelDriver::command(double left_mps, double right_mps, double now_s) noexcept {
-  if (!active_) activate(now_s);
-  read(now_s, last_fb_);
-  WheelStatus st;
-  write(left_mps, right_mps, now_s, st);
-  return st;
+  return io();
 }
 
 }  // namespace ramp::hal

@@ -52,6 +52,7 @@ bool SignalWheelDriver::send_speeds(double left_mps, double right_mps) noexcept 
     if (r == CanIo::kClosed) closed_ = true;
     if (r != CanIo::kOk) {
       ++counters_.send_failures;
+      faults_ |= kWheelFaultSendRefused;
       ok = false;
     } else {
       counters_.commands_sent += shared_frame_ ? 2 : 1;
@@ -75,7 +76,7 @@ void SignalWheelDriver::recover(double now_s) noexcept {
   }
 }
 
-WheelStatus SignalWheelDriver::command(double left_mps, double right_mps, double now_s) noexcept {
+WheelIo SignalWheelDriver::read(double now_s, WheelFeedback& out) noexcept {
   ++counters_.cycles;
   if (closed_ || !transport_->is_open()) recover(now_s);
   CanFrame f;
@@ -89,24 +90,48 @@ WheelStatus SignalWheelDriver::command(double left_mps, double right_mps, double
   counters_.bus_errors += errs - last_bus_errors_;
   last_bus_errors_ = errs;
   const std::uint64_t bus_off = transport_->counters().bus_off.load();
-  const bool bus_off_now = bus_off != last_bus_off_;
+  bus_fault_ = transport_->bus_off() || bus_off != last_bus_off_;
   last_bus_off_ = bus_off;
-  WheelStatus st;
+  update_phase(false);
+  out = WheelFeedback{};
+  out.stamp_s = now_s;
+  out.phase = phase_.load(std::memory_order_relaxed);
+  out.faults = static_cast<std::uint16_t>(faults_ | (bus_fault_ ? kWheelFaultBusOff : 0));
+  faults_ = kWheelFaultNone;
+  return io();
+}
+
+WheelIo SignalWheelDriver::write(double left_mps, double right_mps, double now_s,
+                                 WheelStatus& st) noexcept {
+  (void)now_s;
+  st = WheelStatus{};
   st.left_sent_mps = sanitize_wheel_command(left_mps, params_.max_wheel_mps, counters_);
   st.right_sent_mps = sanitize_wheel_command(right_mps, params_.max_wheel_mps, counters_);
   st.sent = !closed_ && send_speeds(st.left_sent_mps, st.right_sent_mps);
   if (!st.sent) st.left_sent_mps = st.right_sent_mps = 0.0;
   if (st.sent) link_.up();
-  const WheelState s = (closed_ || link_.down() || transport_->bus_off() || bus_off_now)
-                           ? WheelState::kFault
-                       : st.sent ? WheelState::kOperational
-                                 : state_.load(std::memory_order_relaxed);
-  state_.store(s, std::memory_order_relaxed);
-  st.state = s;
-  return st;
+  update_phase(st.sent);
+  return io();
 }
 
-void SignalWheelDriver::stop(double now_s) noexcept {
+// No handshake: operational once a command went out, until the link fails.
+void SignalWheelDriver::update_phase(bool sent) noexcept {
+  const WheelPhase p = phase_.load(std::memory_order_relaxed);
+  const WheelPhase next = closed_ || link_.down()                 ? WheelPhase::kRecovering
+                          : bus_fault_                            ? WheelPhase::kFault
+                          : sent || p == WheelPhase::kOperational ? WheelPhase::kOperational
+                                                                  : WheelPhase::kBringUp;
+  phase_.store(next, std::memory_order_relaxed);
+}
+
+WheelIo SignalWheelDriver::io() const noexcept {
+  const WheelPhase p = phase_.load(std::memory_order_relaxed);
+  return p == WheelPhase::kRecovering ? WheelIo::kDeactivate
+         : p == WheelPhase::kFault    ? WheelIo::kError
+                                      : WheelIo::kOk;
+}
+
+void SignalWheelDriver::deactivate(double now_s) noexcept {
   (void)now_s;
   if (!closed_) send_speeds(0.0, 0.0);
 }

@@ -9,18 +9,6 @@
 
 namespace ramp::hal {
 
-const char* to_string(WheelState s) noexcept {
-  switch (s) {
-    case WheelState::kStarting:
-      return "starting";
-    case WheelState::kOperational:
-      return "operational";
-    case WheelState::kFault:
-      return "fault";
-  }
-  return "?";
-}
-
 const char* to_string(WheelPhase p) noexcept {
   switch (p) {
     case WheelPhase::kInactive:

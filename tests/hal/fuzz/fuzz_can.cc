@@ -2,7 +2,7 @@
 // the DBC signal codec with a fuzzed layout, the CiA 402 feedback decoder
 // (heartbeat, emergency, statusword / velocity TPDOs with fuzzed COB-IDs and
 // offset, SDO answers), and both wheel drivers reading fuzzed frames from the
-// bus through command() and the read()/write() lifecycle, under each
+// bus through the read()/write() lifecycle (always active, and toggled), under each
 // fault-reset policy. Input: 8 header bytes, then 16-byte struct can_frame
 // records (the corpus in corpus/fuzz_hal_can/ has this layout).
 #include <cmath>
@@ -11,6 +11,7 @@
 #include <cstring>
 #include <stdexcept>
 
+#include "../wheel_cycle.hpp"
 #include "ramp/hal/can/can_signal_codec.hpp"
 #include "ramp/hal/can/cia402_driver.hpp"
 #include "ramp/hal/can/cia402_feedback.hpp"
@@ -110,8 +111,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     double l, r;
     std::memcpy(&l, data + off, 8);
     std::memcpy(&r, data + off + 8, 8);
-    cia.command(l, r, t);
-    sig.command(l, r, t);
+    (void)wheel_cycle(cia, l, r, t);
+    (void)wheel_cycle(sig, l, r, t);
     if (data[off + 1] & 1) life.activate(t);
     if ((data[off + 1] & 6) == 6) life.deactivate(t);
     if (data[off + 2] & 1) (void)life.request_fault_reset();

@@ -12,6 +12,7 @@
 #include <string>
 #include <system_error>
 
+#include "../wheel_cycle.hpp"
 #include "ramp/hal/can/cia402_driver.hpp"
 #include "ramp/hal/can/fake_motor_controller.hpp"
 #include "ramp/hal/can/signal_driver.hpp"
@@ -66,14 +67,14 @@ void cia402_over_vcan(const std::string& ifname) {
   int operational_at = -1;
   for (int i = 0; i < 100 && operational_at < 0; ++i) {
     fake.step(t);
-    if (drv.command(0.5, -0.5, t).state == WheelState::kOperational) operational_at = i;
+    if (wheel_cycle(drv, 0.5, -0.5, t).operational()) operational_at = i;
     fake.step(t);
     t += 0.02;
   }
   check(operational_at >= 0, "cia402 over vcan: both drives reach Operation Enabled");
   for (int i = 0; i < 5; ++i) {
     fake.step(t);
-    drv.command(0.75, -0.25, t);
+    wheel_cycle(drv, 0.75, -0.25, t);
     fake.step(t);
     t += 0.02;
   }
@@ -88,7 +89,7 @@ void cia402_over_vcan(const std::string& ifname) {
   check(fake.drive(0).consumer_entry == ((127u << 16) | 250u) && fake.drive(1).abort_option == 3 &&
             drv.counters().master_heartbeats > 0,
         "cia402 over vcan: drives consume ramp's heartbeat (0x1016), quick stop on loss (0x6007)");
-  drv.command(std::numeric_limits<double>::quiet_NaN(), 1e6, t);
+  wheel_cycle(drv, std::numeric_limits<double>::quiet_NaN(), 1e6, t);
   fake.step(t);
   check(fake.drive(0).target_velocity == 0 && fake.drive(1).target_velocity == 5000 &&
             drv.counters().non_finite == 1 && drv.counters().clamped == 1,
@@ -119,7 +120,7 @@ void signals(const std::string& ifname) {
   p.right_signal = {0x02020482, true, 0, 32, false, true, 1.0 / 65536.0, 0.0, 4};
   SignalWheelDriver drv(p, open_socketcan(ifname));
   FakeSignalController fake(p, open_socketcan(ifname));
-  drv.command(1.5, -2.0, 0.0);
+  wheel_cycle(drv, 1.5, -2.0, 0.0);
   for (int i = 0; i < 100 && fake.frames() < 2; ++i) fake.step(0.0);
   check(std::fabs(fake.left_units() - 150.0) < 1e-3 && std::fabs(fake.right_units() + 200.0) < 1e-3,
         "signals over vcan: 29-bit 16.16 fixed-point speeds arrive");

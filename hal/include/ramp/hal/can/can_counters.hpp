@@ -41,17 +41,18 @@ struct WheelCounters {
   rt::Counter heartbeat_timeouts;
   rt::Counter sdo_timeouts;
   rt::Counter sdo_aborts;
-  rt::Counter unexpected_frames;     // frames nobody expected (ignored)
-  rt::Counter bus_errors;            // error frames / bus-off seen by the transport
-  rt::Counter malformed_frames;      // our drives' COB-IDs but too short / remote request
-  rt::Counter emergencies;           // EMCY frames (0x80+node) with a non-zero error code
-  rt::Counter quick_stops;           // a drive reported quick stop active (episodes)
-  rt::Counter fault_resets;          // fault resets sent (controlword 0x80)
-  rt::Counter fault_resets_refused;  // faults the policy left standing
-  rt::Counter master_heartbeats;     // heartbeats ramp produced as NMT master
-  rt::Counter link_losses;           // link declared dead (closed, sends failing, all silent)
-  rt::Counter link_retries;          // bring-up retried after a back-off
-  rt::Counter feedback_stale;        // read() cycles without fresh measured velocity (active)
+  rt::Counter unexpected_frames;          // frames nobody expected (ignored)
+  rt::Counter bus_errors;                 // error frames / bus-off seen by the transport
+  rt::Counter malformed_frames;           // our drives' COB-IDs but too short / remote request
+  rt::Counter emergencies;                // EMCY frames (0x80+node) with a non-zero error code
+  rt::Counter quick_stops;                // a drive reported quick stop active (episodes)
+  rt::Counter fault_resets;               // fault resets sent (controlword 0x80)
+  rt::Counter fault_resets_refused;       // faults the policy left standing
+  rt::Counter master_heartbeats;          // heartbeats ramp produced as NMT master
+  rt::Counter link_losses;                // link declared dead (closed, sends failing, all silent)
+  rt::Counter link_retries;               // bring-up retried after a back-off
+  rt::Counter feedback_stale;             // read() cycles without fresh measured velocity (active)
+  rt::Counter foreign_master_heartbeats;  // heartbeats on ramp's own COB-ID from someone else
 
   template <class V>
   void visit(V& v) const {
@@ -76,6 +77,8 @@ struct WheelCounters {
     v.counter("link_losses", link_losses, "episodes", "CAN link declared dead");
     v.counter("link_retries", link_retries, "attempts", "link bring-up retried after back-off");
     v.counter("feedback_stale", feedback_stale, "cycles", "active cycles without fresh velocity");
+    v.counter("foreign_master_heartbeats", foreign_master_heartbeats, "frames",
+              "heartbeats on ramp's own master COB-ID from another node");
   }
 };
 

@@ -43,9 +43,6 @@ class Cia402WheelDriver final : public WheelCommandSink {
   // consumer heartbeat timeout shorter than two master periods, ...).
   Cia402WheelDriver(const CanParams& params, std::unique_ptr<CanTransport> transport);
 
-  // Legacy one-call cycle: activates on first use, then read() + write().
-  WheelStatus command(double left_mps, double right_mps, double now_s) noexcept override;
-  void stop(double now_s) noexcept override { deactivate(now_s); }
   void activate(double now_s) noexcept override;
   void deactivate(double now_s) noexcept override;
   WheelIo read(double now_s, WheelFeedback& out) noexcept override;
@@ -57,7 +54,6 @@ class Cia402WheelDriver final : public WheelCommandSink {
   const CanTransportCounters* transport_counters() const noexcept override {
     return &transport_->counters();
   }
-  WheelState state() const noexcept override { return state_.load(std::memory_order_relaxed); }
   WheelPhase wheel_phase() const noexcept override {
     return wheel_phase_.load(std::memory_order_relaxed);
   }
@@ -109,6 +105,8 @@ class Cia402WheelDriver final : public WheelCommandSink {
   bool send_controlword(Node& n, std::uint16_t cw, std::int32_t velocity, double now_s) noexcept;
   void enter(Node& n, Phase p, double now_s) noexcept;
   void update_state(WheelFeedback* out, double now_s) noexcept;
+  [[nodiscard]] WheelIo io() const noexcept;
+  [[nodiscard]] std::uint16_t stale_feedback(double now_s) const noexcept;
 
   CanParams params_;
   std::unique_ptr<CanTransport> transport_;
@@ -119,10 +117,10 @@ class Cia402WheelDriver final : public WheelCommandSink {
   std::array<Node, 2> nodes_;
   WheelCounters counters_;
   LinkRecovery link_;
-  std::atomic<WheelState> state_{WheelState::kStarting};
   std::atomic<WheelPhase> wheel_phase_{WheelPhase::kInactive};
   std::atomic<bool> reset_requested_{false};
-  WheelFeedback last_fb_;  // command()'s read() target
+  bool bus_fault_ = false;                  // bus-off now or this cycle (WheelIo::kError)
+  std::uint16_t faults_ = kWheelFaultNone;  // WheelFault bits since the last read()
   bool active_ = false;
   bool closed_ = false;            // the transport said so: reopen on recovery
   bool sends_failing_ = false;     // LinkRecovery::kSendFailuresForLoss refusals in a row

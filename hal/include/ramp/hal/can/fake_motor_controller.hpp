@@ -38,6 +38,9 @@ class FakeCia402Drives {
   // measured wheel speed); until called, the drive reports its target.
   void set_velocity_actual(int wheel, std::int32_t counts) noexcept;
   void send_error_frame(bool bus_off) noexcept;
+  // Any frame onto the bus, as another node would send it (a second NMT
+  // master's heartbeat, a drive's heartbeat in another NMT state).
+  void send_frame(const CanFrame& f) noexcept { (void)transport_->send(f); }
   FakeFaults& faults() noexcept { return faults_; }
 
   struct Drive {

@@ -24,18 +24,19 @@ class SignalWheelDriver final : public WheelCommandSink {
   // Throws std::invalid_argument if a signal does not fit its frame or the
   // two overlap in a shared frame.
   SignalWheelDriver(const CanParams& params, std::unique_ptr<CanTransport> transport);
-  WheelStatus command(double left_mps, double right_mps, double now_s) noexcept override;
-  void stop(double now_s) noexcept override;
+  void activate(double now_s) noexcept override { (void)now_s; }
+  // Zero speed once (the controller's own watchdog stops it after that).
+  void deactivate(double now_s) noexcept override;
+  // Drains the bus (nothing is expected), reopens a closed transport.
+  WheelIo read(double now_s, WheelFeedback& out) noexcept override;
+  WheelIo write(double left_mps, double right_mps, double now_s,
+                WheelStatus& out) noexcept override;
   const WheelCounters& counters() const noexcept override { return counters_; }
   const CanTransportCounters* transport_counters() const noexcept override {
     return &transport_->counters();
   }
-  WheelState state() const noexcept override { return state_.load(std::memory_order_relaxed); }
   WheelPhase wheel_phase() const noexcept override {
-    return link_.down()                          ? WheelPhase::kRecovering
-           : state() == WheelState::kFault       ? WheelPhase::kFault
-           : state() == WheelState::kOperational ? WheelPhase::kOperational
-                                                 : WheelPhase::kBringUp;
+    return phase_.load(std::memory_order_relaxed);
   }
 
  private:
@@ -46,10 +47,15 @@ class SignalWheelDriver final : public WheelCommandSink {
   std::unique_ptr<CanTransport> transport_;
   bool shared_frame_;
   WheelCounters counters_;
-  std::atomic<WheelState> state_{WheelState::kStarting};
+  void update_phase(bool sent) noexcept;
+  [[nodiscard]] WheelIo io() const noexcept;
+
+  std::atomic<WheelPhase> phase_{WheelPhase::kBringUp};
   LinkRecovery link_;
   bool closed_ = false;
   std::uint64_t last_bus_errors_ = 0, last_bus_off_ = 0;
+  bool bus_fault_ = false;  // bus-off now or since the last read()
+  std::uint16_t faults_ = kWheelFaultNone;
 };
 
 }  // namespace ramp::hal

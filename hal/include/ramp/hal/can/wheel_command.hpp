@@ -12,10 +12,7 @@
 //     if (wheels->write(left_mps, right_mps, now_s, st) != hal::WheelIo::kOk) -> hold stopped
 //   wheels->deactivate(now_s);                          // zero velocity, drives disabled
 //
-// The older one-call form still works: command() = read() + write() and
-// activates on first use; stop() = deactivate().
-//
-// read(), write(), command() are noexcept and allocation-free: they read what
+// read() and write() are noexcept and allocation-free: they read what
 // the bus answered, advance the protocol state machine (NMT, SDO
 // configuration, CiA 402 controlword, link recovery) and send the commands.
 // Non-finite or out-of-limit commands are clamped (non-finite -> 0) and
@@ -33,15 +30,7 @@
 
 namespace ramp::hal {
 
-enum class WheelState : std::uint8_t {
-  kStarting,     // bringing the drives up (CiA 402: NMT, mode, controlword sequence)
-  kOperational,  // commands reach the drives
-  kFault,        // drive fault / heartbeat lost / link down (recovering): hold stopped
-};
-const char* to_string(WheelState s) noexcept;
-
 struct WheelStatus {
-  WheelState state = WheelState::kStarting;
   double left_sent_mps = 0.0, right_sent_mps = 0.0;  // what went out this cycle, after clamping
   bool sent = false;                                 // velocity frames went out this cycle
 };
@@ -55,42 +44,20 @@ const char* to_string(WheelIo r) noexcept;
 class WheelCommandSink {
  public:
   virtual ~WheelCommandSink() = default;
-  virtual WheelStatus command(double left_mps, double right_mps, double now_s) noexcept = 0;
-  virtual void stop(double now_s) noexcept = 0;
-  virtual const WheelCounters& counters() const noexcept = 0;
-  virtual WheelState state() const noexcept = 0;
-
-  // The lifecycle. Defaults map onto command()/stop() for sinks that have no
-  // feedback (test fakes); the CAN drivers override them.
-  virtual void activate(double now_s) noexcept { (void)now_s; }
-  virtual void deactivate(double now_s) noexcept { stop(now_s); }
-  virtual WheelIo read(double now_s, WheelFeedback& out) noexcept {
-    out = WheelFeedback{};
-    out.stamp_s = now_s;
-    return io_of(state());
-  }
+  virtual void activate(double now_s) noexcept = 0;
+  // Zero velocity, drives disabled (CiA 402 Shutdown): after the controlled stop.
+  virtual void deactivate(double now_s) noexcept = 0;
+  virtual WheelIo read(double now_s, WheelFeedback& out) noexcept = 0;
   virtual WheelIo write(double left_mps, double right_mps, double now_s,
-                        WheelStatus& out) noexcept {
-    out = command(left_mps, right_mps, now_s);
-    return io_of(out.state);
-  }
+                        WheelStatus& out) noexcept = 0;
+  virtual const WheelCounters& counters() const noexcept = 0;
+  virtual WheelPhase wheel_phase() const noexcept = 0;
   // Operator fault reset (policy "operator"): any thread; acted on by the
-  // next read(). False if the policy does not allow it.
+  // next write(). False if the policy does not allow it.
   virtual bool request_fault_reset() noexcept { return false; }
   // The bus side's counters (sent, dropped, error frames, reopens), for the
   // report; nullptr for sinks without a CAN transport.
   virtual const CanTransportCounters* transport_counters() const noexcept { return nullptr; }
-  // The driver's detailed state (WheelState is its three-way summary).
-  virtual WheelPhase wheel_phase() const noexcept {
-    return state() == WheelState::kOperational ? WheelPhase::kOperational
-           : state() == WheelState::kFault     ? WheelPhase::kFault
-                                               : WheelPhase::kBringUp;
-  }
-
- protected:
-  static WheelIo io_of(WheelState s) noexcept {
-    return s == WheelState::kFault ? WheelIo::kError : WheelIo::kOk;
-  }
 };
 
 // Protocol by params.protocol over the given transport.
