@@ -164,6 +164,7 @@ dds:
   odom_topic: odom              # nav_msgs/Odometry in (best effort: matches any publisher)
   goal_topic: goal_pose         # geometry_msgs/PoseStamped in (RViz 2D Goal Pose, Foxglove)
   cancel_topic: ramp/cancel     # std_msgs/Empty in: drop the goal, controlled stop
+  arm_topic: ramp/arm           # std_msgs/Empty in: re-arm after a latched wheel fault
   diagnostics_topic: diagnostics
   odom_frame_id: odom           # frame of odometry and goals; anything else is rejected
   base_frame_id: base_link      # odometry child frame
@@ -193,6 +194,12 @@ watchdog:
   stop_decel_mps2: 2.0  # [m/s^2] controlled stop: stale input, CAN or drive fault, odometry jump (no feasible plan: vehicle.max_wheel_decel_mps2)
   odom_jump_m: 0.5  # [m] pose farther than the wheel speeds allow + this: odometry jump, controlled stop (0: off)
   odom_jump_resume_s: 0.5  # [s] odometry consistent this long after a jump: map cleared, drive on (0: never)
+  fault_clear_s: 0.5  # [s] a wheel fault that does not latch clears once its cause has been gone this long
+  bus_off_latch_count: 3  # this many CAN bus-offs within bus_off_latch_window_s latch the stop until re-armed
+  bus_off_latch_window_s: 10.0  # [s]
+  wheel_speed_margin_mps: 0.5  # [m/s] measured wheel speed above vehicle.max_wheel_speed_mps + this: controlled stop
+  wheel_mismatch_mps: 1.5  # [m/s] measured wheel speed this far from the command ...
+  wheel_mismatch_s: 1.0  # [s] ... for this long: controlled stop (0 m/s: no check)
   on_bench: false  # true only with the wheels off the ground: allows --static-pose with CAN
 
 runtime:

@@ -190,8 +190,14 @@ void Stack::start() {
 // SIGTERM / systemctl stop is a stop category 1: the wheels ramp down at
 // watchdog.stop_decel_mps2 under power (reason "shutdown"), and only then
 // are the drives shut down. Bounded: the time a stop from the top speed
-// takes, and half a second for the cycles around it.
+// takes, and half a second for the cycles around it. Wheels already told
+// zero have nothing to ramp: the drives are shut down at once.
 void Stack::ramp_down() noexcept {
+  const ControlStatus& st = control_->status();
+  if (st.left_mps.load(std::memory_order_relaxed) == 0.0 &&
+      st.right_mps.load(std::memory_order_relaxed) == 0.0) {
+    return;
+  }
   control_->request_shutdown();
   const double stop_s = settings_.vehicle.max_wheel_speed_mps / settings_.watchdog.stop_decel_mps2;
   const std::int64_t deadline =

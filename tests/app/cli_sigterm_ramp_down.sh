@@ -9,7 +9,11 @@ ramp=$1 fake=$2
 # shellcheck source=can_bench_env.sh
 source "$(dirname "$0")/can_bench_env.sh" "$3" "$4"
 start_driving --run-s 60 --trace-file "$work/trace.txt"
-sleep 1.5  # up to speed
+# The replay at 0.2x drives in bursts: signal while the wheels turn.
+for _ in $(seq 1000); do
+  awk 'END { exit !($2 == "velocity" && ($3 >= 150 || $3 <= -150)) }' "$work/trace.txt" && break
+  sleep 0.01
+done
 echo "$(awk '{ t = $1 } END { print t }' "$work/trace.txt") sigterm" >> "$work/trace.txt"
 kill -TERM "$ramp_pid"
 rc=0
@@ -28,12 +32,15 @@ awk -v decel="$decel" -v counts="$counts" -v rate="$rate" '
   $2 == "sigterm" { after = 1; next }
   !after { if ($2 == "velocity") v = $3; next }
   $2 == "velocity" {
-    step = (v < 0 ? -v : v) - ($3 < 0 ? -$3 : $3)
-    # The first change may be the last plan, written before the signal arrived.
-    if (step < -1 && steps > 0) { print "FAIL: speed rose during the ramp-down"; bad = 1 }
-    if (step > decel / rate * counts * 1.05 + 1) { printf "FAIL: fell %d counts in one step (allowed %.0f)\n", step, decel / rate * counts; bad = 1 }
-    if (first == "") { first = $1; v0 = v }
-    v = $3; steps++
+    # The first change may still be the cycle before the signal took effect.
+    if (seen++ > 0) {
+      step = (v < 0 ? -v : v) - ($3 < 0 ? -$3 : $3)
+      if (step < -1) { print "FAIL: speed rose during the ramp-down"; bad = 1 }
+      if (step > decel / rate * counts * 1.05 + 1) { printf "FAIL: fell %d counts in one step (allowed %.0f)\n", step, decel / rate * counts; bad = 1 }
+      if (first == "") { first = prev_t; v0 = v }
+      steps++
+    }
+    v = $3; prev_t = $1
     if (v == 0 && zero == "") zero = $1
     next
   }
@@ -44,6 +51,6 @@ awk -v decel="$decel" -v counts="$counts" -v rate="$rate" '
   END {
     if (bad) exit 1
     if (zero == "" || shut == "") { print "FAIL: no ramp to zero followed by Shutdown"; exit 1 }
-    if (steps < 2) { print "FAIL: stopped in one step, no ramp"; exit 1 }
+    if (steps < 1) { print "FAIL: stopped at once, no ramp"; exit 1 }
     printf "PASS: %d counts ramped to 0 in %d steps over %.3f s (decel %s m/s^2), Shutdown %.3f s later\n", v0, steps, zero - first, decel, shut - zero
   }' "$work/trace.txt" || { cat "$work/trace.txt"; exit 1; }

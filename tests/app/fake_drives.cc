@@ -52,7 +52,8 @@ int main(int argc, char** argv) {
     }
     if (std::strcmp(argv[i], "--run-s") == 0) run_s = std::atof(argv[i + 1]);
     if (std::strcmp(argv[i], "--fault-after-s") == 0) fault_after_s = std::atof(argv[i + 1]);
-    if (std::strcmp(argv[i], "--trace-file") == 0) trace = std::fopen(argv[i + 1], "a");  // appended to by the test too
+    if (std::strcmp(argv[i], "--trace-file") == 0)
+      trace = std::fopen(argv[i + 1], "a");  // appended to by the test too
   }
   auto transport = hal::accept_seqpacket(s.can.socket_path, 60.0);
   if (!transport) {

@@ -7,43 +7,12 @@
 
 #include "app/runtime/control_task.hpp"
 #include "app/runtime/pose_provider.hpp"
+#include "control_rig.hpp"
 #include "ramp/rt/allocation_counter.hpp"
 #include "ramp/rt/monotonic_clock.hpp"
 
 namespace ramp::app {
 namespace {
-
-class FakeWheels final : public hal::WheelCommandSink {
- public:
-  void activate(double) noexcept override {}
-  void deactivate(double) noexcept override {}
-  // The lifecycle's read(): what the test says the drives report.
-  hal::WheelIo read(double now_s, hal::WheelFeedback& out) noexcept override {
-    out = feedback_;
-    out.stamp_s = now_s;
-    return io();
-  }
-  hal::WheelIo write(double l, double r, double, hal::WheelStatus& out) noexcept override {
-    last_left = l;
-    last_right = r;
-    ++calls;
-    out = {l, r, true};
-    return io();
-  }
-  const hal::WheelCounters& counters() const noexcept override { return counters_; }
-  hal::WheelPhase wheel_phase() const noexcept override { return phase_; }
-  hal::WheelIo io() const noexcept {
-    return phase_ == hal::WheelPhase::kRecovering ? hal::WheelIo::kDeactivate
-           : phase_ == hal::WheelPhase::kFault    ? hal::WheelIo::kError
-                                                  : hal::WheelIo::kOk;
-  }
-
-  hal::WheelPhase phase_ = hal::WheelPhase::kOperational;
-  hal::WheelFeedback feedback_;
-  double last_left = 0, last_right = 0;
-  int calls = 0;
-  hal::WheelCounters counters_;
-};
 
 class ControlTaskTest : public ::testing::Test {
  protected:
@@ -57,47 +26,7 @@ class ControlTaskTest : public ::testing::Test {
   }
 
   // A task on fresh channels, the test holding the other end of each.
-  void make_task(bool rollouts = false) {
-    auto poses = make_pose_history(256);
-    auto static_pose = rt::make_value<bool>(false);
-    auto goal = rt::make_mailbox<Goal>();
-    auto map = rt::make_mailbox<MapSnapshot>();
-    auto scan_ns = rt::make_value<std::int64_t>(0);
-    auto mismatch_ns = rt::make_value<std::int64_t>(0);
-    auto arrivals = make_slice_arrivals();
-    auto map_clears = rt::make_value<std::uint64_t>(0);
-    auto telemetry = rt::make_mailbox<ControlSnapshot>();
-    auto rollout_box =
-        rollouts ? rt::make_mailbox<RolloutSnapshot>() : rt::MailboxEnds<RolloutSnapshot>{};
-    map.writer.init([](core::TerrainMap& m) {
-      m.resize(200, 200);
-      m.origin_x_m = -20.0;
-      m.origin_y_m = -20.0;
-      m.resolution_m = 0.2;
-      std::fill(m.state.begin(), m.state.end(), core::CellState::kFree);
-      std::fill(m.slope_rad.begin(), m.slope_rad.end(), 0.0f);
-      std::fill(m.ascent_yaw_rad.begin(), m.ascent_yaw_rad.end(), 0.0f);
-      std::fill(m.elevation_m.begin(), m.elevation_m.end(), 0.0f);
-    });
-    task_ = std::make_unique<ControlTask>(
-        settings_,
-        ControlPorts{.poses = std::move(poses.reader),
-                     .static_pose = std::move(static_pose.reader),
-                     .goal = std::move(goal.reader),
-                     .map = std::move(map.reader),
-                     .last_scan_ns = std::move(scan_ns.reader),
-                     .clock_mismatch_ns = std::move(mismatch_ns.reader),
-                     .arrivals = std::move(arrivals.reader),
-                     .telemetry = std::move(telemetry.writer),
-                     .rollouts = std::move(rollout_box.writer),
-                     .map_clears = std::move(map_clears.writer),
-                     .arm = &arm_},
-        *planner_, &wheels_);
-    peer_ = Peer{std::move(poses.writer),       std::move(static_pose.writer),
-                 std::move(goal.writer),        std::move(map.writer),
-                 std::move(scan_ns.writer),     std::move(telemetry.reader),
-                 std::move(rollout_box.reader), std::move(map_clears.reader)};
-  }
+  void make_task(bool rollouts = false) { rig_.build(settings_, *planner_, rollouts); }
 
   // Odometry as the input gate would push it: increasing stamps, received now.
   PushStatus publish_pose(double x, double y, double yaw) {
@@ -113,12 +42,7 @@ class ControlTaskTest : public ::testing::Test {
     peer_.goal.publish();
   }
   void publish_map() { peer_.map.publish(); }
-  void cycle(std::int64_t now_ns) {
-    rt::CycleInfo info;
-    info.wake_ns = now_ns;
-    info.deadline_ns = now_ns;
-    task_->on_cycle(info);
-  }
+  void cycle(std::int64_t now_ns) { rig_.cycle(now_ns); }
   DriveState state() const { return task_->status().state.load(); }
   // A parked robot with a goal 15 m ahead, a free map and a fresh scan: the
   // next cycle drives. Returns the scan's time.
@@ -144,22 +68,12 @@ class ControlTaskTest : public ::testing::Test {
 
   Settings settings_;
   std::unique_ptr<core::Planner> planner_;
-  // The ends the task does not hold: what the other threads would write and read.
-  struct Peer {
-    PoseWriter poses;
-    rt::ValueWriter<bool> static_pose;
-    rt::MailboxWriter<Goal> goal;
-    rt::MailboxWriter<MapSnapshot> map;
-    rt::ValueWriter<std::int64_t> last_scan_ns;
-    rt::MailboxReader<ControlSnapshot> telemetry;
-    rt::MailboxReader<RolloutSnapshot> rollouts;
-    rt::ValueReader<std::uint64_t> map_clears;
-  };
-  Peer peer_;
+  ControlRig rig_;
+  ControlRig::Peer& peer_ = rig_.peer;
   double stamp_s_ = 0.0;
-  FakeWheels wheels_;
-  ArmRequests arm_;
-  std::unique_ptr<ControlTask> task_;
+  FakeWheels& wheels_ = rig_.wheels;
+  ArmRequests& arm_ = rig_.arm;
+  std::unique_ptr<ControlTask>& task_ = rig_.task;
 };
 
 TEST_F(ControlTaskTest, IdleWithoutGoal) {
