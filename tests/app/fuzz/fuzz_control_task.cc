@@ -2,7 +2,7 @@
 // clock steps. Input: 4-byte records, each one cycle: [what, a, b, c]:
 //   what bits 0-2: the event before the cycle (a pose, a goal, a map, a
 //   scan, a re-arm, measured wheel speeds, a drive phase, a cancel);
-//   bit 3: a fresh scan and map this cycle; bits 4-5: wheel faults c & 0x3f
+//   bit 3: a fresh scan and map this cycle; bits 4 and 5 both set: wheel faults c & 0x3f
 //   reported this cycle (hal::WheelFault); a: the clock step in ms.
 // Invariants, after every cycle: the command is finite and within
 // vehicle.max_wheel_speed_mps; a cycle with a reported fault does not drive
@@ -101,7 +101,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       rig.peer.last_scan_ns.store(now_ns);
       rig.peer.map.publish();
     }
-    const auto faults = static_cast<std::uint16_t>((r[0] & 0x30) != 0 ? (r[3] & 0x3f) : 0);
+    const auto faults = static_cast<std::uint16_t>((r[0] & 0x30) == 0x30 ? (r[3] & 0x3f) : 0);
     rig.wheels.feedback_.faults = faults;
     const double before = speed(rig.wheels.last_left, rig.wheels.last_right);
     if (rig.arm.count() != arms) {
