@@ -100,7 +100,7 @@ DriveState ControlTask::read_wheels(std::int64_t now_ns) noexcept {
   for (std::size_t i = 0; i < kDriveFaultKinds; ++i) {
     if ((v.onsets >> i) & 1u) ++status_.drive_fault_episodes[i];
   }
-  status_.fault_latched.store(w.faults.latched(), std::memory_order_relaxed);
+  status_.fault_latched.set(w.faults.latched() ? 1 : 0);
   return wheel_drive_state(io, phase, w.up_once, v.stop);
 }
 

@@ -101,7 +101,7 @@ struct ControlStatus {
   rt::Counter rearms;            // re-arm requests taken (ramp/arm, SIGUSR1)
   // Episodes of each wheel driver fault (kDriveFaults order).
   std::array<rt::Counter, kDriveFaultKinds> drive_fault_episodes{};
-  std::atomic<bool> fault_latched{false};  // a latched fault waits for a re-arm
+  rt::Counter fault_latched;  // a gauge: 1 while a latched fault waits for a re-arm
 
   // odom_jump.hpp: jumps seen, and holds released (map cleared, driving on).
   rt::Counter odom_jumps;
@@ -154,6 +154,8 @@ struct ControlStatus {
     v.counter("wheel_io_errors", wheel_io_errors, "calls",
               "wheel driver read / write results other than ok");
     v.counter("rearms", rearms, "requests", "re-arm requests taken (ramp/arm, SIGUSR1)");
+    v.counter("fault_latched", fault_latched, "",
+              "1 while a latched wheel fault waits for a re-arm (ramp/arm, SIGUSR1)");
     for (std::size_t i = 0; i < kDriveFaults.size(); ++i) {
       v.counter(kDriveFaults[i].counter, drive_fault_episodes[i], "episodes",
                 kDriveFaults[i].meaning);

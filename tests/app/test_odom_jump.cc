@@ -153,6 +153,32 @@ TEST(OdomJump, TheFasterOfTheGivenSpeedAndTheTwistsCounts) {
 // The mapper's side: a clear asked for (ControlPorts::map_clears) empties
 // the map before the next slice, and MapSnapshot::clears answers it only
 // once a whole turn after the clear is in the map.
+// The recovery around the monitor: one map clear asked for each release, and
+// the robot standing until the map in use was built after the last one.
+TEST(OdomJumpRecovery, AReleaseAsksOneClearAndStandsUntilAMapBuiltAfterIt) {
+  OdomJumpRecovery r(params());
+  EXPECT_FALSE(r.offer(sample(0.0, 0.0, 0.0), 0.0).jumped);
+  EXPECT_FALSE(r.standing(true, 0));
+  const OdomJumpRecovery::Step jump = r.offer(sample(0.05, 0.0, 1.0), 0.0);
+  EXPECT_TRUE(jump.jumped);
+  EXPECT_FALSE(jump.released);
+  EXPECT_TRUE(r.standing(true, 0));
+  int released_at = -1;
+  for (int i = 1; i <= 12 && released_at < 0; ++i) {
+    const OdomJumpRecovery::Step s = r.offer(sample(0.05 + 0.05 * i, 0.0, 1.0), 0.0);
+    EXPECT_FALSE(s.jumped);
+    if (s.released) released_at = i;
+  }
+  EXPECT_EQ(released_at, 10) << "0.5 s of consistent samples";
+  EXPECT_EQ(r.clears_asked(), 1u);
+  EXPECT_TRUE(r.standing(true, 0)) << "the map in use is from before the clear";
+  EXPECT_TRUE(r.standing(false, 1)) << "no map yet";
+  EXPECT_FALSE(r.standing(true, 1));
+  // Asking does not repeat: the next consistent sample releases nothing.
+  EXPECT_FALSE(r.offer(sample(0.65, 0.0, 1.0), 0.0).released);
+  EXPECT_EQ(r.clears_asked(), 1u);
+}
+
 TEST(OdomJumpMapClear, TheMapIsClearedAndAnsweredAfterAWholeTurn) {
   Settings s = default_settings();
   s.map.size_m = 20.0;
