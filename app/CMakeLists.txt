@@ -31,10 +31,12 @@ add_library(ramp_app STATIC ${RAMP_APP_SOURCES})
 target_include_directories(ramp_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(ramp_app PUBLIC ramp_core ramp_hal ramp_rt ramp_rt_tbb yaml-cpp PNG::PNG Threads::Threads
                       ramp_dds_types CLI11::CLI11 PRIVATE ramp_options)
-target_compile_definitions(ramp_app PUBLIC RAMP_VERSION="${PROJECT_VERSION}")
+target_compile_definitions(ramp_app PUBLIC RAMP_VERSION="${PROJECT_VERSION}"
+  PRIVATE RAMP_RECORDER_PLOT_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/cli/recorder_plot.py")
 
 add_executable(ramp main.cc)
 target_link_libraries(ramp PRIVATE ramp_app ramp_options)
+install(TARGETS ramp RUNTIME DESTINATION bin COMPONENT ramp)  # the ramp package (cmake/packaging.cmake)
 
 # The robot build needs no MuJoCo: -DRAMP_BUILD_SIM=OFF leaves the bench out.
 option(RAMP_BUILD_SIM "Build the test bench ramp-sim (needs libmujoco-dev)" ON)

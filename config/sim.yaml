@@ -131,6 +131,10 @@ can:
   master_heartbeat_period_s: 0.05  # [s] ramp's heartbeat period (0 off)
   consumer_heartbeat_timeout_s: 0.25  # [s] drives act on 0x6007 when ramp's heartbeat is missing this long (0x1016; 0 off)
   abort_connection_option: quick_stop  # drive reaction to a lost master heartbeat (0x6007)
+  quick_stop_option: quick_stop_ramp  # drive reaction to the controlword's quick stop (0x605A): ramp down at 0x6085, then switch on disabled
+  shutdown_option: slow_down_ramp  # drive reaction to Shutdown while enabled (0x605B): ramp down on its slow down ramp (0x6084), not coast
+  quick_stop_decel_mps2: 5.0  # [m/s^2] the drives' quick stop deceleration (0x6085, sent as counts_per_mps * this): the bench body's braking, vehicle.max_wheel_decel_mps2
+  optional_objects: []  # commissioned objects a drive may refuse and still be enabled (none: every one checked)
   fault_reset: automatic  # who clears a drive fault: never, operator, automatic
   fault_reset_max: 3  # automatic fault resets per run before the fault stays
   recovery_backoff_min_s: 0.2  # [s] first retry of a dead CAN link
@@ -160,6 +164,14 @@ dds:
   enabled: true
   domain_id: 0
   config_uri: file://config/cyclonedds-loopback.xml  # used when CYCLONEDDS_URI is unset
+  security:                     # DDS Security (docs/safety.md "Authenticated DDS"; scripts/security makes these): all six or none
+    identity_ca: ""
+    identity_certificate: ""
+    private_key: ""
+    permissions_ca: ""
+    governance: ""
+    permissions: ""
+  require_security: false       # true: refuse to start without DDS Security (here or in the Cyclone XML)
   topic_prefix: ramp            # outputs: rt/ramp/map, rt/ramp/plan, ... (docs/topics.md)
   odom_topic: odom              # nav_msgs/Odometry in (best effort: matches any publisher)
   goal_topic: goal_pose         # geometry_msgs/PoseStamped in (RViz 2D Goal Pose, Foxglove)
@@ -214,3 +226,9 @@ runtime:
   mapper_cpu: -1
   io_cpu: -1                 # the LiDAR thread
   cpu_dma_latency_us: -1     # [us] hold /dev/cpu_dma_latency (0: no deep idle; -1: no request)
+
+flight_recorder:
+  # Off in the bench: many trials run at once (the robot configs record to
+  # /var/lib/ramp; `ramp recorder FILE` reads a ring).
+  path: ""
+  duration_s: 300  # [s]

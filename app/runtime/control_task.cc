@@ -321,6 +321,7 @@ void ControlTask::hand_off(const rt::CycleInfo& info, DriveState state, WheelSpe
   }
   publish_snapshot(info, state, cmd, planned);
   if (planned) publish_rollouts(info);
+  record_flight(info, state, cmd, planned);
 }
 
 // At dds.rollouts_rate_hz only: re-integrating count x steps states is the

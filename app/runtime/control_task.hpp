@@ -21,6 +21,7 @@
 #include "app/runtime/controlled_stop.hpp"
 #include "app/runtime/drive_faults.hpp"
 #include "app/runtime/drive_judge.hpp"
+#include "app/runtime/flight_recorder.hpp"
 #include "app/runtime/map_snapshot.hpp"
 #include "app/runtime/odom_jump.hpp"
 #include "app/runtime/pose_history.hpp"
@@ -60,6 +61,7 @@ struct ControlPorts {
   rt::ValueWriter<std::uint64_t> map_clears;
   // Re-arm requests (ramp/arm, SIGUSR1). Null: a latched fault holds until restart.
   const ArmRequests* arm = nullptr;
+  FlightRecorder* recorder = nullptr;  // every cycle's record; null: none
 };
 
 // What the drives reported last (control thread writes, anyone reads): enough
@@ -209,6 +211,9 @@ class ControlTask final : public rt::CyclicTask {
   void count_state(DriveState state) noexcept;
   [[nodiscard]] WheelSpeeds plan(DriveState& state) noexcept;
   void time_end_to_end(std::int64_t written_ns) noexcept;
+  // The cycle into the flight recorder (control_task_record.cc).
+  void record_flight(const rt::CycleInfo& info, DriveState state, WheelSpeeds cmd,
+                     bool planned) noexcept;
   void publish_snapshot(const rt::CycleInfo& info, DriveState state, WheelSpeeds cmd,
                         bool planned) noexcept;
   void publish_rollouts(const rt::CycleInfo& info) noexcept;

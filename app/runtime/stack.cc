@@ -102,6 +102,11 @@ Stack::Stack(const Settings& settings, const StackOptions& options)
                              .scan = std::move(scan_view.writer),
                              .map_clears = std::move(map_clears.reader)});
   make_planner_and_wheels();
+  recorder_ =
+      std::make_unique<FlightRecorder>(settings_.flight_recorder, settings_.planner.rate_hz);
+  if (!recorder_->problem().empty()) {
+    std::fprintf(stderr, "ramp: flight recorder off: %s\n", recorder_->problem().c_str());
+  }
   control_ =
       std::make_unique<ControlTask>(settings_,
                                     ControlPorts{.poses = std::move(poses.reader),
@@ -114,7 +119,8 @@ Stack::Stack(const Settings& settings, const StackOptions& options)
                                                  .telemetry = std::move(control_view.writer),
                                                  .rollouts = std::move(rollouts_view.writer),
                                                  .map_clears = std::move(map_clears.writer),
-                                                 .arm = &arm_},
+                                                 .arm = &arm_,
+                                                 .recorder = recorder_.get()},
                                     *planner_, wheels_.get());
   control_thread_ = std::make_unique<rt::CyclicThread>(control_->thread_attrs(), mode_,
                                                        control_->period_ns(), *control_);

@@ -15,10 +15,12 @@ ramp_add_test(NAME test_hal_can_faults SOURCES test_can_faults.cc LIBS ramp_hal 
               LABELS "cross")
 ramp_add_test(NAME test_hal_can_feedback SOURCES test_can_feedback.cc LIBS ramp_hal Threads::Threads
               LABELS "cross")
-# The robot's systemd unit (config/ramp.service): systemd-analyze verify and
-# its real-time promises; skips where systemd-analyze is not installed.
+ramp_add_test(NAME test_hal_can_commissioning SOURCES test_can_commissioning.cc LIBS ramp_hal
+              LABELS "cross")
+# The robot's systemd unit (config/ramp.service): systemd-analyze verify, its
+# real-time promises and its hardening; skips where systemd-analyze is not installed.
 add_test(NAME test_systemd_unit COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/verify_systemd_unit.sh
-                                        ${PROJECT_SOURCE_DIR}/config/ramp.service)
+                                        ${PROJECT_SOURCE_DIR}/config/ramp.service ${PROJECT_SOURCE_DIR})
 set_tests_properties(test_systemd_unit PROPERTIES LABELS "unit" SKIP_RETURN_CODE 77 TIMEOUT 60)
 
 # libFuzzer targets (RAMP_FUZZ=ON): each replays its checked-in corpus
@@ -38,6 +40,11 @@ ramp_add_fuzzer(NAME fuzz_hal_pcap SOURCES fuzz/fuzz_pcap.cc LIBS ramp_hal RUNS 
                 MAX_LEN 8192
                 SEEDS ${LIDAR}/extra ${LIDAR}/mrpt_sample_velodyne_vlp16_gps.pcap
                       ${LIDAR}/ouster_OS-1-32-G_v2.1.1_1024x10_legacy.pcap)
+# The live path: datagrams over loopback UDP sockets into the receiver, the
+# driver's allowlist and routing, decoder and slicer (sockets per input:
+# fewer runs).
+ramp_add_fuzzer(NAME fuzz_hal_udp SOURCES fuzz/fuzz_udp.cc LIBS ramp_hal RUNS 2000 MAX_LEN 16384
+                SEEDS ${LIDAR}/mrpt_sample_velodyne_vlp16_gps.pcap ${LIDAR}/nebula_vlp32_from_db3.pcap)
 ramp_add_fuzzer(NAME fuzz_hal_can SOURCES fuzz/fuzz_can.cc LIBS ramp_hal RUNS 40000 MAX_LEN 512)
 ramp_add_fuzzer(NAME fuzz_hal_config SOURCES fuzz/fuzz_config.cc LIBS ramp_hal RUNS 40000
                 MAX_LEN 16384
