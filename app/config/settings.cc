@@ -108,6 +108,7 @@ void cross_check(const Settings& s, std::vector<std::string>& problems) {
                        s.dds.base_frame_id + "')");
   }
   check_dds_security(s.dds, problems);
+  check_record(s.record, s.dds.enabled, "record.path", problems);
   check_platform_limits(s, problems);
 }
 
