@@ -80,12 +80,19 @@ ramp_add_test(NAME test_pose_history SOURCES test_pose_history.cc LIBS ramp_app 
 ramp_add_test(NAME test_dds_inputs SOURCES test_dds_inputs.cc LIBS ramp_app)
 # The odometry jump check: allowance, hold and release, NaN and out-of-order samples.
 ramp_add_test(NAME test_odom_jump SOURCES test_odom_jump.cc LIBS ramp_app)
+ramp_add_test(NAME test_drive_judge SOURCES test_drive_judge.cc LIBS ramp_app)
+ramp_add_test(NAME test_drive_faults SOURCES test_drive_faults.cc LIBS ramp_app)
 ramp_add_test(NAME test_mapper_gaps SOURCES test_mapper_gaps.cc LIBS ramp_app)
 # The binary now opens a DDS participant: keep its traffic on loopback.
 set_tests_properties(cli_signal_shutdown PROPERTIES ENVIRONMENT
                      "CYCLONEDDS_URI=file://${PROJECT_SOURCE_DIR}/config/cyclonedds-loopback.xml")
 # Seeds: fuzz/corpus/fuzz_app_dds_inputs/ (odometry sequences, goals, cancel).
 ramp_add_fuzzer(NAME fuzz_app_dds_inputs SOURCES fuzz/fuzz_dds_inputs.cc LIBS ramp_app RUNS 60000)
+# The control cycle on random sequences of inputs, wheel faults and clock
+# steps (commands within limits, a stop with any fault, no resume without
+# re-arm). Seeds: fuzz/corpus/fuzz_app_control_task/.
+ramp_add_fuzzer(NAME fuzz_app_control_task SOURCES fuzz/fuzz_control_task.cc LIBS ramp_app
+                RUNS 3000 MAX_LEN 1600)
 # Two odometry writers over DDS: the second is refused (dds.odom_writer_policy).
 ramp_add_test(NAME test_odom_writers SOURCES test_odom_writers.cc LIBS ramp_app TIMEOUT 60)
 ramp_add_test(NAME test_dds_e2e SOURCES test_dds_e2e.cc LIBS ramp_app LABELS "e2e" TIMEOUT 120)
@@ -143,6 +150,12 @@ if(NOT RAMP_SANITIZE)
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_kill_standstill.sh $<TARGET_FILE:ramp>
                    $<TARGET_FILE:fake_drives> ${PROJECT_SOURCE_DIR} ${RAMP_SHARED_DIR})
   set_tests_properties(cli_kill_standstill PROPERTIES LABELS "unit;e2e" TIMEOUT 90
+                       SKIP_RETURN_CODE 77)
+  # SIGTERM ramps the wheels down at watchdog.stop_decel_mps2, then Shutdown.
+  add_test(NAME cli_sigterm_ramp_down
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_sigterm_ramp_down.sh $<TARGET_FILE:ramp>
+                   $<TARGET_FILE:fake_drives> ${PROJECT_SOURCE_DIR} ${RAMP_SHARED_DIR})
+  set_tests_properties(cli_sigterm_ramp_down PROPERTIES LABELS "unit;e2e" TIMEOUT 90
                        SKIP_RETURN_CODE 77)
   add_test(NAME cli_kill_recorder
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_kill_recorder.sh $<TARGET_FILE:ramp>

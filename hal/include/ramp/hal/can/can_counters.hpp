@@ -54,6 +54,7 @@ struct WheelCounters {
   rt::Counter feedback_stale;           // read() cycles without fresh measured velocity (active)
   rt::Counter commissioning_failures;   // drives not enabled: an object refused or read back wrong
   rt::Counter commissioning_tolerated;  // such answers on objects named in can.optional_objects
+  rt::Counter foreign_master_heartbeats;  // heartbeats on ramp's own COB-ID from someone else
 
   template <class V>
   void visit(V& v) const {
@@ -78,6 +79,8 @@ struct WheelCounters {
     v.counter("link_losses", link_losses, "episodes", "CAN link declared dead");
     v.counter("link_retries", link_retries, "attempts", "link bring-up retried after back-off");
     v.counter("feedback_stale", feedback_stale, "cycles", "active cycles without fresh velocity");
+    v.counter("foreign_master_heartbeats", foreign_master_heartbeats, "frames",
+              "heartbeats on ramp's own master COB-ID from another node");
     v.counter("commissioning_failures", commissioning_failures, "bring-ups",
               "drive not enabled: a commissioned object refused or read back different");
     v.counter("commissioning_tolerated", commissioning_tolerated, "objects",
