@@ -104,9 +104,10 @@ void McapFileSet::write(std::uint16_t channel, std::uint64_t log_time_ns, const 
   }
   ++counters_.messages;
   counters_.bytes += n;
+  // The next file is opened by the next message, so a run that ends right
+  // after a rotation leaves no file without messages.
   if (options_.max_file_bytes > 0 && writer_->size_bytes() >= options_.max_file_bytes) {
     finish_file();
-    open_next(now_ns);
   }
 }
 
