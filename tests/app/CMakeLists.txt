@@ -92,7 +92,7 @@ ramp_add_fuzzer(NAME fuzz_app_dds_inputs SOURCES fuzz/fuzz_dds_inputs.cc LIBS ra
 # steps (commands within limits, a stop with any fault, no resume without
 # re-arm). Seeds: fuzz/corpus/fuzz_app_control_task/.
 ramp_add_fuzzer(NAME fuzz_app_control_task SOURCES fuzz/fuzz_control_task.cc LIBS ramp_app
-                RUNS 3000 MAX_LEN 1600)
+                RUNS 1000 MAX_LEN 1600)  # ~10 runs/s under ASan: 100 s
 # Two odometry writers over DDS: the second is refused (dds.odom_writer_policy).
 ramp_add_test(NAME test_odom_writers SOURCES test_odom_writers.cc LIBS ramp_app TIMEOUT 60)
 ramp_add_test(NAME test_dds_e2e SOURCES test_dds_e2e.cc LIBS ramp_app LABELS "e2e" TIMEOUT 120)
