@@ -51,7 +51,7 @@ ramp_add_fuzzer(NAME fuzz_sim_family SOURCES fuzz/fuzz_family.cc LIBS ramp_sim R
 # Hardware in the loop: ramp run as a child process, real time, on loopback
 # (UDP, the CAN socket transport, DDS). Native build only (the real-time
 # tests skip themselves under sanitizers). test_sim_hil: one trial (~10 s);
-# test_sim_hil_drills: the six fault drills on hill30, same binary (~45 s). Both
+# test_sim_hil_drills: the seven fault drills on hill30, same binary (~55 s). Both
 # run alone, so other tests do not make them late.
 ramp_add_test(NAME test_sim_hil SOURCES test_hil.cc LIBS ramp_sim LABELS e2e hil TIMEOUT 180)
 if(TEST test_sim_hil)

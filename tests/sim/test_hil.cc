@@ -320,6 +320,32 @@ TEST(SimHilDrill, RampKilledTheDrivesStopOnTheLostHeartbeat) {
   expect_no_accident(r);
 }
 
+// systemctl stop while the robot climbs: SIGTERM makes ramp ramp the wheels
+// down at watchdog.stop_decel_mps2 (a stop category 1) before Shutdown, and
+// exit 0; on the 30 deg slope the robot must come to rest without an
+// accident (no slide, no tip-over) within a stop from its speed plus the
+// bounded wait.
+TEST(SimHilDrill, SigtermOnTheSlopeRampsDownBeforeShutdown) {
+  if (kSanitized) GTEST_SKIP() << "real-time HIL trial: native build only";
+  Bench b = drill_bench("sigterm");
+  DrillProbe p = drill_probe(b);
+  p.restore_after_s = -1.0;
+  p.end_after_s = 4.0;
+  b.options.drill = [&](HilStep& s) {
+    if (p.step(s) == 1) s.ramp.send(SIGTERM);
+  };
+  const HilResult r = run_drill(b, p);
+  p.print("SIGTERM");
+  ASSERT_GE(p.at_s, 0.0) << "never drove at " << p.trigger_mps << " m/s at x >= " << p.trigger_x_m
+                         << " m";
+  EXPECT_EQ(r.ramp_exit, 0) << "SIGTERM is a clean stop";
+  const double stop_s = p.speed_at_mps / b.settings.watchdog.stop_decel_mps2;
+  EXPECT_GE(p.stopped_after_s, 0.0) << "still moving " << p.end_after_s << " s after SIGTERM";
+  EXPECT_LT(p.stopped_after_s, stop_s + 1.0);
+  expect_decel_within_limit(p, b.settings);
+  expect_no_accident(r);
+}
+
 // An input broken for 2 s at speed: the status names the reason, the
 // robot's own controlled stop (watchdog.stop_decel_mps2 on the command) stays
 // within the platform's limit, vehicle.brake_decel_mps2(), in the physics
