@@ -148,6 +148,7 @@ CycleInputs ControlTask::take_inputs(std::int64_t now_ns, DriveState wheels) noe
           .have_map = t.have_map,
           .map_taken_ns = t.map_taken_ns,
           .wheels = wheels,
+          .wheels_latched = wheels_.faults.latched(),
           .goal_distance_m = std::hypot(g.x_m - pos.x(), g.y_m - pos.y())};
 }
 

@@ -18,6 +18,7 @@ JudgeLimits JudgeLimits::from(const Settings& s) noexcept {
 
 DriveState judge(const CycleInputs& in, const JudgeLimits& limits, std::int64_t now_ns) noexcept {
   if (in.shutdown) return DriveState::kShutdown;
+  if (in.wheels_latched && in.wheels != DriveState::kDriving) return in.wheels;
   if (!in.have_goal) return in.goal_expired ? DriveState::kGoalExpired : DriveState::kNoGoal;
   if (!in.have_pose ||
       (!in.static_pose && stale(in.pose_received_ns, limits.pose_timeout_s, now_ns))) {

@@ -28,7 +28,10 @@ struct CycleInputs {
   bool have_map = false;
   std::int64_t map_taken_ns = 0;
   DriveState wheels = DriveState::kDriving;  // the read stage's verdict (drive_faults.hpp)
-  double goal_distance_m = 0.0;              // robot to goal, in the plane
+  // A latched wheel fault waits for an operator's re-arm whatever the other
+  // inputs say: it is shown before them (only shutdown ranks above it).
+  bool wheels_latched = false;
+  double goal_distance_m = 0.0;  // robot to goal, in the plane
 };
 
 struct JudgeLimits {

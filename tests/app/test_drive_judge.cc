@@ -115,6 +115,27 @@ TEST(DriveJudge, InputSituationsGiveTheirDriveStateInPriorityOrder) {
          in.wheels = DriveState::kCanBusOff;
        },
        DriveState::kMapStale},
+      {"a latched fault beats no goal",
+       [](CycleInputs& in) {
+         in.have_goal = false;
+         in.wheels = DriveState::kForeignMaster;
+         in.wheels_latched = true;
+       },
+       DriveState::kForeignMaster},
+      {"a latched fault beats a stale pose",
+       [](CycleInputs& in) {
+         in.pose_received_ns = 0;
+         in.wheels = DriveState::kCanBusOffRepeated;
+         in.wheels_latched = true;
+       },
+       DriveState::kCanBusOffRepeated},
+      {"shutdown beats a latched fault",
+       [](CycleInputs& in) {
+         in.shutdown = true;
+         in.wheels = DriveState::kForeignMaster;
+         in.wheels_latched = true;
+       },
+       DriveState::kShutdown},
       {"drives not up yet", [](CycleInputs& in) { in.wheels = DriveState::kCanStarting; },
        DriveState::kCanStarting},
       {"within the goal radius", [](CycleInputs& in) { in.goal_distance_m = 1.0; },
