@@ -6,8 +6,7 @@
 
 namespace ramp::app {
 
-FlightRecorder::FlightRecorder(const FlightRecorderParams& params, double rate_hz)
-    : path_(params.path) {
+FlightRecorder::FlightRecorder(const FlightRecorderParams& params, double rate_hz) {
   const auto slots = static_cast<std::uint64_t>(std::ceil(params.duration_s * rate_hz));
   std::string error;
   const rt::RingOpenStatus st = ring_.open(params.path, sizeof(FlightRecord), slots,

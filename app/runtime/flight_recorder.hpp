@@ -32,7 +32,6 @@ class FlightRecorder {
   FlightRecorder(const FlightRecorderParams& params, double rate_hz);
   [[nodiscard]] bool active() const noexcept { return ring_.is_open(); }
   [[nodiscard]] const std::string& problem() const noexcept { return problem_; }
-  [[nodiscard]] const std::string& path() const noexcept { return path_; }
   [[nodiscard]] const FlightRecorderCounters& counters() const noexcept { return counters_; }
 
   // The control thread only.
@@ -44,7 +43,7 @@ class FlightRecorder {
 
  private:
   rt::MappedRingWriter ring_;
-  std::string path_, problem_;
+  std::string problem_;
   FlightRecorderCounters counters_;
 };
 

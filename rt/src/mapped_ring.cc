@@ -132,10 +132,6 @@ void MappedRingWriter::append(const void* record) noexcept {
 
 std::uint64_t MappedRingWriter::appended() const noexcept { return next_; }
 
-void MappedRingWriter::flush() noexcept {
-  if (base_ != nullptr) msync(base_, map_bytes_, MS_ASYNC);
-}
-
 RingContents read_ring_file(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw std::runtime_error(path + ": cannot open the recorder file");

@@ -297,17 +297,31 @@ void expect_no_accident(const HilResult& r) {
   EXPECT_TRUE(o == Outcome::kRunning || o == Outcome::kGoal) << trial_line(r.trial);
 }
 
+// A signal to ramp once the robot climbs past the trigger; no restore. The
+// drill ends end_after_s after the signal.
+struct SignalDrill {
+  Bench bench;
+  DrillProbe probe;
+  HilResult result;
+};
+void run_signal_drill(SignalDrill& d, int signal, const char* name, double end_after_s) {
+  d.probe = drill_probe(d.bench);
+  d.probe.restore_after_s = -1.0;
+  d.probe.end_after_s = end_after_s;
+  d.bench.options.drill = [&d, signal](HilStep& s) {
+    if (d.probe.step(s) == 1) s.ramp.send(signal);
+  };
+  d.result = run_drill(d.bench, d.probe);
+  d.probe.print(name);
+}
+
 TEST(SimHilDrill, RampKilledTheDrivesStopOnTheLostHeartbeat) {
   if (kSanitized) GTEST_SKIP() << "real-time HIL trial: native build only";
-  Bench b = drill_bench("sigkill");
-  DrillProbe p = drill_probe(b);
-  p.restore_after_s = -1.0;
-  p.end_after_s = 3.0;
-  b.options.drill = [&](HilStep& s) {
-    if (p.step(s) == 1) s.ramp.send(SIGKILL);
-  };
-  const HilResult r = run_drill(b, p);
-  p.print("SIGKILL");
+  SignalDrill d{.bench = drill_bench("sigkill")};
+  run_signal_drill(d, SIGKILL, "SIGKILL", 3.0);
+  const Bench& b = d.bench;
+  const DrillProbe& p = d.probe;
+  const HilResult& r = d.result;
   ASSERT_GE(p.at_s, 0.0) << "never drove at " << p.trigger_mps << " m/s at x >= " << p.trigger_x_m
                          << " m";
   EXPECT_EQ(r.ramp_exit, 128 + SIGKILL);
@@ -327,15 +341,11 @@ TEST(SimHilDrill, RampKilledTheDrivesStopOnTheLostHeartbeat) {
 // bounded wait.
 TEST(SimHilDrill, SigtermOnTheSlopeRampsDownBeforeShutdown) {
   if (kSanitized) GTEST_SKIP() << "real-time HIL trial: native build only";
-  Bench b = drill_bench("sigterm");
-  DrillProbe p = drill_probe(b);
-  p.restore_after_s = -1.0;
-  p.end_after_s = 4.0;
-  b.options.drill = [&](HilStep& s) {
-    if (p.step(s) == 1) s.ramp.send(SIGTERM);
-  };
-  const HilResult r = run_drill(b, p);
-  p.print("SIGTERM");
+  SignalDrill d{.bench = drill_bench("sigterm")};
+  run_signal_drill(d, SIGTERM, "SIGTERM", 4.0);
+  const Bench& b = d.bench;
+  const DrillProbe& p = d.probe;
+  const HilResult& r = d.result;
   ASSERT_GE(p.at_s, 0.0) << "never drove at " << p.trigger_mps << " m/s at x >= " << p.trigger_x_m
                          << " m";
   EXPECT_EQ(r.ramp_exit, 0) << "SIGTERM is a clean stop";

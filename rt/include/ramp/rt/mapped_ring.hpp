@@ -2,9 +2,8 @@
 // recorder. The writer copies each record into a slot of a MAP_SHARED
 // mapping, so a record is in the kernel's page cache the moment append()
 // returns and survives the process being killed (SIGKILL, a crash); the
-// kernel writes it to disk on its own schedule. Power loss keeps what the
-// kernel wrote back, flush() asks it to start now (never from a real-time
-// thread).
+// kernel writes it to disk on its own schedule (power loss keeps what it
+// wrote back; closing the writer asks it to start).
 //
 // File layout (little-endian host order, one file per ring):
 //   [0, kHeaderBytes)  RingHeader, then the schema text (NUL-terminated)
@@ -70,9 +69,6 @@ class MappedRingWriter {
   // Real-time safe. `record` points at record_bytes bytes.
   void append(const void* record) noexcept;
   [[nodiscard]] std::uint64_t appended() const noexcept;
-  // Asks the kernel to write the dirty pages back (msync MS_ASYNC). Not for
-  // the real-time thread.
-  void flush() noexcept;
 
  private:
   void close() noexcept;
