@@ -1,6 +1,8 @@
 #include "app/sim/child_process.hpp"
 
 #include <fcntl.h>
+#include <pthread.h>
+#include <sched.h>
 #include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
@@ -14,7 +16,37 @@ extern char** environ;
 
 namespace ramp::sim {
 
-ChildProcess::ChildProcess(const std::vector<std::string>& argv, const std::string& log_path) {
+namespace {
+
+// Sets the calling thread's CPU set for its lifetime (a spawned child
+// inherits it), then gives the old one back.
+class ScopedCpus {
+ public:
+  explicit ScopedCpus(const std::vector<int>& cpus) : set_(!cpus.empty()) {
+    if (!set_) return;
+    CPU_ZERO(&old_);
+    (void)pthread_getaffinity_np(pthread_self(), sizeof old_, &old_);
+    cpu_set_t want;
+    CPU_ZERO(&want);
+    for (int c : cpus) CPU_SET(c, &want);
+    set_ = pthread_setaffinity_np(pthread_self(), sizeof want, &want) == 0;
+  }
+  ~ScopedCpus() {
+    if (set_) (void)pthread_setaffinity_np(pthread_self(), sizeof old_, &old_);
+  }
+  ScopedCpus(const ScopedCpus&) = delete;
+  ScopedCpus& operator=(const ScopedCpus&) = delete;
+
+ private:
+  bool set_;
+  cpu_set_t old_{};
+};
+
+}  // namespace
+
+ChildProcess::ChildProcess(const std::vector<std::string>& argv, const std::string& log_path,
+                           const std::vector<int>& cpus) {
+  const ScopedCpus placement(cpus);
   std::vector<std::string> args = argv;
   std::vector<char*> cargv;
   for (auto& a : args) cargv.push_back(a.data());

@@ -12,8 +12,10 @@ namespace ramp::sim {
 
 class ChildProcess {
  public:
-  // Throws std::system_error when it cannot be spawned.
-  ChildProcess(const std::vector<std::string>& argv, const std::string& log_path);
+  // Throws std::system_error when it cannot be spawned. cpus: the CPUs it
+  // may run on (empty: those of the caller).
+  ChildProcess(const std::vector<std::string>& argv, const std::string& log_path,
+               const std::vector<int>& cpus = {});
   ~ChildProcess();  // stop(5)
   ChildProcess(const ChildProcess&) = delete;
   ChildProcess& operator=(const ChildProcess&) = delete;

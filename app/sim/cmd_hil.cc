@@ -91,7 +91,8 @@ std::string hil_report(const HilResult& h) {
     << " s; " << rt.steps << " physics steps, " << rt.late_steps << " started > 1 ms late in "
     << rt.stalls << " stalls (> 10 ms); lateness median " << fixed(rt.lateness_median_ms, 3)
     << " ms, p99 " << fixed(rt.lateness_p99_ms, 3) << " ms, max " << fixed(rt.lateness_max_ms, 1)
-    << " ms; " << fixed(rt.sim_per_wall, 3) << " simulated s per wall s\n";
+    << " ms; " << fixed(rt.sim_per_wall, 3) << " simulated s per wall s; world paused "
+    << fixed(rt.paused_s, 3) << " s; physics thread " << h.physics_thread << "\n";
   s << "HIL wires: " << h.packets_sent << " LiDAR packets sent (" << h.packets_failed
     << " failed), " << h.odometry_published << " odometry samples, " << h.can_frames_received
     << " CAN frames from the robot; drive command-timeout stops " << h.drive_watchdog_stops
@@ -125,25 +126,45 @@ int run_hil_command(const Options& o) {
     std::filesystem::create_directories(h.record_dir);
   }
   h.progress = true;
-  // Both processes on the loopback configuration, never Cyclone's default.
+  // Both processes on the loopback configuration, never Cyclone's default;
+  // a target's own configuration where given.
   const char* env_uri = std::getenv("CYCLONEDDS_URI");
-  h.cyclone_uri = env_uri != nullptr && *env_uri != '\0'
+  h.cyclone_uri = !o.target_dds.empty()
+                      ? "file://" + std::filesystem::absolute(o.target_dds).string()
+                  : env_uri != nullptr && *env_uri != '\0'
                       ? env_uri
                       : "file://" + repo_root() + "/config/cyclonedds-loopback.xml";
   setenv("CYCLONEDDS_URI", h.cyclone_uri.c_str(), 1);
+  h.target = {.lidar_address = o.target_lidar_address,
+              .lidar_port = o.target_lidar_port,
+              .can_interface = o.target_can,
+              .can_socket = o.target_can_socket};
+  if (o.physics_priority) h.physics.fifo_priority = *o.physics_priority;
+  if (o.physics_cpu) h.physics.cpu = *o.physics_cpu;
+  h.limits = {.max_p99_ms = o.max_p99_late_ms, .max_late_ms = o.max_late_ms};
 
   const Scenario s = load_scenario_file(o.scenario);
   const app::Settings robot = load_robot(o, s);
   const std::string label = o.pipelines.empty() ? "ramp" : o.pipelines.front();
   const double scale = o.alpha_scale > 0 ? o.alpha_scale : default_alpha_scale(robot);
-  app::Settings settings =
-      hil_settings(pipeline_settings(robot, label, scale), s, o.seed, h.out_dir);
+  app::Settings robot_rt = robot;
+  robot_rt.runtime.rt_mode = o.ramp_rt;
+  app::Settings settings = hil_target_settings(pipeline_settings(robot_rt, label, scale), s, o.seed,
+                                               h.out_dir, h.target);
   // The animation draws the robot's rollouts: it publishes them (off by
   // default) at the frame rate, 2 Hz.
   if (!h.frames_dir.empty() && settings.dds.rollouts_rate_hz == 0.0) {
     settings.dds.rollouts_rate_hz = 2.0;
   }
 
+  if (h.target.remote()) {
+    std::printf(
+        "waiting %.0f s for the robot at %s: start `ramp run --config %s/ramp.yaml` there "
+        "(CYCLONEDDS_URI: %s)\n",
+        h.ready_timeout_s, h.target.lidar_address.c_str(), h.out_dir.c_str(),
+        h.cyclone_uri.c_str());
+    std::fflush(stdout);
+  }
   const HilResult hil = run_hil(s, settings, o.seed, label, repo_root(), h);
   std::printf("HIL %s\n%s", trial_line(hil.trial).c_str(), hil_report(hil).c_str());
   write_result(h.out_dir + "/hil", hil.trial);

@@ -17,6 +17,7 @@
 #include "app/sim/can_drives.hpp"
 #include "app/sim/child_process.hpp"
 #include "app/sim/hil_frames.hpp"
+#include "app/sim/hil_realtime.hpp"
 #include "app/sim/hil_truth.hpp"
 #include "app/sim/lidar_sim.hpp"
 #include "app/sim/odometry_sim.hpp"
@@ -34,38 +35,6 @@ constexpr double kGoalRepeat_s = 1.0;   // until the status shows the goal taken
 constexpr int kStatusPollSteps = 10;    // rt/ramp/status is taken every 10 ms
 constexpr double kFramePeriod_s = 0.5;  // the robot publishes its map at 2 Hz
 constexpr double kProgressPeriod_s = 1.0;
-
-double clock_s(clockid_t id) noexcept {
-  timespec ts{};
-  clock_gettime(id, &ts);
-  return static_cast<double>(ts.tv_sec) + static_cast<double>(ts.tv_nsec) * 1e-9;
-}
-
-void sleep_until(double mono_s) noexcept {
-  timespec ts{};
-  ts.tv_sec = static_cast<time_t>(std::floor(mono_s));
-  ts.tv_nsec = static_cast<long>((mono_s - std::floor(mono_s)) * 1e9);
-  while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) != 0) {
-  }
-}
-
-RealTimeStats real_time_stats(std::vector<float>& late_ms, double sim_s, double wall_s) {
-  RealTimeStats r;
-  r.steps = late_ms.size();
-  r.late_steps = static_cast<std::uint64_t>(
-      std::count_if(late_ms.begin(), late_ms.end(), [](float v) { return v > 1.0f; }));
-  for (std::size_t i = 0; i < late_ms.size(); ++i) {
-    r.stalls += late_ms[i] > 10.0f && (i == 0 || late_ms[i - 1] <= 10.0f);
-  }
-  if (!late_ms.empty()) {
-    std::sort(late_ms.begin(), late_ms.end());
-    r.lateness_median_ms = late_ms[late_ms.size() / 2];
-    r.lateness_p99_ms = late_ms[static_cast<std::size_t>(0.99 * (late_ms.size() - 1))];
-    r.lateness_max_ms = late_ms.back();
-  }
-  r.sim_per_wall = wall_s > 0 ? sim_s / wall_s : 0.0;
-  return r;
-}
 
 // The verdict whose name the robot's status gave as its goal rejection.
 app::GoalVerdict goal_verdict_named(const std::string& name) noexcept {
@@ -132,120 +101,203 @@ app::Settings hil_settings(const app::Settings& robot, const Scenario& s, std::u
   return h;
 }
 
-HilResult run_hil(const Scenario& scenario, const app::Settings& hil, std::uint64_t seed,
-                  const std::string& pipeline_label, const std::string& base_dir,
-                  const HilOptions& opt) {
-  const World world = build_world(scenario, seed, base_dir);
-  const RayCaster caster(world);
-  auto vehicle = make_mujoco_vehicle(world, scenario, hil.vehicle.max_wheel_speed_mps);
-  LidarSim lidar(scenario.lidar, caster, seed);
-  OutcomeDetector outcome(scenario, world);
-  OdometrySim odometry(scenario.odometry, seed);
-  UdpPacketSink wire(static_cast<std::uint16_t>(hil.lidar.data_port));
-  const bool record = !opt.frames_dir.empty();
-  HilDds dds(hil, opt.cyclone_uri, record);
+app::Settings hil_target_settings(const app::Settings& robot, const Scenario& s, std::uint64_t seed,
+                                  const std::string& out_dir, const HilTarget& target) {
+  app::Settings h = hil_settings(robot, s, seed, out_dir);
+  if (!target.remote()) return h;
+  if (target.lidar_port <= 0 || target.lidar_port >= 65535) {
+    throw std::invalid_argument("hil --target-lidar: port " + std::to_string(target.lidar_port) +
+                                ": allowed: 1..65534 (position packets go to port + 1)");
+  }
+  h.lidar.bind_address = "0.0.0.0";
+  h.lidar.data_port = target.lidar_port;
+  h.lidar.position_port = target.lidar_port + 1;
+  const UdpPacketSink probe(static_cast<std::uint16_t>(target.lidar_port), target.lidar_address);
+  h.lidar.allowed_sources = {probe.source_address()};
+  if (!target.can_interface.empty()) {
+    h.can.transport = hal::CanTransportKind::kSocketCan;
+    h.can.interface = target.can_interface;
+  } else if (!target.can_socket.empty()) {
+    h.can.socket_path = target.can_socket;
+  }
+  h.dds.domain_id = robot.dds.domain_id;  // both computers must agree on it
+  return h;
+}
+
+namespace {
+
+// Everything a trial runs on, made before the robot starts.
+struct Bench {
+  Bench(const Scenario& sc, const app::Settings& hil, std::uint64_t seed,
+        const std::string& base_dir, const HilOptions& opt)
+      : scenario(sc),
+        world(build_world(sc, seed, base_dir)),
+        caster(world),
+        vehicle(make_mujoco_vehicle(world, sc, hil.vehicle.max_wheel_speed_mps)),
+        lidar(sc.lidar, caster, seed),
+        outcome(sc, world),
+        odometry(sc.odometry, seed),
+        wire(static_cast<std::uint16_t>(hil.lidar.data_port),
+             opt.target.remote() ? opt.target.lidar_address : "127.0.0.1"),
+        record(!opt.frames_dir.empty()),
+        dds(hil, opt.cyclone_uri, record),
+        progress(opt.progress) {
+    if (record) frames = std::make_unique<HilFrameRecorder>(opt.frames_dir, kFramePeriod_s);
+    if (!opt.record_dir.empty()) {
+      truth = std::make_unique<GroundTruthRecorder>(opt.record_dir + "/ground_truth.mcap",
+                                                    hil.dds.odom_frame_id);
+    }
+  }
+  const Scenario& scenario;
+  const World world;
+  const RayCaster caster;
+  std::unique_ptr<VehicleSim> vehicle;
+  LidarSim lidar;
+  OutcomeDetector outcome;
+  OdometrySim odometry;
+  UdpPacketSink wire;
+  const bool record;
+  HilDds dds;
   std::unique_ptr<HilFrameRecorder> frames;
-  if (record) frames = std::make_unique<HilFrameRecorder>(opt.frames_dir, kFramePeriod_s);
+  std::unique_ptr<GroundTruthRecorder> truth;
   RobotMap robot_map;
   RobotPlan robot_plan;
   RobotRollouts robot_rollouts;
-  ProgressLine progress(opt.progress);
+  ProgressLine progress;
+};
 
-  // The robot gets these settings as a file, as on the robot; reading it
-  // back must give them unchanged.
-  const std::string config_path = opt.out_dir + "/ramp.yaml";
-  std::ofstream(config_path) << settings_to_yaml(hil);
-  if (app::describe_settings(app::load_settings_file(config_path)) != app::describe_settings(hil)) {
-    throw std::runtime_error(config_path + " does not read back as the settings it was made of");
+// The robot's side: its process (none for a remote target) and the drives
+// it talks to.
+struct Robot {
+  std::unique_ptr<ChildProcess> process;
+  std::unique_ptr<CanDrives> drives;
+  double spawn_wall_s = 0.0;
+};
+
+// What the physics loop hands to collect and judge.
+struct LoopEnd {
+  std::vector<float> late_ms;
+  double start_wall_s = 0.0, end_wall_s = 0.0, mono0_s = 0.0, paused_s = 0.0, sim_s = 0.0;
+};
+
+// The settings file the robot runs, written and read back.
+// It appears whole (renamed into place): a remote robot may start on it at once.
+void write_robot_config(const app::Settings& hil, const std::string& path) {
+  const std::string part = path + ".part";
+  std::ofstream(part) << settings_to_yaml(hil);
+  if (app::describe_settings(app::load_settings_file(part)) != app::describe_settings(hil)) {
+    throw std::runtime_error(path + " does not read back as the settings it was made of");
   }
-  // The drives listen before the robot starts: `ramp run` connects once at
-  // start-up.
+  std::filesystem::rename(part, path);
+}
+
+// The drives' link: SocketCAN opens at once; on the seqpacket transport the
+// drives listen before the robot starts (`ramp run` connects once at
+// start-up), and accept on a thread.
+std::future<std::unique_ptr<hal::FdCanTransport>> open_drive_link(const app::Settings& hil,
+                                                                  double timeout_s) {
+  if (hil.can.transport == hal::CanTransportKind::kSocketCan) {
+    std::promise<std::unique_ptr<hal::FdCanTransport>> now;
+    now.set_value(hal::open_socketcan(hil.can.interface));
+    return now.get_future();
+  }
   std::filesystem::remove(hil.can.socket_path);
-  auto accepted = std::async(std::launch::async, hal::accept_seqpacket, hil.can.socket_path,
-                             opt.ready_timeout_s);
+  auto accepted =
+      std::async(std::launch::async, hal::accept_seqpacket, hil.can.socket_path, timeout_s);
   while (!std::filesystem::exists(hil.can.socket_path) &&
          accepted.wait_for(std::chrono::milliseconds(5)) != std::future_status::ready) {
   }
   std::this_thread::sleep_for(std::chrono::milliseconds(20));  // bind() to listen()
-  const double spawn_wall_s = clock_s(CLOCK_MONOTONIC);
-  std::vector<std::string> argv = {opt.ramp_binary,     "run", "--config", config_path,
-                                   "--status-period-s", "5"};
-  argv.insert(argv.end(), opt.ramp_args.begin(), opt.ramp_args.end());
-  std::unique_ptr<GroundTruthRecorder> truth;
-  if (!opt.record_dir.empty()) {
-    argv.insert(argv.end(), {"--record", opt.record_dir + "/ramp.mcap"});
-    truth = std::make_unique<GroundTruthRecorder>(opt.record_dir + "/ground_truth.mcap",
-                                                  hil.dds.odom_frame_id);
+  return accepted;
+}
+
+// Stage 2, start ramp: the drives listen, the config file is written, and
+// ramp is spawned with it, or (a remote target) started from the same file
+// by whoever runs that computer.
+Robot start_ramp(const app::Settings& hil, const HilOptions& opt) {
+  Robot r;
+  auto link = open_drive_link(hil, opt.ready_timeout_s);
+  const std::string config_path = opt.out_dir + "/ramp.yaml";
+  write_robot_config(hil, config_path);
+  r.spawn_wall_s = clock_s(CLOCK_MONOTONIC);
+  if (!opt.target.remote()) {
+    std::vector<std::string> argv = {opt.ramp_binary,     "run", "--config", config_path,
+                                     "--status-period-s", "5"};
+    argv.insert(argv.end(), opt.ramp_args.begin(), opt.ramp_args.end());
+    if (!opt.record_dir.empty())
+      argv.insert(argv.end(), {"--record", opt.record_dir + "/ramp.mcap"});
+    r.process = std::make_unique<ChildProcess>(argv, opt.out_dir + "/ramp.log",
+                                               ramp_cpus_beside(opt.physics.cpu));
   }
-  ChildProcess ramp(argv, opt.out_dir + "/ramp.log");
   // A drive without torque lets its wheel slow at the platform's braking limit.
-  CanDrives drives(hil.can, accepted.get(),  // throws when the robot never connected
-                   hil.vehicle.brake_decel_mps2());
+  r.drives = std::make_unique<CanDrives>(hil.can, link.get(),  // throws: never connected
+                                         hil.vehicle.brake_decel_mps2());
+  return r;
+}
 
-  HilResult out;
+// Whether the (possibly remote) robot has exited.
+bool robot_exited(Robot& r) noexcept { return r.process && !r.process->alive(); }
+
+// Stage 3, the physics loop: 1 ms steps paced to the wall clock until an
+// outcome, a drill's end or a robot that never came up.
+LoopEnd run_physics_loop(Bench& b, Robot& robot, const HilOptions& opt, HilResult& out) {
   TrialResult& result = out.trial;
-  result.scenario = scenario.name;
-  result.pipeline = pipeline_label;
-  result.seed = seed;
-  result.obstacles = world.obstacles;
-  RobotStatus& robot = out.robot;
-
-  const double dt = vehicle->step_s();
-  const double mono0 = clock_s(CLOCK_MONOTONIC);
-  std::vector<float> late_ms;
-  late_ms.reserve(
+  RobotStatus& status = out.robot;
+  const Scenario& scenario = b.scenario;
+  const double dt = b.vehicle->step_s();
+  LoopEnd end;
+  end.late_ms.reserve(
       static_cast<std::size_t>((scenario.outcome.time_limit_s + opt.ready_timeout_s) / dt) + 16);
+  const ScopedPhysicsPlacement placement(opt.physics);
+  out.physics_thread = placement.note();
+  PhysicsPacer pacer(dt, opt.max_catch_up_s);
+  end.mono0_s = pacer.start_mono_s();
+  CanDrives& drives = *robot.drives;
   bool odometry_stopped = false, end_trial = false, goal_published = false;
   Eigen::Vector3d odometry_offset_m = Eigen::Vector3d::Zero();
-  double start_s = -1.0, next_goal_s = 0.0, next_trace_s = 0.0, start_wall_s = 0.0;
-  VehicleState st = vehicle->state();
+  double start_s = -1.0, next_goal_s = 0.0, next_trace_s = 0.0;
+  VehicleState st = b.vehicle->state();
   TimedPose prev = sensor_pose(st.t_s, st.position_m, st.rotation, scenario.lidar);
   for (std::uint64_t k = 1;; ++k) {
-    const double deadline_s = mono0 + static_cast<double>(k) * dt;
-    sleep_until(deadline_s);
-    late_ms.push_back(static_cast<float>((clock_s(CLOCK_MONOTONIC) - deadline_s) * 1e3));
-
-    drives.step(clock_s(CLOCK_MONOTONIC) - mono0, dt, 0.5 * (st.wheel_mps[0] + st.wheel_mps[2]),
+    end.late_ms.push_back(pacer.wait_next());
+    drives.step(clock_s(CLOCK_MONOTONIC) - end.mono0_s, dt,
+                0.5 * (st.wheel_mps[0] + st.wheel_mps[2]),
                 0.5 * (st.wheel_mps[1] + st.wheel_mps[3]));
-    vehicle->set_wheel_targets(drives.left_mps(), drives.right_mps());
-    vehicle->step();
-    st = vehicle->state();
+    b.vehicle->set_wheel_targets(drives.left_mps(), drives.right_mps());
+    b.vehicle->step();
+    st = b.vehicle->state();
     const TimedPose cur = sensor_pose(st.t_s, st.position_m, st.rotation, scenario.lidar);
-    lidar.advance(prev, cur, wire);
+    b.lidar.advance(prev, cur, b.wire);
     prev = cur;
-    odometry.sample(st);
-    // Stamped in the clock the robot's UDP receiver stamps the packets of
-    // this step with: now, less the sample's age. When physics runs late the
-    // two stay together (stamping the start's system time + t put odometry
-    // the lateness behind the LiDAR: "lidar and odometry clocks disagree").
-    const double sensor_now_s = clock_s(CLOCK_REALTIME);
-    if (truth) truth->offer(sensor_now_s, st);
-    odometry.deliver(st.t_s, [&](const app::OdomSample& o) {
+    b.odometry.sample(st);
+    // Simulated time on the sensor clock (PhysicsPacer::sensor_stamp_s):
+    // intervals never shorter than the simulated ones, so no false jump.
+    if (b.truth) b.truth->offer(pacer.sensor_stamp_s(st.t_s), st);
+    b.odometry.deliver(st.t_s, [&](const app::OdomSample& o) {
       if (odometry_stopped) return;
       app::OdomSample published = o;
       published.pose.translation_m += odometry_offset_m;
-      dds.publish_odometry(published, sensor_now_s - (st.t_s - o.stamp_s));
+      b.dds.publish_odometry(published, pacer.sensor_stamp_s(o.stamp_s));
     });
-    if (record && k % kStatusPollSteps == 0) {
-      (void)dds.take_map(robot_map);
-      (void)dds.take_plan(robot_plan);
-      (void)dds.take_rollouts(robot_rollouts);
+    if (b.record && k % kStatusPollSteps == 0) {
+      (void)b.dds.take_map(b.robot_map);
+      (void)b.dds.take_plan(b.robot_plan);
+      (void)b.dds.take_rollouts(b.robot_rollouts);
     }
-    if (k % kStatusPollSteps == 0 && dds.take_status(robot)) {
-      if (out.robot_states.empty() || out.robot_states.back().second != robot.state) {
-        out.robot_states.emplace_back(start_s < 0 ? 0.0 : st.t_s - start_s, robot.state);
+    if (k % kStatusPollSteps == 0 && b.dds.take_status(status)) {
+      if (out.robot_states.empty() || out.robot_states.back().second != status.state) {
+        out.robot_states.emplace_back(start_s < 0 ? 0.0 : st.t_s - start_s, status.state);
       }
     }
-    (void)ramp.alive();
+    const bool exited = robot_exited(robot);
 
     if (start_s < 0.0) {  // the robot's start-up: it stands, the goal waits
-      if (robot_ready(robot, drives)) {
+      if (robot_ready(status, drives)) {
         start_s = next_goal_s = st.t_s;
-        start_wall_s = clock_s(CLOCK_MONOTONIC);
+        end.start_wall_s = clock_s(CLOCK_MONOTONIC);
         out.ready = true;
-        out.startup_s = start_wall_s - spawn_wall_s;
-      } else if (clock_s(CLOCK_MONOTONIC) - spawn_wall_s > opt.ready_timeout_s ||
-                 ramp.exit_status() >= 0) {
+        out.startup_s = end.start_wall_s - robot.spawn_wall_s;
+      } else if (clock_s(CLOCK_MONOTONIC) - robot.spawn_wall_s > opt.ready_timeout_s || exited) {
         break;
       } else {
         continue;
@@ -253,18 +305,18 @@ HilResult run_hil(const Scenario& scenario, const app::Settings& hil, std::uint6
     }
     // Only the bench publishes goals: a rejection in the status after ours
     // is the robot refusing the trial's goal (SIL applies the same checks).
-    const bool refused = goal_published && !robot.goal_active && !robot.goal_rejection.empty();
-    if (!robot.goal_active && !refused && st.t_s >= next_goal_s) {
-      dds.publish_goal(scenario.goal.x_m, scenario.goal.y_m, clock_s(CLOCK_REALTIME));
+    const bool refused = goal_published && !status.goal_active && !status.goal_rejection.empty();
+    if (!status.goal_active && !refused && st.t_s >= next_goal_s) {
+      b.dds.publish_goal(scenario.goal.x_m, scenario.goal.y_m, clock_s(CLOCK_REALTIME));
       goal_published = true;
       next_goal_s += kGoalRepeat_s;
     }
     VehicleState trial_state = st;  // the outcome detector's clock is the trial's
     trial_state.t_s -= start_s;
-    if (refused) result.goal_verdict = goal_verdict_named(robot.goal_rejection);
-    const Outcome o = refused ? outcome.goal_refused(trial_state.t_s)
-                              : outcome.update(trial_state, vehicle->contacts(),
-                                               0.5 * (drives.left_mps() + drives.right_mps()));
+    if (refused) result.goal_verdict = goal_verdict_named(status.goal_rejection);
+    const Outcome o = refused ? b.outcome.goal_refused(trial_state.t_s)
+                              : b.outcome.update(trial_state, b.vehicle->contacts(),
+                                                 0.5 * (drives.left_mps() + drives.right_mps()));
     if (trial_state.t_s + 1e-9 >= next_trace_s || o != Outcome::kRunning) {
       next_trace_s += kTracePeriod_s;
       // The map lives in the robot's process (known: false); its status comes over DDS.
@@ -274,44 +326,87 @@ HilResult run_hil(const Scenario& scenario, const app::Settings& hil, std::uint6
                               .speed_mps = st.velocity_mps.norm(),
                               .yaw_deg = body_yaw_deg(st),
                               .known = false,
-                              .state = robot.state_code >= 0
-                                           ? static_cast<app::DriveState>(robot.state_code)
+                              .state = status.state_code >= 0
+                                           ? static_cast<app::DriveState>(status.state_code)
                                            : app::DriveState::kNoGoal,
                               .feasible_samples = -1});
     }
-    if (frames) (void)frames->offer(trial_state.t_s, st, robot_map, robot_plan, robot_rollouts);
-    progress.offer(trial_state.t_s, st, robot);
+    if (b.frames) {
+      (void)b.frames->offer(trial_state.t_s, st, b.robot_map, b.robot_plan, b.robot_rollouts);
+    }
+    b.progress.offer(trial_state.t_s, st, status);
     if (opt.drill) {
-      HilStep step{trial_state.t_s,  late_ms.back(),    st,       ramp, wire, drives,
-                   odometry_stopped, odometry_offset_m, end_trial};
+      HilStep step{trial_state.t_s,  end.late_ms.back(), st,       *robot.process, b.wire, drives,
+                   odometry_stopped, odometry_offset_m,  end_trial};
       opt.drill(step);
     }
     if (o != Outcome::kRunning || end_trial) break;
   }
-  const double end_wall_s = clock_s(CLOCK_MONOTONIC);
-  out.ramp_exit = ramp.stop(10.0);
-  if (truth) truth->close();
+  end.end_wall_s = clock_s(CLOCK_MONOTONIC);
+  end.paused_s = pacer.paused_s();
+  end.sim_s = st.t_s;
+  return end;
+}
 
-  result.report = outcome.report();
+// Stage 4, collect: the trial result and the wires' counters.
+void collect(Bench& b, Robot& robot, LoopEnd& end, HilResult& out) {
+  out.ramp_exit = robot.process ? robot.process->stop(10.0) : -1;
+  if (b.truth) b.truth->close();
+  TrialResult& result = out.trial;
+  result.report = b.outcome.report();
   summarise_trace(result);
-  result.stand_reason = stand_reason(result, scenario.outcome.stuck_window_s);
+  result.stand_reason = stand_reason(result, b.scenario.outcome.stuck_window_s);
   // The map lives in the robot's process: known / unknown speeds are not
   // observed here.
   result.avg_known_mps = result.avg_unknown_mps = NAN;
-  result.plan_ms_median = robot.plan_ms_median;
-  result.plan_ms_max = robot.plan_ms_max;
-  result.map_ms_median = robot.map_ms_median;
-  result.map_ms_max = robot.map_ms_max;
-  result.wall_s = out.ready ? end_wall_s - start_wall_s : 0.0;
-  out.real_time = real_time_stats(late_ms, st.t_s, end_wall_s - mono0);
-  out.packets_sent = wire.sent();
-  out.packets_failed = wire.failed();
-  out.odometry_published = dds.odometry_published();
-  out.can_frames_received = drives.drives().frames_received();
-  out.drive_watchdog_stops = drives.drives().watchdog_stops();
-  for (int w = 0; w < 2; ++w) {
-    out.master_loss_reactions += drives.drives().drive(w).master_loss_reactions;
+  result.plan_ms_median = out.robot.plan_ms_median;
+  result.plan_ms_max = out.robot.plan_ms_max;
+  result.map_ms_median = out.robot.map_ms_median;
+  result.map_ms_max = out.robot.map_ms_max;
+  result.wall_s = out.ready ? end.end_wall_s - end.start_wall_s : 0.0;
+  out.real_time =
+      real_time_stats(end.late_ms, end.sim_s, end.end_wall_s - end.mono0_s, end.paused_s);
+  out.packets_sent = b.wire.sent();
+  out.packets_failed = b.wire.failed();
+  out.odometry_published = b.dds.odometry_published();
+  const auto& drives = robot.drives->drives();
+  out.can_frames_received = drives.frames_received();
+  out.drive_watchdog_stops = drives.watchdog_stops();
+  for (int w = 0; w < 2; ++w) out.master_loss_reactions += drives.drive(w).master_loss_reactions;
+}
+
+// Stage 5, judge: a trial whose physics fell behind past the limits is the
+// bench's (`invalid`), whatever the robot did; what it did stays in the reason.
+void judge(const RealTimeLimits& limits, HilResult& out) {
+  const std::string late = real_time_verdict(out.real_time, limits);
+  if (late.empty()) return;
+  OutcomeReport& r = out.trial.report;
+  out.trial.stand_reason = late + " (the robot's trial: " +
+                           std::string(kOutcomeNames[static_cast<std::size_t>(r.outcome)].first) +
+                           ")";
+  r.outcome = Outcome::kInvalid;
+}
+
+}  // namespace
+
+HilResult run_hil(const Scenario& scenario, const app::Settings& hil, std::uint64_t seed,
+                  const std::string& pipeline_label, const std::string& base_dir,
+                  const HilOptions& options) {
+  if (options.drill && options.target.remote()) {
+    throw std::invalid_argument("hil: fault drills need the ramp the bench starts, not a target");
   }
+  HilOptions opt = options;
+  opt.physics = physics_placement_above(opt.physics, hil.runtime);
+  Bench bench(scenario, hil, seed, base_dir, opt);  // stage 1, set up
+  Robot robot = start_ramp(hil, opt);
+  HilResult out;
+  out.trial.scenario = scenario.name;
+  out.trial.pipeline = pipeline_label;
+  out.trial.seed = seed;
+  out.trial.obstacles = bench.world.obstacles;
+  LoopEnd end = run_physics_loop(bench, robot, opt, out);
+  collect(bench, robot, end, out);
+  if (out.ready) judge(opt.limits, out);
   return out;
 }
 

@@ -93,6 +93,55 @@ void add_experiment(CLI::App& app, Options& o) {
   add_out(app, o, "trials.csv, manifest.json, traces/, summary.md, figures")->required();
 }
 
+// Where the physics runs and how late it may be before the trial is invalid.
+void add_hil_real_time(CLI::App& app, Options& o) {
+  app::add_integer(app, "--physics-priority", o.physics_priority, 0, 99,
+                   "SCHED_FIFO priority of the physics thread, 0: SCHED_OTHER (default: one "
+                   "above ramp's highest runtime priority)");
+  app::add_integer(app, "--physics-cpu", o.physics_cpu, -1, 1023,
+                   "the CPU the physics thread is pinned to, -1: any (default: the last one)");
+  app::add_choice(app, "--ramp-rt", o.ramp_rt, app::kRtModeNames,
+                  "ramp's runtime.rt_mode for the trial, in place of the config's: its threads "
+                  "at their SCHED_FIFO priorities as on the robot, the physics above them")
+      ->default_str(std::string(app::kRtModeNames[static_cast<std::size_t>(o.ramp_rt)].first));
+  app::add_number(app, "--max-p99-late-ms", o.max_p99_late_ms, app::kPositive,
+                  "physics lateness p99 beyond this makes the trial invalid");
+  app::add_number(app, "--max-late-ms", o.max_late_ms, app::kPositive,
+                  "any physics step later than this makes the trial invalid");
+}
+
+// A ramp on another computer: the bench writes DIR/ramp.yaml for it and waits.
+void add_hil_target(CLI::App& app, Options& o) {
+  app.add_option_function<std::string>(
+         "--target-lidar",
+         [&o](const std::string& v) {
+           const auto colon = v.rfind(':');
+           if (colon == std::string::npos || colon == 0) {
+             throw CLI::ValidationError("--target-lidar", v + ": allowed: ADDRESS:PORT");
+           }
+           o.target_lidar_address = v.substr(0, colon);
+           try {
+             o.target_lidar_port = std::stoi(v.substr(colon + 1));
+           } catch (const std::exception&) {
+             throw CLI::ValidationError("--target-lidar", v + ": allowed: ADDRESS:PORT");
+           }
+         },
+         "a ramp on another computer: its LiDAR port there (it runs DIR/ramp.yaml, which "
+         "the bench writes, and the bench waits for it)")
+      ->type_name("ADDRESS:PORT");
+  app.add_option("--target-can", o.target_can,
+                 "with --target-lidar: the drives on this SocketCAN interface")
+      ->type_name("IFACE");
+  app.add_option("--target-can-socket", o.target_can_socket,
+                 "with --target-lidar: the drives on the seqpacket transport at this path "
+                 "(default DIR/can.sock)")
+      ->type_name("PATH");
+  app.add_option("--target-dds", o.target_dds,
+                 "the Cyclone DDS configuration for both sides' DDS (default: CYCLONEDDS_URI, "
+                 "else loopback)")
+      ->type_name("FILE");
+}
+
 void add_hil(CLI::App& app, Options& o) {
   add_scenario_file(app, o);
   add_family_file(app, o);  // refused with the way to a family's sample (check_source)
@@ -109,6 +158,8 @@ void add_hil(CLI::App& app, Options& o) {
   app.add_flag("--record", o.record,
                "the trial to MCAP: DIR/hil/ramp.mcap (the robot's own recording, ramp --record) "
                "and DIR/hil/ground_truth.mcap (the vehicle's true pose)");
+  add_hil_real_time(app, o);
+  add_hil_target(app, o);
 }
 
 // Which scenario a command runs, named once: --scenario or --family.
@@ -125,6 +176,14 @@ void check_source(const std::string& command, const Options& o) {
     throw app::ConfigError(
         {"hil: --family: allowed: --scenario FILE (write a family's sample "
          "with `ramp-sim sample-family F --seed N --out FILE`)"});
+  }
+  if (o.target_lidar_address.empty() && (!o.target_can.empty() || !o.target_can_socket.empty())) {
+    throw app::ConfigError(
+        {"hil --target-can / --target-can-socket: allowed only with "
+         "--target-lidar ADDRESS:PORT (a ramp on another computer)"});
+  }
+  if (!o.target_can.empty() && !o.target_can_socket.empty()) {
+    throw app::ConfigError({"hil --target-can and --target-can-socket: give one of them"});
   }
   if (o.scenario.empty() && o.family.empty()) {
     throw app::ConfigError({"--scenario FILE or --family FILE is required"});

@@ -6,8 +6,11 @@
 
 #include <CLI/CLI.hpp>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
+
+#include "app/config/runtime_params.hpp"
 
 namespace ramp::sim {
 
@@ -30,6 +33,13 @@ struct Options {
   bool sil = true;          // also the SIL trial, and the comparison
   bool frames = false;      // the robot's map and plan as pictures
   bool record = false;      // hil: the trial to MCAP (the robot's topics, the ground truth)
+  std::optional<int> physics_priority, physics_cpu;  // unset: above ramp's, the last CPU
+  app::RtMode ramp_rt = app::RtMode::kBestEffort;    // hil: ramp's runtime.rt_mode, as on a robot
+  double max_p99_late_ms = 5.0, max_late_ms = 50.0;  // beyond: the trial is invalid
+  // hil --target-*: a ramp on another computer (lidar empty: ramp-sim starts it)
+  std::string target_lidar_address;
+  int target_lidar_port = 0;
+  std::string target_can, target_can_socket, target_dds;
 };
 
 // Adds the options of `command` (check-scenario, run, sample-family,

@@ -15,6 +15,8 @@ namespace ramp::sim {
 
 // kGoalRefused: the robot refused the trial's goal (its goal checks, the same
 // in SIL and HIL), so it never drove; its own outcome, not "stuck".
+// kInvalid: a HIL trial whose physics fell behind the wall clock past the
+// bench's limits (hil_realtime.hpp): the bench's outcome, never the robot's.
 enum class Outcome {
   kRunning,
   kGoal,
@@ -23,9 +25,10 @@ enum class Outcome {
   kSlide,
   kStuck,
   kTimeout,
-  kGoalRefused
+  kGoalRefused,
+  kInvalid
 };
-inline constexpr core::ChoiceNames<Outcome, 8> kOutcomeNames{
+inline constexpr core::ChoiceNames<Outcome, 9> kOutcomeNames{
     {{"running", Outcome::kRunning},
      {"goal", Outcome::kGoal},
      {"collision", Outcome::kCollision},
@@ -33,7 +36,8 @@ inline constexpr core::ChoiceNames<Outcome, 8> kOutcomeNames{
      {"slide", Outcome::kSlide},
      {"stuck", Outcome::kStuck},
      {"timeout", Outcome::kTimeout},
-     {"goal_refused", Outcome::kGoalRefused}}};
+     {"goal_refused", Outcome::kGoalRefused},
+     {"invalid", Outcome::kInvalid}}};
 
 struct OutcomeReport {
   Outcome outcome = Outcome::kRunning;

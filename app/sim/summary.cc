@@ -85,10 +85,16 @@ std::string write_summary(const std::string& dir, const std::string& scenario,
   const TrialsTable t = read_trials_table(dir + "/trials.csv");
   std::map<std::string, Tally> feasible, apart;
   double wall = 0, sim = 0;
-  int infeasible = 0;
+  int infeasible = 0, invalid = 0;
   for (std::size_t i = 0; i < t.rows.size(); ++i) {
     const std::string& pipeline = t.at(i, t.column("pipeline"));
     if (std::find(pipelines.begin(), pipelines.end(), pipeline) == pipelines.end()) continue;
+    // The bench's outcome (a HIL trial that fell behind real time): neither
+    // success nor failure of the robot.
+    if (t.at(i, t.column("outcome")) == "invalid") {
+      ++invalid;
+      continue;
+    }
     const bool ok = t.feasible(i);
     infeasible += !ok;
     count(t, i, ok ? feasible[pipeline] : apart[pipeline]);
@@ -109,6 +115,11 @@ std::string write_summary(const std::string& dir, const std::string& scenario,
        << speed_cells(x) << " |\n";
   }
   if (infeasible > 0) md << infeasible_table(apart, pipelines);
+  if (invalid > 0) {
+    md << "\n"
+       << invalid
+       << " invalid trials (the simulator fell behind real time; not in the rates above).\n";
+  }
   char b[160];
   std::snprintf(b, sizeof b,
                 "\n%.0f s simulated in %.0f s of trial wall time (summed over the parallel trials; "

@@ -41,7 +41,8 @@ std::string trial_line(const TrialResult& r) {
   s << r.scenario << " " << r.pipeline << " seed " << r.seed << ": " << outcome_name(o.outcome)
     << " at " << num(o.t_s, 2) << " s";
   if (o.outcome == Outcome::kCollision) s << " (" << num(o.impact_speed_mps, 2) << " m/s)";
-  if (o.outcome == Outcome::kStuck || o.outcome == Outcome::kTimeout) {
+  if (o.outcome == Outcome::kStuck || o.outcome == Outcome::kTimeout ||
+      o.outcome == Outcome::kInvalid) {
     s << " [" << r.stand_reason << "]";
   }
   s << ", avg " << num(r.avg_speed_mps, 2) << " m/s, max " << num(r.max_speed_mps, 2)

@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <string>
 #include <system_error>
 
 namespace ramp::sim {
@@ -19,17 +20,37 @@ sockaddr_in loopback(std::uint16_t port) {
   return a;
 }
 
+sockaddr_in ipv4(const std::string& address, std::uint16_t port) {
+  sockaddr_in a = loopback(port);
+  if (inet_pton(AF_INET, address.c_str(), &a.sin_addr) != 1) {
+    throw std::system_error(EINVAL, std::generic_category(),
+                            "UDP: '" + address + "' is no IPv4 address");
+  }
+  return a;
+}
+
 }  // namespace
 
-UdpPacketSink::UdpPacketSink(std::uint16_t port) : port_(port) {
+UdpPacketSink::UdpPacketSink(std::uint16_t port, const std::string& address) : port_(port) {
+  const sockaddr_in a = ipv4(address, port_);
   fd_ = socket(AF_INET, SOCK_DGRAM | SOCK_NONBLOCK | SOCK_CLOEXEC, 0);
   if (fd_ < 0) throw std::system_error(errno, std::generic_category(), "UDP socket");
-  const sockaddr_in a = loopback(port_);
   if (connect(fd_, reinterpret_cast<const sockaddr*>(&a), sizeof a) != 0) {
     const int e = errno;
     close(fd_);
-    throw std::system_error(e, std::generic_category(), "UDP connect 127.0.0.1");
+    throw std::system_error(e, std::generic_category(), "UDP connect " + address);
   }
+}
+
+std::string UdpPacketSink::source_address() const {
+  sockaddr_in a{};
+  socklen_t len = sizeof a;
+  char text[INET_ADDRSTRLEN] = {};
+  if (getsockname(fd_, reinterpret_cast<sockaddr*>(&a), &len) != 0 ||
+      inet_ntop(AF_INET, &a.sin_addr, text, sizeof text) == nullptr) {
+    throw std::system_error(errno, std::generic_category(), "UDP getsockname");
+  }
+  return text;
 }
 
 UdpPacketSink::~UdpPacketSink() {

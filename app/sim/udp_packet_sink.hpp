@@ -1,11 +1,13 @@
 // The simulated LiDAR's wire for hardware in the loop: every complete packet
-// is sent as one UDP datagram to 127.0.0.1:port at once, so the robot's
+// is sent as one UDP datagram to address:port (127.0.0.1, or a ramp on another
+// computer) at once, so the robot's
 // receiver sees them paced by the simulated firing times, as from a sensor.
 // Single-threaded; send() failures are counted (a full socket buffer drops,
 // as a switch would), never thrown.
 #pragma once
 
 #include <cstdint>
+#include <string>
 
 #include "app/sim/lidar_sim.hpp"
 
@@ -13,8 +15,9 @@ namespace ramp::sim {
 
 class UdpPacketSink final : public PacketSink {
  public:
-  // Throws std::system_error when no socket can be made.
-  explicit UdpPacketSink(std::uint16_t port);
+  // Throws std::system_error when no socket can be made (or address is no
+  // IPv4 address).
+  explicit UdpPacketSink(std::uint16_t port, const std::string& address = "127.0.0.1");
   ~UdpPacketSink() override;
   UdpPacketSink(const UdpPacketSink&) = delete;
   UdpPacketSink& operator=(const UdpPacketSink&) = delete;
@@ -26,6 +29,8 @@ class UdpPacketSink final : public PacketSink {
   [[nodiscard]] std::uint64_t sent() const noexcept { return sent_; }
   [[nodiscard]] std::uint64_t failed() const noexcept { return failed_; }
   [[nodiscard]] std::uint64_t muted_packets() const noexcept { return muted_count_; }
+  // The address the packets leave from (the robot's allowlist entry).
+  [[nodiscard]] std::string source_address() const;
 
  private:
   int fd_ = -1;

@@ -48,6 +48,9 @@ ramp_add_fuzzer(NAME fuzz_sim_scenario SOURCES fuzz/fuzz_scenario.cc LIBS ramp_s
 # So is the family loader and sampler (seeded from the shipped families).
 ramp_add_fuzzer(NAME fuzz_sim_family SOURCES fuzz/fuzz_family.cc LIBS ramp_sim RUNS 5000
                 MAX_LEN 8192 SEEDS ${PROJECT_SOURCE_DIR}/config/scenarios/families)
+# The HIL bench's real-time pacing, validity verdict and --target-* options,
+# without a trial (seconds).
+ramp_add_test(NAME test_sim_hil_realtime SOURCES test_hil_realtime.cc LIBS ramp_sim)
 # Hardware in the loop: ramp run as a child process, real time, on loopback
 # (UDP, the CAN socket transport, DDS). Native build only (the real-time
 # tests skip themselves under sanitizers). test_sim_hil: one trial (~10 s);
