@@ -238,6 +238,64 @@ Robot start_ramp(const app::Settings& hil, const HilOptions& opt) {
 // Whether the (possibly remote) robot has exited.
 bool robot_exited(Robot& r) noexcept { return r.process && !r.process->alive(); }
 
+// What a fault drill has broken of the robot's inputs.
+struct Breaks {
+  bool odometry_stopped = false, end_trial = false;
+  Eigen::Vector3d odometry_offset_m = Eigen::Vector3d::Zero();
+};
+
+// One step of the world: the drives handle the robot's frames, physics steps
+// at their speeds, the LiDAR fires into the wire, odometry goes out.
+void step_world(Bench& b, CanDrives& drives, const PhysicsPacer& pacer, const Breaks& breaks,
+                VehicleState& st, TimedPose& prev) {
+  drives.step(clock_s(CLOCK_MONOTONIC) - pacer.start_mono_s(), b.vehicle->step_s(),
+              0.5 * (st.wheel_mps[0] + st.wheel_mps[2]), 0.5 * (st.wheel_mps[1] + st.wheel_mps[3]));
+  b.vehicle->set_wheel_targets(drives.left_mps(), drives.right_mps());
+  b.vehicle->step();
+  st = b.vehicle->state();
+  const TimedPose cur = sensor_pose(st.t_s, st.position_m, st.rotation, b.scenario.lidar);
+  b.lidar.advance(prev, cur, b.wire);
+  prev = cur;
+  b.odometry.sample(st);
+  // Simulated time on the sensor clock (PhysicsPacer::sensor_stamp_s):
+  // intervals never shorter than the simulated ones, so no false jump.
+  if (b.truth) b.truth->offer(pacer.sensor_stamp_s(st.t_s), st);
+  b.odometry.deliver(st.t_s, [&](const app::OdomSample& o) {
+    if (breaks.odometry_stopped) return;
+    app::OdomSample published = o;
+    published.pose.translation_m += breaks.odometry_offset_m;
+    b.dds.publish_odometry(published, pacer.sensor_stamp_s(o.stamp_s));
+  });
+}
+
+// Every kStatusPollSteps: the robot's outputs over DDS, each new state of
+// its status at trial time t_s.
+void poll_robot(Bench& b, std::uint64_t k, double t_s, HilResult& out) {
+  if (k % kStatusPollSteps != 0) return;
+  if (b.record) {
+    (void)b.dds.take_map(b.robot_map);
+    (void)b.dds.take_plan(b.robot_plan);
+    (void)b.dds.take_rollouts(b.robot_rollouts);
+  }
+  if (b.dds.take_status(out.robot) &&
+      (out.robot_states.empty() || out.robot_states.back().second != out.robot.state)) {
+    out.robot_states.emplace_back(t_s, out.robot.state);
+  }
+}
+
+// The map lives in the robot's process (known: false); its status comes over DDS.
+TracePoint trace_point(double t_s, const VehicleState& st, const RobotStatus& status) {
+  return {.t_s = t_s,
+          .x_m = st.position_m.x(),
+          .y_m = st.position_m.y(),
+          .speed_mps = st.velocity_mps.norm(),
+          .yaw_deg = body_yaw_deg(st),
+          .known = false,
+          .state = status.state_code >= 0 ? static_cast<app::DriveState>(status.state_code)
+                                          : app::DriveState::kNoGoal,
+          .feasible_samples = -1};
+}
+
 // Stage 3, the physics loop: 1 ms steps paced to the wall clock until an
 // outcome, a drill's end or a robot that never came up.
 LoopEnd run_physics_loop(Bench& b, Robot& robot, const HilOptions& opt, HilResult& out) {
@@ -245,7 +303,7 @@ LoopEnd run_physics_loop(Bench& b, Robot& robot, const HilOptions& opt, HilResul
   RobotStatus& status = out.robot;
   const Scenario& scenario = b.scenario;
   const double dt = b.vehicle->step_s();
-  LoopEnd end;
+  LoopEnd end;  // the trial's figures
   end.late_ms.reserve(
       static_cast<std::size_t>((scenario.outcome.time_limit_s + opt.ready_timeout_s) / dt) + 16);
   const ScopedPhysicsPlacement placement(opt.physics);
@@ -253,42 +311,15 @@ LoopEnd run_physics_loop(Bench& b, Robot& robot, const HilOptions& opt, HilResul
   PhysicsPacer pacer(dt, opt.max_catch_up_s);
   end.mono0_s = pacer.start_mono_s();
   CanDrives& drives = *robot.drives;
-  bool odometry_stopped = false, end_trial = false, goal_published = false;
-  Eigen::Vector3d odometry_offset_m = Eigen::Vector3d::Zero();
+  Breaks breaks;
+  bool goal_published = false;
   double start_s = -1.0, next_goal_s = 0.0, next_trace_s = 0.0;
   VehicleState st = b.vehicle->state();
   TimedPose prev = sensor_pose(st.t_s, st.position_m, st.rotation, scenario.lidar);
   for (std::uint64_t k = 1;; ++k) {
     end.late_ms.push_back(pacer.wait_next());
-    drives.step(clock_s(CLOCK_MONOTONIC) - end.mono0_s, dt,
-                0.5 * (st.wheel_mps[0] + st.wheel_mps[2]),
-                0.5 * (st.wheel_mps[1] + st.wheel_mps[3]));
-    b.vehicle->set_wheel_targets(drives.left_mps(), drives.right_mps());
-    b.vehicle->step();
-    st = b.vehicle->state();
-    const TimedPose cur = sensor_pose(st.t_s, st.position_m, st.rotation, scenario.lidar);
-    b.lidar.advance(prev, cur, b.wire);
-    prev = cur;
-    b.odometry.sample(st);
-    // Simulated time on the sensor clock (PhysicsPacer::sensor_stamp_s):
-    // intervals never shorter than the simulated ones, so no false jump.
-    if (b.truth) b.truth->offer(pacer.sensor_stamp_s(st.t_s), st);
-    b.odometry.deliver(st.t_s, [&](const app::OdomSample& o) {
-      if (odometry_stopped) return;
-      app::OdomSample published = o;
-      published.pose.translation_m += odometry_offset_m;
-      b.dds.publish_odometry(published, pacer.sensor_stamp_s(o.stamp_s));
-    });
-    if (b.record && k % kStatusPollSteps == 0) {
-      (void)b.dds.take_map(b.robot_map);
-      (void)b.dds.take_plan(b.robot_plan);
-      (void)b.dds.take_rollouts(b.robot_rollouts);
-    }
-    if (k % kStatusPollSteps == 0 && b.dds.take_status(status)) {
-      if (out.robot_states.empty() || out.robot_states.back().second != status.state) {
-        out.robot_states.emplace_back(start_s < 0 ? 0.0 : st.t_s - start_s, status.state);
-      }
-    }
+    step_world(b, drives, pacer, breaks, st, prev);
+    poll_robot(b, k, start_s < 0 ? 0.0 : st.t_s - start_s, out);
     const bool exited = robot_exited(robot);
 
     if (start_s < 0.0) {  // the robot's start-up: it stands, the goal waits
@@ -319,28 +350,25 @@ LoopEnd run_physics_loop(Bench& b, Robot& robot, const HilOptions& opt, HilResul
                                                  0.5 * (drives.left_mps() + drives.right_mps()));
     if (trial_state.t_s + 1e-9 >= next_trace_s || o != Outcome::kRunning) {
       next_trace_s += kTracePeriod_s;
-      // The map lives in the robot's process (known: false); its status comes over DDS.
-      result.trace.push_back({.t_s = trial_state.t_s,
-                              .x_m = st.position_m.x(),
-                              .y_m = st.position_m.y(),
-                              .speed_mps = st.velocity_mps.norm(),
-                              .yaw_deg = body_yaw_deg(st),
-                              .known = false,
-                              .state = status.state_code >= 0
-                                           ? static_cast<app::DriveState>(status.state_code)
-                                           : app::DriveState::kNoGoal,
-                              .feasible_samples = -1});
+      result.trace.push_back(trace_point(trial_state.t_s, st, status));
     }
     if (b.frames) {
       (void)b.frames->offer(trial_state.t_s, st, b.robot_map, b.robot_plan, b.robot_rollouts);
     }
     b.progress.offer(trial_state.t_s, st, status);
     if (opt.drill) {
-      HilStep step{trial_state.t_s,  end.late_ms.back(), st,       *robot.process, b.wire, drives,
-                   odometry_stopped, odometry_offset_m,  end_trial};
+      HilStep step{trial_state.t_s,
+                   end.late_ms.back(),
+                   st,
+                   *robot.process,
+                   b.wire,
+                   drives,
+                   breaks.odometry_stopped,
+                   breaks.odometry_offset_m,
+                   breaks.end_trial};
       opt.drill(step);
     }
-    if (o != Outcome::kRunning || end_trial) break;
+    if (o != Outcome::kRunning || breaks.end_trial) break;
   }
   end.end_wall_s = clock_s(CLOCK_MONOTONIC);
   end.paused_s = pacer.paused_s();

@@ -64,4 +64,13 @@ if(TEST test_sim_hil)
   set_tests_properties(test_sim_hil_drills PROPERTIES LABELS "unit;e2e;hil;drill" TIMEOUT 300
     ENVIRONMENT "CYCLONEDDS_URI=file://${PROJECT_SOURCE_DIR}/config/cyclonedds-loopback.xml;GTEST_FILTER=SimHilDrill.*")
   set_tests_properties(test_sim_hil test_sim_hil_drills PROPERTIES RUN_SERIAL TRUE)
+  # ramp-sim hil --target-*: ramp and ramp-sim in two network namespaces
+  # joined by a veth link (~15 s; skipped where namespaces cannot be made).
+  if(NOT RAMP_SANITIZE)
+    add_test(NAME test_sim_hil_netns
+             COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/hil_netns.sh $<TARGET_FILE:ramp-sim>
+                     $<TARGET_FILE:ramp> ${PROJECT_SOURCE_DIR})
+    set_tests_properties(test_sim_hil_netns PROPERTIES LABELS "e2e;hil" TIMEOUT 120
+                         SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
+  endif()
 endif()
