@@ -403,9 +403,11 @@ void collect(Bench& b, Robot& robot, LoopEnd& end, HilResult& out) {
   for (int w = 0; w < 2; ++w) out.master_loss_reactions += drives.drive(w).master_loss_reactions;
 }
 
+}  // namespace
+
 // Stage 5, judge: a trial whose physics fell behind past the limits is the
 // bench's (`invalid`), whatever the robot did; what it did stays in the reason.
-void judge(const RealTimeLimits& limits, HilResult& out) {
+void judge_real_time(const RealTimeLimits& limits, HilResult& out) {
   const std::string late = real_time_verdict(out.real_time, limits);
   if (late.empty()) return;
   OutcomeReport& r = out.trial.report;
@@ -414,8 +416,6 @@ void judge(const RealTimeLimits& limits, HilResult& out) {
                            ")";
   r.outcome = Outcome::kInvalid;
 }
-
-}  // namespace
 
 HilResult run_hil(const Scenario& scenario, const app::Settings& hil, std::uint64_t seed,
                   const std::string& pipeline_label, const std::string& base_dir,
@@ -434,7 +434,7 @@ HilResult run_hil(const Scenario& scenario, const app::Settings& hil, std::uint6
   out.trial.obstacles = bench.world.obstacles;
   LoopEnd end = run_physics_loop(bench, robot, opt, out);
   collect(bench, robot, end, out);
-  if (out.ready) judge(opt.limits, out);
+  if (out.ready) judge_real_time(opt.limits, out);
   return out;
 }
 

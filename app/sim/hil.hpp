@@ -101,6 +101,10 @@ app::Settings hil_target_settings(const app::Settings& robot, const Scenario& s,
 // trial beyond opt.limits is `invalid`). Configuration errors throw; a robot
 // that never comes up gives ready = false and the outcome at the moment it
 // gave up.
+// Stage 5 of run_hil: a trial beyond the limits becomes `invalid`, its
+// stand_reason the figures and what the robot's outcome would have been.
+void judge_real_time(const RealTimeLimits& limits, HilResult& out);
+
 HilResult run_hil(const Scenario& scenario, const app::Settings& hil, std::uint64_t seed,
                   const std::string& pipeline_label, const std::string& base_dir,
                   const HilOptions& opt);

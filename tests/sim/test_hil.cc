@@ -8,12 +8,14 @@
 
 #include <algorithm>
 #include <array>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <numbers>
+#include <thread>
 
 #include "app/runtime/stop_reason.hpp"
 #include "app/sim/can_drives.hpp"
@@ -94,6 +96,41 @@ TEST(SimHil, RampBinaryDrivesTheSimulatedWarthogToTheGoal) {
   EXPECT_EQ(r.trial.report.outcome, Outcome::kGoal) << "robot: " << r.robot.state;
   EXPECT_GT(r.trial.max_speed_mps, 1.0);
   EXPECT_EQ(r.ramp_exit, 0) << "ramp run did not shut down cleanly on SIGINT";
+}
+
+// The count on the final report's line "control.odom_jumps   N samples".
+int odom_jumps_in_log(const std::string& log_path) {
+  std::ifstream in(log_path);
+  for (std::string line; std::getline(in, line);) {
+    const auto at = line.find("control.odom_jumps ");
+    if (at != std::string::npos) return std::stoi(line.substr(at + 19));
+  }
+  return -1;
+}
+
+// A stall of the simulator while the robot drives at 3 m/s or more: the
+// world pauses for it (no catch-up faster than real time), so ramp sees no
+// odometry jump (0.3 s at 3 m/s would be 0.9 m compressed into a few
+// milliseconds of stamps, past the 0.5 m margin), and the trial is the
+// bench's: invalid, with the stall in its reason.
+TEST(SimHil, AStallIsNoOdometryJumpAndMakesTheTrialInvalid) {
+  if (kSanitized) GTEST_SKIP() << "real-time HIL trial: native build only";
+  Bench b("stall");
+  bool stalled = false;
+  b.options.drill = [&stalled](HilStep& s) {
+    if (stalled || s.t_s < 1.0 || s.state.velocity_mps.norm() < 3.0) return;
+    stalled = true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  };
+  const HilResult r = b.run();
+  ASSERT_TRUE(r.ready) << "the robot never came up: see " << b.options.out_dir << "/ramp.log";
+  ASSERT_TRUE(stalled) << "the robot never reached 3 m/s";
+  EXPECT_GE(r.real_time.paused_s, 0.3 - 0.005);
+  EXPECT_GE(r.real_time.lateness_max_ms, 300.0 - 5.0);
+  EXPECT_EQ(r.trial.report.outcome, Outcome::kInvalid);
+  EXPECT_NE(r.trial.stand_reason.find("ms > 50.0 ms"), std::string::npos) << r.trial.stand_reason;
+  for (const auto& [t, state] : r.robot_states) EXPECT_NE(state, "stopping: odometry jump");
+  EXPECT_EQ(odom_jumps_in_log(b.options.out_dir + "/ramp.log"), 0);
 }
 
 // SIL and HIL agree on what the robot was told: a goal farther than the

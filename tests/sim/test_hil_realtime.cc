@@ -67,6 +67,24 @@ TEST(HilRealTime, LatenessPastEitherLimitMakesTheTrialInvalid) {
             "physics late: max 95.0 ms > 50.0 ms (2 stalls, world paused 0.190 s)");
 }
 
+TEST(HilRealTime, ALateTrialIsTheBenchsOutcomeWithTheFigures) {
+  HilResult h;
+  h.trial.scenario = "hill30";
+  h.trial.pipeline = "ramp";
+  h.trial.report.outcome = Outcome::kGoal;
+  h.real_time.lateness_p99_ms = 0.3;
+  judge_real_time({}, h);
+  EXPECT_EQ(h.trial.report.outcome, Outcome::kGoal);  // within the limits: the robot's
+  h.real_time.lateness_p99_ms = 12.5;
+  judge_real_time({}, h);
+  EXPECT_EQ(h.trial.report.outcome, Outcome::kInvalid);
+  EXPECT_EQ(h.trial.stand_reason, "physics late: p99 12.50 ms > 5.0 ms (the robot's trial: goal)");
+  EXPECT_NE(trial_line(h.trial).find(": invalid at "), std::string::npos) << trial_line(h.trial);
+  const std::string row = trials_csv_row(h.trial, nullptr, {});
+  EXPECT_NE(row.find(",invalid,"), std::string::npos) << row;
+  EXPECT_NE(row.find("physics late: p99 12.50 ms > 5.0 ms"), std::string::npos) << row;
+}
+
 TEST(HilRealTime, StatsCountStallsAsEpisodes) {
   std::vector<float> late = {0.1f, 0.2f, 12.0f, 30.0f, 0.3f, 0.1f, 11.0f, 0.2f, 2.0f, 0.1f};
   const RealTimeStats s = real_time_stats(late, 10.0, 20.0, 0.5);
