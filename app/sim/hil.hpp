@@ -1,16 +1,18 @@
-// Hardware in the loop: the unmodified `ramp run` binary as its own process,
-// driven by the simulated vehicle through the robot's real interfaces only:
-//   - Velodyne data packets over UDP to 127.0.0.1 (LidarSim, UdpPacketSink),
-//     sent as the simulated lasers complete them;
-//   - the CAN wheel protocol over the seqpacket socket transport, the
-//     simulator being the two CiA 402 drives (CanDrives);
+// Hardware in the loop: the unmodified `ramp run` binary as its own process
+// (or a ramp on another computer: HilTarget), driven by the simulated vehicle
+// through the robot's real interfaces only:
+//   - Velodyne data packets over UDP to 127.0.0.1 or the target (LidarSim,
+//     UdpPacketSink), sent as the simulated lasers complete them;
+//   - the CAN wheel protocol over the seqpacket socket transport or SocketCAN,
+//     the simulator being the two CiA 402 drives (CanDrives);
 //   - odometry on rt/odom and the goal on rt/goal_pose over DDS, the robot's
 //     rt/ramp/status read back (HilDds).
-// Physics steps 1 ms at a time paced to the wall clock (CLOCK_MONOTONIC,
-// absolute deadlines); lateness is measured, never skipped over. The trial
-// clock starts when the robot is ready (drives enabled, odometry and LiDAR
-// seen in its status) and the goal is published; the outcome detector and
-// the trial result are SIL's.
+// Physics steps 1 ms at a time paced to the wall clock at a real-time
+// priority above ramp's (hil_realtime.hpp); lateness is measured, never
+// skipped over, and a stall pauses the simulated world. The trial clock
+// starts when the robot is ready (drives enabled, odometry and LiDAR seen in
+// its status) and the goal is published; the outcome detector and the trial
+// result are SIL's.
 #pragma once
 
 #include <Eigen/Core>
