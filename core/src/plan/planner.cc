@@ -13,6 +13,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "kernel/batch.hpp"
 #include "kernel/kernel_setup.hpp"
 #include "kernel/rollout_kernel.hpp"
 #include "ramp/core/plan/planner_map.hpp"
@@ -21,12 +22,13 @@
 namespace ramp::core {
 namespace {
 
+using plan_detail::Block;
 using plan_detail::KernelConfig;
 using plan_detail::KernelCycle;
+using plan_detail::kLanes;
+using plan_detail::pick_block;
 using plan_detail::Recorder;
-using plan_detail::rollout_block;
 
-constexpr int kLanes = 64;        // samples per rollout block
 constexpr int kStepsPerTask = 8;  // steps per task of the weighted update
 
 bool finite_state(const VehicleState& s) noexcept {
@@ -39,39 +41,17 @@ float wrap_pi(float a) noexcept {
   return static_cast<float>(w);
 }
 
-// rollout_block for a cost and a set of optional rules (kernel_rules()).
-using Block = void (*)(const KernelConfig&, const KernelCycle&, int, float*, float*, float*,
-                       std::uint32_t*, RolloutCost*, const Recorder*) noexcept;
-template <int L, bool kNoise, bool kStore, CostKind kCost>
-Block pick_rules(unsigned rules) noexcept {
-  switch (rules) {
-    case 0u:
-      return rollout_block<kCost, L, kNoise, kStore, 0u>;
-    case 1u:
-      return rollout_block<kCost, L, kNoise, kStore, 1u>;
-    case 2u:
-      return rollout_block<kCost, L, kNoise, kStore, 2u>;
-    default:
-      return rollout_block<kCost, L, kNoise, kStore, 3u>;
-  }
-}
-template <int L, bool kNoise, bool kStore>
-Block pick_block(CostKind cost, unsigned rules) noexcept {
-  return cost == CostKind::kRamp ? pick_rules<L, kNoise, kStore, CostKind::kRamp>(rules)
-                                 : pick_rules<L, kNoise, kStore, CostKind::kMinTime>(rules);
-}
-
 }  // namespace
 
 struct Planner::Impl {
   PlannerParams params;
   VehicleParams vehicle;
   RiskParams risk;
+  plan_detail::KernelSizes sizes;
   int steps = 0;
   int samples = 0;
   float dt_s = 0.05f;
   float track_eff_m = 1.0f;
-  int noise_knot_steps = 1;
   KernelConfig kernel;  // what the rollouts read that no cycle changes
   PlannerMap map;
   std::vector<float> mean_left, mean_right;                  // the control sequence, steps
@@ -90,13 +70,12 @@ struct Planner::Impl {
       : params(p),
         vehicle(v),
         risk(r),
-        steps(static_cast<int>(std::lround(p.horizon_s * p.rate_hz))),
-        samples((std::max(p.samples, 2) + kLanes - 1) / kLanes * kLanes),
-        dt_s(static_cast<float>(1.0 / p.rate_hz)),
-        track_eff_m(static_cast<float>(v.track_width_m * v.track_slip_factor)),
-        noise_knot_steps(std::max(1, static_cast<int>(std::lround(p.noise_knot_s * p.rate_hz)))),
-        kernel(plan_detail::make_kernel_config(
-            p, v, r, {steps, samples, dt_s, track_eff_m, noise_knot_steps})),
+        sizes(plan_detail::kernel_sizes(p, v, kLanes)),
+        steps(sizes.steps),
+        samples(sizes.samples),
+        dt_s(sizes.dt_s),
+        track_eff_m(sizes.track_eff_m),
+        kernel(plan_detail::make_kernel_config(p, v, r, sizes)),
         smoother(p.smoothing_half_window, std::max(steps, 1)),
         arena(std::max(p.threads, 1)) {
     if (steps < 1 || steps > 100000) throw std::invalid_argument("planner: horizon_s * rate_hz");
@@ -144,21 +123,14 @@ struct Planner::Impl {
   }
 
   void rollouts(const KernelCycle& in) noexcept {
-    const int blocks = samples / kLanes;
     // One kernel for the whole batch, picked once (the cost and the optional rules).
     const Block block =
         pick_block<kLanes, true, true>(params.cost, plan_detail::kernel_rules(kernel, in));
     arena.execute([&] {
-      tbb::parallel_for(
-          tbb::blocked_range<int>(0, blocks, 1),
-          [&](const tbb::blocked_range<int>& r) {
-            for (int b = r.begin(); b < r.end(); ++b) {
-              const int k0 = b * kLanes;
-              block(kernel, in, k0, cost.data() + k0, applied_left.data(), applied_right.data(),
-                    violations.data(), nullptr, nullptr);
-            }
-          },
-          tbb::simple_partitioner());
+      plan_detail::for_each_block(samples, [&](int k0) {
+        block(kernel, in, k0, cost.data() + k0, applied_left.data(), applied_right.data(),
+              violations.data(), nullptr, nullptr);
+      });
     });
   }
 

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <new>
 #include <numbers>
 
@@ -58,6 +59,13 @@ bool PlannerMap::build(const TerrainMap& map, const PlannerParams& planner,
   const std::size_t n = static_cast<std::size_t>(map.width) * static_cast<std::size_t>(map.height);
   if (map.width <= 0 || map.height <= 0 || !(map.resolution_m > 0.0) ||
       !std::isfinite(map.origin_x_m) || !std::isfinite(map.origin_y_m) || map.state.size() != n) {
+    return false;
+  }
+  // The kernel indexes the padded grid with 32-bit offsets (cell_at: one
+  // 16-lane gather, not two of 8).
+  const std::size_t padded_cells =
+      (static_cast<std::size_t>(map.width) + 2) * (static_cast<std::size_t>(map.height) + 2);
+  if (padded_cells > static_cast<std::size_t>(std::numeric_limits<std::int32_t>::max())) {
     return false;
   }
   padded_width_ = map.width + 2;

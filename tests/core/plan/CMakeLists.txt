@@ -20,7 +20,11 @@ ramp_add_test(NAME test_plan_params SOURCES test_params.cc LIBS ramp_core_plan
               LABELS "cross")
 ramp_add_test(NAME test_plan_slope_turns SOURCES test_slope_turns.cc LIBS ramp_core_plan
               LABELS "cross")
-ramp_add_bench(NAME bench_planner SOURCES bench_planner.cc LIBS ramp_core_plan)
+# The planner, its kernel alone and the ideal fused kernel (bench_kernel.cc), one binary.
+ramp_add_bench(NAME bench_planner SOURCES bench_planner.cc bench_kernel.cc LIBS ramp_core_plan TBB::tbb)
+if(TARGET bench_planner)
+  target_include_directories(bench_planner PRIVATE ${PROJECT_SOURCE_DIR}/core/src/plan)
+endif()
 
 # The `ramp plan` command end to end (needs the app; not in the cross build).
 if(TARGET ramp_app)

@@ -4,24 +4,15 @@
 // map at 0.2 m with known, unknown, sloped and occupied terrain.
 #include <benchmark/benchmark.h>
 
-#include "plan_test_maps.hpp"
+#include "bench_planner_map.hpp"
 #include "ramp/core/plan/planner_map.hpp"
 
 namespace {
 
 using namespace ramp::core;
-
-TerrainMap bench_map() {
-  TerrainMap m = test::flat_map(500, 500, 0.2, CellState::kFree);
-  test::paint(
-      m, [](double x, double) { return x > 70.0; }, CellState::kUnknown);
-  test::paint(
-      m, [](double x, double y) { return std::hypot(x - 80.0, y - 60.0) < 3.0; },
-      CellState::kOccupied);
-  test::paint_slope(
-      m, [](double x, double) { return x > 55.0 && x < 75.0; }, 20.0 * test::kDeg, 0.1);
-  return m;
-}
+using bench::bench_map;
+using bench::kBenchGoal;
+using bench::kBenchStart;
 
 void BM_PlannerIteration(benchmark::State& state) {
   PlannerParams p;
@@ -40,8 +31,8 @@ void BM_PlannerIteration(benchmark::State& state) {
   }
   Planner planner(p, vehicle, RiskParams{});
   const TerrainMap map = bench_map();
-  const VehicleState start{50.0, 50.0, 0.2, 3.0, 3.0};
-  const GoalPoint goal{90.0, 60.0};
+  const VehicleState start = kBenchStart;
+  const GoalPoint goal = kBenchGoal;
   for (int i = 0; i < 3; ++i) planner.plan(map, start, goal);  // warm up, settle the mean
   for (auto _ : state) {
     benchmark::DoNotOptimize(planner.plan(map, start, goal));
@@ -94,7 +85,7 @@ void BM_PlannerColdStart(benchmark::State& state) {
   Planner planner(p, vehicle, RiskParams{});
   const TerrainMap map = bench_map();
   const VehicleState start{50.0, 50.0, 0.2, 0.0, 0.0};
-  const GoalPoint goal{90.0, 60.0};
+  const GoalPoint goal = kBenchGoal;
   planner.plan(map, start, goal);
   for (auto _ : state) {
     planner.reset();

@@ -120,6 +120,16 @@ MapView map_view(const PlannerParams& params, const PlannerMap& map,
 
 }  // namespace
 
+KernelSizes kernel_sizes(const PlannerParams& p, const VehicleParams& v, int lanes) noexcept {
+  KernelSizes s;
+  s.steps = static_cast<int>(std::lround(p.horizon_s * p.rate_hz));
+  s.samples = (std::max(p.samples, 2) + lanes - 1) / lanes * lanes;
+  s.dt_s = static_cast<float>(1.0 / p.rate_hz);
+  s.track_eff_m = static_cast<float>(v.track_width_m * v.track_slip_factor);
+  s.noise_knot_steps = std::max(1, static_cast<int>(std::lround(p.noise_knot_s * p.rate_hz)));
+  return s;
+}
+
 KernelConfig make_kernel_config(const PlannerParams& params, const VehicleParams& vehicle,
                                 const RiskParams& risk, const KernelSizes& sizes) noexcept {
   KernelConfig cfg;

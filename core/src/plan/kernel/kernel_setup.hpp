@@ -18,6 +18,11 @@ struct KernelSizes {
   int noise_knot_steps = 1;
 };
 
+// The sizes from the parameters: the horizon in steps, K rounded up to whole
+// blocks of `lanes`, the step, the effective track and the noise knot spacing.
+KernelSizes kernel_sizes(const PlannerParams& params, const VehicleParams& vehicle,
+                         int lanes) noexcept;
+
 // Configuration time (any thread).
 KernelConfig make_kernel_config(const PlannerParams& params, const VehicleParams& vehicle,
                                 const RiskParams& risk, const KernelSizes& sizes) noexcept;

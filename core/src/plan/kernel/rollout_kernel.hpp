@@ -71,7 +71,7 @@ void rollout_block(const KernelConfig& cfg, const KernelCycle& cyc, int k0,
     float* const out_l = S::Record::controls(cfg, store_left, t, k0);
     float* const out_r = S::Record::controls(cfg, store_right, t, k0);
     // The fused step: commands, wheel limits, motion, the state's hazards, its cost.
-    RAMP_LANE_LOOP
+    RAMP_STEP_LOOP
     for (int i = 0; i < L; ++i) {
       Wheels u = S::Motion::command(b, i, mean_l, mean_r, S::Noise::at(b, i, frac));
       u = S::Hazards::project(cfg, b, i, b.motion.mean_scale[i] * (mean_r - mean_l), u);

@@ -97,7 +97,7 @@ struct StopProbeStage {
                                            LaneBlock<L>& b) noexcept {
     const MotionLanes<L>& m = b.motion;
     HazardLanes<L>& h = b.hazard;
-    RAMP_LANE_LOOP
+    RAMP_STEP_LOOP
     for (int i = 0; i < L; ++i) {
       h.violations[i] |= stop_violation(cfg, cyc.map, m.x[i], m.y[i], m.c[i], m.s[i],
                                         0.5f * (m.vl[i] + m.vr[i]), h.inv_two_decel[i]);
