@@ -13,6 +13,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "bench_planner_map.hpp"
@@ -167,45 +168,30 @@ void BM_PeakTriad(benchmark::State& state) {
   report(state, 12.0 * static_cast<double>(kFloats), "bytes_per_s");
 }
 
-BENCHMARK(BM_RolloutKernel)
-    ->ArgName("threads")
-    ->Arg(1)
-    ->Arg(2)
-    ->Unit(benchmark::kMillisecond)
-    ->UseRealTime();
-BENCHMARK(BM_IdealKernel)
-    ->ArgName("threads")
-    ->Arg(1)
-    ->Arg(2)
-    ->Unit(benchmark::kMillisecond)
-    ->UseRealTime();
-// Process CPU time of both (all threads; rates per CPU second): on a shared
-// machine wall time includes preemption by other jobs, this does not.
-BENCHMARK(BM_RolloutKernel)
-    ->Name("BM_RolloutKernelProcessCpu")
-    ->ArgName("threads")
-    ->Arg(1)
-    ->Arg(2)
-    ->Unit(benchmark::kMillisecond)
-    ->MeasureProcessCPUTime();
-BENCHMARK(BM_IdealKernel)
-    ->Name("BM_IdealKernelProcessCpu")
-    ->ArgName("threads")
-    ->Arg(1)
-    ->Arg(2)
-    ->Unit(benchmark::kMillisecond)
-    ->MeasureProcessCPUTime();
-BENCHMARK(BM_PeakFma)
-    ->ArgName("threads")
-    ->Arg(1)
-    ->Arg(2)
-    ->Unit(benchmark::kMillisecond)
-    ->UseRealTime();
-BENCHMARK(BM_PeakTriad)
-    ->ArgName("threads")
-    ->Arg(1)
-    ->Arg(2)
-    ->Unit(benchmark::kMillisecond)
-    ->UseRealTime();
+// Each on 1 and 2 threads, in wall time and in the process CPU time of all
+// threads (rates then per CPU second): on a shared machine wall time includes
+// preemption by other jobs, CPU time does not.
+void register_both(const char* name, void (*fn)(benchmark::State&)) {
+  benchmark::RegisterBenchmark(name, fn)
+      ->ArgName("threads")
+      ->Arg(1)
+      ->Arg(2)
+      ->Unit(benchmark::kMillisecond)
+      ->UseRealTime();
+  benchmark::RegisterBenchmark((std::string(name) + "ProcessCpu").c_str(), fn)
+      ->ArgName("threads")
+      ->Arg(1)
+      ->Arg(2)
+      ->Unit(benchmark::kMillisecond)
+      ->MeasureProcessCPUTime();
+}
+
+const bool kRegistered = [] {
+  register_both("BM_RolloutKernel", BM_RolloutKernel);
+  register_both("BM_IdealKernel", BM_IdealKernel);
+  register_both("BM_PeakFma", BM_PeakFma);
+  register_both("BM_PeakTriad", BM_PeakTriad);
+  return true;
+}();
 
 }  // namespace
