@@ -5,11 +5,15 @@
 // as docs/planner.md writes them.
 #include <gtest/gtest.h>
 
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
+#include <limits>
 #include <vector>
 
 #include "kernel/kernel_config.hpp"
+#include "kernel/kernel_math.hpp"
 #include "kernel/lane_block.hpp"
 #include "kernel/stage_hazards.hpp"
 #include "kernel/stage_motion.hpp"
@@ -253,6 +257,26 @@ TEST(KernelObjective, ReachingTheGoalStopsTheClock) {
   const CostTerms m = drive_four<CostKind::kMinTime>(g);
   EXPECT_FLOAT_EQ(m.ttr_s, 3.0f);
   EXPECT_FLOAT_EQ(m.second, 3.0f + 36.0f);  // the min-time cost-to-go is from the horizon's end
+}
+
+// The clamps keep fminf(fmaxf(v, lo), hi)'s answers: a NaN v gives lo, a v on
+// a bound is v itself (so a -0 stays -0), and the map read's clamp sends a NaN
+// position to the first cell instead of past the grid.
+TEST(KernelMath, ClampsKeepTheLibraryAnswers) {
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  const auto bits = [](float f) { return std::bit_cast<std::uint32_t>(f); };
+  EXPECT_EQ(clampf(nan, -1.0f, 2.0f), -1.0f);
+  EXPECT_EQ(clampf(-3.0f, -1.0f, 2.0f), -1.0f);
+  EXPECT_EQ(clampf(5.0f, -1.0f, 2.0f), 2.0f);
+  EXPECT_EQ(clampf(0.5f, -1.0f, 2.0f), 0.5f);
+  EXPECT_EQ(bits(clampf(-0.0f, 0.0f, 1.0f)), bits(-0.0f));
+  EXPECT_EQ(bits(clampf(0.0f, -1.0f, -0.0f)), bits(0.0f));
+  EXPECT_EQ(clampf(INFINITY, -1.0f, 2.0f), 2.0f);
+  EXPECT_EQ(clampf(-INFINITY, -1.0f, 2.0f), -1.0f);
+  EXPECT_EQ(clamp_index(nan, 0.0f, 9.0f), 0.0f);
+  EXPECT_EQ(clamp_index(-4.0f, 0.0f, 9.0f), 0.0f);
+  EXPECT_EQ(clamp_index(12.0f, 0.0f, 9.0f), 9.0f);
+  EXPECT_EQ(clamp_index(3.5f, 0.0f, 9.0f), 3.5f);
 }
 
 }  // namespace
