@@ -114,6 +114,8 @@ endif()
 # DDS benchmarks: the status hand-off (allocations counted) and the
 # publish-to-receive latency of map and status on loopback.
 ramp_add_bench(NAME bench_dds SOURCES bench_dds.cc LIBS ramp_app ramp_rt_allocation_counter)
+# The control cycle of a robot config beside its safety checks alone.
+ramp_add_bench(NAME bench_fault_checks SOURCES bench_fault_checks.cc LIBS ramp_app)
 # Independent JS implementations (tests/interop, pinned, installed by
 # scripts/setup) against the running binary:
 #   interop_foxglove_ros2: @foxglove/ros2 takes the map, plan, status and
