@@ -14,7 +14,7 @@
       <ParticipantIndex>auto</ParticipantIndex>
       <MaxAutoParticipantIndex>20</MaxAutoParticipantIndex>
       <Peers>
-        <Peer address="localhost"/>
+        <Peer address="127.0.0.1"/>
       </Peers>
     </Discovery>
     <!-- Announce every QoS, defaults included: some ROS 2 stacks (@foxglove/ros2,

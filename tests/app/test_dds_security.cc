@@ -90,9 +90,8 @@ DdsSecurityParams forged(const std::string& keys, const std::string& rogue,
 // a JS participant on `domain` as a unicast peer (as tests/interop does).
 std::string write_xml(const std::string& dir, int domain) {
   std::string xml = read_file(std::string(RAMP_SOURCE_DIR) + "/config/cyclonedds-loopback.xml");
-  replace(xml, "<Peer address=\"localhost\"/>",
-          "<Peer address=\"localhost\"/><Peer address=\"127.0.0.1:" +
-              std::to_string(7400 + 250 * domain) + "\"/>");
+  replace(xml, "</Peers>",
+          "<Peer address=\"127.0.0.1:" + std::to_string(7400 + 250 * domain) + "\"/></Peers>");
   const std::string path = dir + "/cyclonedds.xml";
   std::ofstream(path) << xml;
   return "file://" + path;

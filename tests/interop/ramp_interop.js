@@ -46,8 +46,7 @@ const domain = 200 + (process.pid % 30); // of its own, from the pid (ramp repla
 const discoveryPort = 7400 + 250 * domain; // RTPS: PB + DG * domain + d0
 const work = fs.mkdtempSync(path.join(os.tmpdir(), "ramp-interop-"));
 let xml = fs.readFileSync(path.join(src, "config/cyclonedds-loopback.xml"), "utf8");
-xml = xml.replace('<Peer address="localhost"/>',
-                  `<Peer address="localhost"/>\n        <Peer address="127.0.0.1:${discoveryPort}"/>`);
+xml = xml.replace("</Peers>", `  <Peer address="127.0.0.1:${discoveryPort}"/>\n      </Peers>`);
 fs.writeFileSync(path.join(work, "cyclonedds.xml"), xml);
 let cfg = fs.readFileSync(path.join(src, "config/sim.yaml"), "utf8");
 for (const [from, to] of [["  domain_id: 0", `  domain_id: ${domain}`],

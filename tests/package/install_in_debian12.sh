@@ -5,7 +5,8 @@
 # `systemd-analyze verify` of the installed unit pass, the unit's
 # Documentation= files, the ramp user and the conffiles exist; lintian
 # reports no error on the packages (its warnings are printed); the ramp-sim
-# package, unpacked on the host, runs a trial from its installed files.
+# package, unpacked on the host, runs a trial from its installed files; the
+# installed root then boots under systemd (boot_installed_unit.sh).
 # Usage: install_in_debian12.sh BUILD_DIR
 # The root is a debootstrap minbase bookworm (with systemd) from the mirror
 # the host's apt uses, cached in $RAMP_CACHE_DIR (default /var/cache/ramp) as
@@ -151,4 +152,17 @@ check "/etc files: $(echo $etc_files)" test -n "$etc_files"
 for f in $etc_files; do
   check "$f is a conffile" grep -qx "$f" <<< "$conffiles"
 done
+
+# The installed unit under a real systemd as PID 1 (its own /proc).
+umount "$chroot_dir/proc"
+boot=0
+"$(dirname "$0")/boot_installed_unit.sh" "$chroot_dir" || boot=$?
+case $boot in
+  0) log "ok: the installed unit under systemd as PID 1" ;;
+  77) log "the boot check skipped (see above)" ;;
+  *)
+    log "FAIL: the installed unit under systemd as PID 1"
+    fail=1
+    ;;
+esac
 exit $fail
