@@ -63,17 +63,8 @@ done
 in_box() { nsenter -t "$init" -a env -i PATH=/usr/sbin:/usr/bin:/sbin:/bin LC_ALL=C "$@"; }
 prop() { in_box systemctl show -p "$1" --value ramp.service; }
 
-fail=0
-check() {  # what, command...
-  local what=$1
-  shift
-  if "$@"; then
-    log "ok: $what"
-  else
-    log "FAIL: $what"
-    fail=1
-  fi
-}
+# shellcheck source=tests/package/checks.sh
+. "$(dirname "$0")/checks.sh"
 wait_for() {  # seconds, command...: true once the command succeeds
   local n=$(($1 * 5))
   shift

@@ -73,17 +73,8 @@ debs=("$work"/debs/*.deb)
 deb=$(ls "$work"/debs/ramp_*_amd64.deb)
 log "packages: ${debs[*]##*/} ($((SECONDS - start)) s)"
 
-fail=0
-check() {  # what, command...
-  local what=$1
-  shift
-  if "$@"; then
-    log "ok: $what"
-  else
-    log "FAIL: $what"
-    fail=1
-  fi
-}
+# shellcheck source=tests/package/checks.sh
+. "$(dirname "$0")/checks.sh"
 
 # lintian: no error; the warnings and the rest are printed.
 lint=$(lintian --no-cfg --fail-on none "${debs[@]}" 2>&1 | { grep -v '^running with root privileges' || true; })
