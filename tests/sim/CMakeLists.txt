@@ -37,6 +37,16 @@ ramp_add_test(NAME test_sim_experiment SOURCES test_experiment.cc test_cli.cc LI
               LABELS e2e)
 add_dependencies(test_sim_experiment ramp-sim)
 target_compile_definitions(test_sim_experiment PRIVATE RAMP_SIM_BINARY="$<TARGET_FILE:ramp-sim>")
+# The same experiment code as a Slurm job array (docs/cluster/experiment.sbatch)
+# on a one-node Slurm cluster the script starts and stops (~20 s); it skips
+# where munge or Slurm is absent or cannot start. Native build only (under a
+# sanitizer the trials alone take minutes).
+if(NOT RAMP_SANITIZE AND NOT CMAKE_CROSSCOMPILING)
+  add_test(NAME test_sim_slurm_array
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/slurm_array.sh $<TARGET_FILE:ramp-sim> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(test_sim_slurm_array PROPERTIES LABELS "unit;e2e" SKIP_RETURN_CODE 77
+                       TIMEOUT 180)
+endif()
 ramp_add_test(NAME test_sim_goal_handover SOURCES test_goal_handover.cc LIBS ramp_sim LABELS e2e)
 # A dozen whole trials of the offroad family (~3 min native; skipped under sanitizers).
 ramp_add_test(NAME test_sim_family_trials SOURCES test_family_trials.cc LIBS ramp_sim LABELS e2e
