@@ -134,12 +134,12 @@ submit_experiment() {
   sed 's/time_limit_s: 60.0/time_limit_s: 2.0/' "$src/config/scenarios/hill30.yaml" > "$work/short.yaml"
   export RAMP_SIM=$ramp_sim SOURCE_ARGS="--scenario $work/short.yaml" PIPELINES=p1,ramp60 \
     PARTS=$work/parts TRIALS=1 SEED=5
-  local job=(--cpus-per-task=1 --mem=256M --time=5)
+  local opts=(--cpus-per-task=1 --mem=256M --time=5)
   local array
-  array=$(cd "$src" && sbatch --parsable --array=0-1 "${job[@]}" --output="$work/task-%a.log" \
+  array=$(cd "$src" && sbatch --parsable --array=0-1 "${opts[@]}" --output="$work/task-%a.log" \
     docs/cluster/experiment.sbatch)
   local merge
-  merge=$(sbatch --parsable --dependency="afterok:$array" "${job[@]}" --output="$work/merge.log" \
+  merge=$(sbatch --parsable --dependency="afterok:$array" "${opts[@]}" --output="$work/merge.log" \
     --wrap "$ramp_sim merge --no-figures --out $work/merged $work/parts/part*")
   local state
   state=$(wait_for_job "$merge" 120)
