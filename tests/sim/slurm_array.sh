@@ -35,13 +35,17 @@ export SLURM_CONF=$work/slurm.conf
 show_logs() {
   local f
   for f in "$work"/*.log; do
-    [ -f "$f" ] && { echo "--- $f"; tail -n 20 "$f"; }
+    if [ -f "$f" ]; then
+      echo "--- $f"
+      tail -n 20 "$f"
+    fi
   done
 }
 
 # Stops what this test started, by the ids in its own pid files.
 stop_cluster() {
   local rc=$? f pid
+  set +e  # stop everything, whatever fails on the way
   [ "$rc" -eq 0 ] || show_logs
   for f in slurmd slurmctld munged; do
     pid=$(cat "$work/$f.pid" 2> /dev/null) || continue
