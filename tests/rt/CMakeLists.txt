@@ -20,7 +20,7 @@ ramp_add_test(NAME test_mapped_ring SOURCES test_mapped_ring.cc
 ramp_add_bench(NAME bench_rt SOURCES bench_rt.cc LIBS ${rt_libs})
 # scripts/results: its table against docs/results, and one brief rt benchmark
 # written with its command, machine, date and commit into a temporary
-# results directory (a few seconds; native builds with the benchmarks).
+# results directory (native builds with the benchmarks).
 if(TARGET bench_rt AND NOT CMAKE_CROSSCOMPILING)
   add_test(NAME test_results_script
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/results_script.sh ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR})

@@ -38,7 +38,7 @@ ramp_add_test(NAME test_sim_experiment SOURCES test_experiment.cc test_cli.cc LI
 add_dependencies(test_sim_experiment ramp-sim)
 target_compile_definitions(test_sim_experiment PRIVATE RAMP_SIM_BINARY="$<TARGET_FILE:ramp-sim>")
 # The same experiment code as a Slurm job array (docs/cluster/experiment.sbatch)
-# on a one-node Slurm cluster the script starts and stops (~20 s); it skips
+# on a one-node Slurm cluster the script starts and stops; it skips
 # where munge or Slurm is absent or cannot start. Native build only (under a
 # sanitizer the trials alone take minutes).
 if(NOT RAMP_SANITIZE AND NOT CMAKE_CROSSCOMPILING)
