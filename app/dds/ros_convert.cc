@@ -1,6 +1,8 @@
 #include "app/dds/ros_convert.hpp"
 
+#include <bit>
 #include <cmath>
+#include <cstring>
 
 namespace ramp::app::dds {
 namespace {
@@ -74,6 +76,36 @@ bool encode_occupancy(const core::TerrainMap& map, dds_sequence_int8& data) noex
   // Same layout on both sides: row-major, row 0 at the lowest y.
   for (std::size_t i = 0; i < n; ++i) data._buffer[i] = occupancy_of(map.state[i]);
   data._length = static_cast<std::uint32_t>(n);
+  return true;
+}
+
+// FLOAT32 = 7 in foxglove_msgs/PackedElementField; cells are copied as the
+// host stores floats, which the Grid's little-endian layout requires.
+static_assert(std::endian::native == std::endian::little, "the Grid's cells are little-endian");
+foxglove_msgs_msg_dds__PackedElementField_ kTerrainGridFields[2] = {
+    {const_cast<char*>("elevation_m"), 0, 7}, {const_cast<char*>("slope_rad"), 4, 7}};
+
+bool encode_terrain_grid(const core::TerrainMap& map, std::span<std::uint8_t> bytes,
+                         foxglove_msgs_msg_dds__Grid_& grid) noexcept {
+  const std::size_t n = map.elevation_m.size();
+  if (n * kTerrainGridCellBytes > bytes.size() || map.slope_rad.size() != n) return false;
+  for (std::size_t i = 0; i < n; ++i) {
+    const float cell[2] = {map.elevation_m[i], map.slope_rad[i]};
+    std::memcpy(bytes.data() + i * kTerrainGridCellBytes, cell, sizeof cell);
+  }
+  grid.pose.position = {map.origin_x_m, map.origin_y_m, 0.0};
+  grid.pose.orientation = {0.0, 0.0, 0.0, 1.0};
+  grid.column_count = static_cast<std::uint32_t>(map.width);
+  grid.cell_size = {map.resolution_m, map.resolution_m};
+  grid.cell_stride = kTerrainGridCellBytes;
+  grid.row_stride = kTerrainGridCellBytes * grid.column_count;
+  grid.fields._buffer = kTerrainGridFields;
+  grid.fields._maximum = grid.fields._length = std::size(kTerrainGridFields);
+  grid.fields._release = false;
+  grid.data._buffer = bytes.data();
+  grid.data._maximum = static_cast<std::uint32_t>(bytes.size());
+  grid.data._length = static_cast<std::uint32_t>(n * kTerrainGridCellBytes);
+  grid.data._release = false;
   return true;
 }
 

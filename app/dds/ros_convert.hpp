@@ -4,9 +4,11 @@
 #pragma once
 
 #include <cstdint>
+#include <span>
 
 #include "app/runtime/control_snapshot.hpp"
 #include "app/runtime/input_checks.hpp"
+#include "foxglove_msgs.h"
 #include "geometry_msgs.h"
 #include "nav_msgs.h"
 #include "ramp/core/terrain_map.hpp"
@@ -32,6 +34,19 @@ namespace ramp::app::dds {
 void encode_map_info(const core::TerrainMap& map, nav_msgs_msg_dds__MapMetaData_& info) noexcept;
 // Cells into data; false when data's buffer is smaller than the map.
 [[nodiscard]] bool encode_occupancy(const core::TerrainMap& map, dds_sequence_int8& data) noexcept;
+
+// foxglove_msgs/Grid of the terrain layers: one element per cell, the
+// layers of ramp_msgs/TerrainGrid packed as little-endian float32 (NaN = no
+// ground support), in the order of kTerrainGridFields; same cell order and
+// origin as the occupancy grid.
+inline constexpr std::uint32_t kTerrainGridCellBytes = 8;
+// The Grid's fields (name, offset, FLOAT32): what Foxglove colours it by.
+extern foxglove_msgs_msg_dds__PackedElementField_ kTerrainGridFields[2];
+// Geometry, fields and cells into `grid`, its data in `bytes` (at least
+// kTerrainGridCellBytes per cell); false when `bytes` is too small. The
+// header (timestamp, frame_id) is the caller's.
+[[nodiscard]] bool encode_terrain_grid(const core::TerrainMap& map, std::span<std::uint8_t> bytes,
+                                       foxglove_msgs_msg_dds__Grid_& grid) noexcept;
 
 // Yaw about z as a unit quaternion (REP-103: counter-clockwise from x).
 [[nodiscard]] geometry_msgs_msg_dds__Quaternion_ yaw_quaternion(double yaw_rad) noexcept;

@@ -4,6 +4,7 @@
 #include <cstring>
 #include <ctime>
 
+#include "app/dds/output_topics.hpp"
 #include "app/dds/ros_convert.hpp"
 #include "app/record/ros2msg.hpp"
 #include "ramp/rt/monotonic_clock.hpp"
@@ -88,35 +89,31 @@ Telemetry::Telemetry(const Participant& p, const Stack& stack, TelemetryPorts po
   // keep depth 1, so a late subscriber gets the newest map at once.
   const QosSpec stream{.reliable = true, .transient_local = true, .depth = d.qos_depth};
   const QosSpec latched{.reliable = true, .transient_local = true, .depth = 1};
-  const auto out = [&](const char* name) { return join_topic(d.topic_prefix, name); };
-  map_ = {output(p, &nav_msgs_msg_dds__OccupancyGrid__desc, out("map"), latched),
-          period_of(d.map_rate_hz)};
-  terrain_ = {output(p, &ramp_msgs_msg_dds__TerrainGrid__desc, out("terrain"), latched),
-              period_of(d.map_rate_hz)};
-  plan_ = {output(p, &nav_msgs_msg_dds__Path__desc, out("plan"), stream),
-           period_of(d.plan_rate_hz)};
-  plan_steps_ = {output(p, &ramp_msgs_msg_dds__Plan__desc, out("plan_steps"), stream),
-                 period_of(d.plan_rate_hz)};
-  cmd_ = {output(p, &ramp_msgs_msg_dds__WheelCommand__desc, out("cmd"), stream),
-          period_of(d.cmd_rate_hz)};
-  twist_ = {output(p, &geometry_msgs_msg_dds__TwistStamped__desc, out("cmd_twist"), stream),
-            period_of(d.cmd_rate_hz)};
-  status_ = {output(p, &ramp_msgs_msg_dds__Status__desc, out("status"), stream),
-             period_of(d.status_rate_hz)};
-  diagnostics_ = {
-      output(p, &diagnostic_msgs_msg_dds__DiagnosticArray__desc, d.diagnostics_topic, stream),
-      period_of(d.status_rate_hz)};
+  const auto writer = [&](Output id) {
+    const OutputTopic& t = output_topic(id);
+    return output(p, t.type, output_topic_name(d, t), t.latched ? latched : stream);
+  };
+  map_ = {writer(Output::kMap), period_of(d.map_rate_hz)};
+  terrain_ = {writer(Output::kTerrain), period_of(d.map_rate_hz)};
+  terrain_grid_ = {writer(Output::kTerrainGrid), period_of(d.map_rate_hz)};
+  plan_ = {writer(Output::kPlan), period_of(d.plan_rate_hz)};
+  plan_steps_ = {writer(Output::kPlanSteps), period_of(d.plan_rate_hz)};
+  cmd_ = {writer(Output::kCmd), period_of(d.cmd_rate_hz)};
+  twist_ = {writer(Output::kCmdTwist), period_of(d.cmd_rate_hz)};
+  status_ = {writer(Output::kStatus), period_of(d.status_rate_hz)};
+  diagnostics_ = {writer(Output::kDiagnostics), period_of(d.status_rate_hz)};
   const int cells = static_cast<int>(std::lround(s.map.size_m / s.map.resolution_m));
   const auto n = static_cast<std::size_t>(cells) * static_cast<std::size_t>(cells);
   occupancy_.resize(n);
   elevation_.resize(n);
   slope_.resize(n);
+  grid_bytes_.resize(n * kTerrainGridCellBytes);
   if (in_.scan.connected()) {
-    scan_ = output(p, &sensor_msgs_msg_dds__PointCloud2__desc, out("scan"), latched);
+    scan_ = writer(Output::kScan);
     scan_bytes_.resize(static_cast<std::size_t>(d.scan_max_points) * kScanStep);
   }
   if (in_.rollouts.connected()) {
-    rollouts_ = output(p, &sensor_msgs_msg_dds__PointCloud2__desc, out("rollouts"), latched);
+    rollouts_ = writer(Output::kRollouts);
     // The control task sized the slots (planner.samples may cap rollouts_count).
     rollout_bytes_.resize(in_.rollouts.front().points.size() * kRolloutStep);
   }
@@ -146,9 +143,12 @@ Endpoint Telemetry::output(const Participant& p, const dds_topic_descriptor_t* t
                            const std::string& ros_name, const QosSpec& qos) {
   const Endpoint ep = make_writer(p, type, ros_name, qos);
   if (recorder_) {
-    // record() takes the log time from the header every output begins with.
+    // record() takes the log time from the stamp every output begins with:
+    // a std_msgs/Header, or a foxglove_msgs type's timestamp and frame_id
+    // (the same bytes).
     const std::string def = record::ros2msg_definition(record::ros_type_name(type->m_typename));
-    if (def.rfind("std_msgs/Header header\n", 0) != 0) {
+    if (def.rfind("std_msgs/Header header\n", 0) != 0 &&
+        def.rfind("builtin_interfaces/Time timestamp\nstring frame_id\n", 0) != 0) {
       throw std::invalid_argument("record: " + ros_name + " has no header to stamp it");
     }
     recorded_.push_back({ep.entity, type, recorder_->add_topic(type, ros_name)});
@@ -270,6 +270,15 @@ void Telemetry::publish_map(const MapSnapshot& map) noexcept {
   point_seq(t.slope_rad, slope_.data(), slope_.size());
   t.elevation_m._length = t.slope_rad._length = static_cast<std::uint32_t>(n);
   write(terrain_.ep, &t);
+
+  foxglove_msgs_msg_dds__Grid_ g{};
+  g.timestamp = grid.header.stamp;
+  g.frame_id = grid.header.frame_id;
+  if (!encode_terrain_grid(map, grid_bytes_, g)) {
+    ++counters_.write_failures;
+    return;
+  }
+  write(terrain_grid_.ep, &g);
 }
 
 void Telemetry::publish_cmd(const ControlSnapshot& s) noexcept {

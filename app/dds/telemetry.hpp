@@ -1,9 +1,10 @@
 // The telemetry thread: the only thread that calls dds_write. It takes the
 // control cycle's snapshots and the mapper's map copies from their mailboxes
 // (so a slow or absent subscriber can never delay a control cycle) and
-// publishes, at the configured rates:
+// publishes, at the configured rates (the topics: output_topics.hpp):
 //   <prefix>/map         nav_msgs/OccupancyGrid   depth 1
 //   <prefix>/terrain     ramp_msgs/TerrainGrid    depth 1
+//   <prefix>/terrain_grid foxglove_msgs/Grid     depth 1 (the same layers, for Foxglove)
 //   <prefix>/plan        nav_msgs/Path            depth dds.qos_depth (and below)
 //   <prefix>/plan_steps  ramp_msgs/Plan
 //   <prefix>/cmd         ramp_msgs/WheelCommand
@@ -87,11 +88,12 @@ class Telemetry {
   const Stack& stack_;
   TelemetryPorts in_;
   std::string frame_;
-  Stream map_, terrain_, plan_, plan_steps_, cmd_, twist_, status_, diagnostics_;
+  Stream map_, terrain_, terrain_grid_, plan_, plan_steps_, cmd_, twist_, status_, diagnostics_;
   Endpoint scan_, rollouts_;  // rate-limited by their writers (mapper, control cycle)
   // Message storage, sized once.
   std::vector<std::int8_t> occupancy_;
   std::vector<float> elevation_, slope_;
+  std::vector<std::uint8_t> grid_bytes_;
   std::vector<geometry_msgs_msg_dds__PoseStamped_> path_poses_;
   std::vector<ramp_msgs_msg_dds__PlanStep_> plan_steps_buf_;
   std::vector<std::uint8_t> scan_bytes_, rollout_bytes_;

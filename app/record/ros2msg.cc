@@ -50,6 +50,15 @@ constexpr MsgText kMessages[] = {
      "diagnostic_msgs/KeyValue[] values\n"},
     {"diagnostic_msgs/DiagnosticArray",
      "std_msgs/Header header\ndiagnostic_msgs/DiagnosticStatus[] status\n"},
+    {"foxglove_msgs/Vector2", "float64 x\nfloat64 y\n"},
+    {"foxglove_msgs/PackedElementField",
+     "uint8 UNKNOWN=0\nuint8 UINT8=1\nuint8 INT8=2\nuint8 UINT16=3\nuint8 INT16=4\n"
+     "uint8 UINT32=5\nuint8 INT32=6\nuint8 FLOAT32=7\nuint8 FLOAT64=8\n"
+     "string name\nuint32 offset\nuint8 type\n"},
+    {"foxglove_msgs/Grid",
+     "builtin_interfaces/Time timestamp\nstring frame_id\ngeometry_msgs/Pose pose\n"
+     "uint32 column_count\nfoxglove_msgs/Vector2 cell_size\nuint32 row_stride\n"
+     "uint32 cell_stride\nfoxglove_msgs/PackedElementField[] fields\nuint8[] data\n"},
     {"ramp_msgs/WheelCommand",
      "std_msgs/Header header\nfloat64 left_mps\nfloat64 right_mps\nbool sent\nuint8 drive_state\n"
      "uint64 cycle\n"},

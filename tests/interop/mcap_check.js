@@ -110,11 +110,12 @@ function compareDefinitions(parsed, rootName, defs, where, problems) {
   }
 }
 
-// The topics ramp publishes with their types (app/dds/telemetry.hpp), and the
+// The topics ramp publishes with their types (app/dds/output_topics.hpp), and the
 // inputs it records (app/dds/input_tap.hpp).
 const kPublished = {
   "/ramp/map": "nav_msgs/msg/OccupancyGrid",
   "/ramp/terrain": "ramp_msgs/msg/TerrainGrid",
+  "/ramp/terrain_grid": "foxglove_msgs/msg/Grid",
   "/ramp/plan": "nav_msgs/msg/Path",
   "/ramp/plan_steps": "ramp_msgs/msg/Plan",
   "/ramp/cmd": "ramp_msgs/msg/WheelCommand",
@@ -144,6 +145,29 @@ function checkTopics(topics, problems) {
   for (const topic of Object.keys(kPublished)) {
     if (!topics.has(topic)) problems.push(`no channel ${topic}`);
   }
+}
+
+// The Grid against the TerrainGrid of the same map: geometry, fields, and
+// every cell's elevation and slope (NaN where there is no ground).
+function checkTerrainGrid(grid, terrain) {
+  if (grid == undefined || terrain == undefined) return "no Grid or no TerrainGrid message";
+  const stamp = (t) => `${t.sec}.${t.nanosec}`;
+  if (stamp(grid.timestamp) !== stamp(terrain.header.stamp)) return "the last Grid and TerrainGrid differ in stamp";
+  const { width, height, resolution, origin } = terrain.info;
+  const names = grid.fields.map((f) => `${f.name}@${f.offset}:${f.type}`).join(",");
+  if (grid.frame_id !== terrain.header.frame_id || grid.column_count !== width ||
+      grid.cell_stride !== 8 || grid.row_stride !== 8 * width || grid.data.length !== 8 * width * height ||
+      Math.abs(grid.cell_size.x - resolution) > 1e-6 || grid.pose.position.x !== origin.position.x ||
+      names !== "elevation_m@0:7,slope_rad@4:7") {
+    return `geometry or fields differ from the terrain's (${names}, ${grid.column_count} columns)`;
+  }
+  const view = new DataView(grid.data.buffer, grid.data.byteOffset, grid.data.byteLength);
+  const same = (a, b) => (Number.isNaN(a) && Number.isNaN(b)) || a === b;
+  for (let i = 0; i < width * height; ++i) {
+    const e = view.getFloat32(8 * i, true), s = view.getFloat32(8 * i + 4, true);
+    if (!same(e, terrain.elevation_m[i]) || !same(s, terrain.slope_rad[i])) return `cell ${i} differs from the terrain`;
+  }
+  return "";
 }
 
 async function main() {
@@ -185,6 +209,9 @@ async function main() {
   if (map && !(map.header.frame_id === "odom" && map.data.length === map.info.width * map.info.height)) {
     problems.push(`the last map decodes wrong (frame '${map.header.frame_id}', ${map.data.length} cells)`);
   }
+  const gridProblem = checkTerrainGrid(topics.get("/ramp/terrain_grid")?.messages.at(-1),
+                                       topics.get("/ramp/terrain")?.messages.at(-1));
+  if (gridProblem) problems.push(`/ramp/terrain_grid: ${gridProblem}`);
   // An unwritable path: counted and reported, the run goes on to a clean stop.
   const bad = spawnSync(ramp, ["replay", "--config", path.join(work, "sim.yaml"), "--pcap", pcap,
                                "--sensor", "vlp32c", "--calib", path.join(lidar, "ref/calib/cal_nebula_VLP32.yaml"),

@@ -1,6 +1,7 @@
 // ROS 2 message definitions independent of ramp's C++: the common ones from
-// @foxglove/rosmsg-msgs-common (ROS 2 Humble), and ramp_msgs read from the
-// IDL the binary was built from (app/dds/idl/ramp_msgs.idl: @final structs of
+// @foxglove/rosmsg-msgs-common (ROS 2 Humble), and ramp_msgs and
+// foxglove_msgs read from the IDL the binary was built from
+// (app/dds/idl/ramp_msgs.idl, foxglove_msgs.idl: @final structs of
 // primitives, strings, nested types and unbounded sequences).
 "use strict";
 
@@ -9,6 +10,8 @@ const path = require("path");
 
 const kIdlPrimitive = { boolean: "bool", octet: "uint8", double: "float64", float: "float32" };
 function rosType(idl) {
+  // ROS 2's time is a primitive to @foxglove/rosmsg (as in its common definitions).
+  if (idl === "builtin_interfaces::msg::dds_::Time_") return { type: "time", isComplex: false };
   const nested = /^(\w+)::msg::dds_::(\w+)_$/.exec(idl);
   if (nested) return { type: `${nested[1]}/${nested[2]}`, isComplex: true };
   return { type: kIdlPrimitive[idl] ?? idl, isComplex: false };
@@ -29,7 +32,7 @@ function readIdl(file, defs) {
 // { "pkg/Name": {name, definitions} } for every type ramp uses.
 function rosDefinitions(src) {
   const defs = { ...require("@foxglove/rosmsg-msgs-common").ros2humble };
-  readIdl(path.join(src, "app/dds/idl/ramp_msgs.idl"), defs);
+  for (const pkg of ["ramp_msgs", "foxglove_msgs"]) readIdl(path.join(src, `app/dds/idl/${pkg}.idl`), defs);
   return defs;
 }
 
