@@ -175,7 +175,7 @@ HilResult run_hil(const Scenario& scenario, const app::Settings& hil, std::uint6
   if (!opt.record_dir.empty()) {
     argv.insert(argv.end(), {"--record", opt.record_dir + "/ramp.mcap"});
     truth = std::make_unique<GroundTruthRecorder>(opt.record_dir + "/ground_truth.mcap",
-                                                  hil.dds.odom_frame_id);
+                                                  hil.dds.odom_frame_id, world.obstacles);
   }
   ChildProcess ramp(argv, opt.out_dir + "/ramp.log");
   // A drive without torque lets its wheel slow at the platform's braking limit.

@@ -1,17 +1,29 @@
 #include "app/sim/hil_truth.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <cstring>
 
 #include "app/dds/ros_convert.hpp"
 #include "app/sim/vehicle.hpp"
+#include "app/sim/world.hpp"
 #include "nav_msgs.h"
 #include "ramp/rt/monotonic_clock.hpp"
+#include "sensor_msgs.h"
 
 namespace ramp::sim {
 namespace {
 
 constexpr double kPeriod_s = 0.02;
 constexpr const char* kTopic = "sim/ground_truth";
+constexpr const char* kObstaclesTopic = "sim/obstacles";
+// PointCloud2 fields, FLOAT32 = 7.
+sensor_msgs_msg_dds__PointField_ kObstacleFields[] = {{const_cast<char*>("x"), 0, 7, 1},
+                                                      {const_cast<char*>("y"), 4, 7, 1},
+                                                      {const_cast<char*>("z"), 8, 7, 1},
+                                                      {const_cast<char*>("radius_m"), 12, 7, 1},
+                                                      {const_cast<char*>("structure"), 16, 7, 1}};
+constexpr std::uint32_t kObstacleStep = 20;
 
 app::RecordParams params_of(const std::string& path) {
   app::RecordParams p;
@@ -21,13 +33,43 @@ app::RecordParams params_of(const std::string& path) {
 
 }  // namespace
 
-GroundTruthRecorder::GroundTruthRecorder(const std::string& path, const std::string& odom_frame)
+GroundTruthRecorder::GroundTruthRecorder(const std::string& path, const std::string& odom_frame,
+                                         const std::vector<Obstacle>& obstacles)
     : recorder_(params_of(path), counters_), frame_(odom_frame) {
   channel_ = recorder_.add_topic(&nav_msgs_msg_dds__Odometry__desc, kTopic);
+  obstacles_channel_ =
+      recorder_.add_topic(&sensor_msgs_msg_dds__PointCloud2__desc, kObstaclesTopic);
+  obstacle_points_.resize(obstacles.size() * kObstacleStep);
+  for (std::size_t i = 0; i < obstacles.size(); ++i) {
+    const Obstacle& o = obstacles[i];
+    // The radius the trace and the figures use: the footprint's larger half extent.
+    const float p[5] = {static_cast<float>(o.center_m.x()), static_cast<float>(o.center_m.y()),
+                        static_cast<float>(o.center_m.z()),
+                        static_cast<float>(std::max(o.half_m.x(), o.half_m.y())),
+                        o.structure ? 1.0f : 0.0f};
+    std::memcpy(obstacle_points_.data() + i * kObstacleStep, p, sizeof p);
+  }
+}
+
+void GroundTruthRecorder::write_obstacles(double stamp_s) noexcept {
+  obstacles_written_ = true;
+  sensor_msgs_msg_dds__PointCloud2_ c{};
+  c.header = {app::dds::to_time(stamp_s), frame_.data()};
+  c.height = 1;
+  c.width = static_cast<std::uint32_t>(obstacle_points_.size() / kObstacleStep);
+  c.fields = {std::size(kObstacleFields), std::size(kObstacleFields), kObstacleFields, false};
+  c.point_step = kObstacleStep;
+  c.row_step = kObstacleStep * c.width;
+  c.data = {static_cast<std::uint32_t>(obstacle_points_.size()),
+            static_cast<std::uint32_t>(obstacle_points_.size()), obstacle_points_.data(), false};
+  c.is_dense = true;
+  recorder_.write_sample(obstacles_channel_, &sensor_msgs_msg_dds__PointCloud2__desc, &c, stamp_s,
+                         rt::monotonic_now_ns());
 }
 
 void GroundTruthRecorder::offer(double stamp_s, const VehicleState& st) noexcept {
   if (st.t_s < next_s_) return;
+  if (!obstacles_written_) write_obstacles(stamp_s);
   next_s_ = st.t_s + kPeriod_s;
   const Eigen::Vector3d fwd = st.rotation * Eigen::Vector3d::UnitX();
   const double yaw_rad = std::atan2(fwd.y(), fwd.x());

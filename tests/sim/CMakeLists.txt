@@ -1,11 +1,17 @@
 # ramp-sim, the MuJoCo test bench: scenarios, physics and outcomes, the
 # simulated LiDAR read back by the robot's own decoder, and whole SIL trials.
 # The demo's picture and animation scripts on a tiny recording (Python, Debian's
-# interpreter where python3-matplotlib installs; needs no MuJoCo): seconds, in
-# the plain build only (no C++ of ours runs in it).
+# interpreter where python3-matplotlib installs; needs no MuJoCo), and its MCAP
+# pictures on a short replay's recording: seconds, in the plain build only.
 if(NOT RAMP_SANITIZE AND NOT CMAKE_CROSSCOMPILING)
   add_test(NAME test_sim_animate COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_animate.py)
   set_tests_properties(test_sim_animate PROPERTIES LABELS "unit" SKIP_RETURN_CODE 77 TIMEOUT 120)
+  # The MCAP pictures and their reader on a replay recorded with --record.
+  add_test(NAME test_sim_trial_mcap
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_trial_mcap.py $<TARGET_FILE:ramp>
+                   ${PROJECT_SOURCE_DIR} ${RAMP_SHARED_DIR})
+  set_tests_properties(test_sim_trial_mcap PROPERTIES LABELS "unit;e2e" SKIP_RETURN_CODE 77 TIMEOUT 120
+    ENVIRONMENT "CYCLONEDDS_URI=file://${PROJECT_SOURCE_DIR}/config/cyclonedds-loopback.xml")
 endif()
 if(NOT TARGET ramp_sim)
   return()
