@@ -37,4 +37,4 @@ add_dependencies(ramp-sim ramp)  # ramp-sim hil runs the onboard binary
 # The ramp-sim package (cmake/packaging.cmake): the binary and the figures
 # script it runs (install_paths.cc finds both beside it).
 install(TARGETS ramp-sim RUNTIME DESTINATION bin COMPONENT sim)
-install(FILES figures.py animate.py DESTINATION share/ramp-sim COMPONENT sim)
+install(FILES figures.py animate.py trial_mcap.py mcap_read.py DESTINATION share/ramp-sim COMPONENT sim)

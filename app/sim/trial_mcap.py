@@ -82,12 +82,23 @@ def elevation_mosaic(grids):
     return world, (x0 * res, x1 * res, y0 * res, y1 * res)
 
 
+def crop_to_known(ax, world, extent, margin_m=3.0):
+    """Axis limits around the cells the robot mapped."""
+    rows, cols = np.nonzero(np.isfinite(world))
+    if rows.size == 0:
+        return
+    res = (extent[1] - extent[0]) / world.shape[1]
+    ax.set_xlim(extent[0] + res * cols.min() - margin_m, extent[0] + res * (cols.max() + 1) + margin_m)
+    ax.set_ylim(extent[2] + res * rows.min() - margin_m, extent[2] + res * (rows.max() + 1) + margin_m)
+
+
 def draw_top_view(by_topic, png):
     fig, ax = plt.subplots(figsize=(10, 5))
     mosaic = elevation_mosaic([m for _, m in by_topic.get("/ramp/terrain_grid", [])])
     if mosaic is not None:
         im = ax.imshow(mosaic[0], origin="lower", extent=mosaic[1], cmap="terrain", zorder=0)
         fig.colorbar(im, ax=ax, label="mapped elevation [m] (/ramp/terrain_grid)", shrink=0.8)
+        crop_to_known(ax, *mosaic)
     for _, cloud in by_topic.get("/sim/obstacles", [])[-1:]:
         pts = np.frombuffer(bytes(cloud["data"]), dtype="<f4").reshape(-1, 5)
         for x, y, _, r, structure in pts:
@@ -101,6 +112,9 @@ def draw_top_view(by_topic, png):
         sc = ax.scatter(xs, ys, c=v, cmap="viridis", s=4, zorder=4)
         fig.colorbar(sc, ax=ax, label="true speed [m/s] (/sim/ground_truth)", shrink=0.8)
         ax.plot(xs[-1], ys[-1], "rx", markersize=12, mew=3, zorder=6)
+    for _, goal in by_topic.get("/goal_pose", []):
+        p = goal["pose"]["position"]
+        ax.plot(p["x"], p["y"], "*", color="gold", markeredgecolor="black", markersize=16, zorder=6)
     next_s = -1e18
     plans = by_topic.get("/ramp/plan", [])
     for i, (t, path) in enumerate(plans):
@@ -112,12 +126,10 @@ def draw_top_view(by_topic, png):
         py = [p["pose"]["position"]["y"] for p in path["poses"]]
         ax.plot(px, py, color="magenta", lw=2.0 if last else 0.8, alpha=1.0 if last else 0.6,
                 zorder=5, label="plan (/ramp/plan)" if last else None)
-    status = by_topic.get("/ramp/status", [])
-    state = status[-1][1]["state"] if status else "no status recorded"
     ax.set_aspect("equal")
     ax.set_xlabel("x [m] (odom)")
     ax.set_ylabel("y [m]")
-    ax.set_title("drawn from the trial's MCAP; robot's last state: %s" % state)
+    ax.set_title("the trial drawn from its MCAP recording (x: where it ended, star: the goal)")
     if plans:
         ax.legend(loc="upper left")
     fig.tight_layout()
@@ -148,7 +160,7 @@ def draw_timeline(by_topic, png):
              lambda m, n=name: next((s["last_ms"] for s in m["stages"] if s["name"] == n), np.nan),
              name, marker=".")
     stages.set_ylabel("stage time, last [ms] (/ramp/status)")
-    stages.set_xlabel("trial time [s]")
+    stages.set_xlabel("time since the first ground-truth pose [s] (the recording's clock)")
     stages.legend(loc="upper left")
     fig.tight_layout()
     fig.savefig(png, dpi=110)
