@@ -3,9 +3,10 @@
 // the @foxglove/rtps stack under it; pinned in package-lock.json, installed by
 // scripts/setup). `ramp replay` of a real capture runs on loopback; this
 // script is a second ROS 2 node that
-//   - subscribes to /ramp/map, /ramp/plan, /ramp/status and /diagnostics with
-//     @foxglove/ros2 and checks the decoded values against each other and
-//     against the binary's own final report;
+//   - subscribes to /ramp/map, /ramp/terrain_grid (foxglove_msgs/Grid, what
+//     Foxglove's 3D panel draws), /ramp/plan, /ramp/status and /diagnostics
+//     with @foxglove/ros2 and checks the decoded values against each other
+//     and against the binary's own final report;
 //   - publishes /odom and /goal_pose (ramp must act on them: the status
 //     reports the published poses, their count and the goal; a goal in the
 //     wrong frame is refused with a reason).
@@ -70,7 +71,7 @@ function fail(what) {
   process.exit(1);
 }
 
-const got = { maps: [], plans: [], statuses: [], diagnostics: [] };
+const got = { maps: [], grids: [], plans: [], statuses: [], diagnostics: [] };
 const counter = (s, name) => s.counters.find((c) => c.name === name)?.value;
 // First and last packet time of a pcap (classic format, us or ns records), in ns.
 function captureSpan(file) {
@@ -101,6 +102,7 @@ async function main() {
   await node.start();
   const participant = node._participant;
   for (const [topic, type, into] of [["/ramp/map", "nav_msgs/msg/OccupancyGrid", got.maps],
+                                     ["/ramp/terrain_grid", "foxglove_msgs/msg/Grid", got.grids],
                                      ["/ramp/plan", "nav_msgs/msg/Path", got.plans],
                                      ["/ramp/status", "ramp_msgs/msg/Status", got.statuses],
                                      ["/diagnostics", "diagnostic_msgs/msg/DiagnosticArray", got.diagnostics]]) {
@@ -174,7 +176,7 @@ async function main() {
       // The control cycle's pose trails the input by up to a cycle: wait for both.
       if (counter(s, "odom.accepted") === want && s.x_m === last(published).x_m &&
           s.goal_active && got.plans.length > 0 &&
-          got.maps.length > 0 && got.diagnostics.length > 0) {
+          got.maps.length > 0 && got.grids.length > 0 && got.diagnostics.length > 0) {
         phase = "done";
       }
     }
@@ -190,7 +192,7 @@ async function main() {
 function report(published, baseAccepted, kPoses, stdout, stderr, exitCode, phase, recording) {
   const poses = published.filter((p) => p.x_m !== 0.5);
   const lastPose = last(poses);
-  console.log(`phase reached: ${phase}; received ${got.maps.length} maps, ${got.plans.length} plans, ` +
+  console.log(`phase reached: ${phase}; received ${got.maps.length} maps, ${got.grids.length} grids, ${got.plans.length} plans, ` +
               `${got.statuses.length} statuses, ${got.diagnostics.length} diagnostics; ` +
               `published ${published.length} odometry samples; ${loopback.sends} non-loopback sends refused`);
   check(exitCode === 0, `ramp replay exited 0 after SIGINT (got ${exitCode})`);
@@ -215,6 +217,21 @@ function report(published, baseAccepted, kPoses, stdout, stderr, exitCode, phase
     const outside = got.maps.filter((x) => ns(x.header.stamp) < span.first || ns(x.header.stamp) > span.last + 1000000n);
     check(outside.length === 0,
           `every map stamp lies in the capture [${span.first}, ${span.last}] ns (${outside.length} outside)`);
+  }
+  // The terrain as a Grid: the map's cells and origin, 8 bytes a cell, two
+  // float32 fields, stamped as a map was.
+  const g = last(got.grids);
+  check(g != undefined, "a foxglove_msgs/Grid arrived on /ramp/terrain_grid");
+  if (g != undefined && m != undefined) {
+    const fields = g.fields.map((f) => `${f.name}@${f.offset}:${f.type}`).join(",");
+    check(g.frame_id === "odom" && g.column_count === m.info.width &&
+          Math.abs(g.cell_size.x - m.info.resolution) < 1e-6 && g.cell_stride === 8 &&
+          g.row_stride === 8 * m.info.width && g.data.length === 8 * m.data.length &&
+          g.pose.position.x === m.info.origin.position.x && fields === "elevation_m@0:7,slope_rad@4:7",
+          `Grid ${g.column_count} columns of ${g.cell_size.x} m in ${g.frame_id}, fields ${fields}: the map's geometry`);
+    const mapStamps = new Set(got.maps.map((x) => ns(x.header.stamp)));
+    check(mapStamps.has(ns(g.timestamp)) || ns(g.timestamp) > ns(m.header.stamp),
+          "the Grid is stamped as a map is (the newest point it holds)");
   }
   // Status: the published inputs acted on, and consistent with the rest.
   const s = last(got.statuses);
