@@ -7,8 +7,10 @@ ramp_add_test(NAME test_cloud_reader SOURCES test_cloud_reader.cc LIBS ramp_app)
 find_package(ZLIB REQUIRED)
 ramp_add_test(NAME test_mcap_writer SOURCES test_mcap_writer.cc LIBS ramp_app ZLIB::ZLIB ${ZSTD_LIBRARY})
 ramp_add_test(NAME test_record SOURCES test_record.cc LIBS ramp_app)
-# The Foxglove layout (docs/foxglove/ramp.json) against the topics ramp publishes.
+# The Foxglove layout (docs/foxglove/ramp.json) against the topics ramp publishes,
+# and the terrain as the Grid it draws.
 ramp_add_test(NAME test_foxglove_layout SOURCES test_foxglove_layout.cc LIBS ramp_app)
+ramp_add_test(NAME test_ros_convert SOURCES test_ros_convert.cc LIBS ramp_app)
 
 # The binary's own surface: help, version, check-config on good and bad files.
 # The version, the shipped configs, a replay and the interop test (cross
