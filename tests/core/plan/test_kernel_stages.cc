@@ -10,6 +10,8 @@
 #include <cstdint>
 #include <cstring>
 #include <limits>
+#include <random>
+#include <utility>
 #include <vector>
 
 #include "kernel/kernel_config.hpp"
@@ -259,20 +261,25 @@ TEST(KernelObjective, ReachingTheGoalStopsTheClock) {
   EXPECT_FLOAT_EQ(m.second, 3.0f + 36.0f);  // the min-time cost-to-go is from the horizon's end
 }
 
-// The clamps keep fminf(fmaxf(v, lo), hi)'s answers: a NaN v gives lo, a v on
-// a bound is v itself (so a -0 stays -0), and the map read's clamp sends a NaN
-// position to the first cell instead of past the grid.
+// clampf is fminf(fmaxf(v, lo), hi) to the bit on every input (NaN, -0 and
+// +0, infinities, values on a bound, seeded random ones), and the map read's
+// clamp sends a NaN position to the first cell instead of past the grid.
 TEST(KernelMath, ClampsKeepTheLibraryAnswers) {
-  const float nan = std::numeric_limits<float>::quiet_NaN();
   const auto bits = [](float f) { return std::bit_cast<std::uint32_t>(f); };
-  EXPECT_EQ(clampf(nan, -1.0f, 2.0f), -1.0f);
-  EXPECT_EQ(clampf(-3.0f, -1.0f, 2.0f), -1.0f);
-  EXPECT_EQ(clampf(5.0f, -1.0f, 2.0f), 2.0f);
-  EXPECT_EQ(clampf(0.5f, -1.0f, 2.0f), 0.5f);
-  EXPECT_EQ(bits(clampf(-0.0f, 0.0f, 1.0f)), bits(-0.0f));
-  EXPECT_EQ(bits(clampf(0.0f, -1.0f, -0.0f)), bits(0.0f));
-  EXPECT_EQ(clampf(INFINITY, -1.0f, 2.0f), 2.0f);
-  EXPECT_EQ(clampf(-INFINITY, -1.0f, 2.0f), -1.0f);
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  std::vector<float> values = {nan, -0.0f, 0.0f, INFINITY, -INFINITY, -1.0f, 1.0f, 2.0f, 0.5f};
+  std::mt19937 rng(28);
+  std::uniform_real_distribution<float> any(-3.0f, 3.0f);
+  for (int k = 0; k < 200; ++k) values.push_back(any(rng));
+  const std::vector<std::pair<float, float>> bounds = {
+      {-1.0f, 2.0f}, {0.0f, 1.0f}, {-1.0f, -0.0f}, {-0.0f, 0.0f}, {0.5f, 0.5f}};
+  for (const auto& [lo, hi] : bounds) {
+    for (const float v : values) {
+      volatile float vv = v;  // the library's answer at run time, not folded by the compiler
+      const float library = fminf(fmaxf(vv, lo), hi);
+      EXPECT_EQ(bits(clampf(v, lo, hi)), bits(library)) << v << " in [" << lo << ", " << hi << "]";
+    }
+  }
   EXPECT_EQ(clamp_index(nan, 0.0f, 9.0f), 0.0f);
   EXPECT_EQ(clamp_index(-4.0f, 0.0f, 9.0f), 0.0f);
   EXPECT_EQ(clamp_index(12.0f, 0.0f, 9.0f), 9.0f);

@@ -40,12 +40,18 @@ struct Wheels {
   float left, right;
 };
 
-// fminf(fmaxf(v, lo), hi) to the bit (a NaN v gives lo; at v == lo or hi, v
-// itself, so -0 stays -0) as a compare and a blend a side: fmaxf and fminf
-// cost a third instruction each for a NaN bound, which lo and hi never are.
+// fminf(fmaxf(v, lo), hi) to the bit. With clang on x86 (a NaN v gives lo;
+// at v == lo or hi, v itself, so -0 stays -0) as a compare and a blend a
+// side: the library functions cost a third instruction each for a NaN bound,
+// which lo and hi never are. Elsewhere the library functions themselves
+// (aarch64's fmaxnm orders -0 below +0, so the blend would move a bit there).
 [[gnu::always_inline]] inline float clampf(float v, float lo, float hi) noexcept {
+#if defined(__clang__) && defined(__x86_64__)
   const float above = v >= lo ? v : lo;
   return above <= hi ? above : hi;
+#else
+  return fminf(fmaxf(v, lo), hi);
+#endif
 }
 
 // v clamped to [lo, hi], a NaN v to lo, the sign of a zero v not kept: one
