@@ -16,11 +16,11 @@ namespace ramp::core::plan_detail {
 // The lane loops touch only lane arrays, the read-only map and the per-step
 // slices of the stored controls, which never overlap: tell the vectoriser so
 // (otherwise clang gives up on "cannot identify array bounds" for the gather).
-// RAMP_STEP_LOOP, for the long lane loops (a step, the braking-path probes),
-// also interleaves their four vectors of 16 lanes: a step's body is longer
-// than the core's out-of-order window, so one vector at a time ran its
-// dependency chain (the motion, the map gather, the judgement of the cell)
-// alone, the core waiting on each latency.
+// RAMP_STEP_LOOP, for the long lane loops (a step, the braking-path probes,
+// the corner circles), also interleaves their four vectors of 16 lanes: a
+// step's body is longer than the core's out-of-order window, so one vector at
+// a time ran its dependency chain (the motion, the map gather, the judgement
+// of the cell) alone, the core waiting on each latency.
 #if defined(__clang__)
 #define RAMP_LANE_LOOP _Pragma("clang loop vectorize(assume_safety)")
 #define RAMP_STEP_LOOP _Pragma("clang loop vectorize(assume_safety) interleave_count(4)")

@@ -130,7 +130,7 @@ struct HazardStage {
     if (cfg.corners == 0) return;
     const MotionLanes<L>& m = b.motion;
     HazardLanes<L>& h = b.hazard;
-    RAMP_LANE_LOOP
+    RAMP_STEP_LOOP
     for (int i = 0; i < L; ++i) {
       const CornerD2 d = corner_d2(cfg, cyc.map, m.x[i], m.y[i], m.c[i], m.s[i], true);
       h.violations[i] |=

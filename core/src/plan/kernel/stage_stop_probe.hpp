@@ -103,7 +103,7 @@ struct StopProbeStage {
                                         0.5f * (m.vl[i] + m.vr[i]), h.inv_two_decel[i]);
     }
     if (cfg.corners != 0) {
-      RAMP_LANE_LOOP
+      RAMP_STEP_LOOP
       for (int i = 0; i < L; ++i) {
         h.violations[i] |=
             stop_corner_violation(cfg, cyc.map, m.x[i], m.y[i], m.c[i], m.s[i],
@@ -111,7 +111,7 @@ struct StopProbeStage {
       }
     }
     if (cfg.unknown_stop_m > 0.0f) {
-      RAMP_LANE_LOOP
+      RAMP_STEP_LOOP
       for (int i = 0; i < L; ++i) {
         h.violations[i] |= unknown_stop_violation(cfg, cyc.map, m.x[i], m.y[i], m.c[i], m.s[i],
                                                   0.5f * (m.vl[i] + m.vr[i]), h.inv_two_decel[i]);
