@@ -145,7 +145,7 @@ struct Bench {
     if (record) frames = std::make_unique<HilFrameRecorder>(opt.frames_dir, kFramePeriod_s);
     if (!opt.record_dir.empty()) {
       truth = std::make_unique<GroundTruthRecorder>(opt.record_dir + "/ground_truth.mcap",
-                                                    hil.dds.odom_frame_id);
+                                                    hil.dds.odom_frame_id, world.obstacles);
     }
   }
   const Scenario& scenario;

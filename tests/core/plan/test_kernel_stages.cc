@@ -5,11 +5,17 @@
 // as docs/planner.md writes them.
 #include <gtest/gtest.h>
 
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
+#include <limits>
+#include <random>
+#include <utility>
 #include <vector>
 
 #include "kernel/kernel_config.hpp"
+#include "kernel/kernel_math.hpp"
 #include "kernel/lane_block.hpp"
 #include "kernel/stage_hazards.hpp"
 #include "kernel/stage_motion.hpp"
@@ -253,6 +259,31 @@ TEST(KernelObjective, ReachingTheGoalStopsTheClock) {
   const CostTerms m = drive_four<CostKind::kMinTime>(g);
   EXPECT_FLOAT_EQ(m.ttr_s, 3.0f);
   EXPECT_FLOAT_EQ(m.second, 3.0f + 36.0f);  // the min-time cost-to-go is from the horizon's end
+}
+
+// clampf is fminf(fmaxf(v, lo), hi) to the bit on every input (NaN, -0 and
+// +0, infinities, values on a bound, seeded random ones), and the map read's
+// clamp sends a NaN position to the first cell instead of past the grid.
+TEST(KernelMath, ClampsKeepTheLibraryAnswers) {
+  const auto bits = [](float f) { return std::bit_cast<std::uint32_t>(f); };
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  std::vector<float> values = {nan, -0.0f, 0.0f, INFINITY, -INFINITY, -1.0f, 1.0f, 2.0f, 0.5f};
+  std::mt19937 rng(28);
+  std::uniform_real_distribution<float> any(-3.0f, 3.0f);
+  for (int k = 0; k < 200; ++k) values.push_back(any(rng));
+  const std::vector<std::pair<float, float>> bounds = {
+      {-1.0f, 2.0f}, {0.0f, 1.0f}, {-1.0f, -0.0f}, {-0.0f, 0.0f}, {0.5f, 0.5f}};
+  for (const auto& [lo, hi] : bounds) {
+    for (const float v : values) {
+      volatile float vv = v;  // the library's answer at run time, not folded by the compiler
+      const float library = fminf(fmaxf(vv, lo), hi);
+      EXPECT_EQ(bits(clampf(v, lo, hi)), bits(library)) << v << " in [" << lo << ", " << hi << "]";
+    }
+  }
+  EXPECT_EQ(clamp_index(nan, 0.0f, 9.0f), 0.0f);
+  EXPECT_EQ(clamp_index(-4.0f, 0.0f, 9.0f), 0.0f);
+  EXPECT_EQ(clamp_index(12.0f, 0.0f, 9.0f), 9.0f);
+  EXPECT_EQ(clamp_index(3.5f, 0.0f, 9.0f), 3.5f);
 }
 
 }  // namespace
