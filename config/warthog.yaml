@@ -197,6 +197,18 @@ dds:
   rollouts_count: 32            # rollouts per message, evenly spaced over the samples
   rollouts_step_stride: 5       # keep every n-th state of each rollout
 
+tf:
+  enabled: true                 # take /tf and /tf_static: goals in any frame connected to odom (map from a localiser)
+  topic: tf                     # tf2_msgs/TFMessage in: dynamic transforms (best effort: matches any publisher)
+  static_topic: tf_static       # tf2_msgs/TFMessage in: static transforms (transient local, as tf2 publishes)
+  history_s: 10.0               # [s] dynamic transforms kept per edge; a goal stamped earlier is refused
+  future_tolerance_s: 0.1       # [s] a goal stamped up to this past the newest transform uses the newest
+  max_frames: 64                # [frames] the tree holds at most
+  edge_samples: 1000            # [samples] per dynamic edge: history_s at the fastest /tf rate (100 Hz)
+  lidar_mount_from_tf: false    # true: the LiDAR mount from /tf_static base_link -> lidar_frame_id at start-up
+  lidar_frame_id: velodyne      # the LiDAR's frame on /tf_static
+  mount_wait_s: 2.0             # [s] start-up waits this long for it, then uses lidar.extrinsics
+
 watchdog:
   pose_timeout_s: 0.2
   lidar_timeout_s: 0.5

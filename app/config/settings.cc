@@ -109,6 +109,7 @@ void cross_check(const Settings& s, std::vector<std::string>& problems) {
   }
   check_dds_security(s.dds, problems);
   check_record(s.record, s.dds.enabled, "record.path", problems);
+  check_tf(s.tf, s.dds, problems);
   check_platform_limits(s, problems);
 }
 

@@ -9,6 +9,7 @@
 
 #include "app/config/platform_rules.hpp"
 #include "app/config/runtime_params.hpp"
+#include "app/config/tf_params.hpp"
 #include "app/record/record_params.hpp"
 #include "ramp/core/map/map_params.hpp"
 #include "ramp/core/plan/planner_params.hpp"
@@ -26,6 +27,7 @@ struct Settings {
   hal::LidarParams lidar;
   hal::CanParams can;
   DdsParams dds;
+  TfParams tf;
   WatchdogParams watchdog;
   RuntimeParams runtime;
   FlightRecorderParams flight_recorder;
@@ -43,6 +45,7 @@ struct Settings {
     v.section("lidar", lidar);
     v.section("can", can);
     v.section("dds", dds);
+    v.section("tf", tf);
     v.section("watchdog", watchdog);
     v.section("runtime", runtime);
     v.section("flight_recorder", flight_recorder);

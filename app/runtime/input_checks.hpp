@@ -73,6 +73,11 @@ enum class GoalVerdict : std::uint8_t {
   kWrongFrame,  // not in the odom frame
   kNonFinite,
   kTooFar,  // farther from the robot than dds.goal_max_distance_m
+  // Not in the odom frame and no transform into it (tf.enabled; tf_buffer.hpp):
+  kFrameUnknown,       // a frame /tf and /tf_static never named
+  kFrameNotConnected,  // no chain of transforms to the odom frame
+  kStampTooOld,        // older than the transforms kept (tf.history_s)
+  kStampTooNew,        // newer than the newest transform (tf.future_tolerance_s)
   kCount,
 };
 constexpr const char* goal_verdict_name(GoalVerdict v) noexcept {
@@ -87,6 +92,14 @@ constexpr const char* goal_verdict_name(GoalVerdict v) noexcept {
       return "non-finite";
     case GoalVerdict::kTooFar:
       return "too far (dds.goal_max_distance_m)";
+    case GoalVerdict::kFrameUnknown:
+      return "frame unknown to tf";
+    case GoalVerdict::kFrameNotConnected:
+      return "frame not connected to the odom frame by tf";
+    case GoalVerdict::kStampTooOld:
+      return "stamp older than the tf history (tf.history_s)";
+    case GoalVerdict::kStampTooNew:
+      return "stamp newer than the newest transform (tf.future_tolerance_s)";
     case GoalVerdict::kCount:
       break;
   }
@@ -103,6 +116,8 @@ struct GoalInput {
   std::string_view frame_id;
   double x_m = 0.0;
   double y_m = 0.0;
+  double z_m = 0.0;      // only for a transform into the odom frame
+  double stamp_s = 0.0;  // header stamp: the time of that transform (0: the latest)
 };
 
 // The rules as a robot config sets them: one place, so the simulator's SIL

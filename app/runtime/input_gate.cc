@@ -11,6 +11,7 @@ InputGate::InputGate(const Settings& settings, PoseWriter poses, rt::MailboxWrit
       first_writer_only_(settings.dds.odom_writer_policy == OdomWriterPolicy::kFirstWriter),
       source_silence_ns_(static_cast<std::int64_t>(settings.watchdog.pose_timeout_s * 1e9)),
       goal_rules_(goal_rules(settings.dds, settings.map.size_m)),
+      tf_(settings.tf.enabled ? std::make_unique<TfBuffer>(settings.tf, counters_.tf) : nullptr),
       poses_(std::move(poses)),
       goal_out_(std::move(goal)),
       static_pose_(std::move(static_pose)),
@@ -69,10 +70,36 @@ void InputGate::take_source(const OdomInput& in) noexcept {
   source_heard_ns_ = in.sample.received_ns;
 }
 
-GoalVerdict InputGate::on_goal(const GoalInput& in) noexcept {
+GoalVerdict InputGate::into_odom(GoalInput& in) noexcept {
+  if (!tf_ || !goal_rules_.enabled || in.frame_id == goal_rules_.frame_id) {
+    return GoalVerdict::kAccepted;  // check_goal judges the frame
+  }
+  core::Pose3 odom_from_frame;
+  switch (tf_->lookup(goal_rules_.frame_id, in.frame_id, in.stamp_s, odom_from_frame)) {
+    case TfLookupStatus::kOk:
+      break;
+    case TfLookupStatus::kUnknownFrame:
+      return GoalVerdict::kFrameUnknown;
+    case TfLookupStatus::kNotConnected:
+    case TfLookupStatus::kCount:
+      return GoalVerdict::kFrameNotConnected;
+    case TfLookupStatus::kTooOld:
+      return GoalVerdict::kStampTooOld;
+    case TfLookupStatus::kTooNew:
+      return GoalVerdict::kStampTooNew;
+  }
+  const Eigen::Vector3d p = odom_from_frame.translation_m +
+                            odom_from_frame.rotation * Eigen::Vector3d(in.x_m, in.y_m, in.z_m);
+  in = GoalInput{goal_rules_.frame_id, p.x(), p.y(), p.z(), in.stamp_s};
+  return GoalVerdict::kAccepted;
+}
+
+GoalVerdict InputGate::on_goal(const GoalInput& given) noexcept {
   const double x = have_newest_ ? newest_.pose.translation_m.x() : 0.0;
   const double y = have_newest_ ? newest_.pose.translation_m.y() : 0.0;
-  const GoalVerdict v = check_goal(in, goal_rules_, x, y);
+  GoalInput in = given;
+  GoalVerdict v = into_odom(in);
+  if (v == GoalVerdict::kAccepted) v = check_goal(in, goal_rules_, x, y);
   ++counters_.goal[static_cast<std::size_t>(v)];
   counters_.last_goal_verdict.store(v, std::memory_order_relaxed);
   if (v == GoalVerdict::kAccepted) {
@@ -80,6 +107,11 @@ GoalVerdict InputGate::on_goal(const GoalInput& in) noexcept {
     goal_out_.publish();
   }
   return v;
+}
+
+TfInsertVerdict InputGate::on_transform(const TfInput& in, bool is_static) noexcept {
+  if (!tf_) return TfInsertVerdict::kAccepted;  // no reader is made then
+  return tf_->insert(in, is_static);
 }
 
 void InputGate::on_cancel() noexcept {

@@ -10,12 +10,14 @@
 #include <array>
 #include <atomic>
 #include <cstdint>
+#include <memory>
 
 #include "app/config/settings.hpp"
 #include "app/runtime/arm_requests.hpp"
 #include "app/runtime/control_task.hpp"
 #include "app/runtime/input_checks.hpp"
 #include "app/runtime/pose_history.hpp"
+#include "app/runtime/tf_buffer.hpp"
 #include "ramp/rt/channel.hpp"
 #include "ramp/rt/counter.hpp"
 
@@ -63,6 +65,14 @@ constexpr const char* goal_verdict_counter(GoalVerdict v) noexcept {
       return "non_finite";
     case GoalVerdict::kTooFar:
       return "too_far";
+    case GoalVerdict::kFrameUnknown:
+      return "frame_unknown";
+    case GoalVerdict::kFrameNotConnected:
+      return "frame_not_connected";
+    case GoalVerdict::kStampTooOld:
+      return "stamp_too_old";
+    case GoalVerdict::kStampTooNew:
+      return "stamp_too_new";
     case GoalVerdict::kCount:
       break;
   }
@@ -86,6 +96,7 @@ struct InputCounters {
   rt::Counter source_changes;  // odometry source writers taken over from a silent one
   rt::Counter cancels;
   rt::Counter arms;  // re-arm requests passed on (ramp/arm)
+  TfCounters tf;     // the transform tree's inserts and lookups
   std::atomic<GoalVerdict> last_goal_verdict{GoalVerdict::kAccepted};
 
   template <class V>
@@ -101,6 +112,7 @@ struct InputCounters {
     v.section("goal",
               InputSection<kGoal>{g, "cancels", cancels, "messages", "goal cancellations taken"});
     v.section("arm", ArmSection{arms});
+    v.section("tf", tf);
   }
 };
 
@@ -127,7 +139,10 @@ class InputGate {
   // odometry by then): a restarted estimator takes over, a second one
   // alongside never interleaves.
   OdomVerdict on_odometry(const OdomInput& in, double now_s) noexcept;
+  // A goal outside the odom frame is transformed into it first (tf.enabled).
   GoalVerdict on_goal(const GoalInput& in) noexcept;
+  // One transform of /tf (is_static false) or /tf_static (true); counted.
+  TfInsertVerdict on_transform(const TfInput& in, bool is_static) noexcept;
   void on_cancel() noexcept;
   // A re-arm after a latched wheel fault (drive_faults.hpp).
   void on_arm() noexcept;
@@ -137,6 +152,7 @@ class InputGate {
  private:
   [[nodiscard]] bool from_other_writer(const OdomInput& in) const noexcept;
   void take_source(const OdomInput& in) noexcept;
+  [[nodiscard]] GoalVerdict into_odom(GoalInput& in) noexcept;
 
   OdomRules odom_rules_;
   const bool first_writer_only_;
@@ -144,6 +160,7 @@ class InputGate {
   std::uint64_t source_ = 0;              // writer of the newest sample taken (0: none yet)
   std::int64_t source_heard_ns_ = 0;      // received_ns of the newest sample taken
   GoalRules goal_rules_;
+  std::unique_ptr<TfBuffer> tf_;  // null: tf.enabled false (goals only in the odom frame)
   PoseWriter poses_;
   rt::MailboxWriter<Goal> goal_out_;
   rt::ValueWriter<bool> static_pose_;

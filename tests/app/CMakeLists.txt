@@ -82,6 +82,8 @@ ramp_add_fuzzer(NAME fuzz_app_file_readers SOURCES fuzz/fuzz_file_readers.cc LIB
 # stress test), the input checks and decoders, and the DDS loopback test.
 ramp_add_test(NAME test_pose_history SOURCES test_pose_history.cc LIBS ramp_app LABELS "tsan")
 ramp_add_test(NAME test_dds_inputs SOURCES test_dds_inputs.cc LIBS ramp_app)
+# The transform tree (/tf, /tf_static): chains, interpolation, every refusal.
+ramp_add_test(NAME test_tf_buffer SOURCES test_tf_buffer.cc LIBS ramp_app)
 # The odometry jump check: allowance, hold and release, NaN and out-of-order samples.
 ramp_add_test(NAME test_odom_jump SOURCES test_odom_jump.cc LIBS ramp_app)
 ramp_add_test(NAME test_drive_judge SOURCES test_drive_judge.cc LIBS ramp_app)
@@ -110,7 +112,7 @@ set_tests_properties(cli_top PROPERTIES LABELS "unit;e2e" TIMEOUT 90 SKIP_RETURN
 # The allocation counter replaces global operator new, as TSan's runtime does:
 # the no-allocation checks of these two tsan-labelled tests run without TSan.
 if(NOT RAMP_SANITIZE MATCHES "thread")
-  foreach(t test_pose_history test_control_task)
+  foreach(t test_pose_history test_control_task test_tf_buffer)
     target_link_libraries(${t} PRIVATE ramp_rt_allocation_counter)
     target_compile_definitions(${t} PRIVATE RAMP_COUNTS_ALLOCATIONS=1)
   endforeach()
