@@ -19,6 +19,7 @@ idlc_generate(TARGET ramp_dds_idl
                     ${RAMP_IDL_DIR}/geometry_msgs.idl ${RAMP_IDL_DIR}/nav_msgs.idl
                     ${RAMP_IDL_DIR}/diagnostic_msgs.idl ${RAMP_IDL_DIR}/sensor_msgs.idl
                     ${RAMP_IDL_DIR}/ramp_msgs.idl ${RAMP_IDL_DIR}/foxglove_msgs.idl
+                    ${RAMP_IDL_DIR}/tf2_msgs.idl
               INCLUDES ${RAMP_IDL_DIR})
 get_target_property(RAMP_IDL_SOURCES ramp_dds_idl INTERFACE_SOURCES)
 list(FILTER RAMP_IDL_SOURCES INCLUDE REGEX "\\.c$")

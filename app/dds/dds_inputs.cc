@@ -7,11 +7,14 @@
 #include "nav_msgs.h"
 #include "ramp/rt/monotonic_clock.hpp"
 #include "std_msgs.h"
+#include "tf2_msgs.h"
 
 namespace ramp::app::dds {
 namespace {
 
 constexpr int kBatch = 16;
+// tf2's listener depth: a static broadcaster's whole set, or 1 s of /tf at 100 Hz.
+constexpr int kTfDepth = 100;
 
 double realtime_now_s() noexcept {
   timespec ts{};
@@ -61,9 +64,17 @@ DdsInputs::DdsInputs(const Participant& p, const Settings& settings, InputGate& 
     arm_ = make_reader(p, &std_msgs_msg_dds__Empty__desc, settings.dds.arm_topic,
                        {.reliable = true, .transient_local = false, .depth = depth});
   }
+  if (settings.dds.goals_enabled && settings.tf.enabled) {
+    // /tf as tf2 reads it, best effort so that any publisher matches; /tf_static
+    // transient local, so transforms published before ramp started arrive too.
+    tf_ = make_reader(p, &tf2_msgs_msg_dds__TFMessage__desc, settings.tf.topic,
+                      {.reliable = false, .transient_local = false, .depth = kTfDepth});
+    tf_static_ = make_reader(p, &tf2_msgs_msg_dds__TFMessage__desc, settings.tf.static_topic,
+                             {.reliable = true, .transient_local = true, .depth = kTfDepth});
+  }
   waitset_ = dds_create_waitset(p.handle());
   if (waitset_ < 0) throw DdsError("waitset", waitset_);
-  for (const Endpoint* e : {&odom_, &goal_, &cancel_, &arm_}) {
+  for (const Endpoint* e : {&odom_, &goal_, &cancel_, &arm_, &tf_, &tf_static_}) {
     if (e->entity <= 0) continue;
     (void)dds_set_status_mask(e->entity, DDS_DATA_AVAILABLE_STATUS);
     const dds_return_t rc = dds_waitset_attach(waitset_, e->entity, e->entity);
@@ -84,12 +95,15 @@ void DdsInputs::stop() noexcept {
 }
 
 void DdsInputs::run() noexcept {
-  dds_attach_t fired[4];
+  dds_attach_t fired[6];
   while (!stop_.load(std::memory_order_acquire)) {
     // The timeout only bounds how long a stop request can go unseen.
-    const dds_return_t n = dds_waitset_wait(waitset_, fired, 4, DDS_MSECS(200));
+    const dds_return_t n = dds_waitset_wait(waitset_, fired, 6, DDS_MSECS(200));
     if (n < 0) ++invalid_;
     take_odometry();
+    // Before the goals: a goal sent just after its transform finds it.
+    take_transforms(tf_static_.entity, true);
+    take_transforms(tf_.entity, false);
     take_goals();
     take_cancels();
     take_arms();
@@ -113,6 +127,16 @@ void DdsInputs::take_goals() noexcept {
       goal_.entity, invalid_, [this](const auto& m, const dds_sample_info_t&) {
         if (gate_.on_goal(decode_goal(m)) == GoalVerdict::kAccepted && tap_) {
           tap_->offer(RecordedInput::kGoal, &m, to_seconds(m.header.stamp));
+        }
+      });
+}
+
+void DdsInputs::take_transforms(dds_entity_t reader, bool is_static) noexcept {
+  if (reader <= 0) return;
+  take_all<tf2_msgs_msg_dds__TFMessage_>(
+      reader, invalid_, [this, is_static](const auto& m, const dds_sample_info_t&) {
+        for (std::uint32_t i = 0; i < m.transforms._length; ++i) {
+          (void)gate_.on_transform(decode_transform(m.transforms._buffer[i]), is_static);
         }
       });
 }

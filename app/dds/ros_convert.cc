@@ -46,7 +46,15 @@ OdomInput decode_odometry(const nav_msgs_msg_dds__Odometry_& m, std::int64_t rec
 }
 
 GoalInput decode_goal(const geometry_msgs_msg_dds__PoseStamped_& m) noexcept {
-  return {view(m.header.frame_id), m.pose.position.x, m.pose.position.y};
+  return {view(m.header.frame_id), m.pose.position.x, m.pose.position.y, m.pose.position.z,
+          to_seconds(m.header.stamp)};
+}
+
+TfInput decode_transform(const geometry_msgs_msg_dds__TransformStamped_& m) noexcept {
+  const auto& t = m.transform.translation;
+  const auto& q = m.transform.rotation;
+  return {view(m.header.frame_id), view(m.child_frame_id), to_seconds(m.header.stamp),
+          core::Pose3{{t.x, t.y, t.z}, Eigen::Quaterniond(q.w, q.x, q.y, q.z)}};
 }
 
 std::int8_t occupancy_of(core::CellState s) noexcept {

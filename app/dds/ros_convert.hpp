@@ -8,6 +8,7 @@
 
 #include "app/runtime/control_snapshot.hpp"
 #include "app/runtime/input_checks.hpp"
+#include "app/runtime/tf_buffer.hpp"
 #include "foxglove_msgs.h"
 #include "geometry_msgs.h"
 #include "nav_msgs.h"
@@ -27,6 +28,9 @@ namespace ramp::app::dds {
 // geometry_msgs/PoseStamped -> GoalInput (orientation ignored: the planner
 // takes a goal position).
 [[nodiscard]] GoalInput decode_goal(const geometry_msgs_msg_dds__PoseStamped_& m) noexcept;
+// geometry_msgs/TransformStamped (one of a tf2_msgs/TFMessage) -> TfInput
+// (strings view into `m`).
+[[nodiscard]] TfInput decode_transform(const geometry_msgs_msg_dds__TransformStamped_& m) noexcept;
 
 // The ROS occupancy value of a cell: -1 unknown, 0 free, 100 occupied.
 [[nodiscard]] std::int8_t occupancy_of(core::CellState s) noexcept;

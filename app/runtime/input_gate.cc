@@ -74,6 +74,7 @@ GoalVerdict InputGate::into_odom(GoalInput& in) noexcept {
   if (!tf_ || !goal_rules_.enabled || in.frame_id == goal_rules_.frame_id) {
     return GoalVerdict::kAccepted;  // check_goal judges the frame
   }
+  if (!std::isfinite(in.stamp_s)) return GoalVerdict::kNonFinite;
   core::Pose3 odom_from_frame;
   switch (tf_->lookup(goal_rules_.frame_id, in.frame_id, in.stamp_s, odom_from_frame)) {
     case TfLookupStatus::kOk:

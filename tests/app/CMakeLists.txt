@@ -84,6 +84,9 @@ ramp_add_test(NAME test_pose_history SOURCES test_pose_history.cc LIBS ramp_app 
 ramp_add_test(NAME test_dds_inputs SOURCES test_dds_inputs.cc LIBS ramp_app)
 # The transform tree (/tf, /tf_static): chains, interpolation, every refusal.
 ramp_add_test(NAME test_tf_buffer SOURCES test_tf_buffer.cc LIBS ramp_app)
+# Goals outside odom: transformed by the input gate or refused with the reason;
+# the tf readers over DDS on loopback (tf_static transient local).
+ramp_add_test(NAME test_goal_frames SOURCES test_goal_frames.cc LIBS ramp_app TIMEOUT 60)
 # The odometry jump check: allowance, hold and release, NaN and out-of-order samples.
 ramp_add_test(NAME test_odom_jump SOURCES test_odom_jump.cc LIBS ramp_app)
 ramp_add_test(NAME test_drive_judge SOURCES test_drive_judge.cc LIBS ramp_app)
