@@ -7,9 +7,11 @@
 //     Foxglove's 3D panel draws), /ramp/plan, /ramp/status and /diagnostics
 //     with @foxglove/ros2 and checks the decoded values against each other
 //     and against the binary's own final report;
-//   - publishes /odom and /goal_pose (ramp must act on them: the status
-//     reports the published poses, their count and the goal; a goal in the
-//     wrong frame is refused with a reason).
+//   - publishes /odom, /tf and /goal_pose (ramp must act on them: the status
+//     reports the published poses, their count and the goal; /tf carries
+//     map -> odom, as a localiser publishes it, and earth -> utm, a tree of its
+//     own: a goal in map is taken transformed into odom, one in utm is refused
+//     with the reason).
 // @foxglove/ros2 1.0.8 only subscribes; the publishers are @foxglove/rtps
 // writers announced through the participant's own discovery writer (see
 // RtpsPublisher in rtps_node.js), with CDR from @foxglove/rosmsg2-serialization. The common
@@ -87,6 +89,10 @@ function captureSpan(file) {
   }
   return { first, last: lastT };
 }
+// map -> odom: odom's origin at (3, -2) in map, turned +90 deg; the goal (3, 6)
+// in map is (8, 0) in odom.
+const mapToOdom = { x: 3, y: -2, qz: Math.SQRT1_2, qw: Math.SQRT1_2 };
+const goalInMap = { x: 3, y: 6 }, goalInOdom = { x: 8, y: 0 };
 const ns = (t) => BigInt(t.sec) * 1000000000n + BigInt(t.nsec ?? t.nanosec); // "time" decodes as nsec
 const last = (a) => a[a.length - 1];
 
@@ -110,6 +116,7 @@ async function main() {
   }
   const odomPub = new RtpsPublisher(participant, "/odom", "nav_msgs/msg/Odometry", 1001);
   const goalPub = new RtpsPublisher(participant, "/goal_pose", "geometry_msgs/msg/PoseStamped", 1002);
+  const tfPub = new RtpsPublisher(participant, "/tf", "tf2_msgs/msg/TFMessage", 1003);
 
   // 0.03 x real time: the 0.4 s capture lasts about 13 s (margin for a loaded
   // machine); stopped as soon as every check has its data (about 6 s).
@@ -140,16 +147,27 @@ async function main() {
     });
     published.push({ stamp_s: sec + nanosec * 1e-9, x_m, y_m });
   };
-  const goal = (frame_id, x_m) => goalPub.publish({
+  // Stamp 0: the latest transform.
+  const goal = (frame_id, x_m, y_m) => goalPub.publish({
     header: { stamp: { sec: 0, nanosec: 0 }, frame_id },
-    pose: { position: { x: x_m, y: 0, z: 0 }, orientation: { x: 0, y: 0, z: 0, w: 1 } },
+    pose: { position: { x: x_m, y: y_m, z: 0 }, orientation: { x: 0, y: 0, z: 0, w: 1 } },
   });
+  // Stamped like the odometry (the LiDAR's clock).
+  const transforms = () => {
+    const sec = Math.floor(stamp_s), nanosec = Math.round((stamp_s - sec) * 1e9);
+    const edge = (frame_id, child_frame_id, t) => ({
+      header: { stamp: { sec, nanosec }, frame_id }, child_frame_id,
+      transform: { translation: { x: t.x, y: t.y, z: 0 }, rotation: { x: 0, y: 0, z: t.qz, w: t.qw } },
+    });
+    tfPub.publish({ transforms: [edge("map", "odom", mapToOdom), edge("earth", "utm", { x: 0, y: 0, qz: 0, qw: 1 })] });
+  };
   const deadline = Date.now() + 45000;
   while (Date.now() < deadline && exitCode === null && phase !== "done") {
     await new Promise((r) => setTimeout(r, 50));
     ++t;
     const s = last(got.statuses);
     if (s == undefined || s.lidar_stamp_s <= 0 || odomPub.matched === 0) continue;
+    if (phase !== "handshake" && tfPub.matched > 0) transforms(); // a localiser at 20 Hz
     if (phase === "handshake") {
       // Until ramp has taken one sample: both sides have matched.
       if ((counter(s, "odom.accepted") ?? 0n) > 0n) {
@@ -163,12 +181,12 @@ async function main() {
       if (got.statuses.length >= settleUntil) {
         baseAccepted = counter(s, "odom.accepted");
         phase = "poses";
-        goal("map", 8.0); // the wrong frame: refused, with a reason
+        goal("utm", 8.0, 0.0); // not connected to odom: refused, with the reason
       }
     } else if (phase === "poses") {
       const k = published.length;
       odometry(0.5 + 0.01 * k, 0.002 * k); // each pose distinct
-      if (published.length % 10 === 0 && goalPub.matched > 0 && s.goal_rejection !== "") goal("odom", 8.0);
+      if (published.length % 10 === 0 && goalPub.matched > 0 && s.goal_rejection !== "") goal("map", goalInMap.x, goalInMap.y);
       if (published.filter((p) => p.x_m !== 0.5).length >= kPoses) phase = "drain";
     } else if (phase === "drain") {
       const want = baseAccepted + BigInt(kPoses);
@@ -254,11 +272,14 @@ function report(published, baseAccepted, kPoses, stdout, stderr, exitCode, phase
   check(foreign.length === 0, `every status pose and odometry stamp is a published one (${foreign.length} not` +
         `${foreign.map((x) => `: (${x.x_m}, ${x.y_m}) at ${x.odom_stamp_s}`).join("")})`);
   const refused = got.statuses.find((x) => x.goal_rejection !== "");
-  check(refused != undefined && refused.goal_rejection === "wrong frame" &&
-        counter(s, "goal.wrong_frame") === 1n,
-        `the goal in frame 'map' was refused: "${refused?.goal_rejection}"`);
-  check(s.goal_active && s.goal_x_m === 8.0 && s.goal_y_m === 0.0,
-        `status shows the published goal (${s.goal_active}, ${s.goal_x_m}, ${s.goal_y_m})`);
+  check(refused != undefined && refused.goal_rejection === "frame not connected to the odom frame by tf" &&
+        counter(s, "goal.frame_not_connected") === 1n,
+        `the goal in frame 'utm' was refused: "${refused?.goal_rejection}"`);
+  check(counter(s, "tf.accepted") > 0n && counter(s, "tf.lookup_ok") >= 1n,
+        `ramp took /tf (${counter(s, "tf.accepted")} transforms) and transformed the goal`);
+  check(s.goal_active && Math.abs(s.goal_x_m - goalInOdom.x) < 1e-9 && Math.abs(s.goal_y_m - goalInOdom.y) < 1e-9,
+        `status shows the goal published in map (${goalInMap.x}, ${goalInMap.y}) in odom: ` +
+        `(${s.goal_active}, ${s.goal_x_m}, ${s.goal_y_m}) = (${goalInOdom.x}, ${goalInOdom.y})`);
   // Maps stamped no later than the status were written before it was built
   // (one telemetry thread, one clock): the status counted each of them.
   // Distinct stamps: @foxglove/rtps hands a retransmitted sample on again.
@@ -290,7 +311,7 @@ function report(published, baseAccepted, kPoses, stdout, stderr, exitCode, phase
   check(plans >= Number(counter(s, "control.plans")) && distinctPlans <= plans,
         `final report ${plans} plans >= last status ${counter(s, "control.plans")} and >= distinct Paths received ${distinctPlans}`);
   // The recording holds exactly the accepted inputs: every odometry sample
-  // ramp counted as accepted, and the goal in odom, not the refused one.
+  // ramp counted as accepted, and the goal as sent (in map), not the refused one.
   for (const p of recording.problems) check(false, `recording: ${p}`);
   const odom = recording.topics.get("/odom")?.messages ?? [];
   const goals = recording.topics.get("/goal_pose")?.messages ?? [];
@@ -298,8 +319,8 @@ function report(published, baseAccepted, kPoses, stdout, stderr, exitCode, phase
         `recorded ${odom.length} odometry samples = ${reported("odom.accepted")} accepted`);
   check(poses.every((p) => odom.some((o) => o.pose.pose.position.x === p.x_m && o.pose.pose.position.y === p.y_m)),
         "every published pose is in the recording");
-  check(goals.length === reported("goal.accepted") && goals.length > 0 && goals.every((g) => g.header.frame_id === "odom"),
-        `recorded ${goals.length} goals = ${reported("goal.accepted")} accepted, all in odom`);
+  check(goals.length === reported("goal.accepted") && goals.length > 0 && goals.every((g) => g.header.frame_id === "map"),
+        `recorded ${goals.length} goals = ${reported("goal.accepted")} accepted, all as sent in map`);
   finish(stdout, stderr);
 }
 
