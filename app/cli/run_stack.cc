@@ -6,6 +6,7 @@
 
 #include "app/cli/run_options.hpp"
 #include "app/dds/dds_node.hpp"
+#include "app/dds/tf_mount.hpp"
 #include "app/runtime/exit_code.hpp"
 #include "ramp/rt/shutdown_signal.hpp"
 
@@ -34,7 +35,14 @@ int run_stack(const Settings& settings, const RunArgs& args) {
   try {
     StackOptions options = args.stack;
     options.telemetry = settings.dds.enabled;
-    stack = std::make_unique<Stack>(settings, options);
+    // Before the stack: the mapper is built with the mount.
+    const dds::LidarMount mount = dds::lidar_mount(settings);
+    options.lidar_mount = mount.source;
+    Settings mounted = settings;
+    mounted.lidar.extrinsics = mount.extrinsics;
+    if (settings.tf.lidar_mount_from_tf)
+      std::fprintf(stderr, "ramp: lidar mount from %s\n", mount.source.c_str());
+    stack = std::make_unique<Stack>(mounted, options);
     // DDS threads start first (odometry may arrive as soon as the stack runs)
     // and stop last; the control threads never call DDS.
     if (settings.dds.enabled) {

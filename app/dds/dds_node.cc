@@ -5,11 +5,6 @@
 namespace ramp::app::dds {
 namespace {
 
-std::string env_uri() {
-  const char* v = std::getenv("CYCLONEDDS_URI");
-  return v == nullptr ? std::string() : std::string(v);
-}
-
 rt::RingEnds<InputSample> input_ring(const Settings& s) {
   if (s.record.path.empty()) return {};
   return rt::make_ring<InputSample>(kInputRingSize);
@@ -17,9 +12,15 @@ rt::RingEnds<InputSample> input_ring(const Settings& s) {
 
 }  // namespace
 
+std::string cyclone_env_uri() {
+  const char* v = std::getenv("CYCLONEDDS_URI");
+  return v == nullptr ? std::string() : std::string(v);
+}
+
 DdsNode::DdsNode(Stack& stack)
-    : participant_(stack.settings().dds.domain_id, env_uri(), stack.settings().dds.config_uri,
-                   stack.settings().dds.security, stack.settings().dds.require_security),
+    : participant_(stack.settings().dds.domain_id, cyclone_env_uri(),
+                   stack.settings().dds.config_uri, stack.settings().dds.security,
+                   stack.settings().dds.require_security),
       input_ring_(input_ring(stack.settings())),
       telemetry_(participant_, stack, stack.take_telemetry_ports(), std::move(input_ring_.reader)),
       tap_(std::move(input_ring_.writer), telemetry_.counters().record),

@@ -5,12 +5,16 @@
 #pragma once
 
 #include <memory>
+#include <string>
 
 #include "app/dds/dds_entities.hpp"
 #include "app/dds/dds_inputs.hpp"
 #include "app/dds/telemetry.hpp"
 
 namespace ramp::app::dds {
+
+// CYCLONEDDS_URI, or "" when unset (Participant then takes dds.config_uri).
+[[nodiscard]] std::string cyclone_env_uri();
 
 class DdsNode {
  public:

@@ -125,6 +125,7 @@ void StatusReport::build_status(const Stack& stack, const TelemetryCounters& t,
              {"watchdog.pose_timeout_s", num(cfg.watchdog.pose_timeout_s)},
              {"watchdog.stop_decel_mps2", num(cfg.watchdog.stop_decel_mps2)},
              {"dds.goals_enabled", cfg.dds.goals_enabled ? "true" : "false"},
+             {"lidar.mount", stack.options().lidar_mount},
              {"dds.security", security_}};
   param_msgs_.resize(params_.size());
   for (std::size_t i = 0; i < params_.size(); ++i) {
@@ -156,6 +157,7 @@ void StatusReport::build_diagnostics(const Stack& stack, const TelemetryCounters
       drive_state_name(s));
   add("lidar", s == DriveState::kNoLidar ? kError : kOk,
       s == DriveState::kNoLidar ? "stale" : "ok");
+  components_.back().values.emplace_back("mount", stack.options().lidar_mount);
   add("mapper", s == DriveState::kClockMismatch || s == DriveState::kMapStale ? kError : kOk,
       s == DriveState::kClockMismatch ? "slices outside the odometry history"
       : s == DriveState::kMapStale    ? "stalled: no new map within watchdog.map_timeout_s"

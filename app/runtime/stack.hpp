@@ -49,6 +49,8 @@ struct StackOptions {
   bool stop_at_end_of_recording = true;   // replay: return once the pcap is drained
   bool telemetry = false;       // the mapper also exports maps for telemetry (dds.map_rate_hz)
   bool loop_recording = false;  // replay: start the pcap again at its end (benches)
+  // Where lidar.extrinsics came from (tf.lidar_mount_from_tf), for the status.
+  std::string lidar_mount = "lidar.extrinsics (config)";
 };
 
 // The real-time set-up's outcome, as counters (written by the main thread).
@@ -137,6 +139,7 @@ class Stack {
   [[nodiscard]] const hal::LidarDriver& lidar_driver() const noexcept { return lidar_->driver(); }
   [[nodiscard]] const hal::WheelCommandSink* wheels() const noexcept { return wheels_.get(); }
   [[nodiscard]] const Settings& settings() const noexcept { return settings_; }
+  [[nodiscard]] const StackOptions& options() const noexcept { return options_; }
   [[nodiscard]] const ControlStatus& control_status() const noexcept { return control_->status(); }
   [[nodiscard]] const MapperCounters& mapper_counters() const noexcept {
     return mapper_->counters();

@@ -4,16 +4,14 @@
 #include <cmath>
 #include <cstring>
 
+#include "app/runtime/pose_provider.hpp"
+
 namespace ramp::app {
 namespace {
 
 // tf2 accepts quaternions within float round trips of unit length and
 // normalises them; farther off is a broken publisher, not rounding.
 constexpr double kRotationTolerance = 1e-2;
-
-core::Pose3 compose(const core::Pose3& a, const core::Pose3& b) noexcept {
-  return {a.translation_m + a.rotation * b.translation_m, (a.rotation * b.rotation).normalized()};
-}
 
 core::Pose3 inverse(const core::Pose3& p) noexcept {
   const Eigen::Quaterniond q = p.rotation.conjugate();

@@ -15,6 +15,8 @@
 
 #include "app/dds/dds_inputs.hpp"
 #include "app/dds/ros_convert.hpp"
+#include "app/dds/tf_mount.hpp"
+#include "app/runtime/pose_provider.hpp"
 #include "gate_rig.hpp"
 #include "geometry_msgs.h"
 #include "ramp/rt/counter_schema.hpp"
@@ -198,3 +200,61 @@ TEST(GoalFramesOverDds, StaticTransformsPublishedBeforeRampStartedTransformAGoal
 
 }  // namespace
 }  // namespace ramp::app
+
+namespace ramp::app::dds {
+namespace {
+
+TEST(LidarMount, ATransformGivesTheConfigsAngles) {
+  const hal::Extrinsics e{0.4, -0.1, 1.2, 3.0, -15.0, 90.0};
+  const hal::Extrinsics back = extrinsics_of(extrinsics_pose(e));
+  EXPECT_NEAR(back.x_m, 0.4, 1e-12);
+  EXPECT_NEAR(back.z_m, 1.2, 1e-12);
+  EXPECT_NEAR(back.roll_deg, 3.0, 1e-9);
+  EXPECT_NEAR(back.pitch_deg, -15.0, 1e-9);
+  EXPECT_NEAR(back.yaw_deg, 90.0, 1e-9);
+}
+
+TEST(LidarMount, FromTfStaticWhenPublishedElseTheConfigSayingWhy) {
+  const char* uri = std::getenv("CYCLONEDDS_URI");
+  ASSERT_NE(uri, nullptr) << "run through ctest: DDS must stay on loopback";
+  Settings s = default_settings();
+  s.dds.domain_id = 130 + static_cast<int>((getpid() + 7) % 60);
+  s.tf.mount_wait_s = 0.3;
+  s.lidar.extrinsics = {0.0, 0.0, 0.85, 0.0, 0.0, 0.0};
+  // Off: the config, without DDS.
+  EXPECT_FALSE(lidar_mount(s).from_tf);
+  s.tf.lidar_mount_from_tf = true;
+  // Nothing on /tf_static: the config, and the message says why.
+  const LidarMount none = lidar_mount(s);
+  EXPECT_FALSE(none.from_tf);
+  EXPECT_DOUBLE_EQ(none.extrinsics.z_m, 0.85);
+  EXPECT_NE(none.source.find("no base_link -> velodyne on /tf_static within 0.3 s"),
+            std::string::npos)
+      << none.source;
+  // robot_state_publisher's fixed joint, published before ramp starts.
+  Participant p(s.dds.domain_id, uri, "");
+  const Endpoint w = make_writer(p, &tf2_msgs_msg_dds__TFMessage__desc, s.tf.static_topic,
+                                 {.reliable = true, .transient_local = true, .depth = 1});
+  char base[] = "base_link", lidar[] = "velodyne";
+  geometry_msgs_msg_dds__TransformStamped_ edge{};
+  edge.header.frame_id = base;
+  edge.child_frame_id = lidar;
+  const core::Pose3 mount = extrinsics_pose({0.3, 0.0, 1.1, 0.0, -10.0, 0.0});
+  edge.transform.translation = {0.3, 0.0, 1.1};
+  edge.transform.rotation = {mount.rotation.x(), mount.rotation.y(), mount.rotation.z(),
+                             mount.rotation.w()};
+  tf2_msgs_msg_dds__TFMessage_ msg{};
+  msg.transforms._buffer = &edge;
+  msg.transforms._length = msg.transforms._maximum = 1;
+  ASSERT_GE(dds_write(w.entity, &msg), 0);
+  s.tf.mount_wait_s = 5.0;  // discovery on a loaded machine
+  const LidarMount got = lidar_mount(s);
+  EXPECT_TRUE(got.from_tf);
+  EXPECT_EQ(got.source, "/tf_static base_link -> velodyne");
+  EXPECT_NEAR(got.extrinsics.x_m, 0.3, 1e-12);
+  EXPECT_NEAR(got.extrinsics.z_m, 1.1, 1e-12);
+  EXPECT_NEAR(got.extrinsics.pitch_deg, -10.0, 1e-9);
+}
+
+}  // namespace
+}  // namespace ramp::app::dds
