@@ -128,7 +128,7 @@ ramp_add_bench(NAME bench_fault_checks SOURCES bench_fault_checks.cc LIBS ramp_a
 # Independent JS implementations (tests/interop, pinned, installed by
 # scripts/setup) against the running binary:
 #   interop_foxglove_ros2: @foxglove/ros2 takes the map, plan, status and
-#     diagnostics and publishes odometry, /tf and goals (a goal in map taken
+#     diagnostics and publishes odometry, /tf, /tf_static and goals (a goal in map taken
 #     transformed into odom; recorded, then read back);
 #   interop_mcap_record: a replay recorded with --record, every file read by
 #     @mcap/core and every message decoded by @foxglove/rosmsg2-serialization.

@@ -9,9 +9,10 @@
 //     and against the binary's own final report;
 //   - publishes /odom, /tf and /goal_pose (ramp must act on them: the status
 //     reports the published poses, their count and the goal; /tf carries
-//     map -> odom, as a localiser publishes it, and earth -> utm, a tree of its
-//     own: a goal in map is taken transformed into odom, one in utm is refused
-//     with the reason).
+//     map -> odom, as a localiser publishes it, and /tf_static (transient
+//     local, as tf2's static broadcaster) earth -> utm, a tree of its own: a
+//     goal in map is taken transformed into odom, one in utm is refused with
+//     the reason).
 // @foxglove/ros2 1.0.8 only subscribes; the publishers are @foxglove/rtps
 // writers announced through the participant's own discovery writer (see
 // RtpsPublisher in rtps_node.js), with CDR from @foxglove/rosmsg2-serialization. The common
@@ -39,7 +40,7 @@ if (!fs.existsSync(pcap)) {
   console.log(`SKIP: ${pcap} absent (the shared captures are not checked out)`);
   process.exit(77);
 }
-const { ros2, definition, loadRampMessages, loopbackSocket, refused: loopback, RtpsPublisher } =
+const { ros2, rtps, definition, loadRampMessages, loopbackSocket, refused: loopback, RtpsPublisher } =
   require("./rtps_node.js");
 const { readRecording, recordingFiles } = require("./mcap_check");
 const defs = loadRampMessages(src);
@@ -117,6 +118,8 @@ async function main() {
   const odomPub = new RtpsPublisher(participant, "/odom", "nav_msgs/msg/Odometry", 1001);
   const goalPub = new RtpsPublisher(participant, "/goal_pose", "geometry_msgs/msg/PoseStamped", 1002);
   const tfPub = new RtpsPublisher(participant, "/tf", "tf2_msgs/msg/TFMessage", 1003);
+  const tfStaticPub = new RtpsPublisher(participant, "/tf_static", "tf2_msgs/msg/TFMessage", 1004,
+                                        rtps.Durability.TransientLocal);
 
   // 0.03 x real time: the 0.4 s capture lasts about 13 s (margin for a loaded
   // machine); stopped as soon as every check has its data (about 6 s).
@@ -159,7 +162,8 @@ async function main() {
       header: { stamp: { sec, nanosec }, frame_id }, child_frame_id,
       transform: { translation: { x: t.x, y: t.y, z: 0 }, rotation: { x: 0, y: 0, z: t.qz, w: t.qw } },
     });
-    tfPub.publish({ transforms: [edge("map", "odom", mapToOdom), edge("earth", "utm", { x: 0, y: 0, qz: 0, qw: 1 })] });
+    tfPub.publish({ transforms: [edge("map", "odom", mapToOdom)] });
+    tfStaticPub.publish({ transforms: [edge("earth", "utm", { x: 0, y: 0, qz: 0, qw: 1 })] });
   };
   const deadline = Date.now() + 45000;
   while (Date.now() < deadline && exitCode === null && phase !== "done") {
@@ -167,7 +171,9 @@ async function main() {
     ++t;
     const s = last(got.statuses);
     if (s == undefined || s.lidar_stamp_s <= 0 || odomPub.matched === 0) continue;
-    if (phase !== "handshake" && tfPub.matched > 0) transforms(); // a localiser at 20 Hz
+    // A localiser at 20 Hz; the static broadcaster's set again each time too (one
+    // static edge, replaced by the same).
+    if (phase !== "handshake" && tfPub.matched > 0 && tfStaticPub.matched > 0) transforms();
     if (phase === "handshake") {
       // Until ramp has taken one sample: both sides have matched.
       if ((counter(s, "odom.accepted") ?? 0n) > 0n) {
@@ -275,8 +281,11 @@ function report(published, baseAccepted, kPoses, stdout, stderr, exitCode, phase
   check(refused != undefined && refused.goal_rejection === "frame not connected to the odom frame by tf" &&
         counter(s, "goal.frame_not_connected") === 1n,
         `the goal in frame 'utm' was refused: "${refused?.goal_rejection}"`);
-  check(counter(s, "tf.accepted") > 0n && counter(s, "tf.lookup_ok") >= 1n,
-        `ramp took /tf (${counter(s, "tf.accepted")} transforms) and transformed the goal`);
+  const tfRefused = s.counters.filter((c) => c.name.startsWith("tf.") && !c.name.startsWith("tf.lookup") &&
+                                            c.name !== "tf.accepted" && c.value > 0n);
+  check(counter(s, "tf.accepted") > 0n && tfRefused.length === 0 && counter(s, "tf.lookup_ok") >= 1n,
+        `ramp took /tf and /tf_static (${counter(s, "tf.accepted")} transforms, none refused: ` +
+        `${tfRefused.map((c) => c.name).join(", ")}) and transformed the goal`);
   check(s.goal_active && Math.abs(s.goal_x_m - goalInOdom.x) < 1e-9 && Math.abs(s.goal_y_m - goalInOdom.y) < 1e-9,
         `status shows the goal published in map (${goalInMap.x}, ${goalInMap.y}) in odom: ` +
         `(${s.goal_active}, ${s.goal_x_m}, ${s.goal_y_m}) = (${goalInOdom.x}, ${goalInOdom.y})`);

@@ -52,8 +52,10 @@ const now = () => {
 // A user writer, announced on the participant's PublicationsWriter exactly as
 // Participant.subscribe() announces a reader, and linked to every remote
 // reader of the same topic and type (the matching rtps does for readers).
+// durability: rtps.Durability.Volatile, or TransientLocal as tf2's static
+// broadcaster offers it.
 class RtpsPublisher {
-  constructor(participant, topic, dataType, key) {
+  constructor(participant, topic, dataType, key, durability = rtps.Durability.Volatile) {
     this.p = participant;
     this.topicName = `rt${topic}`;
     this.typeName = dataType.replace(/^(\w+)\/msg\/(\w+)$/, "$1::msg::dds_::$2_");
@@ -65,7 +67,7 @@ class RtpsPublisher {
       entityId,
       topicName: this.topicName,
       typeName: this.typeName,
-      durability: rtps.Durability.Volatile,
+      durability,
       reliability: { kind: rtps.Reliability.Reliable, maxBlockingTime: { sec: 0, nsec: 100e6 } },
       history: { kind: rtps.HistoryKind.KeepLast, depth: 10 },
       protocolVersion: participant.attributes.protocolVersion,
