@@ -1,10 +1,13 @@
 // Where odometry and goals enter the stack, whatever carries them (DDS, the
 // simulator, a test): each one is checked (input_checks.hpp), counted by
-// verdict, and only then written to the pose history or the goal mailbox.
+// verdict, and only then written to the pose history or the goal mailbox. A
+// goal outside the odom frame is first transformed into it through the tree
+// of transforms the gate keeps (tf_buffer.hpp, fed by on_transform).
 //
-// Threading: one input thread calls on_odometry / on_goal / on_cancel (it is
-// the single writer of the pose history and the goal mailbox once the stack
-// runs); the counters are atomics any thread may read. Real-time safe.
+// Threading: one input thread calls on_odometry / on_goal / on_cancel /
+// on_transform (it is the single writer of the pose history, the goal mailbox
+// and the tree once the stack runs); the counters are atomics any thread may
+// read. Real-time safe.
 #pragma once
 
 #include <array>

@@ -207,7 +207,8 @@ TfLookupStatus TfBuffer::edge_at(int child, double stamp_s, core::Pose3& out) co
     return TfLookupStatus::kOk;
   }
   const Sample& oldest = slot(child, 0);
-  if (stamp_s < oldest.stamp_s || newest.stamp_s - stamp_s > params_.history_s) {
+  // Written so that a NaN stamp is too old too (never interpolated).
+  if (!(stamp_s >= oldest.stamp_s) || newest.stamp_s - stamp_s > params_.history_s) {
     return TfLookupStatus::kTooOld;
   }
   // The first sample after stamp_s (there is one: stamp_s < newest).
@@ -244,7 +245,7 @@ TfLookupStatus TfBuffer::lookup(std::string_view target, std::string_view source
   const int t = find(target);
   const int s = find(source);
   TfLookupStatus status = TfLookupStatus::kOk;
-  const int a = s < 0 ? -1 : (t < 0 ? -1 : common_ancestor(s, t));
+  const int a = s >= 0 && t >= 0 ? common_ancestor(s, t) : -1;
   if (s < 0) {
     status = TfLookupStatus::kUnknownFrame;
   } else if (a < 0) {

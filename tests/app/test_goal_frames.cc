@@ -17,6 +17,7 @@
 #include "app/dds/ros_convert.hpp"
 #include "app/dds/tf_mount.hpp"
 #include "app/runtime/pose_provider.hpp"
+#include "config_problems.hpp"
 #include "gate_rig.hpp"
 #include "geometry_msgs.h"
 #include "ramp/rt/counter_schema.hpp"
@@ -109,6 +110,20 @@ TEST(GoalFrames, WithTfOffAGoalOutsideOdomIsTheWrongFrame) {
             TfInsertVerdict::kAccepted);
   EXPECT_EQ(rig.gate.on_goal({"map", 12.0, 9.0}), GoalVerdict::kWrongFrame);
   EXPECT_FALSE(rig.goal.try_take());
+}
+
+TEST(TfSettings, ProblemsNameTheKeyAndWhatIsAllowed) {
+  EXPECT_TRUE(test::config_problems("tf:\n  history_s: 10.0\n").empty());
+  EXPECT_TRUE(test::any_contains(
+      test::config_problems("dds:\n  enabled: false\ntf:\n  lidar_mount_from_tf: true\n"),
+      "tf.lidar_mount_from_tf: found 'true', allowed: false while tf.enabled or dds.enabled"));
+  EXPECT_TRUE(test::any_contains(
+      test::config_problems("tf:\n  max_frames: 4096\n  edge_samples: 100000\n"),
+      "tf.edge_samples: found '100000', allowed: tf.max_frames x tf.edge_samples at most"));
+  EXPECT_TRUE(test::any_contains(test::config_problems("tf:\n  lidar_frame_id: base_link\n"),
+                                 "tf.lidar_frame_id: found 'base_link', allowed: a frame name"));
+  EXPECT_TRUE(test::any_contains(test::config_problems("tf:\n  history_s: 0\n"),
+                                 "tf.history_s: found '0'"));
 }
 
 TEST(GoalFrames, DecodesATransformStamped) {

@@ -155,13 +155,14 @@ TEST(TfBuffer, LookupRefusalsNameTheReason) {
   EXPECT_EQ(b.lookup("nowhere", "map", 0.0, out), TfLookupStatus::kNotConnected);
   EXPECT_EQ(b.lookup("odom", "map", 19.9, out), TfLookupStatus::kTooOld);
   EXPECT_EQ(b.lookup("odom", "map", 21.2, out), TfLookupStatus::kTooNew);
+  EXPECT_EQ(b.lookup("odom", "map", NAN, out), TfLookupStatus::kTooOld);
   // Within the future tolerance: the newest transform.
   ASSERT_EQ(b.lookup("map", "odom", 21.05, out), TfLookupStatus::kOk);
   EXPECT_NEAR(out.translation_m.x(), 1.0, 1e-12);
   const TfCounters& c = b.counters();
   EXPECT_EQ(c.lookup[static_cast<std::size_t>(TfLookupStatus::kUnknownFrame)].load(), 1u);
   EXPECT_EQ(c.lookup[static_cast<std::size_t>(TfLookupStatus::kNotConnected)].load(), 2u);
-  EXPECT_EQ(c.lookup[static_cast<std::size_t>(TfLookupStatus::kTooOld)].load(), 1u);
+  EXPECT_EQ(c.lookup[static_cast<std::size_t>(TfLookupStatus::kTooOld)].load(), 2u);
   EXPECT_EQ(c.lookup[static_cast<std::size_t>(TfLookupStatus::kTooNew)].load(), 1u);
   EXPECT_EQ(c.lookup[static_cast<std::size_t>(TfLookupStatus::kOk)].load(), 1u);
 }
