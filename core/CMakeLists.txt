@@ -1,6 +1,8 @@
 # core: pure algorithms (mapping, planning). Eigen and TBB only: no I/O, no
 # clocks, no threads of its own beyond TBB's arena. Never include hal/, rt/ or DDS.
-# One library per stage of the data flow (slices -> map -> plan); ramp_core is both.
+# One library per stage of the data flow (slices -> map -> plan); ramp_core is
+# both, with what spans both (the pipeline presets: a map method and a planner
+# reading each).
 foreach(stage map plan)
   file(GLOB_RECURSE srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/${stage}/*.cc)
   if(srcs)
@@ -14,5 +16,5 @@ foreach(stage map plan)
     target_link_libraries(ramp_core_${stage} INTERFACE Eigen3::Eigen TBB::tbb)
   endif()
 endforeach()
-add_library(ramp_core INTERFACE)
-target_link_libraries(ramp_core INTERFACE ramp_core_map ramp_core_plan)
+add_library(ramp_core STATIC ${CMAKE_CURRENT_SOURCE_DIR}/src/pipeline_preset.cc)
+target_link_libraries(ramp_core PUBLIC ramp_core_map ramp_core_plan PRIVATE ramp_options)

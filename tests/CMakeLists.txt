@@ -89,6 +89,14 @@ if(RAMP_FUZZ)
   file(WRITE ${CMAKE_BINARY_DIR}/fuzz/targets.tsv "")
 endif()
 
+# Source checks: every function over 100 lines in core/ hal/ rt/ app/ is in
+# tests/source/long_functions.allow with its reason (universal-ctags; skips without it).
+if(NOT CMAKE_CROSSCOMPILING)
+  add_test(NAME test_long_functions
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/source/check_long_functions.sh ${PROJECT_SOURCE_DIR})
+  set_tests_properties(test_long_functions PROPERTIES LABELS "unit" SKIP_RETURN_CODE 77 TIMEOUT 60)
+endif()
+
 foreach(dir rt core hal app e2e sim package)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     if((dir STREQUAL "hal" AND NOT RAMP_BUILD_HAL) OR

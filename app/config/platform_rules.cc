@@ -15,8 +15,9 @@ using schema::show;
 
 // Speeds: Clearpath's data sheets (Warthog 18 km/h, Husky A200 1.0 m/s; the
 // bench's Warthog body as the real one). Accelerations: the bench's Warthog
-// brakes at up to ~5.8 m/s^2 (docs/sim.md "Braking harder than it speeds
-// up"); the Husky's stock controller (husky_control) limits it to 3 m/s^2.
+// brakes harder than it speeds up (docs/results/platform.md "The bench Warthog's
+// braking", docs/sim.md "Braking harder than it speeds up"); the Husky's stock
+// controller (husky_control) limits it to 3 m/s^2.
 constexpr PlatformLimits kSimWarthog{5.0, 5.0, 6.0, false};
 constexpr PlatformLimits kWarthog{5.0, 5.0, 6.0, true};
 constexpr PlatformLimits kHusky{1.0, 3.0, 3.0, true};

@@ -3,7 +3,7 @@
 // constraints hold. Keys given explicitly in a file override the preset (the
 // loader applies the preset first, then reads the file over it).
 #include "app/config/settings.hpp"
-#include "ramp/core/plan/pipeline_preset.hpp"
+#include "ramp/core/pipeline_preset.hpp"
 
 namespace ramp::app {
 

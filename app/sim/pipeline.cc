@@ -3,7 +3,7 @@
 #include <cstdlib>
 #include <string_view>
 
-#include "ramp/core/plan/pipeline_preset.hpp"
+#include "ramp/core/pipeline_preset.hpp"
 
 namespace ramp::sim {
 

@@ -129,17 +129,45 @@ GroundClassifier::GroundClassifier(const GroundClassifierParams& params, double 
   point_cell_.assign(max_points, -1);
 }
 
+// The stages, each a pass over the points or the cells: cell statistics,
+// reference heights, pits, the two envelopes, support, islands, each cell's
+// ground allowance and lift, then the per-point decision.
 void GroundClassifier::classify(const float* x_m, const float* y_m, const float* z_m, std::size_t n,
                                 float centre_x_m, float centre_y_m, PointClass* cls,
                                 float* height_m) noexcept {
   n = std::min(n, point_cell_.size());
+  const float step = static_cast<float>(params_.max_step_height_m);
+  const float d1 = slope_tan_ * cell_m_;
+  const float d2 = d1 * 1.41421356f;
+  cell_stats(x_m, y_m, z_m, n, centre_x_m, centre_y_m, cls, height_m);
+  reference_heights(step);
+  drop_pits(step, d2);
+  // Two lower envelopes: the steep one (max_ground_slope_deg) and a gentle one
+  // (flat_slope_deg). An object top far from visible ground passes the steep
+  // cone (it grows 0.35 m a cell at 35 deg) but not the gentle one.
+  std::copy(envelope_.begin(), envelope_.end(), gentle_.begin());
+  const float g1 = flat_tan_ * cell_m_;
+  lower_envelopes(envelope_.data(), gentle_.data(), side_, d1, d2, g1, g1 * 1.41421356f);
+  mark_support(step);
+  drop_islands(step);
+  const float band_lo = static_cast<float>(params_.obstacle_min_height_m);
+  ground_allowance(step, band_lo, d1, d2);
+  unsupported_lift(step, d1);
+  const float band_hi = static_cast<float>(params_.obstacle_max_height_m);
+  decide_points(point_cell_.data(), n, z_m, allowance_.data(), ref_.data(), envelope_.data(),
+                lift_.data(), step, band_lo, band_hi, cls, height_m);
+}
+
+// Two lowest and the highest return per cell; each point's cell in point_cell_
+// (-1: invalid, or off the grid, which makes it kOther with no height).
+void GroundClassifier::cell_stats(const float* x_m, const float* y_m, const float* z_m,
+                                  std::size_t n, float centre_x_m, float centre_y_m,
+                                  PointClass* cls, float* height_m) noexcept {
   std::fill(stats_.begin(), stats_.end(), CellStats{kInf, kInf, -kInf});
   const float half = 0.5f * static_cast<float>(side_) * cell_m_;
   const float x0 = centre_x_m - half;
   const float y0 = centre_y_m - half;
   const auto side_u = static_cast<unsigned>(side_);
-
-  // 1. Two lowest returns per cell.
   int run_cell = -1;
   CellStats st{kInf, kInf, -kInf};
   for (std::size_t i = 0; i < n; ++i) {
@@ -170,20 +198,22 @@ void GroundClassifier::classify(const float* x_m, const float* y_m, const float*
     st.low1 = lo;
   }
   if (run_cell >= 0) stats_[static_cast<std::size_t>(run_cell)] = st;
+}
 
-  // Reference height: ignore a lone return far under the rest of its cell.
-  const float step = static_cast<float>(params_.max_step_height_m);
+// Reference height: ignore a lone return far under the rest of its cell.
+void GroundClassifier::reference_heights(float step) noexcept {
   const std::size_t cells = ref_.size();
   for (std::size_t k = 0; k < cells; ++k) {
     const float l1 = stats_[k].low1;
     const float l2 = stats_[k].low2;
     ref_[k] = (l2 != kInf && l2 - l1 > step) ? l2 : l1;
   }
+}
 
-  // Pits: a cell far below the second lowest of its neighbours holds only
-  // multipath ghosts; left in, it would drag the envelope down for metres.
-  const float d1 = slope_tan_ * cell_m_;
-  const float d2 = d1 * 1.41421356f;
+// Pits: a cell far below the second lowest of its neighbours holds only
+// multipath ghosts; left in, it would drag the envelope down for metres.
+// Leaves the references without pits in envelope_, the envelopes' start.
+void GroundClassifier::drop_pits(float step, float d2) noexcept {
   std::copy(ref_.begin(), ref_.end(), envelope_.begin());
   for (int r = 1; r + 1 < side_; ++r) {
     for (int c = 1; c + 1 < side_; ++c) {
@@ -207,25 +237,20 @@ void GroundClassifier::classify(const float* x_m, const float* y_m, const float*
       if (m != kInf && v < m - step - d2) envelope_[k] = kInf;
     }
   }
+  const std::size_t cells = ref_.size();
   for (std::size_t k = 0; k < cells; ++k) {
     if (envelope_[k] == kInf) ref_[k] = kInf;
   }
+}
 
-  // 2. Two lower envelopes: the steep one (max_ground_slope_deg) and a gentle one
-  // (flat_slope_deg). An object top far from visible ground passes the steep
-  // cone (it grows 0.35 m a cell at 35 deg) but not the gentle one.
-  std::copy(envelope_.begin(), envelope_.end(), gentle_.begin());
-  const float g1 = flat_tan_ * cell_m_;
-  lower_envelopes(envelope_.data(), gentle_.data(), side_, d1, d2, g1, g1 * 1.41421356f);
-
-  // Support: under the steep envelope, and either under the gentle one or on a
-  // genuine slope (a steeply supported neighbour above and one below it, as on
-  // a ramp; an object top is flat and an object flank has nothing above).
-  auto steep = [&](int k) { return ref_[k] != kInf && ref_[k] <= envelope_[k] + step; };
+// Support: under the steep envelope, and either under the gentle one or on a
+// genuine slope (a steeply supported neighbour above and one below it, as on
+// a ramp; an object top is flat and an object flank has nothing above).
+void GroundClassifier::mark_support(float step) noexcept {
   for (int r = 0; r < side_; ++r) {
     for (int c = 0; c < side_; ++c) {
       const int k = r * side_ + c;
-      bool ok = steep(k);
+      bool ok = steep(k, step);
       const bool on_slope = ok && ref_[k] > gentle_[k] + step;
       if (on_slope) {
         bool above = false, below = false;
@@ -233,7 +258,7 @@ void GroundClassifier::classify(const float* x_m, const float* y_m, const float*
           for (int dr = -1; dr <= 1; ++dr) {
             for (int dc = -1; dc <= 1; ++dc) {
               const int j = k + dr * side_ + dc;
-              if (j == k || !steep(j)) continue;
+              if (j == k || !steep(j, step)) continue;
               above = above || ref_[j] > ref_[k] + 0.5f * step;
               below = below || ref_[j] < ref_[k] - 0.5f * step;
             }
@@ -244,43 +269,89 @@ void GroundClassifier::classify(const float* x_m, const float* y_m, const float*
       support_[static_cast<std::size_t>(k)] = ok ? (on_slope ? kSlopeSupport : 1) : 0;
     }
   }
+}
 
-  drop_islands(step);
-
-  const float band_lo = static_cast<float>(params_.obstacle_min_height_m);
-  // Supported cells and their tolerance: a step plus the terrain's rise across a cell.
-  auto supported = [&](int k) { return support_[static_cast<std::size_t>(k)] != 0; };
-  // Rise per cell along one axis (s: the stride, i the cell's index along the axis)
-  // where the supported cells on a line through k keep rising (or falling) over two
-  // steps: k between its nearest supported cells on either side (inside a ramp), or
-  // k, its nearest supported cell on one side and the next one beyond it (the foot
-  // or the crest of a ramp). Steps may skip up to kRiseGap empty cells: on a slope
-  // the rings of a 16-beam LiDAR are about a cell apart. The smaller of the two
-  // rates; 0 where the heights do not run one way.
-  auto axis_rise = [&](int k, int i, int s) {
-    auto next = [&](int from, int dir, float& rate) {  // nearest supported cell past `from`
-      for (int d = 1; d <= kRiseGap + 1; ++d) {
-        const int j = from + dir * d;
-        if (j < 0 || j >= side_) return -1;
-        const int cell = k + (j - i) * s;
-        if (supported(cell)) {
-          rate = (ref_[cell] - ref_[k + (from - i) * s]) / static_cast<float>(d);
-          return j;
-        }
+// Rise per cell along one axis (s: the stride, i the cell's index along the axis)
+// where the supported cells on a line through k keep rising (or falling) over two
+// steps: k between its nearest supported cells on either side (inside a ramp), or
+// k, its nearest supported cell on one side and the next one beyond it (the foot
+// or the crest of a ramp). Steps may skip up to kRiseGap empty cells: on a slope
+// the rings of a 16-beam LiDAR are about a cell apart. The smaller of the two
+// rates; 0 where the heights do not run one way.
+float GroundClassifier::axis_rise(int k, int i, int s) const noexcept {
+  auto next = [&](int from, int dir, float& rate) {  // nearest supported cell past `from`
+    for (int d = 1; d <= kRiseGap + 1; ++d) {
+      const int j = from + dir * d;
+      if (j < 0 || j >= side_) return -1;
+      const int cell = k + (j - i) * s;
+      if (supported(cell)) {
+        rate = (ref_[cell] - ref_[k + (from - i) * s]) / static_cast<float>(d);
+        return j;
       }
-      return -1;
-    };
-    auto same_way = [](float a, float b) {
-      return (a > 0.0f) == (b > 0.0f) ? std::min(std::fabs(a), std::fabs(b)) : 0.0f;
-    };
-    float best = 0.0f, lo1 = 0, lo2 = 0, hi1 = 0, hi2 = 0;
-    const int l1 = next(i, -1, lo1);
-    const int h1 = next(i, 1, hi1);
-    if (l1 >= 0 && h1 >= 0) best = std::max(best, same_way(-lo1, hi1));
-    if (h1 >= 0 && next(h1, 1, hi2) >= 0) best = std::max(best, same_way(hi1, hi2));
-    if (l1 >= 0 && next(l1, -1, lo2) >= 0) best = std::max(best, same_way(lo1, lo2));
-    return best;
+    }
+    return -1;
   };
+  auto same_way = [](float a, float b) {
+    return (a > 0.0f) == (b > 0.0f) ? std::min(std::fabs(a), std::fabs(b)) : 0.0f;
+  };
+  float best = 0.0f, lo1 = 0, lo2 = 0, hi1 = 0, hi2 = 0;
+  const int l1 = next(i, -1, lo1);
+  const int h1 = next(i, 1, hi1);
+  if (l1 >= 0 && h1 >= 0) best = std::max(best, same_way(-lo1, hi1));
+  if (h1 >= 0 && next(h1, 1, hi2) >= 0) best = std::max(best, same_way(hi1, hi2));
+  if (l1 >= 0 && next(l1, -1, lo2) >= 0) best = std::max(best, same_way(lo1, lo2));
+  return best;
+}
+
+// An inner supported cell (r, c) as seen from its 8 neighbours: whether it is an
+// object's flank (a rise with nothing higher behind it, not a slope), and for a
+// slope cell its rise to its highest (up8) / lowest (down8) neighbour under the
+// steep envelope: the cells its slope support was judged by. The last ring seen
+// on a slope is among them though unsupported (nothing seen above it), and it
+// bounds the terrain in the cell below it as well as a supported one would.
+bool GroundClassifier::object_flank(int k, bool slope_cell, float step, float& up8,
+                                    float& down8) const noexcept {
+  float lo = kInf;
+  bool higher = false;
+  for (int dr = -1; dr <= 1; ++dr) {
+    for (int dc = -1; dc <= 1; ++dc) {
+      const int j = k + dr * side_ + dc;
+      if (j == k) continue;
+      if (slope_cell && steep(j, step)) {
+        up8 = std::max(up8, ref_[j] - ref_[k]);
+        down8 = std::max(down8, ref_[k] - ref_[j]);
+      }
+      if (!supported(j)) continue;
+      lo = std::min(lo, ref_[j]);
+      higher = higher || ref_[j] > ref_[k] + 0.5f * step;
+    }
+  }
+  return lo != kInf && ref_[k] - lo > step && !higher;
+}
+
+// Rise the slope may bring into a supported cell, not counted as obstacle height.
+// In a cell supported as part of a slope, the references (lowest returns) lie
+// anywhere in their cells, with rings about a cell apart, so neighbour differences
+// underestimate the rise; the terrain in it stays below the cells uphill and above
+// those downhill, which bound it (min of up8, down8). A cell next to such a slope
+// cell (the foot or the crest of a ramp) may hold the slope's first or last
+// stretch: up to its height difference to that cell. At most a cell's rise at the
+// slope limit.
+float GroundClassifier::slope_lift(int k, int r, int c, float rise, float slope_rise,
+                                   float d1) const noexcept {
+  const int nb[4] = {c > 0 ? k - 1 : -1, c + 1 < side_ ? k + 1 : -1, r > 0 ? k - side_ : -1,
+                     r + 1 < side_ ? k + side_ : -1};
+  for (int j : nb) {
+    if (j >= 0 && support_[static_cast<std::size_t>(j)] == kSlopeSupport) {
+      slope_rise = std::max(slope_rise, std::fabs(ref_[j] - ref_[k]));
+    }
+  }
+  return std::max(rise, std::min(slope_rise, d1));
+}
+
+// Supported cells and their tolerance: a step plus the terrain's rise across a
+// cell (allowance_; -1 where unsupported or an object's flank), and the lift.
+void GroundClassifier::ground_allowance(float step, float band_lo, float d1, float d2) noexcept {
   for (int r = 0; r < side_; ++r) {
     for (int c = 0; c < side_; ++c) {
       const int k = r * side_ + c;
@@ -288,84 +359,44 @@ void GroundClassifier::classify(const float* x_m, const float* y_m, const float*
         allowance_[k] = -1.0f;
         continue;
       }
-      // A slope cell's rise to its highest / lowest 8-neighbour under the steep
-      // envelope: the cells its slope support was judged by. The last ring seen on
-      // a slope is among them though unsupported (nothing seen above it), and it
-      // bounds the terrain in the cell below it as well as a supported one would.
       float up8 = 0.0f, down8 = 0.0f;
       const bool slope_cell = support_[static_cast<std::size_t>(k)] == kSlopeSupport;
-      if (r > 0 && c > 0 && r + 1 < side_ && c + 1 < side_) {
-        // A rise with nothing higher behind it is the flank of an object, not a slope.
-        float lo = kInf;
-        bool higher = false;
-        for (int dr = -1; dr <= 1; ++dr) {
-          for (int dc = -1; dc <= 1; ++dc) {
-            const int j = k + dr * side_ + dc;
-            if (j == k) continue;
-            if (slope_cell && steep(j)) {
-              up8 = std::max(up8, ref_[j] - ref_[k]);
-              down8 = std::max(down8, ref_[k] - ref_[j]);
-            }
-            if (!supported(j)) continue;
-            lo = std::min(lo, ref_[j]);
-            higher = higher || ref_[j] > ref_[k] + 0.5f * step;
-          }
-        }
-        if (lo != kInf && ref_[k] - lo > step && !higher) {
-          allowance_[k] = -1.0f;
-          continue;
-        }
+      if (r > 0 && c > 0 && r + 1 < side_ && c + 1 < side_ &&
+          object_flank(k, slope_cell, step, up8, down8)) {
+        allowance_[k] = -1.0f;
+        continue;
       }
       // Terrain rise across one cell: the reference is the cell's lowest return, so on
       // a slope the far side of the cell lies up to a cell's rise higher (0.29 m at
       // 30 deg on 0.5 m cells: inside the obstacle band). Along each axis the cell is
       // on a slope where the supported cells on a line through it keep rising (or
-      // falling) over two steps: its two neighbours (inside a ramp), or one neighbour
-      // and the next cell beyond it (the foot and the crest of a ramp, which have the
-      // slope on one side only). A curb's top and an object's flank have a flat
-      // neighbour, or none supported, on the far side, so they get no rise. A slope
-      // diagonal to the grid rises along both axes across the cell.
+      // falling) over two steps (axis_rise). A curb's top and an object's flank have
+      // a flat neighbour, or none supported, on the far side, so they get no rise. A
+      // slope diagonal to the grid rises along both axes across the cell.
       const float rise_x = std::min(axis_rise(k, c, 1), d1);
       const float rise_y = std::min(axis_rise(k, r, side_), d1);
       const float rise = std::min(rise_x + rise_y, d2);
-      // Rise the slope may bring into the cell, not counted as obstacle height. In a cell supported
-      // as part of a slope, the references (lowest returns) lie anywhere in their cells, with rings
-      // about a cell apart, so neighbour differences underestimate the rise; the
-      // terrain in it stays below the cells uphill and above those downhill, which
-      // bound it. A cell next to such a slope cell (the foot or the crest of a ramp)
-      // may hold the slope's first or last stretch: up to its height difference to
-      // that cell. At most a cell's rise at the slope limit.
-      float slope_rise = slope_cell ? std::min(up8, down8) : 0.0f;
-      const int nb[4] = {c > 0 ? k - 1 : -1, c + 1 < side_ ? k + 1 : -1, r > 0 ? k - side_ : -1,
-                         r + 1 < side_ ? k + side_ : -1};
-      for (int j : nb) {
-        if (j >= 0 && support_[static_cast<std::size_t>(j)] == kSlopeSupport) {
-          slope_rise = std::max(slope_rise, std::fabs(ref_[j] - ref_[k]));
-        }
-      }
-      const float lift = std::max(rise, std::min(slope_rise, d1));
+      const float slope_rise = slope_cell ? std::min(up8, down8) : 0.0f;
       // A cell that also holds something tall (wall, trunk, car side): only the
       // returns hugging its floor are ground; the base of the object is not.
       const bool tall = stats_[static_cast<std::size_t>(k)].high - ref_[k] > band_lo + rise;
       allowance_[k] = tall ? kTallFloorBand : step + rise;
-      lift_[k] = lift;
+      lift_[k] = slope_lift(k, r, c, rise, slope_rise, d1);
     }
   }
+}
 
-  // An unsupported cell measures its returns' height above the steep envelope, the
-  // highest ground the slope limit allows at the cell. Where the cell's own lowest
-  // return is within that limit (the last ring seen on a slope, whose neighbour
-  // uphill is out of sight, or the ring below it), the ground may rise on across the
-  // cell: its far side lies up to a cell's rise at the slope limit higher, and on a
-  // 30 deg slope that rise (0.29 m on 0.5 m cells) alone reaches the obstacle band.
+// An unsupported cell measures its returns' height above the steep envelope, the
+// highest ground the slope limit allows at the cell. Where the cell's own lowest
+// return is within that limit (the last ring seen on a slope, whose neighbour
+// uphill is out of sight, or the ring below it), the ground may rise on across the
+// cell: its far side lies up to a cell's rise at the slope limit higher, and on a
+// 30 deg slope that rise (0.29 m on 0.5 m cells) alone reaches the obstacle band.
+void GroundClassifier::unsupported_lift(float step, float d1) noexcept {
+  const std::size_t cells = ref_.size();
   for (std::size_t k = 0; k < cells; ++k) {
-    if (allowance_[k] < 0.0f) lift_[k] = steep(static_cast<int>(k)) ? d1 : 0.0f;
+    if (allowance_[k] < 0.0f) lift_[k] = steep(static_cast<int>(k), step) ? d1 : 0.0f;
   }
-
-  // 3. Per-point decision.
-  const float band_hi = static_cast<float>(params_.obstacle_max_height_m);
-  decide_points(point_cell_.data(), n, z_m, allowance_.data(), ref_.data(), envelope_.data(),
-                lift_.data(), step, band_lo, band_hi, cls, height_m);
 }
 
 // Groups of supported cells (a gap of up to kRiseGap empty cells joins them, as

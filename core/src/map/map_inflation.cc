@@ -10,10 +10,16 @@ namespace ramp::core {
 // occupied and gathers the ground ones per cell (first touch this update resets
 // the sums, so nothing is cleared up front).
 void RollingTerrainMap::accumulate_ground(std::size_t n) noexcept {
-  const float inv_res = static_cast<float>(1.0 / params_.resolution_m);
-  const float res = static_cast<float>(params_.resolution_m);
-  std::uint64_t out = 0, ground = 0, obstacle = 0, other = 0;
   ground_cells_ = 0;
+  point_slots(n);
+  mark_and_sum(n);
+}
+
+// Pass 1, branch-free (vectorised): every point's slot (kOutside: invalid or
+// off the window) and the class counts.
+void RollingTerrainMap::point_slots(std::size_t n) noexcept {
+  const float inv_res = static_cast<float>(1.0 / params_.resolution_m);
+  std::uint64_t out = 0, ground = 0, obstacle = 0, other = 0;
   // Window bounds and slots relative to the base cell: no modulo per point.
   const int lc_lo = window_.origin_col() - base_col_;
   const int lr_lo = window_.origin_row() - base_row_;
@@ -21,7 +27,6 @@ void RollingTerrainMap::accumulate_ground(std::size_t n) noexcept {
   const int base_sc = window_.wrap(base_col_);
   const int base_sr = window_.wrap(base_row_);
   const int side = window_.side();
-  // Pass 1, branch-free (vectorised): every point's slot and the counts.
   const PointClass* cls = cls_.data();
   const float* px = px_.data();
   const float* py = py_.data();
@@ -34,8 +39,8 @@ void RollingTerrainMap::accumulate_ground(std::size_t n) noexcept {
     other += c == PointClass::kOther;
     const int lc = static_cast<int>(std::floor(px[i] * inv_res));
     const int lr = static_cast<int>(std::floor(py[i] * inv_res));
-    const bool inside = (static_cast<unsigned>(lc - lc_lo) < side_u) &
-                        (static_cast<unsigned>(lr - lr_lo) < side_u);
+    const bool inside =
+        (static_cast<unsigned>(lc - lc_lo) < side_u) & (static_cast<unsigned>(lr - lr_lo) < side_u);
     out += valid & !inside;
     int sc = base_sc + lc;
     sc = sc < 0 ? sc + side : (sc >= side ? sc - side : sc);
@@ -45,8 +50,37 @@ void RollingTerrainMap::accumulate_ground(std::size_t n) noexcept {
                       static_cast<std::uint32_t>(sc);
     pslot[i] = (valid && inside) ? slot : kOutside;
   }
-  // Pass 2: obstacle returns mark their cell occupied (wins over free in
-  // memory; both methods), the ground returns go into their cells' sums.
+  counters_.points_out_of_map += out;
+  counters_.points_ground += ground;
+  counters_.points_obstacle += obstacle;
+  counters_.points_other += other;
+}
+
+// The id of slot s's ground cell this update (lc, lr: the cell relative to the
+// base cell); the first touch gives it an id and empty sums.
+std::uint32_t RollingTerrainMap::ground_cell_id(std::size_t s, int lc, int lr) noexcept {
+  std::uint64_t& tag = cell_tag_[s];
+  if (static_cast<std::uint32_t>(tag >> 32) != seq_) {
+    tag = (static_cast<std::uint64_t>(seq_) << 32) | ground_cells_;
+    sum_[ground_cells_] = GroundSum{0, 0.0f, 0.0f, 0.0f};
+    ground_col_[ground_cells_] = base_col_ + lc;
+    ground_row_[ground_cells_] = base_row_ + lr;
+    ground_sc_[ground_cells_] = window_.wrap_near(window_.wrap(base_col_) + lc);
+    ground_sr_[ground_cells_] = window_.wrap_near(window_.wrap(base_row_) + lr);
+    ++ground_cells_;
+  }
+  return static_cast<std::uint32_t>(tag);
+}
+
+// Pass 2: obstacle returns mark their cell occupied (wins over free in
+// memory; both methods), the ground returns go into their cells' sums.
+void RollingTerrainMap::mark_and_sum(std::size_t n) noexcept {
+  const float inv_res = static_cast<float>(1.0 / params_.resolution_m);
+  const float res = static_cast<float>(params_.resolution_m);
+  const PointClass* cls = cls_.data();
+  const float* px = px_.data();
+  const float* py = py_.data();
+  const std::uint32_t* pslot = pslot_.data();
   std::uint32_t* occ_seq = occ_seq_.data();
   std::size_t run_slot = kOutside;
   std::uint32_t run_id = 0;
@@ -76,17 +110,7 @@ void RollingTerrainMap::accumulate_ground(std::size_t n) noexcept {
       const int lc = static_cast<int>(std::floor(px[i] * inv_res));
       const int lr = static_cast<int>(std::floor(py[i] * inv_res));
       run_slot = s;
-      std::uint64_t& tag = cell_tag_[s];
-      if (static_cast<std::uint32_t>(tag >> 32) != seq_) {
-        tag = (static_cast<std::uint64_t>(seq_) << 32) | ground_cells_;
-        sum_[ground_cells_] = GroundSum{0, 0.0f, 0.0f, 0.0f};
-        ground_col_[ground_cells_] = base_col_ + lc;
-        ground_row_[ground_cells_] = base_row_ + lr;
-        ground_sc_[ground_cells_] = window_.wrap_near(base_sc + lc);
-        ground_sr_[ground_cells_] = window_.wrap_near(base_sr + lr);
-        ++ground_cells_;
-      }
-      run_id = static_cast<std::uint32_t>(tag);
+      run_id = ground_cell_id(s, lc, lr);
       run_cx = (static_cast<float>(lc) + 0.5f) * res;
       run_cy = (static_cast<float>(lr) + 0.5f) * res;
     }
@@ -96,10 +120,6 @@ void RollingTerrainMap::accumulate_ground(std::size_t n) noexcept {
     ++run.n;
   }
   flush();
-  counters_.points_out_of_map += out;
-  counters_.points_ground += ground;
-  counters_.points_obstacle += obstacle;
-  counters_.points_other += other;
 }
 
 // Known free = union of discs around ground cells. Each distinct cell is

@@ -163,18 +163,35 @@ void RollingTerrainMap::update_normal_cell(int sr, int row, int sc, int first_co
 }
 
 // kNormalBlock consecutive slots [b0, b0 + 16) of storage row sr, all taps
-// inside the row's storage and on the same side of the window's seam.
+// inside the row's storage and on the same side of the window's seam; one
+// vector lane a cell: the neighbourhood moments over the disc's taps, the
+// eigenvectors, then the supported cells' layers.
 void RollingTerrainMap::update_normals_block(int sr, int row, int b0, int /*first_col*/) noexcept {
+  const std::size_t centre = window_.slot_index(b0, sr);
+  if (block_empty(centre)) return;
+  alignas(64) float sum[10][kNormalBlock];
+  block_moments(sr, row, b0, centre, sum);
+  BlockNormals normals;
+  lane_normals(sum, static_cast<float>(params_.normal_min_cells), normals);
+  store_block_normals(centre, normals);
+}
+
+// No supported cell in the block: nothing to do.
+bool RollingTerrainMap::block_empty(std::size_t centre) const noexcept {
+  const float* w = mean_w_.data() + centre;
+  int any = 0;
+  for (int i = 0; i < kNormalBlock; ++i) any |= w[i] != 0.0f;
+  return !any;
+}
+
+// Weight and first and second moments of the supported cells within the disc
+// around each of the block's cells (offsets from the cell; z from its mean),
+// copied from the lanes into plain arrays so that lane_normals vectorises.
+void RollingTerrainMap::block_moments(int sr, int row, int b0, std::size_t centre,
+                                      float (&sum)[10][kNormalBlock]) const noexcept {
   const float res = static_cast<float>(params_.resolution_m);
   const int nr = static_cast<int>(normal_half_width_.size() / 2);
   const int side = window_.side();
-  const std::size_t centre = window_.slot_index(b0, sr);
-  {
-    const float* w = mean_w_.data() + centre;
-    int any = 0;
-    for (int i = 0; i < kNormalBlock; ++i) any |= w[i] != 0.0f;
-    if (!any) return;  // no supported cell in the block
-  }
   const Lanes zc = load_lanes(mean_z_m_.data() + centre);
   Lanes cnt{}, sx{}, sy{}, sz{}, sxx{}, sxy{}, sxz{}, syy{}, syz{}, szz{};
   for (int dy = -nr; dy <= nr; ++dy) {
@@ -199,15 +216,14 @@ void RollingTerrainMap::update_normals_block(int sr, int row, int b0, int /*firs
       syy += Y * Y, syz += Y * Z, szz += Z * Z;
     }
   }
-  // The eigenvector of every lane at once: set_normal's arithmetic, branch-free.
-  const float min_cells = static_cast<float>(params_.normal_min_cells);
-  alignas(64) float nx[kNormalBlock], ny[kNormalBlock], nz[kNormalBlock];
-  alignas(64) float slope[kNormalBlock], yaw[kNormalBlock];
-  alignas(64) int good[kNormalBlock];
-  // Lane sums to plain arrays: the loop below then vectorises.
-  alignas(64) float sum[10][kNormalBlock];
   const Lanes* all[10] = {&cnt, &sx, &sy, &sz, &sxx, &sxy, &sxz, &syy, &syz, &szz};
   for (int k = 0; k < 10; ++k) std::memcpy(sum[k], all[k], sizeof(Lanes));
+}
+
+// The eigenvector of every lane at once from the block's moments: set_normal's
+// arithmetic, branch-free (vectorised).
+void RollingTerrainMap::lane_normals(const float (&sum)[10][kNormalBlock], float min_cells,
+                                     BlockNormals& out) noexcept {
   for (int i = 0; i < kNormalBlock; ++i) {
     const float c = sum[0][i];
     bool ok = c >= min_cells;
@@ -243,29 +259,34 @@ void RollingTerrainMap::update_normals_block(int sr, int row, int b0, int /*firs
       vy = a0y * ux + a1y * uy + a2y * uz;
       vz = a0z * ux + a1z * uy + a2z * uz;
     }
-    nx[i] = vx, ny[i] = vy, nz[i] = vz;
+    out.nx[i] = vx, out.ny[i] = vy, out.nz[i] = vz;
     // Slope acos(n_z), as atan2 of the horizontal and vertical parts (better
     // conditioned near flat); ascent yaw atan2(-n_y, -n_x).
-    slope[i] = atan2_fast(hypot_fast(nx[i], ny[i]), nz[i]);
-    yaw[i] = atan2_fast(-ny[i], -nx[i]);
-    good[i] = ok ? 1 : 0;
+    out.slope[i] = atan2_fast(hypot_fast(out.nx[i], out.ny[i]), out.nz[i]);
+    out.yaw[i] = atan2_fast(-out.ny[i], -out.nx[i]);
+    out.good[i] = ok ? 1 : 0;
   }
+}
+
+// Writes the supported cells' normal, slope, ascent yaw and elevation (NaN
+// layers and the mean z where the neighbourhood is too small or degenerate).
+void RollingTerrainMap::store_block_normals(std::size_t centre, const BlockNormals& n) noexcept {
   for (int i = 0; i < kNormalBlock; ++i) {
     const std::size_t s = centre + static_cast<std::size_t>(i);
     if (mean_w_[s] == 0.0f) continue;
     const float z = mean_z_m_[s];
-    if (!good[i]) {
+    if (!n.good[i]) {
       normal_x_[s] = normal_y_[s] = normal_z_[s] = NAN;
       slope_rad_[s] = ascent_yaw_rad_[s] = NAN;
       elevation_m_[s] = z;
       continue;
     }
-    normal_x_[s] = nx[i];
-    normal_y_[s] = ny[i];
-    normal_z_[s] = nz[i];
-    slope_rad_[s] = slope[i];
-    ascent_yaw_rad_[s] = yaw[i];
-    elevation_m_[s] = z + (nx[i] * mean_dx_m_[s] + ny[i] * mean_dy_m_[s]) / nz[i];
+    normal_x_[s] = n.nx[i];
+    normal_y_[s] = n.ny[i];
+    normal_z_[s] = n.nz[i];
+    slope_rad_[s] = n.slope[i];
+    ascent_yaw_rad_[s] = n.yaw[i];
+    elevation_m_[s] = z + (n.nx[i] * mean_dx_m_[s] + n.ny[i] * mean_dy_m_[s]) / n.nz[i];
   }
 }
 

@@ -237,7 +237,8 @@ void Cia402WheelDriver::recover(double now_s) noexcept {
 
 // On absolute deadlines (next += period), not "period since the last beat":
 // the caller's tick (the control cycle) is coarse, and measuring from the beat
-// stretched a 50 ms period to ~78 ms with a 50 ms tick and a little jitter. A
+// stretched the period by half when the tick was as long as the period, with a
+// little jitter (docs/results/platform.md "CiA 402 master heartbeat"). A
 // beat goes out at the first call past its deadline, one per call, so a beat
 // late by up to a period is caught up by the next call and the mean period
 // is the configured one. Two or more periods behind (a long cycle, the link

@@ -140,15 +140,58 @@ void VelodyneDecoder::flush() noexcept {
   scan_open_ = false;
 }
 
+// The stages: the packet's checks, its continuity with the previous one, then
+// per block group its azimuth step and per firing the scan cut and slicing
+// before the firing's points.
 DecodeStatus VelodyneDecoder::decode(const std::uint8_t* data, std::size_t size,
                                      double stamp_s) noexcept {
   ++counters_.packets;
+  velodyne::DataPacket pkt;
+  if (const DecodeStatus s = check_packet(data, size, pkt); s != DecodeStatus::kOk) return s;
+  return_mode_ = pkt.return_mode;
+  const bool dual = pkt.return_mode == velodyne::kReturnDual;
+  const int stride = dual ? 2 : 1;
+  const int groups = velodyne::kBlocksPerPacket / stride;
+  const int firings_per_block = lasers_per_firing_ == 16 ? 2 : 1;
+  const double group_us = firings_per_block * firing_period_us_;
+  const std::uint32_t toh_us = load_u32(data + 1200);
+  end_scan_at_silence(toh_us);
+  if (late_packet(pkt)) {
+    ++counters_.late_packets;
+    return DecodeStatus::kLate;
+  }
+  PointCursor cur{assembler_.open_data(), assembler_.open_count(), assembler_.capacity(), 0, 0};
+  for (int g = 0; g < groups; ++g) {
+    const int b = g * stride;
+    const int az = pkt.blocks[b].azimuth_cdeg;
+    const int diff = group_step(pkt, g, groups, stride);
+    const double group_start_us = g * group_us;
+    for (int f = 0; f < firings_per_block; ++f) {
+      // Scan cut and slicing follow the azimuth of the firing, so a firing
+      // (all lasers of one sequence) never straddles two scans.
+      const int fa = az + (diff * f) / firings_per_block;
+      const double firing_us = group_start_us + f * firing_period_us_;
+      cut_and_slice(fa, toh_us, firing_us, stamp_s, cur);
+      const Firing firing{b, f, az, diff, group_us, group_start_us};
+      emit_firing(pkt, firing, dual, stride, toh_us, cur);
+    }
+  }
+  assembler_.set_open_count(cur.n);
+  counters_.points_dropped_full += cur.dropped;
+  counters_.points += cur.produced;
+  ++counters_.decoded;
+  return DecodeStatus::kOk;
+}
+
+// Size, block flags and azimuths, product byte (a mismatch counted, refused
+// only with check_product_byte); copies the packet into pkt.
+DecodeStatus VelodyneDecoder::check_packet(const std::uint8_t* data, std::size_t size,
+                                           velodyne::DataPacket& pkt) noexcept {
   if (data == nullptr || size != velodyne::kDataPacketBytes) {
     ++counters_.wrong_size;
     return DecodeStatus::kWrongSize;
   }
-  velodyne::DataPacket pkt;
-  std::memcpy(&pkt, data, sizeof pkt);  // aligned copy: 1.2 kB, cheaper than unaligned reads
+  std::memcpy(&pkt, data, sizeof pkt);  // aligned copy, cheaper than unaligned reads
   for (const auto& b : pkt.blocks) {
     if (b.flag != velodyne::kBlockFlag || b.azimuth_cdeg >= kFullTurnCdeg) {
       ++counters_.bad_block_flag;
@@ -159,17 +202,13 @@ DecodeStatus VelodyneDecoder::decode(const std::uint8_t* data, std::size_t size,
     ++counters_.product_mismatch;
     if (check_product_) return DecodeStatus::kProductMismatch;
   }
-  return_mode_ = pkt.return_mode;
-  const bool dual = pkt.return_mode == velodyne::kReturnDual;
-  const int stride = dual ? 2 : 1;
-  const int groups = velodyne::kBlocksPerPacket / stride;
-  const int firings_per_block = lasers_per_firing_ == 16 ? 2 : 1;
-  const double group_us = firings_per_block * firing_period_us_;
-  const std::uint32_t toh_us = load_u32(data + 1200);
-  end_scan_at_silence(toh_us);
+  return DecodeStatus::kOk;
+}
 
-  // Packet-level continuity: the first block should follow the previous
-  // packet's last block by about one step.
+// Packet-level continuity: the first block should follow the previous
+// packet's last block by about one step. Counts out-of-order packets and
+// azimuth gaps; true for a late packet (not counted here).
+bool VelodyneDecoder::late_packet(const velodyne::DataPacket& pkt) noexcept {
   const int first_az = pkt.blocks[0].azimuth_cdeg;
   if (last_block_az_ >= 0) {
     const int d = (first_az - last_block_az_ + kFullTurnCdeg) % kFullTurnCdeg;
@@ -178,8 +217,7 @@ DecodeStatus VelodyneDecoder::decode(const std::uint8_t* data, std::size_t size,
       // late: it belongs to the scan already handed out.
       const int rel = (first_az - cut_cdeg_ + kFullTurnCdeg) % kFullTurnCdeg;
       if (scan_open_ && rel > prev_rel_cdeg_ && rel - prev_rel_cdeg_ > kFullTurnCdeg / 2) {
-        ++counters_.late_packets;
-        return DecodeStatus::kLate;
+        return true;
       }
       ++counters_.out_of_order;
     } else if (last_diff_cdeg_ > 0 && d > 3 * last_diff_cdeg_ + 10) {
@@ -187,107 +225,106 @@ DecodeStatus VelodyneDecoder::decode(const std::uint8_t* data, std::size_t size,
     }
   }
   last_block_az_ = pkt.blocks[velodyne::kBlocksPerPacket - 1].azimuth_cdeg;
+  return false;
+}
 
-  const TrigTable& t = trig();
-  core::LidarPoint* out = assembler_.open_data();
-  std::size_t n = assembler_.open_count();
-  const std::size_t cap = assembler_.capacity();
-  std::uint64_t dropped = 0, produced = 0;
-  const float unit = distance_unit_m_;
+// Azimuth step from block group g to the next; an implausible step keeps the
+// previous one, and the last group extrapolates with the previous step.
+int VelodyneDecoder::group_step(const velodyne::DataPacket& pkt, int g, int groups,
+                                int stride) noexcept {
+  if (g + 1 >= groups) return last_diff_cdeg_;
+  const int b = g * stride;
+  int diff = (pkt.blocks[b + stride].azimuth_cdeg - pkt.blocks[b].azimuth_cdeg + kFullTurnCdeg) %
+             kFullTurnCdeg;
+  if (diff > kMaxPlausibleStepCdeg) diff = last_diff_cdeg_;
+  last_diff_cdeg_ = diff;
+  return diff;
+}
 
-  for (int g = 0; g < groups; ++g) {
-    const int b = g * stride;
-    const int az = pkt.blocks[b].azimuth_cdeg;
-    int diff;
-    if (g + 1 < groups) {
-      diff = (pkt.blocks[b + stride].azimuth_cdeg - az + kFullTurnCdeg) % kFullTurnCdeg;
-      if (diff > kMaxPlausibleStepCdeg) diff = last_diff_cdeg_;
-      last_diff_cdeg_ = diff;
-    } else {
-      diff = last_diff_cdeg_;  // the last group extrapolates with the previous step
-    }
-    const double group_start_us = g * group_us;
-    for (int f = 0; f < firings_per_block; ++f) {
-      // Scan cut and slicing follow the azimuth of the firing, so a firing
-      // (all lasers of one sequence) never straddles two scans.
-      const int fa = az + (diff * f) / firings_per_block;
-      const int rel = (fa - cut_cdeg_ + kFullTurnCdeg) % kFullTurnCdeg;
-      if (prev_rel_cdeg_ >= 0 && scan_open_) {
-        if (rel < prev_rel_cdeg_ && prev_rel_cdeg_ - rel > kFullTurnCdeg / 2) {
-          assembler_.set_open_count(n);
-          close_scan();
-          // close() swapped the buffers: write the rest into the new scan.
-          out = assembler_.open_data();
-          n = 0;
-        } else if (rel > prev_rel_cdeg_) {
-          coverage_cdeg_ += rel - prev_rel_cdeg_;
-        }
-      }
-      const double firing_us = group_start_us + f * firing_period_us_;
-      if (!scan_open_) open_scan(toh_us, firing_us, stamp_s);
-      prev_rel_cdeg_ = rel;
-      const int slice = rel / slice_cdeg_;
-      if (slice != prev_slice_) {
-        assembler_.set_open_count(n);
-        assembler_.mark_slice();
-        prev_slice_ = slice;
-      }
-      // Seconds from the scan's first firing to this packet's first firing
-      // (the top-of-hour counter wraps once an hour).
-      const std::uint32_t dt_us = (toh_us + 3600000000u - scan_toh_us_) % 3600000000u;
-      const double base_s = (static_cast<double>(dt_us) - scan_offset_us_) * 1e-6;
-      for (int l = 0; l < lasers_per_firing_; ++l) {
-        const int slot = paired_firing_ ? l / 2 : l;
-        const double laser_us = slot * laser_spacing_us_;
-        const double off_us = f * firing_period_us_ + laser_us;
-        int az_l = az + static_cast<int>(std::lround(diff * off_us / group_us));
-        if (az_l >= kFullTurnCdeg) az_l -= kFullTurnCdeg;
-        const float ca = t.cos_v[az_l], sa = t.sin_v[az_l];
-        const Laser& L = lasers_[l];
-        // cos/sin of (azimuth - rot_correction)
-        const float cr = ca * L.cos_rot + sa * L.sin_rot;
-        const float sr = sa * L.cos_rot - ca * L.sin_rot;
-        const float time_s =
-            static_cast<float>(base_s + (group_start_us + laser_us + f * firing_period_us_) * 1e-6);
-        const int ch = f * 16 + l;
-        for (int r = 0; r < stride; ++r) {
-          const auto& c = pkt.blocks[b + r].channels[ch];
-          if (c.distance == 0) continue;
-          // Dual: the second block repeats the first when both returns are
-          // the same target; keep one.
-          if (r == 1 && c.distance == pkt.blocks[b].channels[ch].distance) continue;
-          const float d = c.distance * unit + L.dist_corr_m;
-          if (d < min_range_m_ || d > max_range_m_) continue;
-          const float xy = d * L.cos_vert - L.vert_off_m * L.sin_vert;
-          // Driver frame (x right, y forward) rotated to REP-103.
-          const float xd = xy * sr - L.horiz_off_m * cr;
-          const float yd = xy * cr + L.horiz_off_m * sr;
-          if (n >= cap) {
-            ++dropped;
-            continue;
-          }
-          core::LidarPoint& p = out[n++];
-          ++produced;
-          p.x_m = yd;
-          p.y_m = -xd;
-          p.z_m = d * L.sin_vert + L.vert_off_m * L.cos_vert;
-          p.intensity = c.reflectivity;
-          p.time_s = time_s;
-          p.ring = L.ring;
-          // Dual: even block = last return (1), odd block = strongest (0); a
-          // last return that is also the strongest is kept once, as 0.
-          p.return_index =
-              (dual && r == 0 && c.distance != pkt.blocks[b + 1].channels[ch].distance) ? 1 : 0;
-          p.reserved = 0;
-        }
-      }
+// Before a firing at azimuth fa: close the scan where the azimuth crossed the
+// cut (the rest goes into the new scan), add to the coverage, open a scan if
+// none is, and mark a slice where the firing enters a new one.
+void VelodyneDecoder::cut_and_slice(int fa, std::uint32_t toh_us, double firing_us, double stamp_s,
+                                    PointCursor& cur) noexcept {
+  const int rel = (fa - cut_cdeg_ + kFullTurnCdeg) % kFullTurnCdeg;
+  if (prev_rel_cdeg_ >= 0 && scan_open_) {
+    if (rel < prev_rel_cdeg_ && prev_rel_cdeg_ - rel > kFullTurnCdeg / 2) {
+      assembler_.set_open_count(cur.n);
+      close_scan();
+      // close() swapped the buffers: write the rest into the new scan.
+      cur.out = assembler_.open_data();
+      cur.n = 0;
+    } else if (rel > prev_rel_cdeg_) {
+      coverage_cdeg_ += rel - prev_rel_cdeg_;
     }
   }
-  assembler_.set_open_count(n);
-  counters_.points_dropped_full += dropped;
-  counters_.points += produced;
-  ++counters_.decoded;
-  return DecodeStatus::kOk;
+  if (!scan_open_) open_scan(toh_us, firing_us, stamp_s);
+  prev_rel_cdeg_ = rel;
+  const int slice = rel / slice_cdeg_;
+  if (slice != prev_slice_) {
+    assembler_.set_open_count(cur.n);
+    assembler_.mark_slice();
+    prev_slice_ = slice;
+  }
+}
+
+// The points of one firing: every laser's return(s), each with its own azimuth
+// (interpolated over the group's step at the laser's firing time) and time.
+void VelodyneDecoder::emit_firing(const velodyne::DataPacket& pkt, const Firing& fr, bool dual,
+                                  int stride, std::uint32_t toh_us, PointCursor& cur) noexcept {
+  const TrigTable& t = trig();
+  const float unit = distance_unit_m_;
+  const int b = fr.b, f = fr.f, az = fr.az, diff = fr.diff;
+  const double group_us = fr.group_us, group_start_us = fr.group_start_us;
+  // Seconds from the scan's first firing to this packet's first firing
+  // (the top-of-hour counter wraps once an hour).
+  const std::uint32_t dt_us = (toh_us + 3600000000u - scan_toh_us_) % 3600000000u;
+  const double base_s = (static_cast<double>(dt_us) - scan_offset_us_) * 1e-6;
+  for (int l = 0; l < lasers_per_firing_; ++l) {
+    const int slot = paired_firing_ ? l / 2 : l;
+    const double laser_us = slot * laser_spacing_us_;
+    const double off_us = f * firing_period_us_ + laser_us;
+    int az_l = az + static_cast<int>(std::lround(diff * off_us / group_us));
+    if (az_l >= kFullTurnCdeg) az_l -= kFullTurnCdeg;
+    const float ca = t.cos_v[az_l], sa = t.sin_v[az_l];
+    const Laser& L = lasers_[l];
+    // cos/sin of (azimuth - rot_correction)
+    const float cr = ca * L.cos_rot + sa * L.sin_rot;
+    const float sr = sa * L.cos_rot - ca * L.sin_rot;
+    const float time_s =
+        static_cast<float>(base_s + (group_start_us + laser_us + f * firing_period_us_) * 1e-6);
+    const int ch = f * 16 + l;
+    for (int r = 0; r < stride; ++r) {
+      const auto& c = pkt.blocks[b + r].channels[ch];
+      if (c.distance == 0) continue;
+      // Dual: the second block repeats the first when both returns are
+      // the same target; keep one.
+      if (r == 1 && c.distance == pkt.blocks[b].channels[ch].distance) continue;
+      const float d = c.distance * unit + L.dist_corr_m;
+      if (d < min_range_m_ || d > max_range_m_) continue;
+      const float xy = d * L.cos_vert - L.vert_off_m * L.sin_vert;
+      // Driver frame (x right, y forward) rotated to REP-103.
+      const float xd = xy * sr - L.horiz_off_m * cr;
+      const float yd = xy * cr + L.horiz_off_m * sr;
+      if (cur.n >= cur.cap) {
+        ++cur.dropped;
+        continue;
+      }
+      core::LidarPoint& p = cur.out[cur.n++];
+      ++cur.produced;
+      p.x_m = yd;
+      p.y_m = -xd;
+      p.z_m = d * L.sin_vert + L.vert_off_m * L.cos_vert;
+      p.intensity = c.reflectivity;
+      p.time_s = time_s;
+      p.ring = L.ring;
+      // Dual: even block = last return (1), odd block = strongest (0); a
+      // last return that is also the strongest is kept once, as 0.
+      p.return_index =
+          (dual && r == 0 && c.distance != pkt.blocks[b + 1].channels[ch].distance) ? 1 : 0;
+      p.reserved = 0;
+    }
+  }
 }
 
 bool VelodyneDecoder::decode_position(const std::uint8_t* data, std::size_t size,

@@ -18,7 +18,7 @@
 #include "plan_scenarios.hpp"
 #include "plan_test_maps.hpp"
 #include "ramp/core/map/map_params.hpp"
-#include "ramp/core/plan/pipeline_preset.hpp"
+#include "ramp/core/pipeline_preset.hpp"
 
 namespace ramp::core {
 namespace {

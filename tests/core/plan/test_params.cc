@@ -4,7 +4,7 @@
 #include <set>
 #include <string>
 
-#include "ramp/core/plan/pipeline_preset.hpp"
+#include "ramp/core/pipeline_preset.hpp"
 #include "ramp/core/plan/planner_params.hpp"
 
 namespace ramp::core {

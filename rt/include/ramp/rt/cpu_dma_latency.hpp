@@ -1,8 +1,9 @@
 // Keeps the CPUs out of deep idle states while held, as cyclictest does: a
 // PM QoS request through /dev/cpu_dma_latency (write an int32 latency in us,
 // keep the file open; the kernel drops the request when it is closed).
-// Measured here: a 20 Hz loop's wake-up lateness p99 819 us without it,
-// 127 us with it held at 0 (FIELD-NOTES "CAN").
+// On a virtual machine, waking an idle vCPU dominates a cyclic loop's wake-up
+// lateness, and holding the request at 0 cuts its tail several-fold
+// (docs/results/benchmarks.md "Idle states").
 //
 // Configuration time only (constructor may print and throw). Best-effort: a
 // missing or unwritable file is one warning and granted() == false; strict:

@@ -30,6 +30,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <utility>
 #include <vector>
 
@@ -51,11 +52,28 @@ class GroundClassifier {
                 float centre_x_m, float centre_y_m, PointClass* cls, float* height_m) noexcept;
 
  private:
+  // The stages of classify(), in order (ground_classifier.cc says why each).
+  void cell_stats(const float* x_m, const float* y_m, const float* z_m, std::size_t n,
+                  float centre_x_m, float centre_y_m, PointClass* cls, float* height_m) noexcept;
+  void reference_heights(float step) noexcept;
+  void drop_pits(float step, float d2) noexcept;
+  void mark_support(float step) noexcept;
+  void ground_allowance(float step, float band_lo, float d1, float d2) noexcept;
+  void unsupported_lift(float step, float d1) noexcept;
+  // Cell k's reference is within a step of the steep envelope.
+  bool steep(int k, float step) const noexcept {
+    return ref_[k] != kEmpty && ref_[k] <= envelope_[k] + step;
+  }
+  bool supported(int k) const noexcept { return support_[static_cast<std::size_t>(k)] != 0; }
+  float axis_rise(int k, int i, int s) const noexcept;
+  bool object_flank(int k, bool slope_cell, float step, float& up8, float& down8) const noexcept;
+  float slope_lift(int k, int r, int c, float rise, float slope_rise, float d1) const noexcept;
   // Marks and appends to island_ from `tail` the group of supported cells around
   // start (breadth first); the new tail.
   std::size_t group_from(int start, std::size_t tail) noexcept;
   void drop_islands(float step) noexcept;
 
+  static constexpr float kEmpty = std::numeric_limits<float>::infinity();  // ref_ of an empty cell
   GroundClassifierParams params_;
   int side_;
   float cell_m_;

@@ -85,6 +85,10 @@ class RollingTerrainMap {
  private:
   void deskew(const ScanSlice& slice, std::size_t n, float t_lo_s, float t_hi_s) noexcept;
   void accumulate_ground(std::size_t n) noexcept;
+  // accumulate_ground's two passes and a ground cell's id (map_inflation.cc).
+  void point_slots(std::size_t n) noexcept;
+  void mark_and_sum(std::size_t n) noexcept;
+  std::uint32_t ground_cell_id(std::size_t s, int lc, int lr) noexcept;
   void inflate_ground() noexcept;
   void raytrace(std::size_t n) noexcept;
   void update_terrain() noexcept;
@@ -132,6 +136,18 @@ class RollingTerrainMap {
   std::vector<std::uint32_t> normal_dirty_;               // per storage row x column block
   int normal_blocks_ = 0;                                 // column blocks per row
   void update_normals_block(int sr, int row, int b0, int first_col) noexcept;
+  // update_normals_block's stages (terrain_layers.cc).
+  struct BlockNormals {
+    alignas(64) float nx[kNormalBlock], ny[kNormalBlock], nz[kNormalBlock];
+    alignas(64) float slope[kNormalBlock], yaw[kNormalBlock];
+    alignas(64) int good[kNormalBlock];
+  };
+  bool block_empty(std::size_t centre) const noexcept;
+  void block_moments(int sr, int row, int b0, std::size_t centre,
+                     float (&sum)[10][kNormalBlock]) const noexcept;
+  static void lane_normals(const float (&sum)[10][kNormalBlock], float min_cells,
+                           BlockNormals& out) noexcept;
+  void store_block_normals(std::size_t centre, const BlockNormals& n) noexcept;
   void update_normal_cell(int sr, int row, int sc, int first_col) noexcept;
   void set_normal(std::size_t s, float cnt, float sx, float sy, float sz, float sxx, float sxy,
                   float sxz, float syy, float syz, float szz) noexcept;

@@ -21,6 +21,9 @@
 #include "ramp/hal/lidar/velodyne_calibration.hpp"
 
 namespace ramp::hal {
+namespace velodyne {
+struct DataPacket;
+}
 
 // What a position packet (port 8308) says.
 struct VelodynePosition {
@@ -54,6 +57,29 @@ class VelodyneDecoder {
     float dist_corr_m, vert_off_m, horiz_off_m;
     std::uint16_t ring;
   };
+  // Where decode() writes the open scan's points, and what it counted.
+  struct PointCursor {
+    core::LidarPoint* out;
+    std::size_t n, cap;
+    std::uint64_t dropped, produced;
+  };
+  // One firing of a block group: its first block, index in the block, the
+  // group's azimuth and step, and its times.
+  struct Firing {
+    int b, f, az, diff;
+    double group_us, group_start_us;
+  };
+  // The stages of decode(), in order (velodyne_decoder.cc says why each).
+  DecodeStatus check_packet(const std::uint8_t* data, std::size_t size,
+                            velodyne::DataPacket& pkt) noexcept;
+  bool late_packet(const velodyne::DataPacket& pkt) noexcept;
+  int group_step(const velodyne::DataPacket& pkt, int g, int groups, int stride) noexcept;
+  void cut_and_slice(int fa, std::uint32_t toh_us, double firing_us, double stamp_s,
+                     PointCursor& cur) noexcept;
+  // Inlined into decode(): the points loop keeps the cursor in registers.
+  [[gnu::always_inline]] void emit_firing(const velodyne::DataPacket& pkt, const Firing& fr,
+                                          bool dual, int stride, std::uint32_t toh_us,
+                                          PointCursor& cur) noexcept;
   void open_scan(std::uint32_t toh_us, double offset_us, double stamp_s) noexcept;
   // A silence (sensor dropout, cable, switch) ends the open scan, so no scan
   // or slice spans it.

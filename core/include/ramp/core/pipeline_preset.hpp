@@ -1,4 +1,6 @@
-// The pipelines of Table I of the paper as named presets.
+// The pipelines of Table I of the paper as named presets. A pipeline is a
+// mapping method and a planner reading together, so the presets sit above
+// both core/map and core/plan (library ramp_core), and neither sees the other.
 #pragma once
 
 #include "ramp/core/map/map_params.hpp"
