@@ -6,6 +6,10 @@ ramp_add_test(NAME test_map_core
           test_map_alloc.cc
           test_ground_real.cc
   LIBS ramp_core_map ramp_rt_allocation_counter LABELS "cross" TIMEOUT 900)
+# The terrain layers' block stage on its own (its header is private to core/map).
+ramp_add_test(NAME test_map_lane_normals SOURCES test_lane_normals.cc LIBS ramp_core_map
+              LABELS "cross")
+target_include_directories(test_map_lane_normals PRIVATE ${PROJECT_SOURCE_DIR}/core/src/map)
 if(TARGET ramp_app)
   ramp_add_test(NAME test_cmd_map SOURCES test_cmd_map.cc LIBS ramp_app)
 endif()

@@ -45,6 +45,8 @@ struct MapPointsView {
   double origin_x_m = 0.0, origin_y_m = 0.0, origin_z_m = 0.0;
 };
 
+struct BlockNormals;  // core/src/map/lane_normals.hpp
+
 class RollingTerrainMap {
  public:
   // Throws std::invalid_argument on inconsistent parameters.
@@ -137,16 +139,9 @@ class RollingTerrainMap {
   int normal_blocks_ = 0;                                 // column blocks per row
   void update_normals_block(int sr, int row, int b0, int first_col) noexcept;
   // update_normals_block's stages (terrain_layers.cc).
-  struct BlockNormals {
-    alignas(64) float nx[kNormalBlock], ny[kNormalBlock], nz[kNormalBlock];
-    alignas(64) float slope[kNormalBlock], yaw[kNormalBlock];
-    alignas(64) int good[kNormalBlock];
-  };
   bool block_empty(std::size_t centre) const noexcept;
   void block_moments(int sr, int row, int b0, std::size_t centre,
                      float (&sum)[10][kNormalBlock]) const noexcept;
-  static void lane_normals(const float (&sum)[10][kNormalBlock], float min_cells,
-                           BlockNormals& out) noexcept;
   void store_block_normals(std::size_t centre, const BlockNormals& n) noexcept;
   void update_normal_cell(int sr, int row, int sc, int first_col) noexcept;
   void set_normal(std::size_t s, float cnt, float sx, float sy, float sz, float sxx, float sxy,
