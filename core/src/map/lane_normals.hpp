@@ -62,8 +62,8 @@ inline float atan2_fast(float y, float x) noexcept {
 // The eigenvector of every lane at once from the block's moments (sum: weight,
 // sums of x, y, z, then xx, xy, xz, yy, yz, zz; a lane each): set_normal's
 // arithmetic, branch-free (vectorised).
-inline void lane_normals(const float (&sum)[10][kNormalLanes], float min_cells,
-                         BlockNormals& out) noexcept {
+[[gnu::always_inline]] inline void lane_normals(const float (&sum)[10][kNormalLanes],
+                                                float min_cells, BlockNormals& out) noexcept {
   for (int i = 0; i < kNormalLanes; ++i) {
     const float c = sum[0][i];
     bool ok = c >= min_cells;

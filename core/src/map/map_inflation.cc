@@ -57,16 +57,18 @@ void RollingTerrainMap::point_slots(std::size_t n) noexcept {
 }
 
 // The id of slot s's ground cell this update (lc, lr: the cell relative to the
-// base cell); the first touch gives it an id and empty sums.
-std::uint32_t RollingTerrainMap::ground_cell_id(std::size_t s, int lc, int lr) noexcept {
+// base cell, whose storage column and row are base_sc, base_sr); the first
+// touch gives it an id and empty sums.
+std::uint32_t RollingTerrainMap::ground_cell_id(std::size_t s, int lc, int lr, int base_sc,
+                                                int base_sr) noexcept {
   std::uint64_t& tag = cell_tag_[s];
   if (static_cast<std::uint32_t>(tag >> 32) != seq_) {
     tag = (static_cast<std::uint64_t>(seq_) << 32) | ground_cells_;
     sum_[ground_cells_] = GroundSum{0, 0.0f, 0.0f, 0.0f};
     ground_col_[ground_cells_] = base_col_ + lc;
     ground_row_[ground_cells_] = base_row_ + lr;
-    ground_sc_[ground_cells_] = window_.wrap_near(window_.wrap(base_col_) + lc);
-    ground_sr_[ground_cells_] = window_.wrap_near(window_.wrap(base_row_) + lr);
+    ground_sc_[ground_cells_] = window_.wrap_near(base_sc + lc);
+    ground_sr_[ground_cells_] = window_.wrap_near(base_sr + lr);
     ++ground_cells_;
   }
   return static_cast<std::uint32_t>(tag);
@@ -82,6 +84,8 @@ void RollingTerrainMap::mark_and_sum(std::size_t n) noexcept {
   const float* py = py_.data();
   const std::uint32_t* pslot = pslot_.data();
   std::uint32_t* occ_seq = occ_seq_.data();
+  const int base_sc = window_.wrap(base_col_);
+  const int base_sr = window_.wrap(base_row_);
   std::size_t run_slot = kOutside;
   std::uint32_t run_id = 0;
   float run_cx = 0.0f, run_cy = 0.0f;
@@ -110,7 +114,7 @@ void RollingTerrainMap::mark_and_sum(std::size_t n) noexcept {
       const int lc = static_cast<int>(std::floor(px[i] * inv_res));
       const int lr = static_cast<int>(std::floor(py[i] * inv_res));
       run_slot = s;
-      run_id = ground_cell_id(s, lc, lr);
+      run_id = ground_cell_id(s, lc, lr, base_sc, base_sr);
       run_cx = (static_cast<float>(lc) + 0.5f) * res;
       run_cy = (static_cast<float>(lr) + 0.5f) * res;
     }

@@ -66,8 +66,11 @@ class GroundClassifier {
   }
   bool supported(int k) const noexcept { return support_[static_cast<std::size_t>(k)] != 0; }
   float axis_rise(int k, int i, int s) const noexcept;
-  bool object_flank(int k, bool slope_cell, float step, float& up8, float& down8) const noexcept;
-  float slope_lift(int k, int r, int c, float rise, float slope_rise, float d1) const noexcept;
+  // Per cell, inlined into ground_allowance's loop (no call, out values in registers).
+  [[gnu::always_inline]] bool object_flank(int k, bool slope_cell, float step, float& up8,
+                                           float& down8) const noexcept;
+  [[gnu::always_inline]] float slope_lift(int k, int r, int c, float rise, float slope_rise,
+                                          float d1) const noexcept;
   // Marks and appends to island_ from `tail` the group of supported cells around
   // start (breadth first); the new tail.
   std::size_t group_from(int start, std::size_t tail) noexcept;

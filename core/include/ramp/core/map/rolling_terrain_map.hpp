@@ -90,7 +90,7 @@ class RollingTerrainMap {
   // accumulate_ground's two passes and a ground cell's id (map_inflation.cc).
   void point_slots(std::size_t n) noexcept;
   void mark_and_sum(std::size_t n) noexcept;
-  std::uint32_t ground_cell_id(std::size_t s, int lc, int lr) noexcept;
+  std::uint32_t ground_cell_id(std::size_t s, int lc, int lr, int base_sc, int base_sr) noexcept;
   void inflate_ground() noexcept;
   void raytrace(std::size_t n) noexcept;
   void update_terrain() noexcept;
