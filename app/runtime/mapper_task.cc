@@ -154,6 +154,7 @@ void MapperTask::process(const SliceBuffer& slice) noexcept {
       occupied += s == core::CellState::kOccupied;
     }
     ports_.map.publish();
+    if (ports_.mapped_ns.connected()) ports_.mapped_ns.store(rt::monotonic_now_ns());
     ++counters_.published;
     counters_.free_cells.set(free_cells);
     counters_.occupied_cells.set(occupied);

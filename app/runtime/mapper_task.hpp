@@ -130,6 +130,9 @@ struct MapperPorts {
   rt::ValueWriter<std::int64_t> clock_mismatch_ns;  // to the control cycle's watchdog
   rt::ValueWriter<double> last_scan_stamp_s;        // to the status (LiDAR clock)
   ArrivalWriter arrivals;  // to the control cycle; unconnected: no end-to-end timing
+  // To the control thread's phase lock: when the newest map was published
+  // (CLOCK_MONOTONIC). Unconnected: none.
+  rt::ValueWriter<std::int64_t> mapped_ns;
   // To telemetry; unconnected: no copy. At dds.map_rate_hz / dds.scan_rate_hz
   // (rt/ramp/scan: every n-th point of a whole scan).
   rt::MailboxWriter<MapSnapshot> map_telemetry;

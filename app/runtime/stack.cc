@@ -25,12 +25,6 @@ rt::SetupMode to_setup_mode(RtMode m) {
   return rt::SetupMode::kBestEffort;
 }
 
-// Slices of one turn at the configured slice width, plus slack for a mapper
-// that falls a turn behind.
-std::size_t pool_buffers(const Settings& s) {
-  return static_cast<std::size_t>(2.0 * 360.0 / s.lidar.slice_deg) + 4;
-}
-
 // SIGUSR1: the operator asks to clear a drive fault (can.fault_reset:
 // operator) and to re-arm after a latched fault. The handler only sets a flag.
 std::atomic<bool> fault_reset_signal{false};
@@ -48,10 +42,17 @@ rt::WorkerAttrs planner_worker_attrs(const RuntimeParams& r) {
   return a;
 }
 
-// Both ends of a viewing output, or two unconnected ends when it is off.
-template <class T>
-rt::MailboxEnds<T> mailbox_if(bool on) {
-  return on ? rt::make_mailbox<T>() : rt::MailboxEnds<T>{};
+// The control cycle starts just after the mapper published the map of the
+// newest slice: half a millisecond covers the wake-up lateness (its p99 is
+// well below it, docs/results/benchmarks.md), and a period may stretch or
+// shrink by a twentieth, so the cycle stays at planner.rate_hz. A slice older
+// than one period is no reference: a silent LiDAR leaves the cycle on its grid.
+rt::PhaseLockParams slice_phase_lock(std::int64_t period_ns) {
+  return {.period_ns = period_ns,
+          .offset_ns = 500'000,
+          .max_step_ns = period_ns / 20,
+          .max_event_age_ns = period_ns,
+          .lock_window_ns = period_ns / 20};
 }
 
 }  // namespace
@@ -64,85 +65,28 @@ Stack::Stack(const Settings& settings, const StackOptions& options)
         "--static-pose with CAN enabled drives open-loop; set watchdog.on_bench: true "
         "(wheels off the ground) or use --no-can");
   }
-  const DdsParams& dds = settings_.dds;
-  const bool views = options_.telemetry;
-  // The channels, one line each: writer -> reader(s).
-  auto slices = make_slice_pool(pool_buffers(settings_),  // LiDAR -> mapper
-                                static_cast<std::size_t>(settings_.map.max_points));
-  auto scan_ns = rt::make_value<std::int64_t>(0);  // LiDAR -> control (LiDAR watchdog)
-  auto poses = make_pose_history(                  // odometry -> mapper, control
-      static_cast<std::size_t>(dds.pose_history_size));
-  auto static_pose = rt::make_value<bool>(false);      // odometry -> mapper, control
-  auto goal = rt::make_mailbox<Goal>();                // goal input -> control
-  auto map = rt::make_mailbox<MapSnapshot>();          // mapper -> control
-  auto mismatch_ns = rt::make_value<std::int64_t>(0);  // mapper -> control (clock watchdog)
-  auto arrivals = make_slice_arrivals();               // mapper -> control (e2e timing)
-  auto map_clears = rt::make_value<std::uint64_t>(0);  // control -> mapper (odometry jump)
-  auto scan_stamp = rt::make_value<double>(0.0);       // mapper -> status
-  auto map_view = mailbox_if<MapSnapshot>(views && dds.map_rate_hz > 0.0);     // -> telemetry
-  auto scan_view = mailbox_if<ScanSnapshot>(views && dds.scan_rate_hz > 0.0);  // -> telemetry
-  auto control_view = mailbox_if<ControlSnapshot>(views);                      // -> telemetry
-  auto rollouts_view = mailbox_if<RolloutSnapshot>(views && dds.rollouts_rate_hz > 0.0);
-
-  // The tasks, each given exactly its ends.
-  gate_ = std::make_unique<InputGate>(settings_, std::move(poses.writer), std::move(goal.writer),
-                                      std::move(static_pose.writer), &arm_);
-  lidar_ =
-      std::make_unique<LidarInput>(settings_.lidar, settings_.runtime, std::move(slices.writer),
-                                   std::move(scan_ns.writer), options_.loop_recording);
-  mapper_ = std::make_unique<MapperTask>(
-      settings_, MapperPorts{.slices = std::move(slices.reader),
-                             .poses = poses.reader.another(),
-                             .static_pose = static_pose.reader.another(),
-                             .map = std::move(map.writer),
-                             .clock_mismatch_ns = std::move(mismatch_ns.writer),
-                             .last_scan_stamp_s = std::move(scan_stamp.writer),
-                             .arrivals = std::move(arrivals.writer),
-                             .map_telemetry = std::move(map_view.writer),
-                             .scan = std::move(scan_view.writer),
-                             .map_clears = std::move(map_clears.reader)});
-  make_planner_and_wheels();
+  if (options_.use_can) wheels_ = hal::make_wheel_driver(settings_.can);
   recorder_ =
       std::make_unique<FlightRecorder>(settings_.flight_recorder, settings_.planner.rate_hz);
   if (!recorder_->problem().empty()) {
     std::fprintf(stderr, "ramp: flight recorder off: %s\n", recorder_->problem().c_str());
   }
-  control_ =
-      std::make_unique<ControlTask>(settings_,
-                                    ControlPorts{.poses = std::move(poses.reader),
-                                                 .static_pose = std::move(static_pose.reader),
-                                                 .goal = std::move(goal.reader),
-                                                 .map = std::move(map.reader),
-                                                 .last_scan_ns = std::move(scan_ns.reader),
-                                                 .clock_mismatch_ns = std::move(mismatch_ns.reader),
-                                                 .arrivals = std::move(arrivals.reader),
-                                                 .telemetry = std::move(control_view.writer),
-                                                 .rollouts = std::move(rollouts_view.writer),
-                                                 .map_clears = std::move(map_clears.writer),
+  graph_ = build_wiring(settings_, WiringOptions{.telemetry = options_.telemetry,
+                                                 .loop_recording = options_.loop_recording,
+                                                 .wheels = wheels_.get(),
                                                  .arm = &arm_,
-                                                 .recorder = recorder_.get()},
-                                    *planner_, wheels_.get());
-  control_thread_ = std::make_unique<rt::CyclicThread>(control_->thread_attrs(), mode_,
-                                                       control_->period_ns(), *control_);
-  last_scan_stamp_s_ = std::move(scan_stamp.reader);
-  telemetry_ports_ = TelemetryPorts{std::move(control_view.reader), std::move(map_view.reader),
-                                    std::move(scan_view.reader), std::move(rollouts_view.reader)};
-
-  apply_presets();
-}
-
-void Stack::make_planner_and_wheels() {
-  planner_ = std::make_unique<core::Planner>(settings_.planner, settings_.vehicle, settings_.risk);
+                                                 .recorder = recorder_.get()});
+  gate_ = std::make_unique<InputGate>(settings_, std::move(graph_.inputs.poses),
+                                      std::move(graph_.inputs.goal),
+                                      std::move(graph_.inputs.static_pose), &arm_);
   // The arena's workers take their priority and CPU set as they join it
   // (the planner's first plan; planner.threads is the arena size).
   planner_workers_ = std::make_unique<rt::TbbWorkerSetup>(
-      planner_->arena(), planner_worker_attrs(settings_.runtime), mode_);
-  const int cells =
-      static_cast<int>(std::lround(settings_.map.size_m / settings_.map.resolution_m));
-  planner_->reserve_map(cells, cells);
-  // The reconnecting driver: no peer at start-up is "waiting for the drives"
-  // (link recovery with back-off), never an exception.
-  if (options_.use_can) wheels_ = hal::make_wheel_driver(settings_.can);
+      graph_.planner->arena(), planner_worker_attrs(settings_.runtime), mode_);
+  control_thread_ = std::make_unique<rt::CyclicThread>(
+      graph_.control->thread_attrs(), mode_, graph_.control->period_ns(), *graph_.control);
+  telemetry_ports_ = std::move(graph_.telemetry);
+  apply_presets();
 }
 
 // A parked robot (replay, bench): one sample at stamp 0 that never ages; a
@@ -178,10 +122,10 @@ void Stack::start() {
   sigemptyset(&sa.sa_mask);
   sigaction(SIGUSR1, &sa, nullptr);
   try {
-    mapper_thread_ = std::make_unique<rt::RtThread>(mapper_->thread_attrs(), mode_,
-                                                    [this] { mapper_->run(stop_inputs_); });
-    lidar_thread_ = std::make_unique<rt::RtThread>(lidar_->thread_attrs(), mode_,
-                                                   [this] { lidar_->run(stop_inputs_); });
+    mapper_thread_ = std::make_unique<rt::RtThread>(graph_.mapper->thread_attrs(), mode_,
+                                                    [this] { graph_.mapper->run(stop_inputs_); });
+    lidar_thread_ = std::make_unique<rt::RtThread>(graph_.lidar->thread_attrs(), mode_,
+                                                   [this] { graph_.lidar->run(stop_inputs_); });
     control_thread_->start();
   } catch (...) {
     // A strict set-up refused: the threads already running must end too.
@@ -199,16 +143,16 @@ void Stack::start() {
 // takes, and half a second for the cycles around it. Wheels already told
 // zero have nothing to ramp: the drives are shut down at once.
 void Stack::ramp_down() noexcept {
-  const ControlStatus& st = control_->status();
+  const ControlStatus& st = graph_.control->status();
   if (st.left_mps.load(std::memory_order_relaxed) == 0.0 &&
       st.right_mps.load(std::memory_order_relaxed) == 0.0) {
     return;
   }
-  control_->request_shutdown();
+  graph_.control->request_shutdown();
   const double stop_s = settings_.vehicle.max_wheel_speed_mps / settings_.watchdog.stop_decel_mps2;
   const std::int64_t deadline =
       rt::monotonic_now_ns() + static_cast<std::int64_t>((stop_s + 0.5) * 1e9);
-  while (!control_->ramped_down() && rt::monotonic_now_ns() < deadline) {
+  while (!graph_.control->ramped_down() && rt::monotonic_now_ns() < deadline) {
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
 }
@@ -234,8 +178,8 @@ void Stack::refresh_runtime_counters() noexcept {
 
 // Main thread, every 10 ms: what ends the run with a failure.
 int Stack::check_failures() {
-  if (lidar_->counters().read_error.load(std::memory_order_acquire)) {
-    failure_ = "LiDAR read error: " + lidar_->error();
+  if (graph_.lidar->counters().read_error.load(std::memory_order_acquire)) {
+    failure_ = "LiDAR read error: " + graph_.lidar->error();
     return kExitLidarError;
   }
   if (wheels_) {
@@ -270,7 +214,7 @@ int Stack::run_until_shutdown(double duration_s, double status_period_s) {
     if (duration_s > 0 && now - start >= static_cast<std::int64_t>(duration_s * 1e9)) break;
     rc = check_failures();
     if (rc != kExitOk) break;
-    if (options_.stop_at_end_of_recording && lidar_->counters().ended.load()) {
+    if (options_.stop_at_end_of_recording && graph_.lidar->counters().ended.load()) {
       // Let the mapper drain and the planner see the last map for a few cycles.
       if (ended_at == 0) ended_at = now;
       if (now - ended_at > 500'000'000) break;

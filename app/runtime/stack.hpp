@@ -26,7 +26,7 @@
 #include "app/runtime/input_gate.hpp"
 #include "app/runtime/lidar_input.hpp"
 #include "app/runtime/mapper_task.hpp"
-#include "app/runtime/slice_pool.hpp"
+#include "app/runtime/wiring.hpp"
 #include "ramp/core/plan/planner.hpp"
 #include "ramp/hal/can/wheel_command.hpp"
 #include "ramp/rt/channel.hpp"
@@ -68,15 +68,6 @@ struct RuntimeCounters {
   }
 };
 
-// The telemetry thread's ends (app/dds): the views the mapper and the control
-// cycle publish. Unconnected when the stack runs without telemetry.
-struct TelemetryPorts {
-  rt::MailboxReader<ControlSnapshot> control;   // every control cycle
-  rt::MailboxReader<MapSnapshot> map;           // at dds.map_rate_hz
-  rt::MailboxReader<ScanSnapshot> scan;         // at dds.scan_rate_hz (unconnected: 0)
-  rt::MailboxReader<RolloutSnapshot> rollouts;  // at dds.rollouts_rate_hz (unconnected: 0)
-};
-
 class Stack {
  public:
   Stack(const Settings& settings, const StackOptions& options);
@@ -101,9 +92,9 @@ class Stack {
   // (rt/counter_schema.hpp walks it): v.section(name, struct) per component.
   template <class V>
   void visit(V& v) const {
-    v.section("lidar", *lidar_);
-    v.section("mapper", *mapper_);
-    v.section("control", control_->status());
+    v.section("lidar", *graph_.lidar);
+    v.section("mapper", *graph_.mapper);
+    v.section("control", graph_.control->status());
     v.section("cycle", control_thread_->stats());
     gate_->counters().visit(v);  // sections odom, goal
     if (wheels_) {
@@ -116,9 +107,9 @@ class Stack {
   // Every timed stage: v.timing(name, histogram, last_ns, meaning).
   template <class V>
   void visit_timings(V& v) const {
-    lidar_->visit_timings(v);
-    mapper_->visit_timings(v);
-    control_->status().visit_timings(v);
+    graph_.lidar->visit_timings(v);
+    graph_.mapper->visit_timings(v);
+    graph_.control->status().visit_timings(v);
     const auto& cs = control_thread_->stats();
     v.timing("wakeup", cs.wakeup_latency_ns, -1, "control cycle wake-up lateness");
     v.timing("loop", cs.loop_time_ns, -1, "control cycle loop time");
@@ -127,28 +118,33 @@ class Stack {
   // The telemetry ends, handed out once (options.telemetry); a second call throws.
   [[nodiscard]] TelemetryPorts take_telemetry_ports();
   // The newest slice's start, LiDAR clock (any thread).
-  [[nodiscard]] double last_scan_stamp_s() const noexcept { return last_scan_stamp_s_.load(); }
+  [[nodiscard]] double last_scan_stamp_s() const noexcept {
+    return graph_.last_scan_stamp_s.load();
+  }
   // The odometry/goal input's end: one input thread only (see input_gate.hpp).
   InputGate& input_gate() noexcept { return *gate_; }
   [[nodiscard]] const InputCounters& input_counters() const noexcept { return gate_->counters(); }
   [[nodiscard]] const rt::CyclicStats& control_cycle_stats() const noexcept {
     return control_thread_->stats();
   }
-  [[nodiscard]] const hal::LidarDriver& lidar_driver() const noexcept { return lidar_->driver(); }
+  [[nodiscard]] const hal::LidarDriver& lidar_driver() const noexcept {
+    return graph_.lidar->driver();
+  }
   [[nodiscard]] const hal::WheelCommandSink* wheels() const noexcept { return wheels_.get(); }
   [[nodiscard]] const Settings& settings() const noexcept { return settings_; }
-  [[nodiscard]] const ControlStatus& control_status() const noexcept { return control_->status(); }
+  [[nodiscard]] const ControlStatus& control_status() const noexcept {
+    return graph_.control->status();
+  }
   [[nodiscard]] const MapperCounters& mapper_counters() const noexcept {
-    return mapper_->counters();
+    return graph_.mapper->counters();
   }
   [[nodiscard]] const LidarInputCounters& lidar_counters() const noexcept {
-    return lidar_->counters();
+    return graph_.lidar->counters();
   }
   // "left drive (node 1): fault, error 0x2310 (current)", the link state, or "".
   [[nodiscard]] std::string wheel_text() const;
 
  private:
-  void make_planner_and_wheels();
   void apply_presets();
   [[nodiscard]] int check_failures();
   void refresh_runtime_counters() noexcept;
@@ -161,18 +157,14 @@ class Stack {
   rt::SetupMode mode_;
   ArmRequests arm_;  // ramp/arm (the gate) and SIGUSR1 (check_failures)
   std::unique_ptr<InputGate> gate_;
-  std::unique_ptr<LidarInput> lidar_;
-  std::unique_ptr<MapperTask> mapper_;
-  std::unique_ptr<core::Planner> planner_;
-  std::unique_ptr<rt::TbbWorkerSetup> planner_workers_;
   std::unique_ptr<hal::WheelCommandSink> wheels_;
   std::unique_ptr<FlightRecorder> recorder_;
-  std::unique_ptr<ControlTask> control_;
+  Wiring graph_;  // the tasks and their channels (wiring.hpp)
+  std::unique_ptr<rt::TbbWorkerSetup> planner_workers_;  // on graph_.planner's arena
   std::unique_ptr<rt::CyclicThread> control_thread_;
   std::unique_ptr<rt::RtThread> lidar_thread_, mapper_thread_;
   std::optional<rt::CpuDmaLatency> dma_latency_;
   RuntimeCounters runtime_counters_;
-  rt::ValueReader<double> last_scan_stamp_s_;
   std::optional<TelemetryPorts> telemetry_ports_;
   std::vector<std::uint64_t> last_values_;  // status line: counters at the previous line
   std::string failure_;

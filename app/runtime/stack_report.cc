@@ -51,7 +51,7 @@ struct TimingTable {
 
 std::string Stack::wheel_text() const {
   if (!wheels_) return "";
-  const hal::WheelFeedback fb = control_->status().wheels.feedback();
+  const hal::WheelFeedback fb = graph_.control->status().wheels.feedback();
   char b[160];
   if (hal::format_wheel_fault(fb, settings_.can, b, sizeof b) > 0) return b;
   return std::string("CAN ") + hal::to_string(fb.phase);
@@ -60,7 +60,7 @@ std::string Stack::wheel_text() const {
 // State, wheels, stage timings (last/p50/p99/max ms), then every counter that
 // moved since the previous line, as name+delta.
 std::string Stack::status_line() {
-  const ControlStatus& s = control_->status();
+  const ControlStatus& s = graph_.control->status();
   char head[256];
   std::snprintf(head, sizeof head, "%s | cmd L %+5.2f R %+5.2f m/s",
                 drive_state_name(s.state.load()), s.left_mps.load(), s.right_mps.load());
@@ -97,7 +97,7 @@ std::string Stack::status_line() {
 }
 
 std::string Stack::final_report() const {
-  const ControlStatus& s = control_->status();
+  const ControlStatus& s = graph_.control->status();
   std::string out = std::string("state: ") + drive_state_name(s.state.load()) + "\n";
   if (wheels_) out += "wheels: " + wheel_text() + "\n";
   if (!failure_.empty()) out += "failure: " + failure_ + "\n";

@@ -14,6 +14,7 @@
 #include "app/runtime/lidar_input.hpp"
 #include "app/runtime/mapper_task.hpp"
 #include "app/runtime/pose_provider.hpp"
+#include "app/runtime/wiring.hpp"
 #include "app/sim/lidar_sim.hpp"
 #include "app/sim/odometry_sim.hpp"
 #include "app/sim/raycast.hpp"
@@ -139,46 +140,21 @@ TrialResult run_trial(const Scenario& scenario, const app::Settings& robot, std:
   OutcomeDetector outcome(scenario, world);
   OdometrySim odometry(scenario.odometry, seed);
 
-  // The robot's side, wired as app::Stack wires it, minus the threads (and
-  // the watchdog's LiDAR clock, which is the simulated one: kept here).
-  auto slice_pool =
-      app::make_slice_pool(static_cast<std::size_t>(2.0 * 360.0 / settings.lidar.slice_deg) + 4,
-                           static_cast<std::size_t>(settings.map.max_points));
-  auto poses = app::make_pose_history(256);
-  auto static_pose = rt::make_value<bool>(false);
-  auto goal = rt::make_mailbox<app::Goal>();
-  auto map = rt::make_mailbox<app::MapSnapshot>();
-  auto scan_ns = rt::make_value<std::int64_t>(0);
-  auto mismatch_ns = rt::make_value<std::int64_t>(0);
-  auto scan_stamp = rt::make_value<double>(0.0);
-  auto map_clears = rt::make_value<std::uint64_t>(0);  // after an odometry jump
+  // The robot's side: the graph app::Stack runs, stepped here without threads
+  // (and the LiDAR watchdog's clock is the simulated one: kept here).
   std::atomic<bool> drained{false};
   auto source = std::make_unique<SimPacketSource>(
       static_cast<std::uint16_t>(settings.lidar.data_port), drained);
   SimPacketSource& wire = *source;
-  app::LidarInput lidar_input(std::make_unique<hal::LidarDriver>(settings.lidar, std::move(source)),
-                              std::move(slice_pool.writer), {});
-  app::MapperTask mapper(settings,
-                         app::MapperPorts{.slices = std::move(slice_pool.reader),
-                                          .poses = poses.reader.another(),
-                                          .static_pose = static_pose.reader.another(),
-                                          .map = std::move(map.writer),
-                                          .clock_mismatch_ns = std::move(mismatch_ns.writer),
-                                          .last_scan_stamp_s = std::move(scan_stamp.writer),
-                                          .map_clears = std::move(map_clears.reader)});
-  core::Planner planner(settings.planner, settings.vehicle, settings.risk);
-  const int cells = static_cast<int>(std::lround(settings.map.size_m / settings.map.resolution_m));
-  planner.reserve_map(cells, cells);
   SimWheels wheels(settings.can.max_wheel_mps);
-  app::ControlTask control(settings,
-                           app::ControlPorts{.poses = std::move(poses.reader),
-                                             .static_pose = std::move(static_pose.reader),
-                                             .goal = std::move(goal.reader),
-                                             .map = std::move(map.reader),
-                                             .last_scan_ns = std::move(scan_ns.reader),
-                                             .clock_mismatch_ns = std::move(mismatch_ns.reader),
-                                             .map_clears = std::move(map_clears.writer)},
-                           planner, &wheels);
+  app::Wiring robot_side = app::build_wiring(
+      settings, app::WiringOptions{.lidar_driver = std::make_unique<hal::LidarDriver>(
+                                       settings.lidar, std::move(source)),
+                                   .wheels = &wheels});
+  app::LidarInput& lidar_input = *robot_side.lidar;
+  app::MapperTask& mapper = *robot_side.mapper;
+  app::ControlTask& control = *robot_side.control;
+  app::InputEnds& inputs = robot_side.inputs;
 
   TrialResult result;
   result.scenario = scenario.name;
@@ -205,8 +181,8 @@ TrialResult run_trial(const Scenario& scenario, const app::Settings& robot, std:
     result.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
     return result;
   }
-  goal.writer.back() = {scenario.goal.x_m, scenario.goal.y_m, true};
-  goal.writer.publish();
+  inputs.goal.back() = {scenario.goal.x_m, scenario.goal.y_m, true};
+  inputs.goal.publish();
   const auto period_ns = static_cast<std::int64_t>(std::llround(1e9 / settings.planner.rate_hz));
   std::int64_t next_cycle_ns = period_ns;
   std::uint64_t cycle = 0;
@@ -223,7 +199,7 @@ TrialResult run_trial(const Scenario& scenario, const app::Settings& robot, std:
     odometry.sample(st);
     odometry.deliver(st.t_s, [&](app::OdomSample o) {
       o.received_ns = now_ns;  // the watchdog's clock is the simulated one
-      (void)poses.writer.push(o);
+      (void)inputs.poses.push(o);
     });
     // The LiDAR input drains the wire through the robot's driver, then the
     // mapper takes every finished slice: in lockstep, as fast as needed.
@@ -231,7 +207,7 @@ TrialResult run_trial(const Scenario& scenario, const app::Settings& robot, std:
     drained = false;
     lidar_input.run(drained);
     (void)mapper.drain();
-    if (lidar_input.counters().slices.load() != slices) scan_ns.writer.store(now_ns);
+    if (lidar_input.counters().slices.load() != slices) robot_side.scan_clock.store(now_ns);
     if (now_ns >= next_cycle_ns) {
       control.on_cycle({cycle++, next_cycle_ns, now_ns, period_ns});
       next_cycle_ns += period_ns;

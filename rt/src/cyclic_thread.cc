@@ -6,7 +6,8 @@
 
 namespace ramp::rt {
 void run_cyclic_loop(std::int64_t period_ns, CyclicTask& task, CyclicStats& stats,
-                     const std::atomic<bool>& stop, std::int64_t start_ns) noexcept {
+                     const std::atomic<bool>& stop, std::int64_t start_ns,
+                     PhaseReference* phase) noexcept {
   std::int64_t deadline = start_ns > 0 ? start_ns : monotonic_now_ns() + period_ns;
   CycleInfo info;
   info.period_ns = period_ns;
@@ -23,6 +24,9 @@ void run_cyclic_loop(std::int64_t period_ns, CyclicTask& task, CyclicStats& stat
     ++info.cycle;
 
     deadline += period_ns;
+    if (phase != nullptr) {
+      deadline += phase->locker.shift_ns(info.deadline_ns, end, phase->events.load(), stats.phase);
+    }
     if (end > deadline) {
       // Overrun: skip every grid point already in the past, stay on the grid.
       const std::int64_t missed = (end - deadline) / period_ns + 1;
@@ -48,10 +52,18 @@ CyclicThread::~CyclicThread() {
   join();
 }
 
+void CyclicThread::lock_phase(ValueReader<std::int64_t> events, const PhaseLockParams& params) {
+  if (params.period_ns != period_ns_) {
+    throw std::invalid_argument("CyclicThread::lock_phase: params.period_ns is not the period");
+  }
+  phase_.emplace(PhaseReference{std::move(events), PhaseLocker(params)});
+}
+
 void CyclicThread::start(std::int64_t first_deadline_ns) {
   stop_.store(false, std::memory_order_release);
   thread_ = std::make_unique<RtThread>(attrs_, mode_, [this, first_deadline_ns] {
-    run_cyclic_loop(period_ns_, task_, stats_, stop_, first_deadline_ns);
+    run_cyclic_loop(period_ns_, task_, stats_, stop_, first_deadline_ns,
+                    phase_ ? &*phase_ : nullptr);
   });
 }
 

@@ -7,6 +7,7 @@ ramp_add_test(NAME test_latency_histogram SOURCES test_latency_histogram.cc LIBS
 ramp_add_test(NAME test_cyclic_thread SOURCES test_cyclic_thread.cc LIBS ${rt_libs}
               LABELS "tsan;cross")
 ramp_add_test(NAME test_thread_setup SOURCES test_thread_setup.cc LIBS ${rt_libs} LABELS "tsan;cross")
+ramp_add_test(NAME test_phase_lock SOURCES test_phase_lock.cc LIBS ${rt_libs} LABELS "tsan;cross")
 ramp_add_test(NAME test_counter SOURCES test_counter.cc LIBS ${rt_libs} LABELS "tsan;cross")
 ramp_add_test(NAME test_cpu_dma_latency SOURCES test_cpu_dma_latency.cc LIBS ${rt_libs}
               LABELS "cross")

@@ -5,14 +5,19 @@
 // and the loop time (task duration) into lock-free histograms. A cycle that
 // ends after the next deadline is an overrun: the whole missed periods are
 // skipped and the loop stays on the original grid (no catch-up bursts).
+// With a phase reference (lock_phase) the grid's phase follows an event, the
+// period kept within bounds (phase_lock.hpp).
 #pragma once
 
 #include <atomic>
 #include <cstdint>
 #include <memory>
+#include <optional>
 
+#include "ramp/rt/channel.hpp"
 #include "ramp/rt/counter.hpp"
 #include "ramp/rt/latency_histogram.hpp"
+#include "ramp/rt/phase_lock.hpp"
 #include "ramp/rt/thread_setup.hpp"
 
 namespace ramp::rt {
@@ -46,6 +51,7 @@ struct CyclicStats {
   Counter overruns_long_loop;
   Counter last_overrun_wakeup_us;  // gauge
   Counter last_overrun_loop_us;    // gauge
+  PhaseLockStats phase;            // with a phase reference only
 
   template <class V>
   void visit(V& v) const {
@@ -59,13 +65,23 @@ struct CyclicStats {
     v.counter("last_overrun_wakeup_us", last_overrun_wakeup_us, "us",
               "wake-up lateness of the last overrun");
     v.counter("last_overrun_loop_us", last_overrun_loop_us, "us", "loop time of the last overrun");
+    phase.visit(v);
   }
 };
 
+// What the grid's phase follows: the newest event's time (CLOCK_MONOTONIC,
+// one writer elsewhere) and the locker that turns it into deadline shifts.
+struct PhaseReference {
+  ValueReader<std::int64_t> events;
+  PhaseLocker locker;
+};
+
 // The loop itself, on the calling thread, until `stop` becomes true. The
-// first deadline is start_ns (<= 0: one period from now).
+// first deadline is start_ns (<= 0: one period from now). phase: null keeps
+// the grid's phase.
 void run_cyclic_loop(std::int64_t period_ns, CyclicTask& task, CyclicStats& stats,
-                     const std::atomic<bool>& stop, std::int64_t start_ns = 0) noexcept;
+                     const std::atomic<bool>& stop, std::int64_t start_ns = 0,
+                     PhaseReference* phase = nullptr) noexcept;
 
 class CyclicThread {
  public:
@@ -75,6 +91,9 @@ class CyclicThread {
   CyclicThread(const CyclicThread&) = delete;
   CyclicThread& operator=(const CyclicThread&) = delete;
 
+  // Configuration time, before start(): the grid's phase follows `events`
+  // (params.period_ns must be the thread's period, else std::invalid_argument).
+  void lock_phase(ValueReader<std::int64_t> events, const PhaseLockParams& params);
   // Starts the thread (throws SetupError in strict mode if set-up fails).
   void start(std::int64_t first_deadline_ns = 0);
   // Any thread; the loop ends after its current cycle.
@@ -94,6 +113,7 @@ class CyclicThread {
   CyclicTask& task_;
   CyclicStats stats_;
   std::atomic<bool> stop_{false};
+  std::optional<PhaseReference> phase_;
   std::unique_ptr<RtThread> thread_;
 };
 

@@ -1,0 +1,59 @@
+#include "ramp/rt/phase_lock.hpp"
+
+#include <algorithm>
+#include <cstdlib>
+#include <stdexcept>
+#include <string>
+
+namespace ramp::rt {
+namespace {
+
+void require(bool ok, const char* field, std::int64_t value, const char* allowed) {
+  if (!ok) {
+    throw std::invalid_argument(std::string("PhaseLockParams.") + field + " = " +
+                                std::to_string(value) + ": must be " + allowed);
+  }
+}
+
+}  // namespace
+
+PhaseLocker::PhaseLocker(const PhaseLockParams& p) : p_(p) {
+  require(p.period_ns > 0, "period_ns", p.period_ns, "> 0");
+  require(p.offset_ns >= 0 && p.offset_ns < p.period_ns, "offset_ns", p.offset_ns,
+          "in [0, period_ns)");
+  require(p.max_step_ns > 0 && 2 * p.max_step_ns < p.period_ns, "max_step_ns", p.max_step_ns,
+          "in (0, period_ns / 2)");
+  require(p.max_event_age_ns > 0, "max_event_age_ns", p.max_event_age_ns, "> 0");
+  require(p.lock_window_ns > 0, "lock_window_ns", p.lock_window_ns, "> 0");
+}
+
+// d modulo the period, in [-period / 2, period / 2).
+std::int64_t PhaseLocker::wrapped(std::int64_t d_ns) const noexcept {
+  const std::int64_t half = p_.period_ns / 2;
+  std::int64_t r = (d_ns + half) % p_.period_ns;
+  if (r < 0) r += p_.period_ns;
+  return r - half;
+}
+
+std::int64_t PhaseLocker::shift_ns(std::int64_t deadline_ns, std::int64_t now_ns,
+                                   std::int64_t event_ns, PhaseLockStats& stats) noexcept {
+  const bool fresh =
+      event_ns > 0 && event_ns != last_event_ns_ && now_ns - event_ns <= p_.max_event_age_ns;
+  if (!fresh) {
+    ++stats.no_reference;
+    return 0;
+  }
+  last_event_ns_ = event_ns;
+  last_error_ns_ = wrapped(event_ns + p_.offset_ns - deadline_ns);
+  const bool locked = std::abs(last_error_ns_) < p_.lock_window_ns;
+  if (locked_ && !locked) ++stats.relocks;
+  locked_ = locked;
+  stats.locked.set(locked ? 1 : 0);
+  // Half the error: a jittery reference is followed at half its jitter; the
+  // bound keeps every period within max_step_ns of period_ns.
+  const std::int64_t step = std::clamp(last_error_ns_ / 2, -p_.max_step_ns, p_.max_step_ns);
+  if (step != 0) ++stats.shifted;
+  return step;
+}
+
+}  // namespace ramp::rt
