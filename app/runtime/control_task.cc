@@ -224,11 +224,9 @@ WheelSpeeds ControlTask::plan(DriveState& state) noexcept {
     ++status_.feedback_missing;
   }
   const auto& g = ports_.goal.front();
-  const std::int64_t t0 = rt::monotonic_now_ns();
+  rt::ScopedStageTimer plan_timer(status_.plan);
   const core::PlanStatus ps = planner_.plan(ports_.map.front(), vs, {g.x_m, g.y_m});
-  const std::int64_t plan_ns = rt::monotonic_now_ns() - t0;
-  status_.plan_ns.record(plan_ns);
-  status_.last_plan_ns.store(plan_ns, std::memory_order_relaxed);
+  (void)plan_timer.stop();
   ++status_.plans;
   const core::Trajectory& tr = planner_.trajectory();
   status_.feasible_samples.store(tr.feasible_samples, std::memory_order_relaxed);
@@ -292,14 +290,12 @@ void ControlTask::write_wheels(WheelSpeeds& cmd, bool planned) noexcept {
     return;
   }
   hal::WheelStatus st;
-  const std::int64_t t0 = rt::monotonic_now_ns();
-  const hal::WheelIo io =
-      sink->write(cmd.left_mps, cmd.right_mps, static_cast<double>(t0) * 1e-9, st);
-  const std::int64_t t1 = rt::monotonic_now_ns();
+  rt::ScopedStageTimer write_timer(status_.can_write);
+  const hal::WheelIo io = sink->write(cmd.left_mps, cmd.right_mps,
+                                      static_cast<double>(write_timer.start_ns()) * 1e-9, st);
+  const std::int64_t t1 = write_timer.stop();
   // A refused write is seen by the next read (phase, faults): counted here.
   if (io != hal::WheelIo::kOk) ++status_.wheel_io_errors;
-  status_.can_write_ns.record(t1 - t0);
-  status_.last_can_write_ns.store(t1 - t0, std::memory_order_relaxed);
   cmd = {st.left_sent_mps, st.right_sent_mps};
   if (planned && st.sent) {
     time_end_to_end(t1);

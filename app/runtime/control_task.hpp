@@ -35,6 +35,7 @@
 #include "ramp/rt/counter.hpp"
 #include "ramp/rt/cyclic_thread.hpp"
 #include "ramp/rt/latency_histogram.hpp"
+#include "ramp/rt/stage_timer.hpp"
 #include "ramp/rt/thread_setup.hpp"
 
 namespace ramp::app {
@@ -114,11 +115,9 @@ struct ControlStatus {
   // Samples of the last plan that broke each constraint (core::kViolationNames):
   // why every plan is infeasible, or why only standing still is feasible.
   std::array<std::atomic<int>, core::kViolationKinds> violated_samples{};
-  std::atomic<std::int64_t> last_plan_ns{-1};
-  std::atomic<std::int64_t> last_can_write_ns{-1};
   std::atomic<std::int64_t> last_e2e_ns{-1};
-  rt::LatencyHistogram plan_ns;
-  rt::LatencyHistogram can_write_ns;
+  rt::StageTiming plan;       // one MPPI planning cycle
+  rt::StageTiming can_write;  // the wheel driver's read + write
   // Last packet of a slice -> the CAN write of the first command planned on a
   // map containing it.
   rt::LatencyHistogram e2e_ns;
@@ -165,10 +164,8 @@ struct ControlStatus {
   }
   template <class V>
   void visit_timings(V& v) const {
-    v.timing("plan", plan_ns, last_plan_ns.load(std::memory_order_relaxed),
-             "one MPPI planning cycle");
-    v.timing("can_write", can_write_ns, last_can_write_ns.load(std::memory_order_relaxed),
-             "wheel driver read + write of one cycle");
+    v.timing("plan", plan.ns, plan.last(), "one MPPI planning cycle");
+    v.timing("can_write", can_write.ns, can_write.last(), "wheel driver read + write of one cycle");
     v.timing("e2e", e2e_ns, last_e2e_ns.load(std::memory_order_relaxed),
              "last packet of a slice -> first CAN write planned on a map containing it");
   }

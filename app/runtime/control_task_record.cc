@@ -53,9 +53,9 @@ void ControlTask::record_flight(const rt::CycleInfo& info, DriveState state, Whe
     r.reaches_goal = t.reaches_goal;
     r.feasible_samples = t.feasible_samples;
     r.time_to_reach_s = t.time_to_reach_s;
-    r.plan_ms = ms_or_none(status_.last_plan_ns.load(std::memory_order_relaxed));
+    r.plan_ms = ms_or_none(status_.plan.last());
   }
-  if (sent_) r.can_write_ms = ms_or_none(status_.last_can_write_ns.load(std::memory_order_relaxed));
+  if (sent_) r.can_write_ms = ms_or_none(status_.can_write.last());
   r.cycle_ms = static_cast<float>(static_cast<double>(rt::monotonic_now_ns() - now) * 1e-6);
   rec->append(r);
 }

@@ -10,11 +10,11 @@
 
 #include "app/config/runtime_params.hpp"
 #include "app/runtime/slice_pool.hpp"
-#include "app/runtime/stage_timing.hpp"
 #include "app/runtime/timed_source.hpp"
 #include "ramp/hal/lidar/lidar_driver.hpp"
 #include "ramp/rt/channel.hpp"
 #include "ramp/rt/counter.hpp"
+#include "ramp/rt/stage_timer.hpp"
 #include "ramp/rt/thread_setup.hpp"
 
 namespace ramp::app {
@@ -92,7 +92,7 @@ class LidarInput final : public hal::LidarConsumer {
   hal::SourceCounters source_counters_;
   hal::PcapCounters pcap_counters_;
   bool settings_pcap_ = false;  // the source is a recording
-  StageTiming decode_;
+  rt::StageTiming decode_;
 };
 
 }  // namespace ramp::app

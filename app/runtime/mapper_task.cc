@@ -132,7 +132,7 @@ void MapperTask::process(const SliceBuffer& slice) noexcept {
     return;
   }
   collect_scan(slice, n);
-  const std::int64_t t0 = rt::monotonic_now_ns();
+  rt::ScopedStageTimer timer(counters_.update);
   const auto status =
       map_.update(slice.slice(), std::span<const core::StampedPose>(sensor_poses_.data(), n));
   ++counters_.updates;
@@ -159,10 +159,7 @@ void MapperTask::process(const SliceBuffer& slice) noexcept {
     counters_.free_cells.set(free_cells);
     counters_.occupied_cells.set(occupied);
   }
-  const std::int64_t t1 = rt::monotonic_now_ns();
-  counters_.update_ns.record(t1 - t0);
-  counters_.last_update_ns.store(t1 - t0, std::memory_order_relaxed);
-  publish_telemetry(t1);
+  publish_telemetry(timer.stop());
 }
 
 // A second export, at the telemetry rate only: the map copy is the mapper's

@@ -33,6 +33,7 @@
 #include "ramp/rt/channel.hpp"
 #include "ramp/rt/counter.hpp"
 #include "ramp/rt/latency_histogram.hpp"
+#include "ramp/rt/stage_timer.hpp"
 #include "ramp/rt/thread_setup.hpp"
 
 namespace ramp::app {
@@ -51,8 +52,7 @@ struct MapperCounters {
   rt::Counter map_clears;  // after odometry jumps
   rt::Counter free_cells;  // of the last published map (gauge)
   rt::Counter occupied_cells;
-  std::atomic<std::int64_t> last_update_ns{-1};
-  rt::LatencyHistogram update_ns;
+  rt::StageTiming update;  // one slice's update and map export
 
   template <class V>
   void visit(V& v) const {
@@ -167,7 +167,7 @@ class MapperTask {
   }
   template <class V>
   void visit_timings(V& v) const {
-    v.timing("map", counters_.update_ns, counters_.last_update_ns.load(std::memory_order_relaxed),
+    v.timing("map", counters_.update.ns, counters_.update.last(),
              "one slice: deskew, classify, inflate, memory, terrain, export");
   }
 

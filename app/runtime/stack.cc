@@ -52,7 +52,9 @@ rt::PhaseLockParams slice_phase_lock(std::int64_t period_ns) {
           .offset_ns = 500'000,
           .max_step_ns = period_ns / 20,
           .max_event_age_ns = period_ns,
-          .lock_window_ns = period_ns / 20};
+          .lock_window_ns = period_ns / 20,
+          .capture_ns = period_ns / 4,
+          .relock_events = 8};
 }
 
 }  // namespace
@@ -85,6 +87,8 @@ Stack::Stack(const Settings& settings, const StackOptions& options)
       graph_.planner->arena(), planner_worker_attrs(settings_.runtime), mode_);
   control_thread_ = std::make_unique<rt::CyclicThread>(
       graph_.control->thread_attrs(), mode_, graph_.control->period_ns(), *graph_.control);
+  control_thread_->lock_phase(std::move(graph_.mapped_ns),
+                              slice_phase_lock(graph_.control->period_ns()));
   telemetry_ports_ = std::move(graph_.telemetry);
   apply_presets();
 }

@@ -235,10 +235,10 @@ TrialResult run_trial(const Scenario& scenario, const app::Settings& robot, std:
   summarise_trace(result);
   result.stand_reason = stand_reason(result, scenario.outcome.stuck_window_s);
   const auto& cs = control.status();
-  result.plan_ms_median = static_cast<double>(cs.plan_ns.percentile_ns(0.5)) / 1e6;
-  result.plan_ms_max = static_cast<double>(cs.plan_ns.max_ns()) / 1e6;
-  result.map_ms_median = static_cast<double>(mapper.counters().update_ns.percentile_ns(0.5)) / 1e6;
-  result.map_ms_max = static_cast<double>(mapper.counters().update_ns.max_ns()) / 1e6;
+  result.plan_ms_median = static_cast<double>(cs.plan.ns.percentile_ns(0.5)) / 1e6;
+  result.plan_ms_max = static_cast<double>(cs.plan.ns.max_ns()) / 1e6;
+  result.map_ms_median = static_cast<double>(mapper.counters().update.ns.percentile_ns(0.5)) / 1e6;
+  result.map_ms_max = static_cast<double>(mapper.counters().update.ns.max_ns()) / 1e6;
   result.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   return result;
 }

@@ -74,11 +74,18 @@ int main(int argc, char** argv) {
               argv[1],
               std::string(core::choice_name(app::kRtModeNames, s.runtime.rt_mode)).c_str());
   print_hist("e2e packet -> CAN write", c.e2e_ns);
+  // The shape of the end-to-end distribution: slices the cycle's phase
+  // follows and the others of the same turn (docs/results/benchmarks.md).
+  std::printf("e2e percentiles [ms]:");
+  for (const double q : {0.1, 0.25, 0.5, 0.75, 0.9, 0.95, 0.99}) {
+    std::printf(" p%g %.2f", q * 100, static_cast<double>(c.e2e_ns.percentile_ns(q)) / 1e6);
+  }
+  std::printf("\n");
   print_hist("control wake-up lateness", cs.wakeup_latency_ns);
   print_hist("control loop time", cs.loop_time_ns);
-  print_hist("plan", c.plan_ns);
-  print_hist("map update", stack.mapper_counters().update_ns);
-  print_hist("CAN read + write", c.can_write_ns);
+  print_hist("plan", c.plan.ns);
+  print_hist("map update", stack.mapper_counters().update.ns);
+  print_hist("CAN read + write", c.can_write.ns);
   std::printf(
       "cycles %llu overruns %llu skipped %llu; slices timed %llu unmatched %llu; "
       "recording passes %llu; slices dropped %llu\n",

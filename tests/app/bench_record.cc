@@ -60,7 +60,7 @@ void phase(const app::Settings& s, double duration_s, int index) {
   std::printf("--- phase %d: recording %s, %.0f s\n", index, on ? "ON" : "off", duration_s);
   bench::print_hist("control loop time", cs.loop_time_ns);
   bench::print_hist("control wake-up lateness", cs.wakeup_latency_ns);
-  bench::print_hist("plan", stack.control_status().plan_ns);
+  bench::print_hist("plan", stack.control_status().plan.ns);
   std::printf("cycles %llu overruns %llu; process CPU %.3f s per s\n",
               static_cast<unsigned long long>(cs.cycles.load()),
               static_cast<unsigned long long>(cs.overruns.load()), cpu / duration_s);

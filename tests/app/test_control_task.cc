@@ -342,7 +342,7 @@ TEST_F(ControlTaskTest, TelemetrySnapshotCarriesThePlanAndAllocatesNothing) {
   for (int i = 1; i <= kCycles; ++i) {
     const std::int64_t a = rt::monotonic_now_ns();
     cycle(t0 + i * 1'000'000);  // 1 ms apart: every input stays fresh
-    outside_plan_ns += rt::monotonic_now_ns() - a - task_->status().last_plan_ns.load();
+    outside_plan_ns += rt::monotonic_now_ns() - a - task_->status().plan.last();
   }
 #if RAMP_COUNTS_ALLOCATIONS
   EXPECT_EQ(scope.count(), 0u);

@@ -16,6 +16,8 @@ ramp_add_test(NAME test_tbb_worker_setup SOURCES test_tbb_worker_setup.cc LIBS r
               LABELS "cross")
 ramp_add_test(NAME test_allocation_counter SOURCES test_allocation_counter.cc
               LIBS ${rt_libs} ramp_rt_allocation_counter LABELS "cross")
+ramp_add_test(NAME test_stage_timer SOURCES test_stage_timer.cc
+              LIBS ${rt_libs} ramp_rt_allocation_counter LABELS "cross")
 ramp_add_test(NAME test_mapped_ring SOURCES test_mapped_ring.cc
               LIBS ${rt_libs} ramp_rt_allocation_counter LABELS "cross")
 ramp_add_bench(NAME bench_rt SOURCES bench_rt.cc LIBS ${rt_libs})

@@ -23,7 +23,9 @@ PhaseLockParams params() {
           .offset_ns = kMs / 2,
           .max_step_ns = kPeriod / 20,
           .max_event_age_ns = kPeriod,
-          .lock_window_ns = kPeriod / 20};
+          .lock_window_ns = kPeriod / 20,
+          .capture_ns = kPeriod / 4,
+          .relock_events = 8};
 }
 
 // What a run of the schedule did, cycle by cycle.
@@ -115,6 +117,26 @@ TEST(PhaseLock, FollowsADriftingRateAndRelocksAfterAJump) {
   EXPECT_EQ(jump.stats.locked.load(), 1u);
   EXPECT_NEAR(static_cast<double>(jump.after_ns.back()), static_cast<double>(params().offset_ns),
               0.05 * kMs);
+}
+
+// Two events per period pair, 25 ms apart each 100 ms (a sensor that covers
+// half its turn in two slices): the schedule tracks one of them, passes the
+// other over, and keeps its period.
+TEST(PhaseLock, TracksOneOfTwoEventsPerTwoPeriods) {
+  const Schedule r =
+      simulate(120, [](int k) { return 17 * kMs + (k / 2) * 2 * kPeriod + (k % 2) * 25 * kMs; });
+  expect_bounded(r);
+  EXPECT_EQ(r.stats.locked.load(), 1u);
+  EXPECT_EQ(r.stats.relocks.load(), 0u);
+  for (std::size_t c = 80; c < r.periods.size(); ++c) {
+    EXPECT_NEAR(static_cast<double>(r.periods[c]), static_cast<double>(kPeriod), 0.05 * kMs);
+  }
+  // Every other cycle starts just after the tracked event.
+  int just_after = 0;
+  for (std::size_t c = 80; c < r.after_ns.size(); ++c) {
+    just_after += std::abs(r.after_ns[c] - params().offset_ns) < kMs / 10;
+  }
+  EXPECT_GE(just_after, 19);
 }
 
 TEST(PhaseLock, SmoothsJitter) {

@@ -2,11 +2,14 @@
 // becoming ready) without changing its period: after each cycle the next
 // deadline moves towards "offset_ns after the newest event", by half the
 // phase error and never more than max_step_ns, so every period stays within
-// period_ns +- max_step_ns. The error is taken modulo the period: an event
-// at the schedule's rate (or a multiple of it) is locked onto, a drifting one
-// is followed, a jittery one is smoothed. An event older than
-// max_event_age_ns, or none since the last cycle, moves nothing: a silent
-// reference leaves the schedule on its grid, it never waits for an event.
+// period_ns +- max_step_ns. The error is taken modulo the period. Once an
+// event falls within capture_ns of its target the schedule tracks that event
+// alone: events outside the window (a second event per period, an outlier)
+// are passed over, unless relock_events of them come in a row (the reference
+// moved: the lock is sought again). A drifting reference is followed, a
+// jittery one smoothed. An event older than max_event_age_ns, or none since
+// the last cycle, moves nothing: a silent reference leaves the schedule on
+// its grid, it never waits for an event.
 // Pure arithmetic on the caller's clock values: noexcept, no allocation.
 #pragma once
 
@@ -23,13 +26,18 @@ struct PhaseLockParams {
   std::int64_t max_event_age_ns = 0;  // older events are no reference (> 0)
   // |phase error| below this counts as locked (> 0).
   std::int64_t lock_window_ns = 0;
+  // Tracking: events farther than this from their target are passed over
+  // (>= lock_window_ns, <= period / 2).
+  std::int64_t capture_ns = 0;
+  int relock_events = 1;  // events outside the window in a row that end tracking (>= 1)
 };
 
 // Any thread may read; the schedule's thread writes.
 struct PhaseLockStats {
   Counter shifted;       // cycles whose next deadline moved
   Counter no_reference;  // cycles without a fresh event: left on the grid
-  Counter relocks;       // times the lock was lost (the reference's rate or phase changed)
+  Counter passed_over;   // fresh events outside the capture window while tracking
+  Counter relocks;       // times tracking ended (the reference's rate or phase changed)
   Counter locked;        // gauge: 1 while |phase error| < lock_window_ns
 
   template <class V>
@@ -38,6 +46,8 @@ struct PhaseLockStats {
               "cycles whose next start moved towards the reference");
     v.counter("phase_no_reference", no_reference, "cycles",
               "cycles without a fresh reference event: kept on the grid");
+    v.counter("phase_passed_over", passed_over, "events",
+              "reference events outside the capture window while tracking: not followed");
     v.counter("phase_relocks", relocks, "times",
               "phase lock lost (reference rate or phase changed)");
     v.counter("phase_locked", locked, "", "1: the cycle starts just after its reference event");
@@ -61,11 +71,13 @@ class PhaseLocker {
 
  private:
   [[nodiscard]] std::int64_t wrapped(std::int64_t d_ns) const noexcept;
+  bool follow(std::int64_t error_ns, PhaseLockStats& stats) noexcept;
 
   PhaseLockParams p_;
   std::int64_t last_event_ns_ = 0;
   std::int64_t last_error_ns_ = 0;
-  bool locked_ = false;
+  bool tracking_ = false;  // an event fell within capture_ns: follow that one
+  int outside_ = 0;        // tracking: events outside the window in a row
 };
 
 }  // namespace ramp::rt
