@@ -43,13 +43,18 @@ rt::WorkerAttrs planner_worker_attrs(const RuntimeParams& r) {
 }
 
 // The control cycle starts just after the mapper published the map of the
-// newest slice: half a millisecond covers the wake-up lateness (its p99 is
-// well below it, docs/results/benchmarks.md), and a period may stretch or
-// shrink by a twentieth, so the cycle stays at planner.rate_hz. A slice older
-// than one period is no reference: a silent LiDAR leaves the cycle on its grid.
+// newest slice. The lock sits at the publish times' average, and they jitter
+// by a few milliseconds with the map update's time: 3 ms after it most maps
+// are in before the cycle starts, where half a millisecond left the late half
+// of them to wait a whole period (docs/results/benchmarks.md, End to end). A
+// period may stretch or shrink by a twentieth, so the cycle stays at
+// planner.rate_hz. Once locked, a slice more than a quarter period away from
+// the lock (the turn's other slice) is passed over; eight in a row re-lock.
+// A slice older than one period is no reference: a silent LiDAR leaves the
+// cycle on its grid.
 rt::PhaseLockParams slice_phase_lock(std::int64_t period_ns) {
   return {.period_ns = period_ns,
-          .offset_ns = 500'000,
+          .offset_ns = 3'000'000,
           .max_step_ns = period_ns / 20,
           .max_event_age_ns = period_ns,
           .lock_window_ns = period_ns / 20,
