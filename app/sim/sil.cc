@@ -62,6 +62,32 @@ double start_ground_radius_m(const app::Settings& robot) {
   return std::max(robot.map.start_ground_radius_m, ring_m + 0.5 * robot.map.resolution_m);
 }
 
+// One row of the trace: where the body is and what the control cycle says.
+TracePoint trace_point(const VehicleState& st, const app::ControlTask& control) {
+  const auto& cs = control.status();
+  return {.t_s = st.t_s,
+          .x_m = st.position_m.x(),
+          .y_m = st.position_m.y(),
+          .speed_mps = st.velocity_mps.norm(),
+          .yaw_deg = body_yaw_deg(st),
+          .known = known_at(control.map_in_use(), st.position_m.x(), st.position_m.y()),
+          .state = cs.state.load(std::memory_order_relaxed),
+          .feasible_samples = cs.feasible_samples.load(std::memory_order_relaxed),
+          .violated_samples = violated_of(cs)};
+}
+
+// The plan and map update times of the trial (wall clock, not part of its outcome).
+void record_stage_times(TrialResult& r, const app::ControlTask& control,
+                        const app::MapperTask& mapper) {
+  const auto ms = [](std::int64_t ns) { return static_cast<double>(ns) / 1e6; };
+  const auto& plan = control.status().plan.ns;
+  const auto& update = mapper.counters().update.ns;
+  r.plan_ms_median = ms(plan.percentile_ns(0.5));
+  r.plan_ms_max = ms(plan.max_ns());
+  r.map_ms_median = ms(update.percentile_ns(0.5));
+  r.map_ms_max = ms(update.max_ns());
+}
+
 }  // namespace
 
 double body_yaw_deg(const VehicleState& st) {
@@ -216,17 +242,7 @@ TrialResult run_trial(const Scenario& scenario, const app::Settings& robot, std:
         outcome.update(st, vehicle->contacts(), 0.5 * (wheels.left_mps() + wheels.right_mps()));
     if (st.t_s + 1e-9 >= next_trace_s || o != Outcome::kRunning) {
       next_trace_s += kTracePeriod_s;
-      const auto& cs = control.status();
-      result.trace.push_back(
-          {.t_s = st.t_s,
-           .x_m = st.position_m.x(),
-           .y_m = st.position_m.y(),
-           .speed_mps = st.velocity_mps.norm(),
-           .yaw_deg = body_yaw_deg(st),
-           .known = known_at(control.map_in_use(), st.position_m.x(), st.position_m.y()),
-           .state = cs.state.load(std::memory_order_relaxed),
-           .feasible_samples = cs.feasible_samples.load(std::memory_order_relaxed),
-           .violated_samples = violated_of(cs)});
+      result.trace.push_back(trace_point(st, control));
       if (probe && !probe(st, control.map_in_use())) break;
     }
     if (o != Outcome::kRunning) break;
@@ -234,11 +250,7 @@ TrialResult run_trial(const Scenario& scenario, const app::Settings& robot, std:
   result.report = outcome.report();
   summarise_trace(result);
   result.stand_reason = stand_reason(result, scenario.outcome.stuck_window_s);
-  const auto& cs = control.status();
-  result.plan_ms_median = static_cast<double>(cs.plan.ns.percentile_ns(0.5)) / 1e6;
-  result.plan_ms_max = static_cast<double>(cs.plan.ns.max_ns()) / 1e6;
-  result.map_ms_median = static_cast<double>(mapper.counters().update.ns.percentile_ns(0.5)) / 1e6;
-  result.map_ms_max = static_cast<double>(mapper.counters().update.ns.max_ns()) / 1e6;
+  record_stage_times(result, control, mapper);
   result.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   return result;
 }
