@@ -33,6 +33,7 @@
 #include "ramp/rt/channel.hpp"
 #include "ramp/rt/counter.hpp"
 #include "ramp/rt/latency_histogram.hpp"
+#include "ramp/rt/stage_timer.hpp"
 #include "ramp/rt/thread_setup.hpp"
 
 namespace ramp::app {
@@ -51,8 +52,7 @@ struct MapperCounters {
   rt::Counter map_clears;  // after odometry jumps
   rt::Counter free_cells;  // of the last published map (gauge)
   rt::Counter occupied_cells;
-  std::atomic<std::int64_t> last_update_ns{-1};
-  rt::LatencyHistogram update_ns;
+  rt::StageTiming update;  // one slice's update and map export
 
   template <class V>
   void visit(V& v) const {
@@ -130,6 +130,9 @@ struct MapperPorts {
   rt::ValueWriter<std::int64_t> clock_mismatch_ns;  // to the control cycle's watchdog
   rt::ValueWriter<double> last_scan_stamp_s;        // to the status (LiDAR clock)
   ArrivalWriter arrivals;  // to the control cycle; unconnected: no end-to-end timing
+  // To the control thread's phase lock: when the newest map was published
+  // (CLOCK_MONOTONIC). Unconnected: none.
+  rt::ValueWriter<std::int64_t> mapped_ns;
   // To telemetry; unconnected: no copy. At dds.map_rate_hz / dds.scan_rate_hz
   // (rt/ramp/scan: every n-th point of a whole scan).
   rt::MailboxWriter<MapSnapshot> map_telemetry;
@@ -164,7 +167,7 @@ class MapperTask {
   }
   template <class V>
   void visit_timings(V& v) const {
-    v.timing("map", counters_.update_ns, counters_.last_update_ns.load(std::memory_order_relaxed),
+    v.timing("map", counters_.update.ns, counters_.update.last(),
              "one slice: deskew, classify, inflate, memory, terrain, export");
   }
 

@@ -14,6 +14,7 @@
 #include "app/runtime/lidar_input.hpp"
 #include "app/runtime/mapper_task.hpp"
 #include "app/runtime/pose_provider.hpp"
+#include "app/runtime/wiring.hpp"
 #include "app/sim/lidar_sim.hpp"
 #include "app/sim/odometry_sim.hpp"
 #include "app/sim/raycast.hpp"
@@ -59,6 +60,32 @@ double start_ground_radius_m(const app::Settings& robot) {
   for (const auto& l : table.lasers) lowest_rad = std::min(lowest_rad, l.vert_correction_rad);
   const double ring_m = lowest_rad < 0.0 ? robot.lidar.extrinsics.z_m / std::tan(-lowest_rad) : 0.0;
   return std::max(robot.map.start_ground_radius_m, ring_m + 0.5 * robot.map.resolution_m);
+}
+
+// One row of the trace: where the body is and what the control cycle says.
+TracePoint trace_point(const VehicleState& st, const app::ControlTask& control) {
+  const auto& cs = control.status();
+  return {.t_s = st.t_s,
+          .x_m = st.position_m.x(),
+          .y_m = st.position_m.y(),
+          .speed_mps = st.velocity_mps.norm(),
+          .yaw_deg = body_yaw_deg(st),
+          .known = known_at(control.map_in_use(), st.position_m.x(), st.position_m.y()),
+          .state = cs.state.load(std::memory_order_relaxed),
+          .feasible_samples = cs.feasible_samples.load(std::memory_order_relaxed),
+          .violated_samples = violated_of(cs)};
+}
+
+// The plan and map update times of the trial (wall clock, not part of its outcome).
+void record_stage_times(TrialResult& r, const app::ControlTask& control,
+                        const app::MapperTask& mapper) {
+  const auto ms = [](std::int64_t ns) { return static_cast<double>(ns) / 1e6; };
+  const auto& plan = control.status().plan.ns;
+  const auto& update = mapper.counters().update.ns;
+  r.plan_ms_median = ms(plan.percentile_ns(0.5));
+  r.plan_ms_max = ms(plan.max_ns());
+  r.map_ms_median = ms(update.percentile_ns(0.5));
+  r.map_ms_max = ms(update.max_ns());
 }
 
 }  // namespace
@@ -139,46 +166,21 @@ TrialResult run_trial(const Scenario& scenario, const app::Settings& robot, std:
   OutcomeDetector outcome(scenario, world);
   OdometrySim odometry(scenario.odometry, seed);
 
-  // The robot's side, wired as app::Stack wires it, minus the threads (and
-  // the watchdog's LiDAR clock, which is the simulated one: kept here).
-  auto slice_pool =
-      app::make_slice_pool(static_cast<std::size_t>(2.0 * 360.0 / settings.lidar.slice_deg) + 4,
-                           static_cast<std::size_t>(settings.map.max_points));
-  auto poses = app::make_pose_history(256);
-  auto static_pose = rt::make_value<bool>(false);
-  auto goal = rt::make_mailbox<app::Goal>();
-  auto map = rt::make_mailbox<app::MapSnapshot>();
-  auto scan_ns = rt::make_value<std::int64_t>(0);
-  auto mismatch_ns = rt::make_value<std::int64_t>(0);
-  auto scan_stamp = rt::make_value<double>(0.0);
-  auto map_clears = rt::make_value<std::uint64_t>(0);  // after an odometry jump
+  // The robot's side: the graph app::Stack runs, stepped here without threads
+  // (and the LiDAR watchdog's clock is the simulated one: kept here).
   std::atomic<bool> drained{false};
   auto source = std::make_unique<SimPacketSource>(
       static_cast<std::uint16_t>(settings.lidar.data_port), drained);
   SimPacketSource& wire = *source;
-  app::LidarInput lidar_input(std::make_unique<hal::LidarDriver>(settings.lidar, std::move(source)),
-                              std::move(slice_pool.writer), {});
-  app::MapperTask mapper(settings,
-                         app::MapperPorts{.slices = std::move(slice_pool.reader),
-                                          .poses = poses.reader.another(),
-                                          .static_pose = static_pose.reader.another(),
-                                          .map = std::move(map.writer),
-                                          .clock_mismatch_ns = std::move(mismatch_ns.writer),
-                                          .last_scan_stamp_s = std::move(scan_stamp.writer),
-                                          .map_clears = std::move(map_clears.reader)});
-  core::Planner planner(settings.planner, settings.vehicle, settings.risk);
-  const int cells = static_cast<int>(std::lround(settings.map.size_m / settings.map.resolution_m));
-  planner.reserve_map(cells, cells);
   SimWheels wheels(settings.can.max_wheel_mps);
-  app::ControlTask control(settings,
-                           app::ControlPorts{.poses = std::move(poses.reader),
-                                             .static_pose = std::move(static_pose.reader),
-                                             .goal = std::move(goal.reader),
-                                             .map = std::move(map.reader),
-                                             .last_scan_ns = std::move(scan_ns.reader),
-                                             .clock_mismatch_ns = std::move(mismatch_ns.reader),
-                                             .map_clears = std::move(map_clears.writer)},
-                           planner, &wheels);
+  app::Wiring robot_side = app::build_wiring(
+      settings, app::WiringOptions{.lidar_driver = std::make_unique<hal::LidarDriver>(
+                                       settings.lidar, std::move(source)),
+                                   .wheels = &wheels});
+  app::LidarInput& lidar_input = *robot_side.lidar;
+  app::MapperTask& mapper = *robot_side.mapper;
+  app::ControlTask& control = *robot_side.control;
+  app::InputEnds& inputs = robot_side.inputs;
 
   TrialResult result;
   result.scenario = scenario.name;
@@ -205,8 +207,8 @@ TrialResult run_trial(const Scenario& scenario, const app::Settings& robot, std:
     result.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
     return result;
   }
-  goal.writer.back() = {scenario.goal.x_m, scenario.goal.y_m, true};
-  goal.writer.publish();
+  inputs.goal.back() = {scenario.goal.x_m, scenario.goal.y_m, true};
+  inputs.goal.publish();
   const auto period_ns = static_cast<std::int64_t>(std::llround(1e9 / settings.planner.rate_hz));
   std::int64_t next_cycle_ns = period_ns;
   std::uint64_t cycle = 0;
@@ -223,7 +225,7 @@ TrialResult run_trial(const Scenario& scenario, const app::Settings& robot, std:
     odometry.sample(st);
     odometry.deliver(st.t_s, [&](app::OdomSample o) {
       o.received_ns = now_ns;  // the watchdog's clock is the simulated one
-      (void)poses.writer.push(o);
+      (void)inputs.poses.push(o);
     });
     // The LiDAR input drains the wire through the robot's driver, then the
     // mapper takes every finished slice: in lockstep, as fast as needed.
@@ -231,7 +233,7 @@ TrialResult run_trial(const Scenario& scenario, const app::Settings& robot, std:
     drained = false;
     lidar_input.run(drained);
     (void)mapper.drain();
-    if (lidar_input.counters().slices.load() != slices) scan_ns.writer.store(now_ns);
+    if (lidar_input.counters().slices.load() != slices) robot_side.scan_clock.store(now_ns);
     if (now_ns >= next_cycle_ns) {
       control.on_cycle({cycle++, next_cycle_ns, now_ns, period_ns});
       next_cycle_ns += period_ns;
@@ -240,17 +242,7 @@ TrialResult run_trial(const Scenario& scenario, const app::Settings& robot, std:
         outcome.update(st, vehicle->contacts(), 0.5 * (wheels.left_mps() + wheels.right_mps()));
     if (st.t_s + 1e-9 >= next_trace_s || o != Outcome::kRunning) {
       next_trace_s += kTracePeriod_s;
-      const auto& cs = control.status();
-      result.trace.push_back(
-          {.t_s = st.t_s,
-           .x_m = st.position_m.x(),
-           .y_m = st.position_m.y(),
-           .speed_mps = st.velocity_mps.norm(),
-           .yaw_deg = body_yaw_deg(st),
-           .known = known_at(control.map_in_use(), st.position_m.x(), st.position_m.y()),
-           .state = cs.state.load(std::memory_order_relaxed),
-           .feasible_samples = cs.feasible_samples.load(std::memory_order_relaxed),
-           .violated_samples = violated_of(cs)});
+      result.trace.push_back(trace_point(st, control));
       if (probe && !probe(st, control.map_in_use())) break;
     }
     if (o != Outcome::kRunning) break;
@@ -258,11 +250,7 @@ TrialResult run_trial(const Scenario& scenario, const app::Settings& robot, std:
   result.report = outcome.report();
   summarise_trace(result);
   result.stand_reason = stand_reason(result, scenario.outcome.stuck_window_s);
-  const auto& cs = control.status();
-  result.plan_ms_median = static_cast<double>(cs.plan_ns.percentile_ns(0.5)) / 1e6;
-  result.plan_ms_max = static_cast<double>(cs.plan_ns.max_ns()) / 1e6;
-  result.map_ms_median = static_cast<double>(mapper.counters().update_ns.percentile_ns(0.5)) / 1e6;
-  result.map_ms_max = static_cast<double>(mapper.counters().update_ns.max_ns()) / 1e6;
+  record_stage_times(result, control, mapper);
   result.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   return result;
 }

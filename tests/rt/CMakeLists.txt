@@ -7,6 +7,7 @@ ramp_add_test(NAME test_latency_histogram SOURCES test_latency_histogram.cc LIBS
 ramp_add_test(NAME test_cyclic_thread SOURCES test_cyclic_thread.cc LIBS ${rt_libs}
               LABELS "tsan;cross")
 ramp_add_test(NAME test_thread_setup SOURCES test_thread_setup.cc LIBS ${rt_libs} LABELS "tsan;cross")
+ramp_add_test(NAME test_phase_lock SOURCES test_phase_lock.cc LIBS ${rt_libs} LABELS "tsan;cross")
 ramp_add_test(NAME test_counter SOURCES test_counter.cc LIBS ${rt_libs} LABELS "tsan;cross")
 ramp_add_test(NAME test_cpu_dma_latency SOURCES test_cpu_dma_latency.cc LIBS ${rt_libs}
               LABELS "cross")
@@ -14,6 +15,8 @@ ramp_add_test(NAME test_cpu_dma_latency SOURCES test_cpu_dma_latency.cc LIBS ${r
 ramp_add_test(NAME test_tbb_worker_setup SOURCES test_tbb_worker_setup.cc LIBS ramp_rt_tbb
               LABELS "cross")
 ramp_add_test(NAME test_allocation_counter SOURCES test_allocation_counter.cc
+              LIBS ${rt_libs} ramp_rt_allocation_counter LABELS "cross")
+ramp_add_test(NAME test_stage_timer SOURCES test_stage_timer.cc
               LIBS ${rt_libs} ramp_rt_allocation_counter LABELS "cross")
 ramp_add_test(NAME test_mapped_ring SOURCES test_mapped_ring.cc
               LIBS ${rt_libs} ramp_rt_allocation_counter LABELS "cross")
