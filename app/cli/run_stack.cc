@@ -68,6 +68,9 @@ int run_stack(const Settings& settings, const RunArgs& args) {
   stack->stop();
   if (node) node->stop();
   std::printf("%s", stack->final_report().c_str());
+  // The report whole before the lines on stderr: in a journal or a log that
+  // takes both, a buffered report would otherwise be cut by them mid-line.
+  std::fflush(stdout);
   if (node && !settings.record.path.empty()) print_recording(settings, *node);
   if (rc == kExitOk) {
     std::fprintf(stderr, "ramp: stopped cleanly\n");

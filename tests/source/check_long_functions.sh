@@ -28,7 +28,7 @@ long="$(cd "$root" && "$ctags_bin" -R --languages=C,C++ --kinds-C++=f --kinds-C=
   }' | sort)"
 
 # Allowlist lines: "path function: reason"; # comments and blank lines skipped.
-listed="$(grep -v '^[[:space:]]*\(#\|$\)' "$allow" | sed 's/:.*//' | sort)"
+listed="$({ grep -v '^[[:space:]]*\(#\|$\)' "$allow" || true; } | sed 's/:.*//' | sort)"
 status=0
 while read -r path name lines; do
   [ -n "$path" ] || continue
