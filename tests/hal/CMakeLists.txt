@@ -52,12 +52,15 @@ ramp_add_fuzzer(NAME fuzz_hal_config SOURCES fuzz/fuzz_config.cc LIBS ramp_hal R
                       ${LIDAR}/ouster_OS-2-128-U1_v2.3.0_1024x10_RNG19.json ${LIDAR}/ref/calib)
 
 # The real-kernel SocketCAN test (label kernel): a static check binary built
-# from the CAN sources, run in Debian's kernel under qemu-system-x86_64. It
+# from the CAN sources and the HIL bench's simulated drives
+# (app/sim/can_drives.cc, no MuJoCo), run in Debian's kernel under
+# qemu-system-x86_64. It
 # skips (77) where the kernel image, modules or qemu are missing.
 if(NOT CMAKE_CROSSCOMPILING AND NOT RAMP_SANITIZE AND NOT RAMP_FUZZ)
   file(GLOB RAMP_HAL_CAN_SOURCES ${PROJECT_SOURCE_DIR}/hal/src/can/*.cc)
-  add_executable(socketcan_check kernel/socketcan_check.cc ${RAMP_HAL_CAN_SOURCES})
-  target_include_directories(socketcan_check PRIVATE ${PROJECT_SOURCE_DIR}/hal/include
+  add_executable(socketcan_check kernel/socketcan_check.cc ${RAMP_HAL_CAN_SOURCES}
+                                 ${PROJECT_SOURCE_DIR}/app/sim/can_drives.cc)
+  target_include_directories(socketcan_check PRIVATE ${PROJECT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/hal/include
                                                      ${PROJECT_SOURCE_DIR}/core/include
                                                      ${PROJECT_SOURCE_DIR}/rt/include)
   # Generic x86-64, not ramp_options' -march=native: qemu's TCG CPU has no AVX-512.

@@ -13,6 +13,7 @@
 #include <system_error>
 
 #include "../wheel_cycle.hpp"
+#include "app/sim/can_drives.hpp"
 #include "ramp/hal/can/cia402_driver.hpp"
 #include "ramp/hal/can/fake_motor_controller.hpp"
 #include "ramp/hal/can/signal_driver.hpp"
@@ -126,6 +127,55 @@ void signals(const std::string& ifname) {
         "signals over vcan: 29-bit 16.16 fixed-point speeds arrive");
 }
 
+// The HIL bench's CAN path (`ramp-sim hil --target-can IFACE`): the bench's
+// simulated drives (sim::CanDrives on their own SocketCAN socket) against
+// ramp's CiA 402 driver on another, over the real kernel's CAN stack.
+// Commissioned and enabled, the commanded speeds become the wheels' speeds,
+// the measured ones come back; when ramp falls silent the drives quick-stop
+// on their own at the commissioned deceleration.
+void hil_drives_over_vcan(const std::string& ifname) {
+  CanParams p;
+  p.transport = CanTransportKind::kSocketCan;
+  p.interface = ifname;
+  p.counts_per_mps = 1000.0;
+  Cia402WheelDriver ramp_side(p, open_socketcan(ifname));
+  ramp::sim::CanDrives bench(p, open_socketcan(ifname), 0.5);
+  constexpr double dt_s = 0.02;
+  double t = 0;
+  auto bench_step = [&] { bench.step(t, dt_s, bench.left_mps(), bench.right_mps()); };
+  for (int i = 0; i < 150 && !(bench.operational() && std::fabs(bench.left_mps() - 1.0) < 1e-9);
+       ++i) {
+    bench_step();
+    wheel_cycle(ramp_side, 1.0, -0.5, t);
+    bench_step();
+    t += dt_s;
+  }
+  check(bench.operational() && std::fabs(bench.left_mps() - 1.0) < 1e-9 &&
+            std::fabs(bench.right_mps() + 0.5) < 1e-9,
+        "hil drives over vcan: commissioned, enabled, the commanded speeds drive the wheels");
+  WheelFeedback fb;
+  bench_step();
+  ramp_side.read(t, fb);
+  check(fb.velocity_fresh() && std::fabs(fb.left_mps() - 1.0) < 1e-9,
+        "hil drives over vcan: the wheels' speeds come back to ramp");
+  // ramp silent: no heartbeat, no command. The drives stop by themselves
+  // once the consumer timeout passes, on their quick stop ramp.
+  const double silent_at = t;
+  double stopped_at = -1;
+  while (t < silent_at + 2.0 && stopped_at < 0) {
+    t += dt_s;
+    bench_step();
+    if (bench.left_mps() == 0.0 && bench.right_mps() == 0.0) stopped_at = t;
+  }
+  const double expected_s = p.consumer_heartbeat_timeout_s + 1.0 / p.quick_stop_decel_mps2;
+  check(stopped_at > silent_at + expected_s - 0.1 && stopped_at < silent_at + expected_s + 0.1,
+        "hil drives over vcan: ramp silent, the drives quick-stop after the heartbeat timeout");
+  std::printf(
+      "     ramp silent at %.2f s, wheels at rest %.2f s later (timeout %.2f s + 1 m/s at "
+      "%.1f m/s^2)\n",
+      silent_at, stopped_at - silent_at, p.consumer_heartbeat_timeout_s, p.quick_stop_decel_mps2);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -140,6 +190,7 @@ int main(int argc, char** argv) {
   try {
     raw_round_trip(ifname);
     cia402_over_vcan(ifname);
+    hil_drives_over_vcan(ifname);
     reconnect(ifname);
     signals(ifname);
   } catch (const std::exception& e) {
