@@ -57,11 +57,17 @@ void raw_round_trip(const std::string& ifname) {
   (void)refused;
 }
 
-void cia402_over_vcan(const std::string& ifname) {
+// CiA 402 on the guest's vcan interface, 1000 counts per m/s.
+CanParams cia402_vcan_params(const std::string& ifname) {
   CanParams p;
   p.transport = CanTransportKind::kSocketCan;
   p.interface = ifname;
   p.counts_per_mps = 1000.0;
+  return p;
+}
+
+void cia402_over_vcan(const std::string& ifname) {
+  const CanParams p = cia402_vcan_params(ifname);
   Cia402WheelDriver drv(p, open_socketcan(ifname));
   FakeCia402Drives fake(p, open_socketcan(ifname));
   double t = 0;
@@ -134,10 +140,7 @@ void signals(const std::string& ifname) {
 // the measured ones come back; when ramp falls silent the drives quick-stop
 // on their own at the commissioned deceleration.
 void hil_drives_over_vcan(const std::string& ifname) {
-  CanParams p;
-  p.transport = CanTransportKind::kSocketCan;
-  p.interface = ifname;
-  p.counts_per_mps = 1000.0;
+  const CanParams p = cia402_vcan_params(ifname);
   Cia402WheelDriver ramp_side(p, open_socketcan(ifname));
   ramp::sim::CanDrives bench(p, open_socketcan(ifname), 0.5);
   constexpr double dt_s = 0.02;
