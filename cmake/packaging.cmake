@@ -14,6 +14,9 @@ set(RAMP_DOC_DIR share/doc/ramp)
 install(FILES ${PROJECT_SOURCE_DIR}/README.md DESTINATION ${RAMP_DOC_DIR} COMPONENT ramp)
 file(GLOB RAMP_DOCS ${PROJECT_SOURCE_DIR}/docs/*.md)
 install(FILES ${RAMP_DOCS} DESTINATION ${RAMP_DOC_DIR}/docs COMPONENT ramp)
+# The Foxglove layout, for the operator's computer (Foxglove: Layouts, Import).
+install(FILES ${PROJECT_SOURCE_DIR}/docs/foxglove/ramp.json ${PROJECT_SOURCE_DIR}/docs/foxglove/README.md
+        DESTINATION ${RAMP_DOC_DIR}/docs/foxglove COMPONENT ramp)
 
 # Every package carries its copyright file and a Debian changelog (gzip -9n,
 # as dpkg expects), made from one source each.
