@@ -276,6 +276,10 @@ void ControlTask::time_end_to_end(std::int64_t written_ns) noexcept {
     status_.e2e_ns.record(written_ns - at);
     status_.last_e2e_ns.store(written_ns - at, std::memory_order_relaxed);
     ++status_.e2e_slices;
+    if (s == newest) {
+      status_.e2e_newest_ns.record(written_ns - at);
+      status_.last_e2e_newest_ns.store(written_ns - at, std::memory_order_relaxed);
+    }
   }
   timed_slice_ = newest;
 }

@@ -121,6 +121,11 @@ struct ControlStatus {
   // Last packet of a slice -> the CAN write of the first command planned on a
   // map containing it.
   rt::LatencyHistogram e2e_ns;
+  // The same for the newest slice of each new map a command was planned on:
+  // the slice the cycle's phase lock follows (the others of a turn wait for
+  // the next cycle, whatever the phase).
+  rt::LatencyHistogram e2e_newest_ns;
+  std::atomic<std::int64_t> last_e2e_newest_ns{-1};
   WheelReport wheels;
 
   template <class V>
@@ -168,6 +173,8 @@ struct ControlStatus {
     v.timing("can_write", can_write.ns, can_write.last(), "wheel driver read + write of one cycle");
     v.timing("e2e", e2e_ns, last_e2e_ns.load(std::memory_order_relaxed),
              "last packet of a slice -> first CAN write planned on a map containing it");
+    v.timing("e2e_newest", e2e_newest_ns, last_e2e_newest_ns.load(std::memory_order_relaxed),
+             "the same for the newest slice of each new map planned on (what the phase follows)");
   }
 };
 

@@ -81,6 +81,7 @@ int main(int argc, char** argv) {
     std::printf(" p%g %.2f", q * 100, static_cast<double>(c.e2e_ns.percentile_ns(q)) / 1e6);
   }
   std::printf("\n");
+  print_hist("e2e newest slice -> CAN write", c.e2e_newest_ns);
   print_hist("control wake-up lateness", cs.wakeup_latency_ns);
   print_hist("control loop time", cs.loop_time_ns);
   print_hist("plan", c.plan.ns);
