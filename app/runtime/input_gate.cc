@@ -6,8 +6,10 @@ namespace ramp::app {
 
 InputGate::InputGate(const Settings& settings, PoseWriter poses, rt::MailboxWriter<Goal> goal,
                      rt::ValueWriter<bool> static_pose, ArmRequests* arm)
-    : odom_rules_{settings.dds.odom_frame_id, settings.dds.base_frame_id,
-                  settings.dds.odom_max_age_s, settings.dds.odom_max_future_skew_s},
+    : odom_frame_id_(settings.dds.odom_frame_id),
+      base_frame_id_(settings.dds.base_frame_id),
+      odom_rules_{odom_frame_id_, base_frame_id_, settings.dds.odom_max_age_s,
+                  settings.dds.odom_max_future_skew_s},
       first_writer_only_(settings.dds.odom_writer_policy == OdomWriterPolicy::kFirstWriter),
       source_silence_ns_(static_cast<std::int64_t>(settings.watchdog.pose_timeout_s * 1e9)),
       goal_rules_(goal_rules(settings.dds, settings.map.size_m)),
@@ -16,7 +18,9 @@ InputGate::InputGate(const Settings& settings, PoseWriter poses, rt::MailboxWrit
       goal_out_(std::move(goal)),
       static_pose_(std::move(static_pose)),
       arm_(arm),
-      newest_stamp_s_(-INFINITY) {}
+      newest_stamp_s_(-INFINITY) {
+  goal_rules_.frame_id = odom_frame_id_;
+}
 
 void InputGate::preset_static_pose(const OdomSample& s) noexcept {
   static_ = true;

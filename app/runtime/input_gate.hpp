@@ -14,6 +14,7 @@
 #include <atomic>
 #include <cstdint>
 #include <memory>
+#include <string>
 
 #include "app/config/settings.hpp"
 #include "app/runtime/arm_requests.hpp"
@@ -127,6 +128,8 @@ class InputGate {
   // `arm`: where re-arm requests go (null: ramp/arm is counted, not acted on).
   InputGate(const Settings& settings, PoseWriter poses, rt::MailboxWriter<Goal> goal,
             rt::ValueWriter<bool> static_pose, ArmRequests* arm = nullptr);
+  InputGate(const InputGate&) = delete;
+  InputGate& operator=(const InputGate&) = delete;
 
   // Configuration time (a parked robot, a bench): one sample at stamp 0 that
   // never ages, until real odometry replaces it.
@@ -157,6 +160,10 @@ class InputGate {
   void take_source(const OdomInput& in) noexcept;
   [[nodiscard]] GoalVerdict into_odom(GoalInput& in) noexcept;
 
+  // The frame names the rules below point into, the gate's own: a gate
+  // outlives the settings it was made from (not movable, so they stay put).
+  const std::string odom_frame_id_;
+  const std::string base_frame_id_;
   OdomRules odom_rules_;
   const bool first_writer_only_;
   const std::int64_t source_silence_ns_;  // watchdog.pose_timeout_s
