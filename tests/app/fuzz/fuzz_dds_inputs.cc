@@ -55,7 +55,14 @@ void check_history(const PoseReader& h) {
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  static const Settings settings = default_settings();
+  // A small transform tree: a gate is made per input, and the default one
+  // (64 frames x 1000 samples) would spend the run zeroing its buffer.
+  static const Settings settings = [] {
+    Settings s = default_settings();
+    s.tf.max_frames = 8;
+    s.tf.edge_samples = 16;
+    return s;
+  }();
   GateRig rig(settings, 64);
   InputGate& gate = rig.gate;
   Reader r{data, size};
