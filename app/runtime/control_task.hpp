@@ -122,8 +122,8 @@ struct ControlStatus {
   // map containing it.
   rt::LatencyHistogram e2e_ns;
   // The same for the newest slice of each new map a command was planned on:
-  // the slice the cycle's phase lock follows (the others of a turn wait for
-  // the next cycle, whatever the phase).
+  // the freshest data a command used (with two slices per cycle, every other
+  // cycle's newest is the one the phase lock does not follow).
   rt::LatencyHistogram e2e_newest_ns;
   std::atomic<std::int64_t> last_e2e_newest_ns{-1};
   WheelReport wheels;
@@ -174,7 +174,7 @@ struct ControlStatus {
     v.timing("e2e", e2e_ns, last_e2e_ns.load(std::memory_order_relaxed),
              "last packet of a slice -> first CAN write planned on a map containing it");
     v.timing("e2e_newest", e2e_newest_ns, last_e2e_newest_ns.load(std::memory_order_relaxed),
-             "the same for the newest slice of each new map planned on (what the phase follows)");
+             "the same for the newest slice of each new map planned on (the freshest data used)");
   }
 };
 
