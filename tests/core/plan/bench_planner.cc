@@ -77,12 +77,8 @@ void BM_PlannerColdStart(benchmark::State& state) {
   p.samples = 8192;
   p.threads = 1;
   p.iterations = 1;
-  VehicleParams vehicle;
-  if (state.range(3) != 0) {  // config/sim.yaml's braking limits (docs/planner.md "Braking")
-    vehicle.max_wheel_decel_mps2 = 5.0;
-    vehicle.max_downhill_decel_mps2 = 1.0;
-  }
-  Planner planner(p, vehicle, RiskParams{});
+  // No arguments (state.range() would read past them): the default vehicle.
+  Planner planner(p, VehicleParams{}, RiskParams{});
   const TerrainMap map = bench_map();
   const VehicleState start{50.0, 50.0, 0.2, 0.0, 0.0};
   const GoalPoint goal = kBenchGoal;
