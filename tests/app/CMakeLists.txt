@@ -104,6 +104,9 @@ ramp_add_fuzzer(NAME fuzz_app_control_task SOURCES fuzz/fuzz_control_task.cc LIB
                 RUNS 1000 MAX_LEN 1600)  # ~10 runs/s under ASan: 100 s
 # Two odometry writers over DDS: the second is refused (dds.odom_writer_policy).
 ramp_add_test(NAME test_odom_writers SOURCES test_odom_writers.cc LIBS ramp_app TIMEOUT 60)
+# Both pick their DDS domain as 130 + pid % 60: never at the same time, so a
+# shared domain cannot put one test's writers in the other's counts.
+set_tests_properties(test_goal_frames test_odom_writers PROPERTIES RESOURCE_LOCK dds_domains_130)
 ramp_add_test(NAME test_dds_e2e SOURCES test_dds_e2e.cc LIBS ramp_app LABELS "e2e" TIMEOUT 120)
 target_compile_definitions(test_dds_e2e PRIVATE RAMP_BINARY="$<TARGET_FILE:ramp>")
 add_dependencies(test_dds_e2e ramp)
